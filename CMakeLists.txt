@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(swelldem VERSION 0.1.0 LANGUAGES CXX)
+
+# swelldem: fit the stiffness law of swelling-softening particles (eq. 2) and
+# predict oedometer curves with an embedded 2D DEM. All logic lives in the
+# `swelldem` library; `apps/` holds the thin command line, `tests/` GoogleTest.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SWELLDEM_WERROR "Treat compiler warnings as errors" OFF)
+option(SWELLDEM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SWELLDEM_BUILD_BENCH "Build the benchmarks in bench/" ON)
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_path(FCCP_INCLUDE_DIR libfccp/csv.h REQUIRED)
+
+add_library(swelldem_warnings INTERFACE)
+target_compile_options(swelldem_warnings INTERFACE -Wall -Wextra -Wpedantic
+  $<$<BOOL:${SWELLDEM_WERROR}>:-Werror>)
+
+# Library sources: every .cpp under src/ (one unit per header in include/).
+file(GLOB_RECURSE SWELLDEM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+add_library(swelldem STATIC ${SWELLDEM_SOURCES})
+target_include_directories(swelldem PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(swelldem SYSTEM PRIVATE ${FCCP_INCLUDE_DIR})
+target_link_libraries(swelldem
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
+  PRIVATE Ceres::ceres tomlplusplus::tomlplusplus swelldem_warnings)
+target_compile_definitions(swelldem PUBLIC
+  SWELLDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+file(GLOB SWELLDEM_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
+add_executable(swelldem_cli ${SWELLDEM_APP_SOURCES})
+set_target_properties(swelldem_cli PROPERTIES OUTPUT_NAME swelldem)
+target_link_libraries(swelldem_cli PRIVATE swelldem CLI11::CLI11 swelldem_warnings)
+
+if(SWELLDEM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SWELLDEM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Installs every Debian package that swelldem's build, tests and plots need.
+# Safe to run twice: packages already present are not touched.
+set -euo pipefail
+
+packages=(
+  g++ cmake make pkg-config
+  libceres-dev libeigen3-dev libgoogle-glog-dev
+  libcli11-dev nlohmann-json3-dev libfmt-dev libtomlplusplus-dev libfccp-dev
+  libgtest-dev libgmock-dev
+  gnuplot-nox
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if ((${#missing[@]} == 0)); then
+  echo "setup: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+sudo=""
+if [[ $(id -u) -ne 0 ]]; then sudo="sudo"; fi
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"

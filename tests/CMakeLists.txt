@@ -1,0 +1,21 @@
+# One GoogleTest executable per test file, named after the unit it tests
+# (tests/model1d_test.cpp tests include/swelldem/model1d.hpp).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB SWELLDEM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(src ${SWELLDEM_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE swelldem GTest::gtest GTest::gtest_main swelldem_warnings)
+  target_compile_definitions(${name} PRIVATE
+    SWELLDEM_CLI="$<TARGET_FILE:swelldem_cli>"
+    SWELLDEM_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  add_dependencies(${name} swelldem_cli)
+  # Tests whose name contains "stress" carry the CTest label `stress`.
+  if(name MATCHES "stress")
+    gtest_discover_tests(${name} PROPERTIES LABELS stress DISCOVERY_TIMEOUT 60)
+  else()
+    gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  endif()
+endforeach()
