@@ -1,0 +1,16 @@
+// apps/commands.hpp — the subcommands of the `swelldem` program.
+//
+// Each subcommand lives in its own apps/cmd_<name>.cpp and only parses options
+// and calls the library; everything it computes or writes is library code.
+// A subcommand's callback throws on error; main() prints the message and
+// returns a non-zero exit code.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace swelldem::cli {
+
+void add_model1d(CLI::App& root);
+void add_regime_map(CLI::App& root);
+
+}  // namespace swelldem::cli

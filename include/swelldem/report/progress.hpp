@@ -1,0 +1,29 @@
+// report/progress.hpp — a progress line for long runs.
+//
+// Shown only when stderr is a terminal and the user did not ask for --quiet,
+// so logs and pipes stay clean. Updates are rate-limited (10 per second), so
+// calling update() from a hot loop's outer level costs nothing measurable.
+#pragma once
+
+#include <chrono>
+#include <string>
+
+namespace swelldem::report {
+
+class Progress {
+ public:
+  Progress(std::string label, bool quiet);
+  ~Progress();
+  // fraction in [0, 1]; `detail` is appended to the line.
+  void update(double fraction, const std::string& detail = "");
+  void finish();
+  bool enabled() const { return enabled_; }
+
+ private:
+  std::string label_;
+  bool enabled_;
+  bool finished_ = false;
+  std::chrono::steady_clock::time_point start_, last_;
+};
+
+}  // namespace swelldem::report
