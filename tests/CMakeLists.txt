@@ -8,6 +8,7 @@ foreach(src ${SWELLDEM_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE swelldem GTest::gtest GTest::gtest_main swelldem_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     SWELLDEM_CLI="$<TARGET_FILE:swelldem_cli>"
     SWELLDEM_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
