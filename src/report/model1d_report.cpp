@@ -57,7 +57,7 @@ void plot_model1d(const std::filesystem::path& out, const Model1dParams& q, cons
       "plot $curve u 1:2 w l lw 2.5 lc rgb '#1f4e9c' t '{{/Symbol e}}_n (eq. 6)', "
       "$curve u 1:3 w l dt 2 lc rgb '#2a9d3f' t 'swelling part', "
       "$curve u 1:4 w l dt 2 lc rgb '#c0392b' t '- softening part'\n",
-      quote(fmt::format("p/p_hat = {:.3g}, {{/Symbol g}}_K = {:.3g}, {{/Symbol b}}_K = {:.3g}: {}", q.p / s.p_hat,
+      quote(fmt::format("p/p̂ = {:.3g}, {{/Symbol g}}_K = {:.3g}, {{/Symbol b}}_K = {:.3g}: {}", q.p / s.p_hat,
                         q.gamma_K, q.beta_K, to_string(s.regime))),
       s.peak_x, s.peak_x);
   render(out, body);
@@ -90,16 +90,18 @@ void plot_regime_map(const std::filesystem::path& out, const RegimeMapSpec& spec
   body += fmt::format(
       "set title {}\n"
       "set xlabel 'log_{{10}}(p/K_0)'\nset ylabel 'log_{{10}}({{/Symbol g}}_K)'\n"
-      "set palette defined (0 '#9ecae1', 1 '#fdae6b', 2 '#e6550d')\nset cbrange [-0.5:2.5]\n"
-      "set cbtics ('dilation' 0, 'dilation-compaction' 1, 'compaction' 2)\n"
-      "set xrange [{:.6g}:{:.6g}]\nset yrange [{:.6g}:{:.6g}]\nset key bottom left opaque\n"
-      "plot $cells u 1:2:({:.6g}):({:.6g}):3 w boxxy fs solid 1.0 noborder lc palette notitle, "
-      "$phat u 1:2 w l lw 2.5 lc rgb 'black' t 'p = p_hat({{/Symbol g}}_K) (eq. 9)'\n",
-      quote(fmt::format("1D model regimes, {{/Symbol b}}_K = {:.3g}, {{/Symbol a}}_r = {:.3g}, x_max = {:.3g}",
+      "set xrange [{:.6g}:{:.6g}]\nset yrange [{:.6g}:{:.6g}]\n"
+      "set key outside right top box opaque\nset style fill solid 1.0 noborder\n"
+      "plot $cells u 1:($3==0 ? $2 : 1/0):({:.6g}):({:.6g}) w boxxy lc rgb '#9ecae1' t 'dilation', "
+      "$cells u 1:($3==1 ? $2 : 1/0):({:.6g}):({:.6g}) w boxxy lc rgb '#fdae6b' t 'dilation-compaction', "
+      "$cells u 1:($3==2 ? $2 : 1/0):({:.6g}):({:.6g}) w boxxy lc rgb '#e6550d' t 'compaction', "
+      "$phat u 1:2 w l lw 2.5 lc rgb 'black' t 'p = p̂({{/Symbol g}}_K), eq. 9'\n",
+      quote(fmt::format("1D model regimes: {{/Symbol b}}_K = {:.3g}, {{/Symbol a}}_r = {:.3g}, x_{{max}} = {:.3g}",
                         spec.beta_K, spec.alpha_r, spec.x_max)),
       std::log10(spec.p_over_K0_min) - dx / 2, std::log10(spec.p_over_K0_max) + dx / 2,
-      std::log10(spec.gamma_min) - dy / 2, std::log10(spec.gamma_max) + dy / 2, dx / 2, dy / 2);
-  render(out, body, 900, 700);
+      std::log10(spec.gamma_min) - dy / 2, std::log10(spec.gamma_max) + dy / 2, dx / 2, dy / 2, dx / 2, dy / 2,
+      dx / 2, dy / 2);
+  render(out, body, 1000, 650);
 }
 
 }  // namespace swelldem::report
