@@ -60,8 +60,9 @@ std::string sha256_file(const fs::path& path) {
   return hex;
 }
 
-OutputDir::OutputDir(fs::path destination) : destination_(std::move(destination)) {
-  fs::path parent = fs::absolute(destination_).parent_path();
+OutputDir::OutputDir(fs::path destination) : destination_(fs::absolute(destination).lexically_normal()) {
+  if (destination_.filename().empty()) destination_ = destination_.parent_path();  // "out/" or "."
+  const fs::path parent = destination_.parent_path();
   fs::create_directories(parent);
   staging_ = parent / fmt::format(".{}.partial-{}", destination_.filename().string(), unique_suffix());
   fs::create_directories(staging_);

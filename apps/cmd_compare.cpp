@@ -1,0 +1,57 @@
+// swelldem compare — measured against predicted Δh/h0, with residual metrics.
+#include <cstdio>
+#include <memory>
+
+#include "commands.hpp"
+#include "swelldem/compare.hpp"
+#include "swelldem/io/output.hpp"
+#include "swelldem/report/compare_report.hpp"
+
+namespace swelldem::cli {
+
+void add_compare(CLI::App& root) {
+  struct Options {
+    std::string measured, predicted, out = "compare_out";
+    double tau = -1.0;
+    double x_max = 0.5;
+    bool json = false, no_plot = false;
+  };
+  auto o = std::make_shared<Options>();
+  auto* c = root.add_subcommand(
+      "compare",
+      "Compare a measured dh/h0 curve with a predicted one (a DEM curve.csv): RMSE, MAE, max |error|, bias, R2. "
+      "A time axis is mapped to x with eq. 3 (tau given or fitted). The prediction is interpolated linearly in x; "
+      "measured points outside its x range are reported and left out. Residual = predicted - measured.");
+  c->add_option("--measured", o->measured,
+                "measured curve CSV: x (fraction) or time_s/time_min/time_h, and dh_h0 (fraction) or dh_h0_percent")
+      ->required();
+  c->add_option("--predicted", o->predicted, "predicted curve CSV with columns x and dh_h0 (swelldem simulate's curve.csv)")
+      ->required();
+  c->add_option("--tau", o->tau, "tau of eq. 3 in seconds for a time axis [default: fitted with Ceres]");
+  c->add_option("--x-max", o->x_max, "x_max of eq. 3 for a time axis (fraction)")->capture_default_str();
+  c->add_option("--out", o->out, "folder for residuals.csv, compare.png and compare.json")->capture_default_str();
+  c->add_flag("--no-plot", o->no_plot, "do not draw compare.png");
+  c->add_flag("--json", o->json, "print one JSON object on stdout instead of a table");
+  c->callback([o] {
+    const MeasuredCurve measured = read_measured_curve(o->measured);
+    const PredictedCurve predicted = read_predicted_curve(o->predicted);
+    CompareOptions options;
+    options.x_max = o->x_max;
+    if (o->tau > 0.0) options.tau = o->tau;
+    const CompareResult result = compare(measured, predicted, options);
+    auto j = report::to_json(result);
+    j["measured"] = {{"file", o->measured}, {"sha256", io::sha256_file(o->measured)}};
+    j["predicted"] = {{"file", o->predicted}, {"sha256", io::sha256_file(o->predicted)}};
+    io::OutputDir out(o->out);
+    out.write("residuals.csv", report::residuals_csv(result));
+    out.write("compare.json", j.dump(2) + "\n");
+    if (!o->no_plot) report::plot_compare(out.path("compare.png"), result, predicted);
+    out.commit();
+    if (o->json)
+      std::printf("%s\n", j.dump(2).c_str());
+    else
+      std::printf("%s  written to %s/\n", report::compare_text(result).c_str(), o->out.c_str());
+  });
+}
+
+}  // namespace swelldem::cli

@@ -1,0 +1,78 @@
+// compare.hpp — measured against predicted Δh/h0 curves.
+//
+// A measured oedometer curve comes on an x axis or on a time axis; a time axis
+// is mapped to x with eq. 3, with τ either given or fitted by Ceres so that
+// the prediction matches best. The prediction (a DEM curve.csv, x increasing)
+// is interpolated linearly in x at each measured point — DEM curves are
+// recorded densely, so linear interpolation adds no error above the DEM's own
+// noise, and it never invents extrema. Points outside the predicted x range
+// are never extrapolated: they are listed and left out of every metric.
+// Residuals are predicted − measured, so a positive bias means the model
+// over-predicts the height change.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace swelldem {
+
+struct MeasuredCurve {
+  std::string file;
+  bool has_time = false;          // true: `time` holds seconds and x must be mapped
+  std::vector<double> time;       // s (when has_time)
+  std::vector<double> x;          // fraction (when !has_time)
+  std::vector<double> dh_h0;      // fraction
+  std::vector<long> line;         // file line of each point
+};
+
+// Columns: `x` or one of `time_s`, `time_min`, `time_h`; `dh_h0` (fraction) or
+// `dh_h0_percent`. Other columns are ignored. Same strictness as every reader.
+MeasuredCurve read_measured_curve(const std::string& path);
+
+struct PredictedCurve {
+  std::string file;
+  std::vector<double> x, dh_h0;   // x non-decreasing
+};
+
+// Reads the `x` and `dh_h0` columns of a DEM curve.csv (other columns ignored).
+PredictedCurve read_predicted_curve(const std::string& path);
+// Validates a curve made in memory (x finite and non-decreasing, >= 2 points).
+PredictedCurve make_predicted_curve(std::vector<double> x, std::vector<double> dh_h0, std::string name = "prediction");
+
+// Linear interpolation of the prediction at x; nullopt outside [x.front(), x.back()].
+std::optional<double> interpolate(const PredictedCurve& curve, double x);
+
+struct CompareOptions {
+  std::optional<double> tau;      // s; when unset and the curve has a time axis, τ is fitted
+  double x_max = 0.5;             // eq. 3 asymptote for a time axis
+};
+
+struct ComparePoint {
+  long line;
+  double time;                    // s, NaN without a time axis
+  double x, measured, predicted, residual;  // residual = predicted − measured
+};
+
+struct ExcludedPoint {
+  long line;
+  double x;
+  std::string reason;
+};
+
+struct CompareResult {
+  std::vector<ComparePoint> points;
+  std::vector<ExcludedPoint> excluded;
+  double rmse = 0, mae = 0, max_abs = 0, bias = 0, r2 = 0;
+  bool has_time = false;
+  bool tau_fitted = false;
+  double tau = 0;                 // s, when has_time
+  double tau_se = 0;              // s, standard error when fitted
+  double x_max = 0;
+};
+
+// Throws InputError when fewer than 2 points fall inside the predicted range,
+// NumericalError when the τ fit does not converge.
+CompareResult compare(const MeasuredCurve& measured, const PredictedCurve& predicted, const CompareOptions& options);
+
+}  // namespace swelldem

@@ -1,0 +1,232 @@
+#include "swelldem/compare.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <ceres/ceres.h>
+#include <fmt/format.h>
+
+#include "swelldem/error.hpp"
+#include "swelldem/io/table.hpp"
+#include "swelldem/material.hpp"
+
+namespace swelldem {
+namespace {
+
+const io::Quantity kMeasuredX{"water content x (fraction)", "", {{"x", 1.0}}, false};
+const io::Quantity kTime{"time", "time", {{"time_s", 1.0}, {"time_min", 60.0}, {"time_h", 3600.0}}, false};
+const io::Quantity kDhH0{"relative height change", "dh_h0", {{"dh_h0", 1.0}, {"dh_h0_percent", 0.01}}, true};
+
+double scalar(double v) { return v; }
+template <class J>
+double scalar(const J& j) {
+  return j.a;
+}
+
+// Residual of one measured point for the τ fit: prediction at x(t; τ) (eq. 3)
+// minus measurement. Outside the predicted range the end value is held, so the
+// objective stays defined while τ moves; such points are excluded afterwards.
+struct TauResidual {
+  const PredictedCurve* curve;
+  double t, measured, x_max;
+
+  template <class T>
+  bool operator()(const T* tau, T* r) const {
+    using std::exp;
+    const T x = x_max * (1.0 - exp(-t / tau[0]));  // eq. 3
+    const auto& xs = curve->x;
+    const auto& ys = curve->dh_h0;
+    const double xv = scalar(x);
+    if (xv <= xs.front()) {
+      r[0] = T(ys.front() - measured);
+    } else if (xv >= xs.back()) {
+      r[0] = T(ys.back() - measured);
+    } else {
+      const auto i = static_cast<std::size_t>(std::upper_bound(xs.begin(), xs.end(), xv) - xs.begin());
+      const double x0 = xs[i - 1], x1 = xs[i], y0 = ys[i - 1], y1 = ys[i];
+      r[0] = y0 + (y1 - y0) * (x - x0) / (x1 - x0) - measured;
+    }
+    return true;
+  }
+};
+
+double sse_at(const MeasuredCurve& m, const PredictedCurve& p, double x_max, double tau) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < m.time.size(); ++i) {
+    double r = 0.0;
+    TauResidual{&p, m.time[i], m.dh_h0[i], x_max}(&tau, &r);
+    s += r * r;
+  }
+  return s;
+}
+
+// τ that best maps the measured time axis onto the prediction: a log scan for
+// a start that avoids local minima of the piecewise-linear objective, then a
+// bounded Ceres refinement. Returns {tau, standard error}.
+std::pair<double, double> fit_tau(const MeasuredCurve& m, const PredictedCurve& p, double x_max) {
+  const double t_max = *std::max_element(m.time.begin(), m.time.end());
+  if (!(t_max > 0.0)) throw InputError(fmt::format("{}: the time axis never exceeds 0, τ cannot be fitted", m.file));
+  double best_tau = t_max, best = std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= 120; ++k) {
+    const double tau = t_max * std::pow(10.0, -2.0 + 4.0 * k / 120.0);
+    const double s = sse_at(m, p, x_max, tau);
+    if (s < best) best = s, best_tau = tau;
+  }
+  double tau = best_tau;
+  ceres::Problem problem;
+  for (std::size_t i = 0; i < m.time.size(); ++i)
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<TauResidual, 1, 1>(
+                                 new TauResidual{&p, m.time[i], m.dh_h0[i], x_max}),
+                             nullptr, &tau);
+  problem.SetParameterLowerBound(&tau, 0, t_max * 1e-3);
+  problem.SetParameterUpperBound(&tau, 0, t_max * 1e3);
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.logging_type = ceres::SILENT;
+  options.max_num_iterations = 200;
+  options.function_tolerance = 1e-15;
+  options.parameter_tolerance = 1e-14;
+  options.gradient_tolerance = 1e-16;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  if (!summary.IsSolutionUsable())
+    throw NumericalError(fmt::format("fitting τ to {} failed: {}", m.file, summary.message));
+  double se = std::numeric_limits<double>::quiet_NaN();
+  ceres::Covariance::Options cov_options;
+  cov_options.algorithm_type = ceres::DENSE_SVD;
+  ceres::Covariance covariance(cov_options);
+  std::vector<std::pair<const double*, const double*>> blocks{{&tau, &tau}};
+  if (m.time.size() > 1 && covariance.Compute(blocks, &problem)) {
+    double var = 0.0;
+    covariance.GetCovarianceBlock(&tau, &tau, &var);
+    const double sigma2 = 2.0 * summary.final_cost / static_cast<double>(m.time.size() - 1);
+    se = std::sqrt(var * sigma2);
+  }
+  return {tau, se};
+}
+
+}  // namespace
+
+MeasuredCurve read_measured_curve(const std::string& path) {
+  const io::Table t = io::read_csv(path);
+  MeasuredCurve m;
+  m.file = path;
+  const auto cx = io::resolve(t, kMeasuredX);
+  const auto ct = io::resolve(t, kTime);
+  const auto cd = io::resolve(t, kDhH0);
+  if (cx.present() == ct.present())
+    throw InputError(Location{path, t.header_line, 0, ""},
+                     cx.present() ? "both an x column and a time column are given: keep one"
+                                  : "an x axis is required: a column `x` (fraction) or one of " +
+                                        io::accepted_names(kTime));
+  m.has_time = ct.present();
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    const auto& c = m.has_time ? ct : cx;
+    const double v = t.number(r, c.index) * c.to_si;
+    if (v < 0.0) throw InputError(t.at(r, c.index), fmt::format("{} must be >= 0, got {}", c.name, t.rows[r][static_cast<std::size_t>(c.index)]));
+    (m.has_time ? m.time : m.x).push_back(v);
+    m.dh_h0.push_back(t.number(r, cd.index) * cd.to_si);
+    m.line.push_back(t.row_line[r]);
+  }
+  if (m.dh_h0.size() < 2) throw InputError(Location{path, 0, 0, ""}, "a measured curve needs at least 2 points");
+  return m;
+}
+
+PredictedCurve make_predicted_curve(std::vector<double> x, std::vector<double> dh_h0, std::string name) {
+  if (x.size() != dh_h0.size() || x.size() < 2)
+    throw InputError(fmt::format("{}: a predicted curve needs at least 2 (x, dh_h0) points", name));
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!std::isfinite(x[i]) || !std::isfinite(dh_h0[i]))
+      throw InputError(fmt::format("{}: point {} is not finite", name, i + 1));
+    if (i > 0 && x[i] < x[i - 1])
+      throw InputError(fmt::format("{}: x must not decrease (point {}: {} after {})", name, i + 1, x[i], x[i - 1]));
+  }
+  // Collapse runs of equal x (e.g. the equilibrium points at x = 0) to their last value.
+  PredictedCurve c;
+  c.file = std::move(name);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!c.x.empty() && x[i] == c.x.back()) {
+      c.dh_h0.back() = dh_h0[i];
+      continue;
+    }
+    c.x.push_back(x[i]);
+    c.dh_h0.push_back(dh_h0[i]);
+  }
+  if (c.x.size() < 2) throw InputError(fmt::format("{}: the predicted curve spans a single x", c.file));
+  return c;
+}
+
+PredictedCurve read_predicted_curve(const std::string& path) {
+  const io::Table t = io::read_csv(path);
+  const auto cx = io::resolve(t, {"x", "", {{"x", 1.0}}, true});
+  const auto cd = io::resolve(t, {"dh_h0", "", {{"dh_h0", 1.0}}, true});
+  std::vector<double> x, y;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    x.push_back(t.number(r, cx.index));
+    y.push_back(t.number(r, cd.index));
+    if (r > 0 && x.back() < x[x.size() - 2])
+      throw InputError(t.at(r, cx.index), "x must not decrease along a predicted curve");
+  }
+  return make_predicted_curve(std::move(x), std::move(y), path);
+}
+
+std::optional<double> interpolate(const PredictedCurve& c, double x) {
+  if (!(x >= c.x.front() && x <= c.x.back())) return std::nullopt;
+  const auto it = std::upper_bound(c.x.begin(), c.x.end(), x);
+  if (it == c.x.end()) return c.dh_h0.back();
+  const auto i = static_cast<std::size_t>(it - c.x.begin());
+  const double w = (x - c.x[i - 1]) / (c.x[i] - c.x[i - 1]);
+  return c.dh_h0[i - 1] + w * (c.dh_h0[i] - c.dh_h0[i - 1]);
+}
+
+CompareResult compare(const MeasuredCurve& m, const PredictedCurve& p, const CompareOptions& options) {
+  CompareResult res;
+  res.has_time = m.has_time;
+  res.x_max = options.x_max;
+  std::vector<double> xs = m.x;
+  if (m.has_time) {
+    if (options.tau) {
+      res.tau = *options.tau;
+    } else {
+      std::tie(res.tau, res.tau_se) = fit_tau(m, p, options.x_max);
+      res.tau_fitted = true;
+    }
+    const GrowthLaw growth(options.x_max, res.tau);
+    xs.clear();
+    for (double t : m.time) xs.push_back(growth.x(t));  // eq. 3
+  }
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    const auto pred = interpolate(p, xs[i]);
+    if (!pred) {
+      res.excluded.push_back({m.line[i], xs[i],
+                              fmt::format("x = {:.6g} outside the predicted range [{:.6g}, {:.6g}]", xs[i],
+                                          p.x.front(), p.x.back())});
+      continue;
+    }
+    const double t = m.has_time ? m.time[i] : std::numeric_limits<double>::quiet_NaN();
+    res.points.push_back({m.line[i], t, xs[i], m.dh_h0[i], *pred, *pred - m.dh_h0[i]});
+  }
+  const auto n = static_cast<double>(res.points.size());
+  if (res.points.size() < 2)
+    throw InputError(fmt::format("{}: only {} measured point(s) fall inside the predicted x range [{:.6g}, {:.6g}]",
+                                 m.file, res.points.size(), p.x.front(), p.x.back()));
+  double mean_measured = 0.0;
+  for (const auto& q : res.points) {
+    res.bias += q.residual;
+    res.mae += std::abs(q.residual);
+    res.rmse += q.residual * q.residual;
+    res.max_abs = std::max(res.max_abs, std::abs(q.residual));
+    mean_measured += q.measured;
+  }
+  mean_measured /= n;
+  double ss_tot = 0.0;
+  for (const auto& q : res.points) ss_tot += (q.measured - mean_measured) * (q.measured - mean_measured);
+  res.r2 = ss_tot > 0.0 ? 1.0 - res.rmse / ss_tot : std::numeric_limits<double>::quiet_NaN();
+  res.bias /= n;
+  res.mae /= n;
+  res.rmse = std::sqrt(res.rmse / n);
+  return res;
+}
+
+}  // namespace swelldem

@@ -1,0 +1,192 @@
+// Tests for include/swelldem/compare.hpp: residual metrics, the time axis
+// mapped with eq. 3 (τ given and fitted), no extrapolation, strict files.
+#include "swelldem/compare.hpp"
+
+#include <cmath>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/cli.hpp"
+#include "swelldem/error.hpp"
+#include "swelldem/material.hpp"
+
+namespace swelldem {
+namespace {
+
+// A smooth dilation-then-compaction curve shaped like the DEM's, on [0, 0.49].
+PredictedCurve reference_prediction() {
+  std::vector<double> x, y;
+  for (int i = 0; i <= 490; ++i) {
+    const double xi = 0.001 * i;
+    x.push_back(xi);
+    y.push_back(0.3 * xi - 1.1 * xi * xi * xi);
+  }
+  return make_predicted_curve(x, y);
+}
+
+MeasuredCurve measured_on_x(const PredictedCurve& p, double offset, double x_hi = 0.48) {
+  MeasuredCurve m;
+  m.file = "mem";
+  for (int i = 0; i <= 40; ++i) {
+    const double x = x_hi * i / 40.0 + 0.0003;
+    m.x.push_back(x);
+    m.dh_h0.push_back(*interpolate(p, x) + offset);
+    m.line.push_back(i + 2);
+  }
+  return m;
+}
+
+TEST(Compare, IdenticalCurvesGiveZeroResiduals) {
+  const auto p = reference_prediction();
+  const auto r = compare(measured_on_x(p, 0.0), p, {});
+  EXPECT_EQ(r.points.size(), 41u);
+  EXPECT_EQ(r.rmse, 0.0);
+  EXPECT_EQ(r.max_abs, 0.0);
+  EXPECT_EQ(r.bias, 0.0);
+  EXPECT_DOUBLE_EQ(r.r2, 1.0);
+}
+
+TEST(Compare, KnownOffsetGivesThatBias) {
+  const auto p = reference_prediction();
+  const auto r = compare(measured_on_x(p, 0.0125), p, {});
+  // residual = predicted - measured = -offset everywhere
+  EXPECT_NEAR(r.bias, -0.0125, 1e-15);
+  EXPECT_NEAR(r.rmse, 0.0125, 1e-15);
+  EXPECT_NEAR(r.mae, 0.0125, 1e-15);
+  EXPECT_NEAR(r.max_abs, 0.0125, 1e-15);
+  EXPECT_LT(r.r2, 1.0);
+}
+
+TEST(Compare, InterpolatesLinearlyBetweenPredictedPoints) {
+  const auto p = make_predicted_curve({0.0, 0.1, 0.3}, {0.0, 0.01, -0.03});
+  EXPECT_NEAR(*interpolate(p, 0.05), 0.005, 1e-16);
+  EXPECT_NEAR(*interpolate(p, 0.2), -0.01, 1e-16);
+  EXPECT_DOUBLE_EQ(*interpolate(p, 0.3), -0.03);
+  EXPECT_FALSE(interpolate(p, 0.3000001).has_value());
+  EXPECT_FALSE(interpolate(p, -1e-9).has_value());
+}
+
+TEST(Compare, PointsOutsideThePredictedRangeAreReportedNotExtrapolated) {
+  const auto p = reference_prediction();
+  auto m = measured_on_x(p, 0.0);
+  m.x.push_back(0.495);  // beyond the predicted 0.49
+  m.dh_h0.push_back(99.0);
+  m.line.push_back(77);
+  const auto r = compare(m, p, {});
+  ASSERT_EQ(r.excluded.size(), 1u);
+  EXPECT_EQ(r.excluded[0].line, 77);
+  EXPECT_EQ(r.points.size(), 41u);
+  EXPECT_EQ(r.max_abs, 0.0);  // the 99 never entered a metric
+}
+
+TEST(Compare, TimeAxisWithGivenTauUsesEq3) {
+  const auto p = reference_prediction();
+  const GrowthLaw g(0.5, 7200.0);
+  MeasuredCurve m;
+  m.file = "mem";
+  m.has_time = true;
+  for (int i = 1; i <= 30; ++i) {
+    const double t = 600.0 * i;
+    m.time.push_back(t);
+    m.dh_h0.push_back(*interpolate(p, g.x(t)));
+    m.line.push_back(i + 1);
+  }
+  CompareOptions o;
+  o.tau = 7200.0;
+  const auto r = compare(m, p, o);
+  EXPECT_FALSE(r.tau_fitted);
+  EXPECT_LT(r.max_abs, 1e-15);
+  EXPECT_NEAR(r.points[3].x, g.x(2400.0), 1e-15);
+}
+
+TEST(Compare, FittedTauRecoversTheTauThatBuiltTheTimeAxis) {
+  const auto p = reference_prediction();
+  for (double tau_true : {1800.0, 7200.0, 30000.0}) {
+    const GrowthLaw g(0.5, tau_true);
+    MeasuredCurve m;
+    m.file = "mem";
+    m.has_time = true;
+    for (int i = 1; i <= 50; ++i) {
+      const double t = g.t_of_x(0.48 * i / 50.0);  // x from 0.0096 to 0.48, within the prediction
+      m.time.push_back(t);
+      m.dh_h0.push_back(*interpolate(p, g.x(t)));
+      m.line.push_back(i + 1);
+    }
+    const auto r = compare(m, p, {});
+    EXPECT_TRUE(r.tau_fitted);
+    EXPECT_NEAR(r.tau, tau_true, 1e-6 * tau_true) << "tau_true = " << tau_true;
+    EXPECT_LT(r.rmse, 1e-7);  // consistent with the τ error bound times the curve slope
+  }
+}
+
+// Bad files: every refusal names the file, line and column.
+std::string write_file(const std::string& name, const std::string& text) {
+  const auto dir = test::scratch_dir("compare_" + name);
+  const auto path = (dir / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+void expect_refused(const std::string& name, const std::string& text, std::initializer_list<const char*> fragments) {
+  const auto path = write_file(name, text);
+  try {
+    read_measured_curve(path);
+    ADD_FAILURE() << name << " accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    for (const char* f : fragments) EXPECT_NE(what.find(f), std::string::npos) << "'" << f << "' not in " << what;
+  }
+}
+
+TEST(MeasuredCurve, ReadsPercentAndHours) {
+  const auto path = write_file("ok.csv", "time_h,dh_h0_percent,comment\n0.5,1.5,a\n2,-3,b\n");
+  const auto m = read_measured_curve(path);
+  ASSERT_TRUE(m.has_time);
+  EXPECT_DOUBLE_EQ(m.time[1], 7200.0);
+  EXPECT_DOUBLE_EQ(m.dh_h0[0], 0.015);
+  EXPECT_DOUBLE_EQ(m.dh_h0[1], -0.03);
+}
+
+TEST(MeasuredCurve, RefusesBadFilesWithLineAndColumn) {
+  expect_refused("nonnum.csv", "x,dh_h0\n0.1,0.01\n0.2,abc\n", {":3:2", "dh_h0", "not a number"});
+  expect_refused("nan.csv", "x,dh_h0\n0.1,nan\n", {":2:2", "NaN"});
+  expect_refused("neg.csv", "time_s,dh_h0\n-5,0.01\n1,0\n", {":2:1", "time_s", ">= 0"});
+  expect_refused("unit.csv", "time_days,dh_h0\n1,0.01\n2,0\n", {":1:1", "time_days", "time_s, time_min or time_h"});
+  expect_refused("noaxis.csv", "dh_h0,other\n0.01,1\n0.02,2\n", {":1", "x axis is required"});
+  expect_refused("both.csv", "x,time_s,dh_h0\n0.1,1,0.01\n0.2,2,0\n", {":1", "keep one"});
+  expect_refused("short.csv", "x,dh_h0\n0.1,0.01\n0.2\n", {":3:2", "short"});
+  expect_refused("nody.csv", "x,height\n0.1,0.01\n0.2,0\n", {":1", "missing", "dh_h0 or dh_h0_percent"});
+  expect_refused("empty.csv", "", {"empty"});
+}
+
+TEST(CliCompare, JsonKeysAndFiles) {
+  const auto dir = test::scratch_dir("cli_compare");
+  {
+    std::ofstream pred(dir / "curve.csv");
+    pred << "step,t,x,h,dh_h0\n";
+    for (int i = 0; i <= 100; ++i) pred << i << "," << i << "," << 0.0049 * i << ",1," << 0.01 * std::sin(0.05 * i) << "\n";
+    std::ofstream meas(dir / "measured.csv");
+    meas << "x,dh_h0\n";
+    for (int i = 0; i <= 12; ++i) meas << 0.04 * i << "," << 0.01 * std::sin(0.05 * i / 0.49 * 0.04 * 100 / 4.0) << "\n";
+  }
+  const auto out = dir / "out";
+  const auto r = test::run_cli("compare --json --measured " + (dir / "measured.csv").string() + " --predicted " +
+                               (dir / "curve.csv").string() + " --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"rmse", "mae", "max_abs", "bias", "r2", "n_points"}) EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["n_points"], 13);
+  EXPECT_TRUE(std::filesystem::exists(out / "residuals.csv"));
+  EXPECT_TRUE(std::filesystem::exists(out / "compare.png"));
+  const auto bad = test::run_cli("compare --measured " + (dir / "nothere.csv").string() + " --predicted " +
+                                 (dir / "curve.csv").string() + " --out " + (dir / "out2").string());
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.out.find("cannot open"), std::string::npos) << bad.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out2"));
+}
+
+}  // namespace
+}  // namespace swelldem
