@@ -1,0 +1,46 @@
+// parallel.hpp — independent runs spread over threads, deterministically.
+//
+// Force sweeps and uncertainty ensembles are sets of independent DEM runs.
+// parallel_for runs task(i) for every i on a few std::threads; each task
+// writes only its own result slot, so the outcome is the same whatever the
+// thread count (the SPEC §6 determinism rule). Work is handed out by an atomic
+// counter, so a slow run does not hold up the others.
+#pragma once
+
+#include <algorithm>
+#include <atomic>
+#include <cstddef>
+#include <exception>
+#include <thread>
+#include <vector>
+
+namespace swelldem {
+
+// Threads to use when the user did not say: the machine's cores.
+inline int default_threads() { return std::max(1u, std::thread::hardware_concurrency()); }
+
+// Calls task(i) for i in [0, n) on at most `threads` threads. If tasks throw,
+// the exception of the lowest i is rethrown after every thread has joined.
+template <class Task>
+void parallel_for(std::size_t n, int threads, Task&& task) {
+  std::vector<std::exception_ptr> errors(n);
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < n;) {
+      try {
+        task(i);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+  };
+  const auto count = static_cast<std::size_t>(std::clamp(threads, 1, static_cast<int>(std::max<std::size_t>(n, 1))));
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < count; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& th : pool) th.join();
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+}  // namespace swelldem

@@ -1,0 +1,87 @@
+// Tests for include/swelldem/ensemble.hpp and include/swelldem/parallel.hpp.
+#include "swelldem/ensemble.hpp"
+
+#include <cmath>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "swelldem/parallel.hpp"
+
+namespace swelldem {
+namespace {
+
+TEST(SampleParameters, ReproducesMeanAndCovariance) {
+  const Eigen::Vector3d mean(4.29e8, 0.5, 12.0);
+  Eigen::Matrix3d cov;
+  cov << 4e14, 0, 2e6,  //
+      0, 1e-4, 0,      //
+      2e6, 0, 0.25;
+  const int n = 20000;
+  const auto draws = sample_parameters(mean, cov, n, 42);
+  ASSERT_EQ(draws.size(), static_cast<std::size_t>(n));
+  Eigen::Vector3d m = Eigen::Vector3d::Zero();
+  for (const auto& d : draws) m += d;
+  m /= n;
+  Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+  for (const auto& d : draws) c += (d - m) * (d - m).transpose();
+  c /= (n - 1);
+  // Standard error of a sample mean is sd/sqrt(n): allow 4 of them.
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(m[i], mean[i], 4.0 * std::sqrt(cov(i, i) / n)) << i;
+    EXPECT_NEAR(c(i, i), cov(i, i), 4.0 * cov(i, i) * std::sqrt(2.0 / n)) << i;
+  }
+  const double rho = c(0, 2) / std::sqrt(c(0, 0) * c(2, 2));
+  EXPECT_NEAR(rho, 2e6 / std::sqrt(4e14 * 0.25), 0.03);
+}
+
+TEST(SampleParameters, SameSeedSameDrawsAndFixedStaysFixed) {
+  const Eigen::Vector3d mean(1e8, 0.01, 12.0);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  cov(0, 0) = 1e14;
+  cov(2, 2) = 1.0;
+  const auto a = sample_parameters(mean, cov, 50, 7);
+  const auto b = sample_parameters(mean, cov, 50, 7);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i], b[i]);
+    EXPECT_EQ(a[i][1], 0.01);
+  }
+  EXPECT_NE(sample_parameters(mean, cov, 1, 8)[0], a[0]);
+}
+
+TEST(SampleParameters, DrawsStayWithinBounds) {
+  const Eigen::Vector3d mean(1.0, 0.98, 0.1);
+  const Eigen::Matrix3d cov = Eigen::Vector3d(0.04, 0.0004, 0.01).asDiagonal();
+  for (const auto& d : sample_parameters(mean, cov, 2000, 3)) {
+    EXPECT_GT(d[0], 0.0);
+    EXPECT_GT(d[1], 0.0);
+    EXPECT_LE(d[1], 1.0);
+    EXPECT_GE(d[2], 0.0);
+  }
+}
+
+TEST(PointwiseBand, QuantilesOfShiftedCurves) {
+  std::vector<PredictedCurve> curves;
+  for (int k = 0; k <= 100; ++k) curves.push_back(make_predicted_curve({0.0, 0.5}, {0.01 * k, 0.01 * k + 1.0}));
+  const auto band = pointwise_band(curves, {0.0, 0.25, 0.5, 0.6});
+  ASSERT_EQ(band.x.size(), 3u);  // 0.6 is outside every curve: dropped
+  // Offsets 0..1 in steps of 0.01: the 2.5 % and 97.5 % quantiles are 0.025 and 0.975.
+  EXPECT_NEAR(band.lo[0], 0.025, 1e-12);
+  EXPECT_NEAR(band.hi[0], 0.975, 1e-12);
+  EXPECT_NEAR(band.lo[1], 0.525, 1e-12);
+}
+
+TEST(ParallelFor, SameResultsForAnyThreadCountAndRethrows) {
+  auto run = [](int threads) {
+    std::vector<double> out(97);
+    parallel_for(out.size(), threads, [&](std::size_t i) { out[i] = std::sin(static_cast<double>(i)); });
+    return out;
+  };
+  EXPECT_EQ(run(1), run(2));
+  EXPECT_EQ(run(1), run(8));
+  EXPECT_THROW(parallel_for(10, 2, [](std::size_t i) { if (i == 3) throw std::runtime_error("x"); }),
+               std::runtime_error);
+}
+
+}  // namespace
+}  // namespace swelldem
