@@ -2,26 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
-#include <random>
 
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
 #include "swelldem/error.hpp"
+#include "swelldem/random.hpp"
 
 namespace swelldem {
 namespace {
-
-// Uniform in (0, 1) from the top 53 bits: never 0, so log() is finite.
-double uniform01(std::mt19937_64& rng) { return (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53; }
-
-// Box–Muller: one standard normal deviate per call (the second is dropped to
-// keep the stream simple and reproducible).
-double standard_normal(std::mt19937_64& rng) {
-  const double u1 = uniform01(rng), u2 = uniform01(rng);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
-}
 
 bool within_bounds(const Eigen::Vector3d& p) { return p[0] > 0.0 && p[1] > 0.0 && p[1] <= 1.0 && p[2] >= 0.0; }
 
@@ -48,11 +37,12 @@ std::vector<Eigen::Vector3d> sample_parameters(const Eigen::Vector3d& mean, cons
     throw NumericalError(fmt::format("the parameter covariance is not positive semi-definite (eigenvalue {:.3g})",
                                      lambda.minCoeff()));
   const Eigen::Matrix3d root = eig.eigenvectors() * lambda.cwiseMax(0.0).cwiseSqrt().asDiagonal();
-  std::mt19937_64 rng(seed);
+  Rng rng(seed);
   std::vector<Eigen::Vector3d> out;
   long rejected = 0;
   while (static_cast<int>(out.size()) < n) {
-    const Eigen::Vector3d z(standard_normal(rng), standard_normal(rng), standard_normal(rng));
+    const double z0 = rng.normal(), z1 = rng.normal(), z2 = rng.normal();
+    const Eigen::Vector3d z(z0, z1, z2);
     Eigen::Vector3d p = mean + root * z;
     if (cov(1, 1) == 0.0) p[1] = mean[1];  // fixed parameters stay exactly fixed
     if (cov(0, 0) == 0.0) p[0] = mean[0];

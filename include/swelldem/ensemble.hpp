@@ -4,9 +4,8 @@
 // parameter sets from the normal distribution it defines (fixed parameters
 // have zero variance and stay fixed), redrawing any set outside the physical
 // bounds (k0 > 0, 0 < β_k ≤ 1, γ_k ≥ 0), so every DEM run is valid. Normal
-// deviates come from std::mt19937_64 through Box–Muller written here, because
-// std::normal_distribution differs between standard libraries and a seeded
-// ensemble must be the same everywhere. pointwise_band turns the N predicted
+// deviates come from swelldem::Rng (random.hpp), so a seeded ensemble is the
+// same on every machine. pointwise_band turns the N predicted
 // curves into quantiles of Δh/h0 at each x of a common grid.
 #pragma once
 
