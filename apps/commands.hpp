@@ -12,6 +12,7 @@ namespace swelldem::cli {
 
 void add_model1d(CLI::App& root);
 void add_regime_map(CLI::App& root);
+void add_simulate(CLI::App& root);
 void add_compare(CLI::App& root);
 
 }  // namespace swelldem::cli

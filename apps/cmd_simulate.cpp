@@ -1,0 +1,70 @@
+// swelldem simulate — one DEM oedometer run (SPEC §3): curve.csv, summary.json, curve.png, VTK snapshots.
+#include <cstdio>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "swelldem/dem/scene.hpp"
+#include "swelldem/dem/simulation.hpp"
+#include "swelldem/error.hpp"
+#include "swelldem/io/output.hpp"
+
+namespace swelldem::cli {
+
+void add_simulate(CLI::App& root) {
+  struct Options {
+    std::string config = std::string(SWELLDEM_SOURCE_DIR) + "/data/scenes/oedometer.toml";
+    double force = -1.0;
+    std::vector<std::string> sets;
+    std::string out = "simulate_out";
+    int vtk_every = 0;
+    bool json = false, quiet = false, no_plot = false;
+  };
+  auto o = std::make_shared<Options>();
+  auto* c = root.add_subcommand(
+      "simulate",
+      "DEM oedometer: spheres swelling (eq. 1) and softening (eq. 2) under a constant top force, x driven by eq. 3. "
+      "Writes curve.csv, summary.json, curve.png (and VTK snapshots) into --out. A run stopped by a stability guard "
+      "keeps curve.csv up to the stop, marks the folder with INCOMPLETE and summary.json \"complete\": false, and "
+      "exits with status 3.");
+  c->add_option("--config", o->config, "scene file (TOML, every key with its unit)")->capture_default_str();
+  c->add_option("--force", o->force, "N, constant downward force on the top plate (> 0) [default: the scene's force]");
+  c->add_option("--set", o->sets, "override a scene key: --set key=value (repeatable), e.g. --set n_particles=100");
+  c->add_option("--out", o->out, "results folder")->capture_default_str();
+  c->add_option("--vtk-every", o->vtk_every, "swelling steps between VTK snapshots in OUT/vtk (0 = none)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  c->add_flag("--json", o->json, "print one JSON summary object on stdout");
+  c->add_flag("--quiet", o->quiet, "no progress bar");
+  c->add_flag("--no-plot", o->no_plot, "do not draw curve.png (no gnuplot needed)");
+  c->callback([o] {
+    dem::Scene scene = dem::load_scene(o->config);
+    for (const auto& kv : o->sets) dem::set_override(scene, kv);
+    if (o->force != -1.0) scene.force = o->force;
+    dem::validate(scene);
+    io::OutputDir out(o->out);
+    dem::RunOptions run;
+    run.quiet = o->quiet;
+    run.vtk_every = o->vtk_every;
+    if (o->vtk_every > 0) run.vtk_dir = out.path("vtk");
+    const dem::RunResult r = dem::run_oedometer(scene, run);
+    const auto summary = dem::summary_json(scene, r);
+    out.write("curve.csv", dem::curve_csv(r));
+    out.write("summary.json", summary.dump(2) + "\n");
+    out.write("scene.toml", dem::to_toml(scene));
+    if (!r.complete) out.write("INCOMPLETE", r.stop_message + "\n");
+    if (!o->no_plot) dem::plot_curve(out.path("curve.png"), r);
+    out.commit();
+    if (o->json) std::printf("%s\n", summary.dump().c_str());
+    if (!r.complete)
+      throw NumericalError(fmt::format("the run stopped early; {} keeps curve.csv up to the stop (marked by the file "
+                                       "INCOMPLETE and \"complete\": false in summary.json): {}",
+                                       o->out, r.stop_message));
+    if (!o->json && !o->quiet)
+      std::fprintf(stderr, "h0 = %.6g m, peak dh/h0 = %.5g at x = %.4g, final dh/h0 = %.5g; %ld steps in %.1f s\n", r.h0,
+                   r.peak_dh_h0, r.peak_x, r.final_dh_h0, r.steps, r.wall_s);
+  });
+}
+
+}  // namespace swelldem::cli

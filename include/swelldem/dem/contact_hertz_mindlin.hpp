@@ -1,0 +1,39 @@
+// dem/contact_hertz_mindlin.hpp — the default DEM contact law (SPEC §3).
+//
+// Hertz normal force between two elastic spheres, written with the paper's
+// particle stiffness k (N/m², eq. 2) in place of the elastic modulus:
+//   F_n = (4/3) k_c sqrt(R*) delta^(3/2),   k_n = dF_n/d delta = 2 k_c sqrt(R* delta),
+// R* = r_i r_j / (r_i + r_j) (wall: R* = r_i), k_c the harmonic mean of the two
+// bodies' stiffness. The tangential part (Mindlin) is the incremental spring
+// k_t = kappa k_n with kappa = 2(1 - nu)/(2 - nu) and a Coulomb cap; it is
+// shared by every law and lives in the engine (it only needs k_n).
+// The law is a stateless value type with one inline function so the engine's
+// force loop, templated on the law, inlines it: no virtual call, one sqrt.
+#pragma once
+
+#include <cmath>
+#include <string_view>
+
+namespace swelldem::dem {
+
+// What a contact law returns for one overlap: force and tangent stiffness.
+struct NormalResponse {
+  double force;      // N, repulsive, >= 0
+  double stiffness;  // N/m, dF/d delta at this overlap (time step, damping, k_t)
+};
+
+struct HertzMindlin {
+  static constexpr std::string_view name = "hertz_mindlin";
+  // Power of the overlap in F_n (used by the restitution calibration).
+  static constexpr double exponent = 1.5;
+
+  // kc: contact stiffness (N/m²), rstar: effective radius (m), delta > 0: overlap (m).
+  static NormalResponse normal(double kc, double rstar, double delta) {
+    const double a = (4.0 / 3.0) * kc * std::sqrt(rstar * delta);  // (4/3) k_c sqrt(R* delta)
+    return {a * delta, 1.5 * a};                                     // F_n; k_n = 2 k_c sqrt(R* delta)
+  }
+  // Elastic energy stored in the normal spring, integral of F_n: (8/15) k_c sqrt(R*) delta^(5/2).
+  static double energy(double kc, double rstar, double delta);
+};
+
+}  // namespace swelldem::dem

@@ -1,0 +1,176 @@
+// dem/engine.hpp — the DEM engine: particle state, neighbour search, contact forces, integrator, guards.
+//
+// Where to look (a newcomer's map):
+//   contact laws ......... dem/contact_hertz_mindlin.hpp, dem/contact_linear.hpp (one inline function each)
+//   force loop ........... src/dem/engine.cpp, Engine::forces<Law, Friction>
+//   integrator ........... src/dem/engine.cpp, Engine::step (velocity Verlet), Engine::kick<Gravity, LocalDamping>
+//   growth / softening ... dem/growth.hpp (the hook the drivers call after each step)
+//   drivers, phases ...... dem/drivers.hpp (deposition, loading, rate and quasi-static swelling)
+//
+// Model: centres move in the (x, y) plane, rotation about z only, but the
+// bodies are 3D spheres for mass (rho 4/3 pi r³), inertia (2/5 m r²) and
+// contacts. Bodies: particles (structure of arrays, for the force loop's
+// cache), optional left/right/bottom rigid walls and a top plate that moves
+// vertically under a prescribed load. Contacts: the chosen normal law, the
+// harmonic-mean contact stiffness, an incremental tangential spring
+// k_t = kappa k_n with Coulomb cap (history per contact, kept across steps;
+// stored as the force along the in-plane tangent, so it turns with the
+// normal), normal viscous damping set by a restitution coefficient and
+// optional Cundall local damping. Neighbours: Verlet list built from a cell
+// list, valid while every particle moved + grew less than skin/2.
+// Time step: dt = dt_safety sqrt(m_min / k_n,max), re-estimated every step
+// from the stiffest contact of the last force evaluation (floored), so it
+// grows as particles soften and gain mass.
+//
+// The force loop is a template on the law and on the features a scene uses
+// (friction, gravity, local damping): a frictionless scene has no tangential
+// code in its loop. No globals; an Engine is used by one thread at a time.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "swelldem/dem/contact_laws.hpp"
+
+namespace swelldem::dem {
+
+// Structure of arrays: index i is one sphere.
+struct Particles {
+  std::vector<double> x, y;        // m, centre
+  std::vector<double> vx, vy;      // m/s
+  std::vector<double> omega;       // rad/s, spin about z
+  std::vector<double> fx, fy;      // N, contact force of the last evaluation (no gravity, no damping)
+  std::vector<double> torque;      // N m
+  std::vector<double> r;           // m, current radius
+  std::vector<double> m, inv_m;    // kg, 1/kg
+  std::vector<double> inv_I;       // 1/(kg m²); 0 locks the rotation
+  std::vector<double> k;           // current particle stiffness (N/m² Hertz, N/m linear)
+
+  std::size_t size() const { return x.size(); }
+  // Appends a sphere at rest with mass rho 4/3 pi r³ and inertia 2/5 m r².
+  void add(double x, double y, double r, double rho, double k);
+};
+
+struct Walls {
+  bool left = false, right = false, bottom = false;  // x = 0, x = width, y = 0
+  double width = 0.0;                                // m
+  double k = 0.0;                                    // wall stiffness (same unit as the particles' k)
+};
+
+struct Plate {
+  bool active = false;
+  double y = 0.0;       // m, height of the plate's lower face
+  double v = 0.0;       // m/s, vertical velocity
+  double mass = 0.0;    // kg
+  double load = 0.0;    // N, downward force applied to the plate
+  double contact_force = 0.0;  // N, upward force of the particles (last evaluation)
+};
+
+struct EngineParams {
+  ContactLaw law = ContactLaw::hertz_mindlin;
+  double mu = 0.8, mu_wall = 0.8;   // Coulomb friction
+  double nu = 0.3;                  // kappa = 2(1-nu)/(2-nu)
+  double gx = 0.0, gy = -9.81;      // m/s²
+  double restitution = 1.0;         // normal viscous damping (1 = none)
+  double local_damping = 0.0;       // Cundall coefficient
+  double dt_safety = 0.2;
+  double dt_fixed = 0.0;            // s, > 0 overrides the criterion
+  double dt_floor_overlap = 0.002;  // fraction of r_min, see Scene
+  double skin = 0.0;                // m, Verlet skin; 0 => 0.15 * largest diameter
+  Walls walls;
+};
+
+// What the force loop measures as it goes (no extra pass).
+struct ContactStats {
+  double max_overlap_ratio = 0.0;  // max over contacts of delta / smaller radius
+  long max_overlap_particle = -1;  // a particle of that contact
+  double kn_max = 0.0;             // N/m, stiffest contact
+  double sum_normal_force = 0.0;   // N, over all contacts (walls and plate included)
+  long pair_contacts = 0, wall_contacts = 0;
+};
+
+struct Measures {
+  double kinetic_energy;     // J, translation + rotation of the particles + plate
+  double unbalanced_force;   // max(mean |net force on a particle| / mean |contact normal force|, |plate net|/load)
+  double max_overlap_ratio;  // delta / smaller radius
+  double coordination;       // 2 * particle-particle contacts / particles
+  double plate_gap;          // m, plate face minus highest particle top (> 0: plate not touching)
+};
+
+class Engine {
+ public:
+  Engine(const EngineParams& params, Particles particles);
+
+  // One velocity-Verlet step of size dt(): half kick, drift, neighbour check, forces, half kick; then dt is re-estimated.
+  void step();
+
+  // Call after changing r, m, inv_m, inv_I or k (the growth hook does): updates the time-step
+  // floor and the skin budget (radius growth counts against the Verlet skin).
+  void materials_changed();
+
+  Particles& particles() { return p_; }
+  const Particles& particles() const { return p_; }
+  Plate& plate() { return plate_; }
+  const Plate& plate() const { return plate_; }
+  const EngineParams& params() const { return params_; }
+
+  double time() const { return time_; }
+  double dt() const { return dt_; }
+  long step_count() const { return steps_; }
+  long neighbour_builds() const { return builds_; }
+  std::size_t pair_count() const { return pi_.size(); }
+  const ContactStats& stats() const { return stats_; }
+
+  Measures measure() const;
+  // Elastic energy stored in the normal springs (verification of energy conservation).
+  double normal_elastic_energy() const;
+  // Index of the first particle with a non-finite state, or -1.
+  long first_non_finite() const;
+  // Fastest particle (for messages).
+  long fastest_particle() const;
+
+  // Forces the time-step estimate now (e.g. after materials changed a lot).
+  void estimate_dt();
+
+ private:
+  // The two hot loops, instantiated for the features the scene uses (chosen once, at construction).
+  template <class Law, bool Friction>
+  void forces();
+  template <bool Gravity, bool LocalDamping, bool First>
+  void kick(double h);
+  void drift(double h);
+  using ForceLoop = void (Engine::*)();
+  using KickLoop = void (Engine::*)(double);
+  void build_neighbours();
+
+  EngineParams params_;
+  Particles p_;
+  Plate plate_;
+  ForceLoop forces_ = nullptr;
+  KickLoop kick_first_ = nullptr, kick_second_ = nullptr;
+  std::vector<double> dvx_, dvy_;  // a(t) dt/2 of the first half kick: the damping's velocity predictor
+  double plate_dv_ = 0.0;
+  double eta_ = 0.0;    // normal damping coefficient from the restitution
+  double kappa_ = 0.0;  // k_t / k_n
+  double time_ = 0.0, dt_ = 0.0;
+  long steps_ = 0, builds_ = 0;
+  double skin_ = 0.0;
+  double m_min_ = 0.0, kn_floor_ = 0.0;
+  bool forces_valid_ = false;
+  ContactStats stats_;
+
+  // Verlet list: pairs (pi_, pj_) with pi_ < pj_, sorted; ft_ = tangential force history of each pair.
+  std::vector<std::int32_t> pi_, pj_;
+  std::vector<double> ft_;
+  // Tangential history of the wall contacts: left, right, bottom, plate.
+  std::vector<double> ftw_[4];
+  // State at the last build: positions and radii; displacement and growth since then.
+  std::vector<double> xb_, yb_, rb_;
+  double max_growth_ = 0.0;
+  bool need_build_ = true;
+  // Scratch for the cell list.
+  std::vector<std::int32_t> cell_start_, cell_items_;
+};
+
+}  // namespace swelldem::dem

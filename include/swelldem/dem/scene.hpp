@@ -1,0 +1,72 @@
+// dem/scene.hpp — every parameter of one DEM oedometer run (SPEC §3), in SI.
+//
+// A scene is one TOML file (data/scenes/oedometer.toml holds every key with
+// its unit and the paper's Table 1 defaults) plus `--set key=value`
+// overrides. Keys are flat (the field names below) so that a key in the file,
+// on the command line and in summary.json is the same word. Unknown keys and
+// wrongly typed values are refused with file, line and column; values are
+// checked by validate() (called by run_oedometer), which explains each refusal
+// (e.g. why F must be > 0).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace swelldem::dem {
+
+struct Scene {
+  // --- particles (paper Table 1) ---
+  int n_particles = 407;
+  double d_min = 625e-6, d_max = 800e-6;  // m, diameters uniform in [d_min, d_max]
+  std::uint64_t seed = 1;                 // packing seed (radii and initial cloud)
+  double rho = 1300;                      // kg/m³, constant: mass grows with volume
+  double mu = 0.8;                        // particle-particle friction
+  double mu_wall = 0.8;                   // particle-wall and particle-plate friction
+  double nu = 0.3;                        // Poisson ratio, kappa = 2(1-nu)/(2-nu)
+  std::string contact_law = "hertz_mindlin";  // or "linear"
+  // --- material laws, eqs. 1-3 ---
+  double k0 = 4.29e8;     // N/m² (N/m for the linear law), eq. 2
+  double beta_k = 0.01;   // eq. 2
+  double gamma_k = 12;    // eq. 2
+  double k_wall = 0;      // N/m², rigid walls and plate; 0 => k0 (walls do not soften)
+  double alpha_r = 1;     // eq. 1
+  double x_max = 0.5;     // eq. 3
+  // --- box and load ---
+  double width = 16e-3;   // m, distance between the side walls
+  double gravity = 9.81;  // m/s², downward
+  double force = 0.5;     // N, constant downward force on the top plate (> 0)
+  double plate_mass = 0;  // kg; 0 => the mass of one particle layer (width / mean diameter particles)
+  // --- driver ---
+  std::string driver = "rate";  // "rate" (eq. 3 over `steps`) | "quasi_static"
+  long steps = 400000;          // rate driver: swelling steps; x follows eq. 3 in the step count
+  double x_end_fraction = 0.99; // rate driver: x(steps) = x_end_fraction * x_max, i.e. tau = steps / ln(1/(1-f))
+  int curve_points = 100;       // curve points, uniformly spaced in x (plus x = 0)
+  double qs_tolerance = 1e-4;   // quasi-static driver: unbalanced-force ratio ending each relaxation
+  long qs_max_steps = 200000;   // quasi-static driver: steps allowed per increment
+  // --- dissipation and time step ---
+  double restitution = 0.5;     // normal viscous contact damping, set by the restitution coefficient (1 = none)
+  double local_damping = 0.3;   // Cundall local non-viscous damping coefficient (0 = none)
+  double dt_safety = 0.2;       // dt = dt_safety * sqrt(m_min / k_n,max)
+  double dt = 0;                // s; > 0 fixes the time step (convergence studies); 0 = adaptive
+  double dt_floor_overlap = 0.002;  // k_n,max is never taken below k_n at this overlap (fraction of r_min)
+  double skin = 0.15;           // Verlet skin, fraction of d_max
+  double overlap_guard = 0.9;   // stop when an overlap exceeds this fraction of the smaller radius
+  // --- preparation ---
+  double cloud_spacing = 1.05;      // initial lattice cell, in units of d_max (> 1: no overlap)
+  double deposition_tolerance = 1e-3;  // unbalanced-force ratio ending the deposition
+  double settle_tolerance = 1e-4;   // unbalanced-force ratio defining the equilibrium under F (h0)
+  long settle_max_steps = 2000000;  // steps allowed for each of deposition and equilibrium
+  long load_steps = 20000;          // steps over which F is ramped from 0 once the plate is placed
+};
+
+Scene load_scene(const std::string& path);                         // TOML; unknown key => InputError with line
+Scene parse_scene(const std::string& toml_text, const std::string& name);  // the same from text
+void set_override(Scene& scene, const std::string& key_eq_value);   // "--set key=value"; unknown key => InputError
+std::string to_toml(const Scene& scene);                           // round-trips through load_scene
+nlohmann::json to_json(const Scene& scene);
+// Refuses invalid values with an explanation (F <= 0, d_min > d_max, ...).
+void validate(const Scene& scene);
+
+}  // namespace swelldem::dem

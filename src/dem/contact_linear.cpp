@@ -1,0 +1,7 @@
+#include "swelldem/dem/contact_linear.hpp"
+
+namespace swelldem::dem {
+
+double LinearSpring::energy(double kc, double /*rstar*/, double delta) { return 0.5 * kc * delta * delta; }
+
+}  // namespace swelldem::dem

@@ -1,0 +1,295 @@
+// Phases of an oedometer run (cloud, deposition, loading), the swelling drivers and the guards.
+#include "swelldem/dem/drivers.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include <fmt/format.h>
+
+#include "swelldem/io/output.hpp"
+#include "swelldem/material.hpp"
+
+namespace swelldem::dem {
+
+RelaxResult relax(Engine& e, double tol, long max_steps, const std::function<void()>& after_step, long check_every,
+                  long min_steps) {
+  RelaxResult r;
+  for (r.steps = 0; r.steps < max_steps;) {
+    e.step();
+    ++r.steps;
+    if (after_step) after_step();
+    if (r.steps >= min_steps && r.steps % check_every == 0) {
+      r.unbalanced = e.measure().unbalanced_force;
+      if (r.unbalanced < tol) {
+        r.converged = true;
+        break;
+      }
+    }
+  }
+  if (!r.converged) r.unbalanced = e.measure().unbalanced_force;
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Guards.
+void Oedometer::check_guards(bool full) {
+  const ContactStats& s = engine.stats();
+  const long step = engine.step_count();
+  const std::string where = fmt::format("step {} ({} phase, x = {:.4g})", step, phase, growth.x());
+  if (!(s.max_overlap_ratio <= scene.overlap_guard)) {
+    const long i = s.max_overlap_particle;
+    if (!std::isfinite(s.max_overlap_ratio) || engine.first_non_finite() >= 0) {
+      // fall through to the NaN message below
+    } else {
+      throw GuardStop(fmt::format(
+          "{}: the overlap of particle {} reached {:.3g} of its radius (guard: overlap_guard = {}). Likely cause: "
+          "load too high for the softened stiffness (F = {} N, particle stiffness now k = {:.4g} = {:.3g} k0). "
+          "Lower the force, raise beta_k, or raise overlap_guard if such overlaps are acceptable.",
+          where, i, s.max_overlap_ratio, scene.overlap_guard, scene.force, engine.particles().k[std::size_t(i)],
+          growth.stiffness_ratio()));
+    }
+  }
+  if (!full) return;
+  if (const long i = engine.first_non_finite(); i >= 0)
+    throw GuardStop(fmt::format(
+        "{}: particle {} has a non-finite position or velocity (NaN/inf). Likely cause: time step too large "
+        "(dt_safety = {}, dt = {:.3g} s) for the contact stiffness; lower dt_safety.",
+        where, i, scene.dt_safety, engine.dt()));
+  const Measures m = engine.measure();
+  if (!std::isfinite(m.kinetic_energy) || m.kinetic_energy > energy_bound) {
+    const long i = engine.fastest_particle();
+    const auto& p = engine.particles();
+    throw GuardStop(fmt::format(
+        "{}: runaway kinetic energy {:.3g} J, more than the work all external loads can do over the box height "
+        "({:.3g} J); fastest particle {} at {:.3g} m/s. Likely cause: time step too large (dt_safety = {}, "
+        "dt = {:.3g} s): the integration is creating energy; lower dt_safety.",
+        where, m.kinetic_energy, energy_bound, i, std::hypot(p.vx[std::size_t(i)], p.vy[std::size_t(i)]),
+        scene.dt_safety, engine.dt()));
+  }
+  if (engine.plate().active) {
+    const double d_max = scene.d_max * growth.radius_ratio();
+    if (m.plate_gap > d_max || engine.plate().y < 0.0) {
+      // Highest particle: the one the plate lost.
+      const auto& p = engine.particles();
+      long top = 0;
+      for (std::size_t i = 1; i < p.size(); ++i)
+        if (p.y[i] + p.r[i] > p.y[std::size_t(top)] + p.r[std::size_t(top)]) top = long(i);
+      throw GuardStop(fmt::format(
+          "{}: the top plate left the packing (plate at {:.4g} m, {:.3g} m above the highest particle {}, plate "
+          "velocity {:.3g} m/s). Likely cause: the packing was thrown apart (time step too large, dt_safety = {}) "
+          "or particles escaped the box under a load too high for the softened stiffness (F = {} N).",
+          where, engine.plate().y, m.plate_gap, top, engine.plate().v, scene.dt_safety, scene.force));
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Cloud: radii uniform in [d_min, d_max]/2 and positions in a jittered lattice, from one seeded
+// std::mt19937_64 (uniforms built from its 53 high bits: the same numbers on every platform).
+std::unique_ptr<Oedometer> build_oedometer(const Scene& s) {
+  validate(s);
+  std::mt19937_64 rng(s.seed);
+  auto uniform = [&rng] { return static_cast<double>(rng() >> 11) * 0x1p-53; };
+  const double k_wall = s.k_wall > 0 ? s.k_wall : s.k0;
+  const double cell = s.cloud_spacing * s.d_max;
+  const long ncol = std::max(1L, static_cast<long>(s.width / cell));
+  const double cw = s.width / static_cast<double>(ncol);
+  Particles p;
+  double top = 0;
+  for (int i = 0; i < s.n_particles; ++i) {
+    const double r = 0.5 * (s.d_min + (s.d_max - s.d_min) * uniform());
+    const long col = i % ncol, row = i / ncol;
+    const double x = static_cast<double>(col) * cw + r + (cw - 2 * r) * uniform();
+    const double y = static_cast<double>(row) * cell + r + (cell - 2 * r) * uniform();
+    p.add(x, y, r, s.rho, s.k0);
+    top = std::max(top, y + r);
+  }
+  EngineParams q;
+  q.law = contact_law_from_name(s.contact_law);
+  q.mu = s.mu;
+  q.mu_wall = s.mu_wall;
+  q.nu = s.nu;
+  q.gx = 0.0;
+  q.gy = -s.gravity;
+  q.restitution = s.restitution;
+  q.local_damping = s.local_damping;
+  q.dt_safety = s.dt_safety;
+  q.dt_fixed = s.dt;
+  q.dt_floor_overlap = s.dt_floor_overlap;
+  q.skin = s.skin * s.d_max;
+  q.walls = Walls{true, true, true, s.width, k_wall};
+  Growth growth(SwellingLaw(s.alpha_r), SofteningLaw(s.k0, s.beta_k, s.gamma_k), p);
+  auto o = std::unique_ptr<Oedometer>(new Oedometer{s, Engine(q, std::move(p)), std::move(growth)});
+  double weight = 0;
+  for (double m : o->engine.particles().m) weight += m * s.gravity;
+  o->cloud_height = top;
+  // No kinetic energy can come from anywhere but the loads' work over the box height (plus a
+  // margin for the elastic energy released by softening, which is far smaller).
+  o->energy_bound = (s.force + weight) * top * 2.0;
+  Plate& plate = o->engine.plate();
+  if (s.plate_mass > 0) {
+    plate.mass = s.plate_mass;
+  } else {  // one particle layer: width / d_mean spheres of diameter d_mean
+    const double d_mean = 0.5 * (s.d_min + s.d_max);
+    plate.mass = s.width / d_mean * sphere_mass(s.rho, 0.5 * d_mean);
+  }
+  return o;
+}
+
+long deposit(Oedometer& o, const std::function<void(double)>& progress) {
+  o.phase = "deposition";
+  long n = 0;
+  const RelaxResult r = relax(
+      o.engine, o.scene.deposition_tolerance, o.scene.settle_max_steps,
+      [&] {
+        ++n;
+        o.check_guards(n % 100 == 0);
+        if (progress && n % 2000 == 0) progress(0.0);
+      },
+      200);
+  if (!r.converged)
+    throw GuardStop(fmt::format(
+        "step {} (deposition phase): the packing did not settle within settle_max_steps = {} steps (unbalanced-force "
+        "ratio {:.3g} > deposition_tolerance = {}). Likely cause: too little damping (restitution = {}, "
+        "local_damping = {}) or too small a limit; raise settle_max_steps.",
+        o.engine.step_count(), o.scene.settle_max_steps, r.unbalanced, o.scene.deposition_tolerance,
+        o.scene.restitution, o.scene.local_damping));
+  return r.steps;
+}
+
+long load_plate(Oedometer& o, const std::function<void(double)>& progress) {
+  o.phase = "loading";
+  Engine& e = o.engine;
+  Plate& plate = e.plate();
+  double top = 0;
+  for (std::size_t i = 0; i < e.particles().size(); ++i) top = std::max(top, e.particles().y[i] + e.particles().r[i]);
+  plate.active = true;
+  plate.y = top;
+  plate.v = 0;
+  plate.load = 0;
+  const long ramp = o.scene.load_steps;
+  for (long s = 1; s <= ramp; ++s) {
+    plate.load = o.scene.force * static_cast<double>(s) / static_cast<double>(ramp);
+    e.step();
+    o.check_guards(s % 100 == 0);
+    if (progress && s % 2000 == 0) progress(0.0);
+  }
+  long n = 0;
+  const RelaxResult r = relax(
+      e, o.scene.settle_tolerance, o.scene.settle_max_steps,
+      [&] {
+        ++n;
+        o.check_guards(n % 100 == 0);
+        if (progress && n % 2000 == 0) progress(0.0);
+      },
+      100);
+  if (!r.converged)
+    throw GuardStop(fmt::format(
+        "step {} (loading phase): no equilibrium under F = {} N within settle_max_steps = {} steps (unbalanced-force "
+        "ratio {:.3g} > settle_tolerance = {}), so h0 is undefined. Likely cause: too little damping or too tight "
+        "a tolerance; raise settle_max_steps or settle_tolerance.",
+        e.step_count(), o.scene.force, o.scene.settle_max_steps, r.unbalanced, o.scene.settle_tolerance));
+  o.h0 = plate.y;
+  return ramp + r.steps;
+}
+
+// ---------------------------------------------------------------------------------------------
+Recorder::Recorder(Oedometer& o, RunResult& result, const RunOptions& options, std::function<void(double)> progress)
+    : o_(o), r_(result), options_(options), progress_(std::move(progress)),
+      x_end_(o.scene.x_end_fraction * o.scene.x_max) {
+  if (!options_.vtk_dir.empty() && options_.vtk_every > 0) std::filesystem::create_directories(options_.vtk_dir);
+}
+
+void Recorder::after_step(long swelling_step, double t, bool force) {
+  const double x = o_.growth.x();
+  const int n = o_.scene.curve_points;
+  if (options_.vtk_every > 0 && swelling_step % options_.vtk_every == 0) snapshot(swelling_step);
+  const bool due = next_ <= n && x >= x_end_ * static_cast<double>(next_) / static_cast<double>(n) * (1.0 - 1e-12);
+  if (!due && !force) return;
+  while (next_ <= n && x >= x_end_ * static_cast<double>(next_) / static_cast<double>(n) * (1.0 - 1e-12)) ++next_;
+  const Measures m = o_.engine.measure();
+  const double h = o_.engine.plate().y;
+  r_.curve.push_back(CurvePoint{swelling_step, t, x, h, (h - o_.h0) / o_.h0, m.kinetic_energy, m.unbalanced_force,
+                                m.max_overlap_ratio, m.coordination});
+}
+
+void Recorder::snapshot(long swelling_step) {
+  if (options_.vtk_dir.empty() || swelling_step == last_vtk_) return;
+  last_vtk_ = swelling_step;
+  io::write_file_atomic(options_.vtk_dir / fmt::format("particles_{:09d}.vtk", swelling_step),
+                        particles_vtk(o_.engine, fmt::format("swelldem x={:.6g} step={} plate_y={:.9g}", o_.growth.x(),
+                                                             swelling_step, o_.engine.plate().y)));
+}
+
+namespace {
+
+class RateDriver final : public SwellingDriver {
+ public:
+  std::string name() const override { return "rate"; }
+  void run(Oedometer& o, Recorder& rec) override {
+    const long steps = o.scene.steps;
+    // eq. 3 with t = the step count: tau so that x(steps) = x_end_fraction * x_max.
+    const double tau = static_cast<double>(steps) / std::log(1.0 / (1.0 - o.scene.x_end_fraction));
+    const GrowthLaw law(o.scene.x_max, tau);
+    const double t0 = o.engine.time();
+    for (long s = 1; s <= steps; ++s) {
+      o.engine.step();
+      o.growth.apply(o.engine, law.x(static_cast<double>(s)));  // the growth hook, after each step
+      o.check_guards(s % 100 == 0);
+      rec.after_step(s, o.engine.time() - t0, s == steps);
+      if (s % 1000 == 0) rec.progress(static_cast<double>(s) / static_cast<double>(steps));
+    }
+  }
+};
+
+class QuasiStaticDriver final : public SwellingDriver {
+ public:
+  std::string name() const override { return "quasi_static"; }
+  void run(Oedometer& o, Recorder& rec) override {
+    const int n = o.scene.curve_points;
+    const double t0 = o.engine.time();
+    long s = 0;
+    for (int k = 1; k <= n; ++k) {
+      o.growth.apply(o.engine, rec.x_end() * static_cast<double>(k) / static_cast<double>(n));
+      long local = 0;
+      const RelaxResult r = relax(o.engine, o.scene.qs_tolerance, o.scene.qs_max_steps, [&] {
+        ++local;
+        o.check_guards(local % 100 == 0);
+      });
+      s += r.steps;
+      if (!r.converged) rec.count_unconverged();
+      rec.after_step(s, o.engine.time() - t0, true);
+      rec.progress(static_cast<double>(k) / static_cast<double>(n));
+    }
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<SwellingDriver> make_driver(const Scene& s) {
+  if (s.driver == "rate") return std::make_unique<RateDriver>();
+  if (s.driver == "quasi_static") return std::make_unique<QuasiStaticDriver>();
+  throw InputError(fmt::format("unknown driver '{}': known drivers are rate, quasi_static", s.driver));
+}
+
+std::string particles_vtk(const Engine& e, const std::string& title) {
+  const Particles& p = e.particles();
+  const std::size_t n = p.size();
+  std::string s = fmt::format("# vtk DataFile Version 3.0\n{}\nASCII\nDATASET POLYDATA\nPOINTS {} double\n", title, n);
+  for (std::size_t i = 0; i < n; ++i) s += fmt::format("{:.9g} {:.9g} 0\n", p.x[i], p.y[i]);
+  s += fmt::format("VERTICES {} {}\n", n, 2 * n);
+  for (std::size_t i = 0; i < n; ++i) s += fmt::format("1 {}\n", i);
+  s += fmt::format("POINT_DATA {}\nSCALARS radius double 1\nLOOKUP_TABLE default\n", n);
+  for (std::size_t i = 0; i < n; ++i) s += fmt::format("{:.9g}\n", p.r[i]);
+  s += "SCALARS stiffness double 1\nLOOKUP_TABLE default\n";
+  for (std::size_t i = 0; i < n; ++i) s += fmt::format("{:.9g}\n", p.k[i]);
+  s += "SCALARS omega double 1\nLOOKUP_TABLE default\n";
+  for (std::size_t i = 0; i < n; ++i) s += fmt::format("{:.9g}\n", p.omega[i]);
+  s += "VECTORS velocity double\n";
+  for (std::size_t i = 0; i < n; ++i) s += fmt::format("{:.9g} {:.9g} 0\n", p.vx[i], p.vy[i]);
+  return s;
+}
+
+}  // namespace swelldem::dem

@@ -1,0 +1,495 @@
+// The DEM engine: force loop (contact laws, friction, damping), velocity-Verlet
+// integrator, Verlet neighbour list. See include/swelldem/dem/engine.hpp.
+#include "swelldem/dem/engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "swelldem/dem/contact_hertz_mindlin.hpp"
+#include "swelldem/dem/contact_linear.hpp"
+#include "swelldem/error.hpp"
+#include "swelldem/material.hpp"
+
+namespace swelldem::dem {
+
+void Particles::add(double x_, double y_, double r_, double rho, double k_) {
+  const double mass = sphere_mass(rho, r_);
+  x.push_back(x_);
+  y.push_back(y_);
+  vx.push_back(0.0);
+  vy.push_back(0.0);
+  omega.push_back(0.0);
+  fx.push_back(0.0);
+  fy.push_back(0.0);
+  torque.push_back(0.0);
+  r.push_back(r_);
+  m.push_back(mass);
+  inv_m.push_back(1.0 / mass);
+  inv_I.push_back(1.0 / sphere_inertia(mass, r_));
+  k.push_back(k_);
+}
+
+namespace {
+inline double harmonic(double a, double b) { return 2.0 * a * b / (a + b); }  // k_c = 2 k_i k_j / (k_i + k_j)
+inline double sgn(double v) { return static_cast<double>((v > 0.0) - (v < 0.0)); }
+}  // namespace
+
+Engine::Engine(const EngineParams& params, Particles particles) : params_(params), p_(std::move(particles)) {
+  const auto& q = params_;
+  auto need = [](bool ok, const std::string& why) {
+    if (!ok) throw InputError("invalid DEM parameters: " + why);
+  };
+  need(q.mu >= 0 && q.mu_wall >= 0, "friction must be >= 0");
+  need(q.local_damping >= 0 && q.local_damping < 1, "local_damping must be in [0, 1)");
+  need(q.dt_safety > 0 && q.dt_fixed >= 0, "dt_safety must be > 0 and dt >= 0");
+  need(std::isfinite(q.gx) && std::isfinite(q.gy), "gravity must be finite");
+  const std::size_t n = p_.size();
+  need(n >= 1, "at least one particle");
+  for (std::size_t i = 0; i < n; ++i)
+    need(p_.r[i] > 0 && p_.m[i] > 0 && p_.k[i] > 0, fmt::format("particle {} needs r, m, k > 0", i));
+  if (q.walls.left || q.walls.right || q.walls.bottom) need(q.walls.k > 0, "wall stiffness must be > 0");
+  eta_ = damping_for_restitution(q.law, q.restitution);
+  kappa_ = kappa(q.nu);
+  const double d_max = 2.0 * *std::max_element(p_.r.begin(), p_.r.end());
+  skin_ = q.skin > 0 ? q.skin : 0.15 * d_max;
+  for (auto& h : ftw_) h.assign(n, 0.0);
+
+  const bool friction = q.mu > 0 || q.mu_wall > 0;
+  if (q.law == ContactLaw::hertz_mindlin)
+    forces_ = friction ? &Engine::forces<HertzMindlin, true> : &Engine::forces<HertzMindlin, false>;
+  else
+    forces_ = friction ? &Engine::forces<LinearSpring, true> : &Engine::forces<LinearSpring, false>;
+  const bool gravity = q.gx != 0.0 || q.gy != 0.0;
+  const bool local = q.local_damping > 0.0;
+  kick_first_ = gravity ? (local ? &Engine::kick<true, true, true> : &Engine::kick<true, false, true>)
+                        : (local ? &Engine::kick<false, true, true> : &Engine::kick<false, false, true>);
+  kick_second_ = gravity ? (local ? &Engine::kick<true, true, false> : &Engine::kick<true, false, false>)
+                         : (local ? &Engine::kick<false, true, false> : &Engine::kick<false, false, false>);
+  dvx_.assign(n, 0.0);
+  dvy_.assign(n, 0.0);
+  materials_changed();
+}
+
+void Engine::materials_changed() {
+  const std::size_t n = p_.size();
+  double m_min = std::numeric_limits<double>::infinity(), k_max = 0, r_min = m_min, r_max = 0, growth = 0;
+  const bool have_build = rb_.size() == n;
+  for (std::size_t i = 0; i < n; ++i) {
+    m_min = std::min(m_min, p_.m[i]);
+    k_max = std::max(k_max, p_.k[i]);
+    r_min = std::min(r_min, p_.r[i]);
+    r_max = std::max(r_max, p_.r[i]);
+    if (have_build) growth = std::max(growth, p_.r[i] - rb_[i]);
+  }
+  m_min_ = m_min;
+  max_growth_ = growth;
+  // Floor of k_n,max: the stiffest possible wall contact (largest radius, stiffest particle, wall) at a small overlap.
+  const double kc = harmonic(k_max, std::max(k_max, params_.walls.k));
+  const double delta = params_.dt_floor_overlap * r_min;
+  kn_floor_ = params_.law == ContactLaw::hertz_mindlin ? HertzMindlin::normal(kc, r_max, delta).stiffness
+                                                        : LinearSpring::normal(kc, r_max, delta).stiffness;
+}
+
+void Engine::estimate_dt() {
+  if (params_.dt_fixed > 0) {
+    dt_ = params_.dt_fixed;
+    return;
+  }
+  // dt = dt_safety sqrt(m_min / k_n,max): k_n,max the stiffest contact of the last force evaluation.
+  dt_ = params_.dt_safety * std::sqrt(m_min_ / std::max(stats_.kn_max, kn_floor_));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Integrator: velocity Verlet. x and v are synchronised at the end of every step.
+//   v += a(t) dt/2;  x += v dt;  a(t+dt) = F(x(t+dt), v(t+dt/2)) / m;  v += a(t+dt) dt/2
+// The tangential spring is incremented with the half-step velocity, which is exactly the
+// displacement rate of the drift just done. The viscous damping uses the predicted end-of-step
+// velocity v(t+dt/2) + a(t) dt/2 (= v(t) + a(t) dt): with the half-step velocity alone it would be
+// evaluated dt/2 late, a first-order error (the restitution would drift with dt); with the
+// predictor the scheme stays second order.
+void Engine::step() {
+  if (!forces_valid_) {
+    if (need_build_) build_neighbours();
+    dt_ = 0.0;  // first evaluation: no tangential increment
+    (this->*forces_)();
+    estimate_dt();
+    forces_valid_ = true;
+  }
+  const double h = dt_;
+  (this->*kick_first_)(0.5 * h);
+  drift(h);
+  if (need_build_) build_neighbours();
+  (this->*forces_)();
+  (this->*kick_second_)(0.5 * h);
+  time_ += h;
+  ++steps_;
+  estimate_dt();
+}
+
+template <bool Gravity, bool LocalDamping, bool First>
+void Engine::kick(double h) {
+  const std::size_t n = p_.size();
+  const double gx = params_.gx, gy = params_.gy, alpha = params_.local_damping;
+  double* __restrict vx = p_.vx.data();
+  double* __restrict vy = p_.vy.data();
+  double* __restrict w = p_.omega.data();
+  const double* __restrict fx = p_.fx.data();
+  const double* __restrict fy = p_.fy.data();
+  const double* __restrict tq = p_.torque.data();
+  const double* __restrict m = p_.m.data();
+  const double* __restrict im = p_.inv_m.data();
+  const double* __restrict iI = p_.inv_I.data();
+  double* __restrict dvx = dvx_.data();
+  double* __restrict dvy = dvy_.data();
+  if constexpr (!First) (void)dvx, (void)dvy;
+  for (std::size_t i = 0; i < n; ++i) {
+    double Fx = fx[i], Fy = fy[i], T = tq[i];
+    if constexpr (Gravity) {
+      Fx += m[i] * gx;
+      Fy += m[i] * gy;
+    }
+    if constexpr (LocalDamping) {  // Cundall: F - alpha |F| sign(v), per degree of freedom
+      Fx -= alpha * std::abs(Fx) * sgn(vx[i]);
+      Fy -= alpha * std::abs(Fy) * sgn(vy[i]);
+      T -= alpha * std::abs(T) * sgn(w[i]);
+    } else {
+      (void)m;
+    }
+    const double ax = Fx * im[i] * h, ay = Fy * im[i] * h;
+    vx[i] += ax;
+    vy[i] += ay;
+    w[i] += T * iI[i] * h;
+    if constexpr (First) {  // a(t) dt/2, for the damping's velocity predictor
+      dvx[i] = ax;
+      dvy[i] = ay;
+    }
+  }
+  if (plate_.active) {  // the plate is weightless: only the load and the particles act on it
+    double F = plate_.contact_force - plate_.load;
+    if constexpr (LocalDamping) F -= alpha * std::abs(F) * sgn(plate_.v);
+    const double a = F / plate_.mass * h;
+    plate_.v += a;
+    if constexpr (First) plate_dv_ = a;
+  }
+}
+
+void Engine::drift(double h) {
+  const std::size_t n = p_.size();
+  double* __restrict x = p_.x.data();
+  double* __restrict y = p_.y.data();
+  const double* __restrict vx = p_.vx.data();
+  const double* __restrict vy = p_.vy.data();
+  const double* __restrict xb = xb_.data();
+  const double* __restrict yb = yb_.data();
+  double moved2 = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] += vx[i] * h;
+    y[i] += vy[i] * h;
+    const double dx = x[i] - xb[i], dy = y[i] - yb[i];
+    moved2 = std::max(moved2, dx * dx + dy * dy);
+  }
+  if (plate_.active) plate_.y += plate_.v * h;
+  // Verlet list valid while every particle moved + grew less than skin/2 since the build.
+  if (!(std::sqrt(moved2) + max_growth_ < 0.5 * skin_)) need_build_ = true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Force loop. For every pair of the Verlet list and every wall: overlap, normal law, damping,
+// tangential spring with Coulomb cap. Forces on i from j: -F_n n + F_t t, n from i to j,
+// t = (-n_y, n_x). Tangential history ft = force along t, incremented by k_t v_t dt.
+template <class Law, bool Friction>
+void Engine::forces() {
+  const std::size_t n = p_.size();
+  const double* __restrict x = p_.x.data();
+  const double* __restrict y = p_.y.data();
+  const double* __restrict vx = p_.vx.data();
+  const double* __restrict vy = p_.vy.data();
+  const double* __restrict w = p_.omega.data();
+  const double* __restrict r = p_.r.data();
+  const double* __restrict m = p_.m.data();
+  const double* __restrict k = p_.k.data();
+  const double* __restrict dvx_p = dvx_.data();  // v(t+dt) - v(t+dt/2), predicted
+  const double* __restrict dvy_p = dvy_.data();
+  double* __restrict fx = p_.fx.data();
+  double* __restrict fy = p_.fy.data();
+  double* __restrict tq = p_.torque.data();
+  std::fill(p_.fx.begin(), p_.fx.end(), 0.0);
+  std::fill(p_.fy.begin(), p_.fy.end(), 0.0);
+  if constexpr (Friction) std::fill(p_.torque.begin(), p_.torque.end(), 0.0);
+  const double eta = eta_, kappa = kappa_, mu = params_.mu, dt = dt_;
+  ContactStats s;
+
+  const std::size_t np = pi_.size();
+  const std::int32_t* __restrict pi = pi_.data();
+  const std::int32_t* __restrict pj = pj_.data();
+  double* __restrict ft = ft_.data();
+  for (std::size_t c = 0; c < np; ++c) {
+    const std::int32_t i = pi[c], j = pj[c];
+    const double dx = x[j] - x[i], dy = y[j] - y[i];
+    const double d2 = dx * dx + dy * dy, rs = r[i] + r[j];
+    if (d2 >= rs * rs) {
+      if constexpr (Friction) ft[c] = 0.0;
+      continue;
+    }
+    const double d = std::sqrt(d2), inv_d = 1.0 / d;
+    const double nx = dx * inv_d, ny = dy * inv_d, delta = rs - d;
+    const double kc = harmonic(k[i], k[j]);
+    const double rstar = r[i] * r[j] / rs;  // R* = r_i r_j / (r_i + r_j)
+    const NormalResponse e = Law::normal(kc, rstar, delta);
+    const double dvx = vx[j] - vx[i], dvy = vy[j] - vy[i];
+    // -d(delta)/dt at the end of the step (predicted), for the damping
+    const double vn = (dvx + dvx_p[j] - dvx_p[i]) * nx + (dvy + dvy_p[j] - dvy_p[i]) * ny;
+    const double mstar = m[i] * m[j] / (m[i] + m[j]);
+    double fn = e.force - eta * std::sqrt(mstar * e.stiffness) * vn;
+    fn = fn > 0.0 ? fn : 0.0;  // no attraction
+    double fxi = -fn * nx, fyi = -fn * ny;
+    if constexpr (Friction) {
+      const double ai = r[i] - 0.5 * delta, aj = r[j] - 0.5 * delta;  // lever arms to the contact plane
+      const double tx = -ny, ty = nx;
+      const double vt = dvx * tx + dvy * ty - (w[i] * ai + w[j] * aj);
+      double f = ft[c] + kappa * e.stiffness * vt * dt;  // incremental spring, k_t = kappa k_n
+      const double cap = mu * fn;                          // Coulomb
+      f = f > cap ? cap : (f < -cap ? -cap : f);
+      ft[c] = f;
+      fxi += f * tx;
+      fyi += f * ty;
+      tq[i] += ai * f;
+      tq[j] += aj * f;
+    }
+    fx[i] += fxi;
+    fy[i] += fyi;
+    fx[j] -= fxi;
+    fy[j] -= fyi;
+    s.kn_max = std::max(s.kn_max, e.stiffness);
+    s.sum_normal_force += fn;
+    ++s.pair_contacts;
+    const double rmin = std::min(r[i], r[j]);
+    if (delta > s.max_overlap_ratio * rmin) {
+      s.max_overlap_ratio = delta / rmin;
+      s.max_overlap_particle = r[i] <= r[j] ? i : j;
+    }
+  }
+
+  // Walls: n from the particle to the wall, the wall as body j (rigid, not rotating, R* = r_i, m* = m_i).
+  const Walls& W = params_.walls;
+  const double kw = W.k, mu_w = params_.mu_wall, pdv = plate_dv_;
+  double plate_force = 0.0;
+  auto wall = [&](std::size_t i, double delta, double nx, double ny, double wvy, double wdvy, double& hist) {
+    const double kc = W.k > 0 ? harmonic(k[i], kw) : k[i];
+    const NormalResponse e = Law::normal(kc, r[i], delta);
+    const double dvx = -vx[i], dvy = wvy - vy[i];
+    const double vn = (dvx - dvx_p[i]) * nx + (dvy + wdvy - dvy_p[i]) * ny;  // predicted, as for pairs
+    double fn = e.force - eta * std::sqrt(m[i] * e.stiffness) * vn;
+    fn = fn > 0.0 ? fn : 0.0;
+    double fxi = -fn * nx, fyi = -fn * ny;
+    if constexpr (Friction) {
+      const double a = r[i] - delta;  // lever arm to the wall plane
+      const double tx = -ny, ty = nx;
+      const double vt = dvx * tx + dvy * ty - w[i] * a;
+      double f = hist + kappa * e.stiffness * vt * dt;
+      const double cap = mu_w * fn;
+      f = f > cap ? cap : (f < -cap ? -cap : f);
+      hist = f;
+      fxi += f * tx;
+      fyi += f * ty;
+      tq[i] += a * f;
+    } else {
+      (void)hist;
+    }
+    fx[i] += fxi;
+    fy[i] += fyi;
+    s.kn_max = std::max(s.kn_max, e.stiffness);
+    s.sum_normal_force += fn;
+    ++s.wall_contacts;
+    if (delta > s.max_overlap_ratio * r[i]) {
+      s.max_overlap_ratio = delta / r[i];
+      s.max_overlap_particle = static_cast<long>(i);
+    }
+    return fn;
+  };
+  double* hl = ftw_[0].data();
+  double* hr = ftw_[1].data();
+  double* hb = ftw_[2].data();
+  double* hp = ftw_[3].data();
+  const bool left = W.left, right = W.right, bottom = W.bottom, plate = plate_.active;
+  const double width = W.width, py = plate_.y, pv = plate_.v;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (left) {
+      const double delta = r[i] - x[i];
+      if (delta > 0.0) wall(i, delta, -1.0, 0.0, 0.0, 0.0, hl[i]);
+      else hl[i] = 0.0;
+    }
+    if (right) {
+      const double delta = r[i] - (width - x[i]);
+      if (delta > 0.0) wall(i, delta, 1.0, 0.0, 0.0, 0.0, hr[i]);
+      else hr[i] = 0.0;
+    }
+    if (bottom) {
+      const double delta = r[i] - y[i];
+      if (delta > 0.0) wall(i, delta, 0.0, -1.0, 0.0, 0.0, hb[i]);
+      else hb[i] = 0.0;
+    }
+    if (plate) {
+      const double delta = r[i] - (py - y[i]);
+      if (delta > 0.0) plate_force += wall(i, delta, 0.0, 1.0, pv, pdv, hp[i]);
+      else hp[i] = 0.0;
+    }
+  }
+  plate_.contact_force = plate_force;
+  stats_ = s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Neighbour search: cell list (cell = largest diameter + skin) -> Verlet list of pairs i < j
+// closer than r_i + r_j + skin, sorted by (i, j). The tangential history of pairs present in
+// both the old and the new list is carried over (merge of two sorted lists: deterministic).
+void Engine::build_neighbours() {
+  const std::size_t n = p_.size();
+  need_build_ = false;
+  if (first_non_finite() >= 0) return;  // the guards report it; keep the old list
+  double xmin = p_.x[0], xmax = xmin, ymin = p_.y[0], ymax = ymin, r_max = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    xmin = std::min(xmin, p_.x[i]);
+    xmax = std::max(xmax, p_.x[i]);
+    ymin = std::min(ymin, p_.y[i]);
+    ymax = std::max(ymax, p_.y[i]);
+    r_max = std::max(r_max, p_.r[i]);
+  }
+  double cell = 2.0 * r_max + skin_;
+  // A particle thrown far away must not make the grid huge: at most ~4 cells per particle.
+  while (((xmax - xmin) / cell + 1) * ((ymax - ymin) / cell + 1) > 4.0 * static_cast<double>(n) + 16.0) cell *= 2.0;
+  const long ncx = static_cast<long>((xmax - xmin) / cell) + 1, ncy = static_cast<long>((ymax - ymin) / cell) + 1;
+  std::vector<std::int32_t> cell_of(n);
+  cell_start_.assign(static_cast<std::size_t>(ncx * ncy + 1), 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const long cx = std::min(ncx - 1, static_cast<long>((p_.x[i] - xmin) / cell));
+    const long cy = std::min(ncy - 1, static_cast<long>((p_.y[i] - ymin) / cell));
+    cell_of[i] = static_cast<std::int32_t>(cy * ncx + cx);
+    ++cell_start_[static_cast<std::size_t>(cell_of[i]) + 1];
+  }
+  for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
+  cell_items_.assign(n, 0);
+  {
+    std::vector<std::int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) cell_items_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of[i])]++)] =
+        static_cast<std::int32_t>(i);
+  }
+  std::vector<std::int32_t> new_i, new_j, cand;
+  new_i.reserve(pi_.size() + n);
+  new_j.reserve(pj_.size() + n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const long c = cell_of[i], cx = c % ncx, cy = c / ncx;
+    cand.clear();
+    for (long yy = std::max(0L, cy - 1); yy <= std::min(ncy - 1, cy + 1); ++yy)
+      for (long xx = std::max(0L, cx - 1); xx <= std::min(ncx - 1, cx + 1); ++xx) {
+        const std::size_t cc = static_cast<std::size_t>(yy * ncx + xx);
+        for (std::int32_t q = cell_start_[cc]; q < cell_start_[cc + 1]; ++q) {
+          const std::int32_t j = cell_items_[static_cast<std::size_t>(q)];
+          if (j <= static_cast<std::int32_t>(i)) continue;
+          const double dx = p_.x[static_cast<std::size_t>(j)] - p_.x[i], dy = p_.y[static_cast<std::size_t>(j)] - p_.y[i];
+          const double cut = p_.r[i] + p_.r[static_cast<std::size_t>(j)] + skin_;
+          if (dx * dx + dy * dy < cut * cut) cand.push_back(j);
+        }
+      }
+    std::sort(cand.begin(), cand.end());
+    for (const std::int32_t j : cand) {
+      new_i.push_back(static_cast<std::int32_t>(i));
+      new_j.push_back(j);
+    }
+  }
+  std::vector<double> new_ft(new_i.size(), 0.0);
+  for (std::size_t a = 0, b = 0; a < new_i.size() && b < pi_.size();) {
+    if (pi_[b] < new_i[a] || (pi_[b] == new_i[a] && pj_[b] < new_j[a])) {
+      ++b;
+    } else if (pi_[b] == new_i[a] && pj_[b] == new_j[a]) {
+      new_ft[a++] = ft_[b++];
+    } else {
+      ++a;
+    }
+  }
+  pi_ = std::move(new_i);
+  pj_ = std::move(new_j);
+  ft_ = std::move(new_ft);
+  xb_ = p_.x;
+  yb_ = p_.y;
+  rb_ = p_.r;
+  max_growth_ = 0.0;
+  ++builds_;
+}
+
+// ---------------------------------------------------------------------------------------------
+Measures Engine::measure() const {
+  const std::size_t n = p_.size();
+  double ke = 0.0, net = 0.0, top = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    ke += 0.5 * p_.m[i] * (p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i]);
+    if (p_.inv_I[i] > 0) ke += 0.5 * p_.omega[i] * p_.omega[i] / p_.inv_I[i];
+    const double Fx = p_.fx[i] + p_.m[i] * params_.gx, Fy = p_.fy[i] + p_.m[i] * params_.gy;
+    net += std::sqrt(Fx * Fx + Fy * Fy);
+    top = std::max(top, p_.y[i] + p_.r[i]);
+  }
+  Measures out{};
+  const long contacts = stats_.pair_contacts + stats_.wall_contacts;
+  double ub = contacts > 0 && stats_.sum_normal_force > 0
+                  ? (net / static_cast<double>(n)) / (stats_.sum_normal_force / static_cast<double>(contacts))
+                  : std::numeric_limits<double>::infinity();
+  if (plate_.active) {
+    ke += 0.5 * plate_.mass * plate_.v * plate_.v;
+    if (plate_.load > 0) ub = std::max(ub, std::abs(plate_.contact_force - plate_.load) / plate_.load);
+  }
+  out.kinetic_energy = ke;
+  out.unbalanced_force = ub;
+  out.max_overlap_ratio = stats_.max_overlap_ratio;
+  out.coordination = 2.0 * static_cast<double>(stats_.pair_contacts) / static_cast<double>(n);
+  out.plate_gap = plate_.active ? plate_.y - top : 0.0;
+  return out;
+}
+
+double Engine::normal_elastic_energy() const {
+  auto energy = [&](double kc, double rstar, double delta) {
+    return params_.law == ContactLaw::hertz_mindlin ? HertzMindlin::energy(kc, rstar, delta)
+                                                    : LinearSpring::energy(kc, rstar, delta);
+  };
+  double e = 0.0;
+  for (std::size_t c = 0; c < pi_.size(); ++c) {
+    const auto i = static_cast<std::size_t>(pi_[c]), j = static_cast<std::size_t>(pj_[c]);
+    const double d = std::hypot(p_.x[j] - p_.x[i], p_.y[j] - p_.y[i]), rs = p_.r[i] + p_.r[j];
+    if (d < rs) e += energy(harmonic(p_.k[i], p_.k[j]), p_.r[i] * p_.r[j] / rs, rs - d);
+  }
+  const Walls& W = params_.walls;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    const double kc = W.k > 0 ? harmonic(p_.k[i], W.k) : p_.k[i];
+    const double ov[4] = {W.left ? p_.r[i] - p_.x[i] : 0.0, W.right ? p_.r[i] - (W.width - p_.x[i]) : 0.0,
+                          W.bottom ? p_.r[i] - p_.y[i] : 0.0, plate_.active ? p_.r[i] - (plate_.y - p_.y[i]) : 0.0};
+    for (double delta : ov)
+      if (delta > 0) e += energy(kc, p_.r[i], delta);
+  }
+  return e;
+}
+
+long Engine::first_non_finite() const {
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    if (!std::isfinite(p_.x[i]) || !std::isfinite(p_.y[i]) || !std::isfinite(p_.vx[i]) || !std::isfinite(p_.vy[i]) ||
+        !std::isfinite(p_.omega[i]))
+      return static_cast<long>(i);
+  return -1;
+}
+
+long Engine::fastest_particle() const {
+  long best = -1;
+  double v2 = -1;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    const double s = p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i];
+    if (s > v2) {
+      v2 = s;
+      best = static_cast<long>(i);
+    }
+  }
+  return best;
+}
+
+}  // namespace swelldem::dem

@@ -1,0 +1,30 @@
+#include "swelldem/dem/growth.hpp"
+
+#include <cmath>
+
+namespace swelldem::dem {
+
+Growth::Growth(const SwellingLaw& swelling, const SofteningLaw& softening, const Particles& p)
+    : swelling_(swelling), softening_(softening), r0_(p.r), m0_(p.m), inv_m0_(p.inv_m), inv_I0_(p.inv_I), k0_(p.k) {}
+
+void Growth::apply(Engine& engine, double x) {
+  if (x == x_) return;  // no stiffness or radius update when x did not change
+  check_x(x);
+  x_ = x;
+  const double volume = swelling_.volume_ratio(x);      // 1 + alpha_r x: mass ratio at constant density
+  const double f = std::cbrt(volume);                    // eq. 1: r / r0
+  const double kr = softening_.ratio(x);                 // eq. 2: k / k0
+  const double inv_vol = 1.0 / volume, inv_inertia = inv_vol / (f * f);  // I = 2/5 m r²
+  Particles& p = engine.particles();
+  const std::size_t n = p.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    p.r[i] = r0_[i] * f;
+    p.m[i] = m0_[i] * volume;
+    p.inv_m[i] = inv_m0_[i] * inv_vol;
+    p.inv_I[i] = inv_I0_[i] * inv_inertia;
+    p.k[i] = k0_[i] * kr;
+  }
+  engine.materials_changed();
+}
+
+}  // namespace swelldem::dem

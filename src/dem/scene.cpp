@@ -1,0 +1,261 @@
+#include "swelldem/dem/scene.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <variant>
+#include <vector>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "swelldem/dem/contact_laws.hpp"
+#include "swelldem/error.hpp"
+
+namespace swelldem::dem {
+namespace {
+
+using Member = std::variant<int Scene::*, long Scene::*, std::uint64_t Scene::*, double Scene::*, std::string Scene::*>;
+
+struct Field {
+  const char* key;
+  Member member;
+  const char* comment;  // unit and meaning, written by to_toml
+};
+
+// Every key of a scene file, in file order.
+const std::vector<Field>& fields() {
+  static const std::vector<Field> f = {
+      {"n_particles", &Scene::n_particles, "number of spheres"},
+      {"d_min", &Scene::d_min, "m, smallest diameter (uniform distribution)"},
+      {"d_max", &Scene::d_max, "m, largest diameter"},
+      {"seed", &Scene::seed, "packing seed (radii and initial cloud, std::mt19937_64)"},
+      {"rho", &Scene::rho, "kg/m^3, particle density (constant: mass grows with volume)"},
+      {"mu", &Scene::mu, "particle-particle friction coefficient (Coulomb cap)"},
+      {"mu_wall", &Scene::mu_wall, "particle-wall and particle-plate friction coefficient"},
+      {"nu", &Scene::nu, "Poisson ratio; tangential stiffness k_t = 2(1-nu)/(2-nu) k_n"},
+      {"contact_law", &Scene::contact_law, "\"hertz_mindlin\" (k in N/m^2) or \"linear\" (k in N/m)"},
+      {"k0", &Scene::k0, "N/m^2, particle stiffness at x = 0 (eq. 2); Table 1 prints 4.29, read as 4.29e8 (SPEC)"},
+      {"beta_k", &Scene::beta_k, "k(inf)/k0, eq. 2, in (0, 1]"},
+      {"gamma_k", &Scene::gamma_k, "softening rate of eq. 2, >= 0"},
+      {"k_wall", &Scene::k_wall, "N/m^2, stiffness of the rigid walls and plate (not softening); 0 => k0"},
+      {"alpha_r", &Scene::alpha_r, "swelling coefficient of eq. 1 (volume ratio 1 + alpha_r x)"},
+      {"x_max", &Scene::x_max, "asymptotic x of eq. 3 (fraction, 0.5 = 50 % water content)"},
+      {"width", &Scene::width, "m, distance between the left and right walls"},
+      {"gravity", &Scene::gravity, "m/s^2, downward"},
+      {"force", &Scene::force, "N, constant downward force on the top plate (> 0)"},
+      {"plate_mass", &Scene::plate_mass, "kg, top plate mass; 0 => one particle layer (width/d_mean spheres of d_mean)"},
+      {"driver", &Scene::driver, "\"rate\" (x from eq. 3 over `steps`) or \"quasi_static\" (x increments + relaxation)"},
+      {"steps", &Scene::steps, "rate driver: number of swelling steps; x follows eq. 3 in the step count"},
+      {"x_end_fraction", &Scene::x_end_fraction, "rate driver: x(steps)/x_max; tau = steps / ln(1/(1 - x_end_fraction))"},
+      {"curve_points", &Scene::curve_points, "recorded curve points, uniformly spaced in x (plus x = 0)"},
+      {"qs_tolerance", &Scene::qs_tolerance, "quasi-static driver: unbalanced-force ratio ending each relaxation"},
+      {"qs_max_steps", &Scene::qs_max_steps, "quasi-static driver: steps allowed per x increment"},
+      {"restitution", &Scene::restitution, "normal restitution coefficient of the viscous contact damping (1 = none)"},
+      {"local_damping", &Scene::local_damping, "Cundall local non-viscous damping coefficient in [0, 1) (0 = none)"},
+      {"dt_safety", &Scene::dt_safety, "time step dt = dt_safety * sqrt(m_min / k_n,max), re-estimated every step"},
+      {"dt", &Scene::dt, "s, fixed time step when > 0 (convergence studies); 0 = adaptive"},
+      {"dt_floor_overlap", &Scene::dt_floor_overlap,
+       "k_n,max is never taken below the stiffest wall contact's k_n at this overlap (fraction of r_min)"},
+      {"skin", &Scene::skin, "Verlet-list skin, fraction of d_max (list rebuilt when motion + growth > skin/2)"},
+      {"overlap_guard", &Scene::overlap_guard, "stop when an overlap exceeds this fraction of the smaller radius"},
+      {"cloud_spacing", &Scene::cloud_spacing, "initial lattice cell in units of d_max (> 1: no overlap)"},
+      {"deposition_tolerance", &Scene::deposition_tolerance, "unbalanced-force ratio ending the deposition"},
+      {"settle_tolerance", &Scene::settle_tolerance, "unbalanced-force ratio defining the equilibrium under F (h0)"},
+      {"settle_max_steps", &Scene::settle_max_steps, "steps allowed for the deposition and for the equilibrium"},
+      {"load_steps", &Scene::load_steps, "steps over which F is ramped from 0 once the plate is placed"},
+  };
+  return f;
+}
+
+const Field* find_field(std::string_view key) {
+  for (const auto& f : fields())
+    if (key == f.key) return &f;
+  return nullptr;
+}
+
+std::string known_keys() {
+  std::string s;
+  for (const auto& f : fields()) s += (s.empty() ? "" : ", ") + std::string(f.key);
+  return s;
+}
+
+Location location_of(const std::string& file, const toml::source_region& src, const std::string& key) {
+  return Location{file, static_cast<long>(src.begin.line), static_cast<long>(src.begin.column), key};
+}
+
+// Sets one field from a TOML node, refusing a wrong type with the node's location.
+void assign(Scene& s, const Field& f, const toml::node& node, const std::string& file) {
+  const Location where = location_of(file, node.source(), f.key);
+  std::visit(
+      [&](auto m) {
+        using T = std::remove_cvref_t<decltype(s.*m)>;
+        if constexpr (std::is_same_v<T, std::string>) {
+          if (!node.is_string()) throw InputError(where, fmt::format("'{}' must be a quoted string", f.key));
+          s.*m = *node.value<std::string>();
+        } else if constexpr (std::is_same_v<T, double>) {
+          if (!node.is_number()) throw InputError(where, fmt::format("'{}' must be a number", f.key));
+          s.*m = *node.value<double>();
+        } else {
+          if (!node.is_integer()) throw InputError(where, fmt::format("'{}' must be an integer", f.key));
+          const std::int64_t v = *node.value<std::int64_t>();
+          if (v < 0 || static_cast<std::uint64_t>(v) > static_cast<std::uint64_t>(std::numeric_limits<T>::max()))
+            throw InputError(where, fmt::format("'{}' = {} is out of range", f.key, v));
+          s.*m = static_cast<T>(v);
+        }
+      },
+      f.member);
+}
+
+template <class T>
+T parse_number(std::string_view text, const std::string& key) {
+  T v{};
+  const auto* end = text.data() + text.size();
+  const auto res = std::from_chars(text.data(), end, v);
+  if (res.ec != std::errc() || res.ptr != end)
+    throw InputError(fmt::format("--set {}={}: '{}' is not a valid {}", key, text, text,
+                                 std::is_floating_point_v<T> ? "number" : "non-negative integer"));
+  return v;
+}
+
+std::string format_value(const Scene& s, const Field& f) {
+  return std::visit(
+      [&](auto m) -> std::string {
+        using T = std::remove_cvref_t<decltype(s.*m)>;
+        if constexpr (std::is_same_v<T, std::string>)
+          return "\"" + s.*m + "\"";
+        else if constexpr (std::is_same_v<T, double>) {
+          std::string t = fmt::format("{}", s.*m);  // shortest round-trip form
+          if (t.find_first_of(".eEn") == std::string::npos) t += ".0";
+          return t;
+        } else
+          return fmt::format("{}", s.*m);
+      },
+      f.member);
+}
+
+Scene from_table(const toml::table& root, const std::string& file) {
+  Scene s;
+  for (const auto& [key, node] : root) {
+    const std::string k(key.str());
+    const Field* f = find_field(k);
+    if (f == nullptr)
+      throw InputError(location_of(file, key.source(), k),
+                       fmt::format("unknown scene key '{}'; known keys: {}", k, known_keys()));
+    assign(s, *f, node, file);
+  }
+  return s;
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& text, const std::string& name) {
+  try {
+    const toml::table root = toml::parse(text, name);
+    return from_table(root, name);
+  } catch (const toml::parse_error& e) {
+    throw InputError(location_of(name, e.source(), ""), fmt::format("TOML syntax error: {}", e.description()));
+  }
+}
+
+Scene load_scene(const std::string& path) {
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    if (e.source().begin.line == 0)
+      throw InputError(Location{path, 0, 0, ""}, fmt::format("cannot read the scene file: {}", e.description()));
+    throw InputError(location_of(path, e.source(), ""), fmt::format("TOML syntax error: {}", e.description()));
+  }
+  return from_table(root, path);
+}
+
+void set_override(Scene& s, const std::string& kv) {
+  const auto eq = kv.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(fmt::format("--set '{}': expected key=value (e.g. --set force=5)", kv));
+  std::string key = kv.substr(0, eq), value = kv.substr(eq + 1);
+  auto trim = [](std::string& t) {
+    while (!t.empty() && std::isspace(static_cast<unsigned char>(t.front()))) t.erase(t.begin());
+    while (!t.empty() && std::isspace(static_cast<unsigned char>(t.back()))) t.pop_back();
+  };
+  trim(key);
+  trim(value);
+  const Field* f = find_field(key);
+  if (f == nullptr) throw InputError(fmt::format("--set {}: unknown scene key '{}'; known keys: {}", kv, key, known_keys()));
+  std::visit(
+      [&](auto m) {
+        using T = std::remove_cvref_t<decltype(s.*m)>;
+        if constexpr (std::is_same_v<T, std::string>) {
+          if (value.size() >= 2 && value.front() == '"' && value.back() == '"') value = value.substr(1, value.size() - 2);
+          s.*m = value;
+        } else {
+          s.*m = parse_number<T>(value, key);
+        }
+      },
+      f->member);
+}
+
+std::string to_toml(const Scene& s) {
+  std::string t =
+      "# swelldem DEM oedometer scene (SPEC §3, paper Table 1 defaults). SI units; one key per parameter.\n"
+      "# Every key can be overridden on the command line: swelldem simulate --set key=value\n\n";
+  for (const auto& f : fields()) t += fmt::format("{} = {}  # {}\n", f.key, format_value(s, f), f.comment);
+  return t;
+}
+
+nlohmann::json to_json(const Scene& s) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& f : fields())
+    std::visit([&](auto m) { j[f.key] = s.*m; }, f.member);
+  return j;
+}
+
+void validate(const Scene& s) {
+  auto need = [](bool ok, const std::string& why) {
+    if (!ok) throw InputError("invalid scene: " + why);
+  };
+  if (!(s.force > 0.0) || !std::isfinite(s.force))
+    throw InputError(fmt::format(
+        "invalid scene: force = {} N: the top plate needs a downward force F > 0. With F = 0 the plate carries no "
+        "load and the packing has no stable confined state (the paper does not run F = 0 for this reason); use a "
+        "small force such as 0.01 N for virtually free swelling.",
+        s.force));
+  need(s.n_particles >= 1, fmt::format("n_particles = {} must be >= 1", s.n_particles));
+  need(s.d_min > 0 && s.d_max >= s.d_min && std::isfinite(s.d_max),
+       fmt::format("diameters d_min = {} m, d_max = {} m: need 0 < d_min <= d_max", s.d_min, s.d_max));
+  need(s.rho > 0 && std::isfinite(s.rho), fmt::format("rho = {} must be > 0", s.rho));
+  need(s.mu >= 0 && s.mu_wall >= 0, fmt::format("mu = {}, mu_wall = {} must be >= 0", s.mu, s.mu_wall));
+  kappa(s.nu);
+  contact_law_from_name(s.contact_law);
+  need(s.k0 > 0 && std::isfinite(s.k0), fmt::format("k0 = {} must be > 0", s.k0));
+  need(s.beta_k > 0 && s.beta_k <= 1, fmt::format("beta_k = {} must be in (0, 1]", s.beta_k));
+  need(s.gamma_k >= 0 && std::isfinite(s.gamma_k), fmt::format("gamma_k = {} must be >= 0", s.gamma_k));
+  need(s.k_wall >= 0 && std::isfinite(s.k_wall), fmt::format("k_wall = {} must be >= 0 (0 => k0)", s.k_wall));
+  need(s.alpha_r >= 0 && std::isfinite(s.alpha_r), fmt::format("alpha_r = {} must be >= 0", s.alpha_r));
+  need(s.x_max >= 0 && std::isfinite(s.x_max), fmt::format("x_max = {} must be >= 0", s.x_max));
+  need(s.width > s.d_max, fmt::format("width = {} m must exceed d_max = {} m", s.width, s.d_max));
+  need(s.gravity >= 0 && std::isfinite(s.gravity), fmt::format("gravity = {} must be >= 0", s.gravity));
+  need(s.plate_mass >= 0 && std::isfinite(s.plate_mass), fmt::format("plate_mass = {} must be >= 0", s.plate_mass));
+  need(s.driver == "rate" || s.driver == "quasi_static",
+       fmt::format("driver = '{}': known drivers are rate, quasi_static", s.driver));
+  need(s.steps >= 1, fmt::format("steps = {} must be >= 1", s.steps));
+  need(s.x_end_fraction > 0 && s.x_end_fraction < 1,
+       fmt::format("x_end_fraction = {} must be in (0, 1) (eq. 3 reaches x_max only as t -> inf)", s.x_end_fraction));
+  need(s.curve_points >= 1, fmt::format("curve_points = {} must be >= 1", s.curve_points));
+  need(s.qs_tolerance > 0 && s.qs_max_steps >= 1, "qs_tolerance must be > 0 and qs_max_steps >= 1");
+  need(s.restitution > 0 && s.restitution <= 1, fmt::format("restitution = {} must be in (0, 1]", s.restitution));
+  need(s.local_damping >= 0 && s.local_damping < 1,
+       fmt::format("local_damping = {} must be in [0, 1)", s.local_damping));
+  need(s.dt_safety > 0 && std::isfinite(s.dt_safety), fmt::format("dt_safety = {} must be > 0", s.dt_safety));
+  need(s.dt >= 0 && std::isfinite(s.dt), fmt::format("dt = {} must be >= 0 (0 = adaptive)", s.dt));
+  need(s.dt_floor_overlap > 0 && s.dt_floor_overlap < 1, "dt_floor_overlap must be in (0, 1)");
+  need(s.skin > 0 && s.skin <= 2, fmt::format("skin = {} must be in (0, 2] (fraction of d_max)", s.skin));
+  need(s.overlap_guard > 0 && s.overlap_guard <= 1.5, "overlap_guard must be in (0, 1.5]");
+  need(s.cloud_spacing > 1, fmt::format("cloud_spacing = {} must be > 1 (no initial overlap)", s.cloud_spacing));
+  need(s.deposition_tolerance > 0 && s.settle_tolerance > 0, "deposition_tolerance and settle_tolerance must be > 0");
+  need(s.settle_max_steps >= 1 && s.load_steps >= 1, "settle_max_steps and load_steps must be >= 1");
+}
+
+}  // namespace swelldem::dem

@@ -1,0 +1,227 @@
+// The DEM engine against closed forms: static Hertz overlaps (two spheres pressed by F, a sphere
+// on the bottom wall), energy conservation and its convergence order, the restitution set by the
+// viscous damping, sticking and sliding on an incline (Coulomb), rolling without slip, and the
+// Verlet list (results independent of the skin, bitwise).
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "swelldem/dem/drivers.hpp"
+#include "swelldem/dem/engine.hpp"
+
+namespace {
+using namespace swelldem::dem;
+
+constexpr double kRho = 1300, kK0 = 4.29e8;
+
+double harmonic(double a, double b) { return 2 * a * b / (a + b); }
+// Equilibrium Hertz overlap under force F: (3F / (4 k_c sqrt(R*)))^(2/3).
+double hertz_overlap(double F, double kc, double rstar) { return std::cbrt(std::pow(3 * F / (4 * kc * std::sqrt(rstar)), 2.0)); }
+
+EngineParams quiet_params() {
+  EngineParams q;
+  q.gx = 0;
+  q.gy = 0;
+  q.mu = 0.8;
+  q.mu_wall = 0.8;
+  q.restitution = 0.3;
+  q.local_damping = 0.5;
+  return q;
+}
+
+TEST(DemEngine, TwoSpheresPressedByAForce) {
+  const double r1 = 0.35e-3, r2 = 0.3e-3, F = 0.2, kw = 2 * kK0;
+  Particles p;
+  p.add(1e-3, r1, r1, kRho, kK0);
+  p.add(1e-3, 2 * r1 + r2, r2, kRho, 4 * kK0);  // unequal stiffness: harmonic mean 1.6 k0
+  EngineParams q = quiet_params();
+  q.walls.bottom = true;
+  q.walls.k = kw;
+  Engine e(q, p);
+  e.plate() = Plate{true, 2 * r1 + 2 * r2, 0.0, 1e-6, F, 0.0};
+  const RelaxResult r = relax(e, 1e-11, 3'000'000);
+  ASSERT_TRUE(r.converged) << r.unbalanced;
+  const auto& s = e.particles();
+  const double pair = r1 + r2 - (s.y[1] - s.y[0]);
+  EXPECT_NEAR(pair / hertz_overlap(F, harmonic(kK0, 4 * kK0), r1 * r2 / (r1 + r2)), 1.0, 1e-6);
+  EXPECT_NEAR((r1 - s.y[0]) / hertz_overlap(F, harmonic(kK0, kw), r1), 1.0, 1e-6);  // bottom wall, R* = r1
+  EXPECT_NEAR((r2 - (e.plate().y - s.y[1])) / hertz_overlap(F, harmonic(4 * kK0, kw), r2), 1.0, 1e-6);  // plate
+  EXPECT_DOUBLE_EQ(s.x[0], 1e-3);  // purely vertical forces: no lateral drift
+}
+
+TEST(DemEngine, SphereRestingOnTheBottomWall) {
+  const double r = 0.4e-3, g = 9.81;
+  Particles p;
+  p.add(2e-3, r, r, kRho, kK0);
+  EngineParams q = quiet_params();
+  q.gy = -g;
+  q.walls.bottom = true;
+  q.walls.k = kK0;
+  Engine e(q, p);
+  const RelaxResult res = relax(e, 1e-11, 3'000'000);
+  ASSERT_TRUE(res.converged) << res.unbalanced;
+  const double m = e.particles().m[0];
+  EXPECT_NEAR(m, kRho * 4.0 / 3.0 * std::numbers::pi * r * r * r, 1e-18);
+  EXPECT_NEAR((r - e.particles().y[0]) / hertz_overlap(m * g, kK0, r), 1.0, 1e-6);  // k_c = harmonic(k0, k0) = k0
+}
+
+// Head-on frictionless, undamped collision of two spheres along an oblique line; energy error of
+// velocity Verlet with a fixed step: max over the run of |E - E0| / E0, for dt, dt/2, dt/4.
+double collision_energy_error(ContactLaw law, double k, double dt, double* v_after = nullptr) {
+  const double r = 0.35e-3, v = 0.1, c = 0.6, s = 0.8;
+  Particles p;
+  p.add(0, 0, r, kRho, k);
+  p.add(c * (2 * r + 1e-6), s * (2 * r + 1e-6), r, kRho, k);
+  p.vx = {c * v, -c * v};
+  p.vy = {s * v, -s * v};
+  EngineParams q;
+  q.law = law;
+  q.gx = q.gy = 0;
+  q.mu = q.mu_wall = 0;
+  q.restitution = 1;
+  q.dt_fixed = dt;
+  Engine e(q, p);
+  const double e0 = e.measure().kinetic_energy;
+  double worst = 0;
+  for (int i = 0; i < 4'000'000 && e.time() < 2e-4; ++i) {
+    e.step();
+    worst = std::max(worst, std::abs(e.measure().kinetic_energy + e.normal_elastic_energy() - e0) / e0);
+  }
+  if (v_after) *v_after = e.particles().vx[0] * c + e.particles().vy[0] * s;
+  return worst;
+}
+
+TEST(DemEngine, UndampedCollisionConservesEnergyToSecondOrder) {
+  for (auto [law, k] : {std::pair{ContactLaw::hertz_mindlin, kK0}, std::pair{ContactLaw::linear, 2e4}}) {
+    const double dt = 4e-8;
+    double v_after = 0;
+    const double e1 = collision_energy_error(law, k, dt, &v_after);
+    const double e2 = collision_energy_error(law, k, dt / 2);
+    const double e3 = collision_energy_error(law, k, dt / 4);
+    const double order1 = std::log2(e1 / e2), order2 = std::log2(e2 / e3);
+    EXPECT_LT(e1, 1e-2) << to_string(law);
+    EXPECT_NEAR(order1, 2.0, 0.25) << to_string(law) << " errors " << e1 << " " << e2;
+    EXPECT_NEAR(order2, 2.0, 0.25) << to_string(law) << " errors " << e2 << " " << e3;
+    EXPECT_NEAR(v_after, -0.1, 1e-3 * 0.1) << to_string(law);  // equal masses exchange velocities
+  }
+}
+
+// Sphere thrown at the bottom wall (no gravity): rebound speed / impact speed.
+double wall_restitution(ContactLaw law, double k, double e_set, double v0, double dt_safety = 0.05) {
+  const double r = 0.3e-3;
+  Particles p;
+  p.add(1e-3, r + 1e-6, r, kRho, k);
+  p.vy = {-v0};
+  EngineParams q;
+  q.law = law;
+  q.gx = q.gy = 0;
+  q.mu = q.mu_wall = 0;
+  q.restitution = e_set;
+  q.dt_safety = dt_safety;
+  q.walls.bottom = true;
+  q.walls.k = k;
+  Engine e(q, p);
+  for (int i = 0; i < 10'000'000 && !(e.particles().y[0] > r + 2e-6); ++i) e.step();
+  return e.particles().vy[0] / v0;
+}
+
+// Two equal spheres colliding (m* = m/2): relative rebound speed / relative impact speed.
+double pair_restitution(double e_set, double v0) {
+  const double r = 0.35e-3;
+  Particles p;
+  p.add(0, 0, r, kRho, kK0);
+  p.add(2 * r + 1e-6, 0, r, kRho, kK0);
+  p.vx = {v0 / 2, -v0 / 2};
+  EngineParams q;
+  q.gx = q.gy = 0;
+  q.mu = q.mu_wall = 0;
+  q.restitution = e_set;
+  q.dt_safety = 0.05;
+  Engine e(q, p);
+  for (int i = 0; i < 10'000'000 && !(e.particles().x[1] - e.particles().x[0] > 2 * r + 2e-6); ++i) e.step();
+  return (e.particles().vx[1] - e.particles().vx[0]) / v0;
+}
+
+TEST(DemEngine, DampedCollisionHasTheSetRestitution) {
+  for (double e_set : {0.2, 0.5, 0.8}) {
+    for (double v0 : {0.01, 0.3}) {  // the calibration holds at any impact speed
+      EXPECT_NEAR(wall_restitution(ContactLaw::hertz_mindlin, kK0, e_set, v0) / e_set, 1.0, 0.01) << e_set << " " << v0;
+      // The linear dashpot force jumps from 0 at first contact, so its error is first order in dt
+      // (Hertz damping grows like delta^(1/4) and has no jump): a finer step for the same 1 %.
+      EXPECT_NEAR(wall_restitution(ContactLaw::linear, 2e4, e_set, v0, 0.005) / e_set, 1.0, 0.01) << e_set << " " << v0;
+      EXPECT_NEAR(pair_restitution(e_set, v0) / e_set, 1.0, 0.01) << e_set << " " << v0;
+    }
+  }
+}
+
+struct InclineRun {
+  double distance, speed, spin_speed;  // along the slope after T; spin_speed = -omega (r - delta)
+};
+
+// A sphere on the bottom wall with gravity tilted by theta (equivalent to an inclined wall).
+InclineRun incline(double theta, bool rotation, double T) {
+  const double r = 0.35e-3, g = 9.81, mu = 0.8;
+  Particles p;
+  p.add(5e-3, r, r, kRho, kK0);
+  const double m = p.m[0];
+  const double delta = hertz_overlap(m * g * std::cos(theta), kK0, r);
+  p.y[0] = r - delta;  // start at the normal equilibrium: no bounce
+  if (!rotation) p.inv_I[0] = 0;  // a sphere that cannot roll: the Coulomb block
+  EngineParams q;
+  q.gx = g * std::sin(theta);
+  q.gy = -g * std::cos(theta);
+  q.mu = q.mu_wall = mu;
+  q.restitution = 0.5;
+  q.dt_safety = 0.1;
+  q.walls.bottom = true;
+  q.walls.k = kK0;
+  Engine e(q, p);
+  while (e.time() < T) e.step();
+  const auto& s = e.particles();
+  return {s.x[0] - 5e-3, s.vx[0], -s.omega[0] * (r - (r - s.y[0]))};
+}
+
+TEST(DemEngine, BlockOnInclineSticksBelowFrictionAngle) {
+  const double mu = 0.8, T = 0.02, g = 9.81;
+  const double stick = std::atan(0.7 * mu);
+  const InclineRun a = incline(stick, false, T);
+  const double free_slide = 0.5 * g * std::sin(stick) * T * T;  // ~1.1 mm if nothing held it
+  EXPECT_LT(std::abs(a.distance), 1e-5 * free_slide) << a.distance;  // only the tangential spring deflection (~nm)
+  const double slide = std::atan(1.3 * mu);
+  const InclineRun b = incline(slide, false, T);
+  const double a_slide = g * (std::sin(slide) - mu * std::cos(slide));
+  EXPECT_NEAR(b.distance / (0.5 * a_slide * T * T), 1.0, 0.01);
+  EXPECT_NEAR(b.speed / (a_slide * T), 1.0, 0.01);
+}
+
+TEST(DemEngine, SphereRollsWithoutSlipBelowThreeAndAHalfMu) {
+  const double mu = 0.8, T = 0.02, g = 9.81;
+  const double roll = std::atan(1.2);  // tan < 7/2 mu: rolls, a = 5/7 g sin
+  const InclineRun a = incline(roll, true, T);
+  EXPECT_NEAR(a.speed / (5.0 / 7.0 * g * std::sin(roll) * T), 1.0, 0.01);
+  EXPECT_NEAR(a.spin_speed / a.speed, 1.0, 0.01);  // no slip at the contact
+  const double slip = std::atan(3.5 * mu * 1.3);  // slides: a = g (sin - mu cos)
+  const InclineRun b = incline(slip, true, T);
+  EXPECT_NEAR(b.speed / (g * (std::sin(slip) - mu * std::cos(slip)) * T), 1.0, 0.01);
+  EXPECT_LT(b.spin_speed, 0.9 * b.speed);  // slipping
+}
+
+// A compressed random cloud: the Verlet list must never miss a contact, so the results are
+// bitwise identical for a tiny and a large skin (pairs are visited in the same (i, j) order).
+TEST(DemEngine, NeighbourListIndependentOfSkin) {
+  auto run = [](double skin) {
+    Scene s;
+    s.n_particles = 60;
+    s.skin = skin;
+    auto o = build_oedometer(s);
+    for (int i = 0; i < 20000; ++i) o->engine.step();
+    return std::pair{o->engine.particles().y, o->engine.neighbour_builds()};
+  };
+  const auto [a, builds_a] = run(0.01);
+  const auto [b, builds_b] = run(0.5);
+  EXPECT_EQ(a, b);
+  EXPECT_GT(builds_a, builds_b);
+}
+
+}  // namespace
