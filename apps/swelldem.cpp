@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   swelldem::cli::add_regime_map(app);
   swelldem::cli::add_simulate(app);
   swelldem::cli::add_compare(app);
+  swelldem::cli::add_fit(app);
+  swelldem::cli::add_synth_compression(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,102 @@
+// fit/compression.hpp — single-particle compression tests → apparent stiffness → groups.
+//
+// First stage of the stiffness fitter (SPEC §2.1–2.2, paper appendix). A lab
+// CSV in long format (one row per sample point) is read through the strict
+// io::Table layer; units come from the column names and are converted to SI
+// once, here. Each test gets its apparent stiffness k̃ = Σ F δ / Σ δ² (least
+// squares line through the origin over 0 < δ ≤ window), normalised by its
+// diameter, k = k̃ / (2 r̄), and a centred R². Tests are grouped by water
+// content (fraction). The raw points are kept so the global fit can use them.
+//
+// Usage:
+//   swelldem::fit::CompressionOptions opt;          // window 25 µm
+//   auto data = swelldem::fit::read_compression_csv("tests.csv", opt);
+//   for (const auto& g : data.groups) ... g.x, g.mean, g.sd, g.count
+//
+// make_compression_data() does the same from tests built in memory (the
+// synthetic generator, tests), so there is one code path for the numbers.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "swelldem/error.hpp"
+
+namespace swelldem::fit {
+
+struct CompressionOptions {
+  double window = 25e-6;   // m: points with 0 < δ ≤ window enter the stiffness
+  double diameter = 0.0;   // m: diameter for tests without one (0 = none given)
+};
+
+// Units the file used, so results can be shown back in them.
+struct CompressionUnits {
+  std::string water = "x";                 // "x" or "w_percent"
+  double water_to_si = 1.0;                // 1 or 0.01
+  std::string displacement = "displacement_m";
+  double displacement_to_si = 1.0;
+  std::string force = "force_N";
+  double force_to_si = 1.0;
+  std::string diameter;                    // empty: no diameter column
+  double diameter_to_si = 1.0;
+};
+
+struct CompressionTest {
+  std::string id;
+  double x = 0.0;                    // water content, fraction
+  double diameter = 0.0;             // m (2 r̄)
+  bool diameter_given = true;        // false: taken from options or the file mean
+  std::vector<double> displacement;  // m, every point of the test, file order
+  std::vector<double> force;         // N
+  std::vector<long> line;            // file line of each point (0: not from a file)
+
+  // Filled by make_compression_data():
+  std::size_t n_window = 0;          // points with 0 < δ ≤ window
+  double sum_dd = 0.0;               // Σ δ² over the window (m²)
+  double sum_fd = 0.0;               // Σ F δ over the window (N m)
+  double apparent_stiffness = 0.0;   // k̃ = Σ F δ / Σ δ² (N/m)
+  double stiffness = 0.0;            // k = k̃ / (2 r̄) (N/m²)
+  double r2 = 0.0;                   // centred R² of the line through the origin
+  double residual_ss = 0.0;          // Σ (F − k̃ δ)² over the window (N²)
+  std::size_t group = 0;             // index into CompressionData::groups
+};
+
+struct CompressionGroup {
+  double x = 0.0;                    // water content, fraction
+  std::vector<std::size_t> tests;    // indices into CompressionData::tests
+  std::size_t count = 0;
+  double mean = 0.0;                 // mean k (N/m²)
+  double sd = 0.0;                   // sample standard deviation of k (0 if count < 2)
+  double se = 0.0;                   // sd / √count
+  double median = 0.0;
+  double mad_sd = 0.0;               // 1.4826 · median |k − median|: a robust sd
+};
+
+struct CompressionData {
+  std::string file;                  // as given ("" when built in memory)
+  std::string sha256;                // of the file's bytes ("" when built in memory)
+  CompressionUnits units;
+  Location water_column;             // header cell of the water-content column, for messages
+  double window = 25e-6;
+  std::vector<CompressionTest> tests;   // order of first appearance in the file
+  std::vector<CompressionGroup> groups; // sorted by x
+
+  std::size_t n_points_window() const;
+};
+
+// Reads a compression-test CSV. Columns: test_id; w_percent or x; displacement_um,
+// displacement_mm or displacement_m; force_N or force_mN; optional diameter_um,
+// diameter_mm or diameter_m (empty cells allowed when all cells of a test are
+// empty). Other columns are ignored. Throws InputError with file:line:column.
+CompressionData read_compression_csv(const std::string& path, const CompressionOptions& options);
+// The same for text in memory; `name` is used in messages.
+CompressionData parse_compression_csv(const std::string& text, const std::string& name,
+                                      const CompressionOptions& options);
+
+// Computes per-test stiffness, R² and the groups for tests given in SI.
+// Refuses tests with fewer than 2 points in the window and tests without a
+// diameter when neither options.diameter nor another test's diameter exists.
+CompressionData make_compression_data(std::vector<CompressionTest> tests, const CompressionOptions& options);
+
+}  // namespace swelldem::fit

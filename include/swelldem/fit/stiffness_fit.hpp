@@ -1,0 +1,163 @@
+// fit/stiffness_fit.hpp — fit of eq. 2, k(x) = k0 [β_k + (1 − β_k) e^(−γ_k x)], with Ceres.
+//
+// Second stage of the stiffness fitter (SPEC §2.3–2.5). Two modes:
+//  * two-stage (the paper's): eq. 2 against the group means of the per-test
+//    stiffness k_i, weighted by 1/SE² of each mean (or uniformly). With a
+//    robust loss the residuals are the single tests, (k_i − k(x_g)) / s_g with
+//    s_g the group's robust (MAD) scatter, so the loss can down-weight one test;
+//    without a loss this is the same fit as on the means (the sum of squares
+//    splits into a within-group constant plus the weighted means' term).
+//  * global: all raw points inside the window at once, F_ij = K_i·2r_i·δ_ij
+//    with K_i = k(x_g) + τ_g z_i: each test's deviation from the curve is a
+//    random effect z_i ~ N(0, 1) (a residual of its own), τ_g the group's
+//    scatter net of measurement noise, and the point residuals are scaled by
+//    the measurement noise σ. So every point counts, the group scatter is
+//    modelled, and the covariance of (k0, β_k, γ_k) accounts for both noise
+//    sources. A robust loss acts on both kinds of residual (post-break points
+//    of a brittle test; outlying tests).
+// Bounds k0 > 0, 0 < β_k ≤ 1, γ_k ≥ 0; any parameter can be fixed. Initial
+// values: a log-linear fit and a profile scan over γ_k (eq. 2 is linear in
+// k0·β_k and k0·(1 − β_k) for fixed γ_k); the best converged start wins.
+// Uncertainty from ceres::Covariance; weights are absolute (1/SE², σ, τ) so the
+// covariance is not rescaled, except with uniform weights, where it is scaled
+// by the reduced χ² and intervals use Student's t. A fit that does not
+// converge, ends on a bound, or whose parameters cannot all be identified is a
+// NumericalError that says which parameters and what to do; too few water
+// contents for the free parameters is an InputError pointing at the column.
+// Ceres stays inside src/fit/stiffness_fit.cpp.
+//
+// Usage:
+//   auto data = swelldem::fit::read_compression_csv(path, {});
+//   swelldem::fit::FitOptions opt;                  // two-stage, β_k fixed at 0.01
+//   swelldem::fit::FitResult fit = swelldem::fit::fit_stiffness(data, opt);
+//   fit.k0(), fit.beta_k(), fit.gamma_k(), fit.covariance (3×3, zeros for fixed)
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "swelldem/fit/compression.hpp"
+#include "swelldem/material.hpp"
+
+namespace swelldem::fit {
+
+enum class FitMode { two_stage, global };
+enum class Weights { standard_error, uniform };  // two-stage: 1/SE² of the group means, or all equal
+enum class Loss { none, huber, cauchy };
+
+// Parameter order everywhere: 0 = k0 (N/m²), 1 = beta_k, 2 = gamma_k.
+inline constexpr std::array<const char*, 3> kParameterNames = {"k0", "beta_k", "gamma_k"};
+int parameter_index(const std::string& name);  // -1 when unknown
+
+struct FitOptions {
+  FitMode mode = FitMode::two_stage;
+  Weights weights = Weights::standard_error;
+  Loss loss = Loss::none;
+  double loss_scale = 0.0;  // in standard deviations; 0 = 1.345 (Huber) or 2.385 (Cauchy), 95 % efficiency
+  // Fixed parameters (value) or free (nullopt). Default: β_k = 0.01 as in the
+  // paper's Table 1, because data up to x ≈ 0.18 barely identify it.
+  std::array<std::optional<double>, 3> fixed = {std::nullopt, 0.01, std::nullopt};
+  int starts = 3;           // at most this many starting points
+  double min_r2 = 0.95;     // a test with a lower R² is flagged
+  double flag_z = 3.5;      // a test whose robust standardised residual exceeds this is flagged
+  bool covariance = true;   // false: skip ceres::Covariance (SEs reported as NaN)
+};
+
+struct ParameterEstimate {
+  double value = 0.0;
+  double se = 0.0;          // 0 for a fixed parameter
+  double ci_low = 0.0, ci_high = 0.0;  // 95 % interval (value, value for fixed)
+  double dof = 0.0;         // degrees of freedom of the interval's Student t (inf: normal)
+  double critical = 0.0;    // ci = value ± critical · se
+  bool fixed = false;
+};
+
+struct TestFit {
+  double fitted = 0.0;      // k(x_g) from eq. 2 (N/m²)
+  double residual = 0.0;    // k_i − fitted (N/m²)
+  double z = 0.0;           // residual / robust scatter of the group (MAD)
+  double weight = 1.0;      // robust weight the loss gave (1 without a loss)
+  double effect = 0.0;      // global mode: fitted K_i/(2r) − k(x_g), the test's random effect (N/m²)
+  bool flagged = false;
+  std::string reason;       // why it is flagged ("" if not)
+};
+
+struct GroupFit {
+  double fitted = 0.0;      // k(x_g) (N/m²)
+  double residual = 0.0;    // mean − fitted
+  double z = 0.0;           // residual / SE of the mean
+  double band_se = 0.0;     // standard error of the fitted curve at x_g (delta method)
+  double tau = 0.0;         // global mode: random-effect scatter τ_g used (N/m²)
+};
+
+struct SolverReport {
+  bool converged = false;
+  int iterations = 0;       // of the start that was kept (+ the global stage)
+  int starts_tried = 0;
+  int starts_converged = 0;
+  double initial_cost = 0.0, final_cost = 0.0;
+  std::string termination;  // Ceres termination type
+  std::string message;      // Ceres message
+  std::string linear_solver;
+  double seconds = 0.0;     // wall time of fit_stiffness
+};
+
+struct FitResult {
+  FitOptions options;
+  std::array<ParameterEstimate, 3> parameters;
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();   // of (k0, beta_k, gamma_k); zero rows for fixed
+  Eigen::Matrix3d correlation = Eigen::Matrix3d::Zero();  // identity entries for fixed
+  // Intervals: value ± t(dof)·se. The weights (1/SE², or τ_g and σ) are
+  // estimated from ~10 tests per group; intervals from them alone are too
+  // short (coverage ≈ 89 % on the shipped design). The covariance is therefore
+  // scaled by the group-level reduced χ² (q = Σ_g (mean_g − k(x_g))²/var(mean_g)
+  // / (G − p)) and intervals use Student t with G − p degrees of freedom
+  // (Knapp–Hartung). For two-stage fits this is the fit's own reduced χ².
+  // With uniform weights: the fit's reduced χ² and residuals − p degrees of
+  // freedom. With G = p nothing can be estimated: unscaled, z intervals.
+  bool covariance_scaled = false;  // true: multiplied by reduced_chi2 (see above)
+  std::size_t n_tests = 0, n_groups = 0, n_points = 0, n_free = 0;
+  std::size_t n_residuals = 0;
+  double chi2 = 0.0;        // 2 × final cost of the fit (Σ of squared scaled residuals, robustified)
+  double dof = 0.0;         // degrees of freedom of the covariance scale: G − p (or residuals − p, uniform)
+  double reduced_chi2 = 0.0;  // the covariance scale q (NaN when dof < 1)
+  double rmse = 0.0;        // RMS of group mean − k(x_g) (N/m²)
+  double r2 = 0.0;          // 1 − Σ (mean − fit)² / Σ (mean − mean of means)² over groups
+  double rmse_points = 0.0; // global mode: RMS of F − K_i 2r δ over window points (N)
+  double sigma_noise = 0.0; // global mode: measurement noise σ used (N)
+  std::vector<GroupFit> groups;
+  std::vector<TestFit> tests;
+  std::vector<std::string> flagged_tests;
+  SolverReport solver;
+
+  double k0() const { return parameters[0].value; }
+  double beta_k() const { return parameters[1].value; }
+  double gamma_k() const { return parameters[2].value; }
+  SofteningLaw law() const { return SofteningLaw(k0(), beta_k(), gamma_k()); }
+  // eq. 2 at x, and its standard error from the covariance (delta method).
+  double stiffness(double x) const;
+  double stiffness_se(double x) const;
+};
+
+// Fits eq. 2. Throws InputError for options or data that cannot define the
+// problem, NumericalError when the problem cannot be solved or identified.
+FitResult fit_stiffness(const CompressionData& data, const FitOptions& options);
+
+std::string to_string(FitMode m);
+std::string to_string(Weights w);
+std::string to_string(Loss l);
+FitMode parse_mode(const std::string& s);    // "two-stage" | "global"
+Weights parse_weights(const std::string& s); // "se" | "uniform"
+Loss parse_loss(const std::string& s);       // "none" | "huber" | "cauchy"
+// "beta_k=0.01" → index and value; throws InputError naming the accepted names.
+std::pair<int, double> parse_fix(const std::string& s);
+
+// Two-sided 95 % quantile of Student's t with `dof` degrees of freedom (dof ≥ 1).
+double student_t95(double dof);
+
+}  // namespace swelldem::fit

@@ -1,0 +1,80 @@
+// fit/synthetic.hpp — synthetic single-particle compression tests with known truth.
+//
+// The fitter is verified and benchmarked against data whose parameters are
+// known, shaped like the paper's appendix: a few water contents, ≥ 9 tests
+// each, diameters uniform in [625, 800] µm, displacements 0..30 µm. Each test
+// follows F = k(x)·2r·δ·m_i + e, with k(x) from eq. 2, a per-test lognormal
+// factor m_i of mean 1 (coefficient of variation falling linearly from the
+// driest to the wettest group: dry grains scatter more), additive measurement
+// noise e ~ N(0, σ²), and optional brittle breaks: at a displacement inside
+// the window the force drops to a fraction of its value and the slope after
+// the break is reduced by the same fraction.
+//
+// Reproducible everywhere: the only random source is std::mt19937_64 (its
+// output sequence is fixed by the standard); uniform and normal variates are
+// derived from it here (53-bit uniforms, Box–Muller), not by std
+// distributions, whose algorithms differ between standard libraries.
+//
+// Usage:
+//   swelldem::fit::SyntheticOptions o;             // the shipped data set's defaults
+//   auto tests = swelldem::fit::synthesize_compression(o);
+//   std::string csv = swelldem::fit::compression_csv(tests, swelldem::fit::CsvUnits::um_N_percent);
+//   auto data = swelldem::fit::make_compression_data(tests, {});
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "swelldem/fit/compression.hpp"
+
+namespace swelldem::fit {
+
+struct SyntheticOptions {
+  double k0 = 4.29e8;     // N/m², eq. 2
+  double beta_k = 0.01;
+  double gamma_k = 12.0;
+  std::vector<double> x = {0.0405, 0.0789, 0.0980, 0.1155, 0.181};  // water contents (fraction)
+  int tests_per_group = 10;
+  double diameter_min = 625e-6;   // m
+  double diameter_max = 800e-6;   // m
+  double displacement_max = 30e-6;   // m
+  double displacement_step = 1e-6;   // m (sampled from 0)
+  double cv_dry = 0.25;    // per-test scatter (coefficient of variation) at the driest group
+  double cv_wet = 0.08;    // ... at the wettest group, linear in x between
+  double noise = 0.01;     // N, standard deviation of the additive force noise
+  int breaks = 3;          // number of brittle tests, chosen among the two driest groups
+  double break_min = 10e-6, break_max = 22e-6;  // m, where a brittle test breaks
+  double break_drop_min = 0.35, break_drop_max = 0.6;  // force after the break / before
+  bool quantize = true;    // round diameters to 0.01 µm and forces to 0.01 mN, as a file holds them
+  std::uint64_t seed = 20240611;
+};
+
+// One synthetic test before analysis (SI units, the fields that a file holds).
+// Test ids are "w<percent>_<n>", e.g. "w4.05_03".
+std::vector<CompressionTest> synthesize_compression(const SyntheticOptions& options);
+
+// Ids of the tests synthesize_compression() made brittle (for tests and the README).
+std::vector<std::string> synthetic_broken_ids(const SyntheticOptions& options);
+
+enum class CsvUnits { um_N_percent, mm_mN_fraction };
+
+// Long-format CSV (header + one row per point): test_id, w_percent|x,
+// diameter_um|diameter_mm, displacement_um|displacement_mm, force_N|force_mN.
+std::string compression_csv(const std::vector<CompressionTest>& tests, CsvUnits units);
+
+// The deterministic random source used above, exposed for tests that need
+// replicate noise: 53-bit uniforms in [0, 1) and standard normals.
+class SyntheticRng {
+ public:
+  explicit SyntheticRng(std::uint64_t seed);
+  double uniform();   // [0, 1)
+  double normal();    // N(0, 1), Box–Muller
+ private:
+  std::mt19937_64 engine_;
+  double spare_ = 0.0;
+  bool has_spare_ = false;
+};
+
+}  // namespace swelldem::fit

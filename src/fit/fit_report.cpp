@@ -1,0 +1,273 @@
+#include "swelldem/fit/fit_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "swelldem/report/plot.hpp"
+
+namespace swelldem::fit {
+namespace {
+
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json matrix(const Eigen::Matrix3d& m) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) a.push_back({number(m(i, 0)), number(m(i, 1)), number(m(i, 2))});
+  return a;
+}
+
+// "w_percent" → value in percent; "x" → fraction.
+bool percent(const CompressionData& d) { return d.units.water == "w_percent"; }
+double water_out(const CompressionData& d, double x) { return percent(d) ? x * 100.0 : x; }
+std::string water_label(const CompressionData& d) { return percent(d) ? "w [%]" : "x [-]"; }
+// "force_mN" → "mN"
+std::string unit_of(const std::string& column) {
+  const auto u = column.rfind('_');
+  return u == std::string::npos ? column : column.substr(u + 1);
+}
+
+const char* unit_name(int i) { return i == 0 ? "N/m^2" : "1"; }
+
+}  // namespace
+
+nlohmann::json to_json(const FitResult& r) {
+  nlohmann::json j;
+  nlohmann::json params = nlohmann::json::object();
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto& e = r.parameters[i];
+    params[kParameterNames[i]] = {{"value", e.value},
+                                  {"se", number(e.se)},
+                                  {"ci95", {number(e.ci_low), number(e.ci_high)}},
+                                  {"fixed", e.fixed},
+                                  {"dof", number(e.dof)},
+                                  {"unit", unit_name(static_cast<int>(i))}};
+  }
+  j["parameters"] = params;
+  j["parameter_order"] = {kParameterNames[0], kParameterNames[1], kParameterNames[2]};
+  j["covariance"] = matrix(r.covariance);
+  j["correlation"] = matrix(r.correlation);
+  j["rmse"] = r.rmse;
+  j["rmse_unit"] = "N/m^2";
+  j["r2"] = r.r2;
+  j["n_tests"] = r.n_tests;
+  j["n_groups"] = r.n_groups;
+  j["n_points"] = r.n_points;
+  j["flagged_tests"] = r.flagged_tests;
+  j["converged"] = r.solver.converged;
+  j["mode"] = to_string(r.options.mode);
+  j["weights"] = to_string(r.options.weights);
+  j["loss"] = to_string(r.options.loss);
+  j["chi2"] = number(r.chi2);
+  j["reduced_chi2"] = number(r.reduced_chi2);
+  j["dof"] = r.dof;
+  j["covariance_scaled"] = r.covariance_scaled;
+  if (r.options.mode == FitMode::global) {
+    j["rmse_points_N"] = r.rmse_points;
+    j["sigma_noise_N"] = r.sigma_noise;
+  }
+  return j;
+}
+
+nlohmann::json fit_json(const CompressionData& d, const FitResult& r) {
+  nlohmann::json j = to_json(r);
+  j["input"] = {{"file", d.file},
+                {"sha256", d.sha256},
+                {"columns",
+                 {{"water", d.units.water},
+                  {"displacement", d.units.displacement},
+                  {"force", d.units.force},
+                  {"diameter", d.units.diameter.empty() ? nlohmann::json(nullptr) : nlohmann::json(d.units.diameter)}}},
+                {"window_m", d.window}};
+  j["options"] = {{"mode", to_string(r.options.mode)},
+                  {"weights", to_string(r.options.weights)},
+                  {"loss", to_string(r.options.loss)},
+                  {"loss_scale", r.options.loss_scale},
+                  {"starts", r.options.starts},
+                  {"min_r2", r.options.min_r2},
+                  {"flag_z", r.options.flag_z}};
+  nlohmann::json groups = nlohmann::json::array();
+  for (std::size_t g = 0; g < d.groups.size(); ++g) {
+    const auto& G = d.groups[g];
+    const auto& o = r.groups[g];
+    nlohmann::json ids = nlohmann::json::array();
+    for (std::size_t i : G.tests) ids.push_back(d.tests[i].id);
+    groups.push_back({{"x", G.x},
+                      {"count", G.count},
+                      {"mean", G.mean},
+                      {"sd", G.sd},
+                      {"se", G.se},
+                      {"median", G.median},
+                      {"mad_sd", G.mad_sd},
+                      {"fitted", o.fitted},
+                      {"residual", o.residual},
+                      {"z", o.z},
+                      {"fitted_se", o.band_se},
+                      {"tau", o.tau},
+                      {"tests", ids}});
+  }
+  j["groups"] = groups;
+  nlohmann::json tests = nlohmann::json::array();
+  for (std::size_t i = 0; i < d.tests.size(); ++i) {
+    const auto& t = d.tests[i];
+    const auto& o = r.tests[i];
+    tests.push_back({{"id", t.id},
+                     {"x", t.x},
+                     {"diameter_m", t.diameter},
+                     {"diameter_given", t.diameter_given},
+                     {"n_points", t.displacement.size()},
+                     {"n_window", t.n_window},
+                     {"apparent_stiffness_N_per_m", t.apparent_stiffness},
+                     {"k", t.stiffness},
+                     {"r2", t.r2},
+                     {"fitted", o.fitted},
+                     {"residual", o.residual},
+                     {"z", o.z},
+                     {"weight", o.weight},
+                     {"effect", o.effect},
+                     {"flagged", o.flagged},
+                     {"reason", o.reason},
+                     {"first_line", t.line.empty() ? 0 : t.line.front()}});
+  }
+  j["tests"] = tests;
+  j["solver"] = {{"converged", r.solver.converged},
+                 {"termination", r.solver.termination},
+                 {"message", r.solver.message},
+                 {"iterations", r.solver.iterations},
+                 {"starts_tried", r.solver.starts_tried},
+                 {"starts_converged", r.solver.starts_converged},
+                 {"initial_cost", r.solver.initial_cost},
+                 {"final_cost", r.solver.final_cost},
+                 {"linear_solver", r.solver.linear_solver},
+                 {"seconds", r.solver.seconds}};
+  return j;
+}
+
+std::string fit_text(const CompressionData& d, const FitResult& r) {
+  std::string s;
+  const double w_lo = water_out(d, d.groups.front().x), w_hi = water_out(d, d.groups.back().x);
+  s += fmt::format("swelldem fit: {}\n", d.file.empty() ? "(in memory)" : d.file);
+  s += fmt::format("  {} tests at {} water contents ({} = {:g} .. {:g}{}), {} points with 0 < displacement <= {:g} um\n",
+                   r.n_tests, r.n_groups, percent(d) ? "w" : "x", w_lo, w_hi, percent(d) ? " %" : "", r.n_points,
+                   d.window * 1e6);
+  const char* weights = r.options.weights == Weights::uniform ? "uniform weights" : "weights 1/SE^2 of the group means";
+  if (r.options.mode == FitMode::global)
+    weights = "all points; per-test random effects";
+  s += fmt::format("  mode {} ({}), loss {}\n\n", to_string(r.options.mode), weights, to_string(r.options.loss));
+  s += fmt::format("  {:<14} {:>12} {:>11}   {:<28}\n", "parameter", "value", "SE", "95 % interval");
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto& e = r.parameters[i];
+    const std::string name = i == 0 ? "k0 [N/m^2]" : kParameterNames[i];
+    if (e.fixed)
+      s += fmt::format("  {:<14} {:>12.6g} {:>11}\n", name, e.value, "fixed");
+    else
+      s += fmt::format("  {:<14} {:>12.6g} {:>11.3g}   [{:.4g}, {:.4g}]\n", name, e.value, e.se, e.ci_low, e.ci_high);
+  }
+  std::vector<std::size_t> free;
+  for (std::size_t i = 0; i < 3; ++i)
+    if (!r.parameters[i].fixed) free.push_back(i);
+  for (std::size_t a = 0; a < free.size(); ++a)
+    for (std::size_t b = a + 1; b < free.size(); ++b)
+      s += fmt::format("  correlation {}-{}: {:.3f}\n", kParameterNames[free[a]], kParameterNames[free[b]],
+                       r.correlation(static_cast<int>(free[a]), static_cast<int>(free[b])));
+  if (r.covariance_scaled) {
+    if (r.options.weights == Weights::uniform && r.options.mode == FitMode::two_stage)
+      s += fmt::format("  residual sd {:.4g} N/m^2 ({} dof); covariance scaled by it, Student t intervals\n",
+                       std::sqrt(r.reduced_chi2), r.dof);
+    else
+      s += fmt::format("  reduced chi2 of the group means {:.3g} ({} dof); covariance scaled by it, Student t "
+                       "intervals\n",
+                       r.reduced_chi2, r.dof);
+  } else {
+    s += "  as many water contents as free parameters: covariance from the weights alone, normal intervals\n";
+  }
+  s += fmt::format("  RMSE {:.4g} N/m^2, R2 {:.4f} (group means)\n", r.rmse, r.r2);
+  if (r.options.mode == FitMode::global)
+    s += fmt::format("  points: RMSE {:.4g} N, measurement noise sigma {:.4g} N\n", r.rmse_points, r.sigma_noise);
+  s += "\n";
+  s += fmt::format("  {:>8} {:>5} {:>12} {:>11} {:>12} {:>11} {:>7}\n", percent(d) ? "w [%]" : "x", "tests",
+                   "mean k", "sd", "fitted", "residual", "z");
+  for (std::size_t g = 0; g < d.groups.size(); ++g) {
+    const auto& G = d.groups[g];
+    const auto& o = r.groups[g];
+    s += fmt::format("  {:>8.4g} {:>5} {:>12.4g} {:>11.3g} {:>12.4g} {:>11.3g} {:>7.2f}\n", water_out(d, G.x), G.count,
+                     G.mean, G.sd, o.fitted, o.residual, o.z);
+  }
+  s += "\n";
+  if (r.flagged_tests.empty()) {
+    s += "  flagged tests: none\n";
+  } else {
+    s += fmt::format("  flagged tests ({}):\n", r.flagged_tests.size());
+    for (std::size_t i = 0; i < d.tests.size(); ++i)
+      if (r.tests[i].flagged)
+        s += fmt::format("    {} ({} {:g}): {}{}\n", d.tests[i].id, percent(d) ? "w" : "x", water_out(d, d.tests[i].x),
+                         r.tests[i].reason,
+                         r.options.loss != Loss::none ? fmt::format(" [robust weight {:.2f}]", r.tests[i].weight) : "");
+  }
+  s += fmt::format("  {} ({}, {} iterations, {} of {} starts converged)\n",
+                   r.solver.converged ? "converged" : "NOT converged", r.solver.termination, r.solver.iterations,
+                   r.solver.starts_converged, r.solver.starts_tried);
+  return s;
+}
+
+std::string residuals_csv(const CompressionData& d, const FitResult& r) {
+  const std::string fu = unit_of(d.units.force);
+  std::string s = fmt::format("test_id,{},{},{},in_window,line_force_{},model_force_{},residual_{}\n", d.units.water,
+                              d.units.displacement, d.units.force, fu, fu, fu);
+  for (std::size_t i = 0; i < d.tests.size(); ++i) {
+    const auto& t = d.tests[i];
+    const auto& o = r.tests[i];
+    const double K = (o.fitted + o.effect) * t.diameter;  // N/m: eq. 2 · 2r (+ random effect)
+    for (std::size_t j = 0; j < t.displacement.size(); ++j) {
+      const double dd = t.displacement[j];
+      const bool in = dd > 0 && dd <= d.window;
+      const double line = t.apparent_stiffness * dd, model = K * dd;
+      s += fmt::format("{},{:.10g},{:.10g},{:.10g},{},{:.8g},{:.8g},{:.8g}\n", t.id, t.x / d.units.water_to_si,
+                       dd / d.units.displacement_to_si, t.force[j] / d.units.force_to_si, in ? 1 : 0,
+                       line / d.units.force_to_si, model / d.units.force_to_si,
+                       (t.force[j] - model) / d.units.force_to_si);
+    }
+  }
+  return s;
+}
+
+void plot_fit(const std::filesystem::path& out, const CompressionData& d, const FitResult& r) {
+  std::vector<std::vector<double>> tests, flagged, groups, band;
+  for (std::size_t i = 0; i < d.tests.size(); ++i)
+    (r.tests[i].flagged ? flagged : tests).push_back({water_out(d, d.tests[i].x), d.tests[i].stiffness});
+  for (const auto& G : d.groups) groups.push_back({water_out(d, G.x), G.mean, G.sd});
+  double crit = 0;
+  for (const auto& e : r.parameters)
+    if (!e.fixed) crit = e.critical;
+  const double x_hi = d.groups.back().x * 1.15;
+  for (int i = 0; i <= 200; ++i) {
+    const double x = x_hi * i / 200.0;
+    const double k = r.stiffness(x), se = r.stiffness_se(x);
+    band.push_back({water_out(d, x), k, k - crit * se, k + crit * se});
+  }
+  std::string body = report::datablock("tests", tests) + report::datablock("groups", groups) +
+                     report::datablock("band", band);
+  if (!flagged.empty()) body += report::datablock("flagged", flagged);
+  const std::string title = fmt::format(
+      "eq. 2 ({}): k_0 = {:.4g} N/m^2, {{/Symbol b}}_k = {:.4g}{}, {{/Symbol g}}_k = {:.4g}{}", to_string(r.options.mode),
+      r.k0(), r.beta_k(), r.parameters[1].fixed ? " (fixed)" : "", r.gamma_k(), r.parameters[2].fixed ? " (fixed)" : "");
+  body += fmt::format(
+      "set title {}\nset xlabel {}\nset ylabel 'k = apparent stiffness / (2r)  [N/m^2]'\nset grid\nset key top right\n"
+      "set format y '%.1t{{/Symbol \\264}}10^{{%T}}'\nset xrange [0:{:.10g}]\nset yrange [0:*]\n"
+      "plot $band u 1:3:4 w filledcurves fs transparent solid 0.25 noborder lc rgb '#1f4e9c' t '95 % confidence band', "
+      "$band u 1:2 w l lw 2.5 lc rgb '#1f4e9c' t 'fit', "
+      "$tests u 1:2 w p pt 7 ps 0.6 lc rgb '#888888' t 'single tests', "
+      "$groups u 1:2:3 w yerrorbars pt 5 ps 1.1 lc rgb '#000000' t 'group mean {{/Symbol \\261}} sd'{}\n",
+      report::quote(title), report::quote(water_label(d)), water_out(d, x_hi),
+      flagged.empty() ? "" : ", $flagged u 1:2 w p pt 2 ps 1.3 lw 2 lc rgb '#c0392b' t 'flagged tests'");
+  report::render(out, body);
+}
+
+void write_fit_outputs(const io::OutputDir& out, const CompressionData& d, const FitResult& r, bool plot) {
+  out.write("fit.json", fit_json(d, r).dump(2) + "\n");
+  out.write("residuals.csv", residuals_csv(d, r));
+  if (plot) plot_fit(out.path("fit.png"), d, r);
+}
+
+}  // namespace swelldem::fit

@@ -1,0 +1,859 @@
+#include "swelldem/fit/stiffness_fit.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <numbers>
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <ceres/ceres.h>
+#include <fmt/format.h>
+#include <glog/logging.h>
+
+#include "swelldem/error.hpp"
+
+namespace swelldem::fit {
+namespace {
+
+constexpr double kZ95 = 1.959963984540054;
+constexpr double kRelFloor = 1e-6;  // smallest relative scatter used as a weight (exact synthetic data)
+
+// Ceres reports through glog; swelldem reports its own errors, so a normal run
+// prints nothing on stderr. Only FATAL messages (a Ceres bug) get through.
+void quiet_ceres() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (!google::IsGoogleLoggingInitialized()) google::InitGoogleLogging("swelldem");
+    FLAGS_minloglevel = google::GLOG_FATAL;
+    FLAGS_logtostderr = false;
+    FLAGS_stderrthreshold = google::GLOG_FATAL;
+  });
+}
+
+// eq. 2 with k0 = p0 · k_scale: k(x)/k_scale = p0 [β + (1 − β) e^(−γ x)].
+template <typename T>
+T eq2(const T& p0, const T& beta, const T& gamma, double x) {
+  return p0 * (beta + (1.0 - beta) * exp(-gamma * x));
+}
+
+// Two-stage residual: (y − k(x)/k_scale) / s, with y and s in units of k_scale.
+struct MeanResidual {
+  double x, y, inv_s;
+  template <typename T>
+  bool operator()(const T* p0, const T* beta, const T* gamma, T* r) const {
+    r[0] = (y - eq2(p0[0], beta[0], gamma[0], x)) * inv_s;
+    return true;
+  }
+};
+
+// Global residual of one point: (F − (k(x)/k_scale + t z) c) / σ, with
+// c = k_scale · 2r · δ and t = τ_g / k_scale.
+struct PointResidual {
+  double x, c, f, inv_sigma, t;
+  template <typename T>
+  bool operator()(const T* p0, const T* beta, const T* gamma, const T* z, T* r) const {
+    r[0] = (f - (eq2(p0[0], beta[0], gamma[0], x) + t * z[0]) * c) * inv_sigma;
+    return true;
+  }
+};
+
+// The random effect's own residual: z ~ N(0, 1).
+class PriorResidual final : public ceres::SizedCostFunction<1, 1> {
+ public:
+  bool Evaluate(double const* const* p, double* r, double** jac) const override {
+    r[0] = p[0][0];
+    if (jac != nullptr && jac[0] != nullptr) jac[0][0] = 1.0;
+    return true;
+  }
+};
+
+std::unique_ptr<ceres::LossFunction> make_loss(Loss loss, double scale) {
+  switch (loss) {
+    case Loss::none: return nullptr;
+    case Loss::huber: return std::make_unique<ceres::HuberLoss>(scale > 0 ? scale : 1.345);
+    case Loss::cauchy: return std::make_unique<ceres::CauchyLoss>(scale > 0 ? scale : 2.385);
+  }
+  return nullptr;
+}
+
+double robust_weight(const ceres::LossFunction* loss, double r) {
+  if (loss == nullptr) return 1.0;
+  double rho[3];
+  loss->Evaluate(r * r, rho);
+  return rho[1];
+}
+
+ceres::Solver::Options solver_options(bool schur) {
+  ceres::Solver::Options o;
+  o.linear_solver_type = schur ? ceres::DENSE_SCHUR : ceres::DENSE_QR;
+  o.logging_type = ceres::SILENT;
+  o.minimizer_progress_to_stdout = false;
+  o.num_threads = 1;
+  o.max_num_iterations = 200;
+  o.function_tolerance = 1e-12;
+  o.gradient_tolerance = 1e-14;
+  o.parameter_tolerance = 1e-12;
+  return o;
+}
+
+struct Start {
+  std::array<double, 3> p;  // p0 (k0 / k_scale), beta, gamma
+};
+
+// The fit's data in scaled units, whatever the mode's residuals.
+struct Setup {
+  double k_scale = 1.0;
+  std::array<bool, 3> free{};
+  std::array<double, 3> fixed_value{};  // scaled (k0 / k_scale)
+  std::vector<double> gx, gy, gs;       // group x, mean/k_scale, weight scale/k_scale
+};
+
+// Weighted least squares of y = a + b e^(−γ x) for given γ with the fixed
+// parameters imposed; returns the start and its cost. Used for the profile scan.
+bool profile_point(const Setup& s, double gamma, Start& out, double& cost) {
+  const bool fk = !s.free[0], fb = !s.free[1];
+  double p0 = 0, beta = 0;
+  const std::size_t n = s.gx.size();
+  auto w = [&](std::size_t i) { return 1.0 / (s.gs[i] * s.gs[i]); };
+  if (fk && fb) {
+    p0 = s.fixed_value[0];
+    beta = s.fixed_value[1];
+  } else if (fb) {
+    beta = s.fixed_value[1];
+    double num = 0, den = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double h = beta + (1 - beta) * std::exp(-gamma * s.gx[i]);
+      num += w(i) * s.gy[i] * h;
+      den += w(i) * h * h;
+    }
+    if (!(den > 0)) return false;
+    p0 = num / den;
+  } else if (fk) {
+    p0 = s.fixed_value[0];
+    double num = 0, den = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double e = std::exp(-gamma * s.gx[i]);
+      num += w(i) * (s.gy[i] - p0 * e) * (1 - e);
+      den += w(i) * p0 * (1 - e) * (1 - e);
+    }
+    beta = den > 0 ? num / den : 0.01;
+  } else {
+    // a = p0 β, b = p0 (1 − β): 2×2 normal equations
+    double s11 = 0, s12 = 0, s22 = 0, t1 = 0, t2 = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double e = std::exp(-gamma * s.gx[i]);
+      s11 += w(i);
+      s12 += w(i) * e;
+      s22 += w(i) * e * e;
+      t1 += w(i) * s.gy[i];
+      t2 += w(i) * s.gy[i] * e;
+    }
+    const double det = s11 * s22 - s12 * s12;
+    double a = 0, b = 0;
+    if (std::abs(det) > 1e-14 * s11 * s22) {
+      a = (s22 * t1 - s12 * t2) / det;
+      b = (s11 * t2 - s12 * t1) / det;
+    }
+    if (!(std::abs(det) > 1e-14 * s11 * s22) || a < 0 || b < 0) {
+      // clamp onto the bounds: a = 0 (β → 0) or b = 0 (β = 1, no softening)
+      const double b0 = s22 > 0 ? t2 / s22 : 0.0;
+      double c0 = 0, c1 = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double e = std::exp(-gamma * s.gx[i]);
+        c0 += w(i) * (s.gy[i] - b0 * e) * (s.gy[i] - b0 * e);
+        c1 += w(i) * (s.gy[i] - t1 / s11) * (s.gy[i] - t1 / s11);
+      }
+      if (c0 <= c1) {
+        a = 0;
+        b = b0;
+      } else {
+        a = t1 / s11;
+        b = 0;
+      }
+    }
+    p0 = a + b;
+    if (!(p0 > 0)) return false;
+    beta = a / p0;
+  }
+  if (!(p0 > 0) || !std::isfinite(p0)) return false;
+  beta = std::clamp(beta, 1e-4, 1.0);
+  out.p = {p0, beta, gamma};
+  cost = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = (s.gy[i] - eq2(p0, beta, gamma, s.gx[i])) / s.gs[i];
+    cost += r * r;
+  }
+  return std::isfinite(cost);
+}
+
+// Starting points: a log-linear fit (ln k ≈ ln k0 − γ x for small β), then
+// the local minima of a profile scan over γ, best first; near-duplicates dropped.
+std::vector<Start> starting_points(const Setup& s, int max_starts) {
+  std::vector<Start> starts;
+  const std::size_t n = s.gx.size();
+  const double x_max = *std::max_element(s.gx.begin(), s.gx.end());
+  {
+    double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double ly = std::log(std::max(s.gy[i], 1e-300));
+      const double w = (s.gy[i] / s.gs[i]) * (s.gy[i] / s.gs[i]);  // var(ln y) ≈ (s/y)²
+      sw += w;
+      sx += w * s.gx[i];
+      sy += w * ly;
+      sxx += w * s.gx[i] * s.gx[i];
+      sxy += w * s.gx[i] * ly;
+    }
+    Start st;
+    const double beta = s.free[1] ? 0.01 : s.fixed_value[1];
+    double slope = 0, icpt = sy / sw;
+    if (!s.free[0]) {
+      icpt = std::log(s.fixed_value[0]);
+      slope = sxx > 0 ? (sxy - icpt * sx) / sxx : 0.0;
+    } else if (!s.free[2]) {
+      slope = -s.fixed_value[2];
+      icpt = (sy - slope * sx) / sw;
+    } else {
+      const double det = sw * sxx - sx * sx;
+      slope = det > 0 ? (sw * sxy - sx * sy) / det : 0.0;
+      icpt = (sy - slope * sx) / sw;
+    }
+    st.p = {s.free[0] ? std::exp(icpt) : s.fixed_value[0], beta,
+            s.free[2] ? std::max(-slope, 0.1 / std::max(x_max, 1e-12)) : s.fixed_value[2]};
+    starts.push_back(st);
+  }
+  if (max_starts > 1) {
+    std::vector<double> grid;
+    if (s.free[2]) {
+      grid.push_back(0.0);
+      const double lo = 0.1 / std::max(x_max, 1e-12), hi = 30.0 / std::max(x_max, 1e-12);
+      const int m = 40;
+      for (int i = 0; i < m; ++i) grid.push_back(lo * std::pow(hi / lo, i / double(m - 1)));
+    } else {
+      grid.push_back(s.fixed_value[2]);
+    }
+    std::vector<Start> pts(grid.size());
+    std::vector<double> cost(grid.size(), std::numeric_limits<double>::infinity());
+    std::vector<bool> ok(grid.size(), false);
+    for (std::size_t i = 0; i < grid.size(); ++i) ok[i] = profile_point(s, grid[i], pts[i], cost[i]);
+    // local minima of the profile, each with its basin (the grid span between
+    // the neighbouring local maxima); one start per basin, best first, and
+    // none in the basin the log-linear start already lies in, and none whose
+    // profile cost is over 1.5 × the best: Ceres only descends within a basin
+    // and the profile is exact in the linear parameters, so such a start
+    // cannot win (on the shipped data: a spurious basin near γ = 60 at 40 ×
+    // the cost).
+    std::vector<std::size_t> minima;
+    for (std::size_t i = 0; i < grid.size(); ++i) {
+      if (!ok[i]) continue;
+      const bool left = i == 0 || !ok[i - 1] || cost[i] <= cost[i - 1];
+      const bool right = i + 1 == grid.size() || !ok[i + 1] || cost[i] <= cost[i + 1];
+      if (left && right) minima.push_back(i);
+    }
+    std::sort(minima.begin(), minima.end(), [&](std::size_t a, std::size_t b) { return cost[a] < cost[b]; });
+    auto basin = [&](std::size_t m) {
+      std::size_t lo = m, hi = m;
+      while (lo > 0 && ok[lo - 1] && cost[lo - 1] >= cost[lo]) --lo;
+      while (hi + 1 < grid.size() && ok[hi + 1] && cost[hi + 1] >= cost[hi]) ++hi;
+      return std::pair<double, double>(lo == 0 ? -1.0 : grid[lo], hi + 1 == grid.size() ? 1e300 : grid[hi]);
+    };
+    const double best_cost = minima.empty() ? 0.0 : cost[minima.front()];
+    for (std::size_t i : minima) {
+      if (static_cast<int>(starts.size()) >= max_starts) break;
+      if (cost[i] > 1.5 * best_cost) break;
+      const auto [g_lo, g_hi] = basin(i);
+      bool covered = false;
+      for (const auto& o : starts) covered = covered || (o.p[2] >= g_lo && o.p[2] <= g_hi);
+      if (covered) continue;
+      Start st = pts[i];
+      if (s.free[2] && st.p[2] <= 0.0) st.p[2] = 0.1 / std::max(x_max, 1e-12);  // off the bound
+      starts.push_back(st);
+    }
+  }
+  return starts;
+}
+
+void set_bounds(ceres::Problem& problem, std::array<double, 3>& p, const std::array<bool, 3>& free) {
+  for (int i = 0; i < 3; ++i) {
+    if (!free[static_cast<std::size_t>(i)]) {
+      problem.SetParameterBlockConstant(&p[static_cast<std::size_t>(i)]);
+      continue;
+    }
+    problem.SetParameterLowerBound(&p[static_cast<std::size_t>(i)], 0, 0.0);  // k0 > 0, β > 0, γ ≥ 0
+    if (i == 1) problem.SetParameterUpperBound(&p[1], 0, 1.0);                 // β ≤ 1
+  }
+}
+
+bool solver_converged(const ceres::Solver::Summary& s) {
+  return s.termination_type == ceres::CONVERGENCE && std::isfinite(s.final_cost);
+}
+
+std::string join_names(const std::vector<int>& idx) {
+  std::string s;
+  for (std::size_t i = 0; i < idx.size(); ++i) {
+    if (i > 0) s += i + 1 == idx.size() ? " and " : ", ";
+    s += kParameterNames[static_cast<std::size_t>(idx[i])];
+  }
+  return s;
+}
+
+// Names the parameters along the weakest direction of the scaled Jacobian,
+// for the message of a rank-deficient problem.
+std::string weak_direction(ceres::Problem& problem, std::array<double, 3>& p, const std::array<bool, 3>& free) {
+  ceres::Problem::EvaluateOptions eo;
+  std::vector<int> cols;
+  for (int i = 0; i < 3; ++i)
+    if (free[static_cast<std::size_t>(i)]) {
+      eo.parameter_blocks.push_back(&p[static_cast<std::size_t>(i)]);
+      cols.push_back(i);
+    }
+  ceres::CRSMatrix jac;
+  if (!problem.Evaluate(eo, nullptr, nullptr, nullptr, &jac) || cols.empty()) return "the free parameters";
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(jac.num_rows, jac.num_cols);
+  for (int r = 0; r < jac.num_rows; ++r)
+    for (int k = jac.rows[static_cast<std::size_t>(r)]; k < jac.rows[static_cast<std::size_t>(r) + 1]; ++k)
+      J(r, jac.cols[static_cast<std::size_t>(k)]) = jac.values[static_cast<std::size_t>(k)];
+  // column-normalise so the direction is scale free
+  for (int c = 0; c < J.cols(); ++c) {
+    const double nrm = J.col(c).norm();
+    if (nrm > 0) J.col(c) /= nrm;
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinV);
+  const Eigen::VectorXd v = svd.matrixV().col(svd.matrixV().cols() - 1);
+  std::vector<int> involved;
+  for (int c = 0; c < v.size(); ++c)
+    if (std::abs(v(c)) > 0.2) involved.push_back(cols[static_cast<std::size_t>(c)]);
+  return join_names(involved);
+}
+
+std::string fix_advice(const CompressionData& data) {
+  const double x_max = data.groups.back().x;
+  return fmt::format(
+      "the water contents reach only x = {:.3g}; fix one parameter (e.g. --fix beta_k=0.01 as the paper's Table 1) "
+      "or add tests at higher water content",
+      x_max);
+}
+
+struct Solved {
+  std::array<double, 3> p{};
+  ceres::Solver::Summary summary;
+  int tried = 0, converged = 0;
+};
+
+}  // namespace
+
+int parameter_index(const std::string& name) {
+  for (std::size_t i = 0; i < kParameterNames.size(); ++i)
+    if (name == kParameterNames[i]) return static_cast<int>(i);
+  return -1;
+}
+
+double FitResult::stiffness(double x) const {
+  return k0() * (beta_k() + (1.0 - beta_k()) * std::exp(-gamma_k() * x));  // eq. 2
+}
+
+double FitResult::stiffness_se(double x) const {
+  const double e = std::exp(-gamma_k() * x);
+  Eigen::Vector3d g(beta_k() + (1.0 - beta_k()) * e, k0() * (1.0 - e), -k0() * (1.0 - beta_k()) * x * e);
+  const double v = g.dot(covariance * g);
+  return v > 0 ? std::sqrt(v) : 0.0;
+}
+
+double student_t95(double dof) {
+  if (!(dof >= 1.0)) throw InputError(fmt::format("Student t needs at least 1 degree of freedom (got {})", dof));
+  // Cornish–Fisher expansion of the t quantile in powers of 1/ν (Abramowitz &
+  // Stegun 26.7.5): error < 1e-5 for ν ≥ 10. Below, Newton steps on the exact
+  // CDF, 0.5 + ∫0^t density (Simpson's rule), refine it.
+  const double z = kZ95, z3 = z * z * z, z5 = z3 * z * z, z7 = z5 * z * z, z9 = z7 * z * z;
+  const double g1 = (z3 + z) / 4, g2 = (5 * z5 + 16 * z3 + 3 * z) / 96,
+               g3 = (3 * z7 + 19 * z5 + 17 * z3 - 15 * z) / 384,
+               g4 = (79 * z9 + 776 * z7 + 1482 * z5 - 1920 * z3 - 945 * z) / 92160;
+  const double n = dof;
+  double t = z + g1 / n + g2 / (n * n) + g3 / (n * n * n) + g4 / (n * n * n * n);
+  if (dof >= 10.0) return t;
+  const double c = std::exp(std::lgamma(0.5 * (dof + 1)) - std::lgamma(0.5 * dof)) / std::sqrt(dof * std::numbers::pi);
+  auto density = [&](double u) { return c * std::pow(1.0 + u * u / dof, -0.5 * (dof + 1)); };
+  auto cdf = [&](double x) {
+    const int m = 400;
+    const double h = x / m;
+    double sum = density(0) + density(x);
+    for (int i = 1; i < m; ++i) sum += density(i * h) * (i % 2 ? 4.0 : 2.0);
+    return 0.5 + sum * h / 3.0;
+  };
+  for (int it = 0; it < 50; ++it) {
+    const double step = (cdf(t) - 0.975) / density(t);
+    t -= step;
+    if (std::abs(step) < 1e-10 * t) break;
+  }
+  return t;
+}
+
+std::string to_string(FitMode m) { return m == FitMode::two_stage ? "two-stage" : "global"; }
+std::string to_string(Weights w) { return w == Weights::standard_error ? "se" : "uniform"; }
+std::string to_string(Loss l) { return l == Loss::none ? "none" : l == Loss::huber ? "huber" : "cauchy"; }
+
+FitMode parse_mode(const std::string& s) {
+  if (s == "two-stage") return FitMode::two_stage;
+  if (s == "global") return FitMode::global;
+  throw InputError(fmt::format("unknown fit mode '{}': expected two-stage or global", s));
+}
+Weights parse_weights(const std::string& s) {
+  if (s == "se") return Weights::standard_error;
+  if (s == "uniform") return Weights::uniform;
+  throw InputError(fmt::format("unknown weights '{}': expected se or uniform", s));
+}
+Loss parse_loss(const std::string& s) {
+  if (s == "none") return Loss::none;
+  if (s == "huber") return Loss::huber;
+  if (s == "cauchy") return Loss::cauchy;
+  throw InputError(fmt::format("unknown loss '{}': expected none, huber or cauchy", s));
+}
+
+std::pair<int, double> parse_fix(const std::string& s) {
+  const auto eq = s.find('=');
+  const std::string name = s.substr(0, eq);
+  const int i = parameter_index(name);
+  if (eq == std::string::npos || i < 0)
+    throw InputError(fmt::format("--fix '{}': expected NAME=VALUE with NAME one of k0, beta_k, gamma_k", s));
+  const std::string v = s.substr(eq + 1);
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != v.size() || !std::isfinite(value))
+    throw InputError(fmt::format("--fix '{}': '{}' is not a number", s, v));
+  return {i, value};
+}
+
+FitResult fit_stiffness(const CompressionData& data, const FitOptions& options) {
+  const auto t_start = std::chrono::steady_clock::now();
+  quiet_ceres();
+  if (data.groups.empty() || data.tests.empty()) throw InputError("no compression tests to fit");
+  if (options.starts < 1) throw InputError("--starts must be >= 1");
+  if (options.loss_scale < 0 || !std::isfinite(options.loss_scale)) throw InputError("--loss-scale must be > 0");
+
+  FitResult res;
+  res.options = options;
+  res.n_tests = data.tests.size();
+  res.n_groups = data.groups.size();
+  res.n_points = data.n_points_window();
+
+  // Fixed values: checked against the bounds of eq. 2.
+  Setup s;
+  double k_scale = 0;
+  for (const auto& g : data.groups) k_scale = std::max(k_scale, g.mean);
+  if (options.fixed[0]) k_scale = *options.fixed[0];
+  if (!(k_scale > 0)) throw InputError("all apparent stiffnesses are zero: nothing to fit");
+  s.k_scale = k_scale;
+  for (std::size_t i = 0; i < 3; ++i) {
+    s.free[i] = !options.fixed[i].has_value();
+    if (!s.free[i]) {
+      const double v = *options.fixed[i];
+      const bool ok = i == 0 ? v > 0 : i == 1 ? (v > 0 && v <= 1) : v >= 0;
+      if (!ok)
+        throw InputError(fmt::format("--fix {}={}: outside its range ({})", kParameterNames[i], v,
+                                     i == 0 ? "k0 > 0" : i == 1 ? "0 < beta_k <= 1" : "gamma_k >= 0"));
+      s.fixed_value[i] = i == 0 ? v / k_scale : v;
+    }
+  }
+  res.n_free = static_cast<std::size_t>(std::count(s.free.begin(), s.free.end(), true));
+  if (res.n_free == 0) throw InputError("every parameter is fixed: nothing to fit");
+  if (data.groups.size() < res.n_free)
+    throw InputError(data.water_column,
+                     fmt::format("{} distinct water content{} but {} free parameters: eq. 2 is under-determined; "
+                                 "fix parameters with --fix (e.g. --fix beta_k=0.01) or add water contents",
+                                 data.groups.size(), data.groups.size() == 1 ? "" : "s", res.n_free));
+
+  const bool robust = options.loss != Loss::none;
+  const bool uniform = options.weights == Weights::uniform;
+  for (const auto& g : data.groups) {
+    const std::size_t need = robust ? 3 : 2;
+    if (!uniform && g.count < need) {
+      const auto& t = data.tests[g.tests.front()];
+      Location where = data.water_column;
+      where.line = t.line.empty() ? 0 : t.line.front();
+      throw InputError(where, fmt::format("water content {:g} has {} test{}: {} need at least {} tests per water "
+                                          "content to estimate the scatter; use --weights uniform or add tests",
+                                          g.x, g.count, g.count == 1 ? "" : "s",
+                                          robust ? "a robust loss and weights 1/SE²" : "weights 1/SE²", need));
+    }
+  }
+
+  // Group scatter used for weights and for flagging.
+  std::vector<double> robust_sd(data.groups.size());
+  for (std::size_t g = 0; g < data.groups.size(); ++g) {
+    const auto& G = data.groups[g];
+    robust_sd[g] = std::max(G.mad_sd, kRelFloor * std::abs(G.median));
+    s.gx.push_back(G.x);
+    s.gy.push_back(G.mean / k_scale);
+    const double se = uniform ? 1.0 : std::max(G.se, kRelFloor * std::abs(G.mean)) / k_scale;
+    s.gs.push_back(se);
+  }
+  // pooled robust scatter for uniform robust fits
+  double pooled_robust = 0;
+  {
+    std::vector<double> dev;
+    for (const auto& t : data.tests) dev.push_back(std::abs(t.stiffness - data.groups[t.group].median));
+    std::sort(dev.begin(), dev.end());
+    pooled_robust = std::max(1.4826 * dev[dev.size() / 2], kRelFloor * k_scale);
+  }
+
+  // ---- stage 2: eq. 2 against the tests (robust) or the group means ------
+  std::array<double, 3> p{};
+  std::unique_ptr<ceres::LossFunction> loss = make_loss(options.loss, options.loss_scale);
+  ceres::Problem::Options po;
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.enable_fast_removal = false;
+  ceres::Problem problem(po);
+  // Per-residual scale of each group (N/m²): the SE of the mean (two-stage),
+  // the robust scatter of one test (robust two-stage), or uniform.
+  std::vector<double> scale_si(data.groups.size());
+  for (std::size_t g = 0; g < data.groups.size(); ++g) {
+    const auto& G = data.groups[g];
+    if (uniform)
+      scale_si[g] = robust ? pooled_robust : 1.0;  // 1 N/m²: the reduced χ² is then the residual variance
+    else
+      scale_si[g] = robust ? robust_sd[g] : std::max(G.se, kRelFloor * std::abs(G.mean));
+  }
+  if (!robust) {
+    for (std::size_t g = 0; g < s.gx.size(); ++g)
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<MeanResidual, 1, 1, 1, 1>(
+                                   new MeanResidual{s.gx[g], s.gy[g], k_scale / scale_si[g]}),
+                               nullptr, &p[0], &p[1], &p[2]);
+  } else {
+    for (const auto& t : data.tests)
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<MeanResidual, 1, 1, 1, 1>(
+                                   new MeanResidual{t.x, t.stiffness / k_scale, k_scale / scale_si[t.group]}),
+                               loss.get(), &p[0], &p[1], &p[2]);
+  }
+  set_bounds(problem, p, s.free);
+
+  const std::vector<Start> starts = starting_points(s, options.starts);
+  const ceres::Solver::Options so = solver_options(false);
+  Solved best;
+  bool have = false;
+  ceres::Solver::Summary last;
+  for (const auto& st : starts) {
+    for (std::size_t i = 0; i < 3; ++i) p[i] = s.free[i] ? st.p[i] : s.fixed_value[i];
+    ceres::Solver::Summary sum;
+    ceres::Solve(so, &problem, &sum);
+    ++best.tried;
+    last = sum;
+    if (!solver_converged(sum)) continue;
+    ++best.converged;
+    if (!have || sum.final_cost < best.summary.final_cost) {
+      best.p = p;
+      best.summary = sum;
+      have = true;
+    }
+  }
+  if (!have)
+    throw NumericalError(fmt::format("the fit of eq. 2 did not converge from any of {} starting points (last: {}); "
+                                     "check the data (plot them with --out) or fix a parameter",
+                                     best.tried, last.message));
+  p = best.p;
+  res.solver.starts_tried = best.tried;
+  res.solver.starts_converged = best.converged;
+  res.solver.iterations = static_cast<int>(best.summary.iterations.size());
+  res.solver.initial_cost = best.summary.initial_cost;
+  res.solver.final_cost = best.summary.final_cost;
+  res.solver.termination = ceres::TerminationTypeToString(best.summary.termination_type);
+  res.solver.message = best.summary.message;
+  res.solver.linear_solver = ceres::LinearSolverTypeToString(so.linear_solver_type);
+
+  // ---- global stage: every point, with per-test random effects -----------
+  std::vector<double> z(data.tests.size(), 0.0), tau(data.groups.size(), 0.0);
+  std::unique_ptr<ceres::Problem> gproblem;
+  if (options.mode == FitMode::global) {
+    // measurement noise σ from the per-test lines
+    std::vector<double> per_test;
+    double f_rms = 0;
+    std::size_t nf = 0;
+    for (const auto& t : data.tests) {
+      per_test.push_back(std::sqrt(t.residual_ss / (static_cast<double>(t.n_window) - 1.0)));
+      for (std::size_t j = 0; j < t.force.size(); ++j)
+        if (t.displacement[j] > 0 && t.displacement[j] <= data.window) {
+          f_rms += t.force[j] * t.force[j];
+          ++nf;
+        }
+    }
+    f_rms = std::sqrt(f_rms / static_cast<double>(std::max<std::size_t>(nf, 1)));
+    std::sort(per_test.begin(), per_test.end());
+    // The median test's residual sd, not the pooled one: a few brittle tests
+    // (residuals of a whole force drop) would otherwise set σ for everyone.
+    double sigma = per_test[per_test.size() / 2];
+    sigma = std::max(sigma, kRelFloor * f_rms);
+    res.sigma_noise = sigma;
+    // τ_g: the group's scatter of k_i net of what the measurement noise adds, var(k_i) ≈ σ²/(Σδ² (2r)²)
+    for (std::size_t g = 0; g < data.groups.size(); ++g) {
+      const auto& G = data.groups[g];
+      double noise_var = 0;
+      for (std::size_t i : G.tests) {
+        const auto& t = data.tests[i];
+        noise_var += sigma * sigma / (t.sum_dd * t.diameter * t.diameter);
+      }
+      noise_var /= static_cast<double>(G.count);
+      const double spread = robust ? robust_sd[g] : G.sd;
+      const double floor = kRelFloor * std::abs(G.mean);
+      tau[g] = std::sqrt(std::max(spread * spread - noise_var, floor * floor));
+    }
+    gproblem = std::make_unique<ceres::Problem>(po);
+    const double inv_sigma = 1.0 / sigma;
+    for (std::size_t i = 0; i < data.tests.size(); ++i) {
+      const auto& t = data.tests[i];
+      const double tg = tau[t.group] / k_scale;
+      z[i] = (t.stiffness / k_scale - eq2(p[0], p[1], p[2], t.x)) / tg;
+      for (std::size_t j = 0; j < t.force.size(); ++j) {
+        const double d = t.displacement[j];
+        if (!(d > 0) || d > data.window) continue;
+        gproblem->AddResidualBlock(new ceres::AutoDiffCostFunction<PointResidual, 1, 1, 1, 1, 1>(
+                                       new PointResidual{t.x, k_scale * t.diameter * d, t.force[j], inv_sigma, tg}),
+                                   loss.get(), &p[0], &p[1], &p[2], &z[i]);
+      }
+      gproblem->AddResidualBlock(new PriorResidual, loss.get(), &z[i]);
+    }
+    set_bounds(*gproblem, p, s.free);
+    ceres::Solver::Options gso = solver_options(true);
+    auto* ordering = new ceres::ParameterBlockOrdering;
+    for (auto& zi : z) ordering->AddElementToGroup(&zi, 0);
+    for (auto& pi : p) ordering->AddElementToGroup(&pi, 1);
+    gso.linear_solver_ordering.reset(ordering);
+    ceres::Solver::Summary sum;
+    ceres::Solve(gso, gproblem.get(), &sum);
+    if (!solver_converged(sum))
+      throw NumericalError(fmt::format("the global fit of eq. 2 to all points did not converge: {}", sum.message));
+    res.solver.iterations += static_cast<int>(sum.iterations.size());
+    res.solver.initial_cost = sum.initial_cost;
+    res.solver.final_cost = sum.final_cost;
+    res.solver.termination = ceres::TerminationTypeToString(sum.termination_type);
+    res.solver.message = sum.message;
+    res.solver.linear_solver = ceres::LinearSolverTypeToString(gso.linear_solver_type);
+  }
+  ceres::Problem& fitted = gproblem ? *gproblem : problem;
+
+  // ---- bounds: an estimate on its bound has no interval and means the data
+  // do not determine it (or the model degenerates) ------------------------
+  {
+    std::vector<int> at;
+    if (s.free[0] && p[0] <= 1e-9) at.push_back(0);
+    if (s.free[1] && (p[1] <= 1e-9 || p[1] >= 1.0 - 1e-9)) at.push_back(1);
+    if (s.free[2] && p[2] <= 1e-9) at.push_back(2);
+    if (!at.empty()) {
+      std::string what;
+      for (int i : at) {
+        if (!what.empty()) what += "; ";
+        const double v = i == 0 ? p[0] * k_scale : p[static_cast<std::size_t>(i)];
+        what += fmt::format("{} = {:.6g}", kParameterNames[static_cast<std::size_t>(i)], v);
+      }
+      std::string why;
+      if (s.free[1] && p[1] >= 1.0 - 1e-9)
+        why = "beta_k = 1 means no softening, so gamma_k has no effect: the data show no significant decrease of k; "
+              "fix beta_k=1 and gamma_k=0, or fix beta_k below 1";
+      else if (s.free[2] && p[2] <= 1e-9)
+        why = "gamma_k = 0 means no softening, so beta_k has no effect: fix gamma_k or beta_k";
+      else if (s.free[1] && p[1] <= 1e-9)
+        why = "beta_k and gamma_k cannot both be identified from these data: " + fix_advice(data);
+      else
+        why = "k0 is not determined by these data";
+      throw NumericalError(fmt::format("the fit ended on the bound of {} ({}): {}", join_names(at), what, why));
+    }
+  }
+
+  // ---- covariance ---------------------------------------------------------
+  res.n_residuals = gproblem ? res.n_points + data.tests.size() : (robust ? data.tests.size() : data.groups.size());
+  res.chi2 = 2.0 * res.solver.final_cost;
+  // Robust weight of each test (1 without a loss).
+  std::vector<double> test_weight(data.tests.size(), 1.0);
+  for (std::size_t i = 0; i < data.tests.size() && robust; ++i) {
+    const auto& t = data.tests[i];
+    test_weight[i] = gproblem ? robust_weight(loss.get(), z[i])
+                              : robust_weight(loss.get(), (t.stiffness - eq2(p[0], p[1], p[2], t.x) * k_scale) /
+                                                              scale_si[t.group]);
+  }
+  // Scale of the covariance. Uniform weights: the reduced χ² of the fit.
+  // Weights 1/SE² (and τ_g, σ): these are estimated from ~10 tests per group,
+  // and intervals from them alone are too short (coverage 89 % on the shipped
+  // design); so the covariance is scaled by the group-level reduced χ²,
+  // q = Σ_g (mean_g − k(x_g))² / var(mean_g) / (G − p), and intervals use
+  // Student t with G − p degrees of freedom (Knapp–Hartung). Means and their
+  // variances are robust-weighted with a loss. For two-stage without a loss
+  // q is the fit's own reduced χ². With G = p no scale can be estimated and
+  // the weights are used as they are (z intervals).
+  std::vector<double> group_var(data.groups.size(), 0.0);  // var(mean_g) used by q
+  if (uniform && !gproblem) {
+    res.dof = static_cast<double>(res.n_residuals) - static_cast<double>(res.n_free);
+    if (!(res.dof >= 1))
+      throw NumericalError(fmt::format("uniform weights: {} residuals and {} free parameters leave no degree of "
+                                       "freedom to estimate the scatter; use --weights se or fix a parameter",
+                                       res.n_residuals, res.n_free));
+    res.reduced_chi2 = res.chi2 / res.dof;
+    res.covariance_scaled = true;
+  } else {
+    res.dof = static_cast<double>(data.groups.size()) - static_cast<double>(res.n_free);
+    double q = 0;
+    for (std::size_t g = 0; g < data.groups.size(); ++g) {
+      const auto& G = data.groups[g];
+      double sw = 0, swk = 0;
+      for (std::size_t i : G.tests) {
+        sw += test_weight[i];
+        swk += test_weight[i] * data.tests[i].stiffness;
+      }
+      double per_test_var = 0;
+      if (gproblem) {
+        double noise_var = 0;
+        for (std::size_t i : G.tests)
+          noise_var += res.sigma_noise * res.sigma_noise /
+                       (data.tests[i].sum_dd * data.tests[i].diameter * data.tests[i].diameter);
+        per_test_var = tau[g] * tau[g] + noise_var / static_cast<double>(G.count);
+      } else {
+        per_test_var = robust ? scale_si[g] * scale_si[g]
+                              : scale_si[g] * scale_si[g] * static_cast<double>(G.count);
+      }
+      group_var[g] = per_test_var / std::max(sw, 1e-12);
+      const double r = (swk / std::max(sw, 1e-12) - eq2(p[0], p[1], p[2], G.x) * k_scale);
+      q += r * r / group_var[g];
+    }
+    if (res.dof >= 1) {
+      res.reduced_chi2 = q / res.dof;
+      res.covariance_scaled = true;
+    } else {
+      res.reduced_chi2 = std::numeric_limits<double>::quiet_NaN();
+      res.covariance_scaled = false;
+    }
+  }
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  if (options.covariance) {
+    ceres::Covariance::Options co;
+    co.algorithm_type = gproblem ? ceres::SPARSE_QR : ceres::DENSE_SVD;
+    co.num_threads = 1;
+    co.apply_loss_function = true;
+    ceres::Covariance covariance(co);
+    std::vector<std::pair<const double*, const double*>> blocks;
+    for (std::size_t i = 0; i < 3; ++i)
+      for (std::size_t j = i; j < 3; ++j)
+        if (s.free[i] && s.free[j]) blocks.emplace_back(&p[i], &p[j]);
+    if (!covariance.Compute(blocks, &fitted))
+      throw NumericalError(fmt::format("the covariance of the fit is rank deficient: {} cannot be identified "
+                                       "together; {}",
+                                       weak_direction(fitted, p, s.free), fix_advice(data)));
+    for (std::size_t i = 0; i < 3; ++i)
+      for (std::size_t j = i; j < 3; ++j) {
+        if (!(s.free[i] && s.free[j])) continue;
+        double v = 0;
+        covariance.GetCovarianceBlock(&p[i], &p[j], &v);
+        const double si = i == 0 ? k_scale : 1.0, sj = j == 0 ? k_scale : 1.0;
+        cov(static_cast<int>(i), static_cast<int>(j)) = cov(static_cast<int>(j), static_cast<int>(i)) = v * si * sj;
+      }
+    if (res.covariance_scaled) cov *= res.reduced_chi2;
+  }
+  res.covariance = cov;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const double d = std::sqrt(cov(i, i) * cov(j, j));
+      res.correlation(i, j) = i == j ? 1.0 : (d > 0 ? cov(i, j) / d : 0.0);
+    }
+  const double critical = res.covariance_scaled ? student_t95(res.dof) : kZ95;
+  for (std::size_t i = 0; i < 3; ++i) {
+    auto& e = res.parameters[i];
+    e.value = i == 0 ? p[0] * k_scale : p[i];
+    e.fixed = !s.free[i];
+    e.se = e.fixed ? 0.0 : (options.covariance ? std::sqrt(std::max(0.0, cov(static_cast<int>(i), static_cast<int>(i))))
+                                               : std::numeric_limits<double>::quiet_NaN());
+    e.dof = e.fixed || !res.covariance_scaled ? std::numeric_limits<double>::infinity() : res.dof;
+    e.critical = e.fixed ? 0.0 : critical;
+    e.ci_low = e.value - e.critical * e.se;
+    e.ci_high = e.value + e.critical * e.se;
+  }
+  // Practical identifiability: an interval that leaves the admissible range
+  // or a near-perfect correlation means the data cannot separate parameters.
+  if (options.covariance) {
+    std::vector<int> bad;
+    for (std::size_t i = 0; i < 3; ++i) {
+      const auto& e = res.parameters[i];
+      if (e.fixed) continue;
+      const bool out = i == 0 ? e.ci_low <= 0 : i == 1 ? (e.ci_low <= 0 || e.ci_high > 1) : e.ci_low < 0;
+      if (out) bad.push_back(static_cast<int>(i));
+    }
+    for (int i = 0; i < 3; ++i)
+      for (int j = i + 1; j < 3; ++j)
+        if (std::abs(res.correlation(i, j)) > 0.999) {
+          if (std::find(bad.begin(), bad.end(), i) == bad.end()) bad.push_back(i);
+          if (std::find(bad.begin(), bad.end(), j) == bad.end()) bad.push_back(j);
+        }
+    std::sort(bad.begin(), bad.end());
+    if (!bad.empty()) {
+      std::string detail;
+      for (int i : bad) {
+        const auto& e = res.parameters[static_cast<std::size_t>(i)];
+        detail += fmt::format("{}{} = {:.4g}, 95 % interval [{:.4g}, {:.4g}]", detail.empty() ? "" : "; ",
+                              kParameterNames[static_cast<std::size_t>(i)], e.value, e.ci_low, e.ci_high);
+      }
+      throw NumericalError(fmt::format("{} cannot {}be identified from these data ({}): {}", join_names(bad),
+                                       bad.size() > 1 ? "all " : "", detail, fix_advice(data)));
+    }
+  }
+
+  // ---- residuals, flags ---------------------------------------------------
+  const FitResult& r = res;
+  res.groups.resize(data.groups.size());
+  double ss = 0, mean_of_means = 0;
+  for (const auto& g : data.groups) mean_of_means += g.mean;
+  mean_of_means /= static_cast<double>(data.groups.size());
+  double ss_tot = 0;
+  for (std::size_t g = 0; g < data.groups.size(); ++g) {
+    const auto& G = data.groups[g];
+    auto& o = res.groups[g];
+    o.fitted = r.stiffness(G.x);
+    o.residual = G.mean - o.fitted;
+    o.z = G.se > 0 ? o.residual / G.se : 0.0;
+    o.band_se = r.stiffness_se(G.x);
+    o.tau = tau[g];
+    ss += o.residual * o.residual;
+    ss_tot += (G.mean - mean_of_means) * (G.mean - mean_of_means);
+  }
+  res.rmse = std::sqrt(ss / static_cast<double>(data.groups.size()));
+  res.r2 = ss_tot > 0 ? 1.0 - ss / ss_tot : 1.0;
+  res.tests.resize(data.tests.size());
+  double ssp = 0;
+  for (std::size_t i = 0; i < data.tests.size(); ++i) {
+    const auto& t = data.tests[i];
+    auto& o = res.tests[i];
+    o.fitted = r.stiffness(t.x);
+    o.residual = t.stiffness - o.fitted;
+    const auto& G = data.groups[t.group];
+    o.z = G.count >= 3 ? o.residual / robust_sd[t.group] : 0.0;
+    o.weight = test_weight[i];
+    if (gproblem) {
+      o.effect = tau[t.group] * z[i];
+      const double K = (o.fitted + o.effect) * t.diameter;
+      for (std::size_t j = 0; j < t.force.size(); ++j) {
+        const double d = t.displacement[j];
+        if (!(d > 0) || d > data.window) continue;
+        ssp += (t.force[j] - K * d) * (t.force[j] - K * d);
+      }
+    }
+    if (t.r2 < options.min_r2) {
+      o.flagged = true;
+      o.reason = fmt::format("R2 = {:.3f} < {:g}: brittle break or non-linear curve in the window", t.r2,
+                             options.min_r2);
+    }
+    if (std::abs(o.z) > options.flag_z) {
+      o.flagged = true;
+      o.reason += fmt::format("{}robust z = {:.1f}: outlier against its water content", o.reason.empty() ? "" : "; ",
+                              o.z);
+    }
+    if (o.flagged) res.flagged_tests.push_back(t.id);
+  }
+  if (gproblem) res.rmse_points = std::sqrt(ssp / static_cast<double>(std::max<std::size_t>(res.n_points, 1)));
+  res.solver.converged = true;
+  res.solver.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return res;
+}
+
+}  // namespace swelldem::fit
