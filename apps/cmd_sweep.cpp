@@ -1,0 +1,79 @@
+// swelldem sweep — the paper's force sensitivity study (Fig. 2), in parallel.
+#include <cstdio>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "swelldem/dem/scene.hpp"
+#include "swelldem/error.hpp"
+#include "swelldem/io/output.hpp"
+#include "swelldem/parallel.hpp"
+#include "swelldem/sweep.hpp"
+
+namespace swelldem::cli {
+
+void add_sweep(CLI::App& root) {
+  struct Options {
+    std::string config = std::string(SWELLDEM_SOURCE_DIR) + "/data/scenes/oedometer.toml";
+    std::vector<std::string> sets;
+    std::vector<double> forces;
+    double f_min = 0.01, f_max = 5.0;
+    int n = 10;
+    int threads = default_threads();
+    std::string out = "sweep_out";
+    bool json = false, quiet = false, no_plot = false;
+  };
+  auto o = std::make_shared<Options>();
+  auto* c = root.add_subcommand(
+      "sweep",
+      "Force sensitivity study (paper Fig. 2): one DEM run per plate force on the same packing, in parallel "
+      "(identical results for any thread count). Writes curve_F<force>N.csv per force, sweep.csv and sweep.png, and "
+      "prints the DEM regime beside the 1D model's regime at the equivalent load.");
+  c->add_option("--config", o->config, "scene file (TOML)")->capture_default_str();
+  c->add_option("--set", o->sets, "override a scene key, key=value (repeatable)");
+  c->add_option("--forces", o->forces, "explicit list of forces in N (overrides --f-min/--f-max/--n)");
+  c->add_option("--f-min", o->f_min, "smallest force, N")->capture_default_str();
+  c->add_option("--f-max", o->f_max, "largest force, N")->capture_default_str();
+  c->add_option("--n", o->n, "number of log-spaced forces")->capture_default_str()->check(CLI::Range(1, 1000));
+  c->add_option("--threads", o->threads, "parallel runs [default: cores]")->check(CLI::Range(1, 1024));
+  c->add_option("--out", o->out, "output folder")->capture_default_str();
+  c->add_flag("--no-plot", o->no_plot, "do not draw sweep.png");
+  c->add_flag("--json", o->json, "print one JSON object on stdout instead of a table");
+  c->add_flag("--quiet", o->quiet, "no progress line");
+  c->callback([o] {
+    dem::Scene scene = dem::load_scene(o->config);
+    for (const auto& s : o->sets) dem::set_override(scene, s);
+    SweepOptions so;
+    so.forces = o->forces.empty() ? log_spaced_forces(o->f_min, o->f_max, o->n) : o->forces;
+    so.threads = o->threads;
+    so.quiet = o->quiet || o->json;
+    const auto runs = run_sweep(scene, so);
+    io::OutputDir out(o->out);
+    for (const auto& r : runs) out.write(fmt::format("curve_F{:.4g}N.csv", r.force), dem::curve_csv(r.result));
+    out.write("sweep.csv", sweep_csv(runs));
+    auto j = sweep_json(runs);
+    j["scene"] = dem::to_json(scene);
+    out.write("sweep.json", j.dump(2) + "\n");
+    if (!o->no_plot) plot_sweep(out.path("sweep.png"), runs);
+    out.commit();
+    bool all_complete = true;
+    for (const auto& r : runs) all_complete = all_complete && r.result.complete;
+    if (o->json) {
+      std::printf("%s\n", sweep_json(runs).dump(2).c_str());
+    } else {
+      std::printf("%10s %12s %8s %12s  %-20s %-20s\n", "force_N", "peak_dh_h0", "peak_x", "final_dh_h0", "DEM regime",
+                  "1D model regime");
+      for (const auto& r : runs)
+        std::printf("%10.4g %12.5f %8.4f %12.5f  %-20s %-20s%s\n", r.force, r.result.peak_dh_h0, r.result.peak_x,
+                    r.result.final_dh_h0, to_string(r.dem_regime).c_str(), to_string(r.model1d_regime).c_str(),
+                    r.result.complete ? "" : "  (stopped early)");
+      std::printf("written to %s/\n", o->out.c_str());
+    }
+    for (const auto& r : runs)
+      if (!r.result.complete) std::fprintf(stderr, "F = %g N: %s\n", r.force, r.result.stop_message.c_str());
+    if (!all_complete) throw NumericalError("at least one run of the sweep was stopped by a stability guard");
+  });
+}
+
+}  // namespace swelldem::cli

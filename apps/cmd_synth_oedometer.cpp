@@ -1,0 +1,50 @@
+// swelldem synth-oedometer — makes the shipped example "measured" curve
+// (data/oedometer/): a DEM run on another packing seed, put on a time axis by
+// eq. 3 and given seeded noise. See data/README.md.
+#include <cstdio>
+#include <memory>
+
+#include "commands.hpp"
+#include "swelldem/dem/scene.hpp"
+#include "swelldem/dem/simulation.hpp"
+#include "swelldem/error.hpp"
+#include "swelldem/io/output.hpp"
+#include "swelldem/synthetic_oedometer.hpp"
+
+namespace swelldem::cli {
+
+void add_synth_oedometer(CLI::App& root) {
+  struct Options {
+    std::string config = std::string(SWELLDEM_SOURCE_DIR) + "/data/scenes/oedometer.toml";
+    std::vector<std::string> sets = {"seed=7"};
+    SyntheticOedometerOptions s;
+    std::string out;
+    bool quiet = false;
+  };
+  auto o = std::make_shared<Options>();
+  auto* c = root.add_subcommand("synth-oedometer",
+                                "Make a synthetic measured oedometer curve (time_h, dh_h0_percent) from a DEM run: "
+                                "x mapped to time by eq. 3, Gaussian noise added. For examples and tests only.");
+  c->add_option("--config", o->config, "scene file (TOML)")->capture_default_str();
+  c->add_option("--set", o->sets, "scene overrides key=value (repeatable) [default: seed=7, another packing]");
+  c->add_option("--tau-h", o->s.tau_h, "tau of eq. 3, hours")->capture_default_str();
+  c->add_option("--t-end-h", o->s.t_end_h, "last sample time, hours")->capture_default_str();
+  c->add_option("--dt-h", o->s.dt_h, "sampling interval, hours")->capture_default_str();
+  c->add_option("--noise", o->s.noise, "standard deviation of the noise on dh/h0 (fraction)")->capture_default_str();
+  c->add_option("--noise-seed", o->s.noise_seed, "seed of the noise")->capture_default_str();
+  c->add_option("--out", o->out, "output CSV")->required();
+  c->add_flag("--quiet", o->quiet, "no progress line");
+  c->callback([o] {
+    dem::Scene scene = dem::load_scene(o->config);
+    for (const auto& s : o->sets) dem::set_override(scene, s);
+    dem::RunOptions ro;
+    ro.quiet = o->quiet;
+    const auto run = dem::run_oedometer(scene, ro);
+    if (!run.complete) throw NumericalError(run.stop_message);
+    io::write_file_atomic(o->out, synthetic_oedometer_csv(run, scene.x_max, o->s));
+    std::printf("wrote %s (DEM seed %llu, F = %g N, tau = %g h, noise %g)\n", o->out.c_str(),
+                static_cast<unsigned long long>(scene.seed), scene.force, o->s.tau_h, o->s.noise);
+  });
+}
+
+}  // namespace swelldem::cli

@@ -1,0 +1,62 @@
+// sweep.hpp — the paper's force sensitivity study (Fig. 2), run in parallel.
+//
+// One DEM run per force on the same packing (same scene, same seed), spread
+// over threads with parallel_for: each run is independent and deterministic,
+// so the curves do not depend on the thread count. Each DEM curve is
+// classified into the regimes of the 1D model, and the 1D model's own regime
+// for the same parameters is given beside it, so a user sees where the simple
+// model holds. The 1D model is placed at the same load by matching the
+// initial relative contact overlap: in eqs. 4–5, p/K0 = u0/(2 r0), so the 1D
+// equivalent of the DEM scene is p/K0 = δ0/d̄, with δ0 the Hertz overlap of a
+// contact carrying one column's share of the plate force, F d̄ / W
+// (W the box width, d̄ the mean diameter), and β_K = β_k, γ_K = γ_k as the
+// paper assumes.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "swelldem/dem/scene.hpp"
+#include "swelldem/dem/simulation.hpp"
+#include "swelldem/model1d.hpp"
+
+namespace swelldem {
+
+// n forces log-spaced from lo to hi (N), both included.
+std::vector<double> log_spaced_forces(double lo, double hi, int n);
+
+// Regime of a Δh/h0(x) curve: `compaction` if it never rises more than
+// `tolerance` above 0, `dilation` if its end is within `tolerance` of its
+// peak, `dilation-compaction` otherwise. The tolerance absorbs DEM noise.
+Regime classify_curve(const std::vector<double>& dh_h0, double tolerance);
+
+// p/K0 of the 1D model equivalent to the DEM scene under `force` (see above).
+double equivalent_p_over_K0(const dem::Scene& scene, double force);
+
+struct SweepRun {
+  double force = 0;
+  dem::RunResult result;
+  Regime dem_regime = Regime::dilation;
+  Regime model1d_regime = Regime::dilation;
+  double p_over_K0 = 0;  // the 1D model's equivalent load
+};
+
+struct SweepOptions {
+  std::vector<double> forces;  // N
+  int threads = 1;
+  bool quiet = true;           // progress on a terminal when false
+  double regime_tolerance = 2e-3;
+};
+
+std::vector<SweepRun> run_sweep(const dem::Scene& scene, const SweepOptions& options);
+
+// Columns: force_N, peak_dh_h0, peak_x, final_dh_h0, regime, model1d_regime, p_over_K0, h0_m, complete
+std::string sweep_csv(const std::vector<SweepRun>& runs);
+nlohmann::json sweep_json(const std::vector<SweepRun>& runs);
+// Two panels like the paper's Fig. 2: Δh/h0 against normalised step, and against x.
+void plot_sweep(const std::filesystem::path& out, const std::vector<SweepRun>& runs);
+
+}  // namespace swelldem

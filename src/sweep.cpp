@@ -1,0 +1,137 @@
+#include "swelldem/sweep.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+
+#include <fmt/format.h>
+
+#include "swelldem/error.hpp"
+#include "swelldem/parallel.hpp"
+#include "swelldem/report/plot.hpp"
+#include "swelldem/report/progress.hpp"
+
+namespace swelldem {
+
+std::vector<double> log_spaced_forces(double lo, double hi, int n) {
+  if (!(lo > 0.0 && hi >= lo) || n < 1)
+    throw InputError(fmt::format("a force sweep needs 0 < F_min <= F_max and n >= 1, got [{}, {}] N with n = {}", lo,
+                                 hi, n));
+  std::vector<double> f;
+  for (int i = 0; i < n; ++i) f.push_back(n == 1 ? lo : lo * std::pow(hi / lo, static_cast<double>(i) / (n - 1)));
+  return f;
+}
+
+Regime classify_curve(const std::vector<double>& dh, double tolerance) {
+  if (dh.empty()) throw InputError("cannot classify an empty curve");
+  const double peak = *std::max_element(dh.begin(), dh.end());
+  if (peak <= tolerance) return Regime::compaction;
+  if (dh.back() >= peak - tolerance) return Regime::dilation;
+  return Regime::dilation_compaction;
+}
+
+double equivalent_p_over_K0(const dem::Scene& scene, double force) {
+  const double d_mean = 0.5 * (scene.d_min + scene.d_max);
+  const double column_force = force * d_mean / scene.width;  // one column's share of F
+  double overlap = 0.0;
+  if (scene.contact_law == "linear") {
+    overlap = column_force / scene.k0;
+  } else {
+    // Hertz: F = (4/3) k √R* δ^(3/2), R* = r/2 for two equal spheres (SPEC §3).
+    const double r_star = 0.25 * d_mean;
+    overlap = std::pow(3.0 * column_force / (4.0 * scene.k0 * std::sqrt(r_star)), 2.0 / 3.0);
+  }
+  return overlap / d_mean;  // eq. 4 at x = 0: u0 = 2 r0 p / K0
+}
+
+std::vector<SweepRun> run_sweep(const dem::Scene& scene, const SweepOptions& o) {
+  if (o.forces.empty()) throw InputError("a sweep needs at least one force");
+  std::vector<SweepRun> runs(o.forces.size());
+  report::Progress progress(fmt::format("sweep ({} forces)", o.forces.size()), o.quiet);
+  std::mutex progress_mutex;
+  std::size_t done = 0;
+  parallel_for(runs.size(), o.threads, [&](std::size_t i) {
+    dem::Scene s = scene;
+    s.force = o.forces[i];
+    dem::RunOptions ro;
+    ro.quiet = true;  // one progress line for the sweep, not one per run
+    ro.threads = 1;
+    SweepRun& run = runs[i];
+    run.force = s.force;
+    run.result = dem::run_oedometer(s, ro);
+    std::vector<double> dh;
+    for (const auto& p : run.result.curve) dh.push_back(p.dh_h0);
+    run.dem_regime = classify_curve(dh, o.regime_tolerance);
+    run.p_over_K0 = equivalent_p_over_K0(s, s.force);
+    if (run.p_over_K0 < 0.5) {
+      const Model1d m({1.0, s.beta_k, s.gamma_k, s.alpha_r, run.p_over_K0});
+      run.model1d_regime = m.analyse(s.x_max).regime;
+    } else {
+      run.model1d_regime = Regime::compaction;
+    }
+    const std::lock_guard<std::mutex> lock(progress_mutex);
+    ++done;
+    progress.update(static_cast<double>(done) / static_cast<double>(runs.size()),
+                    fmt::format("F = {:.3g} N done", s.force));
+  });
+  return runs;
+}
+
+std::string sweep_csv(const std::vector<SweepRun>& runs) {
+  std::string s = "force_N,peak_dh_h0,peak_x,final_dh_h0,regime,model1d_regime,p_over_K0,h0_m,complete\n";
+  for (const auto& r : runs)
+    s += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{},{},{:.6g},{:.10g},{}\n", r.force, r.result.peak_dh_h0,
+                     r.result.peak_x, r.result.final_dh_h0, to_string(r.dem_regime), to_string(r.model1d_regime),
+                     r.p_over_K0, r.result.h0, r.result.complete ? "true" : "false");
+  return s;
+}
+
+nlohmann::json sweep_json(const std::vector<SweepRun>& runs) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& r : runs)
+    list.push_back({{"force", r.force},
+                    {"peak_dh_h0", r.result.peak_dh_h0},
+                    {"peak_x", r.result.peak_x},
+                    {"final_dh_h0", r.result.final_dh_h0},
+                    {"regime", to_string(r.dem_regime)},
+                    {"model1d_regime", to_string(r.model1d_regime)},
+                    {"model1d_p_over_K0", r.p_over_K0},
+                    {"h0", r.result.h0},
+                    {"complete", r.result.complete},
+                    {"stop_message", r.result.stop_message},
+                    {"steps", r.result.steps},
+                    {"wall_s", r.result.wall_s}});
+  return {{"runs", list}, {"force_unit", "N"}};
+}
+
+void plot_sweep(const std::filesystem::path& out, const std::vector<SweepRun>& runs) {
+  std::string body;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    std::vector<std::vector<double>> rows;
+    const auto& c = runs[k].result.curve;
+    const double last_step = c.empty() ? 1.0 : std::max(1.0, static_cast<double>(c.back().step - c.front().step));
+    for (const auto& p : c) rows.push_back({static_cast<double>(p.step - c.front().step) / last_step, p.x, p.dh_h0});
+    body += report::datablock(fmt::format("run{}", k), rows);
+  }
+  auto plots = [&](const char* using_cols) {
+    std::string s = "plot ";
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const double t = runs.size() > 1 ? static_cast<double>(k) / static_cast<double>(runs.size() - 1) : 0.0;
+      s += fmt::format("{}$run{} u {} w l lw 2 lc palette frac {:.4f} t '{:.3g} N'", k ? ", " : "", k, using_cols, t,
+                       runs[k].force);
+    }
+    return s + "\n";
+  };
+  body +=
+      "set palette defined (0 '#2c7bb6', 0.5 '#fdae61', 1 '#d7191c')\nunset colorbox\n"
+      "set multiplot layout 1,2 margins 0.07,0.86,0.12,0.9 spacing 0.08\n"
+      "set grid\nset ylabel '{/Symbol D}h/h_0'\nset key off\n"
+      "set title '(a) against normalised step'\nset xlabel 'normalised step'\n";
+  body += plots("1:3");
+  body += "set title '(b) against x'\nset xlabel 'x'\nset key outside right top title 'F'\nunset ylabel\n";
+  body += plots("2:3");
+  body += "unset multiplot\n";
+  report::render(out, body, 1300, 550);
+}
+
+}  // namespace swelldem
