@@ -14,6 +14,9 @@ void add_model1d(CLI::App& root);
 void add_regime_map(CLI::App& root);
 void add_simulate(CLI::App& root);
 void add_compare(CLI::App& root);
+void add_calibrate(CLI::App& root);
+void add_sweep(CLI::App& root);
+void add_synth_oedometer(CLI::App& root);
 void add_fit(CLI::App& root);
 void add_synth_compression(CLI::App& root);
 

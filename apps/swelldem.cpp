@@ -18,6 +18,9 @@ int main(int argc, char** argv) {
   swelldem::cli::add_regime_map(app);
   swelldem::cli::add_simulate(app);
   swelldem::cli::add_compare(app);
+  swelldem::cli::add_calibrate(app);
+  swelldem::cli::add_sweep(app);
+  swelldem::cli::add_synth_oedometer(app);
   swelldem::cli::add_fit(app);
   swelldem::cli::add_synth_compression(app);
   try {
