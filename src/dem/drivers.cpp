@@ -4,12 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <random>
 
 #include <fmt/format.h>
 
 #include "swelldem/io/output.hpp"
 #include "swelldem/material.hpp"
+#include "swelldem/random.hpp"
 
 namespace swelldem::dem {
 
@@ -40,15 +40,25 @@ void Oedometer::check_guards(bool full) {
   const std::string where = fmt::format("step {} ({} phase, x = {:.4g})", step, phase, growth.x());
   if (!(s.max_overlap_ratio <= scene.overlap_guard)) {
     const long i = s.max_overlap_particle;
-    if (!std::isfinite(s.max_overlap_ratio) || engine.first_non_finite() >= 0) {
-      // fall through to the NaN message below
-    } else {
+    if (std::isfinite(s.max_overlap_ratio) && engine.first_non_finite() < 0) {
+      // Which cause? A static load pushes overlaps up gradually, so the guard fires just above its
+      // value; a time step too large for the stiffness jumps past it, or fires with no load at all.
+      const auto& p = engine.particles();
+      const double m_min = *std::min_element(p.m.begin(), p.m.end());
+      const double omega_dt = engine.dt() * std::sqrt(s.kn_max / m_min);  // stiffest contact's omega * dt
+      const bool dynamic = !engine.plate().active || s.max_overlap_ratio > 1.5 * scene.overlap_guard || omega_dt > 1.0;
+      const std::string head = fmt::format("{}: the overlap of particle {} reached {:.3g} of its radius (guard: "
+                                           "overlap_guard = {})",
+                                           where, i, s.max_overlap_ratio, scene.overlap_guard);
+      if (dynamic)
+        throw GuardStop(fmt::format(
+            "{}. Likely cause: time step too large (dt_safety = {}, dt = {:.3g} s, omega dt = {:.3g} for the stiffest "
+            "contact): the particles jump into each other within a step; lower dt_safety.",
+            head, scene.dt_safety, engine.dt(), omega_dt));
       throw GuardStop(fmt::format(
-          "{}: the overlap of particle {} reached {:.3g} of its radius (guard: overlap_guard = {}). Likely cause: "
-          "load too high for the softened stiffness (F = {} N, particle stiffness now k = {:.4g} = {:.3g} k0). "
-          "Lower the force, raise beta_k, or raise overlap_guard if such overlaps are acceptable.",
-          where, i, s.max_overlap_ratio, scene.overlap_guard, scene.force, engine.particles().k[std::size_t(i)],
-          growth.stiffness_ratio()));
+          "{}. Likely cause: load too high for the softened stiffness (F = {} N, particle stiffness now k = {:.4g} = "
+          "{:.3g} k0). Lower the force, raise beta_k, or raise overlap_guard if such overlaps are acceptable.",
+          head, scene.force, p.k[std::size_t(i)], growth.stiffness_ratio()));
     }
   }
   if (!full) return;
@@ -87,11 +97,11 @@ void Oedometer::check_guards(bool full) {
 
 // ---------------------------------------------------------------------------------------------
 // Cloud: radii uniform in [d_min, d_max]/2 and positions in a jittered lattice, from one seeded
-// std::mt19937_64 (uniforms built from its 53 high bits: the same numbers on every platform).
+// swelldem::Rng (std::mt19937_64, uniforms from its 53 high bits: the same numbers on every platform).
 std::unique_ptr<Oedometer> build_oedometer(const Scene& s) {
   validate(s);
-  std::mt19937_64 rng(s.seed);
-  auto uniform = [&rng] { return static_cast<double>(rng() >> 11) * 0x1p-53; };
+  Rng rng(s.seed);
+  auto uniform = [&rng] { return rng.uniform(); };
   const double k_wall = s.k_wall > 0 ? s.k_wall : s.k0;
   const double cell = s.cloud_spacing * s.d_max;
   const long ncol = std::max(1L, static_cast<long>(s.width / cell));

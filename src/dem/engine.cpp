@@ -35,7 +35,7 @@ void Particles::add(double x_, double y_, double r_, double rho, double k_) {
 
 namespace {
 inline double harmonic(double a, double b) { return 2.0 * a * b / (a + b); }  // k_c = 2 k_i k_j / (k_i + k_j)
-inline double sgn(double v) { return static_cast<double>((v > 0.0) - (v < 0.0)); }
+inline double sgn(double v) { return (v > 0.0 ? 1.0 : 0.0) - (v < 0.0 ? 1.0 : 0.0); }  // branch-free
 }  // namespace
 
 Engine::Engine(const EngineParams& params, Particles particles) : params_(params), p_(std::move(particles)) {
@@ -211,6 +211,7 @@ void Engine::forces() {
   const double* __restrict w = p_.omega.data();
   const double* __restrict r = p_.r.data();
   const double* __restrict m = p_.m.data();
+  const double* __restrict im = p_.inv_m.data();
   const double* __restrict k = p_.k.data();
   const double* __restrict dvx_p = dvx_.data();  // v(t+dt) - v(t+dt/2), predicted
   const double* __restrict dvy_p = dvy_.data();
@@ -235,15 +236,19 @@ void Engine::forces() {
       if constexpr (Friction) ft[c] = 0.0;
       continue;
     }
+    // One division for k_c = 2 k_i k_j / (k_i + k_j), R* = r_i r_j / (r_i + r_j) and
+    // m* = m_i m_j / (m_i + m_j) = 1 / (1/m_i + 1/m_j); it does not wait for the geometry.
+    const double sk = k[i] + k[j], sim = im[i] + im[j];
+    const double q = 1.0 / (sk * rs * sim);
+    const double kc = 2.0 * k[i] * k[j] * (rs * sim) * q;
+    const double rstar = r[i] * r[j] * (sk * sim) * q;
+    const double mstar = sk * rs * q;
     const double d = std::sqrt(d2), inv_d = 1.0 / d;
     const double nx = dx * inv_d, ny = dy * inv_d, delta = rs - d;
-    const double kc = harmonic(k[i], k[j]);
-    const double rstar = r[i] * r[j] / rs;  // R* = r_i r_j / (r_i + r_j)
     const NormalResponse e = Law::normal(kc, rstar, delta);
     const double dvx = vx[j] - vx[i], dvy = vy[j] - vy[i];
     // -d(delta)/dt at the end of the step (predicted), for the damping
     const double vn = (dvx + dvx_p[j] - dvx_p[i]) * nx + (dvy + dvy_p[j] - dvy_p[i]) * ny;
-    const double mstar = m[i] * m[j] / (m[i] + m[j]);
     double fn = e.force - eta * std::sqrt(mstar * e.stiffness) * vn;
     fn = fn > 0.0 ? fn : 0.0;  // no attraction
     double fxi = -fn * nx, fyi = -fn * ny;

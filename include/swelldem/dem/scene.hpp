@@ -55,7 +55,7 @@ struct Scene {
   double overlap_guard = 0.9;   // stop when an overlap exceeds this fraction of the smaller radius
   // --- preparation ---
   double cloud_spacing = 1.05;      // initial lattice cell, in units of d_max (> 1: no overlap)
-  double deposition_tolerance = 1e-3;  // unbalanced-force ratio ending the deposition
+  double deposition_tolerance = 1e-2;  // unbalanced-force ratio ending the deposition (the loading settles it further)
   double settle_tolerance = 1e-4;   // unbalanced-force ratio defining the equilibrium under F (h0)
   long settle_max_steps = 2000000;  // steps allowed for each of deposition and equilibrium
   long load_steps = 20000;          // steps over which F is ramped from 0 once the plate is placed

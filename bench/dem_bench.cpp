@@ -1,0 +1,109 @@
+// DEM benchmarks (issue 4 targets; plain executable, not a test).
+//
+//   dem_bench throughput [steps]   default 407-particle scene, one thread: deposition and loading
+//                                  at F = 0.5 N, then `steps` (default 100000) swelling steps of the
+//                                  rate driver (step + growth hook + guards), timed alone.
+//                                  Prints particle-steps/s (target >= 2e7).
+//   dem_bench convergence [steps]  full default runs at F = 0.5 N with `steps` (default: the scene's)
+//                                  and 2 x steps swelling steps: wall time of each (target < 30 s for
+//                                  the first) and the max / RMS difference of dh/h0(x) between them.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "swelldem/dem/drivers.hpp"
+#include "swelldem/dem/simulation.hpp"
+
+using namespace swelldem::dem;
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void throughput(long steps) {
+  Scene s;
+  s.force = 0.5;
+  auto o = build_oedometer(s);
+  auto t0 = std::chrono::steady_clock::now();
+  const long dep = deposit(*o);
+  const double t_dep = seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  const long load = load_plate(*o);
+  const double t_load = seconds_since(t0);
+  o->phase = "swelling";
+  const swelldem::GrowthLaw law(s.x_max, static_cast<double>(steps) / std::log(100.0));
+  t0 = std::chrono::steady_clock::now();
+  for (long k = 1; k <= steps; ++k) {
+    o->engine.step();
+    o->growth.apply(o->engine, law.x(static_cast<double>(k)));
+    o->check_guards(k % 100 == 0);
+  }
+  const double t_swell = seconds_since(t0);
+  const double n = s.n_particles;
+  std::printf("DEM throughput, default scene (%d particles, F = %g N), one thread\n", s.n_particles, s.force);
+  std::printf("  phase        steps     wall_s   particle-steps/s   us/step\n");
+  std::printf("  deposition %8ld  %8.3f   %12.4g   %8.2f\n", dep, t_dep, dep * n / t_dep, 1e6 * t_dep / dep);
+  std::printf("  loading    %8ld  %8.3f   %12.4g   %8.2f\n", load, t_load, load * n / t_load, 1e6 * t_load / load);
+  std::printf("  swelling   %8ld  %8.3f   %12.4g   %8.2f   (x -> %.3f; pairs in list %zu, contacts %ld, builds %ld)\n",
+              steps, t_swell, steps * n / t_swell, 1e6 * t_swell / steps, o->growth.x(), o->engine.pair_count(),
+              o->engine.stats().pair_contacts + o->engine.stats().wall_contacts, o->engine.neighbour_builds());
+}
+
+struct Curve {
+  std::vector<double> x, y;
+};
+double interp(const Curve& c, double x) {
+  for (std::size_t i = 1; i < c.x.size(); ++i)
+    if (c.x[i] >= x) {
+      const double t = c.x[i] > c.x[i - 1] ? (x - c.x[i - 1]) / (c.x[i] - c.x[i - 1]) : 0.0;
+      return c.y[i - 1] + t * (c.y[i] - c.y[i - 1]);
+    }
+  return c.y.back();
+}
+
+void convergence(long steps) {
+  Scene s;
+  s.force = 0.5;
+  if (steps > 0) s.steps = steps;
+  Curve c[2];
+  for (int k = 0; k < 2; ++k) {
+    Scene q = s;
+    q.steps = s.steps * (k + 1);
+    const RunResult r = run_oedometer(q, RunOptions{});
+    if (!r.complete) {
+      std::printf("run with %ld steps stopped: %s\n", q.steps, r.stop_message.c_str());
+      std::exit(1);
+    }
+    for (const auto& p : r.curve) {
+      c[k].x.push_back(p.x);
+      c[k].y.push_back(p.dh_h0);
+    }
+    std::printf("F = 0.5 N, %7ld swelling steps: %8ld steps in all, %6.2f s, h0 = %.6g m, peak %.5f at x = %.3f, "
+                "final %.5f\n",
+                q.steps, r.steps, r.wall_s, r.h0, r.peak_dh_h0, r.peak_x, r.final_dh_h0);
+  }
+  double mx = 0, ss = 0;
+  const int m = 200;
+  const double top = std::min(c[0].x.back(), c[1].x.back());
+  for (int i = 0; i <= m; ++i) {
+    const double x = top * i / m, d = interp(c[0], x) - interp(c[1], x);
+    mx = std::max(mx, std::abs(d));
+    ss += d * d;
+  }
+  std::printf("difference of dh/h0(x) between the two runs: max %.3g, RMS %.3g (over %d points in x)\n", mx,
+              std::sqrt(ss / (m + 1)), m + 1);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string mode = argc > 1 ? argv[1] : "all";
+  const long steps = argc > 2 ? std::atol(argv[2]) : 0;
+  if (mode == "throughput" || mode == "all") throughput(steps > 0 ? steps : 100000);
+  if (mode == "convergence" || mode == "all") convergence(steps);
+  return 0;
+}

@@ -1,0 +1,125 @@
+// Scene files: the shipped default holds every key with the paper's values, round trip through
+// to_toml, --set overrides, refusals with file/line/column.
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "swelldem/dem/scene.hpp"
+#include "swelldem/error.hpp"
+
+namespace {
+using namespace swelldem;
+using namespace swelldem::dem;
+
+const std::string kDefault = std::string(SWELLDEM_SOURCE_DIR) + "/data/scenes/oedometer.toml";
+
+TEST(DemScene, ShippedDefaultIsPaperTable1AndHasEveryKey) {
+  const Scene s = load_scene(kDefault);
+  EXPECT_EQ(s.n_particles, 407);
+  EXPECT_EQ(s.d_min, 625e-6);
+  EXPECT_EQ(s.d_max, 800e-6);
+  EXPECT_EQ(s.rho, 1300);
+  EXPECT_EQ(s.mu, 0.8);
+  EXPECT_EQ(s.k0, 4.29e8);
+  EXPECT_EQ(s.beta_k, 0.01);
+  EXPECT_EQ(s.gamma_k, 12);
+  EXPECT_EQ(s.x_max, 0.5);
+  EXPECT_EQ(s.alpha_r, 1);
+  EXPECT_EQ(s.width, 16e-3);
+  EXPECT_EQ(s.gravity, 9.81);
+  EXPECT_EQ(s.contact_law, "hertz_mindlin");
+  // Every key present: the file's keys are exactly the ones to_toml writes.
+  std::ifstream in(kDefault);
+  int keys = 0;
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty() && line[0] != '#' && line.find('=') != std::string::npos) ++keys;
+  EXPECT_EQ(keys, to_json(Scene{}).size());
+  // And every value equals the compiled-in default (one source of truth).
+  EXPECT_EQ(to_json(s), to_json(Scene{}));
+}
+
+TEST(DemScene, RoundTripThroughToml) {
+  Scene s;
+  s.force = 2.5;
+  s.contact_law = "linear";
+  s.seed = 12345678901ULL;
+  s.steps = 123;
+  s.dt_safety = 0.123456789012345;
+  const Scene t = parse_scene(to_toml(s), "round-trip");
+  EXPECT_EQ(to_json(t), to_json(s));
+}
+
+TEST(DemScene, OverridesSetAnyKey) {
+  Scene s;
+  set_override(s, "force=5");
+  set_override(s, "n_particles = 100");
+  set_override(s, "contact_law=linear");
+  set_override(s, "driver=\"quasi_static\"");
+  set_override(s, "k0=1e3");
+  EXPECT_EQ(s.force, 5);
+  EXPECT_EQ(s.n_particles, 100);
+  EXPECT_EQ(s.contact_law, "linear");
+  EXPECT_EQ(s.driver, "quasi_static");
+  EXPECT_EQ(s.k0, 1e3);
+  EXPECT_THROW(set_override(s, "forse=5"), InputError);
+  EXPECT_THROW(set_override(s, "force"), InputError);
+  EXPECT_THROW(set_override(s, "force=5N"), InputError);
+  EXPECT_THROW(set_override(s, "n_particles=1.5"), InputError);
+}
+
+TEST(DemScene, UnknownKeyRefusedWithItsLine) {
+  try {
+    parse_scene("force = 1.0\n# comment\nfrcition = 0.3\n", "scene.toml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().file, "scene.toml");
+    EXPECT_EQ(e.where().line, 3);
+    EXPECT_EQ(e.where().column, 1);
+    EXPECT_NE(std::string(e.what()).find("frcition"), std::string::npos);
+  }
+}
+
+TEST(DemScene, WrongTypeAndSyntaxRefusedWithTheirLine) {
+  try {
+    parse_scene("force = 1.0\nn_particles = \"many\"\n", "scene.toml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().line, 2);
+    EXPECT_NE(std::string(e.what()).find("integer"), std::string::npos);
+  }
+  try {
+    parse_scene("force = 1.0\nmu = = 2\n", "scene.toml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().line, 2);
+  }
+  EXPECT_THROW(parse_scene("[particles]\nn = 3\n", "scene.toml"), InputError);  // no sections
+  EXPECT_THROW(load_scene("/nonexistent/scene.toml"), InputError);
+}
+
+TEST(DemScene, ValidateExplainsRefusals) {
+  Scene s;
+  validate(s);
+  s.force = 0;
+  try {
+    validate(s);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("F > 0"), std::string::npos);
+  }
+  s = Scene{};
+  s.d_min = 1e-3;  // > d_max
+  EXPECT_THROW(validate(s), InputError);
+  s = Scene{};
+  s.contact_law = "hooke";
+  EXPECT_THROW(validate(s), InputError);
+  s = Scene{};
+  s.beta_k = 0;
+  EXPECT_THROW(validate(s), InputError);
+  s = Scene{};
+  s.driver = "fast";
+  EXPECT_THROW(validate(s), InputError);
+}
+
+}  // namespace

@@ -1,0 +1,161 @@
+// run_oedometer on the default scene with a reduced particle count: the paper's Fig. 2 physics
+// (F = 0.01 N dilates monotonically, roughly like the particle area; F = 5 N dilates then
+// compacts), bitwise determinism, the guards firing with the documented messages, and the
+// refusal of F <= 0.
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "swelldem/dem/simulation.hpp"
+#include "swelldem/error.hpp"
+
+namespace {
+using namespace swelldem::dem;
+
+Scene reduced(double force) {
+  Scene s;  // the default scene (paper Table 1), 100 particles instead of 407 (about 4 layers)
+  s.n_particles = 100;
+  s.steps = 30000;
+  s.curve_points = 30;
+  s.force = force;
+  return s;
+}
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+TEST(DemSimulation, SmallLoadDilatesMonotonically) {
+  const RunResult r = run_oedometer(reduced(0.01), RunOptions{});
+  ASSERT_TRUE(r.complete) << r.stop_message;
+  ASSERT_EQ(r.curve.size(), 31u);
+  EXPECT_EQ(r.curve.front().x, 0.0);
+  EXPECT_EQ(r.curve.front().dh_h0, 0.0);
+  EXPECT_GT(r.h0, 0.0);
+  for (std::size_t i = 1; i < r.curve.size(); ++i) {
+    EXPECT_GT(r.curve[i].x, r.curve[i - 1].x);
+    EXPECT_GT(r.curve[i].dh_h0, r.curve[i - 1].dh_h0) << "x = " << r.curve[i].x;  // strictly rising
+  }
+  // Virtually free swelling at constant packing fraction: h ~ particle area ~ (1 + x)^(2/3).
+  const double x = r.curve.back().x, guide = std::pow(1 + x, 2.0 / 3.0) - 1;
+  EXPECT_NEAR(r.final_dh_h0 / guide, 1.0, 0.25) << r.final_dh_h0 << " vs " << guide;
+  EXPECT_EQ(r.peak_x, x);
+}
+
+TEST(DemSimulation, LargeLoadDilatesThenCompacts) {
+  const RunResult r = run_oedometer(reduced(5.0), RunOptions{});
+  ASSERT_TRUE(r.complete) << r.stop_message;
+  EXPECT_GT(r.peak_dh_h0, 0.005);                      // dilation first
+  EXPECT_GT(r.peak_x, 0.02);
+  EXPECT_LT(r.peak_x, 0.3);                            // peak well inside the run
+  EXPECT_LT(r.final_dh_h0, r.peak_dh_h0 - 0.03);       // then compaction
+  EXPECT_LT(r.final_dh_h0, 0.0);                       // below h0 at the end (paper Fig. 2, 5 N)
+  // Rise to the peak, fall after it (allowing no reversal larger than 1e-3 on the way).
+  for (const auto& p : r.curve) {
+    if (p.x < r.peak_x) {
+      EXPECT_LE(p.dh_h0, r.peak_dh_h0);
+    }
+  }
+  double lowest = r.peak_dh_h0;
+  for (const auto& p : r.curve)
+    if (p.x > r.peak_x) {
+      EXPECT_LT(p.dh_h0, lowest + 1e-3) << "x = " << p.x;
+      lowest = std::min(lowest, p.dh_h0);
+    }
+  // Overlaps grow as the particles soften (about 19x in the contact stiffness's 2/3 power) but stay under the guard.
+  EXPECT_GT(r.curve.back().max_overlap_ratio, 5 * r.curve.front().max_overlap_ratio);
+  EXPECT_LT(r.curve.back().max_overlap_ratio, 0.9);
+}
+
+TEST(DemSimulation, SameSeedSameBits) {
+  Scene s = reduced(0.5);
+  s.n_particles = 40;
+  s.steps = 5000;
+  const std::string a = curve_csv(run_oedometer(s, RunOptions{}));
+  const std::string b = curve_csv(run_oedometer(s, RunOptions{}));
+  EXPECT_EQ(a, b);
+  s.seed = 2;
+  EXPECT_NE(curve_csv(run_oedometer(s, RunOptions{})), a);
+}
+
+TEST(DemSimulation, ImpossibleLoadStopsWithTheOverlapGuard) {
+  Scene s = reduced(200.0);
+  s.n_particles = 40;
+  s.steps = 5000;
+  const RunResult r = run_oedometer(s, RunOptions{});
+  ASSERT_FALSE(r.complete);
+  EXPECT_TRUE(contains(r.stop_message, "step ")) << r.stop_message;
+  EXPECT_TRUE(contains(r.stop_message, "particle ")) << r.stop_message;
+  EXPECT_TRUE(contains(r.stop_message, "load too high for the softened stiffness")) << r.stop_message;
+  for (const auto& p : r.curve) EXPECT_TRUE(std::isfinite(p.dh_h0));
+}
+
+TEST(DemSimulation, SofteningTooFarStopsDuringSwelling) {
+  Scene s = reduced(5.0);
+  s.n_particles = 40;
+  s.steps = 5000;
+  s.beta_k = 1e-4;  // the stiffness falls 10^4 times: overlaps would exceed the radius
+  const RunResult r = run_oedometer(s, RunOptions{});
+  ASSERT_FALSE(r.complete);
+  EXPECT_TRUE(contains(r.stop_message, "swelling phase")) << r.stop_message;
+  EXPECT_TRUE(contains(r.stop_message, "load too high for the softened stiffness")) << r.stop_message;
+  ASSERT_GE(r.curve.size(), 2u);  // the curve up to the stop is kept
+  EXPECT_GT(r.h0, 0.0);
+}
+
+TEST(DemSimulation, TooLargeTimeStepIsNamedAsTheCause) {
+  Scene s = reduced(0.5);
+  s.n_particles = 40;
+  s.dt_safety = 5.0;
+  const RunResult r = run_oedometer(s, RunOptions{});
+  ASSERT_FALSE(r.complete);
+  EXPECT_TRUE(contains(r.stop_message, "time step too large")) << r.stop_message;
+  EXPECT_TRUE(contains(r.stop_message, "particle ")) << r.stop_message;
+}
+
+TEST(DemSimulation, RefusesANonPositiveForce) {
+  for (double f : {0.0, -1.0}) {
+    try {
+      run_oedometer(reduced(f), RunOptions{});
+      FAIL() << f;
+    } catch (const swelldem::InputError& e) {
+      EXPECT_TRUE(contains(e.what(), "F > 0")) << e.what();
+      EXPECT_TRUE(contains(e.what(), "0.01 N")) << e.what();
+    }
+  }
+}
+
+TEST(DemSimulation, CsvAndSummaryCarryTheDocumentedFields) {
+  Scene s = reduced(0.5);
+  s.n_particles = 30;
+  s.steps = 3000;
+  s.curve_points = 5;
+  const RunResult r = run_oedometer(s, RunOptions{});
+  const std::string csv = curve_csv(r);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "step,t,x,h,dh_h0,kinetic_energy,unbalanced_force,max_overlap_ratio,coordination");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7);  // header + x = 0 + 5 points
+  const auto j = summary_json(s, r);
+  for (const char* key : {"h0", "peak_dh_h0", "peak_x", "final_dh_h0", "steps", "wall_s", "particle_steps_per_s",
+                          "complete", "scene"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["steps"].get<long>(), r.steps);
+  EXPECT_EQ(r.swelling_steps, 3000);
+  EXPECT_EQ(r.steps, r.deposition_steps + r.loading_steps + r.swelling_steps);
+}
+
+TEST(DemSimulation, QuasiStaticDriverRuns) {
+  Scene s = reduced(0.5);
+  s.n_particles = 40;
+  s.driver = "quasi_static";
+  s.curve_points = 10;
+  s.qs_tolerance = 1e-3;
+  const RunResult r = run_oedometer(s, RunOptions{});
+  ASSERT_TRUE(r.complete) << r.stop_message;
+  ASSERT_EQ(r.curve.size(), 11u);
+  EXPECT_EQ(r.unconverged_increments, 0);
+  for (std::size_t i = 1; i < r.curve.size(); ++i) EXPECT_LT(r.curve[i].unbalanced_force, 1e-3);  // each increment relaxed
+  EXPECT_NEAR(r.curve.back().x, 0.99 * 0.5, 1e-12);
+}
+
+}  // namespace
