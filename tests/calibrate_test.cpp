@@ -1,0 +1,113 @@
+// End-to-end test of include/swelldem/calibrate.hpp on a tiny scene: every
+// promised file is written, the report refers only to files that exist, and
+// a failure half-way leaves no output folder behind.
+#include "swelldem/calibrate.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "support/cli.hpp"
+#include "swelldem/dem/scene.hpp"
+#include "swelldem/io/output.hpp"
+
+namespace fs = std::filesystem;
+
+namespace swelldem {
+namespace {
+
+CalibrateOptions tiny_options(const fs::path& dir) {
+  dem::Scene s;
+  s.n_particles = 24;
+  s.width = 4e-3;
+  s.steps = 20000;
+  s.curve_points = 40;
+  s.force = 0.2;
+  io::write_file_atomic(dir / "tiny.toml", dem::to_toml(s));
+  std::ofstream m(dir / "measured.csv");
+  m << "time_h,dh_h0_percent\n";
+  for (int i = 1; i <= 20; ++i) m << 0.5 * i << "," << 2.0 * std::sin(0.15 * i) << "\n";
+  m.close();
+  CalibrateOptions o = default_calibrate_options();  // the shipped compression tests
+  o.scene = (dir / "tiny.toml").string();
+  o.measured = (dir / "measured.csv").string();
+  o.out = (dir / "out").string();
+  return o;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+bool has_partial_sibling(const fs::path& dir) {
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().find(".partial") != std::string::npos) return true;
+  return false;
+}
+
+TEST(Calibrate, WritesEveryFileAndTheReportRefersOnlyToThem) {
+  const auto dir = test::scratch_dir("calibrate_ok");
+  CalibrateOptions o = tiny_options(dir);
+  o.ensemble = 2;
+  o.threads = 2;
+  const auto summary = calibrate(o);
+  const fs::path out = o.out;
+  for (const char* f : {"fit.json", "fit.png", "curve.csv", "residuals.csv", "compare.png", "report.md", "band.csv",
+                        "summary.json", "calibrate.json", "scene.toml"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const std::string md = slurp(out / "report.md");
+  // Every file name the report mentions, in `code` or in ![](image) links.
+  const std::regex ref(R"((?:`|\]\()([A-Za-z0-9_.\-]+\.(?:png|csv|json|toml|md))(?:`|\)))");
+  std::set<std::string> mentioned;
+  for (auto it = std::sregex_iterator(md.begin(), md.end(), ref); it != std::sregex_iterator(); ++it)
+    mentioned.insert((*it)[1]);
+  EXPECT_GE(mentioned.size(), 8u);
+  for (const auto& f : mentioned) EXPECT_TRUE(fs::exists(out / f)) << "report.md refers to missing " << f;
+  EXPECT_NE(md.find("sha256"), std::string::npos);
+  EXPECT_NE(md.find("95 %"), std::string::npos);
+  EXPECT_EQ(summary["ensemble"]["members"], 2);
+  EXPECT_TRUE(summary["compare"]["tau_fitted"].get<bool>());
+  EXPECT_FALSE(has_partial_sibling(dir));
+}
+
+TEST(Calibrate, AFailureHalfWayLeavesNoOutputFolder) {
+  const auto dir = test::scratch_dir("calibrate_fail");
+  CalibrateOptions o = tiny_options(dir);
+  o.force = 1e4;  // far beyond what the softened particles can carry: the DEM guards stop the run
+  EXPECT_ANY_THROW(calibrate(o));
+  EXPECT_FALSE(fs::exists(o.out));
+  EXPECT_FALSE(has_partial_sibling(dir));
+  // A bad measured file is refused before anything runs, again with no folder.
+  std::ofstream(dir / "measured.csv") << "time_h,dh_h0_percent\n1,2\n2,oops\n";
+  o.force.reset();
+  try {
+    calibrate(o);
+    ADD_FAILURE() << "accepted a bad measured file";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("measured.csv:3:2"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(o.out));
+}
+
+TEST(Calibrate, StressIsConvertedWithLayerThickness) {
+  dem::Scene s;
+  // F = p W d_mean: 10 kPa * 16 mm * 712.5 um = 0.114 N
+  EXPECT_NEAR(force_from_stress(s, 10e3), 10e3 * 16e-3 * 712.5e-6, 1e-15);
+}
+
+TEST(CliCalibrate, HelpListsTheMainOptions) {
+  const auto r = test::run_cli("calibrate --help");
+  EXPECT_EQ(r.status, 0);
+  for (const char* opt : {"--compression", "--measured", "--config", "--force", "--stress-kpa", "--ensemble", "--out"})
+    EXPECT_NE(r.out.find(opt), std::string::npos) << opt;
+}
+
+}  // namespace
+}  // namespace swelldem

@@ -1,0 +1,76 @@
+// Tests for include/swelldem/sweep.hpp: force axis, curve regimes, the 1D
+// equivalent load, and thread-count independence of a sweep.
+#include "swelldem/sweep.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "swelldem/error.hpp"
+
+namespace swelldem {
+namespace {
+
+TEST(LogSpacedForces, PaperDefaults) {
+  const auto f = log_spaced_forces(0.01, 5.0, 10);
+  ASSERT_EQ(f.size(), 10u);
+  EXPECT_DOUBLE_EQ(f.front(), 0.01);
+  EXPECT_NEAR(f.back(), 5.0, 1e-14);
+  for (std::size_t i = 1; i < f.size(); ++i) EXPECT_NEAR(f[i] / f[i - 1], std::pow(500.0, 1.0 / 9.0), 1e-12);
+  EXPECT_THROW(log_spaced_forces(0.0, 5.0, 10), InputError);
+  EXPECT_THROW(log_spaced_forces(1.0, 0.5, 10), InputError);
+}
+
+TEST(ClassifyCurve, ThreeRegimesWithNoiseTolerance) {
+  EXPECT_EQ(classify_curve({0.0, 0.01, 0.02, 0.03}, 2e-3), Regime::dilation);
+  // A dip within the tolerance at the end is still dilation.
+  EXPECT_EQ(classify_curve({0.0, 0.01, 0.03, 0.0295}, 2e-3), Regime::dilation);
+  EXPECT_EQ(classify_curve({0.0, 0.02, 0.01, -0.05}, 2e-3), Regime::dilation_compaction);
+  EXPECT_EQ(classify_curve({0.0, 0.001, -0.02, -0.05}, 2e-3), Regime::compaction);
+}
+
+TEST(EquivalentLoad, HertzOverlapOfOneColumnShare) {
+  dem::Scene s;  // defaults: k0 4.29e8, width 16 mm, d 625..800 um
+  const double F = 2.0;
+  const double d = 0.5 * (s.d_min + s.d_max);
+  const double p_over_K0 = equivalent_p_over_K0(s, F);
+  // Back through Hertz: (4/3) k0 sqrt(R*) delta^(3/2) must give the column force F d / W.
+  const double delta = p_over_K0 * d;
+  EXPECT_NEAR(4.0 / 3.0 * s.k0 * std::sqrt(0.25 * d) * std::pow(delta, 1.5), F * d / s.width, 1e-12 * F);
+  s.contact_law = "linear";
+  EXPECT_NEAR(equivalent_p_over_K0(s, F) * d * s.k0, F * d / s.width, 1e-12 * F);
+}
+
+dem::Scene tiny_scene() {
+  dem::Scene s;
+  s.n_particles = 24;
+  s.width = 4e-3;
+  s.steps = 20000;
+  s.curve_points = 40;
+  return s;
+}
+
+TEST(RunSweep, SameCurvesWithOneAndTwoThreads) {
+  SweepOptions o;
+  o.forces = {0.01, 0.3, 2.0};
+  o.threads = 1;
+  const auto one = run_sweep(tiny_scene(), o);
+  o.threads = 2;
+  const auto two = run_sweep(tiny_scene(), o);
+  ASSERT_EQ(one.size(), two.size());
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    ASSERT_TRUE(one[i].result.complete) << one[i].result.stop_message;
+    EXPECT_EQ(dem::curve_csv(one[i].result), dem::curve_csv(two[i].result)) << "force " << o.forces[i];
+    EXPECT_EQ(one[i].dem_regime, two[i].dem_regime);
+    EXPECT_EQ(one[i].force, o.forces[i]);
+  }
+  const auto csv = sweep_csv(one);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "force_N,peak_dh_h0,peak_x,final_dh_h0,regime,model1d_regime,p_over_K0,h0_m,complete");
+  const auto j = sweep_json(one);
+  ASSERT_EQ(j["runs"].size(), 3u);
+  for (const char* k : {"force", "peak_dh_h0", "peak_x", "final_dh_h0", "regime"}) EXPECT_TRUE(j["runs"][0].contains(k)) << k;
+}
+
+}  // namespace
+}  // namespace swelldem
