@@ -218,7 +218,7 @@ CompressionData compute(std::vector<CompressionTest> tests, const CompressionOpt
     std::size_t n = 0;
     for (std::size_t j = 0; j < t.displacement.size(); ++j) {
       const double d = t.displacement[j];
-      if (!(d > 0.0) || d > options.window) continue;
+      if (!in_window(d, options.window)) continue;
       const double f = t.force[j];
       sdd += d * d;
       sfd += f * d;

@@ -221,7 +221,7 @@ std::string residuals_csv(const CompressionData& d, const FitResult& r) {
     const double K = (o.fitted + o.effect) * t.diameter;  // N/m: eq. 2 · 2r (+ random effect)
     for (std::size_t j = 0; j < t.displacement.size(); ++j) {
       const double dd = t.displacement[j];
-      const bool in = dd > 0 && dd <= d.window;
+      const bool in = in_window(dd, d.window);
       const double line = t.apparent_stiffness * dd, model = K * dd;
       s += fmt::format("{},{:.10g},{:.10g},{:.10g},{},{:.8g},{:.8g},{:.8g}\n", t.id, t.x / d.units.water_to_si,
                        dd / d.units.displacement_to_si, t.force[j] / d.units.force_to_si, in ? 1 : 0,

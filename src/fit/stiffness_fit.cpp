@@ -578,7 +578,7 @@ FitResult fit_stiffness(const CompressionData& data, const FitOptions& options) 
     for (const auto& t : data.tests) {
       per_test.push_back(std::sqrt(t.residual_ss / (static_cast<double>(t.n_window) - 1.0)));
       for (std::size_t j = 0; j < t.force.size(); ++j)
-        if (t.displacement[j] > 0 && t.displacement[j] <= data.window) {
+        if (in_window(t.displacement[j], data.window)) {
           f_rms += t.force[j] * t.force[j];
           ++nf;
         }
@@ -611,7 +611,7 @@ FitResult fit_stiffness(const CompressionData& data, const FitOptions& options) 
       z[i] = (t.stiffness / k_scale - eq2(p[0], p[1], p[2], t.x)) / tg;
       for (std::size_t j = 0; j < t.force.size(); ++j) {
         const double d = t.displacement[j];
-        if (!(d > 0) || d > data.window) continue;
+        if (!in_window(d, data.window)) continue;
         gproblem->AddResidualBlock(new ceres::AutoDiffCostFunction<PointResidual, 1, 1, 1, 1, 1>(
                                        new PointResidual{t.x, k_scale * t.diameter * d, t.force[j], inv_sigma, tg}),
                                    loss.get(), &p[0], &p[1], &p[2], &z[i]);
@@ -651,10 +651,17 @@ FitResult fit_stiffness(const CompressionData& data, const FitOptions& options) 
         const double v = i == 0 ? p[0] * k_scale : p[static_cast<std::size_t>(i)];
         what += fmt::format("{} = {:.6g}", kParameterNames[static_cast<std::size_t>(i)], v);
       }
+      // How much the fitted curve falls over the water contents given.
+      const double drop = 1.0 - eq2(p[0], p[1], p[2], data.groups.back().x) / eq2(p[0], p[1], p[2], data.groups.front().x);
       std::string why;
-      if (s.free[1] && p[1] >= 1.0 - 1e-9)
+      if (drop < 0.05)
+        why = fmt::format("the data show almost no softening (the fitted k falls by {:.2g} % between x = {:.3g} and "
+                          "{:.3g}), so beta_k and gamma_k are not determined: fit a constant k0 with --fix beta_k=1 "
+                          "--fix gamma_k=0, or add tests at higher water content",
+                          100.0 * drop, data.groups.front().x, data.groups.back().x);
+      else if (s.free[1] && p[1] >= 1.0 - 1e-9)
         why = "beta_k = 1 means no softening, so gamma_k has no effect: the data show no significant decrease of k; "
-              "fix beta_k=1 and gamma_k=0, or fix beta_k below 1";
+              "fit a constant k0 with --fix beta_k=1 --fix gamma_k=0, or fix beta_k below 1";
       else if (s.free[2] && p[2] <= 1e-9)
         why = "gamma_k = 0 means no softening, so beta_k has no effect: fix gamma_k or beta_k";
       else if (s.free[1] && p[1] <= 1e-9)
@@ -834,7 +841,7 @@ FitResult fit_stiffness(const CompressionData& data, const FitOptions& options) 
       const double K = (o.fitted + o.effect) * t.diameter;
       for (std::size_t j = 0; j < t.force.size(); ++j) {
         const double d = t.displacement[j];
-        if (!(d > 0) || d > data.window) continue;
+        if (!in_window(d, data.window)) continue;
         ssp += (t.force[j] - K * d) * (t.force[j] - K * d);
       }
     }

@@ -2,36 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include <fmt/format.h>
 
 #include "swelldem/error.hpp"
 #include "swelldem/material.hpp"
+#include "swelldem/random.hpp"
 
 namespace swelldem::fit {
-
-SyntheticRng::SyntheticRng(std::uint64_t seed) : engine_(seed) {}
-
-double SyntheticRng::uniform() {
-  // 53 random bits → a double in [0, 1), exactly as many as the mantissa holds.
-  return static_cast<double>(engine_() >> 11) * 0x1.0p-53;
-}
-
-double SyntheticRng::normal() {
-  if (has_spare_) {
-    has_spare_ = false;
-    return spare_;
-  }
-  // Box–Muller; 1 − u lies in (0, 1], so the logarithm is finite.
-  const double u1 = 1.0 - uniform();
-  const double u2 = uniform();
-  const double rad = std::sqrt(-2.0 * std::log(u1));
-  const double phi = 2.0 * std::numbers::pi * u2;
-  spare_ = rad * std::sin(phi);
-  has_spare_ = true;
-  return rad * std::cos(phi);
-}
 
 namespace {
 
@@ -56,7 +34,7 @@ std::string test_id(double x, int n) { return fmt::format("w{:g}_{:02d}", std::r
 
 // Indices (group-major) of the brittle tests: drawn without replacement among
 // the tests of the two driest groups, the first draws of the stream.
-std::vector<int> broken_indices(const SyntheticOptions& o, SyntheticRng& rng) {
+std::vector<int> broken_indices(const SyntheticOptions& o, Rng& rng) {
   const int pool = o.tests_per_group * std::min<int>(2, static_cast<int>(o.x.size()));
   std::vector<int> sorted_groups(o.x.size());
   for (std::size_t g = 0; g < o.x.size(); ++g) sorted_groups[g] = static_cast<int>(g);
@@ -78,7 +56,7 @@ std::vector<int> broken_indices(const SyntheticOptions& o, SyntheticRng& rng) {
 
 std::vector<CompressionTest> synthesize_compression(const SyntheticOptions& o) {
   check(o);
-  SyntheticRng rng(o.seed);
+  Rng rng(o.seed);
   const std::vector<int> broken = broken_indices(o, rng);
   const SofteningLaw law(o.k0, o.beta_k, o.gamma_k);
   const double x_lo = *std::min_element(o.x.begin(), o.x.end());
@@ -128,7 +106,7 @@ std::vector<CompressionTest> synthesize_compression(const SyntheticOptions& o) {
 
 std::vector<std::string> synthetic_broken_ids(const SyntheticOptions& o) {
   check(o);
-  SyntheticRng rng(o.seed);
+  Rng rng(o.seed);
   std::vector<int> broken = broken_indices(o, rng);
   std::sort(broken.begin(), broken.end());
   std::vector<std::string> ids;

@@ -85,6 +85,12 @@ struct CompressionData {
   std::size_t n_points_window() const;
 };
 
+// True for a point that enters the stiffness: 0 < δ ≤ window. The edge is
+// taken to 1e-9 relative, so 25 µm written as 0.025 mm is in the window too.
+inline bool in_window(double displacement, double window) {
+  return displacement > 0.0 && displacement <= window * (1.0 + 1e-9);
+}
+
 // Reads a compression-test CSV. Columns: test_id; w_percent or x; displacement_um,
 // displacement_mm or displacement_m; force_N or force_mN; optional diameter_um,
 // diameter_mm or diameter_m (empty cells allowed when all cells of a test are

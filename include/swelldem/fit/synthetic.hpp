@@ -10,10 +10,9 @@
 // the window the force drops to a fraction of its value and the slope after
 // the break is reduced by the same fraction.
 //
-// Reproducible everywhere: the only random source is std::mt19937_64 (its
-// output sequence is fixed by the standard); uniform and normal variates are
-// derived from it here (53-bit uniforms, Box–Muller), not by std
-// distributions, whose algorithms differ between standard libraries.
+// Reproducible everywhere: the only random source is swelldem::Rng
+// (random.hpp: std::mt19937_64 with 53-bit uniforms and Box–Muller normals,
+// not the std distributions, whose algorithms differ between libraries).
 //
 // Usage:
 //   swelldem::fit::SyntheticOptions o;             // the shipped data set's defaults
@@ -23,7 +22,6 @@
 #pragma once
 
 #include <cstdint>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -63,18 +61,5 @@ enum class CsvUnits { um_N_percent, mm_mN_fraction };
 // Long-format CSV (header + one row per point): test_id, w_percent|x,
 // diameter_um|diameter_mm, displacement_um|displacement_mm, force_N|force_mN.
 std::string compression_csv(const std::vector<CompressionTest>& tests, CsvUnits units);
-
-// The deterministic random source used above, exposed for tests that need
-// replicate noise: 53-bit uniforms in [0, 1) and standard normals.
-class SyntheticRng {
- public:
-  explicit SyntheticRng(std::uint64_t seed);
-  double uniform();   // [0, 1)
-  double normal();    // N(0, 1), Box–Muller
- private:
-  std::mt19937_64 engine_;
-  double spare_ = 0.0;
-  bool has_spare_ = false;
-};
 
 }  // namespace swelldem::fit

@@ -1,0 +1,159 @@
+// Tests of the `swelldem fit` and `swelldem synth-compression` commands, run as a user would.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "swelldem/report/plot.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+  int status = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path tmp(const std::string& name) {
+  const fs::path d = fs::path(SWELLDEM_TEST_TMP) / "cmd_fit";
+  fs::create_directories(d);
+  return d / name;
+}
+
+CliRun run(const std::string& args) {
+  const fs::path err = tmp("stderr.txt");
+  const std::string cmd = std::string(SWELLDEM_CLI) + " " + args + " 2>" + err.string();
+  CliRun r;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  char buf[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
+  const int st = ::pclose(pipe);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  r.err = slurp(err);
+  return r;
+}
+
+const std::string kData = std::string(SWELLDEM_SOURCE_DIR) + "/data/compression/synthetic_couscous.csv";
+
+TEST(CmdFit, JsonHasTheDocumentedKeys) {
+  const CliRun r = run("fit " + kData + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");  // Ceres/glog print nothing on a normal run
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* name : {"k0", "beta_k", "gamma_k"}) {
+    const auto& p = j.at("parameters").at(name);
+    EXPECT_TRUE(p.at("value").is_number()) << name;
+    EXPECT_TRUE(p.contains("se")) << name;
+    EXPECT_EQ(p.at("ci95").size(), 2u) << name;
+    EXPECT_TRUE(p.at("fixed").is_boolean()) << name;
+  }
+  EXPECT_TRUE(j.at("parameters").at("beta_k").at("fixed").get<bool>());  // default: Table 1's 0.01
+  EXPECT_DOUBLE_EQ(j.at("parameters").at("beta_k").at("value").get<double>(), 0.01);
+  EXPECT_FALSE(j.at("parameters").at("gamma_k").at("fixed").get<bool>());
+  for (const char* key : {"rmse", "r2", "n_tests", "n_groups", "flagged_tests", "converged"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j.at("n_tests").get<int>(), 50);
+  EXPECT_EQ(j.at("n_groups").get<int>(), 5);
+  EXPECT_TRUE(j.at("converged").get<bool>());
+  EXPECT_TRUE(j.at("flagged_tests").is_array());
+  const double lo = j["parameters"]["gamma_k"]["ci95"][0], hi = j["parameters"]["gamma_k"]["ci95"][1];
+  EXPECT_LT(lo, j["parameters"]["gamma_k"]["value"].get<double>());
+  EXPECT_GT(hi, j["parameters"]["gamma_k"]["value"].get<double>());
+}
+
+TEST(CmdFit, TableNamesTheParameters) {
+  const CliRun r = run("fit " + kData + " --mode global --loss huber");
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* s : {"k0", "beta_k", "fixed", "gamma_k", "95 % interval", "flagged tests", "converged"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
+}
+
+TEST(CmdFit, OutWritesFitJsonResidualsAndPlot) {
+  const fs::path out = tmp("out_ok");
+  fs::remove_all(out);
+  const bool plot = swelldem::report::gnuplot_available();
+  const CliRun r = run("fit " + kData + " --json --out " + out.string() + (plot ? "" : " --no-plot"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(out / "fit.json"));
+  EXPECT_EQ(j.at("groups").size(), 5u);
+  EXPECT_EQ(j.at("tests").size(), 50u);
+  EXPECT_EQ(j.at("input").at("sha256").get<std::string>().size(), 64u);
+  EXPECT_TRUE(j.contains("solver"));
+  const std::string csv = slurp(out / "residuals.csv");
+  EXPECT_EQ(csv.rfind("test_id,w_percent,displacement_um,force_N,in_window,", 0), 0u) << csv.substr(0, 100);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1551);  // header + every point
+  if (plot) {
+    EXPECT_GT(fs::file_size(out / "fit.png"), 1000u);
+  }
+  // nothing else left behind (staging folders, scripts)
+  for (const auto& e : fs::directory_iterator(out.parent_path()))
+    EXPECT_EQ(e.path().filename().string().find(".out_ok.partial"), std::string::npos) << e.path();
+}
+
+TEST(CmdFit, BadFileFailsWithLineAndColumnAndWritesNothing) {
+  const fs::path bad = tmp("bad.csv");
+  {
+    std::ofstream f(bad);
+    f << "test_id,w_percent,diameter_um,displacement_um,force_N\n"
+         "a,5,700,10,1\n"
+         "a,5,700,20,oops\n";
+  }
+  const fs::path out = tmp("out_bad");
+  fs::remove_all(out);
+  const CliRun r = run("fit " + bad.string() + " --out " + out.string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find(bad.string() + ":3:5"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("force_N"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(CmdFit, UnidentifiableFitFailsWithAdviceAndWritesNothing) {
+  const fs::path out = tmp("out_unid");
+  fs::remove_all(out);
+  const CliRun r = run("fit " + kData + " --free beta_k --out " + out.string());
+  EXPECT_EQ(r.status, 3);  // NumericalError
+  EXPECT_NE(r.err.find("--fix beta_k=0.01"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  // a rank-deficient problem (gamma_k has no effect once beta_k = 1) is explained, and glog stays silent
+  const CliRun d = run("fit " + kData + " --fix beta_k=1");
+  EXPECT_EQ(d.status, 3);
+  EXPECT_NE(d.err.find("gamma_k"), std::string::npos) << d.err;
+  EXPECT_EQ(d.err.find("WARNING"), std::string::npos) << d.err;
+  EXPECT_EQ(std::count(d.err.begin(), d.err.end(), '\n'), 1) << d.err;
+}
+
+TEST(CmdSynthCompression, RegeneratesTheShippedData) {
+  const fs::path f = tmp("synth.csv");
+  const CliRun r = run("synth-compression --out " + f.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(slurp(f), slurp(kData));
+  const fs::path g = tmp("synth_mm.csv");
+  ASSERT_EQ(run("synth-compression --units mm-mN-fraction --out " + g.string()).status, 0);
+  // the same data in other units give the same fit
+  const CliRun a = run("fit " + kData + " --json"), b = run("fit " + g.string() + " --json");
+  const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  for (const char* name : {"k0", "gamma_k"}) {
+    const double va = ja["parameters"][name]["value"], vb = jb["parameters"][name]["value"];
+    EXPECT_NEAR(va, vb, 1e-9 * std::abs(va)) << name;
+  }
+}
+
+}  // namespace

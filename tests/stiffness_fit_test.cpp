@@ -1,0 +1,363 @@
+// Tests of fit/stiffness_fit.hpp: the Ceres fit of eq. 2, its uncertainties and refusals.
+#include "swelldem/fit/stiffness_fit.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "swelldem/error.hpp"
+#include "swelldem/fit/synthetic.hpp"
+
+namespace {
+
+using namespace swelldem::fit;
+using swelldem::InputError;
+using swelldem::NumericalError;
+
+constexpr double kTrue[3] = {4.29e8, 0.01, 12.0};
+
+SyntheticOptions noise_free() {
+  SyntheticOptions s;
+  s.cv_dry = s.cv_wet = 0.0;
+  s.noise = 0.0;
+  s.breaks = 0;
+  s.quantize = false;
+  return s;
+}
+
+FitOptions all_free(FitMode mode) {
+  FitOptions o;
+  o.mode = mode;
+  o.fixed = {std::nullopt, std::nullopt, std::nullopt};
+  return o;
+}
+
+std::string what(const FitOptions& o) {
+  return to_string(o.mode) + "/" + to_string(o.weights) + "/" + to_string(o.loss);
+}
+
+// ---- noise-free data: every mode recovers the truth ----------------------
+
+TEST(StiffnessFit, NoiseFreeDataEveryModeRecoversTheTruth) {
+  const auto data = make_compression_data(synthesize_compression(noise_free()), {});
+  for (FitMode mode : {FitMode::two_stage, FitMode::global})
+    for (Weights w : {Weights::standard_error, Weights::uniform})
+      for (Loss loss : {Loss::none, Loss::huber, Loss::cauchy}) {
+        if (mode == FitMode::global && w == Weights::uniform) continue;  // weights are a two-stage option
+        for (int fixed_beta = 0; fixed_beta < 2; ++fixed_beta) {
+          FitOptions o = all_free(mode);
+          o.weights = w;
+          o.loss = loss;
+          if (fixed_beta) o.fixed[1] = kTrue[1];
+          const FitResult r = fit_stiffness(data, o);
+          ASSERT_TRUE(r.solver.converged) << what(o);
+          for (int i = 0; i < 3; ++i)
+            EXPECT_NEAR(r.parameters[i].value, kTrue[i], 1e-6 * kTrue[i])
+                << kParameterNames[i] << " " << what(o) << " beta fixed " << fixed_beta;
+          EXPECT_TRUE(r.flagged_tests.empty());
+        }
+      }
+}
+
+TEST(StiffnessFit, NoiseFreeWithOtherParametersFixed) {
+  const auto data = make_compression_data(synthesize_compression(noise_free()), {});
+  for (int fix = 0; fix < 3; ++fix) {
+    FitOptions o = all_free(FitMode::two_stage);
+    o.fixed[static_cast<std::size_t>(fix)] = kTrue[fix];
+    const FitResult r = fit_stiffness(data, o);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.parameters[i].value, kTrue[i], 1e-6 * kTrue[i]) << fix;
+    // a fixed parameter has no uncertainty and no covariance
+    EXPECT_TRUE(r.parameters[static_cast<std::size_t>(fix)].fixed);
+    EXPECT_EQ(r.parameters[static_cast<std::size_t>(fix)].se, 0.0);
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_EQ(r.covariance(fix, j), 0.0);
+      EXPECT_EQ(r.covariance(j, fix), 0.0);
+    }
+  }
+}
+
+// ---- coverage of the reported 95 % intervals ------------------------------
+
+struct Coverage {
+  int n = 0;
+  int hit[3] = {0, 0, 0};
+};
+
+Coverage coverage(FitMode mode, bool beta_free, int replicates) {
+  Coverage c;
+  for (int rep = 0; rep < replicates; ++rep) {
+    SyntheticOptions s;
+    s.breaks = 0;
+    s.seed = 7000 + static_cast<std::uint64_t>(rep);
+    if (beta_free) s.x = {0.0, 0.1, 0.2, 0.3, 0.4, 0.5};  // water contents that identify beta_k
+    const auto data = make_compression_data(synthesize_compression(s), {});
+    FitOptions o;
+    o.mode = mode;
+    if (beta_free) o.fixed[1].reset();
+    const FitResult r = fit_stiffness(data, o);
+    ++c.n;
+    for (int i = 0; i < 3; ++i)
+      if (r.parameters[i].ci_low <= kTrue[i] && kTrue[i] <= r.parameters[i].ci_high) ++c.hit[i];
+  }
+  return c;
+}
+
+void expect_coverage(const Coverage& c, bool beta_free, const std::string& label) {
+  for (int i = 0; i < 3; ++i) {
+    if (i == 1 && !beta_free) continue;  // fixed at the truth: no interval
+    const double f = static_cast<double>(c.hit[i]) / c.n;
+    EXPECT_GE(f, 0.90) << label << " " << kParameterNames[i];
+    EXPECT_LE(f, 0.99) << label << " " << kParameterNames[i];
+  }
+}
+
+TEST(StiffnessFitCoverage, TwoStageShippedDesignBetaFixed) {
+  expect_coverage(coverage(FitMode::two_stage, false, 200), false, "two-stage");
+}
+TEST(StiffnessFitCoverage, GlobalShippedDesignBetaFixed) {
+  expect_coverage(coverage(FitMode::global, false, 200), false, "global");
+}
+TEST(StiffnessFitCoverage, TwoStageAllThreeFree) {
+  expect_coverage(coverage(FitMode::two_stage, true, 200), true, "two-stage all free");
+}
+TEST(StiffnessFitCoverage, GlobalAllThreeFree) {
+  expect_coverage(coverage(FitMode::global, true, 200), true, "global all free");
+}
+
+// ---- robustness: 2 of 50 tests multiplied by 10 ---------------------------
+
+CompressionData with_two_outliers() {
+  SyntheticOptions s;
+  s.breaks = 0;
+  s.seed = 4242;
+  auto tests = synthesize_compression(s);
+  for (auto* t : {&tests[2], &tests[23]})  // w4.05_03 and w9.8_04
+    for (double& f : t->force) f *= 10.0;
+  return make_compression_data(tests, {});
+}
+
+bool within_2se(const FitResult& r, int i) {
+  return std::abs(r.parameters[static_cast<std::size_t>(i)].value - kTrue[i]) <=
+         2.0 * r.parameters[static_cast<std::size_t>(i)].se;
+}
+
+TEST(StiffnessFitRobust, RobustLossRecoversTheTruthAndFlagsTheOutliers) {
+  const auto data = with_two_outliers();
+  ASSERT_EQ(data.tests.size(), 50u);
+  for (FitMode mode : {FitMode::two_stage, FitMode::global}) {
+    for (Loss loss : {Loss::huber, Loss::cauchy}) {
+      FitOptions o;
+      o.mode = mode;
+      o.loss = loss;
+      const FitResult r = fit_stiffness(data, o);
+      EXPECT_TRUE(within_2se(r, 0)) << what(o) << " k0 = " << r.k0() << " ± " << r.parameters[0].se;
+      EXPECT_TRUE(within_2se(r, 2)) << what(o) << " gamma_k = " << r.gamma_k() << " ± " << r.parameters[2].se;
+      // both outliers are flagged (a lognormal tail test may be flagged as well)
+      for (const char* id : {"w4.05_03", "w9.8_04"})
+        EXPECT_NE(std::find(r.flagged_tests.begin(), r.flagged_tests.end(), id), r.flagged_tests.end())
+            << what(o) << " " << id;
+      EXPECT_LE(r.flagged_tests.size(), 4u) << what(o);
+      EXPECT_LT(r.tests[2].weight, 0.2) << what(o);
+      EXPECT_LT(r.tests[23].weight, 0.2) << what(o);
+    }
+    // the plain fit is pulled away: k0 or gamma_k lies outside 2 SE of the truth
+    FitOptions plain;
+    plain.mode = mode;
+    const FitResult r = fit_stiffness(data, plain);
+    EXPECT_FALSE(within_2se(r, 0) && within_2se(r, 2))
+        << to_string(mode) << " plain: k0 = " << r.k0() << " ± " << r.parameters[0].se << ", gamma_k = "
+        << r.gamma_k() << " ± " << r.parameters[2].se;
+  }
+}
+
+TEST(StiffnessFitRobust, CleanDataRobustAndPlainAgreeWithinTheirErrors) {
+  SyntheticOptions s;
+  s.breaks = 0;
+  s.seed = 4242;
+  const auto data = make_compression_data(synthesize_compression(s), {});
+  FitOptions plain, huber;
+  huber.loss = Loss::huber;
+  const auto a = fit_stiffness(data, plain), b = fit_stiffness(data, huber);
+  EXPECT_NEAR(a.k0(), b.k0(), a.parameters[0].se);
+  EXPECT_NEAR(a.gamma_k(), b.gamma_k(), a.parameters[2].se);
+}
+
+// ---- units: µm/N/percent and mm/mN/fraction give the same fit -------------
+
+TEST(StiffnessFit, SameDataInOtherUnitsGiveTheSameFit) {
+  const auto tests = synthesize_compression(SyntheticOptions{});
+  const auto a = parse_compression_csv(compression_csv(tests, CsvUnits::um_N_percent), "a.csv", {});
+  const auto b = parse_compression_csv(compression_csv(tests, CsvUnits::mm_mN_fraction), "b.csv", {});
+  EXPECT_EQ(a.units.water, "w_percent");
+  EXPECT_EQ(b.units.water, "x");
+  EXPECT_EQ(b.units.force, "force_mN");
+  for (FitMode mode : {FitMode::two_stage, FitMode::global}) {
+    FitOptions o;
+    o.mode = mode;
+    const auto ra = fit_stiffness(a, o), rb = fit_stiffness(b, o);
+    // the same decimal numbers, converted by different powers of ten: equal to rounding
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(ra.parameters[i].value, rb.parameters[i].value, 1e-9 * std::abs(ra.parameters[i].value));
+      EXPECT_NEAR(ra.parameters[i].se, rb.parameters[i].se, 1e-7 * std::abs(ra.parameters[i].se) + 1e-300);
+    }
+    EXPECT_EQ(ra.flagged_tests, rb.flagged_tests);
+  }
+}
+
+// ---- refusals: under-determined, unidentifiable, bounds --------------------
+
+TEST(StiffnessFitRefuses, FewerWaterContentsThanFreeParametersNamesTheColumn) {
+  std::string s = "test_id,diameter_um,w_percent,displacement_um,force_N\n";
+  const char* ids[] = {"a", "b", "c", "d"};
+  const double w[] = {5, 5, 10, 10}, f[] = {1.0, 1.1, 0.5, 0.55};
+  for (int t = 0; t < 4; ++t)
+    for (int j = 1; j <= 5; ++j)
+      s += std::string(ids[t]) + ",700," + std::to_string(w[t]) + "," + std::to_string(j * 5.0) + "," +
+           std::to_string(f[t] * j) + "\n";
+  const auto data = parse_compression_csv(s, "two.csv", {});
+  try {
+    fit_stiffness(data, all_free(FitMode::two_stage));
+    FAIL();
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("two.csv:1:3"), std::string::npos) << m;
+    EXPECT_NE(m.find("w_percent"), std::string::npos) << m;
+    EXPECT_NE(m.find("2 distinct water contents but 3 free parameters"), std::string::npos) << m;
+  }
+  // with beta_k fixed (the default) two water contents determine k0 and gamma_k
+  const FitResult r = fit_stiffness(data, FitOptions{});
+  EXPECT_TRUE(r.solver.converged);
+  EXPECT_FALSE(r.covariance_scaled);  // G = p: no scale to estimate
+}
+
+TEST(StiffnessFitRefuses, BetaAndGammaNotIdentifiedFromTheShippedRange) {
+  // the shipped design stops at x = 0.181: with all three free the intervals leave the admissible range
+  const auto data = make_compression_data(synthesize_compression(SyntheticOptions{}), {});
+  try {
+    fit_stiffness(data, all_free(FitMode::two_stage));
+    FAIL() << "all three parameters were reported as identified";
+  } catch (const NumericalError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("beta_k"), std::string::npos) << m;
+    EXPECT_NE(m.find("gamma_k"), std::string::npos) << m;
+    EXPECT_NE(m.find("cannot"), std::string::npos) << m;
+    EXPECT_NE(m.find("--fix beta_k=0.01"), std::string::npos) << m;
+    EXPECT_NE(m.find("0.181"), std::string::npos) << m;
+  }
+}
+
+TEST(StiffnessFitRefuses, NoSofteningEndsOnTheBoundWithAnExplanation) {
+  SyntheticOptions s = noise_free();
+  s.beta_k = 1.0;  // k does not depend on x
+  s.gamma_k = 0.0;
+  s.cv_dry = s.cv_wet = 0.05;
+  const auto data = make_compression_data(synthesize_compression(s), {});
+  try {
+    fit_stiffness(data, all_free(FitMode::two_stage));
+    FAIL();
+  } catch (const NumericalError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("no softening"), std::string::npos) << m;
+  }
+}
+
+TEST(StiffnessFitRefuses, UniformWeightsWithoutDegreesOfFreedom) {
+  SyntheticOptions s;
+  s.x = {0.05, 0.10, 0.15};
+  const auto data = make_compression_data(synthesize_compression(s), {});
+  FitOptions o = all_free(FitMode::two_stage);
+  o.weights = Weights::uniform;
+  EXPECT_THROW(fit_stiffness(data, o), NumericalError);
+}
+
+TEST(StiffnessFitRefuses, FixedValuesOutsideTheBounds) {
+  const auto data = make_compression_data(synthesize_compression(SyntheticOptions{}), {});
+  FitOptions o;
+  o.fixed[1] = 1.5;
+  EXPECT_THROW(fit_stiffness(data, o), InputError);
+  o.fixed[1] = 0.01;
+  o.fixed[2] = -1;
+  EXPECT_THROW(fit_stiffness(data, o), InputError);
+  o = FitOptions{};
+  o.fixed = {1e8, 0.01, 12.0};
+  EXPECT_THROW(fit_stiffness(data, o), InputError);  // nothing left to fit
+}
+
+TEST(StiffnessFitRefuses, SingleTestGroupsNeedUniformWeights) {
+  SyntheticOptions s;
+  s.tests_per_group = 1;
+  s.breaks = 0;
+  const auto data = make_compression_data(synthesize_compression(s), {});
+  EXPECT_THROW(fit_stiffness(data, FitOptions{}), InputError);
+  FitOptions u;
+  u.weights = Weights::uniform;
+  EXPECT_NO_THROW(fit_stiffness(data, u));
+}
+
+// ---- results --------------------------------------------------------------
+
+TEST(StiffnessFit, CovarianceIsSymmetricAndConsistentWithTheStandardErrors) {
+  const auto data = make_compression_data(synthesize_compression(SyntheticOptions{}), {});
+  for (FitMode mode : {FitMode::two_stage, FitMode::global}) {
+    FitOptions o;
+    o.mode = mode;
+    const auto r = fit_stiffness(data, o);
+    EXPECT_NEAR(r.covariance(0, 2), r.covariance(2, 0), 1e-12 * std::abs(r.covariance(0, 2)));
+    EXPECT_NEAR(std::sqrt(r.covariance(0, 0)), r.parameters[0].se, 1e-12 * r.parameters[0].se);
+    EXPECT_NEAR(std::sqrt(r.covariance(2, 2)), r.parameters[2].se, 1e-12 * r.parameters[2].se);
+    EXPECT_GT(r.correlation(0, 2), 0.5);  // k0 and gamma_k trade off: both raise the dry end
+    EXPECT_LE(std::abs(r.correlation(0, 2)), 1.0);
+    // intervals are value ± t(G − p)·se, G − p = 5 − 2
+    EXPECT_NEAR(r.parameters[0].critical, student_t95(3.0), 1e-12);
+    EXPECT_NEAR(r.parameters[0].ci_high - r.parameters[0].value, r.parameters[0].critical * r.parameters[0].se,
+                1e-6 * r.parameters[0].se);
+    // the curve's standard error at a group reproduces the delta method by hand
+    const double x = data.groups[2].x, e = std::exp(-r.gamma_k() * x);
+    const double g0 = r.beta_k() + (1 - r.beta_k()) * e, g2 = -r.k0() * (1 - r.beta_k()) * x * e;
+    const double var = g0 * g0 * r.covariance(0, 0) + 2 * g0 * g2 * r.covariance(0, 2) + g2 * g2 * r.covariance(2, 2);
+    EXPECT_NEAR(r.stiffness_se(x), std::sqrt(var), 1e-9 * std::sqrt(var));
+    // the brittle tests of the shipped data are flagged by their R²
+    for (const auto& id : synthetic_broken_ids(SyntheticOptions{}))
+      EXPECT_NE(std::find(r.flagged_tests.begin(), r.flagged_tests.end(), id), r.flagged_tests.end()) << id;
+  }
+}
+
+TEST(StiffnessFit, TwoStageAndGlobalAgreeOnTheShippedDesign) {
+  // with 0.01 N noise against ~1–5 N forces the per-test scatter dominates:
+  // the global fit is the two-stage fit up to a small fraction of an SE
+  SyntheticOptions s;
+  s.breaks = 0;
+  const auto data = make_compression_data(synthesize_compression(s), {});
+  FitOptions a, b;
+  b.mode = FitMode::global;
+  const auto ra = fit_stiffness(data, a), rb = fit_stiffness(data, b);
+  EXPECT_NEAR(ra.k0(), rb.k0(), 0.05 * ra.parameters[0].se);
+  EXPECT_NEAR(ra.gamma_k(), rb.gamma_k(), 0.05 * ra.parameters[2].se);
+  EXPECT_NEAR(rb.sigma_noise, s.noise, 0.2 * s.noise);
+}
+
+TEST(StiffnessFit, StudentQuantiles) {
+  // two-sided 95 % points of Student's t (tables)
+  EXPECT_NEAR(student_t95(1), 12.7062047, 1e-5);
+  EXPECT_NEAR(student_t95(2), 4.30265273, 1e-6);
+  EXPECT_NEAR(student_t95(3), 3.18244631, 1e-6);
+  EXPECT_NEAR(student_t95(5), 2.57058184, 1e-6);
+  EXPECT_NEAR(student_t95(10), 2.22813885, 1e-5);
+  EXPECT_NEAR(student_t95(30), 2.04227246, 1e-5);
+  EXPECT_NEAR(student_t95(1e9), 1.95996398, 1e-6);
+  EXPECT_THROW(student_t95(0.5), InputError);
+}
+
+TEST(StiffnessFit, ParsesOptions) {
+  EXPECT_EQ(parse_fix("beta_k=0.01"), std::make_pair(1, 0.01));
+  EXPECT_EQ(parse_fix("k0=4.29e8"), std::make_pair(0, 4.29e8));
+  EXPECT_THROW(parse_fix("beta=0.01"), InputError);
+  EXPECT_THROW(parse_fix("gamma_k=twelve"), InputError);
+  EXPECT_THROW(parse_fix("gamma_k"), InputError);
+  EXPECT_EQ(parse_mode("global"), FitMode::global);
+  EXPECT_THROW(parse_loss("l1"), InputError);
+}
+
+}  // namespace
