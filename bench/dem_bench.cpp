@@ -7,6 +7,8 @@
 //   dem_bench convergence [steps]  full default runs at F = 0.5 N with `steps` (default: the scene's)
 //                                  and 2 x steps swelling steps: wall time of each (target < 30 s for
 //                                  the first) and the max / RMS difference of dh/h0(x) between them.
+#include <time.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -23,6 +25,12 @@ namespace {
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
+// CPU time of this process: on a shared machine, wall time also counts the time other jobs held the core.
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 void throughput(long steps) {
   Scene s;
@@ -37,12 +45,13 @@ void throughput(long steps) {
   o->phase = "swelling";
   const swelldem::GrowthLaw law(s.x_max, static_cast<double>(steps) / std::log(100.0));
   t0 = std::chrono::steady_clock::now();
+  const double c0 = cpu_seconds();
   for (long k = 1; k <= steps; ++k) {
     o->engine.step();
     o->growth.apply(o->engine, law.x(static_cast<double>(k)));
     o->check_guards(k % 100 == 0);
   }
-  const double t_swell = seconds_since(t0);
+  const double t_swell = seconds_since(t0), c_swell = cpu_seconds() - c0;
   const double n = s.n_particles;
   std::printf("DEM throughput, default scene (%d particles, F = %g N), one thread\n", s.n_particles, s.force);
   std::printf("  phase        steps     wall_s   particle-steps/s   us/step\n");
@@ -51,6 +60,8 @@ void throughput(long steps) {
   std::printf("  swelling   %8ld  %8.3f   %12.4g   %8.2f   (x -> %.3f; pairs in list %zu, contacts %ld, builds %ld)\n",
               steps, t_swell, steps * n / t_swell, 1e6 * t_swell / steps, o->growth.x(), o->engine.pair_count(),
               o->engine.stats().pair_contacts + o->engine.stats().wall_contacts, o->engine.neighbour_builds());
+  std::printf("  swelling, CPU time: %.3f s -> %.4g particle-steps per CPU second (%.2f us/step)\n", c_swell,
+              steps * n / c_swell, 1e6 * c_swell / steps);
 }
 
 struct Curve {

@@ -130,22 +130,13 @@ void Engine::step() {
   estimate_dt();
 }
 
+namespace {
+// The particle half of a kick, a free function on restrict pointers so that it vectorises.
 template <bool Gravity, bool LocalDamping, bool First>
-void Engine::kick(double h) {
-  const std::size_t n = p_.size();
-  const double gx = params_.gx, gy = params_.gy, alpha = params_.local_damping;
-  double* __restrict vx = p_.vx.data();
-  double* __restrict vy = p_.vy.data();
-  double* __restrict w = p_.omega.data();
-  const double* __restrict fx = p_.fx.data();
-  const double* __restrict fy = p_.fy.data();
-  const double* __restrict tq = p_.torque.data();
-  const double* __restrict m = p_.m.data();
-  const double* __restrict im = p_.inv_m.data();
-  const double* __restrict iI = p_.inv_I.data();
-  double* __restrict dvx = dvx_.data();
-  double* __restrict dvy = dvy_.data();
-  if constexpr (!First) (void)dvx, (void)dvy;
+void kick_particles(std::size_t n, double* __restrict vx, double* __restrict vy, double* __restrict w,
+                    const double* __restrict fx, const double* __restrict fy, const double* __restrict tq,
+                    const double* __restrict m, const double* __restrict im, const double* __restrict iI,
+                    double* __restrict dvx, double* __restrict dvy, double gx, double gy, double alpha, double h) {
   for (std::size_t i = 0; i < n; ++i) {
     double Fx = fx[i], Fy = fy[i], T = tq[i];
     if constexpr (Gravity) {
@@ -156,8 +147,6 @@ void Engine::kick(double h) {
       Fx -= alpha * std::abs(Fx) * sgn(vx[i]);
       Fy -= alpha * std::abs(Fy) * sgn(vy[i]);
       T -= alpha * std::abs(T) * sgn(w[i]);
-    } else {
-      (void)m;
     }
     const double ax = Fx * im[i] * h, ay = Fy * im[i] * h;
     vx[i] += ax;
@@ -168,6 +157,19 @@ void Engine::kick(double h) {
       dvy[i] = ay;
     }
   }
+  if constexpr (!Gravity) (void)m, (void)gx, (void)gy;
+  if constexpr (!LocalDamping) (void)alpha;
+  if constexpr (!First) (void)dvx, (void)dvy;
+}
+}  // namespace
+
+template <bool Gravity, bool LocalDamping, bool First>
+void Engine::kick(double h) {
+  const double alpha = params_.local_damping;
+  kick_particles<Gravity, LocalDamping, First>(p_.size(), p_.vx.data(), p_.vy.data(), p_.omega.data(), p_.fx.data(),
+                                               p_.fy.data(), p_.torque.data(), p_.m.data(), p_.inv_m.data(),
+                                               p_.inv_I.data(), dvx_.data(), dvy_.data(), params_.gx, params_.gy,
+                                               alpha, h);
   if (plate_.active) {  // the plate is weightless: only the load and the particles act on it
     double F = plate_.contact_force - plate_.load;
     if constexpr (LocalDamping) F -= alpha * std::abs(F) * sgn(plate_.v);
@@ -228,12 +230,21 @@ void Engine::forces() {
   const std::int32_t* __restrict pi = pi_.data();
   const std::int32_t* __restrict pj = pj_.data();
   double* __restrict ft = ft_.data();
+  // Two passes over the pairs. Pass 1 (no scatter, so the CPU overlaps many pairs' sqrt/div
+  // chains): geometry, normal force with damping, statistics. Pass 2: tangential spring and the
+  // scatter of forces and torques, in pair order (fixed summation order: deterministic).
+  if (cn_.size() != 5 * np) cn_.resize(5 * np);
+  double* __restrict c_fn = cn_.data();
+  double* __restrict c_nx = c_fn + np;
+  double* __restrict c_ny = c_nx + np;
+  double* __restrict c_delta = c_ny + np;
+  double* __restrict c_kn = c_delta + np;
   for (std::size_t c = 0; c < np; ++c) {
     const std::int32_t i = pi[c], j = pj[c];
     const double dx = x[j] - x[i], dy = y[j] - y[i];
     const double d2 = dx * dx + dy * dy, rs = r[i] + r[j];
     if (d2 >= rs * rs) {
-      if constexpr (Friction) ft[c] = 0.0;
+      c_delta[c] = -1.0;  // not touching
       continue;
     }
     // One division for k_c = 2 k_i k_j / (k_i + k_j), R* = r_i r_j / (r_i + r_j) and
@@ -246,29 +257,15 @@ void Engine::forces() {
     const double d = std::sqrt(d2), inv_d = 1.0 / d;
     const double nx = dx * inv_d, ny = dy * inv_d, delta = rs - d;
     const NormalResponse e = Law::normal(kc, rstar, delta);
-    const double dvx = vx[j] - vx[i], dvy = vy[j] - vy[i];
     // -d(delta)/dt at the end of the step (predicted), for the damping
-    const double vn = (dvx + dvx_p[j] - dvx_p[i]) * nx + (dvy + dvy_p[j] - dvy_p[i]) * ny;
+    const double vn = (vx[j] - vx[i] + dvx_p[j] - dvx_p[i]) * nx + (vy[j] - vy[i] + dvy_p[j] - dvy_p[i]) * ny;
     double fn = e.force - eta * std::sqrt(mstar * e.stiffness) * vn;
     fn = fn > 0.0 ? fn : 0.0;  // no attraction
-    double fxi = -fn * nx, fyi = -fn * ny;
-    if constexpr (Friction) {
-      const double ai = r[i] - 0.5 * delta, aj = r[j] - 0.5 * delta;  // lever arms to the contact plane
-      const double tx = -ny, ty = nx;
-      const double vt = dvx * tx + dvy * ty - (w[i] * ai + w[j] * aj);
-      double f = ft[c] + kappa * e.stiffness * vt * dt;  // incremental spring, k_t = kappa k_n
-      const double cap = mu * fn;                          // Coulomb
-      f = f > cap ? cap : (f < -cap ? -cap : f);
-      ft[c] = f;
-      fxi += f * tx;
-      fyi += f * ty;
-      tq[i] += ai * f;
-      tq[j] += aj * f;
-    }
-    fx[i] += fxi;
-    fy[i] += fyi;
-    fx[j] -= fxi;
-    fy[j] -= fyi;
+    c_fn[c] = fn;
+    c_nx[c] = nx;
+    c_ny[c] = ny;
+    c_delta[c] = delta;
+    c_kn[c] = e.stiffness;
     s.kn_max = std::max(s.kn_max, e.stiffness);
     s.sum_normal_force += fn;
     ++s.pair_contacts;
@@ -277,6 +274,35 @@ void Engine::forces() {
       s.max_overlap_ratio = delta / rmin;
       s.max_overlap_particle = r[i] <= r[j] ? i : j;
     }
+  }
+  for (std::size_t c = 0; c < np; ++c) {
+    const double delta = c_delta[c];
+    if (!(delta > 0.0)) {
+      if constexpr (Friction) ft[c] = 0.0;
+      continue;
+    }
+    const std::int32_t i = pi[c], j = pj[c];
+    const double fn = c_fn[c], nx = c_nx[c], ny = c_ny[c];
+    double fxi = -fn * nx, fyi = -fn * ny;
+    if constexpr (Friction) {
+      const double ai = r[i] - 0.5 * delta, aj = r[j] - 0.5 * delta;  // lever arms to the contact plane
+      const double tx = -ny, ty = nx;
+      const double vt = (vx[j] - vx[i]) * tx + (vy[j] - vy[i]) * ty - (w[i] * ai + w[j] * aj);
+      double f = ft[c] + kappa * c_kn[c] * vt * dt;  // incremental spring, k_t = kappa k_n
+      const double cap = mu * fn;                     // Coulomb
+      f = f > cap ? cap : (f < -cap ? -cap : f);
+      ft[c] = f;
+      fxi += f * tx;
+      fyi += f * ty;
+      tq[i] += ai * f;
+      tq[j] += aj * f;
+    } else {
+      (void)kappa, (void)mu, (void)dt, (void)w;
+    }
+    fx[i] += fxi;
+    fy[i] += fyi;
+    fx[j] -= fxi;
+    fy[j] -= fyi;
   }
 
   // Walls: n from the particle to the wall, the wall as body j (rigid, not rotating, R* = r_i, m* = m_i).

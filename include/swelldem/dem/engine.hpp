@@ -163,6 +163,7 @@ class Engine {
   // Verlet list: pairs (pi_, pj_) with pi_ < pj_, sorted; ft_ = tangential force history of each pair.
   std::vector<std::int32_t> pi_, pj_;
   std::vector<double> ft_;
+  std::vector<double> cn_;  // per-pair scratch of the force loop's first pass (fn, n, delta, k_n)
   // Tangential history of the wall contacts: left, right, bottom, plate.
   std::vector<double> ftw_[4];
   // State at the last build: positions and radii; displacement and growth since then.
