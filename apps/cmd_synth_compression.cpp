@@ -22,7 +22,7 @@ void add_synth_compression(CLI::App& root) {
       "Write synthetic compression tests (long-format CSV) shaped like the paper's appendix: F = k(x) 2r d m_i + e "
       "with k(x) from eq. 2, a lognormal per-test factor m_i (mean 1; coefficient of variation from --cv-dry at the "
       "driest to --cv-wet at the wettest group), Gaussian force noise e and a few brittle breaks. Deterministic for "
-      "a given --seed (std::mt19937_64, own uniform/normal transforms). data/compression/ was made with the "
+      "a given --seed (swelldem::Rng: std::mt19937_64 with 53-bit uniforms and Box-Muller normals). data/compression/ was made with the "
       "defaults.");
   c->add_option("--out", o->out, "output CSV file (written atomically)")->required();
   c->add_option("--units", o->units, "column units: um-N-percent or mm-mN-fraction")

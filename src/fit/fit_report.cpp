@@ -56,6 +56,7 @@ nlohmann::json to_json(const FitResult& r) {
   j["n_points"] = r.n_points;
   j["flagged_tests"] = r.flagged_tests;
   j["converged"] = r.solver.converged;
+  j["warnings"] = r.warnings;
   j["mode"] = to_string(r.options.mode);
   j["weights"] = to_string(r.options.weights);
   j["loss"] = to_string(r.options.loss);
@@ -126,6 +127,7 @@ nlohmann::json fit_json(const CompressionData& d, const FitResult& r) {
                      {"z", o.z},
                      {"weight", o.weight},
                      {"effect", o.effect},
+                     {"point_weight", o.point_weight},
                      {"flagged", o.flagged},
                      {"reason", o.reason},
                      {"first_line", t.line.empty() ? 0 : t.line.front()}});
@@ -203,8 +205,13 @@ std::string fit_text(const CompressionData& d, const FitResult& r) {
       if (r.tests[i].flagged)
         s += fmt::format("    {} ({} {:g}): {}{}\n", d.tests[i].id, percent(d) ? "w" : "x", water_out(d, d.tests[i].x),
                          r.tests[i].reason,
-                         r.options.loss != Loss::none ? fmt::format(" [robust weight {:.2f}]", r.tests[i].weight) : "");
+                         r.options.loss == Loss::none ? ""
+                         : r.options.mode == FitMode::global
+                             ? fmt::format(" [robust weight {:.2f}, of its points {:.2f}]", r.tests[i].weight,
+                                           r.tests[i].point_weight)
+                             : fmt::format(" [robust weight {:.2f}]", r.tests[i].weight));
   }
+  for (const auto& w : r.warnings) s += fmt::format("  warning: {}\n", w);
   s += fmt::format("  {} ({}, {} iterations, {} of {} starts converged)\n",
                    r.solver.converged ? "converged" : "NOT converged", r.solver.termination, r.solver.iterations,
                    r.solver.starts_converged, r.solver.starts_tried);

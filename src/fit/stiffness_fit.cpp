@@ -777,15 +777,19 @@ FitResult fit_stiffness(const CompressionData& data, const FitOptions& options) 
     e.ci_low = e.value - e.critical * e.se;
     e.ci_high = e.value + e.critical * e.se;
   }
-  // Practical identifiability: an interval that leaves the admissible range
-  // or a near-perfect correlation means the data cannot separate parameters.
+  // Practical identifiability: an interval of beta_k or gamma_k that leaves
+  // the admissible range, or a near-perfect correlation, means the data
+  // cannot separate the parameters: an error. An interval of k0 reaching 0
+  // alone only says k0 is imprecise (large scatter): a warning.
   if (options.covariance) {
     std::vector<int> bad;
+    bool k0_out = false;
     for (std::size_t i = 0; i < 3; ++i) {
       const auto& e = res.parameters[i];
       if (e.fixed) continue;
       const bool out = i == 0 ? e.ci_low <= 0 : i == 1 ? (e.ci_low <= 0 || e.ci_high > 1) : e.ci_low < 0;
-      if (out) bad.push_back(static_cast<int>(i));
+      if (out && i == 0) k0_out = true;
+      if (out && i > 0) bad.push_back(static_cast<int>(i));
     }
     for (int i = 0; i < 3; ++i)
       for (int j = i + 1; j < 3; ++j)
@@ -793,6 +797,7 @@ FitResult fit_stiffness(const CompressionData& data, const FitOptions& options) 
           if (std::find(bad.begin(), bad.end(), i) == bad.end()) bad.push_back(i);
           if (std::find(bad.begin(), bad.end(), j) == bad.end()) bad.push_back(j);
         }
+    if (!bad.empty() && k0_out && std::find(bad.begin(), bad.end(), 0) == bad.end()) bad.push_back(0);
     std::sort(bad.begin(), bad.end());
     if (!bad.empty()) {
       std::string detail;
@@ -801,9 +806,16 @@ FitResult fit_stiffness(const CompressionData& data, const FitOptions& options) 
         detail += fmt::format("{}{} = {:.4g}, 95 % interval [{:.4g}, {:.4g}]", detail.empty() ? "" : "; ",
                               kParameterNames[static_cast<std::size_t>(i)], e.value, e.ci_low, e.ci_high);
       }
+      const std::string advice =
+          s.free[1] ? fix_advice(data)
+                    : "the scatter of the tests is too large to resolve the softening: add tests per water content "
+                      "or water contents";
       throw NumericalError(fmt::format("{} cannot {}be identified from these data ({}): {}", join_names(bad),
-                                       bad.size() > 1 ? "all " : "", detail, fix_advice(data)));
+                                       bad.size() > 1 ? "all " : "", detail, advice));
     }
+    if (k0_out)
+      res.warnings.push_back(fmt::format("k0 is poorly determined: its 95 % interval [{:.4g}, {:.4g}] reaches 0",
+                                         res.parameters[0].ci_low, res.parameters[0].ci_high));
   }
 
   // ---- residuals, flags ---------------------------------------------------
@@ -839,11 +851,14 @@ FitResult fit_stiffness(const CompressionData& data, const FitOptions& options) 
     if (gproblem) {
       o.effect = tau[t.group] * z[i];
       const double K = (o.fitted + o.effect) * t.diameter;
+      double wsum = 0;
       for (std::size_t j = 0; j < t.force.size(); ++j) {
         const double d = t.displacement[j];
         if (!in_window(d, data.window)) continue;
         ssp += (t.force[j] - K * d) * (t.force[j] - K * d);
+        wsum += robust_weight(loss.get(), (t.force[j] - K * d) / res.sigma_noise);
       }
+      o.point_weight = wsum / static_cast<double>(t.n_window);
     }
     if (t.r2 < options.min_r2) {
       o.flagged = true;

@@ -83,6 +83,7 @@ struct TestFit {
   double z = 0.0;           // residual / robust scatter of the group (MAD)
   double weight = 1.0;      // robust weight the loss gave (1 without a loss)
   double effect = 0.0;      // global mode: fitted K_i/(2r) − k(x_g), the test's random effect (N/m²)
+  double point_weight = 1.0;  // global mode: mean robust weight of the test's window points (a break lowers it)
   bool flagged = false;
   std::string reason;       // why it is flagged ("" if not)
 };
@@ -133,6 +134,7 @@ struct FitResult {
   std::vector<GroupFit> groups;
   std::vector<TestFit> tests;
   std::vector<std::string> flagged_tests;
+  std::vector<std::string> warnings;  // e.g. a k0 interval reaching 0
   SolverReport solver;
 
   double k0() const { return parameters[0].value; }
