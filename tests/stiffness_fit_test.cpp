@@ -162,13 +162,21 @@ TEST(StiffnessFitRobust, RobustLossRecoversTheTruthAndFlagsTheOutliers) {
       EXPECT_LT(r.tests[2].weight, 0.2) << what(o);
       EXPECT_LT(r.tests[23].weight, 0.2) << what(o);
     }
-    // the plain fit is pulled away: k0 or gamma_k lies outside 2 SE of the truth
+    // the plain fit is pulled away: k0 or gamma_k lies outside 2 of its own SE of the truth
+    // (its SE is already inflated by the misfit the outliers cause) ...
     FitOptions plain;
     plain.mode = mode;
     const FitResult r = fit_stiffness(data, plain);
     EXPECT_FALSE(within_2se(r, 0) && within_2se(r, 2))
         << to_string(mode) << " plain: k0 = " << r.k0() << " ± " << r.parameters[0].se << ", gamma_k = "
         << r.gamma_k() << " ± " << r.parameters[2].se;
+    // ... and both are off by more than 2 SE of the fit to the same data without the outliers
+    SyntheticOptions s;
+    s.breaks = 0;
+    s.seed = 4242;
+    const FitResult clean = fit_stiffness(make_compression_data(synthesize_compression(s), {}), plain);
+    EXPECT_GT(std::abs(r.k0() - kTrue[0]), 2.0 * clean.parameters[0].se) << to_string(mode);
+    EXPECT_GT(std::abs(r.gamma_k() - kTrue[2]), 2.0 * clean.parameters[2].se) << to_string(mode);
   }
 }
 

@@ -62,11 +62,10 @@ struct PointResidual {
 };
 
 // The random effect's own residual: z ~ N(0, 1).
-class PriorResidual final : public ceres::SizedCostFunction<1, 1> {
- public:
-  bool Evaluate(double const* const* p, double* r, double** jac) const override {
-    r[0] = p[0][0];
-    if (jac != nullptr && jac[0] != nullptr) jac[0][0] = 1.0;
+struct PriorResidual {
+  template <typename T>
+  bool operator()(const T* z, T* r) const {
+    r[0] = z[0];
     return true;
   }
 };
@@ -302,7 +301,7 @@ std::string join_names(const std::vector<int>& idx) {
 
 // Names the parameters along the weakest direction of the scaled Jacobian,
 // for the message of a rank-deficient problem.
-std::string weak_direction(ceres::Problem& problem, std::array<double, 3>& p, const std::array<bool, 3>& free) {
+std::vector<int> weak_direction(ceres::Problem& problem, std::array<double, 3>& p, const std::array<bool, 3>& free) {
   ceres::Problem::EvaluateOptions eo;
   std::vector<int> cols;
   for (int i = 0; i < 3; ++i)
@@ -311,7 +310,7 @@ std::string weak_direction(ceres::Problem& problem, std::array<double, 3>& p, co
       cols.push_back(i);
     }
   ceres::CRSMatrix jac;
-  if (!problem.Evaluate(eo, nullptr, nullptr, nullptr, &jac) || cols.empty()) return "the free parameters";
+  if (!problem.Evaluate(eo, nullptr, nullptr, nullptr, &jac) || cols.empty()) return cols;
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(jac.num_rows, jac.num_cols);
   for (int r = 0; r < jac.num_rows; ++r)
     for (int k = jac.rows[static_cast<std::size_t>(r)]; k < jac.rows[static_cast<std::size_t>(r) + 1]; ++k)
@@ -326,7 +325,7 @@ std::string weak_direction(ceres::Problem& problem, std::array<double, 3>& p, co
   std::vector<int> involved;
   for (int c = 0; c < v.size(); ++c)
     if (std::abs(v(c)) > 0.2) involved.push_back(cols[static_cast<std::size_t>(c)]);
-  return join_names(involved);
+  return involved;
 }
 
 std::string fix_advice(const CompressionData& data) {
@@ -616,7 +615,8 @@ FitResult fit_stiffness(const CompressionData& data, const FitOptions& options) 
                                        new PointResidual{t.x, k_scale * t.diameter * d, t.force[j], inv_sigma, tg}),
                                    loss.get(), &p[0], &p[1], &p[2], &z[i]);
       }
-      gproblem->AddResidualBlock(new PriorResidual, loss.get(), &z[i]);
+      gproblem->AddResidualBlock(new ceres::AutoDiffCostFunction<PriorResidual, 1, 1>(new PriorResidual), loss.get(),
+                                 &z[i]);
     }
     set_bounds(*gproblem, p, s.free);
     ceres::Solver::Options gso = solver_options(true);
@@ -745,10 +745,19 @@ FitResult fit_stiffness(const CompressionData& data, const FitOptions& options) 
     for (std::size_t i = 0; i < 3; ++i)
       for (std::size_t j = i; j < 3; ++j)
         if (s.free[i] && s.free[j]) blocks.emplace_back(&p[i], &p[j]);
-    if (!covariance.Compute(blocks, &fitted))
-      throw NumericalError(fmt::format("the covariance of the fit is rank deficient: {} cannot be identified "
-                                       "together; {}",
-                                       weak_direction(fitted, p, s.free), fix_advice(data)));
+    if (!covariance.Compute(blocks, &fitted)) {
+      const std::vector<int> weak = weak_direction(fitted, p, s.free);
+      std::string why;
+      if (weak == std::vector<int>{2} && !s.free[1] && s.fixed_value[1] >= 1.0)
+        why = "with beta_k = 1 the stiffness does not depend on gamma_k: also fix gamma_k=0 to fit a constant k0";
+      else if (weak == std::vector<int>{1} && !s.free[2] && s.fixed_value[2] == 0.0)
+        why = "with gamma_k = 0 the stiffness does not depend on beta_k: also fix beta_k=1 to fit a constant k0";
+      else if (weak.size() == 1)
+        why = fmt::format("the fit does not change with {}; fix it", kParameterNames[static_cast<std::size_t>(weak[0])]);
+      else
+        why = fmt::format("{} cannot be identified together: {}", join_names(weak), fix_advice(data));
+      throw NumericalError("the covariance of the fit is rank deficient: " + why);
+    }
     for (std::size_t i = 0; i < 3; ++i)
       for (std::size_t j = i; j < 3; ++j) {
         if (!(s.free[i] && s.free[j])) continue;
