@@ -7,6 +7,7 @@
 #include <memory>
 #include <mutex>
 #include <numbers>
+#include <vector>
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -57,6 +58,20 @@ struct PointResidual {
   template <typename T>
   bool operator()(const T* p0, const T* beta, const T* gamma, const T* z, T* r) const {
     r[0] = (f - (eq2(p0[0], beta[0], gamma[0], x) + t * z[0]) * c) * inv_sigma;
+    return true;
+  }
+};
+
+// All points of one test in one residual block (used without a loss, where
+// the block's squared norm is the sum over its points): the same problem as
+// one block per point, with far fewer blocks for Ceres to manage.
+struct TestPointsResidual {
+  double x, inv_sigma, t;
+  std::vector<double> c, f;
+  template <typename T>
+  bool operator()(const T* p0, const T* beta, const T* gamma, const T* z, T* r) const {
+    const T K = eq2(p0[0], beta[0], gamma[0], x) + t * z[0];
+    for (std::size_t j = 0; j < c.size(); ++j) r[j] = (f[j] - K * c[j]) * inv_sigma;
     return true;
   }
 };
@@ -608,12 +623,26 @@ FitResult fit_stiffness(const CompressionData& data, const FitOptions& options) 
       const auto& t = data.tests[i];
       const double tg = tau[t.group] / k_scale;
       z[i] = (t.stiffness / k_scale - eq2(p[0], p[1], p[2], t.x)) / tg;
-      for (std::size_t j = 0; j < t.force.size(); ++j) {
-        const double d = t.displacement[j];
-        if (!in_window(d, data.window)) continue;
-        gproblem->AddResidualBlock(new ceres::AutoDiffCostFunction<PointResidual, 1, 1, 1, 1, 1>(
-                                       new PointResidual{t.x, k_scale * t.diameter * d, t.force[j], inv_sigma, tg}),
-                                   loss.get(), &p[0], &p[1], &p[2], &z[i]);
+      if (!robust) {
+        auto* fn = new TestPointsResidual{t.x, inv_sigma, tg, {}, {}};
+        for (std::size_t j = 0; j < t.force.size(); ++j)
+          if (in_window(t.displacement[j], data.window)) {
+            fn->c.push_back(k_scale * t.diameter * t.displacement[j]);
+            fn->f.push_back(t.force[j]);
+          }
+        const int n = static_cast<int>(fn->c.size());
+        gproblem->AddResidualBlock(
+            new ceres::AutoDiffCostFunction<TestPointsResidual, ceres::DYNAMIC, 1, 1, 1, 1>(fn, n), nullptr, &p[0],
+            &p[1], &p[2], &z[i]);
+      } else {
+        // a robust loss acts on each point (the points after a brittle break)
+        for (std::size_t j = 0; j < t.force.size(); ++j) {
+          const double d = t.displacement[j];
+          if (!in_window(d, data.window)) continue;
+          gproblem->AddResidualBlock(new ceres::AutoDiffCostFunction<PointResidual, 1, 1, 1, 1, 1>(
+                                         new PointResidual{t.x, k_scale * t.diameter * d, t.force[j], inv_sigma, tg}),
+                                     loss.get(), &p[0], &p[1], &p[2], &z[i]);
+        }
       }
       gproblem->AddResidualBlock(new ceres::AutoDiffCostFunction<PriorResidual, 1, 1>(new PriorResidual), loss.get(),
                                  &z[i]);
