@@ -158,4 +158,27 @@ TEST(DemSimulation, QuasiStaticDriverRuns) {
   EXPECT_NEAR(r.curve.back().x, 0.99 * 0.5, 1e-12);
 }
 
+TEST(DemSimulation, AdaptiveQuasiStaticIncrementsFollowTheCurvature) {
+  Scene s = reduced(5.0);
+  s.n_particles = 40;
+  s.driver = "quasi_static";
+  s.curve_points = 10;
+  s.qs_tolerance = 1e-3;
+  s.qs_curve_tolerance = 2e-4;
+  const RunResult r = run_oedometer(s, RunOptions{});
+  ASSERT_TRUE(r.complete) << r.stop_message;
+  const double dx0 = 0.99 * 0.5 / 10;
+  double smallest = 1, largest = 0;
+  for (std::size_t i = 1; i < r.curve.size(); ++i) {
+    const double dx = r.curve[i].x - r.curve[i - 1].x;
+    EXPECT_LE(dx, 4 * dx0 * (1 + 1e-9));
+    if (i + 1 == r.curve.size()) break;  // the last increment is cut at x_end
+    smallest = std::min(smallest, dx);
+    largest = std::max(largest, dx);
+    EXPECT_GE(dx, dx0 / 16 * (1 - 1e-9));
+  }
+  EXPECT_LT(smallest, 0.99 * largest);  // the increments did adapt
+  EXPECT_NEAR(r.curve.back().x, 0.99 * 0.5, 1e-12);
+}
+
 }  // namespace

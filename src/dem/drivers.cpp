@@ -150,6 +150,7 @@ std::unique_ptr<Oedometer> build_oedometer(const Scene& s) {
 
 long deposit(Oedometer& o, const std::function<void(double)>& progress) {
   o.phase = "deposition";
+  o.engine.set_friction(o.scene.deposition_friction, o.scene.deposition_friction);
   long n = 0;
   const RelaxResult r = relax(
       o.engine, o.scene.deposition_tolerance, o.scene.settle_max_steps,
@@ -159,6 +160,7 @@ long deposit(Oedometer& o, const std::function<void(double)>& progress) {
         if (progress && n % 2000 == 0) progress(0.0);
       },
       200);
+  o.engine.set_friction(o.scene.mu, o.scene.mu_wall);
   if (!r.converged)
     throw GuardStop(fmt::format(
         "step {} (deposition phase): the packing did not settle within settle_max_steps = {} steps (unbalanced-force "
@@ -257,12 +259,22 @@ class RateDriver final : public SwellingDriver {
 class QuasiStaticDriver final : public SwellingDriver {
  public:
   std::string name() const override { return "quasi_static"; }
+  // x in increments, each followed by a relaxation to qs_tolerance. With qs_curve_tolerance = 0
+  // the increments are x_end / curve_points; with qs_curve_tolerance > 0 they adapt: the
+  // deviation of dh/h0 from the straight-line extrapolation of the last two points (~ curvature
+  // dx^2) is kept near that value, so the steps are large where the curve is straight and small
+  // near the peak, between dx0/16 and 4 dx0 (dx0 = x_end / curve_points).
   void run(Oedometer& o, Recorder& rec) override {
-    const int n = o.scene.curve_points;
+    const double x_end = rec.x_end(), dx0 = x_end / static_cast<double>(o.scene.curve_points);
+    const double tol = o.scene.qs_curve_tolerance;
     const double t0 = o.engine.time();
     long s = 0;
-    for (int k = 1; k <= n; ++k) {
-      o.growth.apply(o.engine, rec.x_end() * static_cast<double>(k) / static_cast<double>(n));
+    double x = 0.0, dx = dx0;
+    double xa = 0.0, ya = 0.0, xb = 0.0, yb = 0.0;  // the last two points (x, dh/h0)
+    int points = 1;
+    while (x < x_end * (1.0 - 1e-12)) {
+      const double x_new = std::min(x_end, x + dx);
+      o.growth.apply(o.engine, x_new);
       long local = 0;
       const RelaxResult r = relax(o.engine, o.scene.qs_tolerance, o.scene.qs_max_steps, [&] {
         ++local;
@@ -271,7 +283,20 @@ class QuasiStaticDriver final : public SwellingDriver {
       s += r.steps;
       if (!r.converged) rec.count_unconverged();
       rec.after_step(s, o.engine.time() - t0, true);
-      rec.progress(static_cast<double>(k) / static_cast<double>(n));
+      const double y = (o.engine.plate().y - o.h0) / o.h0;
+      if (tol > 0.0 && points >= 2) {
+        const double predicted = yb + (yb - ya) / (xb - xa) * (x_new - xb);
+        const double err = std::abs(y - predicted);
+        const double factor = err > 0.0 ? std::clamp(std::sqrt(tol / err), 0.5, 2.0) : 2.0;
+        dx = std::clamp(dx * factor, dx0 / 16.0, 4.0 * dx0);
+      }
+      xa = xb;
+      ya = yb;
+      xb = x_new;
+      yb = y;
+      ++points;
+      x = x_new;
+      rec.progress(x / x_end);
     }
   }
 };

@@ -58,11 +58,7 @@ Engine::Engine(const EngineParams& params, Particles particles) : params_(params
   skin_ = q.skin > 0 ? q.skin : 0.15 * d_max;
   for (auto& h : ftw_) h.assign(n, 0.0);
 
-  const bool friction = q.mu > 0 || q.mu_wall > 0;
-  if (q.law == ContactLaw::hertz_mindlin)
-    forces_ = friction ? &Engine::forces<HertzMindlin, true> : &Engine::forces<HertzMindlin, false>;
-  else
-    forces_ = friction ? &Engine::forces<LinearSpring, true> : &Engine::forces<LinearSpring, false>;
+  select_force_loop();
   const bool gravity = q.gx != 0.0 || q.gy != 0.0;
   const bool local = q.local_damping > 0.0;
   kick_first_ = gravity ? (local ? &Engine::kick<true, true, true> : &Engine::kick<true, false, true>)
@@ -72,6 +68,21 @@ Engine::Engine(const EngineParams& params, Particles particles) : params_(params
   dvx_.assign(n, 0.0);
   dvy_.assign(n, 0.0);
   materials_changed();
+}
+
+void Engine::select_force_loop() {
+  const bool friction = params_.mu > 0 || params_.mu_wall > 0;  // frictionless: no tangential code at all
+  if (params_.law == ContactLaw::hertz_mindlin)
+    forces_ = friction ? &Engine::forces<HertzMindlin, true> : &Engine::forces<HertzMindlin, false>;
+  else
+    forces_ = friction ? &Engine::forces<LinearSpring, true> : &Engine::forces<LinearSpring, false>;
+}
+
+void Engine::set_friction(double mu, double mu_wall) {
+  if (!(mu >= 0 && mu_wall >= 0)) throw InputError("invalid DEM parameters: friction must be >= 0");
+  params_.mu = mu;
+  params_.mu_wall = mu_wall;
+  select_force_loop();
 }
 
 void Engine::materials_changed() {

@@ -52,6 +52,9 @@ const std::vector<Field>& fields() {
       {"curve_points", &Scene::curve_points, "recorded curve points, uniformly spaced in x (plus x = 0)"},
       {"qs_tolerance", &Scene::qs_tolerance, "quasi-static driver: unbalanced-force ratio ending each relaxation"},
       {"qs_max_steps", &Scene::qs_max_steps, "quasi-static driver: steps allowed per x increment"},
+      {"qs_curve_tolerance", &Scene::qs_curve_tolerance,
+       "quasi-static driver: 0 = increments x_end/curve_points; > 0 = adaptive, keeping dh/h0's deviation from a "
+       "straight-line extrapolation near this value"},
       {"restitution", &Scene::restitution, "normal restitution coefficient of the viscous contact damping (1 = none)"},
       {"local_damping", &Scene::local_damping, "Cundall local non-viscous damping coefficient in [0, 1) (0 = none)"},
       {"dt_safety", &Scene::dt_safety, "time step dt = dt_safety * sqrt(m_min / k_n,max), re-estimated every step"},
@@ -61,6 +64,8 @@ const std::vector<Field>& fields() {
       {"skin", &Scene::skin, "Verlet-list skin, fraction of d_max (list rebuilt when motion + growth > skin/2)"},
       {"overlap_guard", &Scene::overlap_guard, "stop when an overlap exceeds this fraction of the smaller radius"},
       {"cloud_spacing", &Scene::cloud_spacing, "initial lattice cell in units of d_max (> 1: no overlap)"},
+      {"deposition_friction", &Scene::deposition_friction,
+       "friction coefficient during the deposition only (lower = denser packing); mu and mu_wall from the loading on"},
       {"deposition_tolerance", &Scene::deposition_tolerance, "unbalanced-force ratio ending the deposition"},
       {"settle_tolerance", &Scene::settle_tolerance, "unbalanced-force ratio defining the equilibrium under F (h0)"},
       {"settle_max_steps", &Scene::settle_max_steps, "steps allowed for the deposition and for the equilibrium"},
@@ -245,6 +250,7 @@ void validate(const Scene& s) {
        fmt::format("x_end_fraction = {} must be in (0, 1) (eq. 3 reaches x_max only as t -> inf)", s.x_end_fraction));
   need(s.curve_points >= 1, fmt::format("curve_points = {} must be >= 1", s.curve_points));
   need(s.qs_tolerance > 0 && s.qs_max_steps >= 1, "qs_tolerance must be > 0 and qs_max_steps >= 1");
+  need(s.qs_curve_tolerance >= 0 && std::isfinite(s.qs_curve_tolerance), "qs_curve_tolerance must be >= 0");
   need(s.restitution > 0 && s.restitution <= 1, fmt::format("restitution = {} must be in (0, 1]", s.restitution));
   need(s.local_damping >= 0 && s.local_damping < 1,
        fmt::format("local_damping = {} must be in [0, 1)", s.local_damping));
@@ -254,6 +260,7 @@ void validate(const Scene& s) {
   need(s.skin > 0 && s.skin <= 2, fmt::format("skin = {} must be in (0, 2] (fraction of d_max)", s.skin));
   need(s.overlap_guard > 0 && s.overlap_guard <= 1.5, "overlap_guard must be in (0, 1.5]");
   need(s.cloud_spacing > 1, fmt::format("cloud_spacing = {} must be > 1 (no initial overlap)", s.cloud_spacing));
+  need(s.deposition_friction >= 0 && std::isfinite(s.deposition_friction), "deposition_friction must be >= 0");
   need(s.deposition_tolerance > 0 && s.settle_tolerance > 0, "deposition_tolerance and settle_tolerance must be > 0");
   need(s.settle_max_steps >= 1 && s.load_steps >= 1, "settle_max_steps and load_steps must be >= 1");
 }

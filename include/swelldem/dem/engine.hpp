@@ -130,6 +130,9 @@ class Engine {
   // Fastest particle (for messages).
   long fastest_particle() const;
 
+  // Changes the friction coefficients (e.g. a frictionless deposition); re-selects the force loop.
+  void set_friction(double mu, double mu_wall);
+
   // Forces the time-step estimate now (e.g. after materials changed a lot).
   void estimate_dt();
 
@@ -142,6 +145,7 @@ class Engine {
   void drift(double h);
   using ForceLoop = void (Engine::*)();
   using KickLoop = void (Engine::*)(double);
+  void select_force_loop();
   void build_neighbours();
 
   EngineParams params_;

@@ -45,6 +45,7 @@ struct Scene {
   int curve_points = 100;       // curve points, uniformly spaced in x (plus x = 0)
   double qs_tolerance = 1e-4;   // quasi-static driver: unbalanced-force ratio ending each relaxation
   long qs_max_steps = 200000;   // quasi-static driver: steps allowed per increment
+  double qs_curve_tolerance = 0;  // quasi-static driver: 0 = fixed increments; > 0 = adaptive (see drivers.hpp)
   // --- dissipation and time step ---
   double restitution = 0.5;     // normal viscous contact damping, set by the restitution coefficient (1 = none)
   double local_damping = 0.3;   // Cundall local non-viscous damping coefficient (0 = none)
@@ -55,6 +56,7 @@ struct Scene {
   double overlap_guard = 0.9;   // stop when an overlap exceeds this fraction of the smaller radius
   // --- preparation ---
   double cloud_spacing = 1.05;      // initial lattice cell, in units of d_max (> 1: no overlap)
+  double deposition_friction = 0;  // friction (particles and walls) during the deposition only; mu afterwards
   double deposition_tolerance = 1e-2;  // unbalanced-force ratio ending the deposition (the loading settles it further)
   double settle_tolerance = 1e-4;   // unbalanced-force ratio defining the equilibrium under F (h0)
   long settle_max_steps = 2000000;  // steps allowed for each of deposition and equilibrium
