@@ -30,7 +30,9 @@ void add_fit(CLI::App& root) {
       "(long-format CSV: test_id; w_percent or x; displacement_um|_mm|_m; force_N|_mN; optional "
       "diameter_um|_mm|_m). Per test: apparent stiffness k~ = sum(F d)/sum(d^2) over 0 < d <= window, k = k~/(2r). "
       "By default beta_k is FIXED at 0.01 (the paper's Table 1): water contents up to ~0.18 cannot identify it "
-      "together with gamma_k; use --free beta_k to fit all three.");
+      "together with gamma_k; use --free beta_k to fit all three. Uncertainty: ceres::Covariance scaled by the "
+      "reduced chi2 of the group means, 95 % intervals with Student t (water contents - free parameters dof). "
+      "Unidentifiable or rank-deficient fits are refused with advice (exit 3).");
   c->add_option("file", o->file, "compression-test CSV")->required();
   c->add_option("--out", o->out, "results folder: fit.json, residuals.csv, fit.png (written atomically)");
   c->add_flag("--json", o->json, "print one JSON object on stdout instead of a table");
@@ -43,7 +45,8 @@ void add_fit(CLI::App& root) {
   c->add_option("--weights", o->weights, "two-stage weights: se (1/SE^2 of each group mean) or uniform")
       ->check(CLI::IsMember({"se", "uniform"}))
       ->capture_default_str();
-  c->add_option("--loss", o->loss, "robust loss: none, huber or cauchy (down-weights outlying tests)")
+  c->add_option("--loss", o->loss, "robust loss: none, huber or cauchy. two-stage: acts on single tests (outlying tests); global: on single "
+                "tests and single points (the points after a brittle break)")
       ->check(CLI::IsMember({"none", "huber", "cauchy"}))
       ->capture_default_str();
   c->add_option("--loss-scale", o->loss_scale,

@@ -503,10 +503,10 @@ FitResult fit_stiffness(const CompressionData& data, const FitOptions& options) 
   std::vector<double> robust_sd(data.groups.size());
   for (std::size_t g = 0; g < data.groups.size(); ++g) {
     const auto& G = data.groups[g];
-    robust_sd[g] = std::max(G.mad_sd, kRelFloor * std::abs(G.median));
+    robust_sd[g] = std::max(G.mad_sd, kRelFloor * std::max(std::abs(G.median), 1e-3 * k_scale));
     s.gx.push_back(G.x);
     s.gy.push_back(G.mean / k_scale);
-    const double se = uniform ? 1.0 : std::max(G.se, kRelFloor * std::abs(G.mean)) / k_scale;
+    const double se = uniform ? 1.0 : std::max(G.se, kRelFloor * std::max(std::abs(G.mean), 1e-3 * k_scale)) / k_scale;
     s.gs.push_back(se);
   }
   // pooled robust scatter for uniform robust fits
@@ -533,7 +533,7 @@ FitResult fit_stiffness(const CompressionData& data, const FitOptions& options) 
     if (uniform)
       scale_si[g] = robust ? pooled_robust : 1.0;  // 1 N/m²: the reduced χ² is then the residual variance
     else
-      scale_si[g] = robust ? robust_sd[g] : std::max(G.se, kRelFloor * std::abs(G.mean));
+      scale_si[g] = robust ? robust_sd[g] : std::max(G.se, kRelFloor * std::max(std::abs(G.mean), 1e-3 * k_scale));
   }
   if (!robust) {
     for (std::size_t g = 0; g < s.gx.size(); ++g)
@@ -614,7 +614,7 @@ FitResult fit_stiffness(const CompressionData& data, const FitOptions& options) 
       }
       noise_var /= static_cast<double>(G.count);
       const double spread = robust ? robust_sd[g] : G.sd;
-      const double floor = kRelFloor * std::abs(G.mean);
+      const double floor = kRelFloor * std::max(std::abs(G.mean), 1e-3 * k_scale);
       tau[g] = std::sqrt(std::max(spread * spread - noise_var, floor * floor));
     }
     gproblem = std::make_unique<ceres::Problem>(po);

@@ -14,7 +14,8 @@
 //    the measurement noise σ. So every point counts, the group scatter is
 //    modelled, and the covariance of (k0, β_k, γ_k) accounts for both noise
 //    sources. A robust loss acts on both kinds of residual (post-break points
-//    of a brittle test; outlying tests).
+//    of a brittle test; outlying tests); without one, the points of a test
+//    share one residual block (the same sum of squares, fewer blocks).
 // Bounds k0 > 0, 0 < β_k ≤ 1, γ_k ≥ 0; any parameter can be fixed. Initial
 // values: a log-linear fit and a profile scan over γ_k (eq. 2 is linear in
 // k0·β_k and k0·(1 − β_k) for fixed γ_k); the best converged start wins.
