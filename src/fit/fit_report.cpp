@@ -157,7 +157,7 @@ std::string fit_text(const CompressionData& d, const FitResult& r) {
   if (r.options.mode == FitMode::global)
     weights = "all points; per-test random effects";
   s += fmt::format("  mode {} ({}), loss {}\n\n", to_string(r.options.mode), weights, to_string(r.options.loss));
-  s += fmt::format("  {:<14} {:>12} {:>11}   {:<28}\n", "parameter", "value", "SE", "95 % interval");
+  s += fmt::format("  {:<14} {:>12} {:>11}   {}\n", "parameter", "value", "SE", "95 % interval");
   for (std::size_t i = 0; i < 3; ++i) {
     const auto& e = r.parameters[i];
     const std::string name = i == 0 ? "k0 [N/m^2]" : kParameterNames[i];
