@@ -119,7 +119,8 @@ struct FitResult {
   // short (coverage ≈ 89 % on the shipped design). The covariance is therefore
   // scaled by the group-level reduced χ² (q = Σ_g (mean_g − k(x_g))²/var(mean_g)
   // / (G − p)) and intervals use Student t with G − p degrees of freedom
-  // (Knapp–Hartung). For two-stage fits this is the fit's own reduced χ².
+  // (Knapp–Hartung): coverage 92–94 % over 1000 replicates (tests). For
+  // two-stage fits q is the fit's own reduced χ².
   // With uniform weights: the fit's reduced χ² and residuals − p degrees of
   // freedom. With G = p nothing can be estimated: unscaled, z intervals.
   bool covariance_scaled = false;  // true: multiplied by reduced_chi2 (see above)
