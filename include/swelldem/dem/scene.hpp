@@ -40,7 +40,7 @@ struct Scene {
   double plate_mass = 0;  // kg; 0 => the mass of one particle layer (width / mean diameter particles)
   // --- driver ---
   std::string driver = "rate";  // "rate" (eq. 3 over `steps`) | "quasi_static"
-  long steps = 400000;          // rate driver: swelling steps; x follows eq. 3 in the step count
+  long steps = 800000;          // rate driver: swelling steps; x follows eq. 3 in the step count
   double x_end_fraction = 0.99; // rate driver: x(steps) = x_end_fraction * x_max, i.e. tau = steps / ln(1/(1-f))
   int curve_points = 100;       // curve points, uniformly spaced in x (plus x = 0)
   double qs_tolerance = 1e-4;   // quasi-static driver: unbalanced-force ratio ending each relaxation
@@ -49,7 +49,7 @@ struct Scene {
   // --- dissipation and time step ---
   double restitution = 0.5;     // normal viscous contact damping, set by the restitution coefficient (1 = none)
   double local_damping = 0.3;   // Cundall local non-viscous damping coefficient (0 = none)
-  double dt_safety = 0.2;       // dt = dt_safety * sqrt(m_min / k_n,max)
+  double dt_safety = 0.3;       // dt = dt_safety * sqrt(m_min / k_n,max)
   double dt = 0;                // s; > 0 fixes the time step (convergence studies); 0 = adaptive
   double dt_floor_overlap = 0.002;  // k_n,max is never taken below k_n at this overlap (fraction of r_min)
   double skin = 0.15;           // Verlet skin, fraction of d_max
