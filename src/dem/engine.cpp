@@ -206,8 +206,9 @@ void Engine::drift(double h) {
     moved2 = std::max(moved2, dx * dx + dy * dy);
   }
   if (plate_.active) plate_.y += plate_.v * h;
-  // Verlet list valid while every particle moved + grew less than skin/2 since the build.
-  if (!(std::sqrt(moved2) + max_growth_ < 0.5 * skin_)) need_build_ = true;
+  // Verlet list valid while every particle moved + grew less than skin/2 since the build
+  // (a few particles: every pair is in the list, no neighbour search ever).
+  if (!all_pairs_ && !(std::sqrt(moved2) + max_growth_ < 0.5 * skin_)) need_build_ = true;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -392,6 +393,21 @@ void Engine::forces() {
 void Engine::build_neighbours() {
   const std::size_t n = p_.size();
   need_build_ = false;
+  if (n <= kAllPairsMax) {  // e.g. the two-particle column: all pairs, built once, never searched again
+    all_pairs_ = true;
+    if (pi_.empty() && n > 1)
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = i + 1; j < n; ++j) {
+          pi_.push_back(static_cast<std::int32_t>(i));
+          pj_.push_back(static_cast<std::int32_t>(j));
+          ft_.push_back(0.0);
+        }
+    xb_ = p_.x;
+    yb_ = p_.y;
+    rb_ = p_.r;
+    ++builds_;
+    return;
+  }
   if (first_non_finite() >= 0) return;  // the guards report it; keep the old list
   double xmin = p_.x[0], xmax = xmin, ymin = p_.y[0], ymax = ymin, r_max = 0;
   for (std::size_t i = 0; i < n; ++i) {

@@ -17,7 +17,8 @@
 // stored as the force along the in-plane tangent, so it turns with the
 // normal), normal viscous damping set by a restitution coefficient and
 // optional Cundall local damping. Neighbours: Verlet list built from a cell
-// list, valid while every particle moved + grew less than skin/2.
+// list, valid while every particle moved + grew less than skin/2 (up to 8 particles, e.g.
+// the two-particle column: every pair, no neighbour search at all).
 // Time step: dt = dt_safety sqrt(m_min / k_n,max), re-estimated every step
 // from the stiffest contact of the last force evaluation (floored), so it
 // grows as particles soften and gain mass.
@@ -174,6 +175,8 @@ class Engine {
   std::vector<double> xb_, yb_, rb_;
   double max_growth_ = 0.0;
   bool need_build_ = true;
+  bool all_pairs_ = false;                  // few particles: the list holds every pair
+  static constexpr std::size_t kAllPairsMax = 8;
   // Scratch for the cell list.
   std::vector<std::int32_t> cell_start_, cell_items_;
 };
