@@ -25,6 +25,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(OpenSSL REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Math (Student t quantile)
 find_path(FCCP_INCLUDE_DIR libfccp/csv.h REQUIRED)
 
 add_library(swelldem_warnings INTERFACE)
@@ -38,7 +39,7 @@ target_include_directories(swelldem PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_include_directories(swelldem SYSTEM PRIVATE ${FCCP_INCLUDE_DIR})
 target_link_libraries(swelldem
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
-  PRIVATE Ceres::ceres tomlplusplus::tomlplusplus OpenSSL::Crypto swelldem_warnings)
+  PRIVATE Ceres::ceres tomlplusplus::tomlplusplus OpenSSL::Crypto Boost::headers swelldem_warnings)
 target_compile_definitions(swelldem PUBLIC
   SWELLDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -7,7 +7,7 @@ packages=(
   g++ cmake make pkg-config
   libceres-dev libeigen3-dev libgoogle-glog-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev libtomlplusplus-dev libfccp-dev
-  libgtest-dev libgmock-dev libssl-dev
+  libgtest-dev libgmock-dev libssl-dev libboost-dev
   gnuplot-nox
 )
 

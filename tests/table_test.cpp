@@ -39,9 +39,9 @@ void expect_refusal(F&& f, std::initializer_list<const char*> fragments) {
 }
 
 TEST(Table, RefusesEmptyAndHeaderOnly) {
-  expect_refusal([] { parse_csv("", "e.csv"); }, {"e.csv", "empty"});
+  expect_refusal([] { parse_csv("", "e.csv"); }, {"e.csv:1", "empty"});
   expect_refusal([] { parse_csv("\n  \n", "e.csv"); }, {"e.csv", "empty"});
-  expect_refusal([] { parse_csv("a,b\n", "h.csv"); }, {"h.csv", "no data rows"});
+  expect_refusal([] { parse_csv("a,b\n", "h.csv"); }, {"h.csv:2", "no data rows"});
 }
 
 TEST(Table, RefusesDuplicateHeaderWithColumn) {

@@ -11,6 +11,7 @@
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <boost/math/distributions/students_t.hpp>
 #include <ceres/ceres.h>
 #include <fmt/format.h>
 #include <glog/logging.h>
@@ -378,31 +379,7 @@ double FitResult::stiffness_se(double x) const {
 
 double student_t95(double dof) {
   if (!(dof >= 1.0)) throw InputError(fmt::format("Student t needs at least 1 degree of freedom (got {})", dof));
-  // Cornish–Fisher expansion of the t quantile in powers of 1/ν (Abramowitz &
-  // Stegun 26.7.5): error < 1e-5 for ν ≥ 10. Below, Newton steps on the exact
-  // CDF, 0.5 + ∫0^t density (Simpson's rule), refine it.
-  const double z = kZ95, z3 = z * z * z, z5 = z3 * z * z, z7 = z5 * z * z, z9 = z7 * z * z;
-  const double g1 = (z3 + z) / 4, g2 = (5 * z5 + 16 * z3 + 3 * z) / 96,
-               g3 = (3 * z7 + 19 * z5 + 17 * z3 - 15 * z) / 384,
-               g4 = (79 * z9 + 776 * z7 + 1482 * z5 - 1920 * z3 - 945 * z) / 92160;
-  const double n = dof;
-  double t = z + g1 / n + g2 / (n * n) + g3 / (n * n * n) + g4 / (n * n * n * n);
-  if (dof >= 10.0) return t;
-  const double c = std::exp(std::lgamma(0.5 * (dof + 1)) - std::lgamma(0.5 * dof)) / std::sqrt(dof * std::numbers::pi);
-  auto density = [&](double u) { return c * std::pow(1.0 + u * u / dof, -0.5 * (dof + 1)); };
-  auto cdf = [&](double x) {
-    const int m = 400;
-    const double h = x / m;
-    double sum = density(0) + density(x);
-    for (int i = 1; i < m; ++i) sum += density(i * h) * (i % 2 ? 4.0 : 2.0);
-    return 0.5 + sum * h / 3.0;
-  };
-  for (int it = 0; it < 50; ++it) {
-    const double step = (cdf(t) - 0.975) / density(t);
-    t -= step;
-    if (std::abs(step) < 1e-10 * t) break;
-  }
-  return t;
+  return boost::math::quantile(boost::math::students_t_distribution<double>(dof), 0.975);
 }
 
 std::string to_string(FitMode m) { return m == FitMode::two_stage ? "two-stage" : "global"; }

@@ -1,5 +1,6 @@
 #include "swelldem/io/table.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -49,7 +50,9 @@ Table parse(::io::LineReader& reader, const std::string& name) {
     char* line = nullptr;
     while ((line = reader.next_line()) != nullptr && blank(line)) {
     }
-    if (line == nullptr) throw InputError(Location{name, 0, 0, ""}, "the file is empty: expected a header line");
+    if (line == nullptr)
+      throw InputError(Location{name, std::max(1L, static_cast<long>(reader.get_file_line())), 0, ""},
+                       "the file is empty: expected a header line");
     t.header_line = static_cast<long>(reader.get_file_line());
     const long header_line = t.header_line;
     t.header = split_line(line);
@@ -79,7 +82,7 @@ Table parse(::io::LineReader& reader, const std::string& name) {
                      fmt::format("malformed CSV: {}", e.what()));
   }
   if (t.rows.empty())
-    throw InputError(Location{name, 0, 0, ""}, "the file has a header but no data rows");
+    throw InputError(Location{name, t.header_line + 1, 0, ""}, "the file has a header but no data rows");
   return t;
 }
 
