@@ -259,7 +259,8 @@ class RateDriver final : public SwellingDriver {
 class QuasiStaticDriver final : public SwellingDriver {
  public:
   std::string name() const override { return "quasi_static"; }
-  // x in increments, each followed by a relaxation to qs_tolerance. With qs_curve_tolerance = 0
+  // x in increments, each followed by a relaxation to qs_tolerance (and split so that the radius
+  // growth of each part stays below qs_max_growth x the mean overlap). With qs_curve_tolerance = 0
   // the increments are x_end / curve_points; with qs_curve_tolerance > 0 they adapt: the
   // deviation of dh/h0 from the straight-line extrapolation of the last two points (~ curvature
   // dx^2) is kept near that value, so the steps are large where the curve is straight and small
@@ -274,14 +275,26 @@ class QuasiStaticDriver final : public SwellingDriver {
     int points = 1;
     while (x < x_end * (1.0 - 1e-12)) {
       const double x_new = std::min(x_end, x + dx);
-      o.growth.apply(o.engine, x_new);
-      long local = 0;
-      const RelaxResult r = relax(o.engine, o.scene.qs_tolerance, o.scene.qs_max_steps, [&] {
-        ++local;
-        o.check_guards(local % 100 == 0);
-      });
-      s += r.steps;
-      if (!r.converged) rec.count_unconverged();
+      // Sub-increments: the radius growth of each stays below qs_max_growth x the mean contact
+      // overlap (dr/r = alpha_r dx / (3 (1 + alpha_r x)), eq. 1), each followed by a relaxation.
+      for (double xs = x; xs < x_new;) {
+        const ContactStats& cs = o.engine.stats();
+        const long contacts = cs.pair_contacts + cs.wall_contacts;
+        const double mean_overlap = contacts > 0 ? cs.sum_overlap_ratio / static_cast<double>(contacts) : 0.0;
+        const double alpha = o.scene.alpha_r;
+        double step = x_new - xs;
+        if (alpha > 0 && mean_overlap > 0)
+          step = std::min(step, 3.0 * o.scene.qs_max_growth * mean_overlap * (1.0 + alpha * xs) / alpha);
+        xs = (x_new - xs - step < 1e-12 * x_end) ? x_new : xs + step;
+        o.growth.apply(o.engine, xs);
+        long local = 0;
+        const RelaxResult r = relax(o.engine, o.scene.qs_tolerance, o.scene.qs_max_steps, [&] {
+          ++local;
+          o.check_guards(local % 100 == 0);
+        });
+        s += r.steps;
+        if (!r.converged) rec.count_unconverged();
+      }
       rec.after_step(s, o.engine.time() - t0, true);
       const double y = (o.engine.plate().y - o.h0) / o.h0;
       if (tol > 0.0 && points >= 2) {

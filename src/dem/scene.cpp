@@ -52,6 +52,9 @@ const std::vector<Field>& fields() {
       {"curve_points", &Scene::curve_points, "recorded curve points, uniformly spaced in x (plus x = 0)"},
       {"qs_tolerance", &Scene::qs_tolerance, "quasi-static driver: unbalanced-force ratio ending each relaxation"},
       {"qs_max_steps", &Scene::qs_max_steps, "quasi-static driver: steps allowed per x increment"},
+      {"qs_max_growth", &Scene::qs_max_growth,
+       "quasi-static driver: radius growth per increment at most this fraction of the mean contact overlap "
+       "(larger increments jolt the packing: the growth, not the load, would set the overlaps)"},
       {"qs_curve_tolerance", &Scene::qs_curve_tolerance,
        "quasi-static driver: 0 = increments x_end/curve_points; > 0 = adaptive, keeping dh/h0's deviation from a "
        "straight-line extrapolation near this value"},
@@ -250,6 +253,7 @@ void validate(const Scene& s) {
        fmt::format("x_end_fraction = {} must be in (0, 1) (eq. 3 reaches x_max only as t -> inf)", s.x_end_fraction));
   need(s.curve_points >= 1, fmt::format("curve_points = {} must be >= 1", s.curve_points));
   need(s.qs_tolerance > 0 && s.qs_max_steps >= 1, "qs_tolerance must be > 0 and qs_max_steps >= 1");
+  need(s.qs_max_growth > 0 && std::isfinite(s.qs_max_growth), "qs_max_growth must be > 0");
   need(s.qs_curve_tolerance >= 0 && std::isfinite(s.qs_curve_tolerance), "qs_curve_tolerance must be >= 0");
   need(s.restitution > 0 && s.restitution <= 1, fmt::format("restitution = {} must be in (0, 1]", s.restitution));
   need(s.local_damping >= 0 && s.local_damping < 1,

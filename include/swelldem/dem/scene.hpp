@@ -45,6 +45,7 @@ struct Scene {
   int curve_points = 100;       // curve points, uniformly spaced in x (plus x = 0)
   double qs_tolerance = 1e-4;   // quasi-static driver: unbalanced-force ratio ending each relaxation
   long qs_max_steps = 200000;   // quasi-static driver: steps allowed per increment
+  double qs_max_growth = 0.5;   // quasi-static driver: radius growth per increment <= this x mean overlap
   double qs_curve_tolerance = 0;  // quasi-static driver: 0 = fixed increments; > 0 = adaptive (see drivers.hpp)
   // --- dissipation and time step ---
   double restitution = 0.5;     // normal viscous contact damping, set by the restitution coefficient (1 = none)
