@@ -21,15 +21,6 @@ namespace fs = std::filesystem;
 namespace swelldem {
 namespace {
 
-PredictedCurve predicted_from(const dem::RunResult& r, const std::string& name) {
-  std::vector<double> x, y;
-  for (const auto& p : r.curve) {
-    x.push_back(p.x);
-    y.push_back(p.dh_h0);
-  }
-  return make_predicted_curve(std::move(x), std::move(y), name);
-}
-
 std::string fmt_param(const fit::ParameterEstimate& p, const char* unit) {
   if (p.fixed) return fmt::format("{:.6g} {} (fixed)", p.value, unit);
   return fmt::format("{:.6g} {} ± {:.3g} (95 % CI [{:.6g}, {:.6g}])", p.value, unit, p.se, p.ci_low, p.ci_high);
@@ -173,7 +164,7 @@ nlohmann::json calibrate(const CalibrateOptions& o) {
   const dem::RunResult run = dem::run_oedometer(scene, ro);
   if (!run.complete)
     throw NumericalError(fmt::format("the DEM prediction stopped: {} (no output written)", run.stop_message));
-  const PredictedCurve predicted = predicted_from(run, "DEM prediction");
+  const PredictedCurve predicted = predicted_curve_of(run.curve, "DEM prediction");
 
   // 3. Compare.
   CompareOptions co;
@@ -208,7 +199,7 @@ nlohmann::json calibrate(const CalibrateOptions& o) {
                           {"stop_message", members[i].stop_message}});
         continue;
       }
-      curves.push_back(predicted_from(members[i], fmt::format("ensemble member {}", i)));
+      curves.push_back(predicted_curve_of(members[i].curve, fmt::format("ensemble member {}", i)));
     }
     if (!failed.empty())
       throw NumericalError(fmt::format("{} of {} ensemble runs were stopped by a stability guard (first: {})",

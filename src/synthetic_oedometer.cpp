@@ -10,12 +10,7 @@
 namespace swelldem {
 
 std::string synthetic_oedometer_csv(const dem::RunResult& run, double x_max, const SyntheticOedometerOptions& o) {
-  std::vector<double> x, dh;
-  for (const auto& p : run.curve) {
-    x.push_back(p.x);
-    dh.push_back(p.dh_h0);
-  }
-  const PredictedCurve curve = make_predicted_curve(x, dh, "DEM run");
+  const PredictedCurve curve = predicted_curve_of(run.curve, "DEM run");
   const GrowthLaw growth(x_max, o.tau_h * 3600.0);
   Rng rng(o.noise_seed);
   std::string csv = "time_h,dh_h0_percent\n";

@@ -40,6 +40,18 @@ PredictedCurve read_predicted_curve(const std::string& path);
 // Validates a curve made in memory (x finite and non-decreasing, >= 2 points).
 PredictedCurve make_predicted_curve(std::vector<double> x, std::vector<double> dh_h0, std::string name = "prediction");
 
+// The same from any sequence of points with members `x` and `dh_h0` (a DEM
+// RunResult's curve, for one).
+template <class Points>
+PredictedCurve predicted_curve_of(const Points& points, std::string name = "prediction") {
+  std::vector<double> x, dh_h0;
+  for (const auto& p : points) {
+    x.push_back(p.x);
+    dh_h0.push_back(p.dh_h0);
+  }
+  return make_predicted_curve(std::move(x), std::move(dh_h0), std::move(name));
+}
+
 // Linear interpolation of the prediction at x; nullopt outside [x.front(), x.back()].
 std::optional<double> interpolate(const PredictedCurve& curve, double x);
 
