@@ -4,6 +4,11 @@
 //                                  at F = 0.5 N, then `steps` (default 100000) swelling steps of the
 //                                  rate driver (step + growth hook + guards), timed alone.
 //                                  Prints particle-steps/s (target >= 2e7).
+//   dem_bench error [ref_steps]    run time against error at F = 0.5 N (issue 6, first version, one
+//                                  packing): reference = rate driver with ref_steps (default 3.2e6)
+//                                  swelling steps; then the rate driver at 1e5 ... 1.6e6 steps and the
+//                                  quasi-static driver at several tolerances: wall time, max and RMS
+//                                  error of dh/h0(x) against the reference.
 //   dem_bench convergence [steps]  full default runs at F = 0.5 N with `steps` (default: the scene's)
 //                                  and 2 x steps swelling steps: wall time of each (target < 30 s for
 //                                  the first) and the max / RMS difference of dh/h0(x) between them.
@@ -109,6 +114,65 @@ void convergence(long steps) {
               std::sqrt(ss / (m + 1)), m + 1);
 }
 
+double rms_error(const Curve& a, const Curve& ref, double* max_err) {
+  double mx = 0, ss = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < ref.x.size(); ++i) {
+    if (ref.x[i] > a.x.back()) break;
+    const double d = interp(a, ref.x[i]) - ref.y[i];
+    mx = std::max(mx, std::abs(d));
+    ss += d * d;
+    ++n;
+  }
+  *max_err = mx;
+  return std::sqrt(ss / std::max(n, 1));
+}
+
+Curve run_curve(const Scene& s, double* wall, long* steps) {
+  const RunResult r = run_oedometer(s, RunOptions{});
+  if (!r.complete) {
+    std::printf("run stopped: %s\n", r.stop_message.c_str());
+    std::exit(1);
+  }
+  Curve c;
+  for (const auto& p : r.curve) {
+    c.x.push_back(p.x);
+    c.y.push_back(p.dh_h0);
+  }
+  *wall = r.wall_s;
+  *steps = r.steps;
+  return c;
+}
+
+void error_table(long ref_steps) {
+  Scene base;
+  base.force = 0.5;
+  Scene ref_scene = base;
+  ref_scene.steps = ref_steps > 0 ? ref_steps : 3200000;
+  double wall = 0;
+  long steps = 0;
+  const Curve ref = run_curve(ref_scene, &wall, &steps);
+  std::printf("reference: rate driver, %ld swelling steps (%ld in all), %.1f s\n", ref_scene.steps, steps, wall);
+  std::printf("%-14s %-22s %10s %9s %10s %10s\n", "driver", "setting", "steps", "wall_s", "max_err", "rms_err");
+  for (long n : {100000L, 200000L, 400000L, 800000L, 1600000L}) {
+    Scene q = base;
+    q.steps = n;
+    const Curve c = run_curve(q, &wall, &steps);
+    double mx = 0;
+    const double rms = rms_error(c, ref, &mx);
+    std::printf("%-14s steps=%-16ld %10ld %9.2f %10.3g %10.3g\n", "rate", n, steps, wall, mx, rms);
+  }
+  for (double tol : {1e-2, 1e-3, 1e-4}) {
+    Scene q = base;
+    q.driver = "quasi_static";
+    q.qs_tolerance = tol;
+    const Curve c = run_curve(q, &wall, &steps);
+    double mx = 0;
+    const double rms = rms_error(c, ref, &mx);
+    std::printf("%-14s qs_tolerance=%-9.0e %10ld %9.2f %10.3g %10.3g\n", "quasi_static", tol, steps, wall, mx, rms);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -116,5 +180,6 @@ int main(int argc, char** argv) {
   const long steps = argc > 2 ? std::atol(argv[2]) : 0;
   if (mode == "throughput" || mode == "all") throughput(steps > 0 ? steps : 100000);
   if (mode == "convergence" || mode == "all") convergence(steps);
+  if (mode == "error") error_table(steps);
   return 0;
 }
