@@ -37,7 +37,8 @@ RelaxResult relax(Engine& e, double tol, long max_steps, const std::function<voi
 void Oedometer::check_guards(bool full) {
   const ContactStats& s = engine.stats();
   const long step = engine.step_count();
-  const std::string where = fmt::format("step {} ({} phase, x = {:.4g})", step, phase, growth.x());
+  // Built only when a guard fires: this function runs after every step.
+  auto where_text = [&] { return fmt::format("step {} ({} phase, x = {:.4g})", step, phase, growth.x()); };
   if (!(s.max_overlap_ratio <= scene.overlap_guard)) {
     const long i = s.max_overlap_particle;
     if (std::isfinite(s.max_overlap_ratio) && engine.first_non_finite() < 0) {
@@ -49,7 +50,7 @@ void Oedometer::check_guards(bool full) {
       const bool dynamic = !engine.plate().active || s.max_overlap_ratio > 1.5 * scene.overlap_guard || omega_dt > 1.0;
       const std::string head = fmt::format("{}: the overlap of particle {} reached {:.3g} of its radius (guard: "
                                            "overlap_guard = {})",
-                                           where, i, s.max_overlap_ratio, scene.overlap_guard);
+                                           where_text(), i, s.max_overlap_ratio, scene.overlap_guard);
       if (dynamic)
         throw GuardStop(fmt::format(
             "{}. Likely cause: time step too large (dt_safety = {}, dt = {:.3g} s, omega dt = {:.3g} for the stiffest "
@@ -66,7 +67,7 @@ void Oedometer::check_guards(bool full) {
     throw GuardStop(fmt::format(
         "{}: particle {} has a non-finite position or velocity (NaN/inf). Likely cause: time step too large "
         "(dt_safety = {}, dt = {:.3g} s) for the contact stiffness; lower dt_safety.",
-        where, i, scene.dt_safety, engine.dt()));
+        where_text(), i, scene.dt_safety, engine.dt()));
   const Measures m = engine.measure();
   if (!std::isfinite(m.kinetic_energy) || m.kinetic_energy > energy_bound) {
     const long i = engine.fastest_particle();
@@ -75,7 +76,7 @@ void Oedometer::check_guards(bool full) {
         "{}: runaway kinetic energy {:.3g} J, more than the work all external loads can do over the box height "
         "({:.3g} J); fastest particle {} at {:.3g} m/s. Likely cause: time step too large (dt_safety = {}, "
         "dt = {:.3g} s): the integration is creating energy; lower dt_safety.",
-        where, m.kinetic_energy, energy_bound, i, std::hypot(p.vx[std::size_t(i)], p.vy[std::size_t(i)]),
+        where_text(), m.kinetic_energy, energy_bound, i, std::hypot(p.vx[std::size_t(i)], p.vy[std::size_t(i)]),
         scene.dt_safety, engine.dt()));
   }
   if (engine.plate().active) {
@@ -90,7 +91,7 @@ void Oedometer::check_guards(bool full) {
           "{}: the top plate left the packing (plate at {:.4g} m, {:.3g} m above the highest particle {}, plate "
           "velocity {:.3g} m/s). Likely cause: the packing was thrown apart (time step too large, dt_safety = {}) "
           "or particles escaped the box under a load too high for the softened stiffness (F = {} N).",
-          where, engine.plate().y, m.plate_gap, top, engine.plate().v, scene.dt_safety, scene.force));
+          where_text(), engine.plate().y, m.plate_gap, top, engine.plate().v, scene.dt_safety, scene.force));
     }
   }
 }
