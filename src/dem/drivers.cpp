@@ -280,8 +280,7 @@ class QuasiStaticDriver final : public SwellingDriver {
       // overlap (dr/r = alpha_r dx / (3 (1 + alpha_r x)), eq. 1), each followed by a relaxation.
       for (double xs = x; xs < x_new;) {
         const ContactStats& cs = o.engine.stats();
-        const long contacts = cs.pair_contacts + cs.wall_contacts;
-        const double mean_overlap = contacts > 0 ? cs.sum_overlap_ratio / static_cast<double>(contacts) : 0.0;
+        const double mean_overlap = cs.sum_radius > 0 ? cs.sum_overlap / cs.sum_radius : 0.0;  // mean delta / mean r
         const double alpha = o.scene.alpha_r;
         double step = x_new - xs;
         if (alpha > 0 && mean_overlap > 0)

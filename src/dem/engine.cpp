@@ -282,7 +282,8 @@ void Engine::forces() {
     s.sum_normal_force += fn;
     ++s.pair_contacts;
     const double rmin = std::min(r[i], r[j]);
-    s.sum_overlap_ratio += delta / (0.5 * rs);
+    s.sum_overlap += delta;
+    s.sum_radius += 0.5 * rs;
     if (delta > s.max_overlap_ratio * rmin) {
       s.max_overlap_ratio = delta / rmin;
       s.max_overlap_particle = r[i] <= r[j] ? i : j;
@@ -349,7 +350,8 @@ void Engine::forces() {
     s.kn_max = std::max(s.kn_max, e.stiffness);
     s.sum_normal_force += fn;
     ++s.wall_contacts;
-    s.sum_overlap_ratio += delta / r[i];
+    s.sum_overlap += delta;
+    s.sum_radius += r[i];
     if (delta > s.max_overlap_ratio * r[i]) {
       s.max_overlap_ratio = delta / r[i];
       s.max_overlap_particle = static_cast<long>(i);

@@ -88,7 +88,7 @@ struct ContactStats {
   long max_overlap_particle = -1;  // a particle of that contact
   double kn_max = 0.0;             // N/m, stiffest contact
   double sum_normal_force = 0.0;   // N, over all contacts (walls and plate included)
-  double sum_overlap_ratio = 0.0;  // sum of delta / mean radius of the contact (wall: delta / r_i)
+  double sum_overlap = 0.0, sum_radius = 0.0;  // m, sums of delta and of the mean radius of each contact (wall: r_i)
   long pair_contacts = 0, wall_contacts = 0;
 };
 
