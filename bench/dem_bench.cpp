@@ -9,6 +9,10 @@
 //                                  swelling steps; then the rate driver at 1e5 ... 1.6e6 steps and the
 //                                  quasi-static driver at several tolerances: wall time, max and RMS
 //                                  error of dh/h0(x) against the reference.
+//   dem_bench kernels [steps]      what a scene pays for (issue 6 item 4, first measurements): the
+//                                  swelling-phase step cost of the general kernel, of the same packing
+//                                  with mu = 0 (frictionless kernel: no tangential history) and with
+//                                  x held fixed (no radius/stiffness update).
 //   dem_bench convergence [steps]  full default runs at F = 0.5 N with `steps` (default: the scene's)
 //                                  and 2 x steps swelling steps: wall time of each (target < 30 s for
 //                                  the first) and the max / RMS difference of dh/h0(x) between them.
@@ -114,6 +118,35 @@ void convergence(long steps) {
               std::sqrt(ss / (m + 1)), m + 1);
 }
 
+void kernels(long steps) {
+  Scene s;
+  s.force = 0.5;
+  auto prepared = build_oedometer(s);
+  deposit(*prepared);
+  load_plate(*prepared);
+  prepared->phase = "swelling";
+  const swelldem::GrowthLaw law(s.x_max, static_cast<double>(steps) / std::log(100.0));
+  auto time_it = [&](const char* what, bool frictionless, bool grow) {
+    Oedometer o = *prepared;  // the same packing for every variant
+    if (frictionless) o.engine.set_friction(0.0, 0.0);
+    const double c0 = cpu_seconds();
+    for (long k = 1; k <= steps; ++k) {
+      o.engine.step();
+      if (grow) o.growth.apply(o.engine, law.x(static_cast<double>(k)));
+      o.check_guards(k % 100 == 0);
+    }
+    const double c = cpu_seconds() - c0;
+    std::printf("  %-34s %8.2f us/step  %10.4g particle-steps/s\n", what, 1e6 * c / steps,
+                steps * static_cast<double>(s.n_particles) / c);
+    return c;
+  };
+  std::printf("kernel variants, default packing at F = 0.5 N, %ld steps each (CPU time)\n", steps);
+  const double general = time_it("general (friction, growth)", false, true);
+  const double mu0 = time_it("mu = 0 (frictionless kernel)", true, true);
+  const double fixed = time_it("x fixed (no growth update)", false, false);
+  std::printf("  speed-up: mu = 0 %.2fx, x fixed %.2fx\n", general / mu0, general / fixed);
+}
+
 double rms_error(const Curve& a, const Curve& ref, double* max_err) {
   double mx = 0, ss = 0;
   int n = 0;
@@ -181,5 +214,6 @@ int main(int argc, char** argv) {
   if (mode == "throughput" || mode == "all") throughput(steps > 0 ? steps : 100000);
   if (mode == "convergence" || mode == "all") convergence(steps);
   if (mode == "error") error_table(steps);
+  if (mode == "kernels") kernels(steps > 0 ? steps : 50000);
   return 0;
 }
