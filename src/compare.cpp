@@ -67,9 +67,17 @@ double sse_at(const MeasuredCurve& m, const PredictedCurve& p, double x_max, dou
 std::pair<double, double> fit_tau(const MeasuredCurve& m, const PredictedCurve& p, double x_max) {
   const double t_max = *std::max_element(m.time.begin(), m.time.end());
   if (!(t_max > 0.0)) throw InputError(fmt::format("{}: the time axis never exceeds 0, τ cannot be fitted", m.file));
-  double best_tau = t_max, best = std::numeric_limits<double>::infinity();
+  // No extrapolation, also while fitting: τ may not map the last measured
+  // time beyond the predicted x range (eq. 3 solved for τ at x = x_end).
+  // Without this bound a short τ could push the points that disagree out of
+  // the range, where they would no longer count.
+  const double x_end = p.x.back();
+  const double tau_min = x_end < x_max ? std::max(t_max * 1e-3, t_max / std::log(x_max / (x_max - x_end)))
+                                       : t_max * 1e-3;
+  const double tau_max = std::max(t_max * 1e3, 10.0 * tau_min);
+  double best_tau = tau_max, best = std::numeric_limits<double>::infinity();
   for (int k = 0; k <= 120; ++k) {
-    const double tau = t_max * std::pow(10.0, -2.0 + 4.0 * k / 120.0);
+    const double tau = tau_min * std::pow(tau_max / tau_min, k / 120.0);
     const double s = sse_at(m, p, x_max, tau);
     if (s < best) best = s, best_tau = tau;
   }
@@ -79,8 +87,8 @@ std::pair<double, double> fit_tau(const MeasuredCurve& m, const PredictedCurve& 
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<TauResidual, 1, 1>(
                                  new TauResidual{&p, m.time[i], m.dh_h0[i], x_max}),
                              nullptr, &tau);
-  problem.SetParameterLowerBound(&tau, 0, t_max * 1e-3);
-  problem.SetParameterUpperBound(&tau, 0, t_max * 1e3);
+  problem.SetParameterLowerBound(&tau, 0, tau_min);
+  problem.SetParameterUpperBound(&tau, 0, tau_max);
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
   options.logging_type = ceres::SILENT;

@@ -121,6 +121,32 @@ TEST(Compare, FittedTauRecoversTheTauThatBuiltTheTimeAxis) {
   }
 }
 
+TEST(Compare, FittedTauKeepsEveryMeasuredTimeInsideThePrediction) {
+  // The measured curve runs to x = 0.497 at the true τ, beyond the predicted
+  // 0.49, and disagrees with the prediction after x = 0.35. The fit may not
+  // shorten τ so far that the disagreeing points fall out of the comparison.
+  const auto p = reference_prediction();
+  const GrowthLaw g(0.5, 7200.0);
+  MeasuredCurve m;
+  m.file = "mem";
+  m.has_time = true;
+  for (int i = 1; i <= 40; ++i) {
+    const double t = g.t_of_x(0.497 * i / 40.0);
+    const double x = g.x(t);
+    m.time.push_back(t);
+    // Late points sit at the prediction's end value: mapping them past the
+    // prediction (and holding its end value) would make them agree.
+    m.dh_h0.push_back(x < 0.35 ? *interpolate(p, x) : *interpolate(p, 0.49));
+    m.line.push_back(i + 1);
+  }
+  const auto r = compare(m, p, {});
+  EXPECT_TRUE(r.excluded.empty());
+  EXPECT_EQ(r.points.size(), 40u);
+  const double t_max = m.time.back();
+  EXPECT_GE(r.tau, t_max / std::log(0.5 / (0.5 - 0.49)) * (1 - 1e-12));
+  EXPECT_LE(r.points.back().x, 0.49 + 1e-12);
+}
+
 // Bad files: every refusal names the file, line and column.
 std::string write_file(const std::string& name, const std::string& text) {
   const auto dir = test::scratch_dir("compare_" + name);

@@ -8,7 +8,9 @@
 // noise, and it never invents extrema. Points outside the predicted x range
 // are never extrapolated: they are listed and left out of every metric.
 // Residuals are predicted − measured, so a positive bias means the model
-// over-predicts the height change.
+// over-predicts the height change. A fitted τ is bounded below so that every
+// measured time maps inside the predicted x range: the fit cannot improve by
+// pushing disagreeing points out of the comparison.
 #pragma once
 
 #include <optional>
