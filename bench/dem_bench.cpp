@@ -4,11 +4,20 @@
 //                                  at F = 0.5 N, then `steps` (default 100000) swelling steps of the
 //                                  rate driver (step + growth hook + guards), timed alone.
 //                                  Prints particle-steps/s (target >= 2e7).
-//   dem_bench error [ref_steps]    run time against error at F = 0.5 N (issue 6, first version, one
-//                                  packing): reference = rate driver with ref_steps (default 3.2e6)
-//                                  swelling steps; then the rate driver at 1e5 ... 1.6e6 steps and the
-//                                  quasi-static driver at several tolerances: wall time, max and RMS
-//                                  error of dh/h0(x) against the reference.
+//   dem_bench reference            makes bench/reference/F0.5N.csv (x, dh_h0): the quasi-static driver at
+//                                  a very tight tolerance on the default packing (seed 1, F = 0.5 N),
+//                                  checked against the rate driver at its slowest and a looser
+//                                  quasi-static run (differences printed). See bench/README.md.
+//   dem_bench error                run time against error at F = 0.5 N against the STORED reference
+//                                  bench/reference/F0.5N.csv: the rate driver (several step counts) and
+//                                  the quasi-static driver (several tolerances), all from one prepared
+//                                  packing: swelling-phase CPU and wall time, max and RMS error of
+//                                  dh/h0(x). Writes bench/results/error_F0.5N.csv and .png.
+//   dem_bench seeds5 [n]           F = 5 N over n seeds (default 5): per seed the reference (quasi-static,
+//                                  reference settings) and a few settings; seed means compared, the
+//                                  seed-to-seed scatter beside the error. Writes bench/reference/F5N_seeds<n>.csv
+//                                  and bench/results/error_F5N_seeds<n>.csv.
+//   dem_bench error_legacy [ref_steps]  the first version: reference = a fresh rate run with ref_steps.
 //   dem_bench kernels [steps]      what a scene pays for (issue 6 item 4, first measurements): the
 //                                  swelling-phase step cost of the general kernel, of the same packing
 //                                  with mu = 0 (frictionless kernel: no tangential history) and with
@@ -24,8 +33,20 @@
 #include <cstdlib>
 #include <string>
 
+#include <filesystem>
+#include <fmt/format.h>
+
 #include "swelldem/dem/drivers.hpp"
+#include "swelldem/dem/growth.hpp"
+#include "swelldem/material.hpp"
 #include "swelldem/dem/simulation.hpp"
+#include "swelldem/io/output.hpp"
+#include "swelldem/io/table.hpp"
+#include "swelldem/report/plot.hpp"
+
+#ifndef SWELLDEM_BENCH_DIR
+#define SWELLDEM_BENCH_DIR "bench"
+#endif
 
 using namespace swelldem::dem;
 
@@ -145,6 +166,68 @@ void kernels(long steps) {
   const double mu0 = time_it("mu = 0 (frictionless kernel)", true, true);
   const double fixed = time_it("x fixed (no growth update)", false, false);
   std::printf("  speed-up: mu = 0 %.2fx, x fixed %.2fx\n", general / mu0, general / fixed);
+
+  // g = 0: the same packing in two fresh engines (the same parameters but gravity; both start
+  // without tangential history), so the kick without the gravity term is compared like for like.
+  auto fresh = [&](bool gravity) {
+    Oedometer o = *prepared;
+    EngineParams q = o.engine.params();
+    if (!gravity) q.gx = q.gy = 0.0;
+    const Plate plate = o.engine.plate();
+    o.engine = Engine(q, o.engine.particles());
+    o.engine.plate() = plate;
+    return o;
+  };
+  auto time_engine = [&](const char* what, Oedometer o) {
+    const double c0 = cpu_seconds();
+    for (long k = 1; k <= steps; ++k) {
+      o.engine.step();
+      o.growth.apply(o.engine, law.x(static_cast<double>(k)));
+      o.check_guards(k % 100 == 0);
+    }
+    const double c = cpu_seconds() - c0;
+    std::printf("  %-34s %8.2f us/step  %10.4g particle-steps/s\n", what, 1e6 * c / steps,
+                steps * static_cast<double>(s.n_particles) / c);
+    return c;
+  };
+  const double g_on = time_engine("fresh engine, g = 9.81 (general)", fresh(true));
+  const double g_off = time_engine("fresh engine, g = 0 (no gravity term)", fresh(false));
+  std::printf("  speed-up: g = 0 %.2fx\n", g_on / g_off);
+
+  // Two-particle column (the paper's 1D system: two spheres between the bottom wall and the plate,
+  // friction, gravity, damping and growth as in the default scene): every pair listed once
+  // (all_pairs_max = 8, no neighbour search) against the cell-list search (all_pairs_max = 0).
+  const long col_steps = 100 * steps;
+  auto column = [&](const char* what, std::size_t all_pairs_max) {
+    const double r0 = 0.35e-3;
+    Particles p;
+    p.add(0.5 * 16e-3, r0, r0, s.rho, s.k0);
+    p.add(0.5 * 16e-3, 3 * r0, r0, s.rho, s.k0);
+    EngineParams q = prepared->engine.params();
+    q.all_pairs_max = all_pairs_max;
+    Engine e(q, p);
+    e.plate() = Plate{true, 4 * r0, 0.0, 1e-6, 0.0105, 0.0};
+    Growth growth(swelldem::SwellingLaw(s.alpha_r), swelldem::SofteningLaw(s.k0, s.beta_k, s.gamma_k),
+                  e.particles());
+    const swelldem::GrowthLaw claw(s.x_max, static_cast<double>(col_steps) / std::log(100.0));
+    const double c0 = cpu_seconds();
+    for (long k = 1; k <= col_steps; ++k) {
+      e.step();
+      growth.apply(e, claw.x(static_cast<double>(k)));
+    }
+    const double c = cpu_seconds() - c0;
+    if (e.first_non_finite() >= 0) {
+      std::printf("two-particle column went non-finite\n");
+      std::exit(1);
+    }
+    std::printf("  %-34s %8.4f us/step  (%ld steps, %ld neighbour builds, plate at %.4g mm)\n", what,
+                1e6 * c / col_steps, col_steps, e.neighbour_builds(), 1e3 * e.plate().y);
+    return c;
+  };
+  std::printf("two-particle column, %ld steps each (CPU time)\n", col_steps);
+  const double searched = column("cell-list neighbour search", 0);
+  const double listed = column("every pair listed (no search)", 8);
+  std::printf("  speed-up: no neighbour search %.2fx\n", searched / listed);
 }
 
 double rms_error(const Curve& a, const Curve& ref, double* max_err) {
@@ -206,14 +289,330 @@ void error_table(long ref_steps) {
   }
 }
 
+
+// ---- issue 6: stored reference and run time against error ----
+
+const std::filesystem::path kBenchDir = SWELLDEM_BENCH_DIR;
+
+// One prepared packing (deposited and loaded) and the time it took.
+struct Prepared {
+  std::unique_ptr<Oedometer> o;
+  double cpu_s = 0, wall_s = 0;
+  long steps = 0;
+};
+Prepared prepare(const Scene& s) {
+  Prepared p;
+  const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = cpu_seconds();
+  p.o = build_oedometer(s);
+  deposit(*p.o);
+  load_plate(*p.o);
+  p.o->phase = "swelling";
+  p.cpu_s = cpu_seconds() - c0;
+  p.wall_s = seconds_since(t0);
+  p.steps = p.o->engine.step_count();
+  return p;
+}
+
+struct Swell {
+  Curve c;
+  double cpu_s = 0, wall_s = 0;
+  long steps = 0;
+  long unconverged = 0;
+};
+// The swelling phase only, from a copy of the prepared packing, with the driver settings of `s`
+// (the same calls as run_oedometer after load_plate).
+Swell swell(const Prepared& p, const Scene& s) {
+  Oedometer o = *p.o;
+  o.scene = s;
+  RunResult r;
+  r.h0 = o.h0;
+  const RunOptions opt{};
+  Swell out;
+  const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = cpu_seconds();
+  const long before = o.engine.step_count();
+  try {
+    auto driver = make_driver(s);
+    Recorder rec(o, r, opt, {});
+    rec.after_step(0, 0.0, true);
+    driver->run(o, rec);
+  } catch (const GuardStop& stop) {
+    std::printf("run stopped: %s\n", stop.what());
+    std::exit(1);
+  }
+  out.cpu_s = cpu_seconds() - c0;
+  out.wall_s = seconds_since(t0);
+  out.steps = o.engine.step_count() - before;
+  out.unconverged = r.unconverged_increments;
+  for (const auto& q : r.curve) {
+    out.c.x.push_back(q.x);
+    out.c.y.push_back(q.dh_h0);
+  }
+  return out;
+}
+
+Scene quasi_static(Scene s, double tol, double max_growth) {
+  s.driver = "quasi_static";
+  s.qs_tolerance = tol;
+  s.qs_max_growth = max_growth;
+  return s;
+}
+Scene rate(Scene s, long steps) {
+  s.driver = "rate";
+  s.steps = steps;
+  return s;
+}
+
+std::string curve_text(const Curve& c) {
+  std::string t = "x,dh_h0\n";
+  for (std::size_t i = 0; i < c.x.size(); ++i) t += fmt::format("{:.10g},{:.10g}\n", c.x[i], c.y[i]);
+  return t;
+}
+Curve read_curve(const std::filesystem::path& path) {
+  const swelldem::io::Table t = swelldem::io::read_csv(path.string());
+  const int cx = t.column("x"), cy = t.column("dh_h0");
+  if (cx < 0 || cy < 0) {
+    std::printf("%s: expected columns x,dh_h0\n", path.string().c_str());
+    std::exit(2);
+  }
+  Curve c;
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    c.x.push_back(t.number(i, cx));
+    c.y.push_back(t.number(i, cy));
+  }
+  return c;
+}
+
+// Reference settings at F = 0.5 N (bench/README.md): tight tolerance, small increments.
+constexpr double kRefTol = 1e-7, kRefGrowth = 0.25;
+constexpr long kRefRateSteps = 3200000;
+
+void reference() {
+  Scene base;  // the default scene: 407 particles, seed 1
+  base.force = 0.5;
+  const Prepared p = prepare(base);
+  std::printf("reference at F = %g N, %d particles, seed %llu: preparation %ld steps, %.1f s CPU\n", base.force,
+              base.n_particles, static_cast<unsigned long long>(base.seed), p.steps, p.cpu_s);
+  const Swell ref = swell(p, quasi_static(base, kRefTol, kRefGrowth));
+  std::printf("  reference: quasi_static qs_tolerance=%g qs_max_growth=%g: %ld steps, %.1f s CPU, %ld unconverged\n",
+              kRefTol, kRefGrowth, ref.steps, ref.cpu_s, ref.unconverged);
+  const std::filesystem::path out = kBenchDir / "reference" / "F0.5N.csv";
+  std::filesystem::create_directories(out.parent_path());
+  swelldem::io::write_file_atomic(out, curve_text(ref.c));
+  std::printf("  written %s (%zu points)\n", out.string().c_str(), ref.c.x.size());
+  struct Check {
+    const char* what;
+    Scene s;
+  } checks[] = {{"quasi_static qs_tolerance=1e-6 qs_max_growth=0.5", quasi_static(base, 1e-6, 0.5)},
+                {"quasi_static qs_tolerance=1e-7 qs_max_growth=0.5", quasi_static(base, 1e-7, 0.5)},
+                {"rate steps=3.2e6 (slowest)", rate(base, kRefRateSteps)}};
+  for (const auto& ch : checks) {
+    const Swell w = swell(p, ch.s);
+    double mx = 0;
+    const double rms = rms_error(w.c, ref.c, &mx);
+    std::printf("  check %-50s %9ld steps %7.1f s CPU: vs reference max %.3g RMS %.3g\n", ch.what, w.steps, w.cpu_s,
+                mx, rms);
+  }
+}
+
+void error_stored() {
+  const std::filesystem::path ref_path = kBenchDir / "reference" / "F0.5N.csv";
+  const Curve ref = read_curve(ref_path);
+  Scene base;
+  base.force = 0.5;
+  const Prepared p = prepare(base);
+  std::printf("run time against error, F = 0.5 N, default packing (seed 1), reference %s\n", ref_path.string().c_str());
+  std::printf("preparation (deposition + loading, common to every setting): %ld steps, %.2f s CPU, %.2f s wall\n",
+              p.steps, p.cpu_s, p.wall_s);
+  struct Row {
+    std::string driver, setting;
+    long steps;
+    double cpu, wall, mx, rms;
+  };
+  std::vector<Row> rows;
+  auto run = [&](const std::string& driver, const std::string& setting, const Scene& s) {
+    const Swell w = swell(p, s);
+    double mx = 0;
+    const double rms = rms_error(w.c, ref, &mx);
+    rows.push_back({driver, setting, w.steps, w.cpu_s, w.wall_s, mx, rms});
+    std::printf("%-13s %-30s %9ld %9.2f %9.2f %10.3g %10.3g\n", driver.c_str(), setting.c_str(), w.steps, w.cpu_s,
+                w.wall_s, mx, rms);
+    std::fflush(stdout);
+  };
+  std::printf("%-13s %-30s %9s %9s %9s %10s %10s\n", "driver", "setting", "steps", "cpu_s", "wall_s", "max_err",
+              "rms_err");
+  for (long n : {100000L, 200000L, 400000L, 800000L, 1600000L, 3200000L})
+    run("rate", fmt::format("steps={}", n), rate(base, n));
+  for (double tol : {1e-2, 1e-3, 1e-4, 1e-5, 1e-6})
+    run("quasi_static", fmt::format("qs_tolerance={:g}", tol), quasi_static(base, tol, base.qs_max_growth));
+  for (double tol : {1e-5, 1e-6}) {
+    Scene s = quasi_static(base, tol, base.qs_max_growth);
+    s.qs_curve_tolerance = 1e-4;
+    run("quasi_static", fmt::format("qs_tolerance={:g},curve_tol=1e-4", tol), s);
+  }
+  // CSV and plot.
+  std::string csv = "driver,setting,swelling_steps,cpu_s,wall_s,max_err,rms_err\n";
+  for (const auto& r : rows)
+    csv += fmt::format("{},\"{}\",{},{:.4g},{:.4g},{:.4g},{:.4g}\n", r.driver, r.setting, r.steps, r.cpu, r.wall, r.mx,
+                       r.rms);
+  const std::filesystem::path out = kBenchDir / "results" / "error_F0.5N.csv";
+  std::filesystem::create_directories(out.parent_path());
+  swelldem::io::write_file_atomic(out, csv);
+  std::printf("written %s\n", out.string().c_str());
+  // Verdict at RMS <= 1e-3.
+  const double target = 1e-3;
+  const Row *best = nullptr, *best_rate = nullptr;
+  double min_rms = 1e300;
+  for (const auto& r : rows) {
+    min_rms = std::min(min_rms, r.rms);
+    if (r.rms <= target && (!best || r.cpu < best->cpu)) best = &r;
+    if (r.driver == "rate" && r.rms <= target && (!best_rate || r.cpu < best_rate->cpu)) best_rate = &r;
+  }
+  if (!best) {
+    std::printf("no setting reaches RMS <= %g (smallest RMS %.3g)\n", target, min_rms);
+  } else {
+    std::printf("fastest setting at RMS <= %g: %s %s, %.2f s CPU (RMS %.3g)\n", target, best->driver.c_str(),
+                best->setting.c_str(), best->cpu, best->rms);
+    if (best_rate)
+      std::printf("fastest rate setting at RMS <= %g: %s, %.2f s CPU (RMS %.3g): speed-up %.1fx (swelling phase), "
+                  "%.1fx (with the common preparation)\n",
+                  target, best_rate->setting.c_str(), best_rate->cpu, best_rate->rms, best_rate->cpu / best->cpu,
+                  (best_rate->cpu + p.cpu_s) / (best->cpu + p.cpu_s));
+    else
+      std::printf("no rate setting tested reaches RMS <= %g\n", target);
+  }
+  if (swelldem::report::gnuplot_available()) {
+    std::vector<std::vector<double>> ra, qa;
+    for (const auto& r : rows) (r.driver == "rate" ? ra : qa).push_back({r.cpu, r.rms, r.mx});
+    std::string body = swelldem::report::datablock("rate", ra) + swelldem::report::datablock("qs", qa);
+    body +=
+        "set logscale xy\nset grid\nset key top right\n"
+        "set xlabel 'swelling-phase CPU time (s)'\nset ylabel 'error of dh/h0(x) vs reference'\n"
+        "set title 'F = 0.5 N, default packing: run time against error'\n"
+        "plot $rate using 1:2 with linespoints lw 2 pt 7 title 'rate driver, RMS', "
+        "$rate using 1:3 with linespoints dt 2 pt 6 title 'rate driver, max', "
+        "$qs using 1:2 with points pt 5 ps 1.5 title 'quasi-static, RMS', "
+        "$qs using 1:3 with points pt 4 ps 1.5 title 'quasi-static, max', "
+        "1e-3 with lines lc rgb 'gray' title 'RMS target 1e-3'\n";
+    const std::filesystem::path png = kBenchDir / "results" / "error_F0.5N.png";
+    swelldem::report::render(png, body);
+    std::printf("written %s\n", png.string().c_str());
+  }
+}
+
+// F = 5 N: 5 packings (seeds 1..5). Reference per seed = the quasi-static driver at the reference
+// settings; its seed mean and seed-to-seed standard deviation are stored in
+// bench/reference/F5N_seeds.csv. Each setting's seed mean is compared with the reference mean.
+void seeds5(int n_seeds) {
+  Scene base;
+  base.force = 5.0;
+  struct Setting {
+    std::string driver, setting;
+    Scene s;
+  };
+  std::vector<Setting> settings = {{"rate", "steps=200000", rate(base, 200000)},
+                                   {"rate", "steps=800000", rate(base, 800000)},
+                                   {"quasi_static", "qs_tolerance=1e-4", quasi_static(base, 1e-4, 0.5)},
+                                   {"quasi_static", "qs_tolerance=1e-5", quasi_static(base, 1e-5, 0.5)}};
+  const int m = base.curve_points;
+  std::vector<double> grid;  // the reference grid in x
+  std::vector<std::vector<double>> ref_y;                       // [seed][point]
+  std::vector<std::vector<std::vector<double>>> set_y(settings.size());  // [setting][seed][point]
+  std::vector<double> set_cpu(settings.size(), 0.0);
+  double ref_cpu = 0, prep_cpu = 0;
+  for (int seed = 1; seed <= n_seeds; ++seed) {
+    Scene b = base;
+    b.seed = static_cast<std::uint64_t>(seed);
+    const Prepared p = prepare(b);
+    prep_cpu += p.cpu_s;
+    const Swell ref = swell(p, quasi_static(b, kRefTol, kRefGrowth));
+    ref_cpu += ref.cpu_s;
+    if (grid.empty())
+      for (int i = 0; i <= m; ++i) grid.push_back(ref.c.x.back() * i / m);
+    std::vector<double> y;
+    for (double x : grid) y.push_back(interp(ref.c, x));
+    ref_y.push_back(y);
+    std::printf("seed %d: preparation %.1f s, reference %ld steps %.1f s CPU (%ld unconverged)", seed, p.cpu_s,
+                ref.steps, ref.cpu_s, ref.unconverged);
+    for (std::size_t k = 0; k < settings.size(); ++k) {
+      Scene q = settings[k].s;
+      q.seed = b.seed;
+      const Swell w = swell(p, q);
+      set_cpu[k] += w.cpu_s;
+      std::vector<double> v;
+      for (double x : grid) v.push_back(interp(w.c, x));
+      set_y[k].push_back(v);
+      std::printf(" | %s %.1f s", settings[k].setting.c_str(), w.cpu_s);
+    }
+    std::printf("\n");
+    std::fflush(stdout);
+  }
+  const double ns = n_seeds;
+  auto mean_of = [&](const std::vector<std::vector<double>>& ys, std::size_t i) {
+    double a = 0;
+    for (const auto& y : ys) a += y[i];
+    return a / ns;
+  };
+  // Reference mean and seed-to-seed standard deviation (sample) at every x.
+  std::vector<double> ref_mean(grid.size()), ref_sd(grid.size());
+  double sd2 = 0;
+  std::string csv = "x,dh_h0_mean,dh_h0_sd";
+  for (int k = 1; k <= n_seeds; ++k) csv += fmt::format(",dh_h0_seed{}", k);
+  csv += "\n";
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    ref_mean[i] = mean_of(ref_y, i);
+    double v = 0;
+    for (const auto& y : ref_y) v += (y[i] - ref_mean[i]) * (y[i] - ref_mean[i]);
+    ref_sd[i] = std::sqrt(v / std::max(ns - 1, 1.0));
+    sd2 += ref_sd[i] * ref_sd[i];
+    csv += fmt::format("{:.10g},{:.10g},{:.10g}", grid[i], ref_mean[i], ref_sd[i]);
+    for (const auto& y : ref_y) csv += fmt::format(",{:.10g}", y[i]);
+    csv += "\n";
+  }
+  const double scatter = std::sqrt(sd2 / static_cast<double>(grid.size()));
+  const std::filesystem::path out = kBenchDir / "reference" / fmt::format("F5N_seeds{}.csv", n_seeds);
+  std::filesystem::create_directories(out.parent_path());
+  swelldem::io::write_file_atomic(out, csv);
+  std::printf("F = 5 N, %d seeds: reference = quasi_static qs_tolerance=%g qs_max_growth=%g per seed, %.1f s CPU "
+              "in all; preparation %.1f s in all\n",
+              n_seeds, kRefTol, kRefGrowth, ref_cpu, prep_cpu);
+  std::printf("seed-to-seed scatter of the reference (RMS over x of the SD across seeds): %.3g; of its mean (SD/sqrt(n)): "
+              "%.3g\nwritten %s\n",
+              scatter, scatter / std::sqrt(ns), out.string().c_str());
+  std::printf("%-13s %-22s %14s %16s %16s\n", "driver", "setting", "cpu_s/seed", "max_err(mean)", "rms_err(mean)");
+  std::string res = "driver,setting,cpu_s_per_seed,max_err_mean,rms_err_mean,ref_scatter_rms_sd\n";
+  for (std::size_t k = 0; k < settings.size(); ++k) {
+    double mx = 0, ss = 0;
+    for (std::size_t i = 0; i < grid.size(); ++i) {
+      const double d = mean_of(set_y[k], i) - ref_mean[i];
+      mx = std::max(mx, std::abs(d));
+      ss += d * d;
+    }
+    const double rms = std::sqrt(ss / static_cast<double>(grid.size()));
+    std::printf("%-13s %-22s %14.2f %16.3g %16.3g%s\n", settings[k].driver.c_str(), settings[k].setting.c_str(),
+                set_cpu[k] / ns, mx, rms, rms <= scatter ? "  (within the scatter)" : "");
+    res += fmt::format("{},{},{:.4g},{:.4g},{:.4g},{:.4g}\n", settings[k].driver, settings[k].setting, set_cpu[k] / ns,
+                       mx, rms, scatter);
+  }
+  const std::filesystem::path rp = kBenchDir / "results" / fmt::format("error_F5N_seeds{}.csv", n_seeds);
+  std::filesystem::create_directories(rp.parent_path());
+  swelldem::io::write_file_atomic(rp, res);
+  std::printf("written %s\n", rp.string().c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // line by line, also into a log file
   const std::string mode = argc > 1 ? argv[1] : "all";
   const long steps = argc > 2 ? std::atol(argv[2]) : 0;
   if (mode == "throughput" || mode == "all") throughput(steps > 0 ? steps : 100000);
   if (mode == "convergence" || mode == "all") convergence(steps);
-  if (mode == "error") error_table(steps);
+  if (mode == "error_legacy") error_table(steps);
+  if (mode == "reference") reference();
+  if (mode == "error") error_stored();
+  if (mode == "seeds5") seeds5(steps > 0 ? static_cast<int>(steps) : 5);
   if (mode == "kernels") kernels(steps > 0 ? steps : 50000);
   return 0;
 }

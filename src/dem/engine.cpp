@@ -397,7 +397,7 @@ void Engine::forces() {
 void Engine::build_neighbours() {
   const std::size_t n = p_.size();
   need_build_ = false;
-  if (n <= kAllPairsMax) {  // e.g. the two-particle column: all pairs, built once, never searched again
+  if (n <= params_.all_pairs_max) {  // e.g. the two-particle column: all pairs, built once, never searched again
     all_pairs_ = true;
     if (pi_.empty() && n > 1)
       for (std::size_t i = 0; i < n; ++i)

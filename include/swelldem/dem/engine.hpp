@@ -78,6 +78,8 @@ struct EngineParams {
   double dt_safety = 0.2;
   double dt_fixed = 0.0;            // s, > 0 overrides the criterion
   double dt_floor_overlap = 0.002;  // fraction of r_min, see Scene
+  std::size_t all_pairs_max = 8;    // up to this many particles the list holds every pair (no neighbour
+                                    // search); 0 = always search (the benchmark's general-kernel baseline)
   double skin = 0.0;                // m, Verlet skin; 0 => 0.15 * largest diameter
   Walls walls;
 };
@@ -176,8 +178,7 @@ class Engine {
   std::vector<double> xb_, yb_, rb_;
   double max_growth_ = 0.0;
   bool need_build_ = true;
-  bool all_pairs_ = false;                  // few particles: the list holds every pair
-  static constexpr std::size_t kAllPairsMax = 8;
+  bool all_pairs_ = false;                  // few particles (<= params_.all_pairs_max): the list holds every pair
   // Scratch for the cell list.
   std::vector<std::int32_t> cell_start_, cell_items_;
 };
