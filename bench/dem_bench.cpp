@@ -13,10 +13,10 @@
 //                                  the quasi-static driver (several tolerances), all from one prepared
 //                                  packing: swelling-phase CPU and wall time, max and RMS error of
 //                                  dh/h0(x). Writes bench/results/error_F0.5N.csv and .png.
-//   dem_bench seeds5 [n]           F = 5 N over n seeds (default 5): per seed the reference (quasi-static,
+//   dem_bench seeds5 [n [F]]       F (default 5 N) over n seeds (default 5): per seed the reference (quasi-static,
 //                                  reference settings) and a few settings; seed means compared, the
-//                                  seed-to-seed scatter beside the error. Writes bench/reference/F5N_seeds<n>.csv
-//                                  and bench/results/error_F5N_seeds<n>.csv.
+//                                  seed-to-seed scatter beside the error. Writes bench/reference/F<F>N_seeds<n>.csv
+//                                  and bench/results/error_F<F>N_seeds<n>.csv.
 //   dem_bench error_legacy [ref_steps]  the first version: reference = a fresh rate run with ref_steps.
 //   dem_bench kernels [steps]      what a scene pays for (issue 6 item 4, first measurements): the
 //                                  swelling-phase step cost of the general kernel, of the same packing
@@ -501,12 +501,12 @@ void error_stored() {
   }
 }
 
-// F = 5 N: 5 packings (seeds 1..5). Reference per seed = the quasi-static driver at the reference
-// settings; its seed mean and seed-to-seed standard deviation are stored in
-// bench/reference/F5N_seeds.csv. Each setting's seed mean is compared with the reference mean.
-void seeds5(int n_seeds) {
+// F (default 5 N) over n packings (seeds 1..n). Reference per seed = the quasi-static driver at the
+// reference settings; its seed mean and seed-to-seed standard deviation are stored in
+// bench/reference/F<F>N_seeds<n>.csv. Each setting's seed mean is compared with the reference mean.
+void seeds5(int n_seeds, double force) {
   Scene base;
-  base.force = 5.0;
+  base.force = force;
   struct Setting {
     std::string driver, setting;
     Scene s;
@@ -571,16 +571,17 @@ void seeds5(int n_seeds) {
     csv += "\n";
   }
   const double scatter = std::sqrt(sd2 / static_cast<double>(grid.size()));
-  const std::filesystem::path out = kBenchDir / "reference" / fmt::format("F5N_seeds{}.csv", n_seeds);
+  const std::filesystem::path out = kBenchDir / "reference" / fmt::format("F{:g}N_seeds{}.csv", force, n_seeds);
   std::filesystem::create_directories(out.parent_path());
   swelldem::io::write_file_atomic(out, csv);
-  std::printf("F = 5 N, %d seeds: reference = quasi_static qs_tolerance=%g qs_max_growth=%g per seed, %.1f s CPU "
+  std::printf("F = %g N, %d seeds: reference = quasi_static qs_tolerance=%g qs_max_growth=%g per seed, %.1f s CPU "
               "in all; preparation %.1f s in all\n",
-              n_seeds, kRefTol, kRefGrowth, ref_cpu, prep_cpu);
+              force, n_seeds, kRefTol, kRefGrowth, ref_cpu, prep_cpu);
   std::printf("seed-to-seed scatter of the reference (RMS over x of the SD across seeds): %.3g; of its mean (SD/sqrt(n)): "
               "%.3g\nwritten %s\n",
               scatter, scatter / std::sqrt(ns), out.string().c_str());
-  std::printf("%-13s %-22s %14s %16s %16s\n", "driver", "setting", "cpu_s/seed", "max_err(mean)", "rms_err(mean)");
+  std::printf("%-13s %-22s %14s %16s %16s %14s\n", "driver", "setting", "cpu_s/seed", "max_err(mean)", "rms_err(mean)",
+              "rms_per_seed");
   std::string res = "driver,setting,cpu_s_per_seed,max_err_mean,rms_err_mean,ref_scatter_rms_sd\n";
   for (std::size_t k = 0; k < settings.size(); ++k) {
     double mx = 0, ss = 0;
@@ -590,12 +591,20 @@ void seeds5(int n_seeds) {
       ss += d * d;
     }
     const double rms = std::sqrt(ss / static_cast<double>(grid.size()));
-    std::printf("%-13s %-22s %14.2f %16.3g %16.3g%s\n", settings[k].driver.c_str(), settings[k].setting.c_str(),
-                set_cpu[k] / ns, mx, rms, rms <= scatter ? "  (within the scatter)" : "");
+    // Per seed: RMS of the setting against that seed's own reference, averaged over the seeds.
+    double per_seed = 0;
+    for (int j = 0; j < n_seeds; ++j) {
+      double sj = 0;
+      for (std::size_t i = 0; i < grid.size(); ++i)
+        sj += (set_y[k][j][i] - ref_y[j][i]) * (set_y[k][j][i] - ref_y[j][i]);
+      per_seed += std::sqrt(sj / static_cast<double>(grid.size())) / ns;
+    }
+    std::printf("%-13s %-22s %14.2f %16.3g %16.3g %14.3g%s\n", settings[k].driver.c_str(), settings[k].setting.c_str(),
+                set_cpu[k] / ns, mx, rms, per_seed, rms <= scatter ? "  (within the scatter)" : "");
     res += fmt::format("{},{},{:.4g},{:.4g},{:.4g},{:.4g}\n", settings[k].driver, settings[k].setting, set_cpu[k] / ns,
                        mx, rms, scatter);
   }
-  const std::filesystem::path rp = kBenchDir / "results" / fmt::format("error_F5N_seeds{}.csv", n_seeds);
+  const std::filesystem::path rp = kBenchDir / "results" / fmt::format("error_F{:g}N_seeds{}.csv", force, n_seeds);
   std::filesystem::create_directories(rp.parent_path());
   swelldem::io::write_file_atomic(rp, res);
   std::printf("written %s\n", rp.string().c_str());
@@ -612,7 +621,7 @@ int main(int argc, char** argv) {
   if (mode == "error_legacy") error_table(steps);
   if (mode == "reference") reference();
   if (mode == "error") error_stored();
-  if (mode == "seeds5") seeds5(steps > 0 ? static_cast<int>(steps) : 5);
+  if (mode == "seeds5") seeds5(steps > 0 ? static_cast<int>(steps) : 5, argc > 3 ? std::atof(argv[3]) : 5.0);
   if (mode == "kernels") kernels(steps > 0 ? steps : 50000);
   return 0;
 }
