@@ -39,8 +39,7 @@ void add_simulate(CLI::App& root) {
   c->add_flag("--quiet", o->quiet, "no progress bar");
   c->add_flag("--no-plot", o->no_plot, "do not draw curve.png (no gnuplot needed)");
   c->callback([o] {
-    dem::Scene scene = dem::load_scene(o->config);
-    for (const auto& kv : o->sets) dem::set_override(scene, kv);
+    dem::Scene scene = dem::load_scene(o->config, o->sets);
     if (o->force != -1.0) scene.force = o->force;
     dem::validate(scene);
     io::OutputDir out(o->out);

@@ -42,8 +42,7 @@ void add_sweep(CLI::App& root) {
   c->add_flag("--json", o->json, "print one JSON object on stdout instead of a table");
   c->add_flag("--quiet", o->quiet, "no progress line");
   c->callback([o] {
-    dem::Scene scene = dem::load_scene(o->config);
-    for (const auto& s : o->sets) dem::set_override(scene, s);
+    const dem::Scene scene = dem::load_scene(o->config, o->sets);
     SweepOptions so;
     so.forces = o->forces.empty() ? log_spaced_forces(o->f_min, o->f_max, o->n) : o->forces;
     so.threads = o->threads;

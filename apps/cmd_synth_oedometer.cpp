@@ -35,8 +35,7 @@ void add_synth_oedometer(CLI::App& root) {
   c->add_option("--out", o->out, "output CSV")->required();
   c->add_flag("--quiet", o->quiet, "no progress line");
   c->callback([o] {
-    dem::Scene scene = dem::load_scene(o->config);
-    for (const auto& s : o->sets) dem::set_override(scene, s);
+    const dem::Scene scene = dem::load_scene(o->config, o->sets);
     dem::RunOptions ro;
     ro.quiet = o->quiet;
     const auto run = dem::run_oedometer(scene, ro);

@@ -129,8 +129,7 @@ nlohmann::json calibrate(const CalibrateOptions& o) {
   s["date"] = now_utc();
 
   // Inputs first: every refusal happens before any long computation.
-  dem::Scene scene = dem::load_scene(o.scene);
-  for (const auto& kv : o.overrides) dem::set_override(scene, kv);
+  dem::Scene scene = dem::load_scene(o.scene, o.overrides);
   if (o.force && o.stress_kpa) throw InputError("give either --force or --stress-kpa, not both");
   std::string how = "from the scene file";
   if (o.force) {

@@ -179,6 +179,12 @@ Scene load_scene(const std::string& path) {
   return from_table(root, path);
 }
 
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  Scene scene = load_scene(path);
+  for (const auto& kv : overrides) set_override(scene, kv);
+  return scene;
+}
+
 void set_override(Scene& s, const std::string& kv) {
   const auto eq = kv.find('=');
   if (eq == std::string::npos || eq == 0)

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -65,6 +66,8 @@ struct Scene {
 };
 
 Scene load_scene(const std::string& path);                         // TOML; unknown key => InputError with line
+// The file, then each "key=value" override in order (what every command does with --set).
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides);
 Scene parse_scene(const std::string& toml_text, const std::string& name);  // the same from text
 void set_override(Scene& scene, const std::string& key_eq_value);   // "--set key=value"; unknown key => InputError
 std::string to_toml(const Scene& scene);                           // round-trips through load_scene
