@@ -18,10 +18,11 @@
 //                                  seed-to-seed scatter beside the error. Writes bench/reference/F<F>N_seeds<n>.csv
 //                                  and bench/results/error_F<F>N_seeds<n>.csv.
 //   dem_bench error_legacy [ref_steps]  the first version: reference = a fresh rate run with ref_steps.
-//   dem_bench kernels [steps]      what a scene pays for (issue 6 item 4, first measurements): the
-//                                  swelling-phase step cost of the general kernel, of the same packing
-//                                  with mu = 0 (frictionless kernel: no tangential history) and with
-//                                  x held fixed (no radius/stiffness update).
+//   dem_bench kernels [steps]      what a scene pays for (issue 6 item 4): each specialised kernel against
+//                                  the general kernel on the same scene (mu = 0, x unchanged, g = 0, the
+//                                  two-particle column), interleaved repetitions, median and range.
+//   dem_bench dt                   the time step re-estimated as the stiffness falls against dt fixed at
+//                                  its start value (quasi-static driver, F = 0.5 N): steps, CPU, error.
 //   dem_bench convergence [steps]  full default runs at F = 0.5 N with `steps` (default: the scene's)
 //                                  and 2 x steps swelling steps: wall time of each (target < 30 s for
 //                                  the first) and the max / RMS difference of dh/h0(x) between them.
@@ -37,6 +38,7 @@
 #include <fmt/format.h>
 
 #include "swelldem/dem/drivers.hpp"
+#include "swelldem/fit/stiffness_fit.hpp"
 #include "swelldem/dem/growth.hpp"
 #include "swelldem/material.hpp"
 #include "swelldem/dem/simulation.hpp"
@@ -139,6 +141,36 @@ void convergence(long steps) {
               std::sqrt(ss / (m + 1)), m + 1);
 }
 
+// Interleaved repetitions of a general/specialised pair: rep k times the general variant, then the
+// specialised one, so slow phases of a shared machine hit both alike. Prints the median time per
+// step of each and the geometric mean of the per-repetition ratios with its 95 % confidence
+// interval (Student t on the log ratios); "measurably faster" = the interval lies above 1.
+struct PairTiming {
+  double general_us, special_us, ratio, lo, hi;
+};
+template <class General, class Special>
+PairTiming time_pair(const char* what, int reps, double per, General general, Special special) {
+  std::vector<double> g, sp, lr;
+  for (int k = 0; k < reps; ++k) {
+    g.push_back(general());
+    sp.push_back(special());
+    lr.push_back(std::log(g.back() / sp.back()));
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  double mean = 0, var = 0;
+  for (double v : lr) mean += v / reps;
+  for (double v : lr) var += (v - mean) * (v - mean) / (reps - 1);
+  const double half = swelldem::fit::student_t95(reps - 1) * std::sqrt(var / reps);
+  const PairTiming t{1e6 * median(g) / per, 1e6 * median(sp) / per, std::exp(mean), std::exp(mean - half),
+                     std::exp(mean + half)};
+  std::printf("  %-44s %9.4f -> %9.4f us/step   speed-up %.3fx (95%% CI %.3f-%.3f, %d reps)%s\n", what, t.general_us,
+              t.special_us, t.ratio, t.lo, t.hi, reps, t.lo > 1.0 ? "  measurably faster" : "  NOT measurably faster");
+  return t;
+}
+
 void kernels(long steps) {
   Scene s;
   s.force = 0.5;
@@ -147,58 +179,69 @@ void kernels(long steps) {
   load_plate(*prepared);
   prepared->phase = "swelling";
   const swelldem::GrowthLaw law(s.x_max, static_cast<double>(steps) / std::log(100.0));
-  auto time_it = [&](const char* what, bool frictionless, bool grow) {
-    Oedometer o = *prepared;  // the same packing for every variant
-    if (frictionless) o.engine.set_friction(0.0, 0.0);
+  const int reps = 25;
+  // `steps` swelling steps of the rate driver from a copy of `start`, CPU seconds.
+  auto swell_steps = [&](Oedometer o, bool grow) {
     const double c0 = cpu_seconds();
     for (long k = 1; k <= steps; ++k) {
       o.engine.step();
       if (grow) o.growth.apply(o.engine, law.x(static_cast<double>(k)));
       o.check_guards(k % 100 == 0);
     }
-    const double c = cpu_seconds() - c0;
-    std::printf("  %-34s %8.2f us/step  %10.4g particle-steps/s\n", what, 1e6 * c / steps,
-                steps * static_cast<double>(s.n_particles) / c);
-    return c;
+    return cpu_seconds() - c0;
   };
-  std::printf("kernel variants, default packing at F = 0.5 N, %ld steps each (CPU time)\n", steps);
-  const double general = time_it("general (friction, growth)", false, true);
-  const double mu0 = time_it("mu = 0 (frictionless kernel)", true, true);
-  const double fixed = time_it("x fixed (no growth update)", false, false);
-  std::printf("  speed-up: mu = 0 %.2fx, x fixed %.2fx\n", general / mu0, general / fixed);
-
-  // g = 0: the same packing in two fresh engines (the same parameters but gravity; both start
-  // without tangential history), so the kick without the gravity term is compared like for like.
-  auto fresh = [&](bool gravity) {
+  // The prepared packing in a fresh engine with other parameters (a scene that was set up so).
+  auto fresh = [&](auto&& change) {
     Oedometer o = *prepared;
     EngineParams q = o.engine.params();
-    if (!gravity) q.gx = q.gy = 0.0;
+    change(q);
     const Plate plate = o.engine.plate();
     o.engine = Engine(q, o.engine.particles());
     o.engine.plate() = plate;
     return o;
   };
-  auto time_engine = [&](const char* what, Oedometer o) {
+  std::printf("kernel variants on the default packing at F = 0.5 N, %ld swelling steps per run, CPU time, general "
+              "kernel -> specialised kernel on the same scene\n",
+              steps);
+  const Oedometer frictionless = fresh([](EngineParams& q) { q.mu = q.mu_wall = 0.0; });
+  // mu = 0: the general kernel run with mu = 0 does all the tangential work (the spring is capped
+  // at mu F_n = 0) and integrates the spin; the frictionless kernel does neither.
+  Oedometer mu0_general = frictionless;
+  mu0_general.engine.set_friction(0.0, 1e-300);  // a friction coefficient > 0 selects the general kernel
+  time_pair("mu = 0 (no tangential history, no rotation)", reps, double(steps),
+            [&] { return swell_steps(mu0_general, true); }, [&] { return swell_steps(frictionless, true); });
+  // x unchanged (e.g. a relaxation at fixed x): the general path updates radius, mass, inertia and
+  // stiffness after every step anyway; Growth::apply skips the update when x did not change.
+  auto hold_x = [&](bool general) {
+    Oedometer o = *prepared;
+    const double x0 = o.growth.x();
     const double c0 = cpu_seconds();
     for (long k = 1; k <= steps; ++k) {
       o.engine.step();
-      o.growth.apply(o.engine, law.x(static_cast<double>(k)));
+      if (general) o.growth.update(o.engine);
+      else o.growth.apply(o.engine, x0);
       o.check_guards(k % 100 == 0);
     }
-    const double c = cpu_seconds() - c0;
-    std::printf("  %-34s %8.2f us/step  %10.4g particle-steps/s\n", what, 1e6 * c / steps,
-                steps * static_cast<double>(s.n_particles) / c);
-    return c;
+    return cpu_seconds() - c0;
   };
-  const double g_on = time_engine("fresh engine, g = 9.81 (general)", fresh(true));
-  const double g_off = time_engine("fresh engine, g = 0 (no gravity term)", fresh(false));
-  std::printf("  speed-up: g = 0 %.2fx\n", g_on / g_off);
+  time_pair("x unchanged (no radius / stiffness update)", reps, double(steps), [&] { return hold_x(true); },
+            [&] { return hold_x(false); });
+  // g = 0: the general kernel with a zero gravity vector still adds m g in every kick; the g = 0
+  // kernel has no gravity term. Selected by g != 0, so the general kernel is forced with a tiny g.
+  const Oedometer g0 = fresh([](EngineParams& q) { q.gx = q.gy = 0.0; });
+  const Oedometer g_tiny = fresh([](EngineParams& q) {
+    q.gx = 0.0;
+    q.gy = -1e-300;
+  });
+  // The gravity term is ~1 % of a step: four times the repetitions, to resolve it.
+  time_pair("g = 0 (no gravity term)", 4 * reps, double(steps), [&] { return swell_steps(g_tiny, true); },
+            [&] { return swell_steps(g0, true); });
 
   // Two-particle column (the paper's 1D system: two spheres between the bottom wall and the plate,
   // friction, gravity, damping and growth as in the default scene): every pair listed once
   // (all_pairs_max = 8, no neighbour search) against the cell-list search (all_pairs_max = 0).
-  const long col_steps = 100 * steps;
-  auto column = [&](const char* what, std::size_t all_pairs_max) {
+  const long col_steps = 20 * steps;
+  auto column = [&](std::size_t all_pairs_max) {
     const double r0 = 0.35e-3;
     Particles p;
     p.add(0.5 * 16e-3, r0, r0, s.rho, s.k0);
@@ -220,14 +263,10 @@ void kernels(long steps) {
       std::printf("two-particle column went non-finite\n");
       std::exit(1);
     }
-    std::printf("  %-34s %8.4f us/step  (%ld steps, %ld neighbour builds, plate at %.4g mm)\n", what,
-                1e6 * c / col_steps, col_steps, e.neighbour_builds(), 1e3 * e.plate().y);
     return c;
   };
-  std::printf("two-particle column, %ld steps each (CPU time)\n", col_steps);
-  const double searched = column("cell-list neighbour search", 0);
-  const double listed = column("every pair listed (no search)", 8);
-  std::printf("  speed-up: no neighbour search %.2fx\n", searched / listed);
+  time_pair("two-particle column (no neighbour search)", reps, double(col_steps), [&] { return column(0); },
+            [&] { return column(8); });
 }
 
 double rms_error(const Curve& a, const Curve& ref, double* max_err) {
@@ -610,6 +649,259 @@ void seeds5(int n_seeds, double force) {
   std::printf("written %s\n", rp.string().c_str());
 }
 
+// The time step re-estimated as the particles soften (dt = dt_safety sqrt(m_min / k_n,max) every
+// step) against the same driver with dt fixed at its value at the start of swelling (the stiffest
+// state: what a fixed-step code must use for the whole run). The quasi-static driver relaxes for
+// a physical time, so a longer step means fewer steps; the rate driver's step count is fixed by
+// definition (x follows the step count), so there the re-estimate changes the simulated time, not
+// the cost. Error of each against the stored F = 0.5 N reference.
+void dt_estimate() {
+  const Curve ref = read_curve(kBenchDir / "reference" / "F0.5N.csv");
+  Scene base;
+  base.force = 0.5;
+  const Prepared p = prepare(base);
+  const double dt0 = p.o->engine.dt();
+  std::printf("time step at the start of swelling: %.4g s (F = 0.5 N, default packing)\n", dt0);
+  for (double tol : {1e-4, 1e-5}) {
+    const Scene q = quasi_static(base, tol, base.qs_max_growth);
+    const Swell a = swell(p, q);
+    Prepared fixed{std::make_unique<Oedometer>(*p.o), p.cpu_s, p.wall_s, p.steps};
+    fixed.o->engine.set_dt_fixed(dt0);
+    const Swell b = swell(fixed, q);
+    double mxa = 0, mxb = 0, mxab = 0;
+    const double ra = rms_error(a.c, ref, &mxa), rb = rms_error(b.c, ref, &mxb), rab = rms_error(b.c, a.c, &mxab);
+    std::printf("  quasi_static qs_tolerance=%g: re-estimated %ld steps %.2f s CPU (RMS vs reference %.3g) | fixed dt "
+                "%ld steps %.2f s CPU (RMS %.3g) | speed-up %.2fx in steps, %.2fx in CPU; curves differ by RMS %.3g\n",
+                tol, a.steps, a.cpu_s, ra, b.steps, b.cpu_s, rb, double(b.steps) / double(a.steps), b.cpu_s / a.cpu_s,
+                rab);
+  }
+}
+
+// ---- many seeds, run in parts (issue 6, F = 0.5 N): one file per seed, then the statistics ----
+//
+// `dem_bench seeds F first last` prepares seeds first..last one after the other; for each it runs
+// the reference (quasi-static at the reference settings) and every setting of seed_settings() on
+// the same prepared packing and writes bench/results/seeds_F<F>N/seed_<k>.csv (x, the reference
+// and each setting on the reference's x grid) and seed_<k>_cpu.csv (setting, swelling steps, CPU
+// seconds, unconverged increments). Seeds can run in separate processes (one per core); a seed
+// is written only when it is complete, so an interrupted run loses at most the seed in progress.
+// `dem_bench seeds_stats F` reads every complete seed in that folder and compares, per setting,
+// the seed mean with the reference's seed mean (paired: the same packings), with the standard
+// error of that difference beside it (the noise floor of the comparison).
+struct NamedSetting {
+  std::string driver, setting;
+  Scene s;
+};
+std::vector<NamedSetting> seed_settings(const Scene& base) {
+  std::vector<NamedSetting> v;
+  for (long n : {100000L, 200000L, 400000L, 800000L}) v.push_back({"rate", fmt::format("steps={}", n), rate(base, n)});
+  for (double tol : {1e-2, 1e-3, 1e-4, 1e-5})
+    v.push_back({"quasi_static", fmt::format("qs_tolerance={:g}", tol), quasi_static(base, tol, base.qs_max_growth)});
+  return v;
+}
+std::filesystem::path seeds_dir(double force) { return kBenchDir / "results" / fmt::format("seeds_F{:g}N", force); }
+
+void seeds_run(double force, int first, int last) {
+  Scene base;
+  base.force = force;
+  const auto settings = seed_settings(base);
+  const std::filesystem::path dir = seeds_dir(force);
+  std::filesystem::create_directories(dir);
+  for (int seed = first; seed <= last; ++seed) {
+    Scene b = base;
+    b.seed = static_cast<std::uint64_t>(seed);
+    const Prepared p = prepare(b);
+    const Swell ref = swell(p, quasi_static(b, kRefTol, kRefGrowth));
+    std::string cpu = "setting,swelling_steps,cpu_s,unconverged\n";
+    cpu += fmt::format("preparation,{},{:.4g},0\n", p.steps, p.cpu_s);
+    cpu += fmt::format("reference,{},{:.4g},{}\n", ref.steps, ref.cpu_s, ref.unconverged);
+    std::vector<std::vector<double>> ys;
+    std::printf("seed %d: preparation %.1f s, reference %.1f s CPU (%ld unconverged)", seed, p.cpu_s, ref.cpu_s,
+                ref.unconverged);
+    for (const auto& st : settings) {
+      Scene q = st.s;
+      q.seed = b.seed;
+      const Swell w = swell(p, q);
+      std::vector<double> y;
+      for (double x : ref.c.x) y.push_back(x <= w.c.x.back() ? interp(w.c, x) : std::nan(""));
+      ys.push_back(std::move(y));
+      cpu += fmt::format("{},{},{:.4g},{}\n", st.setting, w.steps, w.cpu_s, w.unconverged);
+      std::printf(" | %s %.1f s", st.setting.c_str(), w.cpu_s);
+    }
+    std::printf("\n");
+    std::string csv = "x,reference";
+    for (const auto& st : settings) csv += "," + st.setting;
+    csv += "\n";
+    for (std::size_t i = 0; i < ref.c.x.size(); ++i) {
+      csv += fmt::format("{:.10g},{:.10g}", ref.c.x[i], ref.c.y[i]);
+      for (const auto& y : ys) csv += fmt::format(",{:.10g}", y[i]);
+      csv += "\n";
+    }
+    // The CPU file last: its presence marks the seed complete.
+    swelldem::io::write_file_atomic(dir / fmt::format("seed_{}.csv", seed), csv);
+    swelldem::io::write_file_atomic(dir / fmt::format("seed_{}_cpu.csv", seed), cpu);
+  }
+}
+
+void seeds_stats(double force) {
+  Scene base;
+  base.force = force;
+  const auto settings = seed_settings(base);
+  const std::filesystem::path dir = seeds_dir(force);
+  std::vector<int> seeds;
+  for (int k = 1; k < 100000; ++k) {
+    if (!std::filesystem::exists(dir / fmt::format("seed_{}_cpu.csv", k))) {
+      if (k > 1000) break;
+      continue;
+    }
+    seeds.push_back(k);
+  }
+  if (seeds.size() < 2) {
+    std::printf("%s: fewer than 2 complete seeds\n", dir.string().c_str());
+    std::exit(2);
+  }
+  const std::size_t S = settings.size(), n = seeds.size();
+  std::vector<double> grid;
+  std::vector<std::vector<double>> ref;                  // [seed][point]
+  std::vector<std::vector<std::vector<double>>> y(S);    // [setting][seed][point]
+  std::vector<double> cpu(S, 0.0), steps(S, 0.0);
+  double ref_cpu = 0, prep_cpu = 0;
+  long unconverged = 0;
+  for (int seed : seeds) {
+    const swelldem::io::Table t = swelldem::io::read_csv((dir / fmt::format("seed_{}.csv", seed)).string());
+    const swelldem::io::Table c = swelldem::io::read_csv((dir / fmt::format("seed_{}_cpu.csv", seed)).string());
+    std::vector<double> r;
+    for (std::size_t i = 0; i < t.rows.size(); ++i) {
+      if (ref.empty()) grid.push_back(t.number(i, t.column("x")));
+      r.push_back(t.number(i, t.column("reference")));
+    }
+    ref.push_back(r);
+    for (std::size_t k = 0; k < S; ++k) {
+      const int col = t.column(settings[k].setting);
+      std::vector<double> v;
+      for (std::size_t i = 0; i < t.rows.size(); ++i) {
+        const std::string& cell = t.rows[i][static_cast<std::size_t>(col)];
+        v.push_back(cell == "nan" ? std::nan("") : t.number(i, col));
+      }
+      y[k].push_back(v);
+    }
+    for (std::size_t i = 0; i < c.rows.size(); ++i) {
+      const std::string& name = c.rows[i][0];
+      const double s_cpu = c.number(i, c.column("cpu_s"));
+      if (name == "preparation") prep_cpu += s_cpu;
+      if (name == "reference") {
+        ref_cpu += s_cpu;
+        unconverged += static_cast<long>(c.number(i, c.column("unconverged")));
+      }
+      for (std::size_t k = 0; k < S; ++k)
+        if (name == settings[k].setting) {
+          cpu[k] += s_cpu;
+          steps[k] += c.number(i, c.column("swelling_steps"));
+        }
+    }
+  }
+  const double ns = static_cast<double>(n);
+  const std::size_t m = grid.size();
+  // Reference: seed mean, seed-to-seed SD; RMS over x of each.
+  double sd2 = 0;
+  std::vector<double> ref_mean(m, 0.0);
+  for (std::size_t i = 0; i < m; ++i) {
+    for (const auto& r : ref) ref_mean[i] += r[i] / ns;
+    double v = 0;
+    for (const auto& r : ref) v += (r[i] - ref_mean[i]) * (r[i] - ref_mean[i]);
+    sd2 += v / (ns - 1);
+  }
+  const double scatter = std::sqrt(sd2 / static_cast<double>(m));
+  std::printf("F = %g N, %zu seeds (%d..%d), reference quasi_static qs_tolerance=%g qs_max_growth=%g: %.1f s CPU per "
+              "seed, %ld unconverged increments in all; preparation %.1f s per seed\n",
+              force, n, seeds.front(), seeds.back(), kRefTol, kRefGrowth, ref_cpu / ns, unconverged, prep_cpu / ns);
+  std::printf("seed-to-seed scatter of the reference (RMS over x of the SD): %.3g; standard error of its mean: %.3g\n",
+              scatter, scatter / std::sqrt(ns));
+  std::printf("error = seed mean of (setting - reference), paired over the same packings; noise = its standard error\n");
+  std::printf("%-13s %-20s %12s %12s %12s %12s %12s %12s\n", "driver", "setting", "steps/seed", "cpu_s/seed",
+              "rms_err", "max_err", "noise_rms", "rms_per_seed");
+  std::string res = "driver,setting,seeds,swelling_steps_per_seed,cpu_s_per_seed,rms_err_mean,max_err_mean,"
+                    "noise_rms,rms_err_per_seed,ref_scatter_rms_sd\n";
+  struct Out {
+    double cpu, rms, noise;
+  };
+  std::vector<Out> outs;
+  for (std::size_t k = 0; k < S; ++k) {
+    double ss = 0, mx = 0, noise2 = 0, per_seed = 0;
+    std::size_t used = 0;
+    for (std::size_t i = 0; i < m; ++i) {
+      double mean = 0, v = 0;
+      bool ok = true;
+      for (std::size_t j = 0; j < n; ++j) ok = ok && std::isfinite(y[k][j][i]);
+      if (!ok) continue;  // a setting whose curve ends before this x (never expected; counted)
+      for (std::size_t j = 0; j < n; ++j) mean += (y[k][j][i] - ref[j][i]) / ns;
+      for (std::size_t j = 0; j < n; ++j) v += std::pow(y[k][j][i] - ref[j][i] - mean, 2);
+      ss += mean * mean;
+      mx = std::max(mx, std::abs(mean));
+      noise2 += v / (ns - 1) / ns;
+      ++used;
+    }
+    for (std::size_t j = 0; j < n; ++j) {
+      double sj = 0;
+      for (std::size_t i = 0; i < m; ++i)
+        if (std::isfinite(y[k][j][i])) sj += std::pow(y[k][j][i] - ref[j][i], 2);
+      per_seed += std::sqrt(sj / static_cast<double>(used)) / ns;
+    }
+    const double rms = std::sqrt(ss / static_cast<double>(used)), noise = std::sqrt(noise2 / static_cast<double>(used));
+    outs.push_back({cpu[k] / ns, rms, noise});
+    std::printf("%-13s %-20s %12.0f %12.2f %12.3g %12.3g %12.3g %12.3g%s\n", settings[k].driver.c_str(),
+                settings[k].setting.c_str(), steps[k] / ns, cpu[k] / ns, rms, mx, noise, per_seed,
+                used < m ? " (curve short)" : "");
+    res += fmt::format("{},{},{},{:.0f},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g}\n", settings[k].driver,
+                       settings[k].setting, n, steps[k] / ns, cpu[k] / ns, rms, mx, noise, per_seed, scatter);
+  }
+  // Verdict at RMS <= 1e-3, counted only where the noise floor allows the claim (noise < 1e-3 / 2).
+  const double target = 1e-3;
+  int best = -1, best_rate = -1;
+  for (std::size_t k = 0; k < S; ++k) {
+    if (!(outs[k].rms <= target)) continue;
+    if (best < 0 || outs[k].cpu < outs[std::size_t(best)].cpu) best = int(k);
+    if (settings[k].driver == "rate" && (best_rate < 0 || outs[k].cpu < outs[std::size_t(best_rate)].cpu))
+      best_rate = int(k);
+  }
+  if (best >= 0) {
+    const auto& b = outs[std::size_t(best)];
+    std::printf("fastest setting with a seed-mean RMS error <= %g: %s (%.2f s CPU per seed, RMS %.3g, noise %.3g)%s\n",
+                target, settings[std::size_t(best)].setting.c_str(), b.cpu, b.rms, b.noise,
+                b.noise < 0.5 * target ? "" : "  [noise floor too high to support the claim]");
+    if (best_rate >= 0) {
+      const auto& r = outs[std::size_t(best_rate)];
+      std::printf("fastest rate setting with it: %s (%.2f s CPU per seed, RMS %.3g): speed-up %.1fx (swelling phase), "
+                  "%.1fx with the preparation (%.2f s) on both sides\n",
+                  settings[std::size_t(best_rate)].setting.c_str(), r.cpu, r.rms, r.cpu / b.cpu,
+                  (r.cpu + prep_cpu / ns) / (b.cpu + prep_cpu / ns), prep_cpu / ns);
+    }
+  } else {
+    std::printf("no setting has a seed-mean RMS error <= %g\n", target);
+  }
+  const std::filesystem::path rp = kBenchDir / "results" / fmt::format("error_F{:g}N_seeds.csv", force);
+  swelldem::io::write_file_atomic(rp, res);
+  std::printf("written %s\n", rp.string().c_str());
+  if (swelldem::report::gnuplot_available()) {
+    std::vector<std::vector<double>> ra, qa;
+    for (std::size_t k = 0; k < S; ++k)
+      (settings[k].driver == "rate" ? ra : qa).push_back({outs[k].cpu, outs[k].rms, outs[k].noise});
+    std::string body = swelldem::report::datablock("rate", ra) + swelldem::report::datablock("qs", qa);
+    body += fmt::format(
+        "set logscale xy\nset grid\nset key top right\n"
+        "set xlabel 'swelling-phase CPU time per seed (s)'\nset ylabel 'RMS error of the seed mean of dh/h0(x)'\n"
+        "set title 'F = {:g} N, {} seeds: run time against error (paired with the reference)'\n"
+        "plot $rate using 1:2 with linespoints lw 2 pt 7 title 'rate driver', "
+        "$qs using 1:2 with linespoints lw 2 pt 5 title 'quasi-static driver', "
+        "$rate using 1:3 with lines dt 3 lc rgb 'gray' title 'noise floor (standard error)', "
+        "1e-3 with lines lc rgb 'black' title 'target 1e-3'\n",
+        force, n);
+    const std::filesystem::path png = kBenchDir / "results" / fmt::format("error_F{:g}N_seeds.png", force);
+    swelldem::report::render(png, body);
+    std::printf("written %s\n", png.string().c_str());
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -622,6 +914,10 @@ int main(int argc, char** argv) {
   if (mode == "reference") reference();
   if (mode == "error") error_stored();
   if (mode == "seeds5") seeds5(steps > 0 ? static_cast<int>(steps) : 5, argc > 3 ? std::atof(argv[3]) : 5.0);
-  if (mode == "kernels") kernels(steps > 0 ? steps : 50000);
+  if (mode == "seeds")
+    seeds_run(argc > 2 ? std::atof(argv[2]) : 0.5, argc > 3 ? std::atoi(argv[3]) : 1, argc > 4 ? std::atoi(argv[4]) : 5);
+  if (mode == "seeds_stats") seeds_stats(argc > 2 ? std::atof(argv[2]) : 0.5);
+  if (mode == "kernels") kernels(steps > 0 ? steps : 20000);
+  if (mode == "dt") dt_estimate();
   return 0;
 }

@@ -1,7 +1,7 @@
 // The DEM engine against closed forms: static Hertz overlaps (two spheres pressed by F, a sphere
 // on the bottom wall), energy conservation and its convergence order, the restitution set by the
 // viscous damping, sticking and sliding on an incline (Coulomb), rolling without slip, and the
-// Verlet list (results independent of the skin, bitwise).
+// Verlet list (results independent of the skin, bitwise), friction switched off mid-run.
 #include <cmath>
 #include <numbers>
 
@@ -205,6 +205,33 @@ TEST(DemEngine, SphereRollsWithoutSlipBelowThreeAndAHalfMu) {
   const InclineRun b = incline(slip, true, T);
   EXPECT_NEAR(b.speed / (g * (std::sin(slip) - mu * std::cos(slip)) * T), 1.0, 0.01);
   EXPECT_LT(b.spin_speed, 0.9 * b.speed);  // slipping
+}
+
+// Friction switched off mid-run (the frictionless kernels: no tangential force, no rotation):
+// the spin a rolling sphere had stays exactly as it was (no torque, none left over from the
+// frictional phase) and the sphere now slides with a = g sin(theta).
+TEST(DemEngine, FrictionSwitchedOffKeepsTheSpinAndSlides) {
+  const double r = 0.35e-3, g = 9.81, theta = std::atan(1.2);
+  Particles p;
+  p.add(5e-3, r, r, kRho, kK0);
+  p.y[0] = r - hertz_overlap(p.m[0] * g * std::cos(theta), kK0, r);
+  EngineParams q;
+  q.gx = g * std::sin(theta);
+  q.gy = -g * std::cos(theta);
+  q.mu = q.mu_wall = 0.8;
+  q.restitution = 0.5;
+  q.dt_safety = 0.1;
+  q.walls.bottom = true;
+  q.walls.k = kK0;
+  Engine e(q, p);
+  while (e.time() < 0.01) e.step();
+  const double spin = e.particles().omega[0];
+  ASSERT_LT(spin, -1.0);  // rolling (clockwise for motion along +x)
+  e.set_friction(0.0, 0.0);
+  const double t0 = e.time(), v0 = e.particles().vx[0];
+  while (e.time() < 0.02) e.step();
+  EXPECT_EQ(e.particles().omega[0], spin);
+  EXPECT_NEAR((e.particles().vx[0] - v0) / (g * std::sin(theta) * (e.time() - t0)), 1.0, 0.01);
 }
 
 // A compressed random cloud: the Verlet list must never miss a contact, so the results are

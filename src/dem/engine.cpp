@@ -59,23 +59,34 @@ Engine::Engine(const EngineParams& params, Particles particles) : params_(params
   for (auto& h : ftw_) h.assign(n, 0.0);
 
   select_force_loop();
-  const bool gravity = q.gx != 0.0 || q.gy != 0.0;
-  const bool local = q.local_damping > 0.0;
-  kick_first_ = gravity ? (local ? &Engine::kick<true, true, true> : &Engine::kick<true, false, true>)
-                        : (local ? &Engine::kick<false, true, true> : &Engine::kick<false, false, true>);
-  kick_second_ = gravity ? (local ? &Engine::kick<true, true, false> : &Engine::kick<true, false, false>)
-                         : (local ? &Engine::kick<false, true, false> : &Engine::kick<false, false, false>);
   dvx_.assign(n, 0.0);
   dvy_.assign(n, 0.0);
   materials_changed();
 }
 
+// The loops for the features the scene uses. Frictionless: no tangential code in the force loop
+// and no rotation in the kick (nothing exerts a torque, so nothing can spin up).
 void Engine::select_force_loop() {
-  const bool friction = params_.mu > 0 || params_.mu_wall > 0;  // frictionless: no tangential code at all
+  const bool friction = params_.mu > 0 || params_.mu_wall > 0;
   if (params_.law == ContactLaw::hertz_mindlin)
     forces_ = friction ? &Engine::forces<HertzMindlin, true> : &Engine::forces<HertzMindlin, false>;
   else
     forces_ = friction ? &Engine::forces<LinearSpring, true> : &Engine::forces<LinearSpring, false>;
+  if (!friction) std::fill(p_.torque.begin(), p_.torque.end(), 0.0);  // no stale torque from a frictional phase
+  const bool gravity = params_.gx != 0.0 || params_.gy != 0.0, local = params_.local_damping > 0.0;
+  using Pick = void (Engine::*)();
+  static constexpr Pick table[8] = {
+      &Engine::pick_kicks<false, false, false>, &Engine::pick_kicks<false, false, true>,
+      &Engine::pick_kicks<false, true, false>,  &Engine::pick_kicks<false, true, true>,
+      &Engine::pick_kicks<true, false, false>,  &Engine::pick_kicks<true, false, true>,
+      &Engine::pick_kicks<true, true, false>,   &Engine::pick_kicks<true, true, true>};
+  (this->*table[4 * int(gravity) + 2 * int(local) + int(friction)])();
+}
+
+template <bool Gravity, bool LocalDamping, bool Rotation>
+void Engine::pick_kicks() {
+  kick_first_ = &Engine::kick<Gravity, LocalDamping, Rotation, true>;
+  kick_second_ = &Engine::kick<Gravity, LocalDamping, Rotation, false>;
 }
 
 void Engine::set_friction(double mu, double mu_wall) {
@@ -103,6 +114,12 @@ void Engine::materials_changed() {
   const double delta = params_.dt_floor_overlap * r_min;
   kn_floor_ = params_.law == ContactLaw::hertz_mindlin ? HertzMindlin::normal(kc, r_max, delta).stiffness
                                                         : LinearSpring::normal(kc, r_max, delta).stiffness;
+}
+
+void Engine::set_dt_fixed(double dt) {
+  if (!(dt >= 0 && std::isfinite(dt))) throw InputError("invalid DEM parameters: dt must be >= 0");
+  params_.dt_fixed = dt;
+  estimate_dt();
 }
 
 void Engine::estimate_dt() {
@@ -143,13 +160,13 @@ void Engine::step() {
 
 namespace {
 // The particle half of a kick, a free function on restrict pointers so that it vectorises.
-template <bool Gravity, bool LocalDamping, bool First>
+template <bool Gravity, bool LocalDamping, bool Rotation, bool First>
 void kick_particles(std::size_t n, double* __restrict vx, double* __restrict vy, double* __restrict w,
                     const double* __restrict fx, const double* __restrict fy, const double* __restrict tq,
                     const double* __restrict m, const double* __restrict im, const double* __restrict iI,
                     double* __restrict dvx, double* __restrict dvy, double gx, double gy, double alpha, double h) {
   for (std::size_t i = 0; i < n; ++i) {
-    double Fx = fx[i], Fy = fy[i], T = tq[i];
+    double Fx = fx[i], Fy = fy[i];
     if constexpr (Gravity) {
       Fx += m[i] * gx;
       Fy += m[i] * gy;
@@ -157,27 +174,31 @@ void kick_particles(std::size_t n, double* __restrict vx, double* __restrict vy,
     if constexpr (LocalDamping) {  // Cundall: F - alpha |F| sign(v), per degree of freedom
       Fx -= alpha * std::abs(Fx) * sgn(vx[i]);
       Fy -= alpha * std::abs(Fy) * sgn(vy[i]);
-      T -= alpha * std::abs(T) * sgn(w[i]);
     }
     const double ax = Fx * im[i] * h, ay = Fy * im[i] * h;
     vx[i] += ax;
     vy[i] += ay;
-    w[i] += T * iI[i] * h;
+    if constexpr (Rotation) {
+      double T = tq[i];
+      if constexpr (LocalDamping) T -= alpha * std::abs(T) * sgn(w[i]);
+      w[i] += T * iI[i] * h;
+    }
     if constexpr (First) {  // a(t) dt/2, for the damping's velocity predictor
       dvx[i] = ax;
       dvy[i] = ay;
     }
   }
   if constexpr (!Gravity) (void)m, (void)gx, (void)gy;
+  if constexpr (!Rotation) (void)w, (void)tq, (void)iI;
   if constexpr (!LocalDamping) (void)alpha;
   if constexpr (!First) (void)dvx, (void)dvy;
 }
 }  // namespace
 
-template <bool Gravity, bool LocalDamping, bool First>
+template <bool Gravity, bool LocalDamping, bool Rotation, bool First>
 void Engine::kick(double h) {
   const double alpha = params_.local_damping;
-  kick_particles<Gravity, LocalDamping, First>(p_.size(), p_.vx.data(), p_.vy.data(), p_.omega.data(), p_.fx.data(),
+  kick_particles<Gravity, LocalDamping, Rotation, First>(p_.size(), p_.vx.data(), p_.vy.data(), p_.omega.data(), p_.fx.data(),
                                                p_.fy.data(), p_.torque.data(), p_.m.data(), p_.inv_m.data(),
                                                p_.inv_I.data(), dvx_.data(), dvy_.data(), params_.gx, params_.gy,
                                                alpha, h);
@@ -198,6 +219,14 @@ void Engine::drift(double h) {
   const double* __restrict vy = p_.vy.data();
   const double* __restrict xb = xb_.data();
   const double* __restrict yb = yb_.data();
+  if (plate_.active) plate_.y += plate_.v * h;
+  if (all_pairs_) {  // a few particles: every pair is in the list, no displacement tracking, no search ever
+    for (std::size_t i = 0; i < n; ++i) {
+      x[i] += vx[i] * h;
+      y[i] += vy[i] * h;
+    }
+    return;
+  }
   double moved2 = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     x[i] += vx[i] * h;
@@ -205,10 +234,8 @@ void Engine::drift(double h) {
     const double dx = x[i] - xb[i], dy = y[i] - yb[i];
     moved2 = std::max(moved2, dx * dx + dy * dy);
   }
-  if (plate_.active) plate_.y += plate_.v * h;
-  // Verlet list valid while every particle moved + grew less than skin/2 since the build
-  // (a few particles: every pair is in the list, no neighbour search ever).
-  if (!all_pairs_ && !(std::sqrt(moved2) + max_growth_ < 0.5 * skin_)) need_build_ = true;
+  // Verlet list valid while every particle moved + grew less than skin/2 since the build.
+  if (!(std::sqrt(moved2) + max_growth_ < 0.5 * skin_)) need_build_ = true;
 }
 
 // ---------------------------------------------------------------------------------------------

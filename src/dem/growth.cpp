@@ -11,6 +11,11 @@ void Growth::apply(Engine& engine, double x) {
   if (x == x_) return;  // no stiffness or radius update when x did not change
   check_x(x);
   x_ = x;
+  update(engine);
+}
+
+void Growth::update(Engine& engine) {
+  const double x = x_;
   const double volume = swelling_.volume_ratio(x);      // 1 + alpha_r x: mass ratio at constant density
   const double f = std::cbrt(volume);                    // eq. 1: r / r0
   const double kr = softening_.ratio(x);                 // eq. 2: k / k0

@@ -3,7 +3,7 @@
 // Where to look (a newcomer's map):
 //   contact laws ......... dem/contact_hertz_mindlin.hpp, dem/contact_linear.hpp (one inline function each)
 //   force loop ........... src/dem/engine.cpp, Engine::forces<Law, Friction>
-//   integrator ........... src/dem/engine.cpp, Engine::step (velocity Verlet), Engine::kick<Gravity, LocalDamping>
+//   integrator ........... src/dem/engine.cpp, Engine::step (velocity Verlet), Engine::kick<Gravity, LocalDamping, Rotation>
 //   growth / softening ... dem/growth.hpp (the hook the drivers call after each step)
 //   drivers, phases ...... dem/drivers.hpp (deposition, loading, rate and quasi-static swelling)
 //
@@ -25,7 +25,7 @@
 //
 // The force loop is a template on the law and on the features a scene uses
 // (friction, gravity, local damping): a frictionless scene has no tangential
-// code in its loop. No globals; an Engine is used by one thread at a time.
+// code in its force loop and no rotation in its kick. No globals; an Engine is used by one thread at a time.
 #pragma once
 
 #include <cstdint>
@@ -139,13 +139,17 @@ class Engine {
 
   // Forces the time-step estimate now (e.g. after materials changed a lot).
   void estimate_dt();
+  // Fixes the time step at dt (s) from now on; 0 = re-estimated every step (the default).
+  void set_dt_fixed(double dt);
 
  private:
   // The two hot loops, instantiated for the features the scene uses (chosen once, at construction).
   template <class Law, bool Friction>
   void forces();
-  template <bool Gravity, bool LocalDamping, bool First>
+  template <bool Gravity, bool LocalDamping, bool Rotation, bool First>
   void kick(double h);
+  template <bool Gravity, bool LocalDamping, bool Rotation>
+  void pick_kicks();
   void drift(double h);
   using ForceLoop = void (Engine::*)();
   using KickLoop = void (Engine::*)(double);

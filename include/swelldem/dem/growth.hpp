@@ -21,7 +21,10 @@ class Growth {
   Growth(const SwellingLaw& swelling, const SofteningLaw& softening, const Particles& at_x0);
 
   // Sets every particle to its state at x (eqs. 1, 2), then engine.materials_changed().
+  // Does nothing when x is the current x.
   void apply(Engine& engine, double x);
+  // The same update at the current x, done even if nothing changed (what apply skips).
+  void update(Engine& engine);
   double x() const { return x_; }
   // k(x)/k0 of eq. 2 and r(x)/r0 of eq. 1 at the current x.
   double stiffness_ratio() const { return softening_.ratio(x_); }
