@@ -6,19 +6,30 @@
 //   (targets: two-stage with covariance < 0.1 ms, global < 10 ms).
 //   Part 2: for noise levels scaled from the shipped design (per-test scatter
 //   and force noise × s), R seeded replicates per level: RMS relative error of
-//   k0 and gamma_k, mean reported SE, 95 % coverage and median time per fit.
+//   k0 and gamma_k, mean reported SE, 95 % coverage and median time per fit; written to
+//   bench/results/fit_noise.csv and plotted (error and time against noise, log-log) in
+//   bench/results/fit_noise.png.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "swelldem/error.hpp"
 #include "swelldem/fit/compression.hpp"
 #include "swelldem/fit/stiffness_fit.hpp"
 #include "swelldem/fit/synthetic.hpp"
+#include "swelldem/io/output.hpp"
+#include "swelldem/report/plot.hpp"
+
+#ifndef SWELLDEM_BENCH_DIR
+#define SWELLDEM_BENCH_DIR "bench"
+#endif
 
 using namespace swelldem::fit;
 using Clock = std::chrono::steady_clock;
@@ -85,6 +96,9 @@ int main(int argc, char** argv) {
               replicates, SyntheticOptions{}.cv_dry, SyntheticOptions{}.cv_wet, SyntheticOptions{}.noise);
   std::printf("  %-9s %5s  %12s %12s  %12s %12s  %9s %9s  %9s %7s\n", "mode", "s", "rms err k0", "mean SE k0",
               "rms err gam", "mean SE gam", "cover k0", "cover gam", "median us", "refused");
+  std::string csv = "mode,noise_scale,rms_rel_err_k0,mean_rel_se_k0,rms_rel_err_gamma_k,mean_rel_se_gamma_k,"
+                    "coverage_k0,coverage_gamma_k,median_time_us,fits,refused\n";
+  std::vector<std::vector<double>> rows[2];
   for (FitMode mode : {FitMode::two_stage, FitMode::global}) {
     for (double s : {0.1, 0.25, 0.5, 1.0, 2.0}) {
       double e0 = 0, e2 = 0, se0 = 0, se2 = 0;
@@ -121,7 +135,31 @@ int main(int argc, char** argv) {
       std::printf("  %-9s %5.2f  %11.3f%% %11.3f%%  %11.3f%% %11.3f%%  %8.1f%% %8.1f%%  %9.1f %7d\n",
                   to_string(mode).c_str(), s, 100 * std::sqrt(e0 / n), 100 * se0 / n, 100 * std::sqrt(e2 / n),
                   100 * se2 / n, 100.0 * c0 / n, 100.0 * c2 / n, 1e6 * median(t), refused);
+      csv += fmt::format("{},{},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{},{}\n", to_string(mode), s,
+                         std::sqrt(e0 / n), se0 / n, std::sqrt(e2 / n), se2 / n, double(c0) / n, double(c2) / n,
+                         1e6 * median(t), n, refused);
+      rows[mode == FitMode::global].push_back({s, std::sqrt(e0 / n), std::sqrt(e2 / n), 1e6 * median(t)});
     }
+  }
+  const std::filesystem::path dir = std::filesystem::path(SWELLDEM_BENCH_DIR) / "results";
+  std::filesystem::create_directories(dir);
+  swelldem::io::write_file_atomic(dir / "fit_noise.csv", csv);
+  std::printf("\nwritten %s\n", (dir / "fit_noise.csv").string().c_str());
+  if (swelldem::report::gnuplot_available()) {
+    std::string body = swelldem::report::datablock("two", rows[0]) + swelldem::report::datablock("glob", rows[1]);
+    body +=
+        "set multiplot layout 1,2\nset logscale xy\nset xrange [0.07:3]\nset grid\nset key top left\n"
+        "set xlabel 'noise level s (x the shipped data set)'\nset ylabel 'RMS relative error'\n"
+        "set title 'parameter error against noise'\n"
+        "plot $two using 1:2 with linespoints lw 2 pt 7 title 'k0, two-stage', "
+        "$two using 1:3 with linespoints lw 2 pt 5 title 'gamma_k, two-stage', "
+        "$glob using 1:2 with linespoints dt 2 pt 6 title 'k0, global', "
+        "$glob using 1:3 with linespoints dt 2 pt 4 title 'gamma_k, global'\n"
+        "set ylabel 'median time per fit (us)'\nset title 'time per fit against noise (with covariance)'\n"
+        "plot $two using 1:4 with linespoints lw 2 pt 7 title 'two-stage', "
+        "$glob using 1:4 with linespoints lw 2 pt 5 title 'global'\nunset multiplot\n";
+    swelldem::report::render(dir / "fit_noise.png", body, 1400, 600);
+    std::printf("written %s\n", (dir / "fit_noise.png").string().c_str());
   }
   return 0;
 }

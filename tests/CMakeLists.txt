@@ -13,8 +13,11 @@ foreach(src ${SWELLDEM_TEST_SOURCES})
     SWELLDEM_CLI="$<TARGET_FILE:swelldem_cli>"
     SWELLDEM_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
   add_dependencies(${name} swelldem_cli)
-  # Tests whose name contains "stress" carry the CTest label `stress`.
-  if(name MATCHES "stress")
+  # Tests whose name contains "stress_full" carry the label `stress_full` (run by hand, not in CI),
+  # other tests whose name contains "stress" the label `stress`, the rest `unit`.
+  if(name MATCHES "stress_full")
+    gtest_discover_tests(${name} PROPERTIES LABELS stress_full DISCOVERY_TIMEOUT 60 TIMEOUT 1800)
+  elseif(name MATCHES "stress")
     gtest_discover_tests(${name} PROPERTIES LABELS stress DISCOVERY_TIMEOUT 60)
   else()
     gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

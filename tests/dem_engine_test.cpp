@@ -159,15 +159,14 @@ struct InclineRun {
   double distance, speed, spin_speed;  // along the slope after T; spin_speed = -omega (r - delta)
 };
 
-// A sphere on the bottom wall with gravity tilted by theta (equivalent to an inclined wall).
-InclineRun incline(double theta, bool rotation, double T) {
+// A sphere on the bottom wall with gravity tilted by theta (equivalent to an inclined wall),
+// started at its normal equilibrium (no bounce); rotation = false locks the spin (a block).
+Engine incline_engine(double theta, bool rotation) {
   const double r = 0.35e-3, g = 9.81, mu = 0.8;
   Particles p;
   p.add(5e-3, r, r, kRho, kK0);
-  const double m = p.m[0];
-  const double delta = hertz_overlap(m * g * std::cos(theta), kK0, r);
-  p.y[0] = r - delta;  // start at the normal equilibrium: no bounce
-  if (!rotation) p.inv_I[0] = 0;  // a sphere that cannot roll: the Coulomb block
+  p.y[0] = r - hertz_overlap(p.m[0] * g * std::cos(theta), kK0, r);
+  if (!rotation) p.inv_I[0] = 0;
   EngineParams q;
   q.gx = g * std::sin(theta);
   q.gy = -g * std::cos(theta);
@@ -176,7 +175,12 @@ InclineRun incline(double theta, bool rotation, double T) {
   q.dt_safety = 0.1;
   q.walls.bottom = true;
   q.walls.k = kK0;
-  Engine e(q, p);
+  return Engine(q, p);
+}
+
+InclineRun incline(double theta, bool rotation, double T) {
+  const double r = 0.35e-3;
+  Engine e = incline_engine(theta, rotation);
   while (e.time() < T) e.step();
   const auto& s = e.particles();
   return {s.x[0] - 5e-3, s.vx[0], -s.omega[0] * (r - (r - s.y[0]))};
@@ -211,19 +215,8 @@ TEST(DemEngine, SphereRollsWithoutSlipBelowThreeAndAHalfMu) {
 // the spin a rolling sphere had stays exactly as it was (no torque, none left over from the
 // frictional phase) and the sphere now slides with a = g sin(theta).
 TEST(DemEngine, FrictionSwitchedOffKeepsTheSpinAndSlides) {
-  const double r = 0.35e-3, g = 9.81, theta = std::atan(1.2);
-  Particles p;
-  p.add(5e-3, r, r, kRho, kK0);
-  p.y[0] = r - hertz_overlap(p.m[0] * g * std::cos(theta), kK0, r);
-  EngineParams q;
-  q.gx = g * std::sin(theta);
-  q.gy = -g * std::cos(theta);
-  q.mu = q.mu_wall = 0.8;
-  q.restitution = 0.5;
-  q.dt_safety = 0.1;
-  q.walls.bottom = true;
-  q.walls.k = kK0;
-  Engine e(q, p);
+  const double g = 9.81, theta = std::atan(1.2);
+  Engine e = incline_engine(theta, true);
   while (e.time() < 0.01) e.step();
   const double spin = e.particles().omega[0];
   ASSERT_LT(spin, -1.0);  // rolling (clockwise for motion along +x)

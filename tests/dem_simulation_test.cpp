@@ -113,6 +113,23 @@ TEST(DemSimulation, TooLargeTimeStepIsNamedAsTheCause) {
   EXPECT_TRUE(contains(r.stop_message, "particle ")) << r.stop_message;
 }
 
+// Swelling far too fast for an almost free packing (F = 1e-4 N, x to 0.5 in 4000 steps): the
+// growth throws the particles; the stop names the swelling rate as the cause, not the time step,
+// and the same scene swelled slowly completes.
+TEST(DemSimulation, SwellingTooFastIsNamedAsTheCause) {
+  Scene s = reduced(1e-4);
+  s.n_particles = 40;
+  s.steps = 4000;
+  const RunResult r = run_oedometer(s, RunOptions{});
+  ASSERT_FALSE(r.complete);
+  EXPECT_TRUE(contains(r.stop_message, "swelling phase")) << r.stop_message;
+  EXPECT_TRUE(contains(r.stop_message, "swelling too fast for the load")) << r.stop_message;
+  EXPECT_FALSE(contains(r.stop_message, "time step too large")) << r.stop_message;
+  s.steps = 200000;
+  const RunResult slow = run_oedometer(s, RunOptions{});
+  EXPECT_TRUE(slow.complete) << slow.stop_message;
+}
+
 TEST(DemSimulation, RefusesANonPositiveForce) {
   for (double f : {0.0, -1.0}) {
     try {

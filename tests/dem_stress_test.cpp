@@ -1,14 +1,14 @@
-// Stability stress tests (CTest label `stress`, issue 6 item 5, reduced set): extreme loads,
-// softening, softening rates, time-step factors, particle counts and swelling. Every case must end
-// either with a finite, physically bounded curve or with the documented guard stop (a message
-// naming the step, the particle and the likely cause) — never a hang, a crash or a silent garbage
-// curve. Bound: -1 < dh/h0 < 2 [(1 + alpha_r x)^(2/3)] - 1 (a height can neither vanish nor grow
-// more than twice as fast as the particles' cross-section).
+// Stability stress tests (CTest label `stress`, issue 6 item 5, the reduced set that CI runs):
+// extreme loads, softening, softening rates, time-step factors, particle counts and swelling on a
+// 40-particle scene; the check is tests/support/stress_check.hpp. The full set (407 and 5000
+// particles) is dem_stress_full_test.cpp, label `stress_full`.
 #include <cmath>
+#include <ostream>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include "support/stress_check.hpp"
 #include "swelldem/dem/simulation.hpp"
 
 namespace {
@@ -20,6 +20,8 @@ struct Case {
   const char* value;
 };
 
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }  // test names without raw bytes
+
 class DemStress : public ::testing::TestWithParam<Case> {};
 
 TEST_P(DemStress, BoundedCurveOrDocumentedStop) {
@@ -28,19 +30,7 @@ TEST_P(DemStress, BoundedCurveOrDocumentedStop) {
   s.steps = 4000;
   s.curve_points = 8;
   set_override(s, std::string(GetParam().key) + "=" + GetParam().value);
-  const RunResult r = run_oedometer(s, RunOptions{});
-  if (!r.complete) {
-    EXPECT_NE(r.stop_message.find("step "), std::string::npos) << r.stop_message;
-    EXPECT_NE(r.stop_message.find("Likely cause"), std::string::npos) << r.stop_message;
-  } else {
-    EXPECT_EQ(r.curve.size(), 9u);
-  }
-  for (const auto& p : r.curve) {
-    ASSERT_TRUE(std::isfinite(p.dh_h0) && std::isfinite(p.h) && std::isfinite(p.kinetic_energy));
-    EXPECT_GT(p.dh_h0, -1.0);
-    EXPECT_LT(p.dh_h0, 2.0 * std::pow(1.0 + s.alpha_r * p.x, 2.0 / 3.0) - 1.0) << "x = " << p.x;
-    EXPECT_LE(p.max_overlap_ratio, s.overlap_guard);
-  }
+  swelldem::test::expect_bounded_or_documented_stop(s, run_oedometer(s, RunOptions{}));
 }
 
 INSTANTIATE_TEST_SUITE_P(Extremes, DemStress,
@@ -62,16 +52,7 @@ TEST(DemStressTimeStep, HalvingTheStepKeepsTheCurve) {
   s.steps = 40000;
   s.curve_points = 10;
   s.force = 0.5;
-  const RunResult a = run_oedometer(s, RunOptions{});
-  s.dt_safety /= 2;
-  s.steps *= 2;  // the same simulated time: x follows eq. 3 in the step count
-  const RunResult b = run_oedometer(s, RunOptions{});
-  ASSERT_TRUE(a.complete && b.complete);
-  ASSERT_EQ(a.curve.size(), b.curve.size());
-  for (std::size_t i = 0; i < a.curve.size(); ++i) {
-    EXPECT_NEAR(a.curve[i].x, b.curve[i].x, 2e-3);
-    EXPECT_NEAR(a.curve[i].dh_h0, b.curve[i].dh_h0, 1e-2) << "x = " << a.curve[i].x;
-  }
+  swelldem::test::expect_curve_kept_when_dt_halved(s, 1e-2);
 }
 
 }  // namespace

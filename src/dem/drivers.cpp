@@ -69,15 +69,56 @@ void Oedometer::check_guards(bool full) {
         "(dt_safety = {}, dt = {:.3g} s) for the contact stiffness; lower dt_safety.",
         where_text(), i, scene.dt_safety, engine.dt()));
   const Measures m = engine.measure();
+  // Swelling too fast for the load: the growth alone moves the particles apart at about
+  // v_swell = h (dr/r per step) / dt (eq. 1: dr/r = alpha_r dx / (3 (1 + alpha_r x))), and when
+  // that is no longer slow the packing is thrown apart by its own growth (real, but no longer an
+  // oedometer test). A time step too large instead makes speeds grow without bound, far above it.
+  const double x_now = growth.x(), alpha = scene.alpha_r;
+  const double v_swell = phase == "swelling" && engine.dt() > 0
+                             ? engine.plate().y * alpha * growth.dx_per_step() / (3.0 * (1.0 + alpha * x_now)) / engine.dt()
+                             : 0.0;
+  // The fastest swelling so far: a packing thrown early still flies when a guard fires later.
+  max_swelling_speed = std::max(max_swelling_speed, v_swell);
+  auto swelling_too_fast = [&](double v_fast) { return v_fast < 10.0 * max_swelling_speed; };
+  auto too_fast = [&] {
+    return fmt::format(
+      "Likely cause: swelling too fast for the load: x grows by {:.3g} per step now, and the growth alone moved "
+      "the particles apart at up to {:.3g} m/s, which throws the packing (F = {} N); raise steps (rate driver) or use "
+      "driver = \"quasi_static\".",
+        growth.dx_per_step(), max_swelling_speed, scene.force);
+  };
   if (!std::isfinite(m.kinetic_energy) || m.kinetic_energy > energy_bound) {
     const long i = engine.fastest_particle();
     const auto& p = engine.particles();
+    const double v_fast = std::hypot(p.vx[std::size_t(i)], p.vy[std::size_t(i)]);
     throw GuardStop(fmt::format(
         "{}: runaway kinetic energy {:.3g} J, more than the work all external loads can do over the box height "
-        "({:.3g} J); fastest particle {} at {:.3g} m/s. Likely cause: time step too large (dt_safety = {}, "
-        "dt = {:.3g} s): the integration is creating energy; lower dt_safety.",
-        where_text(), m.kinetic_energy, energy_bound, i, std::hypot(p.vx[std::size_t(i)], p.vy[std::size_t(i)]),
-        scene.dt_safety, engine.dt()));
+        "({:.3g} J); fastest particle {} at {:.3g} m/s. {}",
+        where_text(), m.kinetic_energy, energy_bound, i, v_fast,
+        swelling_too_fast(v_fast)
+            ? too_fast()
+            : fmt::format("Likely cause: time step too large (dt_safety = {}, dt = {:.3g} s): the integration is "
+                          "creating energy; lower dt_safety.",
+                          scene.dt_safety, engine.dt())));
+  }
+  // The packing is thrown apart: the plate rose more than twice as fast as swelling alone can
+  // lift it (at constant packing fraction h/h0 = (1 + alpha_r x)^(2/3), eq. 1; an oedometer's
+  // dilatancy is far smaller), so the curve would no longer be an oedometer curve.
+  if (phase == "swelling" && engine.plate().active && h0 > 0) {
+    const double dh = (engine.plate().y - h0) / h0, bound = 2.0 * std::pow(1.0 + alpha * x_now, 2.0 / 3.0) - 1.0;
+    if (dh > bound) {
+      const long i = engine.fastest_particle();
+      const auto& p = engine.particles();
+      const double v_fast = std::hypot(p.vx[std::size_t(i)], p.vy[std::size_t(i)]);
+      throw GuardStop(fmt::format(
+          "{}: the packing is thrown apart: dh/h0 = {:.3g}, more than twice the rise of free swelling "
+          "(2 (1 + alpha_r x)^(2/3) - 1 = {:.3g}); fastest particle {} at {:.3g} m/s. {}",
+          where_text(), dh, bound, i, v_fast,
+          swelling_too_fast(v_fast)
+              ? too_fast()
+              : fmt::format("Likely cause: time step too large (dt_safety = {}, dt = {:.3g} s); lower dt_safety.",
+                            scene.dt_safety, engine.dt())));
+    }
   }
   if (engine.plate().active) {
     const double d_max = scene.d_max * growth.radius_ratio();

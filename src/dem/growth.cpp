@@ -1,5 +1,6 @@
 #include "swelldem/dem/growth.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace swelldem::dem {
@@ -10,6 +11,9 @@ Growth::Growth(const SwellingLaw& swelling, const SofteningLaw& softening, const
 void Growth::apply(Engine& engine, double x) {
   if (x == x_) return;  // no stiffness or radius update when x did not change
   check_x(x);
+  const long steps = engine.step_count();
+  dx_per_step_ = (x - x_) / static_cast<double>(std::max(1L, steps - last_step_));
+  last_step_ = steps;
   x_ = x;
   update(engine);
 }

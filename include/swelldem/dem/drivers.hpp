@@ -48,8 +48,10 @@ struct Oedometer {
   double energy_bound = 0;   // J, runaway kinetic-energy guard
   double cloud_height = 0;   // m
   double h0 = 0;
+  double max_swelling_speed = 0;  // m/s, largest growth-driven speed h (dr/r per step) / dt so far (guards' diagnosis)
 
-  // The guards. full = also NaN/inf, kinetic energy and plate position (O(N)); the overlap
+  // The guards. full = also NaN/inf, kinetic energy, the packing thrown apart and the plate
+  // position (O(N)); the overlap
   // guard is O(1) (the force loop tracks the largest overlap) and always checked.
   void check_guards(bool full);
 };

@@ -26,6 +26,9 @@ class Growth {
   // The same update at the current x, done even if nothing changed (what apply skips).
   void update(Engine& engine);
   double x() const { return x_; }
+  // dx per engine step over the last change of x (rate driver: per step; quasi-static driver: an
+  // increment over the relaxation steps before it), for the guards' diagnosis. 0 before any change.
+  double dx_per_step() const { return dx_per_step_; }
   // k(x)/k0 of eq. 2 and r(x)/r0 of eq. 1 at the current x.
   double stiffness_ratio() const { return softening_.ratio(x_); }
   double radius_ratio() const { return swelling_.radius(1.0, x_); }
@@ -35,6 +38,8 @@ class Growth {
   SofteningLaw softening_;
   std::vector<double> r0_, m0_, inv_m0_, inv_I0_, k0_;
   double x_ = 0.0;
+  double dx_per_step_ = 0.0;
+  long last_step_ = 0;
 };
 
 }  // namespace swelldem::dem

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# The benchmarks in one command: set-up, build, then every benchmark that compares against the
+# STORED references (about 12 min on one core): the fitter's time and error against noise, the
+# DEM's run time against error at F = 0.5 N, the kernel specialisations, the time-step re-estimate
+# and the statistics of the stored many-seed study. Tables go to stdout and bench/results/.
+#   --full  also regenerates the references and the seed studies first (hours: the 0.5 N seed
+#           study alone is about 63 s of CPU per seed; SEEDS=N seeds, default 100, in two
+#           processes). See bench/README.md.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+bash scripts/build.sh
+B=build/bench
+if [[ "${1:-}" == "--full" ]]; then
+  n=${SEEDS:-100}
+  "$B/dem_bench" reference
+  "$B/dem_bench" seeds5 5 5
+  "$B/dem_bench" seeds 0.5 1 $((n / 2)) &
+  "$B/dem_bench" seeds 0.5 $((n / 2 + 1)) "$n"
+  wait
+fi
+"$B/fit_bench"
+"$B/dem_bench" error
+"$B/dem_bench" kernels
+"$B/dem_bench" dt
+"$B/dem_bench" seeds_stats 0.5

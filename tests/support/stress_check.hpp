@@ -1,0 +1,59 @@
+// tests/support/stress_check.hpp — what every stability stress case must end with (issue 6 item 5):
+// a finite, physically bounded curve, or the documented guard stop (a message naming the step,
+// the particle and the likely cause) — never a hang, a crash or a silent garbage curve.
+// Bound: -1 < dh/h0 < 2 [(1 + alpha_r x)^(2/3)] - 1 (a height can neither vanish nor grow
+// more than twice as fast as the particles' cross-section). Shared by the `stress` set (CI) and
+// the `stress_full` set (default particle count and 5000 particles, run by hand).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "swelldem/dem/simulation.hpp"
+
+namespace swelldem::test {
+
+// Also prints the outcome (ctest -V shows it): the final dh/h0 or the stop message.
+inline void expect_bounded_or_documented_stop(const dem::Scene& s, const dem::RunResult& r) {
+  if (r.complete)
+    std::cout << "outcome: complete, " << r.curve.size() << " points, final dh/h0 = " << r.curve.back().dh_h0
+              << " at x = " << r.curve.back().x << "\n";
+  else
+    std::cout << "outcome: stopped after " << r.curve.size() << " points: " << r.stop_message << "\n";
+  if (!r.complete) {
+    EXPECT_NE(r.stop_message.find("step "), std::string::npos) << r.stop_message;
+    EXPECT_NE(r.stop_message.find("Likely cause"), std::string::npos) << r.stop_message;
+  } else {
+    EXPECT_EQ(r.curve.size(), static_cast<std::size_t>(s.curve_points) + 1);
+  }
+  for (const auto& p : r.curve) {
+    ASSERT_TRUE(std::isfinite(p.dh_h0) && std::isfinite(p.h) && std::isfinite(p.kinetic_energy));
+    EXPECT_GT(p.dh_h0, -1.0);
+    EXPECT_LT(p.dh_h0, 2.0 * std::pow(1.0 + s.alpha_r * p.x, 2.0 / 3.0) - 1.0) << "x = " << p.x;
+    EXPECT_LE(p.max_overlap_ratio, s.overlap_guard);
+  }
+}
+
+// Runs s, then s with half the time-step factor and twice the steps (the same simulated time: x
+// follows eq. 3 in the step count); the curves must agree to tol in dh/h0 at every point.
+inline void expect_curve_kept_when_dt_halved(dem::Scene s, double tol) {
+  const dem::RunResult a = dem::run_oedometer(s, dem::RunOptions{});
+  s.dt_safety /= 2;
+  s.steps *= 2;
+  const dem::RunResult b = dem::run_oedometer(s, dem::RunOptions{});
+  ASSERT_TRUE(a.complete && b.complete);
+  ASSERT_EQ(a.curve.size(), b.curve.size());
+  double worst = 0;
+  for (std::size_t i = 0; i < a.curve.size(); ++i) {
+    EXPECT_NEAR(a.curve[i].x, b.curve[i].x, 2e-3);
+    EXPECT_NEAR(a.curve[i].dh_h0, b.curve[i].dh_h0, tol) << "x = " << a.curve[i].x;
+    worst = std::max(worst, std::abs(a.curve[i].dh_h0 - b.curve[i].dh_h0));
+  }
+  std::cout << "outcome: largest change of dh/h0 when dt is halved: " << worst << " (bound " << tol << ")\n";
+}
+
+}  // namespace swelldem::test
