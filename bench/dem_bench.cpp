@@ -17,6 +17,9 @@
 //                                  reference settings) and a few settings; seed means compared, the
 //                                  seed-to-seed scatter beside the error. Writes bench/reference/F<F>N_seeds<n>.csv
 //                                  and bench/results/error_F<F>N_seeds<n>.csv.
+//   dem_bench seeds F first last   the many-seed study in parts (one file per seed in bench/results/seeds_F<F>N/);
+//   dem_bench seeds_add F first last  adds settings added later to the seeds already written;
+//   dem_bench seeds_stats F        seed-mean errors, their noise floor and systematic part, verdict, plot.
 //   dem_bench error_legacy [ref_steps]  the first version: reference = a fresh rate run with ref_steps.
 //   dem_bench kernels [steps]      what a scene pays for (issue 6 item 4): each specialised kernel against
 //                                  the general kernel on the same scene (mu = 0, x unchanged, g = 0, the
@@ -28,6 +31,7 @@
 //                                  the first) and the max / RMS difference of dh/h0(x) between them.
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -35,6 +39,8 @@
 #include <string>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <fmt/format.h>
 
 #include "swelldem/dem/drivers.hpp"
@@ -685,6 +691,8 @@ void dt_estimate() {
 // and each setting on the reference's x grid) and seed_<k>_cpu.csv (setting, swelling steps, CPU
 // seconds, unconverged increments). Seeds can run in separate processes (one per core); a seed
 // is written only when it is complete, so an interrupted run loses at most the seed in progress.
+// A seed already written gets only the settings it lacks (added to seed_settings() later);
+// `dem_bench seeds_add F first last` does only that, for the seeds already written.
 // `dem_bench seeds_stats F` reads every complete seed in that folder and compares, per setting,
 // the seed mean with the reference's seed mean (paired: the same packings), with the standard
 // error of that difference beside it (the noise floor of the comparison).
@@ -697,49 +705,89 @@ std::vector<NamedSetting> seed_settings(const Scene& base) {
   for (long n : {100000L, 200000L, 400000L, 800000L}) v.push_back({"rate", fmt::format("steps={}", n), rate(base, n)});
   for (double tol : {1e-2, 1e-3, 1e-4, 1e-5})
     v.push_back({"quasi_static", fmt::format("qs_tolerance={:g}", tol), quasi_static(base, tol, base.qs_max_growth)});
+  // Cheaper quasi-static settings (added after the first study: a seed's file gets the columns it lacks).
+  v.push_back({"quasi_static", "qs_tolerance=0.003", quasi_static(base, 3e-3, base.qs_max_growth)});
+  Scene coarse = quasi_static(base, 1e-3, base.qs_max_growth);
+  coarse.curve_points = 50;  // increments twice as large
+  v.push_back({"quasi_static", "qs_tolerance=0.001,points=50", coarse});
+  Scene adaptive = quasi_static(base, 1e-3, base.qs_max_growth);
+  adaptive.qs_curve_tolerance = 1e-3;  // large increments where the curve is straight
+  v.push_back({"quasi_static", "qs_tolerance=0.001,curve_tol=1e-3", adaptive});
   return v;
 }
 std::filesystem::path seeds_dir(double force) { return kBenchDir / "results" / fmt::format("seeds_F{:g}N", force); }
 
-void seeds_run(double force, int first, int last) {
+// Runs, for seeds first..last, whatever the seed's files lack: the reference and every setting for
+// a new seed; only the missing settings (on the re-prepared, bitwise identical packing) for a seed
+// written before a setting was added.
+void seeds_run(double force, int first, int last, bool only_existing) {
   Scene base;
   base.force = force;
   const auto settings = seed_settings(base);
   const std::filesystem::path dir = seeds_dir(force);
   std::filesystem::create_directories(dir);
   for (int seed = first; seed <= last; ++seed) {
+    const auto curves_path = dir / fmt::format("seed_{}.csv", seed), cpu_path = dir / fmt::format("seed_{}_cpu.csv", seed);
+    // What is there: columns of the curve file (x, reference, settings...) and rows of the CPU file.
+    std::vector<std::string> names;
+    std::vector<std::vector<std::string>> columns;  // as written, one vector of cells per column
+    std::string cpu;
+    const bool have = std::filesystem::exists(cpu_path);
+    if (only_existing && !have) continue;  // another process may be working on it
+    if (have) {
+      const swelldem::io::Table t = swelldem::io::read_csv(curves_path.string());
+      names = t.header;
+      columns.assign(names.size(), {});
+      for (const auto& row : t.rows)
+        for (std::size_t c = 0; c < row.size(); ++c) columns[c].push_back(row[c]);
+      std::ifstream in(cpu_path);
+      cpu.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    std::vector<const NamedSetting*> missing;
+    for (const auto& st : settings)
+      if (std::find(names.begin(), names.end(), st.setting) == names.end()) missing.push_back(&st);
+    if (missing.empty()) continue;
     Scene b = base;
     b.seed = static_cast<std::uint64_t>(seed);
     const Prepared p = prepare(b);
-    const Swell ref = swell(p, quasi_static(b, kRefTol, kRefGrowth));
-    std::string cpu = "setting,swelling_steps,cpu_s,unconverged\n";
-    cpu += fmt::format("preparation,{},{:.4g},0\n", p.steps, p.cpu_s);
-    cpu += fmt::format("reference,{},{:.4g},{}\n", ref.steps, ref.cpu_s, ref.unconverged);
-    std::vector<std::vector<double>> ys;
-    std::printf("seed %d: preparation %.1f s, reference %.1f s CPU (%ld unconverged)", seed, p.cpu_s, ref.cpu_s,
-                ref.unconverged);
-    for (const auto& st : settings) {
-      Scene q = st.s;
+    std::vector<double> grid;
+    std::printf("seed %d: preparation %.1f s", seed, p.cpu_s);
+    if (!have) {
+      const Swell ref = swell(p, quasi_static(b, kRefTol, kRefGrowth));
+      cpu = "setting,swelling_steps,cpu_s,unconverged\n";
+      cpu += fmt::format("preparation,{},{:.4g},0\n", p.steps, p.cpu_s);
+      cpu += fmt::format("reference,{},{:.4g},{}\n", ref.steps, ref.cpu_s, ref.unconverged);
+      names = {"x", "reference"};
+      columns.assign(2, {});
+      for (std::size_t i = 0; i < ref.c.x.size(); ++i) {
+        columns[0].push_back(fmt::format("{:.10g}", ref.c.x[i]));
+        columns[1].push_back(fmt::format("{:.10g}", ref.c.y[i]));
+      }
+      std::printf(", reference %.1f s CPU (%ld unconverged)", ref.cpu_s, ref.unconverged);
+    }
+    for (const auto& cell : columns[0]) grid.push_back(std::stod(cell));
+    for (const NamedSetting* st : missing) {
+      Scene q = st->s;
       q.seed = b.seed;
       const Swell w = swell(p, q);
-      std::vector<double> y;
-      for (double x : ref.c.x) y.push_back(x <= w.c.x.back() ? interp(w.c, x) : std::nan(""));
-      ys.push_back(std::move(y));
-      cpu += fmt::format("{},{},{:.4g},{}\n", st.setting, w.steps, w.cpu_s, w.unconverged);
-      std::printf(" | %s %.1f s", st.setting.c_str(), w.cpu_s);
+      names.push_back(st->setting);
+      columns.emplace_back();
+      for (double x : grid)
+        columns.back().push_back(x <= w.c.x.back() * (1 + 1e-12) ? fmt::format("{:.10g}", interp(w.c, x)) : "nan");
+      cpu += fmt::format("{},{},{:.4g},{}\n", st->setting, w.steps, w.cpu_s, w.unconverged);
+      std::printf(" | %s %.1f s", st->setting.c_str(), w.cpu_s);
     }
     std::printf("\n");
-    std::string csv = "x,reference";
-    for (const auto& st : settings) csv += "," + st.setting;
+    std::string csv;
+    for (std::size_t c = 0; c < names.size(); ++c) csv += (c ? "," : "") + names[c];
     csv += "\n";
-    for (std::size_t i = 0; i < ref.c.x.size(); ++i) {
-      csv += fmt::format("{:.10g},{:.10g}", ref.c.x[i], ref.c.y[i]);
-      for (const auto& y : ys) csv += fmt::format(",{:.10g}", y[i]);
+    for (std::size_t i = 0; i < grid.size(); ++i) {
+      for (std::size_t c = 0; c < names.size(); ++c) csv += (c ? "," : "") + columns[c][i];
       csv += "\n";
     }
     // The CPU file last: its presence marks the seed complete.
-    swelldem::io::write_file_atomic(dir / fmt::format("seed_{}.csv", seed), csv);
-    swelldem::io::write_file_atomic(dir / fmt::format("seed_{}_cpu.csv", seed), cpu);
+    swelldem::io::write_file_atomic(curves_path, csv);
+    swelldem::io::write_file_atomic(cpu_path, cpu);
   }
 }
 
@@ -749,12 +797,9 @@ void seeds_stats(double force) {
   const auto settings = seed_settings(base);
   const std::filesystem::path dir = seeds_dir(force);
   std::vector<int> seeds;
-  for (int k = 1; k < 100000; ++k) {
-    if (!std::filesystem::exists(dir / fmt::format("seed_{}_cpu.csv", k))) {
-      if (k > 1000) break;
-      continue;
-    }
-    seeds.push_back(k);
+  for (int k = 1; k <= 100000; ++k) {
+    if (std::filesystem::exists(dir / fmt::format("seed_{}_cpu.csv", k))) seeds.push_back(k);
+    else if (k > 1000) break;
   }
   if (seeds.size() < 2) {
     std::printf("%s: fewer than 2 complete seeds\n", dir.string().c_str());
@@ -762,9 +807,13 @@ void seeds_stats(double force) {
   }
   const std::size_t S = settings.size(), n = seeds.size();
   std::vector<double> grid;
-  std::vector<std::vector<double>> ref;                  // [seed][point]
-  std::vector<std::vector<std::vector<double>>> y(S);    // [setting][seed][point]
-  std::vector<double> cpu(S, 0.0), steps(S, 0.0);
+  std::vector<std::vector<double>> ref;  // [seed][point]
+  struct Run {
+    std::size_t seed;  // index into ref
+    std::vector<double> y;
+    double cpu, steps;
+  };
+  std::vector<std::vector<Run>> runs(S);  // [setting]: the seeds that have it
   double ref_cpu = 0, prep_cpu = 0;
   long unconverged = 0;
   for (int seed : seeds) {
@@ -776,33 +825,29 @@ void seeds_stats(double force) {
       r.push_back(t.number(i, t.column("reference")));
     }
     ref.push_back(r);
+    auto cpu_row = [&](const std::string& name) -> long {
+      for (std::size_t i = 0; i < c.rows.size(); ++i)
+        if (c.rows[i][0] == name) return long(i);
+      return -1;
+    };
+    prep_cpu += c.number(std::size_t(cpu_row("preparation")), c.column("cpu_s"));
+    ref_cpu += c.number(std::size_t(cpu_row("reference")), c.column("cpu_s"));
+    unconverged += long(c.number(std::size_t(cpu_row("reference")), c.column("unconverged")));
     for (std::size_t k = 0; k < S; ++k) {
       const int col = t.column(settings[k].setting);
-      std::vector<double> v;
+      const long row = cpu_row(settings[k].setting);
+      if (col < 0 || row < 0) continue;  // a setting added after this seed was run
+      Run run{ref.size() - 1, {}, c.number(std::size_t(row), c.column("cpu_s")),
+              c.number(std::size_t(row), c.column("swelling_steps"))};
       for (std::size_t i = 0; i < t.rows.size(); ++i) {
         const std::string& cell = t.rows[i][static_cast<std::size_t>(col)];
-        v.push_back(cell == "nan" ? std::nan("") : t.number(i, col));
+        run.y.push_back(cell == "nan" ? std::nan("") : t.number(i, col));
       }
-      y[k].push_back(v);
-    }
-    for (std::size_t i = 0; i < c.rows.size(); ++i) {
-      const std::string& name = c.rows[i][0];
-      const double s_cpu = c.number(i, c.column("cpu_s"));
-      if (name == "preparation") prep_cpu += s_cpu;
-      if (name == "reference") {
-        ref_cpu += s_cpu;
-        unconverged += static_cast<long>(c.number(i, c.column("unconverged")));
-      }
-      for (std::size_t k = 0; k < S; ++k)
-        if (name == settings[k].setting) {
-          cpu[k] += s_cpu;
-          steps[k] += c.number(i, c.column("swelling_steps"));
-        }
+      runs[k].push_back(std::move(run));
     }
   }
   const double ns = static_cast<double>(n);
   const std::size_t m = grid.size();
-  // Reference: seed mean, seed-to-seed SD; RMS over x of each.
   double sd2 = 0;
   std::vector<double> ref_mean(m, 0.0);
   for (std::size_t i = 0; i < m; ++i) {
@@ -817,67 +862,80 @@ void seeds_stats(double force) {
               force, n, seeds.front(), seeds.back(), kRefTol, kRefGrowth, ref_cpu / ns, unconverged, prep_cpu / ns);
   std::printf("seed-to-seed scatter of the reference (RMS over x of the SD): %.3g; standard error of its mean: %.3g\n",
               scatter, scatter / std::sqrt(ns));
-  std::printf("error = seed mean of (setting - reference), paired over the same packings; noise = its standard error\n");
-  std::printf("%-13s %-20s %12s %12s %12s %12s %12s %12s\n", "driver", "setting", "steps/seed", "cpu_s/seed",
-              "rms_err", "max_err", "noise_rms", "rms_per_seed");
+  std::printf("error = seed mean of (setting - reference), paired over the same packings, RMS and max over x;\n"
+              "noise = RMS over x of its standard error; systematic = sqrt(max(0, error^2 - noise^2)), the error\n"
+              "with the seed sampling's share removed (E[error^2] = systematic^2 + noise^2)\n");
+  std::printf("%-13s %-33s %6s %11s %10s %10s %10s %10s %11s %12s\n", "driver", "setting", "seeds", "steps/seed",
+              "cpu_s/seed", "rms_err", "max_err", "noise", "systematic", "rms_per_seed");
   std::string res = "driver,setting,seeds,swelling_steps_per_seed,cpu_s_per_seed,rms_err_mean,max_err_mean,"
-                    "noise_rms,rms_err_per_seed,ref_scatter_rms_sd\n";
+                    "noise_rms,systematic_rms,rms_err_per_seed,ref_scatter_rms_sd\n";
   struct Out {
-    double cpu, rms, noise;
+    double cpu, rms, noise, systematic;
+    bool ok;
   };
   std::vector<Out> outs;
   for (std::size_t k = 0; k < S; ++k) {
-    double ss = 0, mx = 0, noise2 = 0, per_seed = 0;
+    const auto& R = runs[k];
+    const double nk = static_cast<double>(R.size());
+    if (R.size() < 2) {
+      outs.push_back({0, 0, 0, 0, false});
+      continue;
+    }
+    double ss = 0, mx = 0, noise2 = 0, per_seed = 0, cpu = 0, steps = 0;
     std::size_t used = 0;
     for (std::size_t i = 0; i < m; ++i) {
-      double mean = 0, v = 0;
       bool ok = true;
-      for (std::size_t j = 0; j < n; ++j) ok = ok && std::isfinite(y[k][j][i]);
-      if (!ok) continue;  // a setting whose curve ends before this x (never expected; counted)
-      for (std::size_t j = 0; j < n; ++j) mean += (y[k][j][i] - ref[j][i]) / ns;
-      for (std::size_t j = 0; j < n; ++j) v += std::pow(y[k][j][i] - ref[j][i] - mean, 2);
+      for (const auto& run : R) ok = ok && std::isfinite(run.y[i]);
+      if (!ok) continue;  // a setting whose curve ends before this x (flagged below)
+      double mean = 0, v = 0;
+      for (const auto& run : R) mean += (run.y[i] - ref[run.seed][i]) / nk;
+      for (const auto& run : R) v += std::pow(run.y[i] - ref[run.seed][i] - mean, 2);
       ss += mean * mean;
       mx = std::max(mx, std::abs(mean));
-      noise2 += v / (ns - 1) / ns;
+      noise2 += v / (nk - 1) / nk;
       ++used;
     }
-    for (std::size_t j = 0; j < n; ++j) {
+    for (const auto& run : R) {
       double sj = 0;
       for (std::size_t i = 0; i < m; ++i)
-        if (std::isfinite(y[k][j][i])) sj += std::pow(y[k][j][i] - ref[j][i], 2);
-      per_seed += std::sqrt(sj / static_cast<double>(used)) / ns;
+        if (std::isfinite(run.y[i])) sj += std::pow(run.y[i] - ref[run.seed][i], 2);
+      per_seed += std::sqrt(sj / static_cast<double>(used)) / nk;
+      cpu += run.cpu / nk;
+      steps += run.steps / nk;
     }
-    const double rms = std::sqrt(ss / static_cast<double>(used)), noise = std::sqrt(noise2 / static_cast<double>(used));
-    outs.push_back({cpu[k] / ns, rms, noise});
-    std::printf("%-13s %-20s %12.0f %12.2f %12.3g %12.3g %12.3g %12.3g%s\n", settings[k].driver.c_str(),
-                settings[k].setting.c_str(), steps[k] / ns, cpu[k] / ns, rms, mx, noise, per_seed,
+    const double rms = std::sqrt(ss / double(used)), noise = std::sqrt(noise2 / double(used));
+    const double systematic = std::sqrt(std::max(0.0, rms * rms - noise * noise));
+    outs.push_back({cpu, rms, noise, systematic, true});
+    std::printf("%-13s %-33s %6zu %11.0f %10.2f %10.3g %10.3g %10.3g %11.3g %12.3g%s\n", settings[k].driver.c_str(),
+                settings[k].setting.c_str(), R.size(), steps, cpu, rms, mx, noise, systematic, per_seed,
                 used < m ? " (curve short)" : "");
-    res += fmt::format("{},{},{},{:.0f},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g}\n", settings[k].driver,
-                       settings[k].setting, n, steps[k] / ns, cpu[k] / ns, rms, mx, noise, per_seed, scatter);
+    res += fmt::format("{},\"{}\",{},{:.0f},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g}\n", settings[k].driver,
+                       settings[k].setting, R.size(), steps, cpu, rms, mx, noise, systematic, per_seed, scatter);
   }
-  // Verdict at RMS <= 1e-3, counted only where the noise floor allows the claim (noise < 1e-3 / 2).
+  // Verdict: the fastest setting whose systematic error is <= 1e-3, and the fastest rate setting with it.
   const double target = 1e-3;
   int best = -1, best_rate = -1;
   for (std::size_t k = 0; k < S; ++k) {
-    if (!(outs[k].rms <= target)) continue;
+    if (!outs[k].ok || !(outs[k].systematic <= target)) continue;
     if (best < 0 || outs[k].cpu < outs[std::size_t(best)].cpu) best = int(k);
     if (settings[k].driver == "rate" && (best_rate < 0 || outs[k].cpu < outs[std::size_t(best_rate)].cpu))
       best_rate = int(k);
   }
+  // The claim is resolved only where the seed sampling's noise is below half the target.
+  auto resolved = [&](const Out& o) { return o.noise <= 0.5 * target ? "" : "  [NOT resolved: noise > target / 2]"; };
   if (best >= 0) {
     const auto& b = outs[std::size_t(best)];
-    std::printf("fastest setting with a seed-mean RMS error <= %g: %s (%.2f s CPU per seed, RMS %.3g, noise %.3g)%s\n",
-                target, settings[std::size_t(best)].setting.c_str(), b.cpu, b.rms, b.noise,
-                b.noise < 0.5 * target ? "" : "  [noise floor too high to support the claim]");
+    std::printf("fastest setting with a systematic error <= %g: %s (%.2f s CPU per seed; error %.3g, noise %.3g)%s\n",
+                target, settings[std::size_t(best)].setting.c_str(), b.cpu, b.rms, b.noise, resolved(b));
     if (best_rate >= 0) {
       const auto& r = outs[std::size_t(best_rate)];
-      std::printf("fastest rate setting with it: %s (%.2f s CPU per seed, RMS %.3g): speed-up %.1fx (swelling phase), "
-                  "%.1fx with the preparation (%.2f s) on both sides\n",
-                  settings[std::size_t(best_rate)].setting.c_str(), r.cpu, r.rms, r.cpu / b.cpu,
-                  (r.cpu + prep_cpu / ns) / (b.cpu + prep_cpu / ns), prep_cpu / ns);
+      std::printf("fastest rate setting with it: %s (%.2f s CPU per seed; error %.3g, noise %.3g): speed-up %.1fx "
+                  "(swelling phase), %.1fx with the preparation (%.2f s) on both sides%s\n",
+                  settings[std::size_t(best_rate)].setting.c_str(), r.cpu, r.rms, r.noise, r.cpu / b.cpu,
+                  (r.cpu + prep_cpu / ns) / (b.cpu + prep_cpu / ns), prep_cpu / ns, resolved(r));
     }
   } else {
-    std::printf("no setting has a seed-mean RMS error <= %g\n", target);
+    std::printf("no setting has a systematic error <= %g\n", target);
   }
   const std::filesystem::path rp = kBenchDir / "results" / fmt::format("error_F{:g}N_seeds.csv", force);
   swelldem::io::write_file_atomic(rp, res);
@@ -885,15 +943,19 @@ void seeds_stats(double force) {
   if (swelldem::report::gnuplot_available()) {
     std::vector<std::vector<double>> ra, qa;
     for (std::size_t k = 0; k < S; ++k)
-      (settings[k].driver == "rate" ? ra : qa).push_back({outs[k].cpu, outs[k].rms, outs[k].noise});
+      if (outs[k].ok)
+        (settings[k].driver == "rate" ? ra : qa).push_back({outs[k].cpu, outs[k].rms, outs[k].noise, outs[k].systematic});
+    std::sort(qa.begin(), qa.end());
     std::string body = swelldem::report::datablock("rate", ra) + swelldem::report::datablock("qs", qa);
     body += fmt::format(
-        "set logscale xy\nset grid\nset key top right\n"
-        "set xlabel 'swelling-phase CPU time per seed (s)'\nset ylabel 'RMS error of the seed mean of dh/h0(x)'\n"
+        "set logscale xy\nset grid\nset key bottom left\nset yrange [1e-5:1e-1]\n"
+        "set xlabel 'swelling-phase CPU time per seed (s)'\nset ylabel 'error of the seed mean of dh/h0(x) (RMS over x)'\n"
         "set title 'F = {:g} N, {} seeds: run time against error (paired with the reference)'\n"
-        "plot $rate using 1:2 with linespoints lw 2 pt 7 title 'rate driver', "
-        "$qs using 1:2 with linespoints lw 2 pt 5 title 'quasi-static driver', "
-        "$rate using 1:3 with lines dt 3 lc rgb 'gray' title 'noise floor (standard error)', "
+        "plot $rate using 1:2 with linespoints lw 2 pt 7 title 'rate driver, error', "
+        "$qs using 1:2 with points pt 5 ps 1.5 title 'quasi-static driver, error', "
+        "$rate using 1:4 with linespoints dt 2 pt 6 title 'rate driver, systematic', "
+        "$qs using 1:4 with points pt 4 ps 1.5 title 'quasi-static driver, systematic', "
+        "$rate using 1:3 with lines dt 3 lc rgb 'gray' title 'noise (standard error)', "
         "1e-3 with lines lc rgb 'black' title 'target 1e-3'\n",
         force, n);
     const std::filesystem::path png = kBenchDir / "results" / fmt::format("error_F{:g}N_seeds.png", force);
@@ -914,8 +976,9 @@ int main(int argc, char** argv) {
   if (mode == "reference") reference();
   if (mode == "error") error_stored();
   if (mode == "seeds5") seeds5(steps > 0 ? static_cast<int>(steps) : 5, argc > 3 ? std::atof(argv[3]) : 5.0);
-  if (mode == "seeds")
-    seeds_run(argc > 2 ? std::atof(argv[2]) : 0.5, argc > 3 ? std::atoi(argv[3]) : 1, argc > 4 ? std::atoi(argv[4]) : 5);
+  if (mode == "seeds" || mode == "seeds_add")
+    seeds_run(argc > 2 ? std::atof(argv[2]) : 0.5, argc > 3 ? std::atoi(argv[3]) : 1, argc > 4 ? std::atoi(argv[4]) : 5,
+              mode == "seeds_add");
   if (mode == "seeds_stats") seeds_stats(argc > 2 ? std::atof(argv[2]) : 0.5);
   if (mode == "kernels") kernels(steps > 0 ? steps : 20000);
   if (mode == "dt") dt_estimate();

@@ -1,8 +1,9 @@
 // Stability stress tests, the full set (CTest label `stress_full`, issue 6 item 5; about 6 min on
 // one core, so not in CI — CI runs the reduced `stress` set of dem_stress_test.cpp). Every extreme
 // of the issue on the default 407-particle scene, and 5000 particles (in a box widened to 56 mm so
-// the packing keeps the default's aspect ratio), each with a short swelling phase (40 000 steps):
-// it must end with a finite, bounded curve or the documented stop (tests/support/stress_check.hpp).
+// the packing keeps the default's aspect ratio), each with a short swelling phase (40 000 steps;
+// F = 1e-4 N also at the default 800 000 steps, since 40 000 steps throw so light a packing apart,
+// a documented stop): it must end with a finite, bounded curve or the documented stop (tests/support/stress_check.hpp).
 // Run: cd build && ctest -L stress_full --output-on-failure
 #include <ostream>
 #include <string>
@@ -35,7 +36,8 @@ TEST_P(DemStressFull, BoundedCurveOrDocumentedStop) {
 
 INSTANTIATE_TEST_SUITE_P(
     Extremes, DemStressFull,
-    ::testing::Values(Case{"F_1e_4", {"force=1e-4"}}, Case{"F_50", {"force=50"}},
+    ::testing::Values(Case{"F_1e_4", {"force=1e-4"}}, Case{"F_1e_4_slow", {"force=1e-4", "steps=800000"}},
+                      Case{"F_50", {"force=50"}},
                       Case{"beta_1e_4", {"beta_k=1e-4"}}, Case{"beta_1", {"beta_k=1"}},
                       Case{"gamma_0", {"gamma_k=0"}}, Case{"gamma_100", {"gamma_k=100"}},
                       Case{"dt_safety_0_05", {"dt_safety=0.05"}}, Case{"dt_safety_2", {"dt_safety=2"}},
