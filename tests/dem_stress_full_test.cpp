@@ -1,4 +1,4 @@
-// Stability stress tests, the full set (CTest label `stress_full`, issue 6 item 5; about 6 min on
+// Stability stress tests, the full set (CTest label `stress_full`, issue 6 item 5; about 3.5 min on
 // one core, so not in CI — CI runs the reduced `stress` set of dem_stress_test.cpp). Every extreme
 // of the issue on the default 407-particle scene, and 5000 particles (in a box widened to 56 mm so
 // the packing keeps the default's aspect ratio), each with a short swelling phase (40 000 steps;
