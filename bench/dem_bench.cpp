@@ -937,6 +937,26 @@ void seeds_stats(double force) {
   } else {
     std::printf("no setting has a systematic error <= %g\n", target);
   }
+  // The 5 N criterion of issue 6: seed mean within the seed-to-seed scatter (SD) of the reference.
+  int fast_in = -1, rate_in = -1, rate_default = -1;
+  for (std::size_t k = 0; k < S; ++k) {
+    if (!outs[k].ok) continue;
+    if (settings[k].setting == "steps=800000") rate_default = int(k);
+    if (!(outs[k].rms <= scatter)) continue;
+    if (fast_in < 0 || outs[k].cpu < outs[std::size_t(fast_in)].cpu) fast_in = int(k);
+    if (settings[k].driver == "rate" && (rate_in < 0 || outs[k].cpu < outs[std::size_t(rate_in)].cpu)) rate_in = int(k);
+  }
+  if (fast_in >= 0) {
+    const auto& f = outs[std::size_t(fast_in)];
+    std::printf("fastest setting whose seed mean is within the seed-to-seed scatter (%.3g): %s, %.2f s CPU per seed",
+                scatter, settings[std::size_t(fast_in)].setting.c_str(), f.cpu);
+    if (rate_default >= 0)
+      std::printf("; %.1fx faster than the rate driver at its default 8e5 steps", outs[std::size_t(rate_default)].cpu / f.cpu);
+    if (rate_in >= 0)
+      std::printf(", %.1fx faster than the cheapest rate setting within the scatter (%s)",
+                  outs[std::size_t(rate_in)].cpu / f.cpu, settings[std::size_t(rate_in)].setting.c_str());
+    std::printf("\n");
+  }
   const std::filesystem::path rp = kBenchDir / "results" / fmt::format("error_F{:g}N_seeds.csv", force);
   swelldem::io::write_file_atomic(rp, res);
   std::printf("written %s\n", rp.string().c_str());

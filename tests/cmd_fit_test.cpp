@@ -36,8 +36,9 @@ fs::path tmp(const std::string& name) {
   return d / name;
 }
 
+// stderr goes to a file of this test's own: ctest runs the tests of this file in parallel processes.
 CliRun run(const std::string& args) {
-  const fs::path err = tmp("stderr.txt");
+  const fs::path err = tmp(std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".stderr");
   const std::string cmd = std::string(SWELLDEM_CLI) + " " + args + " 2>" + err.string();
   CliRun r;
   FILE* pipe = ::popen(cmd.c_str(), "r");
