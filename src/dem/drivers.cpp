@@ -74,17 +74,16 @@ void Oedometer::check_guards(bool full) {
   // that is no longer slow the packing is thrown apart by its own growth (real, but no longer an
   // oedometer test). A time step too large instead makes speeds grow without bound, far above it.
   const double x_now = growth.x(), alpha = scene.alpha_r;
-  const double v_swell = phase == "swelling" && engine.dt() > 0
-                             ? engine.plate().y * alpha * growth.dx_per_step() / (3.0 * (1.0 + alpha * x_now)) / engine.dt()
-                             : 0.0;
+  const double dr_over_r = alpha * growth.dx_per_step() / (3.0 * (1.0 + alpha * x_now));
+  const double v_swell = phase == "swelling" && engine.dt() > 0 ? engine.plate().y * dr_over_r / engine.dt() : 0.0;
   // The fastest swelling so far: a packing thrown early still flies when a guard fires later.
   max_swelling_speed = std::max(max_swelling_speed, v_swell);
   auto swelling_too_fast = [&](double v_fast) { return v_fast < 10.0 * max_swelling_speed; };
   auto too_fast = [&] {
     return fmt::format(
-      "Likely cause: swelling too fast for the load: x grows by {:.3g} per step now, and the growth alone moved "
-      "the particles apart at up to {:.3g} m/s, which throws the packing (F = {} N); raise steps (rate driver) or use "
-      "driver = \"quasi_static\".",
+        "Likely cause: swelling too fast for the load: x grows by {:.3g} per step now, and the growth alone moved "
+        "the particles apart at up to {:.3g} m/s, which throws the packing (F = {} N); raise steps (rate driver) "
+        "or use driver = \"quasi_static\".",
         growth.dx_per_step(), max_swelling_speed, scene.force);
   };
   if (!std::isfinite(m.kinetic_energy) || m.kinetic_energy > energy_bound) {

@@ -198,10 +198,9 @@ void kick_particles(std::size_t n, double* __restrict vx, double* __restrict vy,
 template <bool Gravity, bool LocalDamping, bool Rotation, bool First>
 void Engine::kick(double h) {
   const double alpha = params_.local_damping;
-  kick_particles<Gravity, LocalDamping, Rotation, First>(p_.size(), p_.vx.data(), p_.vy.data(), p_.omega.data(), p_.fx.data(),
-                                               p_.fy.data(), p_.torque.data(), p_.m.data(), p_.inv_m.data(),
-                                               p_.inv_I.data(), dvx_.data(), dvy_.data(), params_.gx, params_.gy,
-                                               alpha, h);
+  kick_particles<Gravity, LocalDamping, Rotation, First>(
+      p_.size(), p_.vx.data(), p_.vy.data(), p_.omega.data(), p_.fx.data(), p_.fy.data(), p_.torque.data(),
+      p_.m.data(), p_.inv_m.data(), p_.inv_I.data(), dvx_.data(), dvy_.data(), params_.gx, params_.gy, alpha, h);
   if (plate_.active) {  // the plate is weightless: only the load and the particles act on it
     double F = plate_.contact_force - plate_.load;
     if constexpr (LocalDamping) F -= alpha * std::abs(F) * sgn(plate_.v);

@@ -51,8 +51,8 @@ struct Oedometer {
   double max_swelling_speed = 0;  // m/s, largest growth-driven speed h (dr/r per step) / dt so far (guards' diagnosis)
 
   // The guards. full = also NaN/inf, kinetic energy, the packing thrown apart and the plate
-  // position (O(N)); the overlap
-  // guard is O(1) (the force loop tracks the largest overlap) and always checked.
+  // position (O(N)); the overlap guard is O(1) (the force loop tracks the largest overlap) and
+  // always checked.
   void check_guards(bool full);
 };
 

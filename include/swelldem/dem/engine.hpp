@@ -25,7 +25,8 @@
 //
 // The force loop is a template on the law and on the features a scene uses
 // (friction, gravity, local damping): a frictionless scene has no tangential
-// code in its force loop and no rotation in its kick. No globals; an Engine is used by one thread at a time.
+// code in its force loop and no rotation in its kick. No globals; an Engine is
+// used by one thread at a time.
 #pragma once
 
 #include <cstdint>
