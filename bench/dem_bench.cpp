@@ -706,13 +706,14 @@ std::vector<NamedSetting> seed_settings(const Scene& base) {
   for (double tol : {1e-2, 1e-3, 1e-4, 1e-5})
     v.push_back({"quasi_static", fmt::format("qs_tolerance={:g}", tol), quasi_static(base, tol, base.qs_max_growth)});
   // Cheaper quasi-static settings (added after the first study: a seed's file gets the columns it lacks).
+  // Setting names are CSV column names: no commas.
   v.push_back({"quasi_static", "qs_tolerance=0.003", quasi_static(base, 3e-3, base.qs_max_growth)});
   Scene coarse = quasi_static(base, 1e-3, base.qs_max_growth);
   coarse.curve_points = 50;  // increments twice as large
-  v.push_back({"quasi_static", "qs_tolerance=0.001,points=50", coarse});
+  v.push_back({"quasi_static", "qs_tolerance=0.001 points=50", coarse});
   Scene adaptive = quasi_static(base, 1e-3, base.qs_max_growth);
   adaptive.qs_curve_tolerance = 1e-3;  // large increments where the curve is straight
-  v.push_back({"quasi_static", "qs_tolerance=0.001,curve_tol=1e-3", adaptive});
+  v.push_back({"quasi_static", "qs_tolerance=0.001 curve_tol=1e-3", adaptive});
   return v;
 }
 std::filesystem::path seeds_dir(double force) { return kBenchDir / "results" / fmt::format("seeds_F{:g}N", force); }
