@@ -858,6 +858,18 @@ void seeds_stats(double force) {
     sd2 += v / (ns - 1);
   }
   const double scatter = std::sqrt(sd2 / static_cast<double>(m));
+  {  // The seed-mean reference: x, mean, seed-to-seed SD, standard error of the mean.
+    std::string csv = "x,dh_h0_mean,dh_h0_sd,dh_h0_se\n";
+    for (std::size_t i = 0; i < m; ++i) {
+      double v = 0;
+      for (const auto& r : ref) v += (r[i] - ref_mean[i]) * (r[i] - ref_mean[i]);
+      const double sd = std::sqrt(v / (ns - 1));
+      csv += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g}\n", grid[i], ref_mean[i], sd, sd / std::sqrt(ns));
+    }
+    const auto out = kBenchDir / "reference" / fmt::format("F{:g}N_seeds_mean.csv", force);
+    swelldem::io::write_file_atomic(out, csv);
+    std::printf("written %s (%zu seeds)\n", out.string().c_str(), n);
+  }
   std::printf("F = %g N, %zu seeds (%d..%d), reference quasi_static qs_tolerance=%g qs_max_growth=%g: %.1f s CPU per "
               "seed, %ld unconverged increments in all; preparation %.1f s per seed\n",
               force, n, seeds.front(), seeds.back(), kRefTol, kRefGrowth, ref_cpu / ns, unconverged, prep_cpu / ns);
