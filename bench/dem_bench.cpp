@@ -988,7 +988,7 @@ void seeds_stats(double force) {
         "$qs using 1:2 with points pt 5 ps 1.5 title 'quasi-static driver, error', "
         "$rate using 1:4 with linespoints dt 2 pt 6 title 'rate driver, systematic', "
         "$qs using 1:4 with points pt 4 ps 1.5 title 'quasi-static driver, systematic', "
-        "$rate using 1:3 with lines dt 3 lc rgb 'gray' title 'noise (standard error)', "
+        "$rate using 1:3 with lines dt 2 lw 2 lc rgb '#808080' title 'noise (standard error)', "
         "1e-3 with lines lc rgb 'black' title 'target 1e-3'\n",
         force, n);
     const std::filesystem::path png = kBenchDir / "results" / fmt::format("error_F{:g}N_seeds.png", force);

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The benchmarks in one command: set-up, build, then every benchmark that compares against the
-# STORED references (about 12 min on one core): the fitter's time and error against noise, the
+# STORED references (about 7 min on one core): the fitter's time and error against noise, the
 # DEM's run time against error at F = 0.5 N, the kernel specialisations, the time-step re-estimate
 # and the statistics of the stored many-seed study. Tables go to stdout and bench/results/.
 #   --full  also regenerates the references and the seed studies first (hours: the 0.5 N seed
