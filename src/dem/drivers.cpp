@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -86,19 +87,24 @@ void Oedometer::check_guards(bool full) {
         "or use driver = \"quasi_static\".",
         growth.dx_per_step(), max_swelling_speed, scene.force);
   };
-  if (!std::isfinite(m.kinetic_energy) || m.kinetic_energy > energy_bound) {
+  // The fastest particle, and the cause its speed points to (fast swelling or the time step).
+  auto fastest = [&] {
     const long i = engine.fastest_particle();
     const auto& p = engine.particles();
-    const double v_fast = std::hypot(p.vx[std::size_t(i)], p.vy[std::size_t(i)]);
+    return std::pair{i, std::hypot(p.vx[std::size_t(i)], p.vy[std::size_t(i)])};
+  };
+  auto cause = [&](double v_fast, const char* what_dt_does) {
+    return swelling_too_fast(v_fast) ? too_fast()
+                                     : fmt::format("Likely cause: time step too large (dt_safety = {}, dt = {:.3g} s){}; "
+                                                   "lower dt_safety.",
+                                                   scene.dt_safety, engine.dt(), what_dt_does);
+  };
+  if (!std::isfinite(m.kinetic_energy) || m.kinetic_energy > energy_bound) {
+    const auto [i, v_fast] = fastest();
     throw GuardStop(fmt::format(
         "{}: runaway kinetic energy {:.3g} J, more than the work all external loads can do over the box height "
         "({:.3g} J); fastest particle {} at {:.3g} m/s. {}",
-        where_text(), m.kinetic_energy, energy_bound, i, v_fast,
-        swelling_too_fast(v_fast)
-            ? too_fast()
-            : fmt::format("Likely cause: time step too large (dt_safety = {}, dt = {:.3g} s): the integration is "
-                          "creating energy; lower dt_safety.",
-                          scene.dt_safety, engine.dt())));
+        where_text(), m.kinetic_energy, energy_bound, i, v_fast, cause(v_fast, ": the integration is creating energy")));
   }
   // The packing is thrown apart: the plate rose more than twice as fast as swelling alone can
   // lift it (at constant packing fraction h/h0 = (1 + alpha_r x)^(2/3), eq. 1; an oedometer's
@@ -106,17 +112,11 @@ void Oedometer::check_guards(bool full) {
   if (phase == "swelling" && engine.plate().active && h0 > 0) {
     const double dh = (engine.plate().y - h0) / h0, bound = 2.0 * std::pow(1.0 + alpha * x_now, 2.0 / 3.0) - 1.0;
     if (dh > bound) {
-      const long i = engine.fastest_particle();
-      const auto& p = engine.particles();
-      const double v_fast = std::hypot(p.vx[std::size_t(i)], p.vy[std::size_t(i)]);
+      const auto [i, v_fast] = fastest();
       throw GuardStop(fmt::format(
           "{}: the packing is thrown apart: dh/h0 = {:.3g}, more than twice the rise of free swelling "
           "(2 (1 + alpha_r x)^(2/3) - 1 = {:.3g}); fastest particle {} at {:.3g} m/s. {}",
-          where_text(), dh, bound, i, v_fast,
-          swelling_too_fast(v_fast)
-              ? too_fast()
-              : fmt::format("Likely cause: time step too large (dt_safety = {}, dt = {:.3g} s); lower dt_safety.",
-                            scene.dt_safety, engine.dt())));
+          where_text(), dh, bound, i, v_fast, cause(v_fast, "")));
     }
   }
   if (engine.plate().active) {
