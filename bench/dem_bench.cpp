@@ -19,7 +19,7 @@
 //                                  and bench/results/error_F<F>N_seeds<n>.csv.
 //   dem_bench seeds F first last   the many-seed study in parts (one file per seed in bench/results/seeds_F<F>N/);
 //   dem_bench seeds_add F first last  adds settings added later to the seeds already written;
-//   dem_bench seeds_stats F        seed-mean errors, their noise floor and systematic part, verdict, plot.
+//   dem_bench seeds_stats F [last] seeds 1..last (default: all) — seed-mean errors, their noise floor and systematic part, verdict, plot.
 //   dem_bench error_legacy [ref_steps]  the first version: reference = a fresh rate run with ref_steps.
 //   dem_bench kernels [steps]      what a scene pays for (issue 6 item 4): each specialised kernel against
 //                                  the general kernel on the same scene (mu = 0, x unchanged, g = 0, the
@@ -792,13 +792,13 @@ void seeds_run(double force, int first, int last, bool only_existing) {
   }
 }
 
-void seeds_stats(double force) {
+void seeds_stats(double force, int last_seed) {
   Scene base;
   base.force = force;
   const auto settings = seed_settings(base);
   const std::filesystem::path dir = seeds_dir(force);
   std::vector<int> seeds;
-  for (int k = 1; k <= 100000; ++k) {
+  for (int k = 1; k <= std::min(last_seed, 100000); ++k) {
     if (std::filesystem::exists(dir / fmt::format("seed_{}_cpu.csv", k))) seeds.push_back(k);
     else if (k > 1000) break;
   }
@@ -1012,7 +1012,7 @@ int main(int argc, char** argv) {
   if (mode == "seeds" || mode == "seeds_add")
     seeds_run(argc > 2 ? std::atof(argv[2]) : 0.5, argc > 3 ? std::atoi(argv[3]) : 1, argc > 4 ? std::atoi(argv[4]) : 5,
               mode == "seeds_add");
-  if (mode == "seeds_stats") seeds_stats(argc > 2 ? std::atof(argv[2]) : 0.5);
+  if (mode == "seeds_stats") seeds_stats(argc > 2 ? std::atof(argv[2]) : 0.5, argc > 3 ? std::atoi(argv[3]) : 100000);
   if (mode == "kernels") kernels(steps > 0 ? steps : 20000);
   if (mode == "dt") dt_estimate();
   return 0;

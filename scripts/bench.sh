@@ -23,4 +23,5 @@ fi
 "$B/dem_bench" error
 "$B/dem_bench" kernels
 "$B/dem_bench" dt
-"$B/dem_bench" seeds_stats 0.5
+"$B/dem_bench" seeds_stats 0.5 120
+"$B/dem_bench" seeds_stats 5
