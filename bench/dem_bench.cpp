@@ -849,23 +849,21 @@ void seeds_stats(double force, int last_seed) {
   }
   const double ns = static_cast<double>(n);
   const std::size_t m = grid.size();
+  // Reference: seed mean and seed-to-seed SD at every x; the scatter is the RMS over x of the SD.
   double sd2 = 0;
-  std::vector<double> ref_mean(m, 0.0);
+  std::vector<double> ref_mean(m, 0.0), ref_sd(m, 0.0);
   for (std::size_t i = 0; i < m; ++i) {
     for (const auto& r : ref) ref_mean[i] += r[i] / ns;
     double v = 0;
     for (const auto& r : ref) v += (r[i] - ref_mean[i]) * (r[i] - ref_mean[i]);
+    ref_sd[i] = std::sqrt(v / (ns - 1));
     sd2 += v / (ns - 1);
   }
   const double scatter = std::sqrt(sd2 / static_cast<double>(m));
   {  // The seed-mean reference: x, mean, seed-to-seed SD, standard error of the mean.
     std::string csv = "x,dh_h0_mean,dh_h0_sd,dh_h0_se\n";
-    for (std::size_t i = 0; i < m; ++i) {
-      double v = 0;
-      for (const auto& r : ref) v += (r[i] - ref_mean[i]) * (r[i] - ref_mean[i]);
-      const double sd = std::sqrt(v / (ns - 1));
-      csv += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g}\n", grid[i], ref_mean[i], sd, sd / std::sqrt(ns));
-    }
+    for (std::size_t i = 0; i < m; ++i)
+      csv += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g}\n", grid[i], ref_mean[i], ref_sd[i], ref_sd[i] / std::sqrt(ns));
     const auto out = kBenchDir / "reference" / fmt::format("F{:g}N_seeds_mean.csv", force);
     swelldem::io::write_file_atomic(out, csv);
     std::printf("written %s (%zu seeds)\n", out.string().c_str(), n);
