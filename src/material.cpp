@@ -25,6 +25,10 @@ double SwellingLaw::volume_ratio(double x) const { return 1.0 + alpha_r * x; }
 // eq. 1
 double SwellingLaw::radius(double r0, double x) const { return r0 * std::cbrt(1.0 + alpha_r * x); }
 
+// eq. 1, differentiated: dr/r = alpha_r dx / (3 (1 + alpha_r x))
+double SwellingLaw::dlnr_dx(double x) const { return alpha_r / (3.0 * (1.0 + alpha_r * x)); }
+double SwellingLaw::dx_for_dlnr(double dlnr, double x) const { return 3.0 * dlnr * (1.0 + alpha_r * x) / alpha_r; }
+
 SofteningLaw::SofteningLaw(double k0_, double beta_k_, double gamma_k_)
     : k0(k0_), beta_k(beta_k_), gamma_k(gamma_k_) {
   require(std::isfinite(k0) && k0 > 0.0, "k0", k0, "> 0");

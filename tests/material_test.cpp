@@ -67,6 +67,17 @@ TEST(SofteningLaw, DerivativeMatchesFiniteDifference) {
   }
 }
 
+TEST(SwellingLaw, LogRadiusDerivativeMatchesFiniteDifference) {
+  const SwellingLaw s(1.0);
+  for (double x : {0.0, 0.1, 0.5, 2.0}) {
+    const double h = 1e-6;
+    const double fd = (std::log(s.radius(1.0, x + h)) - std::log(s.radius(1.0, x - h))) / (2 * h);
+    EXPECT_NEAR(s.dlnr_dx(x), fd, 1e-8) << "x = " << x;
+  }
+  EXPECT_DOUBLE_EQ(SwellingLaw(0.0).dlnr_dx(0.3), 0.0);
+  for (double x : {0.0, 0.1, 0.5}) EXPECT_NEAR(s.dlnr_dx(x) * s.dx_for_dlnr(0.01, x), 0.01, 1e-17) << "x = " << x;
+}
+
 TEST(GrowthLaw, Eq3ValuesAndInverse) {
   const GrowthLaw g(0.5, 2.0);
   EXPECT_DOUBLE_EQ(g.x(0.0), 0.0);

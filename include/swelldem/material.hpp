@@ -16,6 +16,8 @@ struct SwellingLaw {
   explicit SwellingLaw(double alpha_r = 1.0);
   double radius(double r0, double x) const;   // eq. 1
   double volume_ratio(double x) const;        // (r/r0)^3 = 1 + alpha_r x
+  double dlnr_dx(double x) const;             // d ln r / dx of eq. 1 = alpha_r / (3 (1 + alpha_r x))
+  double dx_for_dlnr(double dlnr, double x) const;  // the dx that grows r by the fraction dlnr at x (alpha_r > 0)
 };
 
 // eq. 2: k(x) = k0 [beta_k + (1 - beta_k) exp(-gamma_k x)].

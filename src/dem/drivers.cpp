@@ -75,7 +75,7 @@ void Oedometer::check_guards(bool full) {
   // that is no longer slow the packing is thrown apart by its own growth (real, but no longer an
   // oedometer test). A time step too large instead makes speeds grow without bound, far above it.
   const double x_now = growth.x(), alpha = scene.alpha_r;
-  const double dr_over_r = alpha * growth.dx_per_step() / (3.0 * (1.0 + alpha * x_now));
+  const double dr_over_r = SwellingLaw(alpha).dlnr_dx(x_now) * growth.dx_per_step();
   const double v_swell = phase == "swelling" && engine.dt() > 0 ? engine.plate().y * dr_over_r / engine.dt() : 0.0;
   // The fastest swelling so far: a packing thrown early still flies when a guard fires later.
   max_swelling_speed = std::max(max_swelling_speed, v_swell);
@@ -321,10 +321,10 @@ class QuasiStaticDriver final : public SwellingDriver {
       for (double xs = x; xs < x_new;) {
         const ContactStats& cs = o.engine.stats();
         const double mean_overlap = cs.sum_radius > 0 ? cs.sum_overlap / cs.sum_radius : 0.0;  // mean delta / mean r
-        const double alpha = o.scene.alpha_r;
+        const SwellingLaw swelling(o.scene.alpha_r);
         double step = x_new - xs;
-        if (alpha > 0 && mean_overlap > 0)
-          step = std::min(step, 3.0 * o.scene.qs_max_growth * mean_overlap * (1.0 + alpha * xs) / alpha);
+        if (swelling.alpha_r > 0 && mean_overlap > 0)
+          step = std::min(step, swelling.dx_for_dlnr(o.scene.qs_max_growth * mean_overlap, xs));
         xs = (x_new - xs - step < 1e-12 * x_end) ? x_new : xs + step;
         o.growth.apply(o.engine, xs);
         long local = 0;
