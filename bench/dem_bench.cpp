@@ -13,14 +13,9 @@
 //                                  the quasi-static driver (several tolerances), all from one prepared
 //                                  packing: swelling-phase CPU and wall time, max and RMS error of
 //                                  dh/h0(x). Writes bench/results/error_F0.5N.csv and .png.
-//   dem_bench seeds5 [n [F]]       F (default 5 N) over n seeds (default 5): per seed the reference (quasi-static,
-//                                  reference settings) and a few settings; seed means compared, the
-//                                  seed-to-seed scatter beside the error. Writes bench/reference/F<F>N_seeds<n>.csv
-//                                  and bench/results/error_F<F>N_seeds<n>.csv.
 //   dem_bench seeds F first last   the many-seed study in parts (one file per seed in bench/results/seeds_F<F>N/);
 //   dem_bench seeds_add F first last  adds settings added later to the seeds already written;
 //   dem_bench seeds_stats F [last] seeds 1..last (default: all) — seed-mean errors, their noise floor and systematic part, verdict, plot.
-//   dem_bench error_legacy [ref_steps]  the first version: reference = a fresh rate run with ref_steps.
 //   dem_bench kernels [steps]      what a scene pays for (issue 6 item 4): each specialised kernel against
 //                                  the general kernel on the same scene (mu = 0, x unchanged, g = 0, the
 //                                  two-particle column), interleaved repetitions, median and range.
@@ -41,6 +36,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <numeric>
+#include <random>
 #include <fmt/format.h>
 
 #include "swelldem/dem/drivers.hpp"
@@ -289,52 +286,6 @@ double rms_error(const Curve& a, const Curve& ref, double* max_err) {
   return std::sqrt(ss / std::max(n, 1));
 }
 
-Curve run_curve(const Scene& s, double* wall, long* steps) {
-  const RunResult r = run_oedometer(s, RunOptions{});
-  if (!r.complete) {
-    std::printf("run stopped: %s\n", r.stop_message.c_str());
-    std::exit(1);
-  }
-  Curve c;
-  for (const auto& p : r.curve) {
-    c.x.push_back(p.x);
-    c.y.push_back(p.dh_h0);
-  }
-  *wall = r.wall_s;
-  *steps = r.steps;
-  return c;
-}
-
-void error_table(long ref_steps) {
-  Scene base;
-  base.force = 0.5;
-  Scene ref_scene = base;
-  ref_scene.steps = ref_steps > 0 ? ref_steps : 3200000;
-  double wall = 0;
-  long steps = 0;
-  const Curve ref = run_curve(ref_scene, &wall, &steps);
-  std::printf("reference: rate driver, %ld swelling steps (%ld in all), %.1f s\n", ref_scene.steps, steps, wall);
-  std::printf("%-14s %-22s %10s %9s %10s %10s\n", "driver", "setting", "steps", "wall_s", "max_err", "rms_err");
-  for (long n : {100000L, 200000L, 400000L, 800000L, 1600000L}) {
-    Scene q = base;
-    q.steps = n;
-    const Curve c = run_curve(q, &wall, &steps);
-    double mx = 0;
-    const double rms = rms_error(c, ref, &mx);
-    std::printf("%-14s steps=%-16ld %10ld %9.2f %10.3g %10.3g\n", "rate", n, steps, wall, mx, rms);
-  }
-  for (double tol : {1e-2, 1e-3, 1e-4}) {
-    Scene q = base;
-    q.driver = "quasi_static";
-    q.qs_tolerance = tol;
-    const Curve c = run_curve(q, &wall, &steps);
-    double mx = 0;
-    const double rms = rms_error(c, ref, &mx);
-    std::printf("%-14s qs_tolerance=%-9.0e %10ld %9.2f %10.3g %10.3g\n", "quasi_static", tol, steps, wall, mx, rms);
-  }
-}
-
-
 // ---- issue 6: stored reference and run time against error ----
 
 const std::filesystem::path kBenchDir = SWELLDEM_BENCH_DIR;
@@ -546,115 +497,6 @@ void error_stored() {
   }
 }
 
-// F (default 5 N) over n packings (seeds 1..n). Reference per seed = the quasi-static driver at the
-// reference settings; its seed mean and seed-to-seed standard deviation are stored in
-// bench/reference/F<F>N_seeds<n>.csv. Each setting's seed mean is compared with the reference mean.
-void seeds5(int n_seeds, double force) {
-  Scene base;
-  base.force = force;
-  struct Setting {
-    std::string driver, setting;
-    Scene s;
-  };
-  std::vector<Setting> settings = {{"rate", "steps=200000", rate(base, 200000)},
-                                   {"rate", "steps=800000", rate(base, 800000)},
-                                   {"quasi_static", "qs_tolerance=1e-4", quasi_static(base, 1e-4, 0.5)},
-                                   {"quasi_static", "qs_tolerance=1e-5", quasi_static(base, 1e-5, 0.5)}};
-  const int m = base.curve_points;
-  std::vector<double> grid;  // the reference grid in x
-  std::vector<std::vector<double>> ref_y;                       // [seed][point]
-  std::vector<std::vector<std::vector<double>>> set_y(settings.size());  // [setting][seed][point]
-  std::vector<double> set_cpu(settings.size(), 0.0);
-  double ref_cpu = 0, prep_cpu = 0;
-  for (int seed = 1; seed <= n_seeds; ++seed) {
-    Scene b = base;
-    b.seed = static_cast<std::uint64_t>(seed);
-    const Prepared p = prepare(b);
-    prep_cpu += p.cpu_s;
-    const Swell ref = swell(p, quasi_static(b, kRefTol, kRefGrowth));
-    ref_cpu += ref.cpu_s;
-    if (grid.empty())
-      for (int i = 0; i <= m; ++i) grid.push_back(ref.c.x.back() * i / m);
-    std::vector<double> y;
-    for (double x : grid) y.push_back(interp(ref.c, x));
-    ref_y.push_back(y);
-    std::printf("seed %d: preparation %.1f s, reference %ld steps %.1f s CPU (%ld unconverged)", seed, p.cpu_s,
-                ref.steps, ref.cpu_s, ref.unconverged);
-    for (std::size_t k = 0; k < settings.size(); ++k) {
-      Scene q = settings[k].s;
-      q.seed = b.seed;
-      const Swell w = swell(p, q);
-      set_cpu[k] += w.cpu_s;
-      std::vector<double> v;
-      for (double x : grid) v.push_back(interp(w.c, x));
-      set_y[k].push_back(v);
-      std::printf(" | %s %.1f s", settings[k].setting.c_str(), w.cpu_s);
-    }
-    std::printf("\n");
-    std::fflush(stdout);
-  }
-  const double ns = n_seeds;
-  auto mean_of = [&](const std::vector<std::vector<double>>& ys, std::size_t i) {
-    double a = 0;
-    for (const auto& y : ys) a += y[i];
-    return a / ns;
-  };
-  // Reference mean and seed-to-seed standard deviation (sample) at every x.
-  std::vector<double> ref_mean(grid.size()), ref_sd(grid.size());
-  double sd2 = 0;
-  std::string csv = "x,dh_h0_mean,dh_h0_sd";
-  for (int k = 1; k <= n_seeds; ++k) csv += fmt::format(",dh_h0_seed{}", k);
-  csv += "\n";
-  for (std::size_t i = 0; i < grid.size(); ++i) {
-    ref_mean[i] = mean_of(ref_y, i);
-    double v = 0;
-    for (const auto& y : ref_y) v += (y[i] - ref_mean[i]) * (y[i] - ref_mean[i]);
-    ref_sd[i] = std::sqrt(v / std::max(ns - 1, 1.0));
-    sd2 += ref_sd[i] * ref_sd[i];
-    csv += fmt::format("{:.10g},{:.10g},{:.10g}", grid[i], ref_mean[i], ref_sd[i]);
-    for (const auto& y : ref_y) csv += fmt::format(",{:.10g}", y[i]);
-    csv += "\n";
-  }
-  const double scatter = std::sqrt(sd2 / static_cast<double>(grid.size()));
-  const std::filesystem::path out = kBenchDir / "reference" / fmt::format("F{:g}N_seeds{}.csv", force, n_seeds);
-  std::filesystem::create_directories(out.parent_path());
-  swelldem::io::write_file_atomic(out, csv);
-  std::printf("F = %g N, %d seeds: reference = quasi_static qs_tolerance=%g qs_max_growth=%g per seed, %.1f s CPU "
-              "in all; preparation %.1f s in all\n",
-              force, n_seeds, kRefTol, kRefGrowth, ref_cpu, prep_cpu);
-  std::printf("seed-to-seed scatter of the reference (RMS over x of the SD across seeds): %.3g; of its mean (SD/sqrt(n)): "
-              "%.3g\nwritten %s\n",
-              scatter, scatter / std::sqrt(ns), out.string().c_str());
-  std::printf("%-13s %-22s %14s %16s %16s %14s\n", "driver", "setting", "cpu_s/seed", "max_err(mean)", "rms_err(mean)",
-              "rms_per_seed");
-  std::string res = "driver,setting,cpu_s_per_seed,max_err_mean,rms_err_mean,ref_scatter_rms_sd\n";
-  for (std::size_t k = 0; k < settings.size(); ++k) {
-    double mx = 0, ss = 0;
-    for (std::size_t i = 0; i < grid.size(); ++i) {
-      const double d = mean_of(set_y[k], i) - ref_mean[i];
-      mx = std::max(mx, std::abs(d));
-      ss += d * d;
-    }
-    const double rms = std::sqrt(ss / static_cast<double>(grid.size()));
-    // Per seed: RMS of the setting against that seed's own reference, averaged over the seeds.
-    double per_seed = 0;
-    for (int j = 0; j < n_seeds; ++j) {
-      double sj = 0;
-      for (std::size_t i = 0; i < grid.size(); ++i)
-        sj += (set_y[k][j][i] - ref_y[j][i]) * (set_y[k][j][i] - ref_y[j][i]);
-      per_seed += std::sqrt(sj / static_cast<double>(grid.size())) / ns;
-    }
-    std::printf("%-13s %-22s %14.2f %16.3g %16.3g %14.3g%s\n", settings[k].driver.c_str(), settings[k].setting.c_str(),
-                set_cpu[k] / ns, mx, rms, per_seed, rms <= scatter ? "  (within the scatter)" : "");
-    res += fmt::format("{},{},{:.4g},{:.4g},{:.4g},{:.4g}\n", settings[k].driver, settings[k].setting, set_cpu[k] / ns,
-                       mx, rms, scatter);
-  }
-  const std::filesystem::path rp = kBenchDir / "results" / fmt::format("error_F{:g}N_seeds{}.csv", force, n_seeds);
-  std::filesystem::create_directories(rp.parent_path());
-  swelldem::io::write_file_atomic(rp, res);
-  std::printf("written %s\n", rp.string().c_str());
-}
-
 // The time step re-estimated as the particles soften (dt = dt_safety sqrt(m_min / k_n,max) every
 // step) against the same driver with dt fixed at its value at the start of swelling (the stiffest
 // state: what a fixed-step code must use for the whole run). The quasi-static driver relaxes for
@@ -714,6 +556,24 @@ std::vector<NamedSetting> seed_settings(const Scene& base) {
   Scene adaptive = quasi_static(base, 1e-3, base.qs_max_growth);
   adaptive.qs_curve_tolerance = 1e-3;  // large increments where the curve is straight
   v.push_back({"quasi_static", "qs_tolerance=0.001 curve_tol=1e-3", adaptive});
+  // Session 3: the cheap end of both drivers. The rate driver below 1e5 steps, and the
+  // quasi-static driver at its cost floor (a relaxation is checked every 100 steps, so an
+  // increment costs at least 100 steps: 100 points cost >= 1e4 steps, 25 points >= 2.5e3).
+  for (long n : {12500L, 25000L, 50000L}) v.push_back({"rate", fmt::format("steps={}", n), rate(base, n)});
+  v.push_back({"quasi_static", "qs_tolerance=0.1", quasi_static(base, 1e-1, base.qs_max_growth)});
+  Scene coarse25 = quasi_static(base, 1e-2, base.qs_max_growth);
+  coarse25.curve_points = 25;
+  v.push_back({"quasi_static", "qs_tolerance=0.01 points=25", coarse25});
+  // Where the rate driver crosses 1e-3 (between 5e4 and 1e5 steps at 163 seeds), and the
+  // quasi-static driver's floor: larger increments still need ~5e3-7e3 steps of relaxation in all.
+  v.push_back({"rate", "steps=70000", rate(base, 70000)});
+  v.push_back({"rate", "steps=6250", rate(base, 6250)});  // run at 5 N only, where 12500 steps still meet 1e-3
+  Scene coarse25g = coarse25;
+  coarse25g.qs_max_growth = 1.0;
+  v.push_back({"quasi_static", "qs_tolerance=0.01 points=25 growth=1", coarse25g});
+  Scene coarse10 = coarse25;
+  coarse10.curve_points = 10;
+  v.push_back({"quasi_static", "qs_tolerance=0.01 points=10", coarse10});
   return v;
 }
 std::filesystem::path seeds_dir(double force) { return kBenchDir / "results" / fmt::format("seeds_F{:g}N", force); }
@@ -876,77 +736,147 @@ void seeds_stats(double force, int last_seed) {
   std::printf("error = seed mean of (setting - reference), paired over the same packings, RMS and max over x;\n"
               "noise = RMS over x of its standard error; systematic = sqrt(max(0, error^2 - noise^2)), the error\n"
               "with the seed sampling's share removed (E[error^2] = systematic^2 + noise^2)\n");
-  std::printf("%-13s %-33s %6s %11s %10s %10s %10s %10s %11s %12s\n", "driver", "setting", "seeds", "steps/seed",
-              "cpu_s/seed", "rms_err", "max_err", "noise", "systematic", "rms_per_seed");
+  std::printf("sys_lo, sys_hi = one-sided 95 %% bounds on the systematic error (bootstrap over the seeds)\n");
+  std::printf("%-13s %-33s %6s %11s %10s %10s %10s %10s %11s %9s %9s %12s\n", "driver", "setting", "seeds",
+              "steps/seed", "cpu_s/seed", "rms_err", "max_err", "noise", "systematic", "sys_lo", "sys_hi",
+              "rms_per_seed");
   std::string res = "driver,setting,seeds,swelling_steps_per_seed,cpu_s_per_seed,rms_err_mean,max_err_mean,"
-                    "noise_rms,systematic_rms,rms_err_per_seed,ref_scatter_rms_sd\n";
+                    "noise_rms,systematic_rms,systematic_lo95,systematic_hi95,rms_err_per_seed,ref_scatter_rms_sd\n";
   struct Out {
-    double cpu, rms, noise, systematic;
+    double cpu, rms, noise, systematic, lo, hi;  // lo, hi: one-sided 95 % bounds on the systematic error
     bool ok;
   };
-  std::vector<Out> outs;
-  for (std::size_t k = 0; k < S; ++k) {
-    const auto& R = runs[k];
-    const double nk = static_cast<double>(R.size());
-    if (R.size() < 2) {
-      outs.push_back({0, 0, 0, 0, false});
-      continue;
-    }
-    double ss = 0, mx = 0, noise2 = 0, per_seed = 0, cpu = 0, steps = 0;
-    std::size_t used = 0;
+  std::vector<Out> outs(S, Out{0, 0, 0, 0, 0, 0, false});
+  // Rows by driver, then by cost (settings added later come last in seed_settings()).
+  std::vector<std::size_t> order(S);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  auto mean_steps = [&](std::size_t k) {
+    double st = 0;
+    for (const auto& run : runs[k]) st += run.steps;
+    return runs[k].empty() ? 0.0 : st / static_cast<double>(runs[k].size());
+  };
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (settings[a].driver != settings[b].driver) return settings[a].driver == "rate";
+    return mean_steps(a) < mean_steps(b);
+  });
+  // error^2 and noise^2 (means over the used x) of the seed mean of (setting - reference) over a
+  // sample of runs; systematic^2 = error^2 - noise^2 is unbiased for the squared RMS bias.
+  auto moments = [&](const std::vector<const Run*>& sample, const std::vector<char>& use) {
+    const double nk = static_cast<double>(sample.size());
+    double e2 = 0, n2 = 0, used = 0;
     for (std::size_t i = 0; i < m; ++i) {
-      bool ok = true;
-      for (const auto& run : R) ok = ok && std::isfinite(run.y[i]);
-      if (!ok) continue;  // a setting whose curve ends before this x (flagged below)
+      if (!use[i]) continue;
       double mean = 0, v = 0;
-      for (const auto& run : R) mean += (run.y[i] - ref[run.seed][i]) / nk;
-      for (const auto& run : R) v += std::pow(run.y[i] - ref[run.seed][i] - mean, 2);
-      ss += mean * mean;
-      mx = std::max(mx, std::abs(mean));
-      noise2 += v / (nk - 1) / nk;
+      for (const Run* run : sample) mean += (run->y[i] - ref[run->seed][i]) / nk;
+      for (const Run* run : sample) v += std::pow(run->y[i] - ref[run->seed][i] - mean, 2);
+      e2 += mean * mean;
+      n2 += v / (nk - 1) / nk;
       ++used;
     }
+    return std::pair{e2 / used, n2 / used};
+  };
+  // One-sided 95 % bounds on the systematic error: the 5th and 95th percentiles of systematic^2
+  // over bootstrap resamples of the seeds (the seeds are the independent units; the resampling keeps
+  // each seed's whole curve, so the correlation over x is kept). Fixed RNG seed: reproducible.
+  constexpr int kBootstrap = 2000;
+  for (std::size_t k : order) {
+    std::mt19937_64 rng(20261216);  // the same draws for every setting: equal data, equal bounds
+    const auto& R = runs[k];
+    const double nk = static_cast<double>(R.size());
+    if (R.size() < 2) continue;
+    std::vector<char> use(m, 1);
+    std::size_t used = 0;
+    double mx = 0, per_seed = 0, cpu = 0, steps = 0;
+    for (std::size_t i = 0; i < m; ++i) {
+      for (const auto& run : R) use[i] = use[i] && std::isfinite(run.y[i]);  // a curve ends before this x (flagged)
+      if (!use[i]) continue;
+      ++used;
+      double mean = 0;
+      for (const auto& run : R) mean += (run.y[i] - ref[run.seed][i]) / nk;
+      mx = std::max(mx, std::abs(mean));
+    }
+    std::vector<const Run*> all;
+    for (const auto& run : R) all.push_back(&run);
+    const auto [e2, n2] = moments(all, use);
     for (const auto& run : R) {
       double sj = 0;
       for (std::size_t i = 0; i < m; ++i)
-        if (std::isfinite(run.y[i])) sj += std::pow(run.y[i] - ref[run.seed][i], 2);
+        if (use[i]) sj += std::pow(run.y[i] - ref[run.seed][i], 2);
       per_seed += std::sqrt(sj / static_cast<double>(used)) / nk;
       cpu += run.cpu / nk;
       steps += run.steps / nk;
     }
-    const double rms = std::sqrt(ss / double(used)), noise = std::sqrt(noise2 / double(used));
-    const double systematic = std::sqrt(std::max(0.0, rms * rms - noise * noise));
-    outs.push_back({cpu, rms, noise, systematic, true});
-    std::printf("%-13s %-33s %6zu %11.0f %10.2f %10.3g %10.3g %10.3g %11.3g %12.3g%s\n", settings[k].driver.c_str(),
-                settings[k].setting.c_str(), R.size(), steps, cpu, rms, mx, noise, systematic, per_seed,
-                used < m ? " (curve short)" : "");
-    res += fmt::format("{},\"{}\",{},{:.0f},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g}\n", settings[k].driver,
-                       settings[k].setting, R.size(), steps, cpu, rms, mx, noise, systematic, per_seed, scatter);
-  }
-  // Verdict: the fastest setting whose systematic error is <= 1e-3, and the fastest rate setting with it.
-  const double target = 1e-3;
-  int best = -1, best_rate = -1;
-  for (std::size_t k = 0; k < S; ++k) {
-    if (!outs[k].ok || !(outs[k].systematic <= target)) continue;
-    if (best < 0 || outs[k].cpu < outs[std::size_t(best)].cpu) best = int(k);
-    if (settings[k].driver == "rate" && (best_rate < 0 || outs[k].cpu < outs[std::size_t(best_rate)].cpu))
-      best_rate = int(k);
-  }
-  // The claim is resolved only where the seed sampling's noise is below half the target.
-  auto resolved = [&](const Out& o) { return o.noise <= 0.5 * target ? "" : "  [NOT resolved: noise > target / 2]"; };
-  if (best >= 0) {
-    const auto& b = outs[std::size_t(best)];
-    std::printf("fastest setting with a systematic error <= %g: %s (%.2f s CPU per seed; error %.3g, noise %.3g)%s\n",
-                target, settings[std::size_t(best)].setting.c_str(), b.cpu, b.rms, b.noise, resolved(b));
-    if (best_rate >= 0) {
-      const auto& r = outs[std::size_t(best_rate)];
-      std::printf("fastest rate setting with it: %s (%.2f s CPU per seed; error %.3g, noise %.3g): speed-up %.1fx "
-                  "(swelling phase), %.1fx with the preparation (%.2f s) on both sides%s\n",
-                  settings[std::size_t(best_rate)].setting.c_str(), r.cpu, r.rms, r.noise, r.cpu / b.cpu,
-                  (r.cpu + prep_cpu / ns) / (b.cpu + prep_cpu / ns), prep_cpu / ns, resolved(r));
+    const double rms = std::sqrt(e2), noise = std::sqrt(n2);
+    const double systematic = std::sqrt(std::max(0.0, e2 - n2));
+    std::vector<double> boot(kBootstrap);
+    std::uniform_int_distribution<std::size_t> pick(0, R.size() - 1);
+    std::vector<const Run*> sample(R.size());
+    for (double& bsq : boot) {
+      for (auto& r : sample) r = all[pick(rng)];
+      const auto [be2, bn2] = moments(sample, use);
+      bsq = be2 - bn2;
     }
+    std::sort(boot.begin(), boot.end());
+    const double lo = std::sqrt(std::max(0.0, boot[kBootstrap / 20])), hi = std::sqrt(std::max(0.0, boot[kBootstrap - kBootstrap / 20 - 1]));
+    outs[k] = {cpu, rms, noise, systematic, lo, hi, true};
+    std::printf("%-13s %-33s %6zu %11.0f %10.2f %10.3g %10.3g %10.3g %11.3g %9.3g %9.3g %12.3g%s\n",
+                settings[k].driver.c_str(), settings[k].setting.c_str(), R.size(), steps, cpu, rms, mx, noise,
+                systematic, lo, hi, per_seed, used < m ? " (curve short)" : "");
+    res += fmt::format("{},\"{}\",{},{:.0f},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g},{:.4g}\n",
+                       settings[k].driver, settings[k].setting, R.size(), steps, cpu, rms, mx, noise, systematic, lo,
+                       hi, per_seed, scatter);
+  }
+  // Verdict on the 0.5 N target (RMS error <= 1e-3; the fastest setting against the rate driver at
+  // the same error). A setting meets 1e-3 when the upper 95 % bound of its systematic error is
+  // <= 1e-3 and exceeds it when the lower bound is > 1e-3; otherwise it is unresolved.
+  const double target = 1e-3;
+  auto cheapest = [&](auto&& pred) {
+    int best = -1;
+    for (std::size_t k = 0; k < S; ++k)
+      if (outs[k].ok && pred(k) && (best < 0 || outs[k].cpu < outs[std::size_t(best)].cpu)) best = int(k);
+    return best;
+  };
+  auto is_rate = [&](std::size_t k) { return settings[k].driver == "rate"; };
+  const int cheapest_rate = cheapest(is_rate);
+  auto bound = [&](int k) {
+    return k == cheapest_rate ? " (the cheapest rate setting tested: the speed-up is an upper bound)" : "";
+  };
+  auto name = [&](int k) { return settings[std::size_t(k)].setting.c_str(); };
+  auto line = [&](int k) {
+    const Out& o = outs[std::size_t(k)];
+    return fmt::format("{} ({:.2f} s CPU per seed; systematic {:.3g}, 95 % bounds {:.3g}-{:.3g})", name(k), o.cpu,
+                       o.systematic, o.lo, o.hi);
+  };
+  const int best_point = cheapest([&](std::size_t k) { return outs[k].systematic <= target; });
+  const int best_point_rate = cheapest([&](std::size_t k) { return is_rate(k) && outs[k].systematic <= target; });
+  if (best_point >= 0 && best_point_rate >= 0)
+    std::printf("point estimates: fastest setting with a systematic error <= %g: %s; fastest rate setting with it: %s; "
+                "speed-up %.1fx%s\n",
+                target, line(best_point).c_str(), line(best_point_rate).c_str(),
+                outs[std::size_t(best_point_rate)].cpu / outs[std::size_t(best_point)].cpu, bound(best_point_rate));
+  const int best = cheapest([&](std::size_t k) { return outs[k].hi <= target; });
+  if (best < 0) {
+    std::printf("no setting meets %g at 95 %% (upper bound of the systematic error <= %g)\n", target, target);
   } else {
-    std::printf("no setting has a systematic error <= %g\n", target);
+    const Out& b = outs[std::size_t(best)];
+    std::printf("fastest setting that meets %g at 95 %%: %s\n", target, line(best).c_str());
+    // Against the rate driver at the same error: its cheapest setting not shown to exceed the target
+    // (the smaller speed-up) and its cheapest setting shown to meet it. The rate settings are a grid
+    // (factors of about 2), so the crossing lies between a listed setting and the next cheaper one.
+    const int rate_lo = cheapest([&](std::size_t k) { return is_rate(k) && !(outs[k].lo > target); });
+    const int rate_hi = cheapest([&](std::size_t k) { return is_rate(k) && outs[k].hi <= target; });
+    if (rate_lo >= 0) {
+      const Out& r = outs[std::size_t(rate_lo)];
+      std::printf("the cheapest rate setting not shown to exceed %g: %s: speed-up %.1fx (swelling phase), "
+                  "%.1fx with the preparation (%.2f s) on both sides%s\n",
+                  target, line(rate_lo).c_str(), r.cpu / b.cpu, (r.cpu + prep_cpu / ns) / (b.cpu + prep_cpu / ns),
+                  prep_cpu / ns, bound(rate_lo));
+    }
+    if (rate_hi >= 0)
+      std::printf("the cheapest rate setting that meets %g at 95 %%: %s: speed-up %.1fx\n", target, line(rate_hi).c_str(),
+                  outs[std::size_t(rate_hi)].cpu / b.cpu);
+    else
+      std::printf("no rate setting meets %g at 95 %%\n", target);
   }
   // The 5 N criterion of issue 6: seed mean within the seed-to-seed scatter (SD) of the reference.
   int fast_in = -1, rate_in = -1, rate_default = -1;
@@ -964,8 +894,8 @@ void seeds_stats(double force, int last_seed) {
     if (rate_default >= 0)
       std::printf("; %.1fx faster than the rate driver at its default 8e5 steps", outs[std::size_t(rate_default)].cpu / f.cpu);
     if (rate_in >= 0)
-      std::printf(", %.1fx faster than the cheapest rate setting within the scatter (%s)",
-                  outs[std::size_t(rate_in)].cpu / f.cpu, settings[std::size_t(rate_in)].setting.c_str());
+      std::printf(", %.1fx faster than the cheapest rate setting within the scatter (%s)%s",
+                  outs[std::size_t(rate_in)].cpu / f.cpu, settings[std::size_t(rate_in)].setting.c_str(), bound(rate_in));
     std::printf("\n");
   }
   const std::filesystem::path rp = kBenchDir / "results" / fmt::format("error_F{:g}N_seeds.csv", force);
@@ -975,17 +905,21 @@ void seeds_stats(double force, int last_seed) {
     std::vector<std::vector<double>> ra, qa;
     for (std::size_t k = 0; k < S; ++k)
       if (outs[k].ok)
-        (settings[k].driver == "rate" ? ra : qa).push_back({outs[k].cpu, outs[k].rms, outs[k].noise, outs[k].systematic});
+        (settings[k].driver == "rate" ? ra : qa)
+            .push_back({outs[k].cpu, outs[k].rms, outs[k].noise, outs[k].systematic, outs[k].hi});
+    std::sort(ra.begin(), ra.end());  // by CPU time: the rate line is drawn in order of cost
     std::sort(qa.begin(), qa.end());
     std::string body = swelldem::report::datablock("rate", ra) + swelldem::report::datablock("qs", qa);
     body += fmt::format(
-        "set logscale xy\nset grid\nset key bottom left\nset yrange [1e-5:1e-1]\n"
+        "set logscale xy\nset grid\nset key top right\nset yrange [1e-5:1e-1]\n"
         "set xlabel 'swelling-phase CPU time per seed (s)'\nset ylabel 'error of the seed mean of dh/h0(x) (RMS over x)'\n"
         "set title 'F = {:g} N, {} seeds: run time against error (paired with the reference)'\n"
         "plot $rate using 1:2 with linespoints lw 2 pt 7 title 'rate driver, error', "
         "$qs using 1:2 with points pt 5 ps 1.5 title 'quasi-static driver, error', "
         "$rate using 1:4 with linespoints dt 2 pt 6 title 'rate driver, systematic', "
         "$qs using 1:4 with points pt 4 ps 1.5 title 'quasi-static driver, systematic', "
+        "$rate using 1:5 with linespoints dt 3 pt 2 lc rgb '#c00000' title 'rate driver, 95 % upper bound of systematic', "
+        "$qs using 1:5 with points pt 1 ps 1.5 lc rgb '#c00000' title 'quasi-static driver, 95 % upper bound', "
         "$rate using 1:3 with lines dt 2 lw 2 lc rgb '#808080' title 'noise (standard error)', "
         "1e-3 with lines lc rgb 'black' title 'target 1e-3'\n",
         force, n);
@@ -1003,10 +937,8 @@ int main(int argc, char** argv) {
   const long steps = argc > 2 ? std::atol(argv[2]) : 0;
   if (mode == "throughput" || mode == "all") throughput(steps > 0 ? steps : 100000);
   if (mode == "convergence" || mode == "all") convergence(steps);
-  if (mode == "error_legacy") error_table(steps);
   if (mode == "reference") reference();
   if (mode == "error") error_stored();
-  if (mode == "seeds5") seeds5(steps > 0 ? static_cast<int>(steps) : 5, argc > 3 ? std::atof(argv[3]) : 5.0);
   if (mode == "seeds" || mode == "seeds_add")
     seeds_run(argc > 2 ? std::atof(argv[2]) : 0.5, argc > 3 ? std::atoi(argv[3]) : 1, argc > 4 ? std::atoi(argv[4]) : 5,
               mode == "seeds_add");
