@@ -20,7 +20,7 @@ void add_fit(CLI::App& root) {
     double window_um = 25.0;
     double diameter_um = 0.0;
     std::vector<std::string> fix, free;
-    int starts = 3;
+    int starts = 3, max_iterations = 200;
     double min_r2 = 0.95, flag_z = 3.5;
   };
   auto o = std::make_shared<Options>();
@@ -65,6 +65,10 @@ void add_fit(CLI::App& root) {
   c->add_option("--starts", o->starts, "at most this many starting points (log-linear + profile scan over gamma_k)")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
+  c->add_option("--max-iterations", o->max_iterations,
+                "Ceres iterations allowed per solve; a start that needs more counts as not converged")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   c->add_option("--min-r2", o->min_r2, "flag tests whose R^2 within the window is below this")->capture_default_str();
   c->add_option("--flag-z", o->flag_z, "flag tests further than this many robust sd from the curve")
       ->check(CLI::PositiveNumber)
@@ -79,6 +83,7 @@ void add_fit(CLI::App& root) {
     fopt.loss = fit::parse_loss(o->loss);
     fopt.loss_scale = o->loss_scale;
     fopt.starts = o->starts;
+    fopt.max_iterations = o->max_iterations;
     fopt.min_r2 = o->min_r2;
     fopt.flag_z = o->flag_z;
     for (const auto& name : o->free) fopt.fixed[static_cast<std::size_t>(fit::parameter_index(name))].reset();

@@ -13,7 +13,8 @@
 //                                  the quasi-static driver (several tolerances), all from one prepared
 //                                  packing: swelling-phase CPU and wall time, max and RMS error of
 //                                  dh/h0(x). Writes bench/results/error_F0.5N.csv and .png.
-//   dem_bench seeds F first last   the many-seed study in parts (one file per seed in bench/results/seeds_F<F>N/);
+//   dem_bench seeds F first last [cheap]  the many-seed study in parts (one file per seed in bench/results/seeds_F<F>N/;
+//                                  cheap: without the settings costlier than rate at 1e5 steps);
 //   dem_bench seeds_add F first last  adds settings added later to the seeds already written;
 //   dem_bench seeds_stats F [last] seeds 1..last (default: all) — seed-mean errors, their noise floor and systematic part, verdict, plot.
 //   dem_bench kernels [steps]      what a scene pays for (issue 6 item 4): each specialised kernel against
@@ -576,12 +577,18 @@ std::vector<NamedSetting> seed_settings(const Scene& base) {
   v.push_back({"quasi_static", "qs_tolerance=0.01 points=10", coarse10});
   return v;
 }
+// The settings that cost more than the rate driver at 1e5 steps (rate above 1e5 steps, quasi-static
+// tighter than 1e-3): `seeds F first last cheap` leaves them out, to extend the study where the
+// cheap settings need more seeds; a later run without `cheap` fills them in.
+bool costly(const NamedSetting& st) {
+  return st.driver == "rate" ? st.s.steps > 100000 : st.s.qs_tolerance < 1e-3;
+}
 std::filesystem::path seeds_dir(double force) { return kBenchDir / "results" / fmt::format("seeds_F{:g}N", force); }
 
 // Runs, for seeds first..last, whatever the seed's files lack: the reference and every setting for
 // a new seed; only the missing settings (on the re-prepared, bitwise identical packing) for a seed
 // written before a setting was added.
-void seeds_run(double force, int first, int last, bool only_existing) {
+void seeds_run(double force, int first, int last, bool only_existing, bool cheap_only) {
   Scene base;
   base.force = force;
   const auto settings = seed_settings(base);
@@ -606,7 +613,8 @@ void seeds_run(double force, int first, int last, bool only_existing) {
     }
     std::vector<const NamedSetting*> missing;
     for (const auto& st : settings)
-      if (std::find(names.begin(), names.end(), st.setting) == names.end()) missing.push_back(&st);
+      if (std::find(names.begin(), names.end(), st.setting) == names.end() && !(cheap_only && costly(st)))
+        missing.push_back(&st);
     if (missing.empty()) continue;
     Scene b = base;
     b.seed = static_cast<std::uint64_t>(seed);
@@ -941,7 +949,7 @@ int main(int argc, char** argv) {
   if (mode == "error") error_stored();
   if (mode == "seeds" || mode == "seeds_add")
     seeds_run(argc > 2 ? std::atof(argv[2]) : 0.5, argc > 3 ? std::atoi(argv[3]) : 1, argc > 4 ? std::atoi(argv[4]) : 5,
-              mode == "seeds_add");
+              mode == "seeds_add", argc > 5 && std::string(argv[5]) == "cheap");
   if (mode == "seeds_stats") seeds_stats(argc > 2 ? std::atof(argv[2]) : 0.5, argc > 3 ? std::atoi(argv[3]) : 100000);
   if (mode == "kernels") kernels(steps > 0 ? steps : 20000);
   if (mode == "dt") dt_estimate();

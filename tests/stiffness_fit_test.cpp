@@ -276,6 +276,29 @@ TEST(StiffnessFitRefuses, NoSofteningEndsOnTheBoundWithAnExplanation) {
   }
 }
 
+TEST(StiffnessFitRefuses, NoStartConvergingIsAClearError) {
+  // One Ceres iteration is not enough from any start: the fit must stop with the cause, not
+  // report the last iterate as a result. The same data converge with the default allowance.
+  const auto data = make_compression_data(synthesize_compression(SyntheticOptions{}), {});
+  for (FitMode mode : {FitMode::two_stage, FitMode::global}) {
+    FitOptions o;
+    o.mode = mode;
+    EXPECT_TRUE(fit_stiffness(data, o).solver.converged) << to_string(mode);
+    o.max_iterations = 1;
+    try {
+      fit_stiffness(data, o);
+      FAIL() << to_string(mode) << ": a fit capped at one iteration was reported";
+    } catch (const NumericalError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("did not converge"), std::string::npos) << m;
+      EXPECT_NE(m.find("--max-iterations, now 1"), std::string::npos) << m;
+    }
+  }
+  FitOptions bad;
+  bad.max_iterations = 0;
+  EXPECT_THROW(fit_stiffness(data, bad), InputError);
+}
+
 TEST(StiffnessFitRefuses, UniformWeightsWithoutDegreesOfFreedom) {
   SyntheticOptions s;
   s.x = {0.05, 0.10, 0.15};

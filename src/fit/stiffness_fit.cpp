@@ -102,13 +102,13 @@ double robust_weight(const ceres::LossFunction* loss, double r) {
   return rho[1];
 }
 
-ceres::Solver::Options solver_options(bool schur) {
+ceres::Solver::Options solver_options(bool schur, int max_iterations) {
   ceres::Solver::Options o;
   o.linear_solver_type = schur ? ceres::DENSE_SCHUR : ceres::DENSE_QR;
   o.logging_type = ceres::SILENT;
   o.minimizer_progress_to_stdout = false;
   o.num_threads = 1;
-  o.max_num_iterations = 200;
+  o.max_num_iterations = max_iterations;
   o.function_tolerance = 1e-12;
   o.gradient_tolerance = 1e-14;
   o.parameter_tolerance = 1e-12;
@@ -427,6 +427,7 @@ FitResult fit_stiffness(const CompressionData& data, const FitOptions& options) 
   quiet_ceres();
   if (data.groups.empty() || data.tests.empty()) throw InputError("no compression tests to fit");
   if (options.starts < 1) throw InputError("--starts must be >= 1");
+  if (options.max_iterations < 1) throw InputError("--max-iterations must be >= 1");
   if (options.loss_scale < 0 || !std::isfinite(options.loss_scale)) throw InputError("--loss-scale must be > 0");
 
   FitResult res;
@@ -526,7 +527,7 @@ FitResult fit_stiffness(const CompressionData& data, const FitOptions& options) 
   set_bounds(problem, p, s.free);
 
   const std::vector<Start> starts = starting_points(s, options.starts);
-  const ceres::Solver::Options so = solver_options(false);
+  const ceres::Solver::Options so = solver_options(false, options.max_iterations);
   Solved best;
   bool have = false;
   ceres::Solver::Summary last;
@@ -546,8 +547,9 @@ FitResult fit_stiffness(const CompressionData& data, const FitOptions& options) 
   }
   if (!have)
     throw NumericalError(fmt::format("the fit of eq. 2 did not converge from any of {} starting points (last: {}); "
-                                     "check the data (plot them with --out) or fix a parameter",
-                                     best.tried, last.message));
+                                     "check the data (plot them with --out), fix a parameter or allow more "
+                                     "iterations (--max-iterations, now {})",
+                                     best.tried, last.message, options.max_iterations));
   p = best.p;
   res.solver.starts_tried = best.tried;
   res.solver.starts_converged = best.converged;
@@ -625,7 +627,7 @@ FitResult fit_stiffness(const CompressionData& data, const FitOptions& options) 
                                  &z[i]);
     }
     set_bounds(*gproblem, p, s.free);
-    ceres::Solver::Options gso = solver_options(true);
+    ceres::Solver::Options gso = solver_options(true, options.max_iterations);
     auto* ordering = new ceres::ParameterBlockOrdering;
     for (auto& zi : z) ordering->AddElementToGroup(&zi, 0);
     for (auto& pi : p) ordering->AddElementToGroup(&pi, 1);
@@ -633,7 +635,9 @@ FitResult fit_stiffness(const CompressionData& data, const FitOptions& options) 
     ceres::Solver::Summary sum;
     ceres::Solve(gso, gproblem.get(), &sum);
     if (!solver_converged(sum))
-      throw NumericalError(fmt::format("the global fit of eq. 2 to all points did not converge: {}", sum.message));
+      throw NumericalError(fmt::format("the global fit of eq. 2 to all points did not converge: {} (--max-iterations, "
+                                       "now {})",
+                                       sum.message, options.max_iterations));
     res.solver.iterations += static_cast<int>(sum.iterations.size());
     res.solver.initial_cost = sum.initial_cost;
     res.solver.final_cost = sum.final_cost;

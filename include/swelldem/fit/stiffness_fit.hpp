@@ -67,6 +67,7 @@ struct FitOptions {
   double min_r2 = 0.95;     // a test with a lower R² is flagged
   double flag_z = 3.5;      // a test whose robust standardised residual exceeds this is flagged
   bool covariance = true;   // false: skip ceres::Covariance (SEs reported as NaN)
+  int max_iterations = 200; // Ceres iterations allowed per solve; a solve that needs more did not converge
 };
 
 struct ParameterEstimate {
