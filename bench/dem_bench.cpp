@@ -768,20 +768,28 @@ void seeds_stats(double force, int last_seed) {
     return mean_steps(a) < mean_steps(b);
   });
   // error^2 and noise^2 (means over the used x) of the seed mean of (setting - reference) over a
-  // sample of runs; systematic^2 = error^2 - noise^2 is unbiased for the squared RMS bias.
+  // sample of runs, and the largest |seed mean|; systematic^2 = error^2 - noise^2 is unbiased for
+  // the squared RMS bias.
+  struct Moments {
+    double e2 = 0, n2 = 0, max_abs = 0;
+  };
   auto moments = [&](const std::vector<const Run*>& sample, const std::vector<char>& use) {
     const double nk = static_cast<double>(sample.size());
-    double e2 = 0, n2 = 0, used = 0;
+    Moments mo;
+    double used = 0;
     for (std::size_t i = 0; i < m; ++i) {
       if (!use[i]) continue;
       double mean = 0, v = 0;
       for (const Run* run : sample) mean += (run->y[i] - ref[run->seed][i]) / nk;
       for (const Run* run : sample) v += std::pow(run->y[i] - ref[run->seed][i] - mean, 2);
-      e2 += mean * mean;
-      n2 += v / (nk - 1) / nk;
+      mo.e2 += mean * mean;
+      mo.n2 += v / (nk - 1) / nk;
+      mo.max_abs = std::max(mo.max_abs, std::abs(mean));
       ++used;
     }
-    return std::pair{e2 / used, n2 / used};
+    mo.e2 /= used;
+    mo.n2 /= used;
+    return mo;
   };
   // One-sided 95 % bounds on the systematic error: the 5th and 95th percentiles of systematic^2
   // over bootstrap resamples of the seeds (the seeds are the independent units; the resampling keeps
@@ -792,20 +800,15 @@ void seeds_stats(double force, int last_seed) {
     const auto& R = runs[k];
     const double nk = static_cast<double>(R.size());
     if (R.size() < 2) continue;
-    std::vector<char> use(m, 1);
-    std::size_t used = 0;
-    double mx = 0, per_seed = 0, cpu = 0, steps = 0;
-    for (std::size_t i = 0; i < m; ++i) {
-      for (const auto& run : R) use[i] = use[i] && std::isfinite(run.y[i]);  // a curve ends before this x (flagged)
-      if (!use[i]) continue;
-      ++used;
-      double mean = 0;
-      for (const auto& run : R) mean += (run.y[i] - ref[run.seed][i]) / nk;
-      mx = std::max(mx, std::abs(mean));
-    }
+    std::vector<char> use(m, 1);  // x where every run has a value (a curve may end early: flagged)
+    for (std::size_t i = 0; i < m; ++i)
+      for (const auto& run : R) use[i] = use[i] && std::isfinite(run.y[i]);
+    const auto used = static_cast<std::size_t>(std::count(use.begin(), use.end(), 1));
     std::vector<const Run*> all;
     for (const auto& run : R) all.push_back(&run);
-    const auto [e2, n2] = moments(all, use);
+    const Moments mo = moments(all, use);
+    const double e2 = mo.e2, n2 = mo.n2, mx = mo.max_abs;
+    double per_seed = 0, cpu = 0, steps = 0;
     for (const auto& run : R) {
       double sj = 0;
       for (std::size_t i = 0; i < m; ++i)
@@ -821,11 +824,12 @@ void seeds_stats(double force, int last_seed) {
     std::vector<const Run*> sample(R.size());
     for (double& bsq : boot) {
       for (auto& r : sample) r = all[pick(rng)];
-      const auto [be2, bn2] = moments(sample, use);
-      bsq = be2 - bn2;
+      const Moments b = moments(sample, use);
+      bsq = b.e2 - b.n2;
     }
     std::sort(boot.begin(), boot.end());
-    const double lo = std::sqrt(std::max(0.0, boot[kBootstrap / 20])), hi = std::sqrt(std::max(0.0, boot[kBootstrap - kBootstrap / 20 - 1]));
+    const double lo = std::sqrt(std::max(0.0, boot[kBootstrap / 20]));
+    const double hi = std::sqrt(std::max(0.0, boot[kBootstrap - kBootstrap / 20 - 1]));
     outs[k] = {cpu, rms, noise, systematic, lo, hi, true};
     std::printf("%-13s %-33s %6zu %11.0f %10.2f %10.3g %10.3g %10.3g %11.3g %9.3g %9.3g %12.3g%s\n",
                 settings[k].driver.c_str(), settings[k].setting.c_str(), R.size(), steps, cpu, rms, mx, noise,
