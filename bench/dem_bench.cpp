@@ -568,7 +568,7 @@ std::vector<NamedSetting> seed_settings(const Scene& base) {
   // Where the rate driver crosses 1e-3 (between 5e4 and 1e5 steps at 163 seeds), and the
   // quasi-static driver's floor: larger increments still need ~5e3-7e3 steps of relaxation in all.
   v.push_back({"rate", "steps=70000", rate(base, 70000)});
-  v.push_back({"rate", "steps=6250", rate(base, 6250)});  // run at 5 N only, where 12500 steps still meet 1e-3
+  v.push_back({"rate", "steps=6250", rate(base, 6250)});  // the cheapest: at 5 N, 12500 steps still meet 1e-3
   Scene coarse25g = coarse25;
   coarse25g.qs_max_growth = 1.0;
   v.push_back({"quasi_static", "qs_tolerance=0.01 points=25 growth=1", coarse25g});

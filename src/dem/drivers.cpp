@@ -74,8 +74,8 @@ void Oedometer::check_guards(bool full) {
   // v_swell = h (dr/r per step) / dt (eq. 1: dr/r = alpha_r dx / (3 (1 + alpha_r x))), and when
   // that is no longer slow the packing is thrown apart by its own growth (real, but no longer an
   // oedometer test). A time step too large instead makes speeds grow without bound, far above it.
-  const double x_now = growth.x(), alpha = scene.alpha_r;
-  const double dr_over_r = SwellingLaw(alpha).dlnr_dx(x_now) * growth.dx_per_step();
+  const double x_now = growth.x();
+  const double dr_over_r = growth.swelling().dlnr_dx(x_now) * growth.dx_per_step();
   const double v_swell = phase == "swelling" && engine.dt() > 0 ? engine.plate().y * dr_over_r / engine.dt() : 0.0;
   // The fastest swelling so far: a packing thrown early still flies when a guard fires later.
   max_swelling_speed = std::max(max_swelling_speed, v_swell);
@@ -110,7 +110,7 @@ void Oedometer::check_guards(bool full) {
   // lift it (at constant packing fraction h/h0 = (1 + alpha_r x)^(2/3), eq. 1; an oedometer's
   // dilatancy is far smaller), so the curve would no longer be an oedometer curve.
   if (phase == "swelling" && engine.plate().active && h0 > 0) {
-    const double dh = (engine.plate().y - h0) / h0, bound = 2.0 * std::pow(1.0 + alpha * x_now, 2.0 / 3.0) - 1.0;
+    const double dh = (engine.plate().y - h0) / h0, bound = 2.0 * std::pow(growth.swelling().volume_ratio(x_now), 2.0 / 3.0) - 1.0;
     if (dh > bound) {
       const auto [i, v_fast] = fastest();
       throw GuardStop(fmt::format(
@@ -321,7 +321,7 @@ class QuasiStaticDriver final : public SwellingDriver {
       for (double xs = x; xs < x_new;) {
         const ContactStats& cs = o.engine.stats();
         const double mean_overlap = cs.sum_radius > 0 ? cs.sum_overlap / cs.sum_radius : 0.0;  // mean delta / mean r
-        const SwellingLaw swelling(o.scene.alpha_r);
+        const SwellingLaw& swelling = o.growth.swelling();
         double step = x_new - xs;
         if (swelling.alpha_r > 0 && mean_overlap > 0)
           step = std::min(step, swelling.dx_for_dlnr(o.scene.qs_max_growth * mean_overlap, xs));

@@ -32,6 +32,7 @@ class Growth {
   // k(x)/k0 of eq. 2 and r(x)/r0 of eq. 1 at the current x.
   double stiffness_ratio() const { return softening_.ratio(x_); }
   double radius_ratio() const { return swelling_.radius(1.0, x_); }
+  const SwellingLaw& swelling() const { return swelling_; }  // eq. 1 as this scene set it up
 
  private:
   SwellingLaw swelling_;
