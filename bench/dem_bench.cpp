@@ -22,6 +22,10 @@
 //                                  two-particle column), interleaved repetitions, median and range.
 //   dem_bench dt                   the time step re-estimated as the stiffness falls against dt fixed at
 //                                  its start value (quasi-static driver, F = 0.5 N): steps, CPU, error.
+//   dem_bench relax_trace [F] [increments]  what one quasi-static relaxation looks like (seed 1): after
+//                                  each of the first increments (25 curve points, growth cap 0.5), the
+//                                  unbalanced-force ratio, the plate's rise and the kinetic energy
+//                                  (relative to the elastic energy) every 20 steps, 2 000 steps long.
 //   dem_bench convergence [steps]  full default runs at F = 0.5 N with `steps` (default: the scene's)
 //                                  and 2 x steps swelling steps: wall time of each (target < 30 s for
 //                                  the first) and the max / RMS difference of dh/h0(x) between them.
@@ -349,10 +353,15 @@ Swell swell(const Prepared& p, const Scene& s) {
   return out;
 }
 
+// The quasi-static settings of the stored studies were run with the criterion checked every 100
+// steps and the scene's own damping in the relaxations: pinned here, so that a change of the
+// scene defaults cannot change what a stored column means.
 Scene quasi_static(Scene s, double tol, double max_growth) {
   s.driver = "quasi_static";
   s.qs_tolerance = tol;
   s.qs_max_growth = max_growth;
+  s.qs_check_every = 100;
+  s.qs_local_damping = -1;
   return s;
 }
 Scene rate(Scene s, long steps) {
@@ -575,6 +584,20 @@ std::vector<NamedSetting> seed_settings(const Scene& base) {
   Scene coarse10 = coarse25;
   coarse10.curve_points = 10;
   v.push_back({"quasi_static", "qs_tolerance=0.01 points=10", coarse10});
+  // Session 4: a relaxation ends within 10 steps of meeting its criterion (qs_check_every = 10)
+  // instead of at the next multiple of 100; and a heavier damping in the relaxations only
+  // (qs_local_damping = 0.5; the packing is prepared at the scene's 0.3 either way).
+  auto checked = [](Scene q, double damping) {
+    q.qs_check_every = 10;
+    q.qs_local_damping = damping;
+    return q;
+  };
+  v.push_back({"quasi_static", "qs_tolerance=0.01 points=25 check=10", checked(coarse25, -1)});
+  v.push_back({"quasi_static", "qs_tolerance=0.01 check=10", checked(quasi_static(base, 1e-2, base.qs_max_growth), -1)});
+  v.push_back({"quasi_static", "qs_tolerance=0.003 check=10", checked(quasi_static(base, 3e-3, base.qs_max_growth), -1)});
+  v.push_back({"quasi_static", "qs_tolerance=0.01 points=25 check=10 damping=0.5", checked(coarse25, 0.5)});
+  v.push_back({"quasi_static", "qs_tolerance=0.003 check=10 damping=0.5",
+               checked(quasi_static(base, 3e-3, base.qs_max_growth), 0.5)});
   return v;
 }
 // The settings that cost more than the rate driver at 1e5 steps (rate above 1e5 steps, quasi-static
@@ -941,6 +964,42 @@ void seeds_stats(double force, int last_seed) {
   }
 }
 
+// The driver's increments (x_end / 25, split by the growth cap qs_max_growth = 0.5, as
+// QuasiStaticDriver does), each relaxed for a fixed 2 000 steps and sampled every 20: where the
+// unbalanced-force ratio first falls below 1e-2, and where the plate is then.
+void relax_trace(double force, int increments) {
+  Scene s;
+  s.force = force;
+  const Prepared p = prepare(s);
+  Oedometer& o = *p.o;
+  Engine& e = o.engine;
+  const double x_end = s.x_end_fraction * s.x_max, dx0 = x_end / 25;
+  std::printf("F = %g N, seed %llu: each increment relaxed for 2000 steps; ub = unbalanced-force ratio, rise = "
+              "plate rise since the growth / h0, KE/E = kinetic / normal elastic energy\n",
+              force, static_cast<unsigned long long>(s.seed));
+  double x = 0;
+  for (int inc = 1; inc <= increments; ++inc) {
+    const ContactStats& cs = e.stats();
+    const double mean_overlap = cs.sum_overlap / cs.sum_radius;
+    x += std::min(dx0, o.growth.swelling().dx_for_dlnr(s.qs_max_growth * mean_overlap, x));
+    o.growth.apply(e, x);
+    const double y0 = e.plate().y;
+    std::printf("increment %d: x = %.4f\n  %6s %10s %11s %10s\n", inc, x, "step", "ub", "rise", "KE/E");
+    long first = -1;
+    for (long k = 1; k <= 2000; ++k) {
+      e.step();
+      if (k % 10 != 0) continue;
+      const Measures m = e.measure();
+      if (first < 0 && m.unbalanced_force < 1e-2) first = k;
+      if (k % 20 == 0 && (k <= 400 || k % 200 == 0))
+        std::printf("  %6ld %10.3g %11.4e %10.3g\n", k, m.unbalanced_force, (e.plate().y - y0) / o.h0,
+                    m.kinetic_energy / e.normal_elastic_energy());
+    }
+    std::printf("  ub < 1e-2 first at step %ld (checked every 10); rise after 2000 steps %.4e\n", first,
+                (e.plate().y - y0) / o.h0);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -957,5 +1016,6 @@ int main(int argc, char** argv) {
   if (mode == "seeds_stats") seeds_stats(argc > 2 ? std::atof(argv[2]) : 0.5, argc > 3 ? std::atoi(argv[3]) : 100000);
   if (mode == "kernels") kernels(steps > 0 ? steps : 20000);
   if (mode == "dt") dt_estimate();
+  if (mode == "relax_trace") relax_trace(argc > 2 ? std::atof(argv[2]) : 0.5, argc > 3 ? std::atoi(argv[3]) : 6);
   return 0;
 }

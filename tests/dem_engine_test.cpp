@@ -1,7 +1,8 @@
 // The DEM engine against closed forms: static Hertz overlaps (two spheres pressed by F, a sphere
 // on the bottom wall), energy conservation and its convergence order, the restitution set by the
 // viscous damping, sticking and sliding on an incline (Coulomb), rolling without slip, and the
-// Verlet list (results independent of the skin, bitwise), friction switched off mid-run.
+// Verlet list (results independent of the skin, bitwise), friction switched off mid-run, the
+// local damping's (1 - alpha) g fall, set mid-run.
 #include <cmath>
 #include <numbers>
 
@@ -9,6 +10,7 @@
 
 #include "swelldem/dem/drivers.hpp"
 #include "swelldem/dem/engine.hpp"
+#include "swelldem/error.hpp"
 
 namespace {
 using namespace swelldem::dem;
@@ -225,6 +227,33 @@ TEST(DemEngine, FrictionSwitchedOffKeepsTheSpinAndSlides) {
   while (e.time() < 0.02) e.step();
   EXPECT_EQ(e.particles().omega[0], spin);
   EXPECT_NEAR((e.particles().vx[0] - v0) / (g * std::sin(theta) * (e.time() - t0)), 1.0, 0.01);
+}
+
+// Cundall local damping on a falling sphere (no contact): F_y = -m g + alpha m g, so the sphere
+// falls with (1 - alpha) g. Changed mid-run (set_local_damping, as the quasi-static driver does
+// for its relaxations), the acceleration follows the new coefficient at once.
+TEST(DemEngine, LocalDampingSetMidRunScalesTheFallAcceleration) {
+  const double g = 9.81;
+  Particles p;
+  p.add(2e-3, 5e-3, 0.4e-3, kRho, kK0);
+  EngineParams q = quiet_params();
+  q.gy = -g;
+  q.local_damping = 0.3;
+  q.dt_fixed = 1e-6;
+  Engine e(q, p);
+  auto acceleration = [&] {  // over 1000 steps, once the sphere moves
+    for (int i = 0; i < 10; ++i) e.step();
+    const double v0 = e.particles().vy[0], t0 = e.time();
+    for (int i = 0; i < 1000; ++i) e.step();
+    return (e.particles().vy[0] - v0) / (e.time() - t0);
+  };
+  EXPECT_NEAR(acceleration() / (-(1 - 0.3) * g), 1.0, 1e-9);
+  e.set_local_damping(0.6);
+  EXPECT_EQ(e.local_damping(), 0.6);
+  EXPECT_NEAR(acceleration() / (-(1 - 0.6) * g), 1.0, 1e-9);
+  e.set_local_damping(0.0);  // the undamped kick
+  EXPECT_NEAR(acceleration() / -g, 1.0, 1e-9);
+  EXPECT_THROW(e.set_local_damping(1.0), swelldem::InputError);
 }
 
 // A compressed random cloud: the Verlet list must never miss a contact, so the results are

@@ -120,6 +120,14 @@ TEST(DemScene, ValidateExplainsRefusals) {
   s = Scene{};
   s.driver = "fast";
   EXPECT_THROW(validate(s), InputError);
+  s = Scene{};
+  s.qs_check_every = 0;
+  EXPECT_THROW(validate(s), InputError);
+  s = Scene{};
+  s.qs_local_damping = 1;  // Cundall's coefficient must stay below 1 (1 would stop every moving particle)
+  EXPECT_THROW(validate(s), InputError);
+  s.qs_local_damping = -1;  // negative: the scene's local_damping
+  validate(s);
 }
 
 }  // namespace

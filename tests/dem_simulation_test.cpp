@@ -175,6 +175,44 @@ TEST(DemSimulation, QuasiStaticDriverRuns) {
   EXPECT_NEAR(r.curve.back().x, 0.99 * 0.5, 1e-12);
 }
 
+TEST(DemSimulation, QuasiStaticCheckIntervalEndsRelaxationsSooner) {
+  Scene s = reduced(0.5);
+  s.n_particles = 40;
+  s.driver = "quasi_static";
+  s.curve_points = 10;
+  s.qs_tolerance = 1e-2;
+  const RunResult every100 = run_oedometer(s, RunOptions{});
+  s.qs_check_every = 1;
+  const RunResult every1 = run_oedometer(s, RunOptions{});
+  ASSERT_TRUE(every100.complete && every1.complete);
+  EXPECT_EQ(every100.unconverged_increments, 0);
+  EXPECT_EQ(every1.unconverged_increments, 0);
+  EXPECT_EQ(every100.swelling_steps % 100, 0);  // every relaxation lasted a multiple of the interval
+  EXPECT_NE(every1.swelling_steps % 100, 0);
+  EXPECT_LT(every1.swelling_steps, every100.swelling_steps);
+  EXPECT_EQ(every1.h0, every100.h0);  // the preparation does not use it
+  for (std::size_t i = 1; i < every1.curve.size(); ++i) EXPECT_LT(every1.curve[i].unbalanced_force, 1e-2);
+}
+
+TEST(DemSimulation, QuasiStaticRelaxationDampingLeavesThePreparationAlone) {
+  Scene s = reduced(0.5);
+  s.n_particles = 40;
+  s.driver = "quasi_static";
+  s.curve_points = 10;
+  s.qs_tolerance = 1e-3;
+  const RunResult scene_damping = run_oedometer(s, RunOptions{});
+  s.qs_local_damping = s.local_damping;  // the same value given explicitly: the same bits
+  const RunResult same = run_oedometer(s, RunOptions{});
+  s.qs_local_damping = 0.6;
+  const RunResult heavier = run_oedometer(s, RunOptions{});
+  ASSERT_TRUE(scene_damping.complete && same.complete && heavier.complete);
+  ASSERT_EQ(same.curve.size(), scene_damping.curve.size());
+  for (std::size_t i = 0; i < same.curve.size(); ++i) EXPECT_EQ(same.curve[i].dh_h0, scene_damping.curve[i].dh_h0);
+  EXPECT_EQ(heavier.h0, scene_damping.h0);  // the packing is prepared with the scene's local_damping
+  EXPECT_NE(heavier.swelling_steps, scene_damping.swelling_steps);  // the relaxations used the other damping
+  for (std::size_t i = 1; i < heavier.curve.size(); ++i) EXPECT_LT(heavier.curve[i].unbalanced_force, 1e-3);
+}
+
 TEST(DemSimulation, AdaptiveQuasiStaticIncrementsFollowTheCurvature) {
   Scene s = reduced(5.0);
   s.n_particles = 40;

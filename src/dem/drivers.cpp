@@ -310,6 +310,10 @@ class QuasiStaticDriver final : public SwellingDriver {
     const double x_end = rec.x_end(), dx0 = x_end / static_cast<double>(o.scene.curve_points);
     const double tol = o.scene.qs_curve_tolerance;
     const double t0 = o.engine.time();
+    // The relaxations' damping is numerical (only the relaxed states are recorded); the
+    // preparation keeps the scene's local_damping, so the packing is the same either way.
+    const double scene_damping = o.engine.local_damping();
+    if (o.scene.qs_local_damping >= 0) o.engine.set_local_damping(o.scene.qs_local_damping);
     long s = 0;
     double x = 0.0, dx = dx0;
     double xa = 0.0, ya = 0.0, xb = 0.0, yb = 0.0;  // the last two points (x, dh/h0)
@@ -331,7 +335,7 @@ class QuasiStaticDriver final : public SwellingDriver {
         const RelaxResult r = relax(o.engine, o.scene.qs_tolerance, o.scene.qs_max_steps, [&] {
           ++local;
           o.check_guards(local % 100 == 0);
-        });
+        }, o.scene.qs_check_every);
         s += r.steps;
         if (!r.converged) rec.count_unconverged();
       }
@@ -351,6 +355,7 @@ class QuasiStaticDriver final : public SwellingDriver {
       x = x_new;
       rec.progress(x / x_end);
     }
+    o.engine.set_local_damping(scene_damping);
   }
 };
 

@@ -96,6 +96,12 @@ void Engine::set_friction(double mu, double mu_wall) {
   select_force_loop();
 }
 
+void Engine::set_local_damping(double alpha) {
+  if (!(alpha >= 0 && alpha < 1)) throw InputError("invalid DEM parameters: local_damping must be in [0, 1)");
+  params_.local_damping = alpha;
+  select_force_loop();
+}
+
 void Engine::materials_changed() {
   const std::size_t n = p_.size();
   double m_min = std::numeric_limits<double>::infinity(), k_max = 0, r_min = m_min, r_max = 0, growth = 0;

@@ -58,6 +58,11 @@ const std::vector<Field>& fields() {
       {"qs_curve_tolerance", &Scene::qs_curve_tolerance,
        "quasi-static driver: 0 = increments x_end/curve_points; > 0 = adaptive, keeping dh/h0's deviation from a "
        "straight-line extrapolation near this value"},
+      {"qs_check_every", &Scene::qs_check_every,
+       "quasi-static driver: steps between two checks of the unbalanced-force ratio (a relaxation lasts a multiple "
+       "of this)"},
+      {"qs_local_damping", &Scene::qs_local_damping,
+       "quasi-static driver: Cundall local damping during the swelling relaxations, in [0, 1); < 0 = local_damping"},
       {"restitution", &Scene::restitution, "normal restitution coefficient of the viscous contact damping (1 = none)"},
       {"local_damping", &Scene::local_damping, "Cundall local non-viscous damping coefficient in [0, 1) (0 = none)"},
       {"dt_safety", &Scene::dt_safety, "time step dt = dt_safety * sqrt(m_min / k_n,max), re-estimated every step"},
@@ -261,6 +266,9 @@ void validate(const Scene& s) {
   need(s.qs_tolerance > 0 && s.qs_max_steps >= 1, "qs_tolerance must be > 0 and qs_max_steps >= 1");
   need(s.qs_max_growth > 0 && std::isfinite(s.qs_max_growth), "qs_max_growth must be > 0");
   need(s.qs_curve_tolerance >= 0 && std::isfinite(s.qs_curve_tolerance), "qs_curve_tolerance must be >= 0");
+  need(s.qs_check_every >= 1, "qs_check_every must be >= 1");
+  need(s.qs_local_damping < 1 && std::isfinite(s.qs_local_damping),
+       fmt::format("qs_local_damping = {} must be < 1 (< 0 = local_damping)", s.qs_local_damping));
   need(s.restitution > 0 && s.restitution <= 1, fmt::format("restitution = {} must be in (0, 1]", s.restitution));
   need(s.local_damping >= 0 && s.local_damping < 1,
        fmt::format("local_damping = {} must be in [0, 1)", s.local_damping));

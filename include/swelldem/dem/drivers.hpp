@@ -7,7 +7,11 @@
 //  * RateDriver ("rate"): the paper's procedure, x = x_max (1 - e^(-s/tau))
 //    (eq. 3) with s the step count, growth applied after every step;
 //  * QuasiStaticDriver ("quasi_static"): x in increments, each followed by a
-//    relaxation until the unbalanced-force ratio is below qs_tolerance.
+//    relaxation until the unbalanced-force ratio is below qs_tolerance, read every
+//    qs_check_every steps (default 100). That ratio measures acceleration, not speed:
+//    it can be low while the packing still glides, so how often it is read matters
+//    (bench/README.md section 1c: reading it every 10 steps ends relaxations early
+//    and biases the curve; the default keeps the 100-step floor on purpose).
 // Both record through the same Recorder, on the same x grid.
 #pragma once
 

@@ -137,6 +137,9 @@ class Engine {
 
   // Changes the friction coefficients (e.g. a frictionless deposition); re-selects the force loop.
   void set_friction(double mu, double mu_wall);
+  // Changes the Cundall local damping coefficient (in [0, 1)); re-selects the kick.
+  void set_local_damping(double alpha);
+  double local_damping() const { return params_.local_damping; }
 
   // Forces the time-step estimate now (e.g. after materials changed a lot).
   void estimate_dt();

@@ -48,6 +48,8 @@ struct Scene {
   long qs_max_steps = 200000;   // quasi-static driver: steps allowed per increment
   double qs_max_growth = 0.5;   // quasi-static driver: radius growth per increment <= this x mean overlap
   double qs_curve_tolerance = 0;  // quasi-static driver: 0 = fixed increments; > 0 = adaptive (see drivers.hpp)
+  long qs_check_every = 100;    // quasi-static driver: steps between two checks of the relaxation criterion
+  double qs_local_damping = -1;  // quasi-static driver: local damping during the relaxations; < 0 = local_damping
   // --- dissipation and time step ---
   double restitution = 0.5;     // normal viscous contact damping, set by the restitution coefficient (1 = none)
   double local_damping = 0.3;   // Cundall local non-viscous damping coefficient (0 = none)
