@@ -23,6 +23,16 @@ Scene reduced(double force) {
   return s;
 }
 
+// The quasi-static driver on 40 particles, 10 curve points.
+Scene small_quasi_static(double force, double qs_tolerance) {
+  Scene s = reduced(force);
+  s.n_particles = 40;
+  s.driver = "quasi_static";
+  s.curve_points = 10;
+  s.qs_tolerance = qs_tolerance;
+  return s;
+}
+
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 TEST(DemSimulation, SmallLoadDilatesMonotonically) {
@@ -162,11 +172,7 @@ TEST(DemSimulation, CsvAndSummaryCarryTheDocumentedFields) {
 }
 
 TEST(DemSimulation, QuasiStaticDriverRuns) {
-  Scene s = reduced(0.5);
-  s.n_particles = 40;
-  s.driver = "quasi_static";
-  s.curve_points = 10;
-  s.qs_tolerance = 1e-3;
+  Scene s = small_quasi_static(0.5, 1e-3);
   const RunResult r = run_oedometer(s, RunOptions{});
   ASSERT_TRUE(r.complete) << r.stop_message;
   ASSERT_EQ(r.curve.size(), 11u);
@@ -176,11 +182,7 @@ TEST(DemSimulation, QuasiStaticDriverRuns) {
 }
 
 TEST(DemSimulation, QuasiStaticCheckIntervalEndsRelaxationsSooner) {
-  Scene s = reduced(0.5);
-  s.n_particles = 40;
-  s.driver = "quasi_static";
-  s.curve_points = 10;
-  s.qs_tolerance = 1e-2;
+  Scene s = small_quasi_static(0.5, 1e-2);
   const RunResult every100 = run_oedometer(s, RunOptions{});
   s.qs_check_every = 1;
   const RunResult every1 = run_oedometer(s, RunOptions{});
@@ -195,11 +197,7 @@ TEST(DemSimulation, QuasiStaticCheckIntervalEndsRelaxationsSooner) {
 }
 
 TEST(DemSimulation, QuasiStaticRelaxationDampingLeavesThePreparationAlone) {
-  Scene s = reduced(0.5);
-  s.n_particles = 40;
-  s.driver = "quasi_static";
-  s.curve_points = 10;
-  s.qs_tolerance = 1e-3;
+  Scene s = small_quasi_static(0.5, 1e-3);
   const RunResult scene_damping = run_oedometer(s, RunOptions{});
   s.qs_local_damping = s.local_damping;  // the same value given explicitly: the same bits
   const RunResult same = run_oedometer(s, RunOptions{});
@@ -214,11 +212,7 @@ TEST(DemSimulation, QuasiStaticRelaxationDampingLeavesThePreparationAlone) {
 }
 
 TEST(DemSimulation, AdaptiveQuasiStaticIncrementsFollowTheCurvature) {
-  Scene s = reduced(5.0);
-  s.n_particles = 40;
-  s.driver = "quasi_static";
-  s.curve_points = 10;
-  s.qs_tolerance = 1e-3;
+  Scene s = small_quasi_static(5.0, 1e-3);
   s.qs_curve_tolerance = 2e-4;
   const RunResult r = run_oedometer(s, RunOptions{});
   ASSERT_TRUE(r.complete) << r.stop_message;
