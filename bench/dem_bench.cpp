@@ -333,15 +333,10 @@ Swell swell(const Prepared& p, const Scene& s) {
   const auto t0 = std::chrono::steady_clock::now();
   const double c0 = cpu_seconds();
   const long before = o.engine.step_count();
-  try {
-    auto driver = make_driver(s);
-    Recorder rec(o, r, opt, {});
-    rec.after_step(0, 0.0, true);
-    driver->run(o, rec);
-  } catch (const GuardStop& stop) {
-    std::printf("run stopped: %s\n", stop.what());
-    std::exit(1);
-  }
+  auto driver = make_driver(s);  // a GuardStop propagates: main() reports it, `seeds` records it
+  Recorder rec(o, r, opt, {});
+  rec.after_step(0, 0.0, true);
+  driver->run(o, rec);
   out.cpu_s = cpu_seconds() - c0;
   out.wall_s = seconds_since(t0);
   out.steps = o.engine.step_count() - before;
@@ -619,6 +614,8 @@ void seeds_run(double force, int first, int last, bool only_existing, bool cheap
   std::filesystem::create_directories(dir);
   for (int seed = first; seed <= last; ++seed) {
     const auto curves_path = dir / fmt::format("seed_{}.csv", seed), cpu_path = dir / fmt::format("seed_{}_cpu.csv", seed);
+    const auto stopped_path = dir / fmt::format("seed_{}_stopped.txt", seed);
+    if (std::filesystem::exists(stopped_path)) continue;  // a guard stopped one of its runs: deterministic, not retried
     // What is there: columns of the curve file (x, reference, settings...) and rows of the CPU file.
     std::vector<std::string> names;
     std::vector<std::vector<std::string>> columns;  // as written, one vector of cells per column
@@ -641,45 +638,55 @@ void seeds_run(double force, int first, int last, bool only_existing, bool cheap
     if (missing.empty()) continue;
     Scene b = base;
     b.seed = static_cast<std::uint64_t>(seed);
-    const Prepared p = prepare(b);
-    std::vector<double> grid;
-    std::printf("seed %d: preparation %.1f s", seed, p.cpu_s);
-    if (!have) {
-      const Swell ref = swell(p, quasi_static(b, kRefTol, kRefGrowth));
-      cpu = "setting,swelling_steps,cpu_s,unconverged\n";
-      cpu += fmt::format("preparation,{},{:.4g},0\n", p.steps, p.cpu_s);
-      cpu += fmt::format("reference,{},{:.4g},{}\n", ref.steps, ref.cpu_s, ref.unconverged);
-      names = {"x", "reference"};
-      columns.assign(2, {});
-      for (std::size_t i = 0; i < ref.c.x.size(); ++i) {
-        columns[0].push_back(fmt::format("{:.10g}", ref.c.x[i]));
-        columns[1].push_back(fmt::format("{:.10g}", ref.c.y[i]));
+    std::string running = "preparation";
+    try {
+      const Prepared p = prepare(b);
+      std::vector<double> grid;
+      std::printf("seed %d: preparation %.1f s", seed, p.cpu_s);
+      if (!have) {
+        running = "reference";
+        const Swell ref = swell(p, quasi_static(b, kRefTol, kRefGrowth));
+        cpu = "setting,swelling_steps,cpu_s,unconverged\n";
+        cpu += fmt::format("preparation,{},{:.4g},0\n", p.steps, p.cpu_s);
+        cpu += fmt::format("reference,{},{:.4g},{}\n", ref.steps, ref.cpu_s, ref.unconverged);
+        names = {"x", "reference"};
+        columns.assign(2, {});
+        for (std::size_t i = 0; i < ref.c.x.size(); ++i) {
+          columns[0].push_back(fmt::format("{:.10g}", ref.c.x[i]));
+          columns[1].push_back(fmt::format("{:.10g}", ref.c.y[i]));
+        }
+        std::printf(", reference %.1f s CPU (%ld unconverged)", ref.cpu_s, ref.unconverged);
       }
-      std::printf(", reference %.1f s CPU (%ld unconverged)", ref.cpu_s, ref.unconverged);
-    }
-    for (const auto& cell : columns[0]) grid.push_back(std::stod(cell));
-    for (const NamedSetting* st : missing) {
-      Scene q = st->s;
-      q.seed = b.seed;
-      const Swell w = swell(p, q);
-      names.push_back(st->setting);
-      columns.emplace_back();
-      for (double x : grid)
-        columns.back().push_back(x <= w.c.x.back() * (1 + 1e-12) ? fmt::format("{:.10g}", interp(w.c, x)) : "nan");
-      cpu += fmt::format("{},{},{:.4g},{}\n", st->setting, w.steps, w.cpu_s, w.unconverged);
-      std::printf(" | %s %.1f s", st->setting.c_str(), w.cpu_s);
-    }
-    std::printf("\n");
-    std::string csv;
-    for (std::size_t c = 0; c < names.size(); ++c) csv += (c ? "," : "") + names[c];
-    csv += "\n";
-    for (std::size_t i = 0; i < grid.size(); ++i) {
-      for (std::size_t c = 0; c < names.size(); ++c) csv += (c ? "," : "") + columns[c][i];
+      for (const auto& cell : columns[0]) grid.push_back(std::stod(cell));
+      for (const NamedSetting* st : missing) {
+        Scene q = st->s;
+        q.seed = b.seed;
+        running = st->setting;
+        const Swell w = swell(p, q);
+        names.push_back(st->setting);
+        columns.emplace_back();
+        for (double x : grid)
+          columns.back().push_back(x <= w.c.x.back() * (1 + 1e-12) ? fmt::format("{:.10g}", interp(w.c, x)) : "nan");
+        cpu += fmt::format("{},{},{:.4g},{}\n", st->setting, w.steps, w.cpu_s, w.unconverged);
+        std::printf(" | %s %.1f s", st->setting.c_str(), w.cpu_s);
+      }
+      std::printf("\n");
+      std::string csv;
+      for (std::size_t c = 0; c < names.size(); ++c) csv += (c ? "," : "") + names[c];
       csv += "\n";
+      for (std::size_t i = 0; i < grid.size(); ++i) {
+        for (std::size_t c = 0; c < names.size(); ++c) csv += (c ? "," : "") + columns[c][i];
+        csv += "\n";
+      }
+      // The CPU file last: its presence marks the seed complete.
+      swelldem::io::write_file_atomic(curves_path, csv);
+      swelldem::io::write_file_atomic(cpu_path, cpu);
+    } catch (const GuardStop& stop) {
+      // The seed leaves the study (a packing whose runs do not all complete has no paired
+      // comparison); what stopped it is kept beside the seed files and listed by seeds_stats.
+      std::printf("\nseed %d: %s stopped by a guard: %s\n", seed, running.c_str(), stop.what());
+      swelldem::io::write_file_atomic(stopped_path, fmt::format("{}: {}\n", running, stop.what()));
     }
-    // The CPU file last: its presence marks the seed complete.
-    swelldem::io::write_file_atomic(curves_path, csv);
-    swelldem::io::write_file_atomic(cpu_path, cpu);
   }
 }
 
@@ -689,9 +696,18 @@ void seeds_stats(double force, int last_seed) {
   const auto settings = seed_settings(base);
   const std::filesystem::path dir = seeds_dir(force);
   std::vector<int> seeds;
+  std::vector<std::string> stopped;
   for (int k = 1; k <= std::min(last_seed, 100000); ++k) {
-    if (std::filesystem::exists(dir / fmt::format("seed_{}_cpu.csv", k))) seeds.push_back(k);
-    else if (k > 1000) break;
+    if (std::filesystem::exists(dir / fmt::format("seed_{}_cpu.csv", k))) {
+      seeds.push_back(k);
+    } else if (const auto stop = dir / fmt::format("seed_{}_stopped.txt", k); std::filesystem::exists(stop)) {
+      std::ifstream in(stop);
+      std::string line;
+      std::getline(in, line);
+      stopped.push_back(fmt::format("seed {}: {}", k, line.substr(0, line.find(". Likely cause"))));
+    } else if (k > 1000) {
+      break;
+    }
   }
   if (seeds.size() < 2) {
     std::printf("%s: fewer than 2 complete seeds\n", dir.string().c_str());
@@ -762,6 +778,7 @@ void seeds_stats(double force, int last_seed) {
   std::printf("F = %g N, %zu seeds (%d..%d), reference quasi_static qs_tolerance=%g qs_max_growth=%g: %.1f s CPU per "
               "seed, %ld unconverged increments in all; preparation %.1f s per seed\n",
               force, n, seeds.front(), seeds.back(), kRefTol, kRefGrowth, ref_cpu / ns, unconverged, prep_cpu / ns);
+  for (const auto& why : stopped) std::printf("left out, a run stopped by a guard: %s\n", why.c_str());
   std::printf("seed-to-seed scatter of the reference (RMS over x of the SD): %.3g; standard error of its mean: %.3g\n",
               scatter, scatter / std::sqrt(ns));
   std::printf("error = seed mean of (setting - reference), paired over the same packings, RMS and max over x;\n"
@@ -1002,7 +1019,7 @@ void relax_trace(double force, int increments) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // line by line, also into a log file
   const std::string mode = argc > 1 ? argv[1] : "all";
   const long steps = argc > 2 ? std::atol(argv[2]) : 0;
@@ -1018,4 +1035,7 @@ int main(int argc, char** argv) {
   if (mode == "dt") dt_estimate();
   if (mode == "relax_trace") relax_trace(argc > 2 ? std::atof(argv[2]) : 0.5, argc > 3 ? std::atoi(argv[3]) : 6);
   return 0;
+} catch (const GuardStop& stop) {
+  std::printf("run stopped: %s\n", stop.what());
+  return 1;
 }

@@ -5,7 +5,8 @@
 # and the statistics of the stored many-seed study. Tables go to stdout and bench/results/.
 #   --full  also regenerates the references and the seed studies first (hours: the 0.5 N seed
 #           study alone is about 75 s of CPU per seed; SEEDS=N seeds, default 280 as stored, in two
-#           processes; then the 5 N study, 10 seeds). See bench/README.md.
+#           processes; then the 5 N study, seeds 1-21: seed 15 stops by the overlap guard in one setting
+#           and is left out, so 20 seeds). See bench/README.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -19,8 +20,8 @@ if [[ "${1:-}" == "--full" ]]; then
   "$B/dem_bench" seeds 0.5 1 $((n / 2)) &
   "$B/dem_bench" seeds 0.5 $((n / 2 + 1)) "$n"
   wait
-  "$B/dem_bench" seeds 5 1 5 &
-  "$B/dem_bench" seeds 5 6 10
+  "$B/dem_bench" seeds 5 1 10 &
+  "$B/dem_bench" seeds 5 11 21
   wait
 fi
 "$B/fit_bench"
@@ -28,4 +29,4 @@ fi
 "$B/dem_bench" kernels
 "$B/dem_bench" dt
 "$B/dem_bench" seeds_stats 0.5 "${SEEDS:-280}"
-"$B/dem_bench" seeds_stats 5 10
+"$B/dem_bench" seeds_stats 5 21
