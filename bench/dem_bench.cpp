@@ -996,9 +996,7 @@ void relax_trace(double force, int increments) {
               force, static_cast<unsigned long long>(s.seed));
   double x = 0;
   for (int inc = 1; inc <= increments; ++inc) {
-    const ContactStats& cs = e.stats();
-    const double mean_overlap = cs.sum_overlap / cs.sum_radius;
-    x += std::min(dx0, o.growth.swelling().dx_for_dlnr(s.qs_max_growth * mean_overlap, x));
+    x += o.capped_increment(x, dx0);
     o.growth.apply(e, x);
     const double y0 = e.plate().y;
     std::printf("increment %d: x = %.4f\n  %6s %10s %11s %10s\n", inc, x, "step", "ub", "rise", "KE/E");

@@ -248,6 +248,15 @@ long load_plate(Oedometer& o, const std::function<void(double)>& progress) {
   return ramp + r.steps;
 }
 
+double Oedometer::capped_increment(double x, double dx) const {
+  const ContactStats& cs = engine.stats();
+  const double mean_overlap = cs.sum_radius > 0 ? cs.sum_overlap / cs.sum_radius : 0.0;  // mean delta / mean r
+  const SwellingLaw& swelling = growth.swelling();
+  if (swelling.alpha_r > 0 && mean_overlap > 0)
+    return std::min(dx, swelling.dx_for_dlnr(scene.qs_max_growth * mean_overlap, x));
+  return dx;
+}
+
 // ---------------------------------------------------------------------------------------------
 Recorder::Recorder(Oedometer& o, RunResult& result, const RunOptions& options, std::function<void(double)> progress)
     : o_(o), r_(result), options_(options), progress_(std::move(progress)),
@@ -323,12 +332,7 @@ class QuasiStaticDriver final : public SwellingDriver {
       // Sub-increments: the radius growth of each stays below qs_max_growth x the mean contact
       // overlap (dr/r = alpha_r dx / (3 (1 + alpha_r x)), eq. 1), each followed by a relaxation.
       for (double xs = x; xs < x_new;) {
-        const ContactStats& cs = o.engine.stats();
-        const double mean_overlap = cs.sum_radius > 0 ? cs.sum_overlap / cs.sum_radius : 0.0;  // mean delta / mean r
-        const SwellingLaw& swelling = o.growth.swelling();
-        double step = x_new - xs;
-        if (swelling.alpha_r > 0 && mean_overlap > 0)
-          step = std::min(step, swelling.dx_for_dlnr(o.scene.qs_max_growth * mean_overlap, xs));
+        const double step = o.capped_increment(xs, x_new - xs);
         xs = (x_new - xs - step < 1e-12 * x_end) ? x_new : xs + step;
         o.growth.apply(o.engine, xs);
         long local = 0;

@@ -58,6 +58,11 @@ struct Oedometer {
   // position (O(N)); the overlap guard is O(1) (the force loop tracks the largest overlap) and
   // always checked.
   void check_guards(bool full);
+
+  // The quasi-static driver's growth cap: the part of an x increment dx from x whose radius growth
+  // (eq. 1) stays below qs_max_growth x the current mean contact overlap (all of dx when nothing
+  // swells or nothing touches).
+  double capped_increment(double x, double dx) const;
 };
 
 // Random non-overlapping cloud (seeded std::mt19937_64, a jittered lattice) in the box.
