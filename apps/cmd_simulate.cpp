@@ -1,20 +1,23 @@
-// swelldem simulate — one DEM oedometer run (SPEC §3): curve.csv, summary.json, curve.png, VTK snapshots.
+// swelldem simulate — one DEM oedometer run: curve.csv, summary.json, curve.png, VTK snapshots.
 #include <cstdio>
 #include <memory>
 
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "swelldem/dem/packing_file.hpp"
 #include "swelldem/dem/scene.hpp"
 #include "swelldem/dem/simulation.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/io/output.hpp"
+#include "swelldem/report/run_report.hpp"
 
 namespace swelldem::cli {
 
 void add_simulate(CLI::App& root) {
   struct Options {
     std::string config = std::string(SWELLDEM_SOURCE_DIR) + "/data/scenes/oedometer.toml";
+    std::string packing;
     double force = -1.0;
     std::vector<std::string> sets;
     std::string out = "simulate_out";
@@ -27,8 +30,12 @@ void add_simulate(CLI::App& root) {
       "DEM oedometer: spheres swelling (eq. 1) and softening (eq. 2) under a constant top force, x driven by eq. 3. "
       "Writes curve.csv, summary.json, curve.png (and VTK snapshots) into --out. A run stopped by a stability guard "
       "keeps curve.csv up to the stop, marks the folder with INCOMPLETE and summary.json \"complete\": false, and "
-      "exits with status 3.");
-  c->add_option("--config", o->config, "scene file (TOML, every key with its unit)")->capture_default_str();
+      "exits with status 3.\n" + registry_help());
+  auto* config = c->add_option("--config", o->config, "scene file (TOML, every key with its unit)")->capture_default_str();
+  c->add_option("--packing", o->packing,
+                "a prepared packing (swelldem prepare): the run swells it instead of preparing one. The scene is the "
+                "packing's own unless --config is given; deposition keys that differ from the packing's are refused, "
+                "loading keys that differ (k0, force, friction, ...) are applied by loading the packing again");
   c->add_option("--force", o->force, "N, constant downward force on the top plate (> 0) [default: the scene's force]");
   c->add_option("--set", o->sets, "override a scene key: --set key=value (repeatable), e.g. --set n_particles=100");
   c->add_option("--out", o->out, "results folder")->capture_default_str();
@@ -38,22 +45,33 @@ void add_simulate(CLI::App& root) {
   c->add_flag("--json", o->json, "print one JSON summary object on stdout");
   c->add_flag("--quiet", o->quiet, "no progress bar");
   c->add_flag("--no-plot", o->no_plot, "do not draw curve.png (no gnuplot needed)");
-  c->callback([o] {
-    dem::Scene scene = dem::load_scene(o->config, o->sets);
+  c->callback([o, config] {
+    std::optional<dem::Packing> packing;
+    if (!o->packing.empty()) packing = dem::read_packing(o->packing);
+    dem::Scene scene = packing && config->count() == 0 ? packing->scene : dem::load_scene(o->config);
+    for (const auto& kv : o->sets) dem::set_override(scene, kv);
     if (o->force != -1.0) scene.force = o->force;
     dem::validate(scene);
     io::OutputDir out(o->out);
+    report::Progress bar("simulate", o->quiet || o->json);
     dem::RunOptions run;
-    run.quiet = o->quiet;
-    run.vtk_every = o->vtk_every;
-    if (o->vtk_every > 0) run.vtk_dir = out.path("vtk");
-    const dem::RunResult r = dem::run_oedometer(scene, run);
-    const auto summary = dem::summary_json(scene, r);
-    out.write("curve.csv", dem::curve_csv(r));
+    run.progress = report::run_progress(bar);
+    run.snapshot_every = o->vtk_every;
+    if (o->vtk_every > 0) {
+      std::filesystem::create_directories(out.path("vtk"));
+      run.snapshot = [&out](const dem::Engine& e, long step, double x) {
+        out.write(fmt::format("vtk/particles_{:09d}.vtk", step),
+                  report::particles_vtk(e, fmt::format("swelldem x={:.6g} step={} plate_y={:.9g}", x, step, e.plate().y)));
+      };
+    }
+    const dem::RunResult r = packing ? dem::swell(*packing, scene, run) : dem::run_oedometer(scene, run);
+    bar.finish();
+    const auto summary = report::summary_json(scene, r);
+    out.write("curve.csv", report::curve_csv(r));
     out.write("summary.json", summary.dump(2) + "\n");
     out.write("scene.toml", dem::to_toml(scene));
     if (!r.complete) out.write("INCOMPLETE", r.stop_message + "\n");
-    if (!o->no_plot) dem::plot_curve(out.path("curve.png"), r);
+    if (!o->no_plot) report::plot_curve(out.path("curve.png"), r);
     out.commit();
     if (o->json) std::printf("%s\n", summary.dump().c_str());
     if (!r.complete)

@@ -9,6 +9,7 @@
 #include "swelldem/error.hpp"
 #include "swelldem/io/output.hpp"
 #include "swelldem/parallel.hpp"
+#include "swelldem/report/run_report.hpp"
 #include "swelldem/sweep.hpp"
 
 namespace swelldem::cli {
@@ -27,7 +28,8 @@ void add_sweep(CLI::App& root) {
   auto o = std::make_shared<Options>();
   auto* c = root.add_subcommand(
       "sweep",
-      "Force sensitivity study (paper Fig. 2): one DEM run per plate force on the same packing, in parallel "
+      "Force sensitivity study (paper Fig. 2): one DEM run per plate force on the same packing (deposited once, "
+      "loaded under each force), in parallel "
       "(identical results for any thread count). Writes curve_F<force>N.csv per force, sweep.csv and sweep.png, and "
       "prints the DEM regime beside the 1D model's regime at the equivalent load.");
   c->add_option("--config", o->config, "scene file (TOML)")->capture_default_str();
@@ -49,7 +51,7 @@ void add_sweep(CLI::App& root) {
     so.quiet = o->quiet || o->json;
     const auto runs = run_sweep(scene, so);
     io::OutputDir out(o->out);
-    for (const auto& r : runs) out.write(fmt::format("curve_F{:.4g}N.csv", r.force), dem::curve_csv(r.result));
+    for (const auto& r : runs) out.write(fmt::format("curve_F{:.4g}N.csv", r.force), report::curve_csv(r.result));
     out.write("sweep.csv", sweep_csv(runs));
     auto j = sweep_json(runs);
     j["scene"] = dem::to_json(scene);

@@ -9,6 +9,7 @@
 #include "swelldem/dem/simulation.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/io/output.hpp"
+#include "swelldem/report/run_report.hpp"
 #include "swelldem/synthetic_oedometer.hpp"
 
 namespace swelldem::cli {
@@ -36,9 +37,11 @@ void add_synth_oedometer(CLI::App& root) {
   c->add_flag("--quiet", o->quiet, "no progress line");
   c->callback([o] {
     const dem::Scene scene = dem::load_scene(o->config, o->sets);
+    report::Progress bar("synth-oedometer", o->quiet);
     dem::RunOptions ro;
-    ro.quiet = o->quiet;
+    ro.progress = report::run_progress(bar);
     const auto run = dem::run_oedometer(scene, ro);
+    bar.finish();
     if (!run.complete) throw NumericalError(run.stop_message);
     io::write_file_atomic(o->out, synthetic_oedometer_csv(run, scene.x_max, o->s));
     std::printf("wrote %s (DEM seed %llu, F = %g N, tau = %g h, noise %g)\n", o->out.c_str(),

@@ -6,6 +6,8 @@
 // returns a non-zero exit code.
 #pragma once
 
+#include <string>
+
 #include <CLI/CLI.hpp>
 
 namespace swelldem::cli {
@@ -19,5 +21,9 @@ void add_sweep(CLI::App& root);
 void add_synth_oedometer(CLI::App& root);
 void add_fit(CLI::App& root);
 void add_synth_compression(CLI::App& root);
+void add_prepare(CLI::App& root);
+
+// The registered contact laws and swelling drivers with their summaries, for --help.
+std::string registry_help();
 
 }  // namespace swelldem::cli

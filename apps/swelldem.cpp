@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "swelldem 0.1.0");
   swelldem::cli::add_model1d(app);
   swelldem::cli::add_regime_map(app);
+  swelldem::cli::add_prepare(app);
   swelldem::cli::add_simulate(app);
   swelldem::cli::add_compare(app);
   swelldem::cli::add_calibrate(app);

@@ -15,6 +15,7 @@
 #include "swelldem/parallel.hpp"
 #include "swelldem/report/compare_report.hpp"
 #include "swelldem/report/progress.hpp"
+#include "swelldem/report/run_report.hpp"
 
 namespace fs = std::filesystem;
 
@@ -158,9 +159,11 @@ nlohmann::json calibrate(const CalibrateOptions& o) {
   dem::validate(scene);
 
   // 2. DEM prediction with the fitted parameters.
+  report::Progress bar("DEM prediction", o.quiet);
   dem::RunOptions ro;
-  ro.quiet = o.quiet;
+  ro.progress = report::run_progress(bar);
   const dem::RunResult run = dem::run_oedometer(scene, ro);
+  bar.finish();
   if (!run.complete)
     throw NumericalError(fmt::format("the DEM prediction stopped: {} (no output written)", run.stop_message));
   const PredictedCurve predicted = predicted_curve_of(run.curve, "DEM prediction");
@@ -228,9 +231,9 @@ nlohmann::json calibrate(const CalibrateOptions& o) {
   }
   out.write("scene.toml", dem::to_toml(scene));
   wrote("scene.toml");
-  out.write("curve.csv", dem::curve_csv(run));
+  out.write("curve.csv", report::curve_csv(run));
   wrote("curve.csv");
-  out.write("summary.json", dem::summary_json(scene, run).dump(2) + "\n");
+  out.write("summary.json", report::summary_json(scene, run).dump(2) + "\n");
   wrote("summary.json");
   out.write("residuals.csv", report::residuals_csv(cr));
   wrote("residuals.csv");
@@ -242,7 +245,7 @@ nlohmann::json calibrate(const CalibrateOptions& o) {
     wrote("band.csv");
   }
   if (o.plots) {
-    dem::plot_curve(out.path("curve.png"), run);
+    report::plot_curve(out.path("curve.png"), run);
     wrote("curve.png");
     report::plot_compare(out.path("compare.png"), cr, predicted, band ? &*band : nullptr);
     wrote("compare.png");

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+#include <optional>
 
 #include <fmt/format.h>
 
+#include "swelldem/dem/guards.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/parallel.hpp"
 #include "swelldem/report/plot.hpp"
@@ -33,14 +35,10 @@ Regime classify_curve(const std::vector<double>& dh, double tolerance) {
 double equivalent_p_over_K0(const dem::Scene& scene, double force) {
   const double d_mean = 0.5 * (scene.d_min + scene.d_max);
   const double column_force = force * d_mean / scene.width;  // one column's share of F
-  double overlap = 0.0;
-  if (scene.contact_law == "linear") {
-    overlap = column_force / scene.k0;
-  } else {
-    // Hertz: F = (4/3) k √R* δ^(3/2), R* = r/2 for two equal spheres (SPEC §3).
-    const double r_star = 0.25 * d_mean;
-    overlap = std::pow(3.0 * column_force / (4.0 * scene.k0 * std::sqrt(r_star)), 2.0 / 3.0);
-  }
+  // Two equal spheres: k_c = k0 (harmonic mean of equal stiffnesses), R* = r/2.
+  const double r_star = 0.25 * d_mean;
+  const double overlap =
+      dem::with_contact_law(scene.contact_law, [&](auto law) { return law.overlap(scene.k0, r_star, column_force); });
   return overlap / d_mean;  // eq. 4 at x = 0: u0 = 2 r0 p / K0
 }
 
@@ -48,17 +46,28 @@ std::vector<SweepRun> run_sweep(const dem::Scene& scene, const SweepOptions& o) 
   if (o.forces.empty()) throw InputError("a sweep needs at least one force");
   std::vector<SweepRun> runs(o.forces.size());
   report::Progress progress(fmt::format("sweep ({} forces)", o.forces.size()), o.quiet);
+  // One deposition for every force: each run loads the deposited packing under its own force.
+  dem::Scene first = scene;
+  first.force = o.forces.front();
+  std::optional<dem::Packing> packing;
+  std::string stop;
+  try {
+    packing = dem::prepare(first);
+  } catch (const dem::GuardStop& e) {
+    stop = e.what();
+  }
   std::mutex progress_mutex;
   std::size_t done = 0;
   parallel_for(runs.size(), o.threads, [&](std::size_t i) {
     dem::Scene s = scene;
     s.force = o.forces[i];
-    dem::RunOptions ro;
-    ro.quiet = true;  // one progress line for the sweep, not one per run
-    ro.threads = 1;
     SweepRun& run = runs[i];
     run.force = s.force;
-    run.result = dem::run_oedometer(s, ro);
+    if (packing) {
+      run.result = dem::swell(*packing, s, dem::RunOptions{});  // one progress line for the sweep, not one per run
+    } else {
+      run.result.stop_message = stop;
+    }
     std::vector<double> dh;
     for (const auto& p : run.result.curve) dh.push_back(p.dh_h0);
     run.dem_regime = classify_curve(dh, o.regime_tolerance);

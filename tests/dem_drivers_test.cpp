@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "swelldem/dem/drivers.hpp"
+#include "swelldem/dem/oedometer.hpp"
 #include "swelldem/dem/growth.hpp"
 #include "swelldem/model1d.hpp"
 

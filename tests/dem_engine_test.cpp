@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "swelldem/dem/drivers.hpp"
+#include "swelldem/dem/preparation.hpp"
 #include "swelldem/dem/engine.hpp"
 #include "swelldem/error.hpp"
 
@@ -256,16 +256,19 @@ TEST(DemEngine, LocalDampingSetMidRunScalesTheFallAcceleration) {
   EXPECT_THROW(e.set_local_damping(1.0), swelldem::InputError);
 }
 
-// A compressed random cloud: the Verlet list must never miss a contact, so the results are
-// bitwise identical for a tiny and a large skin (pairs are visited in the same (i, j) order).
+// A deposited and loaded random packing: the Verlet list must never miss a contact, so the results
+// are bitwise identical for a tiny and a large skin (pairs are visited in the same (i, j) order).
 TEST(DemEngine, NeighbourListIndependentOfSkin) {
   auto run = [](double skin) {
     Scene s;
     s.n_particles = 60;
     s.skin = skin;
-    auto o = build_oedometer(s);
-    for (int i = 0; i < 20000; ++i) o->engine.step();
-    return std::pair{o->engine.particles().y, o->engine.neighbour_builds()};
+    const Packing p = prepare(s);
+    Engine e(engine_params(s), p.loaded);
+    for (int i = 0; i < 5000; ++i) e.step();
+    auto y = p.loaded.particles.y;
+    y.insert(y.end(), e.particles().y.begin(), e.particles().y.end());
+    return std::pair{y, e.neighbour_builds()};
   };
   const auto [a, builds_a] = run(0.01);
   const auto [b, builds_b] = run(0.5);

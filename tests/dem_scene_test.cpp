@@ -28,7 +28,7 @@ TEST(DemScene, ShippedDefaultIsPaperTable1AndHasEveryKey) {
   EXPECT_EQ(s.alpha_r, 1);
   EXPECT_EQ(s.width, 16e-3);
   EXPECT_EQ(s.gravity, 9.81);
-  EXPECT_EQ(s.contact_law, "hertz_mindlin");
+  EXPECT_EQ(s.contact_law, ContactLaw::hertz_mindlin);
   // Every key present: the file's keys are exactly the ones to_toml writes.
   std::ifstream in(kDefault);
   int keys = 0;
@@ -42,7 +42,8 @@ TEST(DemScene, ShippedDefaultIsPaperTable1AndHasEveryKey) {
 TEST(DemScene, RoundTripThroughToml) {
   Scene s;
   s.force = 2.5;
-  s.contact_law = "linear";
+  s.contact_law = ContactLaw::linear;
+  s.driver = Driver::quasi_static;
   s.seed = 12345678901ULL;
   s.steps = 123;
   s.dt_safety = 0.123456789012345;
@@ -59,8 +60,10 @@ TEST(DemScene, OverridesSetAnyKey) {
   set_override(s, "k0=1e3");
   EXPECT_EQ(s.force, 5);
   EXPECT_EQ(s.n_particles, 100);
-  EXPECT_EQ(s.contact_law, "linear");
-  EXPECT_EQ(s.driver, "quasi_static");
+  EXPECT_EQ(s.contact_law, ContactLaw::linear);
+  EXPECT_EQ(s.driver, Driver::quasi_static);
+  EXPECT_THROW(set_override(s, "driver=fast"), InputError);
+  EXPECT_THROW(set_override(s, "contact_law=hooke"), InputError);
   EXPECT_EQ(s.k0, 1e3);
   EXPECT_THROW(set_override(s, "forse=5"), InputError);
   EXPECT_THROW(set_override(s, "force"), InputError);
@@ -112,13 +115,7 @@ TEST(DemScene, ValidateExplainsRefusals) {
   s.d_min = 1e-3;  // > d_max
   EXPECT_THROW(validate(s), InputError);
   s = Scene{};
-  s.contact_law = "hooke";
-  EXPECT_THROW(validate(s), InputError);
-  s = Scene{};
   s.beta_k = 0;
-  EXPECT_THROW(validate(s), InputError);
-  s = Scene{};
-  s.driver = "fast";
   EXPECT_THROW(validate(s), InputError);
   s = Scene{};
   s.qs_check_every = 0;

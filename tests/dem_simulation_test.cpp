@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "swelldem/dem/simulation.hpp"
+#include "swelldem/report/run_report.hpp"
 #include "swelldem/error.hpp"
 
 namespace {
@@ -27,7 +28,7 @@ Scene reduced(double force) {
 Scene small_quasi_static(double force, double qs_tolerance) {
   Scene s = reduced(force);
   s.n_particles = 40;
-  s.driver = "quasi_static";
+  s.driver = Driver::quasi_static;
   s.curve_points = 10;
   s.qs_tolerance = qs_tolerance;
   return s;
@@ -81,11 +82,11 @@ TEST(DemSimulation, SameSeedSameBits) {
   Scene s = reduced(0.5);
   s.n_particles = 40;
   s.steps = 5000;
-  const std::string a = curve_csv(run_oedometer(s, RunOptions{}));
-  const std::string b = curve_csv(run_oedometer(s, RunOptions{}));
+  const std::string a = swelldem::report::curve_csv(run_oedometer(s, RunOptions{}));
+  const std::string b = swelldem::report::curve_csv(run_oedometer(s, RunOptions{}));
   EXPECT_EQ(a, b);
   s.seed = 2;
-  EXPECT_NE(curve_csv(run_oedometer(s, RunOptions{})), a);
+  EXPECT_NE(swelldem::report::curve_csv(run_oedometer(s, RunOptions{})), a);
 }
 
 TEST(DemSimulation, ImpossibleLoadStopsWithTheOverlapGuard) {
@@ -158,11 +159,11 @@ TEST(DemSimulation, CsvAndSummaryCarryTheDocumentedFields) {
   s.steps = 3000;
   s.curve_points = 5;
   const RunResult r = run_oedometer(s, RunOptions{});
-  const std::string csv = curve_csv(r);
+  const std::string csv = swelldem::report::curve_csv(r);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "step,t,x,h,dh_h0,kinetic_energy,unbalanced_force,max_overlap_ratio,coordination");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7);  // header + x = 0 + 5 points
-  const auto j = summary_json(s, r);
+  const auto j = swelldem::report::summary_json(s, r);
   for (const char* key : {"h0", "peak_dh_h0", "peak_x", "final_dh_h0", "steps", "wall_s", "particle_steps_per_s",
                           "complete", "scene"})
     EXPECT_TRUE(j.contains(key)) << key;

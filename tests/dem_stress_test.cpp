@@ -42,17 +42,22 @@ INSTANTIATE_TEST_SUITE_P(Extremes, DemStress,
                                            Case{"n_200", "n_particles", "200"}, Case{"x_max_2", "x_max", "2"}),
                          [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); });
 
-// Halving the time step (same simulated time) must not change the curve by more than 1e-2 in
-// dh/h0 at F = 0.5 N, where the response is smooth (at high load the path is chaotic, SPEC §8).
-// 1e-2 is the measured spread of this short, 100-particle run (about 0.9e-2 at x_end); a broken
-// integrator changes it by far more.
+// Halving the time step (same simulated time) must keep the curve. A random packing cannot show
+// it: its rearrangements happen at slightly different x for any change of the arithmetic, so two
+// equally valid 100-particle runs differ by 1-2e-2 (measured over seeds; docs/model.md). The
+// two-particle column of the default scene (a box one particle wide: no rearrangement is
+// possible) keeps everything else (Hertz-Mindlin, friction, gravity, damping, growth at the rate
+// driver's pace): halving dt_safety from 0.3 to 0.15 changes dh/h0 by 5.4e-5 at most (0.15 ->
+// 0.075: 1.0e-5, 0.075 -> 0.0375: 1.7e-4), so 1e-3 leaves room for platforms and still catches
+// an integrator whose error does not shrink with dt.
 TEST(DemStressTimeStep, HalvingTheStepKeepsTheCurve) {
   Scene s;
-  s.n_particles = 100;
+  s.n_particles = 2;
+  s.width = 0.85e-3;  // one column: d_max = 0.8 mm
   s.steps = 40000;
   s.curve_points = 10;
   s.force = 0.5;
-  swelldem::test::expect_curve_kept_when_dt_halved(s, 1e-2);
+  swelldem::test::expect_curve_kept_when_dt_halved(s, 1e-3);
 }
 
 }  // namespace

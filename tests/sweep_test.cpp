@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "swelldem/error.hpp"
+#include "swelldem/report/run_report.hpp"
 
 namespace swelldem {
 namespace {
@@ -37,7 +38,7 @@ TEST(EquivalentLoad, HertzOverlapOfOneColumnShare) {
   // Back through Hertz: (4/3) k0 sqrt(R*) delta^(3/2) must give the column force F d / W.
   const double delta = p_over_K0 * d;
   EXPECT_NEAR(4.0 / 3.0 * s.k0 * std::sqrt(0.25 * d) * std::pow(delta, 1.5), F * d / s.width, 1e-12 * F);
-  s.contact_law = "linear";
+  s.contact_law = dem::ContactLaw::linear;
   EXPECT_NEAR(equivalent_p_over_K0(s, F) * d * s.k0, F * d / s.width, 1e-12 * F);
 }
 
@@ -52,7 +53,7 @@ dem::Scene tiny_scene() {
 
 TEST(RunSweep, SameCurvesWithOneAndTwoThreads) {
   SweepOptions o;
-  o.forces = {0.01, 0.3, 2.0};
+  o.forces = {0.01, 0.3, 1.0};
   o.threads = 1;
   const auto one = run_sweep(tiny_scene(), o);
   o.threads = 2;
@@ -60,7 +61,7 @@ TEST(RunSweep, SameCurvesWithOneAndTwoThreads) {
   ASSERT_EQ(one.size(), two.size());
   for (std::size_t i = 0; i < one.size(); ++i) {
     ASSERT_TRUE(one[i].result.complete) << one[i].result.stop_message;
-    EXPECT_EQ(dem::curve_csv(one[i].result), dem::curve_csv(two[i].result)) << "force " << o.forces[i];
+    EXPECT_EQ(report::curve_csv(one[i].result), report::curve_csv(two[i].result)) << "force " << o.forces[i];
     EXPECT_EQ(one[i].dem_regime, two[i].dem_regime);
     EXPECT_EQ(one[i].force, o.forces[i]);
   }

@@ -7,4 +7,9 @@ double HertzMindlin::energy(double kc, double rstar, double delta) {
   return (8.0 / 15.0) * kc * std::sqrt(rstar) * delta * delta * std::sqrt(delta);
 }
 
+// delta = (3 F / (4 k_c sqrt(R*)))^(2/3)
+double HertzMindlin::overlap(double kc, double rstar, double force) {
+  return std::cbrt(std::pow(3.0 * force / (4.0 * kc * std::sqrt(rstar)), 2.0));
+}
+
 }  // namespace swelldem::dem

@@ -4,29 +4,37 @@
 
 #include <fmt/format.h>
 
-#include "swelldem/dem/contact_hertz_mindlin.hpp"
-#include "swelldem/dem/contact_linear.hpp"
 #include "swelldem/error.hpp"
 
 namespace swelldem::dem {
 
-std::vector<std::string> contact_law_names() {
-  return {std::string(HertzMindlin::name), std::string(LinearSpring::name)};
+const std::vector<ContactLawInfo>& contact_laws() {
+  static const std::vector<ContactLawInfo> laws = [] {
+    std::vector<ContactLawInfo> v;
+    std::apply([&](auto... law) { (v.push_back({ContactLaw(v.size()), law.name, law.summary}), ...); },
+               ContactLawTypes{});
+    return v;
+  }();
+  return laws;
 }
 
-ContactLaw contact_law_from_name(const std::string& name) {
-  if (name == HertzMindlin::name) return ContactLaw::hertz_mindlin;
-  if (name == LinearSpring::name) return ContactLaw::linear;
+std::vector<std::string> contact_law_names() {
+  std::vector<std::string> names;
+  for (const auto& l : contact_laws()) names.emplace_back(l.name);
+  return names;
+}
+
+ContactLaw contact_law_from_name(std::string_view name) {
+  for (const auto& l : contact_laws())
+    if (l.name == name) return l.law;
   throw InputError(fmt::format("unknown contact law '{}': known laws are {}", name,
                                fmt::join(contact_law_names(), ", ")));
 }
 
-std::string_view to_string(ContactLaw law) {
-  return law == ContactLaw::hertz_mindlin ? HertzMindlin::name : LinearSpring::name;
-}
+std::string_view to_string(ContactLaw law) { return contact_laws().at(static_cast<std::size_t>(law)).name; }
 
 double exponent(ContactLaw law) {
-  return law == ContactLaw::hertz_mindlin ? HertzMindlin::exponent : LinearSpring::exponent;
+  return with_contact_law(law, [](auto l) { return decltype(l)::exponent; });
 }
 
 double kappa(double nu) {

@@ -9,8 +9,6 @@
 
 #include <fmt/format.h>
 
-#include "swelldem/dem/contact_hertz_mindlin.hpp"
-#include "swelldem/dem/contact_linear.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/material.hpp"
 
@@ -39,6 +37,47 @@ inline double sgn(double v) { return (v > 0.0 ? 1.0 : 0.0) - (v < 0.0 ? 1.0 : 0.
 }  // namespace
 
 Engine::Engine(const EngineParams& params, Particles particles) : params_(params), p_(std::move(particles)) {
+  check_particles();
+  eta_ = damping_for_restitution(params_.law, params_.restitution);
+  kappa_ = kappa(params_.nu);
+  const double d_max = 2.0 * *std::max_element(p_.r.begin(), p_.r.end());
+  skin_ = params_.skin > 0 ? params_.skin : 0.15 * d_max;
+  for (auto& h : ftw_) h.assign(p_.size(), 0.0);
+  select_force_loop();
+  dvx_.assign(p_.size(), 0.0);
+  dvy_.assign(p_.size(), 0.0);
+  materials_changed();
+}
+
+Engine::Engine(const EngineParams& params, EngineState st) : Engine(params, std::move(st.particles)) {
+  const std::size_t n = p_.size();
+  auto need = [](bool ok, const std::string& why) {
+    if (!ok) throw InputError("invalid engine state: " + why);
+  };
+  need(st.pair_i.size() == st.pair_j.size() && st.pair_i.size() == st.pair_ft.size(),
+       "the pair history arrays differ in length");
+  for (std::size_t c = 0; c < st.pair_i.size(); ++c) {
+    const auto i = st.pair_i[c], j = st.pair_j[c];
+    need(i >= 0 && i < j && static_cast<std::size_t>(j) < n, fmt::format("pair {} ({}, {}) is not i < j < {}", c, i, j, n));
+    need(c == 0 || st.pair_i[c - 1] < i || (st.pair_i[c - 1] == i && st.pair_j[c - 1] < j),
+         fmt::format("pair {} ({}, {}) is out of order", c, i, j));
+    need(std::isfinite(st.pair_ft[c]), fmt::format("pair {} has a non-finite history", c));
+  }
+  for (auto& h : st.wall_ft) {
+    need(h.size() == n, "a wall history does not have one value per particle");
+    for (double f : h) need(std::isfinite(f), "a wall history value is not finite");
+  }
+  need(std::isfinite(st.time) && st.time >= 0 && st.steps >= 0, "time and step count must be finite and >= 0");
+  plate_ = st.plate;
+  time_ = st.time;
+  steps_ = st.steps;
+  pi_ = std::move(st.pair_i);
+  pj_ = std::move(st.pair_j);
+  ft_ = std::move(st.pair_ft);
+  for (std::size_t w = 0; w < ftw_.size(); ++w) ftw_[w] = std::move(st.wall_ft[w]);
+}
+
+void Engine::check_particles() const {
   const auto& q = params_;
   auto need = [](bool ok, const std::string& why) {
     if (!ok) throw InputError("invalid DEM parameters: " + why);
@@ -49,29 +88,39 @@ Engine::Engine(const EngineParams& params, Particles particles) : params_(params
   need(std::isfinite(q.gx) && std::isfinite(q.gy), "gravity must be finite");
   const std::size_t n = p_.size();
   need(n >= 1, "at least one particle");
+  for (const auto* v : {&p_.y, &p_.vx, &p_.vy, &p_.omega, &p_.fx, &p_.fy, &p_.torque, &p_.r, &p_.m, &p_.inv_m,
+                        &p_.inv_I, &p_.k})
+    need(v->size() == n, "the particle arrays differ in length");
   for (std::size_t i = 0; i < n; ++i)
     need(p_.r[i] > 0 && p_.m[i] > 0 && p_.k[i] > 0, fmt::format("particle {} needs r, m, k > 0", i));
   if (q.walls.left || q.walls.right || q.walls.bottom) need(q.walls.k > 0, "wall stiffness must be > 0");
-  eta_ = damping_for_restitution(q.law, q.restitution);
-  kappa_ = kappa(q.nu);
-  const double d_max = 2.0 * *std::max_element(p_.r.begin(), p_.r.end());
-  skin_ = q.skin > 0 ? q.skin : 0.15 * d_max;
-  for (auto& h : ftw_) h.assign(n, 0.0);
+}
 
-  select_force_loop();
-  dvx_.assign(n, 0.0);
-  dvy_.assign(n, 0.0);
-  materials_changed();
+EngineState Engine::state() const {
+  EngineState s;
+  s.particles = p_;
+  for (auto* v : {&s.particles.fx, &s.particles.fy, &s.particles.torque}) std::fill(v->begin(), v->end(), 0.0);
+  s.plate = plate_;
+  s.time = time_;
+  s.steps = steps_;
+  for (std::size_t c = 0; c < ft_.size(); ++c)
+    if (ft_[c] != 0.0) {
+      s.pair_i.push_back(pi_[c]);
+      s.pair_j.push_back(pj_[c]);
+      s.pair_ft.push_back(ft_[c]);
+    }
+  for (std::size_t w = 0; w < ftw_.size(); ++w) s.wall_ft[w] = ftw_[w];
+  return s;
 }
 
 // The loops for the features the scene uses. Frictionless: no tangential code in the force loop
 // and no rotation in the kick (nothing exerts a torque, so nothing can spin up).
 void Engine::select_force_loop() {
   const bool friction = params_.mu > 0 || params_.mu_wall > 0;
-  if (params_.law == ContactLaw::hertz_mindlin)
-    forces_ = friction ? &Engine::forces<HertzMindlin, true> : &Engine::forces<HertzMindlin, false>;
-  else
-    forces_ = friction ? &Engine::forces<LinearSpring, true> : &Engine::forces<LinearSpring, false>;
+  forces_ = with_contact_law(params_.law, [friction](auto law) -> ForceLoop {
+    using Law = decltype(law);
+    return friction ? &Engine::forces<Law, true> : &Engine::forces<Law, false>;
+  });
   if (!friction) std::fill(p_.torque.begin(), p_.torque.end(), 0.0);  // no stale torque from a frictional phase
   const bool gravity = params_.gx != 0.0 || params_.gy != 0.0, local = params_.local_damping > 0.0;
   using Pick = void (Engine::*)();
@@ -118,8 +167,20 @@ void Engine::materials_changed() {
   // Floor of k_n,max: the stiffest possible wall contact (largest radius, stiffest particle, wall) at a small overlap.
   const double kc = harmonic(k_max, std::max(k_max, params_.walls.k));
   const double delta = params_.dt_floor_overlap * r_min;
-  kn_floor_ = params_.law == ContactLaw::hertz_mindlin ? HertzMindlin::normal(kc, r_max, delta).stiffness
-                                                        : LinearSpring::normal(kc, r_max, delta).stiffness;
+  kn_floor_ = with_contact_law(params_.law, [&](auto law) { return law.normal(kc, r_max, delta).stiffness; });
+}
+
+void Engine::set_gravity(double gx, double gy) {
+  if (!(std::isfinite(gx) && std::isfinite(gy))) throw InputError("invalid DEM parameters: gravity must be finite");
+  params_.gx = gx;
+  params_.gy = gy;
+  select_force_loop();
+}
+
+void Engine::set_wall_stiffness(double k) {
+  if (!(k > 0 && std::isfinite(k))) throw InputError("invalid DEM parameters: wall stiffness must be > 0");
+  params_.walls.k = k;
+  materials_changed();
 }
 
 void Engine::set_dt_fixed(double dt) {
@@ -145,14 +206,17 @@ void Engine::estimate_dt() {
 // velocity v(t+dt/2) + a(t) dt/2 (= v(t) + a(t) dt): with the half-step velocity alone it would be
 // evaluated dt/2 late, a first-order error (the restitution would drift with dt); with the
 // predictor the scheme stays second order.
+void Engine::evaluate_forces() {
+  if (forces_valid_) return;
+  if (need_build_) build_neighbours();
+  dt_ = 0.0;  // first evaluation: no tangential increment
+  (this->*forces_)();
+  estimate_dt();
+  forces_valid_ = true;
+}
+
 void Engine::step() {
-  if (!forces_valid_) {
-    if (need_build_) build_neighbours();
-    dt_ = 0.0;  // first evaluation: no tangential increment
-    (this->*forces_)();
-    estimate_dt();
-    forces_valid_ = true;
-  }
+  evaluate_forces();
   const double h = dt_;
   (this->*kick_first_)(0.5 * h);
   drift(h);
@@ -431,17 +495,13 @@ void Engine::build_neighbours() {
   need_build_ = false;
   if (n <= params_.all_pairs_max) {  // e.g. the two-particle column: all pairs, built once, never searched again
     all_pairs_ = true;
-    if (pi_.empty() && n > 1)
-      for (std::size_t i = 0; i < n; ++i)
-        for (std::size_t j = i + 1; j < n; ++j) {
-          pi_.push_back(static_cast<std::int32_t>(i));
-          pj_.push_back(static_cast<std::int32_t>(j));
-          ft_.push_back(0.0);
-        }
-    xb_ = p_.x;
-    yb_ = p_.y;
-    rb_ = p_.r;
-    ++builds_;
+    std::vector<std::int32_t> all_i, all_j;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j) {
+        all_i.push_back(static_cast<std::int32_t>(i));
+        all_j.push_back(static_cast<std::int32_t>(j));
+      }
+    adopt_pairs(std::move(all_i), std::move(all_j));
     return;
   }
   if (first_non_finite() >= 0) return;  // the guards report it; keep the old list
@@ -495,6 +555,12 @@ void Engine::build_neighbours() {
       new_j.push_back(j);
     }
   }
+  adopt_pairs(std::move(new_i), std::move(new_j));
+}
+
+// The new list replaces the old; the tangential history of pairs present in both is carried over
+// (merge of two sorted lists: deterministic).
+void Engine::adopt_pairs(std::vector<std::int32_t> new_i, std::vector<std::int32_t> new_j) {
   std::vector<double> new_ft(new_i.size(), 0.0);
   for (std::size_t a = 0, b = 0; a < new_i.size() && b < pi_.size();) {
     if (pi_[b] < new_i[a] || (pi_[b] == new_i[a] && pj_[b] < new_j[a])) {
@@ -545,8 +611,7 @@ Measures Engine::measure() const {
 
 double Engine::normal_elastic_energy() const {
   auto energy = [&](double kc, double rstar, double delta) {
-    return params_.law == ContactLaw::hertz_mindlin ? HertzMindlin::energy(kc, rstar, delta)
-                                                    : LinearSpring::energy(kc, rstar, delta);
+    return with_contact_law(params_.law, [&](auto law) { return law.energy(kc, rstar, delta); });
   };
   double e = 0.0;
   for (std::size_t c = 0; c < pi_.size(); ++c) {

@@ -1,5 +1,6 @@
 #include "swelldem/dem/scene.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -16,68 +17,89 @@
 namespace swelldem::dem {
 namespace {
 
-using Member = std::variant<int Scene::*, long Scene::*, std::uint64_t Scene::*, double Scene::*, std::string Scene::*>;
+using Member = std::variant<int Scene::*, long Scene::*, std::uint64_t Scene::*, double Scene::*, ContactLaw Scene::*,
+                            Driver Scene::*>;
+
+constexpr KeyStage kDep = KeyStage::deposition, kLoad = KeyStage::loading, kSwell = KeyStage::swelling;
 
 struct Field {
   const char* key;
   Member member;
+  KeyStage stage;       // the phase that reads it
   const char* comment;  // unit and meaning, written by to_toml
 };
+
+// The names of a registry (contact laws or drivers), for a field of that type.
+template <class T>
+T from_name(std::string_view name) {
+  if constexpr (std::is_same_v<T, ContactLaw>)
+    return contact_law_from_name(name);
+  else
+    return driver_from_name(name);
+}
+template <class T>
+constexpr bool is_named = std::is_same_v<T, ContactLaw> || std::is_same_v<T, Driver>;
 
 // Every key of a scene file, in file order.
 const std::vector<Field>& fields() {
   static const std::vector<Field> f = {
-      {"n_particles", &Scene::n_particles, "number of spheres"},
-      {"d_min", &Scene::d_min, "m, smallest diameter (uniform distribution)"},
-      {"d_max", &Scene::d_max, "m, largest diameter"},
-      {"seed", &Scene::seed, "packing seed (radii and initial cloud, std::mt19937_64)"},
-      {"rho", &Scene::rho, "kg/m^3, particle density (constant: mass grows with volume)"},
-      {"mu", &Scene::mu, "particle-particle friction coefficient (Coulomb cap)"},
-      {"mu_wall", &Scene::mu_wall, "particle-wall and particle-plate friction coefficient"},
-      {"nu", &Scene::nu, "Poisson ratio; tangential stiffness k_t = 2(1-nu)/(2-nu) k_n"},
-      {"contact_law", &Scene::contact_law, "\"hertz_mindlin\" (k in N/m^2) or \"linear\" (k in N/m)"},
-      {"k0", &Scene::k0, "N/m^2, particle stiffness at x = 0 (eq. 2); Table 1 prints 4.29, read as 4.29e8 (SPEC)"},
-      {"beta_k", &Scene::beta_k, "k(inf)/k0, eq. 2, in (0, 1]"},
-      {"gamma_k", &Scene::gamma_k, "softening rate of eq. 2, >= 0"},
-      {"k_wall", &Scene::k_wall, "N/m^2, stiffness of the rigid walls and plate (not softening); 0 => k0"},
-      {"alpha_r", &Scene::alpha_r, "swelling coefficient of eq. 1 (volume ratio 1 + alpha_r x)"},
-      {"x_max", &Scene::x_max, "asymptotic x of eq. 3 (fraction, 0.5 = 50 % water content)"},
-      {"width", &Scene::width, "m, distance between the left and right walls"},
-      {"gravity", &Scene::gravity, "m/s^2, downward"},
-      {"force", &Scene::force, "N, constant downward force on the top plate (> 0)"},
-      {"plate_mass", &Scene::plate_mass, "kg, top plate mass; 0 => one particle layer (width/d_mean spheres of d_mean)"},
-      {"driver", &Scene::driver, "\"rate\" (x from eq. 3 over `steps`) or \"quasi_static\" (x increments + relaxation)"},
-      {"steps", &Scene::steps, "rate driver: number of swelling steps; x follows eq. 3 in the step count"},
-      {"x_end_fraction", &Scene::x_end_fraction, "rate driver: x(steps)/x_max; tau = steps / ln(1/(1 - x_end_fraction))"},
-      {"curve_points", &Scene::curve_points, "recorded curve points, uniformly spaced in x (plus x = 0)"},
-      {"qs_tolerance", &Scene::qs_tolerance, "quasi-static driver: unbalanced-force ratio ending each relaxation"},
-      {"qs_max_steps", &Scene::qs_max_steps, "quasi-static driver: steps allowed per x increment"},
-      {"qs_max_growth", &Scene::qs_max_growth,
+      {"n_particles", &Scene::n_particles, kDep, "number of spheres"},
+      {"d_min", &Scene::d_min, kDep, "m, smallest diameter (uniform distribution)"},
+      {"d_max", &Scene::d_max, kDep, "m, largest diameter"},
+      {"seed", &Scene::seed, kDep, "packing seed (radii and initial cloud, std::mt19937_64)"},
+      {"rho", &Scene::rho, kDep, "kg/m^3, particle density (constant: mass grows with volume)"},
+      {"mu", &Scene::mu, kLoad, "particle-particle friction coefficient (Coulomb cap)"},
+      {"mu_wall", &Scene::mu_wall, kLoad, "particle-wall and particle-plate friction coefficient"},
+      {"nu", &Scene::nu, kDep, "Poisson ratio; tangential stiffness k_t = 2(1-nu)/(2-nu) k_n"},
+      {"contact_law", &Scene::contact_law, kDep, "contact law: \"hertz_mindlin\" (k in N/m^2) or \"linear\" (k in N/m)"},
+      {"k0", &Scene::k0, kLoad, "N/m^2, particle stiffness at x = 0 (eq. 2); Table 1 prints 4.29, read as 4.29e8 (docs/model.md)"},
+      {"beta_k", &Scene::beta_k, kSwell, "k(inf)/k0, eq. 2, in (0, 1]"},
+      {"gamma_k", &Scene::gamma_k, kSwell, "softening rate of eq. 2, >= 0"},
+      {"k_wall", &Scene::k_wall, kLoad, "N/m^2, stiffness of the rigid walls and plate (not softening); 0 => k0"},
+      {"alpha_r", &Scene::alpha_r, kSwell, "swelling coefficient of eq. 1 (volume ratio 1 + alpha_r x)"},
+      {"x_max", &Scene::x_max, kSwell, "asymptotic x of eq. 3 (fraction, 0.5 = 50 % water content)"},
+      {"width", &Scene::width, kDep, "m, distance between the left and right walls"},
+      {"gravity", &Scene::gravity, kDep, "m/s^2, downward"},
+      {"force", &Scene::force, kLoad, "N, constant downward force on the top plate (> 0)"},
+      {"plate_mass", &Scene::plate_mass, kLoad, "kg, top plate mass; 0 => one particle layer (width/d_mean spheres of d_mean)"},
+      {"driver", &Scene::driver, kSwell, "\"rate\" (x from eq. 3 over `steps`) or \"quasi_static\" (x increments + relaxation)"},
+      {"steps", &Scene::steps, kSwell, "rate driver: number of swelling steps; x follows eq. 3 in the step count"},
+      {"x_end_fraction", &Scene::x_end_fraction, kSwell, "rate driver: x(steps)/x_max; tau = steps / ln(1/(1 - x_end_fraction))"},
+      {"curve_points", &Scene::curve_points, kSwell, "recorded curve points, uniformly spaced in x (plus x = 0)"},
+      {"qs_tolerance", &Scene::qs_tolerance, kSwell, "quasi-static driver: unbalanced-force ratio ending each relaxation"},
+      {"qs_max_steps", &Scene::qs_max_steps, kSwell, "quasi-static driver: steps allowed per x increment"},
+      {"qs_max_growth", &Scene::qs_max_growth, kSwell,
        "quasi-static driver: radius growth per increment at most this fraction of the mean contact overlap "
        "(larger increments jolt the packing: the growth, not the load, would set the overlaps)"},
-      {"qs_curve_tolerance", &Scene::qs_curve_tolerance,
+      {"qs_curve_tolerance", &Scene::qs_curve_tolerance, kSwell,
        "quasi-static driver: 0 = increments x_end/curve_points; > 0 = adaptive, keeping dh/h0's deviation from a "
        "straight-line extrapolation near this value"},
-      {"qs_check_every", &Scene::qs_check_every,
+      {"qs_check_every", &Scene::qs_check_every, kSwell,
        "quasi-static driver: steps between two checks of the unbalanced-force ratio (a relaxation lasts a multiple "
        "of this)"},
-      {"qs_local_damping", &Scene::qs_local_damping,
+      {"qs_local_damping", &Scene::qs_local_damping, kSwell,
        "quasi-static driver: Cundall local damping during the swelling relaxations, in [0, 1); < 0 = local_damping"},
-      {"restitution", &Scene::restitution, "normal restitution coefficient of the viscous contact damping (1 = none)"},
-      {"local_damping", &Scene::local_damping, "Cundall local non-viscous damping coefficient in [0, 1) (0 = none)"},
-      {"dt_safety", &Scene::dt_safety, "time step dt = dt_safety * sqrt(m_min / k_n,max), re-estimated every step"},
-      {"dt", &Scene::dt, "s, fixed time step when > 0 (convergence studies); 0 = adaptive"},
-      {"dt_floor_overlap", &Scene::dt_floor_overlap,
+      {"restitution", &Scene::restitution, kDep, "normal restitution coefficient of the viscous contact damping (1 = none)"},
+      {"local_damping", &Scene::local_damping, kDep, "Cundall local non-viscous damping coefficient in [0, 1) (0 = none)"},
+      {"dt_safety", &Scene::dt_safety, kDep, "time step dt = dt_safety * sqrt(m_min / k_n,max), re-estimated every step"},
+      {"dt", &Scene::dt, kDep, "s, fixed time step when > 0 (convergence studies); 0 = adaptive"},
+      {"dt_floor_overlap", &Scene::dt_floor_overlap, kDep,
        "k_n,max is never taken below the stiffest wall contact's k_n at this overlap (fraction of r_min)"},
-      {"skin", &Scene::skin, "Verlet-list skin, fraction of d_max (list rebuilt when motion + growth > skin/2)"},
-      {"overlap_guard", &Scene::overlap_guard, "stop when an overlap exceeds this fraction of the smaller radius"},
-      {"cloud_spacing", &Scene::cloud_spacing, "initial lattice cell in units of d_max (> 1: no overlap)"},
-      {"deposition_friction", &Scene::deposition_friction,
+      {"skin", &Scene::skin, kSwell, "Verlet-list skin, fraction of d_max (list rebuilt when motion + growth > skin/2)"},
+      {"overlap_guard", &Scene::overlap_guard, kSwell, "stop when an overlap exceeds this fraction of the smaller radius"},
+      {"cloud_spacing", &Scene::cloud_spacing, kDep, "initial lattice cell in units of d_max (> 1: no overlap)"},
+      {"deposition_friction", &Scene::deposition_friction, kDep,
        "friction coefficient during the deposition only (lower = denser packing); mu and mu_wall from the loading on"},
-      {"deposition_tolerance", &Scene::deposition_tolerance, "unbalanced-force ratio ending the deposition"},
-      {"settle_tolerance", &Scene::settle_tolerance, "unbalanced-force ratio defining the equilibrium under F (h0)"},
-      {"settle_max_steps", &Scene::settle_max_steps, "steps allowed for the deposition and for the equilibrium"},
-      {"load_steps", &Scene::load_steps, "steps over which F is ramped from 0 once the plate is placed"},
+      {"deposition_gravity", &Scene::deposition_gravity, kDep,
+       "gravity multiplier during the deposition (>= 1): the packing settles sqrt(deposition_gravity) times sooner, "
+       "its self-weight stays far below any plate force; the loading ramps it back to 1"},
+      {"deposition_stiffness", &Scene::deposition_stiffness, kDep,
+       "N/m^2 (N/m linear), stiffness of every body during the deposition (0 = k0); the loading ramps it "
+       "geometrically to k0 and k_wall, so packings deposited once serve any k0"},
+      {"deposition_tolerance", &Scene::deposition_tolerance, kDep, "unbalanced-force ratio ending the deposition"},
+      {"settle_tolerance", &Scene::settle_tolerance, kLoad, "unbalanced-force ratio defining the equilibrium under F (h0)"},
+      {"settle_max_steps", &Scene::settle_max_steps, kSwell, "steps allowed for the deposition and for the equilibrium"},
+      {"load_steps", &Scene::load_steps, kLoad, "steps over which F is ramped from 0 (and the stiffness from deposition_stiffness to k0) once the plate is placed"},
   };
   return f;
 }
@@ -104,9 +126,13 @@ void assign(Scene& s, const Field& f, const toml::node& node, const std::string&
   std::visit(
       [&](auto m) {
         using T = std::remove_cvref_t<decltype(s.*m)>;
-        if constexpr (std::is_same_v<T, std::string>) {
-          if (!node.is_string()) throw InputError(where, fmt::format("'{}' must be a quoted string", f.key));
-          s.*m = *node.value<std::string>();
+        if constexpr (is_named<T>) {
+          if (!node.is_string()) throw InputError(where, fmt::format("'{}' must be a quoted name", f.key));
+          try {
+            s.*m = from_name<T>(*node.value<std::string>());
+          } catch (const InputError& e) {
+            throw InputError(where, e.what());
+          }
         } else if constexpr (std::is_same_v<T, double>) {
           if (!node.is_number()) throw InputError(where, fmt::format("'{}' must be a number", f.key));
           s.*m = *node.value<double>();
@@ -136,8 +162,8 @@ std::string format_value(const Scene& s, const Field& f) {
   return std::visit(
       [&](auto m) -> std::string {
         using T = std::remove_cvref_t<decltype(s.*m)>;
-        if constexpr (std::is_same_v<T, std::string>)
-          return "\"" + s.*m + "\"";
+        if constexpr (is_named<T>)
+          return fmt::format("\"{}\"", to_string(s.*m));
         else if constexpr (std::is_same_v<T, double>) {
           std::string t = fmt::format("{}", s.*m);  // shortest round-trip form
           if (t.find_first_of(".eEn") == std::string::npos) t += ".0";
@@ -206,9 +232,9 @@ void set_override(Scene& s, const std::string& kv) {
   std::visit(
       [&](auto m) {
         using T = std::remove_cvref_t<decltype(s.*m)>;
-        if constexpr (std::is_same_v<T, std::string>) {
+        if constexpr (is_named<T>) {
           if (value.size() >= 2 && value.front() == '"' && value.back() == '"') value = value.substr(1, value.size() - 2);
-          s.*m = value;
+          s.*m = from_name<T>(value);
         } else {
           s.*m = parse_number<T>(value, key);
         }
@@ -218,7 +244,7 @@ void set_override(Scene& s, const std::string& kv) {
 
 std::string to_toml(const Scene& s) {
   std::string t =
-      "# swelldem DEM oedometer scene (SPEC §3, paper Table 1 defaults). SI units; one key per parameter.\n"
+      "# swelldem DEM oedometer scene (paper Table 1 defaults). SI units; one key per parameter.\n"
       "# Every key can be overridden on the command line: swelldem simulate --set key=value\n\n";
   for (const auto& f : fields()) t += fmt::format("{} = {}  # {}\n", f.key, format_value(s, f), f.comment);
   return t;
@@ -227,8 +253,64 @@ std::string to_toml(const Scene& s) {
 nlohmann::json to_json(const Scene& s) {
   nlohmann::json j = nlohmann::json::object();
   for (const auto& f : fields())
-    std::visit([&](auto m) { j[f.key] = s.*m; }, f.member);
+    std::visit(
+        [&](auto m) {
+          using T = std::remove_cvref_t<decltype(s.*m)>;
+          if constexpr (is_named<T>)
+            j[f.key] = std::string(to_string(s.*m));
+          else
+            j[f.key] = s.*m;
+        },
+        f.member);
   return j;
+}
+
+Scene scene_from_json(const nlohmann::json& j, const std::string& file) {
+  if (!j.is_object()) throw InputError(Location{file, 0, 0, "scene"}, "the scene must be a JSON object");
+  for (const auto& [key, value] : j.items())
+    if (find_field(key) == nullptr)
+      throw InputError(Location{file, 0, 0, "scene." + key}, fmt::format("unknown scene key '{}'", key));
+  Scene s;
+  for (const auto& f : fields()) {
+    const Location where{file, 0, 0, std::string("scene.") + f.key};
+    if (!j.contains(f.key)) throw InputError(where, fmt::format("the scene lacks the key '{}'", f.key));
+    const nlohmann::json& v = j.at(f.key);
+    std::visit(
+        [&](auto m) {
+          using T = std::remove_cvref_t<decltype(s.*m)>;
+          if constexpr (is_named<T>) {
+            if (!v.is_string()) throw InputError(where, "must be a name (string)");
+            try {
+              s.*m = from_name<T>(v.get<std::string>());
+            } catch (const InputError& e) {
+              throw InputError(where, e.what());
+            }
+          } else if constexpr (std::is_same_v<T, double>) {
+            if (!v.is_number()) throw InputError(where, "must be a number");
+            s.*m = v.get<double>();
+          } else {
+            if (!v.is_number_unsigned() || v.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<T>::max()))
+              throw InputError(where, "must be a non-negative integer in range");
+            s.*m = static_cast<T>(v.get<std::uint64_t>());
+          }
+        },
+        f.member);
+  }
+  return s;
+}
+
+std::vector<KeyDifference> differing_keys(const Scene& a, const Scene& b, KeyStage stage) {
+  std::vector<KeyDifference> out;
+  for (const auto& f : fields()) {
+    if (f.stage != stage) continue;
+    const bool differ = std::visit([&](auto m) { return !(a.*m == b.*m); }, f.member);
+    if (differ) out.push_back({f.key, format_value(a, f), format_value(b, f)});
+  }
+  return out;
+}
+
+double deposition_stiffness(const Scene& s) {
+  return s.deposition_stiffness > 0 ? s.deposition_stiffness : s.k0;
 }
 
 void validate(const Scene& s) {
@@ -247,7 +329,6 @@ void validate(const Scene& s) {
   need(s.rho > 0 && std::isfinite(s.rho), fmt::format("rho = {} must be > 0", s.rho));
   need(s.mu >= 0 && s.mu_wall >= 0, fmt::format("mu = {}, mu_wall = {} must be >= 0", s.mu, s.mu_wall));
   kappa(s.nu);
-  contact_law_from_name(s.contact_law);
   need(s.k0 > 0 && std::isfinite(s.k0), fmt::format("k0 = {} must be > 0", s.k0));
   need(s.beta_k > 0 && s.beta_k <= 1, fmt::format("beta_k = {} must be in (0, 1]", s.beta_k));
   need(s.gamma_k >= 0 && std::isfinite(s.gamma_k), fmt::format("gamma_k = {} must be >= 0", s.gamma_k));
@@ -257,8 +338,6 @@ void validate(const Scene& s) {
   need(s.width > s.d_max, fmt::format("width = {} m must exceed d_max = {} m", s.width, s.d_max));
   need(s.gravity >= 0 && std::isfinite(s.gravity), fmt::format("gravity = {} must be >= 0", s.gravity));
   need(s.plate_mass >= 0 && std::isfinite(s.plate_mass), fmt::format("plate_mass = {} must be >= 0", s.plate_mass));
-  need(s.driver == "rate" || s.driver == "quasi_static",
-       fmt::format("driver = '{}': known drivers are rate, quasi_static", s.driver));
   need(s.steps >= 1, fmt::format("steps = {} must be >= 1", s.steps));
   need(s.x_end_fraction > 0 && s.x_end_fraction < 1,
        fmt::format("x_end_fraction = {} must be in (0, 1) (eq. 3 reaches x_max only as t -> inf)", s.x_end_fraction));
@@ -279,6 +358,10 @@ void validate(const Scene& s) {
   need(s.overlap_guard > 0 && s.overlap_guard <= 1.5, "overlap_guard must be in (0, 1.5]");
   need(s.cloud_spacing > 1, fmt::format("cloud_spacing = {} must be > 1 (no initial overlap)", s.cloud_spacing));
   need(s.deposition_friction >= 0 && std::isfinite(s.deposition_friction), "deposition_friction must be >= 0");
+  need(s.deposition_gravity >= 1 && std::isfinite(s.deposition_gravity),
+       fmt::format("deposition_gravity = {} must be >= 1", s.deposition_gravity));
+  need(s.deposition_stiffness >= 0 && std::isfinite(s.deposition_stiffness),
+       fmt::format("deposition_stiffness = {} must be >= 0 (0 = k0)", s.deposition_stiffness));
   need(s.deposition_tolerance > 0 && s.settle_tolerance > 0, "deposition_tolerance and settle_tolerance must be > 0");
   need(s.settle_max_steps >= 1 && s.load_steps >= 1, "settle_max_steps and load_steps must be >= 1");
 }

@@ -1,4 +1,4 @@
-// dem/contact_hertz_mindlin.hpp — the default DEM contact law (SPEC §3).
+// dem/contact_hertz_mindlin.hpp — the default DEM contact law.
 //
 // Hertz normal force between two elastic spheres, written with the paper's
 // particle stiffness k (N/m², eq. 2) in place of the elastic modulus:
@@ -24,6 +24,8 @@ struct NormalResponse {
 
 struct HertzMindlin {
   static constexpr std::string_view name = "hertz_mindlin";
+  static constexpr std::string_view summary =
+      "Hertz normal force F_n = (4/3) k_c sqrt(R*) delta^(3/2), k in N/m^2 (the default)";
   // Power of the overlap in F_n (used by the restitution calibration).
   static constexpr double exponent = 1.5;
 
@@ -34,6 +36,8 @@ struct HertzMindlin {
   }
   // Elastic energy stored in the normal spring, integral of F_n: (8/15) k_c sqrt(R*) delta^(5/2).
   static double energy(double kc, double rstar, double delta);
+  // The overlap at which the normal force is F (the inverse of normal().force).
+  static double overlap(double kc, double rstar, double force);
 };
 
 }  // namespace swelldem::dem

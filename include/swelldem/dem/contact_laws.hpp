@@ -1,8 +1,14 @@
-// dem/contact_laws.hpp — choosing a contact law by name, and what every law shares.
+// dem/contact_laws.hpp — the registry of contact laws, and what every law shares.
 //
-// A scene names its law ("hertz_mindlin" or "linear"); the engine turns the
-// name into a ContactLaw once at set-up and instantiates its force loop for
-// that law, so the hot loop never branches on it. Shared here:
+// Every law is a stateless struct in its own file pair (contact_hertz_mindlin,
+// contact_linear) with a name, a one-line summary, the exponent n of
+// F_n = K delta^n, normal() (force and tangent stiffness at an overlap),
+// energy() and overlap() (the inverse of the force). ContactLawTypes below is
+// the one registry: scene files name a law by its `name`, `--help` lists the
+// summaries, and the engine instantiates its force loop for the law's type
+// through with_contact_law(), so the hot loop never branches on the law.
+// Adding a law = its file pair, one enum value and one entry in the list.
+// Shared here:
 //  * kappa(nu): Mindlin's ratio of tangential to normal stiffness, 2(1-nu)/(2-nu);
 //  * the normal viscous damping set by a restitution coefficient e. The
 //    damping force is eta * sqrt(m* k_n(delta)) * d(delta)/dt, with k_n the
@@ -14,16 +20,44 @@
 //    collision in the engine gives, to the engine's integration error.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <string_view>
+#include <tuple>
+#include <utility>
 #include <vector>
+
+#include "swelldem/dem/contact_hertz_mindlin.hpp"
+#include "swelldem/dem/contact_linear.hpp"
 
 namespace swelldem::dem {
 
+// Past the file boundary a law is this enum; its value is the index in ContactLawTypes.
 enum class ContactLaw { hertz_mindlin, linear };
+using ContactLawTypes = std::tuple<HertzMindlin, LinearSpring>;
+
+// Calls f(Law{}) with the law's type: the compile-time dispatch the engine's loops use.
+template <std::size_t I = 0, class F>
+decltype(auto) with_contact_law(ContactLaw law, F&& f) {
+  using Law = std::tuple_element_t<I, ContactLawTypes>;
+  if constexpr (I + 1 == std::tuple_size_v<ContactLawTypes>) {
+    return std::forward<F>(f)(Law{});
+  } else {
+    if (static_cast<std::size_t>(law) == I) return std::forward<F>(f)(Law{});
+    return with_contact_law<I + 1>(law, std::forward<F>(f));
+  }
+}
+
+struct ContactLawInfo {
+  ContactLaw law;
+  std::string_view name;
+  std::string_view summary;
+};
+// Every registered law, in enum order.
+const std::vector<ContactLawInfo>& contact_laws();
 
 // Throws InputError listing the known names when `name` is not one.
-ContactLaw contact_law_from_name(const std::string& name);
+ContactLaw contact_law_from_name(std::string_view name);
 std::string_view to_string(ContactLaw law);
 std::vector<std::string> contact_law_names();
 double exponent(ContactLaw law);  // n in F_n = K delta^n

@@ -15,12 +15,16 @@ namespace swelldem::dem {
 
 struct LinearSpring {
   static constexpr std::string_view name = "linear";
+  static constexpr std::string_view summary =
+      "linear spring F_n = k_c delta, k in N/m (the 1D model's contact, for verification)";
   static constexpr double exponent = 1.0;
 
   // kc: contact stiffness (N/m), rstar unused (the law is size-independent), delta > 0 (m).
   static NormalResponse normal(double kc, double /*rstar*/, double delta) { return {kc * delta, kc}; }
   // (1/2) k_c delta^2
   static double energy(double kc, double rstar, double delta);
+  // F / k_c
+  static double overlap(double kc, double rstar, double force);
 };
 
 }  // namespace swelldem::dem

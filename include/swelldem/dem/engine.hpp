@@ -5,7 +5,9 @@
 //   force loop ........... src/dem/engine.cpp, Engine::forces<Law, Friction>
 //   integrator ........... src/dem/engine.cpp, Engine::step (velocity Verlet), Engine::kick<Gravity, LocalDamping, Rotation>
 //   growth / softening ... dem/growth.hpp (the hook the drivers call after each step)
-//   drivers, phases ...... dem/drivers.hpp (deposition, loading, rate and quasi-static swelling)
+//   preparation .......... dem/preparation.hpp (cloud, deposition, loading: a Packing)
+//   drivers .............. dem/drivers.hpp (the registry), src/dem/driver_rate.cpp, src/dem/driver_quasi_static.cpp
+//   guards ............... dem/guards.hpp (NaN, runaway energy, overlaps, the plate leaving the packing)
 //
 // Model: centres move in the (x, y) plane, rotation about z only, but the
 // bodies are 3D spheres for mass (rho 4/3 pi r³), inertia (2/5 m r²) and
@@ -27,8 +29,14 @@
 // (friction, gravity, local damping): a frictionless scene has no tangential
 // code in its force loop and no rotation in its kick. No globals; an Engine is
 // used by one thread at a time.
+//
+// state() takes the engine's state between two steps as a value (EngineState:
+// what a stored packing holds); an Engine built from it continues the run:
+// its first step rebuilds the neighbour list, carrying the tangential history
+// over, and evaluates the forces afresh, as the first step of any engine does.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -69,6 +77,20 @@ struct Plate {
   double contact_force = 0.0;  // N, upward force of the particles (last evaluation)
 };
 
+// An engine's state between two steps. Particles' fx, fy and torque are not part of it (the
+// next force evaluation recomputes them).
+struct EngineState {
+  Particles particles;
+  Plate plate;
+  double time = 0.0;  // s
+  long steps = 0;
+  // Tangential spring history (force along the in-plane tangent, N) of the pairs that carry one,
+  // sorted by (i, j), i < j.
+  std::vector<std::int32_t> pair_i, pair_j;
+  std::vector<double> pair_ft;
+  std::array<std::vector<double>, 4> wall_ft;  // left, right, bottom, plate: one value per particle
+};
+
 struct EngineParams {
   ContactLaw law = ContactLaw::hertz_mindlin;
   double mu = 0.8, mu_wall = 0.8;   // Coulomb friction
@@ -106,6 +128,9 @@ struct Measures {
 class Engine {
  public:
   Engine(const EngineParams& params, Particles particles);
+  // Continues from a state (see above). Throws InputError when its arrays do not fit together.
+  Engine(const EngineParams& params, EngineState state);
+  EngineState state() const;
 
   // One velocity-Verlet step of size dt(): half kick, drift, neighbour check, forces, half kick; then dt is re-estimated.
   void step();
@@ -141,6 +166,14 @@ class Engine {
   void set_local_damping(double alpha);
   double local_damping() const { return params_.local_damping; }
 
+  // Changes the gravity vector (m/s²); re-selects the kick.
+  void set_gravity(double gx, double gy);
+  // Changes the stiffness of the walls and the plate (same unit as the particles' k).
+  void set_wall_stiffness(double k);
+
+  // Evaluates the forces (and the contact statistics) now, if the last step did not: what the
+  // first step of a new engine does before it moves anything.
+  void evaluate_forces();
   // Forces the time-step estimate now (e.g. after materials changed a lot).
   void estimate_dt();
   // Fixes the time step at dt (s) from now on; 0 = re-estimated every step (the default).
@@ -158,7 +191,9 @@ class Engine {
   using ForceLoop = void (Engine::*)();
   using KickLoop = void (Engine::*)(double);
   void select_force_loop();
+  void check_particles() const;
   void build_neighbours();
+  void adopt_pairs(std::vector<std::int32_t> new_i, std::vector<std::int32_t> new_j);
 
   EngineParams params_;
   Particles p_;
@@ -181,7 +216,7 @@ class Engine {
   std::vector<double> ft_;
   std::vector<double> cn_;  // per-pair scratch of the force loop's first pass (fn, n, delta, k_n)
   // Tangential history of the wall contacts: left, right, bottom, plate.
-  std::vector<double> ftw_[4];
+  std::array<std::vector<double>, 4> ftw_;
   // State at the last build: positions and radii; displacement and growth since then.
   std::vector<double> xb_, yb_, rb_;
   double max_growth_ = 0.0;

@@ -1,12 +1,15 @@
-// dem/scene.hpp — every parameter of one DEM oedometer run (SPEC §3), in SI.
+// dem/scene.hpp — every parameter of one DEM oedometer run, in SI.
 //
 // A scene is one TOML file (data/scenes/oedometer.toml holds every key with
 // its unit and the paper's Table 1 defaults) plus `--set key=value`
 // overrides. Keys are flat (the field names below) so that a key in the file,
 // on the command line and in summary.json is the same word. Unknown keys and
-// wrongly typed values are refused with file, line and column; values are
-// checked by validate() (called by run_oedometer), which explains each refusal
-// (e.g. why F must be > 0).
+// wrongly typed values are refused with file, line and column; the contact law
+// and the driver are names from their registries (contact_laws.hpp,
+// drivers.hpp) and enums past the file boundary. Values are checked by
+// validate() (called by every run), which explains each refusal (e.g. why F
+// must be > 0). Every key belongs to the phase of a run that reads it
+// (KeyStage), which is what decides whether a stored packing fits a scene.
 #pragma once
 
 #include <cstdint>
@@ -14,6 +17,9 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "swelldem/dem/contact_laws.hpp"
+#include "swelldem/dem/drivers.hpp"
 
 namespace swelldem::dem {
 
@@ -26,7 +32,7 @@ struct Scene {
   double mu = 0.8;                        // particle-particle friction
   double mu_wall = 0.8;                   // particle-wall and particle-plate friction
   double nu = 0.3;                        // Poisson ratio, kappa = 2(1-nu)/(2-nu)
-  std::string contact_law = "hertz_mindlin";  // or "linear"
+  ContactLaw contact_law = ContactLaw::hertz_mindlin;
   // --- material laws, eqs. 1-3 ---
   double k0 = 4.29e8;     // N/m² (N/m for the linear law), eq. 2
   double beta_k = 0.01;   // eq. 2
@@ -40,7 +46,7 @@ struct Scene {
   double force = 0.5;     // N, constant downward force on the top plate (> 0)
   double plate_mass = 0;  // kg; 0 => the mass of one particle layer (width / mean diameter particles)
   // --- driver ---
-  std::string driver = "rate";  // "rate" (eq. 3 over `steps`) | "quasi_static"
+  Driver driver = Driver::rate;  // rate: eq. 3 over `steps`; quasi_static: x increments + relaxations
   long steps = 800000;          // rate driver: swelling steps; x follows eq. 3 in the step count
   double x_end_fraction = 0.99; // rate driver: x(steps) = x_end_fraction * x_max, i.e. tau = steps / ln(1/(1-f))
   int curve_points = 100;       // curve points, uniformly spaced in x (plus x = 0)
@@ -61,11 +67,29 @@ struct Scene {
   // --- preparation ---
   double cloud_spacing = 1.05;      // initial lattice cell, in units of d_max (> 1: no overlap)
   double deposition_friction = 0;  // friction (particles and walls) during the deposition only; mu afterwards
+  double deposition_gravity = 16;     // gravity multiplier during the deposition; the loading ramps it to 1
+  double deposition_stiffness = 0;    // N/m² (N/m linear): every body's stiffness during the deposition (0 = k0);
+                                      // the loading ramps it to k0 and k_wall
   double deposition_tolerance = 1e-2;  // unbalanced-force ratio ending the deposition (the loading settles it further)
   double settle_tolerance = 1e-4;   // unbalanced-force ratio defining the equilibrium under F (h0)
   long settle_max_steps = 2000000;  // steps allowed for each of deposition and equilibrium
   long load_steps = 20000;          // steps over which F is ramped from 0 once the plate is placed
 };
+
+// The phase of a run that reads a key. A stored packing fits a scene whose deposition keys are
+// the packing's; loading keys that differ are applied by loading the deposited packing again;
+// swelling keys (and keys that never change a result, such as the Verlet skin) are free.
+enum class KeyStage { deposition, loading, swelling };
+
+struct KeyDifference {
+  std::string key;
+  std::string a, b;  // the two values as a scene file writes them
+};
+// Keys of `stage` whose values differ between a and b, in file order.
+std::vector<KeyDifference> differing_keys(const Scene& a, const Scene& b, KeyStage stage);
+
+// The stiffness every body has during the deposition: deposition_stiffness, or k0 when it is 0.
+double deposition_stiffness(const Scene& scene);
 
 Scene load_scene(const std::string& path);                         // TOML; unknown key => InputError with line
 // The file, then each "key=value" override in order (what every command does with --set).
@@ -74,6 +98,8 @@ Scene parse_scene(const std::string& toml_text, const std::string& name);  // th
 void set_override(Scene& scene, const std::string& key_eq_value);   // "--set key=value"; unknown key => InputError
 std::string to_toml(const Scene& scene);                           // round-trips through load_scene
 nlohmann::json to_json(const Scene& scene);
+// The inverse of to_json (every key required); `file` names the source in messages.
+Scene scene_from_json(const nlohmann::json& j, const std::string& file);
 // Refuses invalid values with an explanation (F <= 0, d_min > d_max, ...).
 void validate(const Scene& scene);
 

@@ -1,22 +1,26 @@
-// dem/simulation.hpp — one DEM oedometer run, from a scene to a Δh/h0 curve (the API of notes/DEM_API.md).
+// dem/simulation.hpp — DEM oedometer runs, from a scene or a prepared packing to a Δh/h0 curve.
 //
-// run_oedometer goes through the paper's procedure: random non-overlapping
-// cloud -> deposition under gravity -> plate placed and loaded with F ->
-// equilibrium (h0) -> swelling and softening driven by x (rate driver, eq. 3,
-// or quasi-static driver) -> Δh/h0 recorded. A guard stop (NaN, runaway
-// kinetic energy, overlap beyond the guard, plate leaving the packing) is not
-// an exception: the result says complete = false with a message naming the
-// step, the particle and the likely cause, and keeps the curve so far.
-// Invalid scenes (F <= 0, ...) throw InputError. No globals: runs on
-// different threads are independent.
+// run_oedometer goes through the paper's procedure: prepare() (cloud,
+// deposition under gravity, plate loaded with F, equilibrium h0), then
+// swell(): swelling and softening driven by x (rate driver, eq. 3, or the
+// quasi-static driver), Δh/h0 recorded. swell() starts from a Packing value
+// (preparation.hpp), so one packing serves many swelling runs (an ensemble, a
+// force sweep, a stored packing read back) and gives the same bits each
+// time. A guard stop (NaN, runaway kinetic energy, overlap beyond the guard,
+// plate leaving the packing) is not an exception: the result says
+// complete = false with a message naming the step, the particle and the
+// likely cause, and keeps the curve so far. Invalid scenes (F <= 0, ...)
+// and packings that do not fit the scene throw InputError. No globals: runs on
+// different threads are independent. Writing results is the report layer's
+// (report/run_report.hpp).
 #pragma once
 
-#include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
+#include "swelldem/dem/oedometer.hpp"
+#include "swelldem/dem/preparation.hpp"
 #include "swelldem/dem/scene.hpp"
 
 namespace swelldem::dem {
@@ -34,10 +38,11 @@ struct CurvePoint {
 };
 
 struct RunOptions {
-  bool quiet = true;                  // progress bar on a terminal when false
-  int vtk_every = 0;                  // swelling steps between VTK snapshots; 0 = none
-  std::filesystem::path vtk_dir;      // where snapshots go (created)
-  int threads = 1;                    // the engine is single-threaded; results are identical for any value
+  Progress progress;  // called now and then with the phase's fraction done (none: silent)
+  // Particle snapshots: every `snapshot_every` swelling steps (0 = none), `snapshot` is called
+  // with the engine, the swelling step and x (the command line writes VTK files with it).
+  long snapshot_every = 0;
+  std::function<void(const Engine&, long step, double x)> snapshot;
 };
 
 struct RunResult {
@@ -48,20 +53,21 @@ struct RunResult {
   long steps = 0;                     // all time steps (deposition, loading, swelling)
   long swelling_steps = 0;
   long deposition_steps = 0, loading_steps = 0;
+  bool packing_reloaded = false;      // swell(): the packing was loaded again under the scene's loading keys
   double wall_s = 0;
   double particle_steps_per_s = 0;
   double peak_dh_h0 = 0, peak_x = 0, final_dh_h0 = 0, final_x = 0;
   double plate_mass = 0;              // kg, as used
   double tau = 0;                     // eq. 3, in steps (rate driver)
-  double dt_min = 0, dt_max = 0;      // s, over the swelling phase
-  long neighbour_builds = 0;
+  double dt_min = 0, dt_max = 0;      // s, over the swelling phase (mean between recorded points)
+  long neighbour_builds = 0;          // during the swelling phase
   long unconverged_increments = 0;    // quasi-static driver: increments that hit qs_max_steps
 };
 
+// prepare(scene), then swell().
 RunResult run_oedometer(const Scene& scene, const RunOptions& options);
-// Header: step,t,x,h,dh_h0,kinetic_energy,unbalanced_force,max_overlap_ratio,coordination (full precision).
-std::string curve_csv(const RunResult& r);
-nlohmann::json summary_json(const Scene& scene, const RunResult& r);
-void plot_curve(const std::filesystem::path& png, const RunResult& r);
+// The swelling phase of `scene` on (a copy of) `packing`, made to fit the scene by packing_for()
+// (loaded again when only loading keys differ; refused when deposition keys differ).
+RunResult swell(const Packing& packing, const Scene& scene, const RunOptions& options);
 
 }  // namespace swelldem::dem

@@ -1,0 +1,96 @@
+// swelldem prepare — loaded packings, one file per seed, for simulate --packing and calibrate --packings.
+#include <cstdio>
+#include <memory>
+#include <mutex>
+
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "swelldem/dem/guards.hpp"
+#include "swelldem/dem/packing_file.hpp"
+#include "swelldem/dem/preparation.hpp"
+#include "swelldem/dem/scene.hpp"
+#include "swelldem/error.hpp"
+#include "swelldem/io/output.hpp"
+#include "swelldem/parallel.hpp"
+#include "swelldem/report/progress.hpp"
+
+namespace swelldem::cli {
+
+void add_prepare(CLI::App& root) {
+  struct Options {
+    std::string config = std::string(SWELLDEM_SOURCE_DIR) + "/data/scenes/oedometer.toml";
+    std::vector<std::string> sets;
+    std::string out;
+    int count = 1;
+    int threads = default_threads();
+    bool json = false, quiet = false;
+  };
+  auto o = std::make_shared<Options>();
+  auto* c = root.add_subcommand(
+      "prepare",
+      "Prepare loaded packings (cloud, deposition, plate loaded with F, equilibrium) for the scene's seed and the "
+      "next --count - 1 seeds, one file per seed, OUT/packing_<seed>.json, plus OUT/prepare.json. `simulate "
+      "--packing FILE` and `calibrate --packings OUT` swell them without preparing again; a scene that differs "
+      "from a packing only in k0, k_wall, force, friction, plate mass or the load ramp loads the stored deposit "
+      "again (the same bits as a fresh preparation, at the cost of the loading alone).");
+  c->add_option("--config", o->config, "scene file (TOML)")->capture_default_str();
+  c->add_option("--set", o->sets, "override a scene key, key=value (repeatable), e.g. --set seed=11");
+  c->add_option("--count", o->count, "packings: seeds seed, seed + 1, ..., seed + count - 1")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  c->add_option("--threads", o->threads, "packings prepared in parallel [default: cores]")->check(CLI::Range(1, 1024));
+  c->add_option("--out", o->out, "output folder")->required();
+  c->add_flag("--json", o->json, "print the summary (prepare.json) on stdout");
+  c->add_flag("--quiet", o->quiet, "no progress line");
+  c->callback([o] {
+    const dem::Scene scene = dem::load_scene(o->config, o->sets);
+    dem::validate(scene);
+    const auto n = static_cast<std::size_t>(o->count);
+    std::vector<std::string> texts(n), stops(n);
+    std::vector<nlohmann::json> rows(n);
+    report::Progress bar(fmt::format("prepare ({} packings)", n), o->quiet || o->json);
+    std::mutex m;
+    std::size_t done = 0;
+    parallel_for(n, o->threads, [&](std::size_t i) {
+      dem::Scene s = scene;
+      s.seed = scene.seed + i;
+      try {
+        const dem::Packing p = dem::prepare(s);
+        texts[i] = dem::packing_json(p);
+        rows[i] = {{"seed", s.seed},
+                   {"file", dem::packing_file_name(s.seed)},
+                   {"h0", p.h0},
+                   {"deposition_steps", p.deposition_steps},
+                   {"loading_steps", p.loading_steps}};
+      } catch (const dem::GuardStop& e) {
+        stops[i] = e.what();
+        rows[i] = {{"seed", s.seed}, {"stop_message", stops[i]}};
+      }
+      const std::lock_guard<std::mutex> lock(m);
+      bar.update(static_cast<double>(++done) / static_cast<double>(n));
+    });
+    bar.finish();
+    io::OutputDir out(o->out);
+    std::size_t failed = 0;
+    std::string first_stop;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (stops[i].empty()) {
+        out.write(rows[i]["file"].get<std::string>(), texts[i]);
+      } else if (failed++ == 0) {
+        first_stop = stops[i];
+      }
+    }
+    const nlohmann::json summary = {{"scene", dem::to_json(scene)}, {"packings", rows}, {"failed", failed}};
+    out.write("prepare.json", summary.dump(2) + "\n");
+    out.commit();
+    if (o->json) std::printf("%s\n", summary.dump(2).c_str());
+    else if (!o->quiet) std::fprintf(stderr, "wrote %zu packings to %s/\n", n - failed, o->out.c_str());
+    if (failed > 0)
+      throw NumericalError(fmt::format("{} of {} packings stopped on a stability guard and were not written (see "
+                                       "prepare.json); first: {}",
+                                       failed, n, first_stop));
+  });
+}
+
+}  // namespace swelldem::cli

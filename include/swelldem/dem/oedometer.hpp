@@ -1,0 +1,53 @@
+// dem/oedometer.hpp — one oedometer run in progress: engine, growth hook, scene, phase.
+//
+// The phases of a run (preparation.hpp: cloud, deposition, loading; then a
+// swelling driver) all work on an Oedometer. It holds what they share and
+// what the guards (guards.hpp) need to explain a stop: the phase, h0, the
+// kinetic-energy bound and the fastest growth-driven speed seen so far.
+// relax() is the relaxation loop every phase uses: steps until the
+// unbalanced-force ratio falls below a tolerance.
+#pragma once
+
+#include <functional>
+#include <string_view>
+
+#include "swelldem/dem/engine.hpp"
+#include "swelldem/dem/growth.hpp"
+#include "swelldem/dem/scene.hpp"
+
+namespace swelldem::dem {
+
+enum class Phase { cloud, deposition, loading, swelling };
+std::string_view to_string(Phase phase);
+
+struct Oedometer {
+  Scene scene;
+  Engine engine;
+  Growth growth;
+  Phase phase = Phase::cloud;
+  double cloud_height = 0;        // m, top of the initial cloud (the energy bound's height)
+  double energy_bound = 0;        // J, runaway kinetic-energy guard
+  double h0 = 0;                  // m, plate height at equilibrium under F at x = 0
+  double max_swelling_speed = 0;  // m/s, largest growth-driven speed h (dr/r per step) / dt so far (guards)
+};
+
+// The engine's parameters for a scene (friction, damping, time step, walls with k_wall or k0).
+EngineParams engine_params(const Scene& scene);
+// An oedometer around a state of the scene's engine; sets the energy bound from cloud_height.
+Oedometer make_oedometer(const Scene& scene, EngineState state, double cloud_height);
+
+// Called now and then by long phases: the oedometer and the phase's fraction done (0 when unknown).
+using Progress = std::function<void(const Oedometer&, double fraction)>;
+
+struct RelaxResult {
+  long steps = 0;
+  bool converged = false;
+  double unbalanced = 0;
+};
+
+// Steps until measure().unbalanced_force < tolerance (checked every `check_every` steps, at least
+// min_steps), or max_steps. `after_step` runs after each step (guards).
+RelaxResult relax(Engine& engine, double tolerance, long max_steps, const std::function<void()>& after_step = {},
+                  long check_every = 100, long min_steps = 0);
+
+}  // namespace swelldem::dem

@@ -1,0 +1,31 @@
+// report/run_report.hpp — how a DEM run leaves the program: curve.csv, summary.json, curve.png,
+// VTK particle snapshots.
+//
+// The DEM layer returns typed results (dem::RunResult, dem::Engine states);
+// every file a run writes is made here, so dem/ knows nothing of formats.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "swelldem/dem/engine.hpp"
+#include "swelldem/dem/scene.hpp"
+#include "swelldem/dem/simulation.hpp"
+#include "swelldem/report/progress.hpp"
+
+namespace swelldem::report {
+
+// Header: step,t,x,h,dh_h0,kinetic_energy,unbalanced_force,max_overlap_ratio,coordination (full precision).
+std::string curve_csv(const dem::RunResult& r);
+nlohmann::json summary_json(const dem::Scene& scene, const dem::RunResult& r);
+void plot_curve(const std::filesystem::path& png, const dem::RunResult& r);
+
+// A run's progress hook that shows the phase, step, time step and x on `bar`.
+dem::Progress run_progress(Progress& bar);
+
+// Legacy VTK (POLYDATA, ASCII) of the particles: points, radius, stiffness, spin, velocity; ParaView opens it.
+std::string particles_vtk(const dem::Engine& engine, const std::string& title);
+
+}  // namespace swelldem::report
