@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
 #include "swelldem/error.hpp"
+#include "swelldem/fit/stiffness_fit.hpp"
 #include "swelldem/random.hpp"
 
 namespace swelldem {
@@ -14,12 +16,14 @@ namespace {
 
 bool within_bounds(const Eigen::Vector3d& p) { return p[0] > 0.0 && p[1] > 0.0 && p[1] <= 1.0 && p[2] >= 0.0; }
 
-double quantile(std::vector<double>& v, double q) {
-  std::sort(v.begin(), v.end());
-  const double h = q * static_cast<double>(v.size() - 1);
-  const auto i = static_cast<std::size_t>(std::floor(h));
-  if (i + 1 >= v.size()) return v.back();
-  return v[i] + (h - static_cast<double>(i)) * (v[i + 1] - v[i]);
+// Linear interpolation of a sampled function (x increasing) at x inside its range.
+double at(const std::vector<double>& xs, const std::vector<double>& ys, double x) {
+  const auto it = std::lower_bound(xs.begin(), xs.end(), x);
+  if (it == xs.begin()) return ys.front();
+  if (it == xs.end()) return ys.back();
+  const auto i = static_cast<std::size_t>(it - xs.begin());
+  const double t = (x - xs[i - 1]) / (xs[i] - xs[i - 1]);
+  return ys[i - 1] + t * (ys[i] - ys[i - 1]);
 }
 
 }  // namespace
@@ -44,9 +48,8 @@ std::vector<Eigen::Vector3d> sample_parameters(const Eigen::Vector3d& mean, cons
     const double z0 = rng.normal(), z1 = rng.normal(), z2 = rng.normal();
     const Eigen::Vector3d z(z0, z1, z2);
     Eigen::Vector3d p = mean + root * z;
-    if (cov(1, 1) == 0.0) p[1] = mean[1];  // fixed parameters stay exactly fixed
-    if (cov(0, 0) == 0.0) p[0] = mean[0];
-    if (cov(2, 2) == 0.0) p[2] = mean[2];
+    for (int i = 0; i < 3; ++i)
+      if (cov(i, i) == 0.0) p[i] = mean[i];  // fixed parameters stay exactly fixed
     if (within_bounds(p)) {
       out.push_back(p);
     } else if (++rejected > 100L * n + 1000) {
@@ -58,24 +61,54 @@ std::vector<Eigen::Vector3d> sample_parameters(const Eigen::Vector3d& mean, cons
   return out;
 }
 
-QuantileBand pointwise_band(const std::vector<PredictedCurve>& curves, const std::vector<double>& grid, double q_lo,
-                            double q_hi) {
-  QuantileBand band;
-  if (curves.empty()) return band;
-  std::vector<double> values(curves.size());
+PredictedCurve PredictiveBand::mean_curve() const { return make_predicted_curve(x, mean, "ensemble mean"); }
+
+PredictiveBand predictive_band(const std::vector<PredictedCurve>& curves, const std::vector<double>& grid) {
+  if (curves.empty()) throw InputError("a band needs at least one member curve");
+  PredictiveBand b;
+  const auto n = static_cast<double>(curves.size());
+  b.members = static_cast<int>(curves.size());
+  b.factor = curves.size() > 1 ? fit::student_t95(n - 1.0) * std::sqrt(1.0 + 1.0 / n) : 0.0;
+  std::vector<double> v(curves.size());
   for (double x : grid) {
     bool all = true;
     for (std::size_t c = 0; c < curves.size() && all; ++c) {
-      const auto v = interpolate(curves[c], x);
-      if (!v) all = false;
-      else values[c] = *v;
+      const auto y = interpolate(curves[c], x);
+      all = y.has_value();
+      if (all) v[c] = *y;
     }
     if (!all) continue;
-    band.x.push_back(x);
-    band.lo.push_back(quantile(values, q_lo));
-    band.hi.push_back(quantile(values, q_hi));
+    double mean = 0, var = 0;
+    for (double y : v) mean += y / n;
+    for (double y : v) var += curves.size() > 1 ? (y - mean) * (y - mean) / (n - 1.0) : 0.0;
+    const double sd = std::sqrt(var);
+    b.x.push_back(x);
+    b.mean.push_back(mean);
+    b.sd.push_back(sd);
+    b.lo.push_back(mean - b.factor * sd);
+    b.hi.push_back(mean + b.factor * sd);
   }
-  return band;
+  if (b.x.size() < 2) throw InputError("the member curves share fewer than 2 points of the grid");
+  return b;
+}
+
+BandComparison compare_with_band(const MeasuredCurve& measured, const PredictiveBand& band,
+                                 const CompareOptions& options) {
+  BandComparison out;
+  out.against_mean = compare(measured, band.mean_curve(), options);
+  const double n = band.members, inflate = n > 0 ? std::sqrt(1.0 + 1.0 / n) : 1.0;
+  std::size_t inside = 0;
+  for (const auto& p : out.against_mean.points) {
+    const double sd = at(band.x, band.sd, p.x), mean = p.predicted;
+    const double half = band.factor * sd;
+    BandPoint q{p.line, p.time, p.x, p.measured, mean, mean - half, mean + half,
+                sd > 0 ? (p.measured - mean) / (sd * inflate) : std::numeric_limits<double>::quiet_NaN(),
+                std::abs(p.measured - mean) <= half};
+    inside += q.inside ? 1 : 0;
+    out.points.push_back(q);
+  }
+  out.inside_fraction = out.points.empty() ? 0.0 : static_cast<double>(inside) / static_cast<double>(out.points.size());
+  return out;
 }
 
 }  // namespace swelldem

@@ -15,6 +15,8 @@
 #include "swelldem/dem/scene.hpp"
 #include "swelldem/io/output.hpp"
 
+#include <nlohmann/json.hpp>
+
 namespace fs = std::filesystem;
 
 namespace swelldem {
@@ -24,8 +26,6 @@ CalibrateOptions tiny_options(const fs::path& dir) {
   dem::Scene s;
   s.n_particles = 24;
   s.width = 4e-3;
-  s.steps = 20000;
-  s.curve_points = 40;
   s.force = 0.2;
   io::write_file_atomic(dir / "tiny.toml", dem::to_toml(s));
   std::ofstream m(dir / "measured.csv");
@@ -52,43 +52,76 @@ bool has_partial_sibling(const fs::path& dir) {
   return false;
 }
 
-TEST(Calibrate, WritesEveryFileAndTheReportRefersOnlyToThem) {
-  const auto dir = test::scratch_dir("calibrate_ok");
-  CalibrateOptions o = tiny_options(dir);
-  o.ensemble = 2;
-  o.threads = 2;
-  const auto summary = calibrate(o);
-  const fs::path out = o.out;
-  for (const char* f : {"fit.json", "fit.png", "curve.csv", "residuals.csv", "compare.png", "report.md", "band.csv",
-                        "summary.json", "calibrate.json", "scene.toml"})
-    EXPECT_TRUE(fs::exists(out / f)) << f;
-  const std::string md = slurp(out / "report.md");
+std::set<std::string> files_mentioned(const std::string& md) {
   // Every file name the report mentions, in `code` or in ![](image) links.
   const std::regex ref(R"((?:`|\]\()([A-Za-z0-9_.\-]+\.(?:png|csv|json|toml|md))(?:`|\)))");
   std::set<std::string> mentioned;
   for (auto it = std::sregex_iterator(md.begin(), md.end(), ref); it != std::sregex_iterator(); ++it)
     mentioned.insert((*it)[1]);
+  return mentioned;
+}
+
+TEST(Calibrate, WritesEveryFileAndTheReportRefersOnlyToThem) {
+  const auto dir = test::scratch_dir("calibrate_ok");
+  CalibrateOptions o = tiny_options(dir);
+  o.members = 3;
+  o.threads = 2;
+  CalibrationResult r;
+  const auto files = calibrate_and_write(o, r);
+  const fs::path out = o.out;
+  for (const char* f : {"fit.json", "fit.png", "band.csv", "members.csv", "residuals.csv", "compare.png", "report.md",
+                        "calibrate.json", "scene.toml", "fit_residuals.csv"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  for (const auto& f : files) EXPECT_TRUE(fs::exists(out / f)) << f;
+  const std::string md = slurp(out / "report.md");
+  const auto mentioned = files_mentioned(md);
   EXPECT_GE(mentioned.size(), 8u);
   for (const auto& f : mentioned) EXPECT_TRUE(fs::exists(out / f)) << "report.md refers to missing " << f;
   EXPECT_NE(md.find("sha256"), std::string::npos);
   EXPECT_NE(md.find("95 %"), std::string::npos);
-  EXPECT_EQ(summary["ensemble"]["members"], 2);
-  EXPECT_TRUE(summary["compare"]["tau_fitted"].get<bool>());
+  EXPECT_NE(md.find("packings alone"), std::string::npos);  // the band's two sources
+  EXPECT_EQ(r.prediction.band.members, 3);
+  EXPECT_TRUE(r.comparison.against_mean.tau_fitted);
+  EXPECT_EQ(slurp(out / "band.csv").substr(0, 18), "x,mean,lo,hi,sd,sd");
+  const auto j = nlohmann::json::parse(slurp(out / "calibrate.json"));
+  for (const char* k : {"members", "wall_s", "threads"}) EXPECT_TRUE(j.contains(k)) << k;
+  for (const char* k : {"rmse", "bias", "max_abs", "inside_band", "n_points", "tau", "tau_se"})
+    EXPECT_TRUE(j["compare"].contains(k)) << k;
   EXPECT_FALSE(has_partial_sibling(dir));
+}
+
+TEST(Calibrate, OneMemberIsOneRunWithTheFittedParameters) {
+  const auto dir = test::scratch_dir("calibrate_one");
+  CalibrateOptions o = tiny_options(dir);
+  o.members = 1;
+  CalibrationResult r;
+  calibrate_and_write(o, r);
+  ASSERT_EQ(r.prediction.members.size(), 1u);
+  const auto& m = r.prediction.members.front();
+  EXPECT_EQ(m.parameters[0], r.fit.k0());
+  EXPECT_EQ(m.parameters[2], r.fit.gamma_k());
+  EXPECT_EQ(r.prediction.band.factor, 0.0);  // no band
+  for (const char* f : {"curve.csv", "summary.json", "curve.png", "residuals.csv", "report.md"})
+    EXPECT_TRUE(fs::exists(fs::path(o.out) / f)) << f;
+  EXPECT_FALSE(fs::exists(fs::path(o.out) / "band.csv"));
+  for (const auto& f : files_mentioned(slurp(fs::path(o.out) / "report.md")))
+    EXPECT_TRUE(fs::exists(fs::path(o.out) / f)) << "report.md refers to missing " << f;
 }
 
 TEST(Calibrate, AFailureHalfWayLeavesNoOutputFolder) {
   const auto dir = test::scratch_dir("calibrate_fail");
   CalibrateOptions o = tiny_options(dir);
-  o.force = 1e4;  // far beyond what the softened particles can carry: the DEM guards stop the run
-  EXPECT_ANY_THROW(calibrate(o));
+  o.force = 1e4;  // far beyond what the softened particles can carry: the DEM guards stop every member
+  o.members = 2;
+  CalibrationResult r;
+  EXPECT_THROW(calibrate_and_write(o, r), NumericalError);
   EXPECT_FALSE(fs::exists(o.out));
   EXPECT_FALSE(has_partial_sibling(dir));
   // A bad measured file is refused before anything runs, again with no folder.
   std::ofstream(dir / "measured.csv") << "time_h,dh_h0_percent\n1,2\n2,oops\n";
   o.force.reset();
   try {
-    calibrate(o);
+    calibrate_and_write(o, r);
     ADD_FAILURE() << "accepted a bad measured file";
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("measured.csv:3:2"), std::string::npos) << e.what();
@@ -105,7 +138,8 @@ TEST(Calibrate, StressIsConvertedWithLayerThickness) {
 TEST(CliCalibrate, HelpListsTheMainOptions) {
   const auto r = test::run_cli("calibrate --help");
   EXPECT_EQ(r.status, 0);
-  for (const char* opt : {"--compression", "--measured", "--config", "--force", "--stress-kpa", "--ensemble", "--out"})
+  for (const char* opt : {"--compression", "--measured", "--config", "--force", "--stress-kpa", "--members", "--driver",
+                          "--packings", "--threads", "--out"})
     EXPECT_NE(r.out.find(opt), std::string::npos) << opt;
 }
 

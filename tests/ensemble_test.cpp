@@ -60,17 +60,6 @@ TEST(SampleParameters, DrawsStayWithinBounds) {
   }
 }
 
-TEST(PointwiseBand, QuantilesOfShiftedCurves) {
-  std::vector<PredictedCurve> curves;
-  for (int k = 0; k <= 100; ++k) curves.push_back(make_predicted_curve({0.0, 0.5}, {0.01 * k, 0.01 * k + 1.0}));
-  const auto band = pointwise_band(curves, {0.0, 0.25, 0.5, 0.6});
-  ASSERT_EQ(band.x.size(), 3u);  // 0.6 is outside every curve: dropped
-  // Offsets 0..1 in steps of 0.01: the 2.5 % and 97.5 % quantiles are 0.025 and 0.975.
-  EXPECT_NEAR(band.lo[0], 0.025, 1e-12);
-  EXPECT_NEAR(band.hi[0], 0.975, 1e-12);
-  EXPECT_NEAR(band.lo[1], 0.525, 1e-12);
-}
-
 TEST(ParallelFor, SameResultsForAnyThreadCountAndRethrows) {
   auto run = [](int threads) {
     std::vector<double> out(97);

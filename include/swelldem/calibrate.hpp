@@ -1,12 +1,17 @@
-// calibrate.hpp — the main job: compression tests → fit of eq. 2 → DEM
-// prediction → comparison with a measured oedometer curve → report.
+// calibrate.hpp — the main job: compression tests → fit of eq. 2 → ensemble DEM prediction →
+// comparison with a measured oedometer curve → report.
 //
-// This unit only joins the others (fit/, dem/, compare, ensemble); it holds no
-// physics of its own. Every output goes into one io::OutputDir, committed at
-// the very end, so a failure anywhere (bad file, fit not identifiable, a DEM
-// guard stop) leaves no half-written folder. The plate force comes from the
-// scene, from --force (N), or from a stress: the 2D layer is one mean particle
-// diameter thick, so F = p · W · d̄ (W the box width); the report states it.
+// This unit only joins the others (fit/, prediction, ensemble, compare); it holds no physics of
+// its own and writes nothing itself: calibrate() returns a CalibrationResult and
+// report/calibrate_report.hpp writes every file of it into one io::OutputDir, committed at the
+// very end, so a failure anywhere (bad file, fit not identifiable, every member stopped) leaves no
+// half-written folder. The answer is an ensemble (prediction.hpp): by default 32 members, each a
+// new packing and a draw of (k0, beta_k, gamma_k) from the fit's covariance, swelled by the
+// quasi-static driver at qs_tolerance = 1e-2 with 25 curve points (the cheapest setting shown
+// accurate on seed means; docs/benchmarks.md), unless the scene overrides say otherwise. One
+// member is one run with the fitted parameters (no band). The plate force comes from the scene,
+// from --force (N), or from a stress: the 2D layer is one mean particle diameter thick, so
+// F = p · W · d̄ (W the box width); the report states it.
 #pragma once
 
 #include <cstdint>
@@ -14,12 +19,13 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "swelldem/compare.hpp"
+#include "swelldem/dem/drivers.hpp"
 #include "swelldem/dem/scene.hpp"
+#include "swelldem/ensemble.hpp"
 #include "swelldem/fit/compression.hpp"
 #include "swelldem/fit/stiffness_fit.hpp"
+#include "swelldem/prediction.hpp"
 
 namespace swelldem {
 
@@ -27,14 +33,16 @@ struct CalibrateOptions {
   std::string compression;              // compression-test CSV
   std::string measured;                 // measured oedometer CSV
   std::string scene;                    // scene TOML
-  std::vector<std::string> overrides;   // key=value, applied after the file
+  std::vector<std::string> overrides;   // key=value, applied after the file and the prediction's driver settings
   std::optional<double> force;          // N
   std::optional<double> stress_kpa;     // kPa, converted with F = p W d̄
   fit::CompressionOptions compression_options;
   fit::FitOptions fit;
   std::optional<double> tau;            // s, for a measured time axis (fitted when unset)
-  int ensemble = 0;                     // DEM runs sampled from the fit covariance (0 = no band)
-  std::uint64_t ensemble_seed = 2024;
+  int members = 32;                     // ensemble members (1: one run with the fitted parameters)
+  dem::Driver driver = dem::Driver::quasi_static;  // quasi_static: qs_tolerance 1e-2 and 25 points unless overridden
+  std::uint64_t draw_seed = 2024;       // seed of the parameter draws
+  std::string packings;                 // folder of stored packings (swelldem prepare); "" = prepare them
   int threads = 1;
   bool quiet = true;
   bool plots = true;
@@ -48,8 +56,30 @@ CalibrateOptions default_calibrate_options();
 // F = p W d̄ for a stress p (Pa) on the 2D layer of the scene.
 double force_from_stress(const dem::Scene& scene, double stress_pa);
 
-// Runs the pipeline and writes every file into options.out. Returns the
-// summary that is also written as calibrate.json.
-nlohmann::json calibrate(const CalibrateOptions& options);
+struct InputFile {
+  std::string file, sha256;
+};
+
+struct CalibrationResult {
+  std::string date;                     // UTC, when the run started
+  double wall_s = 0;
+  int threads = 1;
+  InputFile compression, measured, scene_file;
+  std::vector<std::string> overrides;
+  std::string force_how;                // how F was obtained, in words
+  std::optional<double> stress_kpa;
+  dem::Scene scene;                     // as run: the fitted parameters, the prediction's driver settings
+  fit::CompressionData data;
+  fit::FitResult fit;
+  EnsemblePrediction prediction;
+  std::uint64_t draw_seed = 0;          // of the parameter draws
+  BandComparison comparison;            // the measured curve against the band and its mean
+  std::string packings;                 // the stored packings used ("" = prepared)
+};
+
+// Runs the pipeline; writes nothing.
+CalibrationResult calibrate(const CalibrateOptions& options);
+// calibrate(), then every file into options.out (report/calibrate_report.hpp). Returns the files.
+std::vector<std::string> calibrate_and_write(const CalibrateOptions& options, CalibrationResult& result);
 
 }  // namespace swelldem

@@ -1,12 +1,20 @@
-// ensemble.hpp — propagating the fit's uncertainty into a prediction band.
+// ensemble.hpp — the statistics of an ensemble prediction: parameter draws, the predictive band,
+// and where a measured curve falls in it.
 //
-// The fitted (k0, β_k, γ_k) come with a covariance. sample_parameters draws
-// parameter sets from the normal distribution it defines (fixed parameters
-// have zero variance and stay fixed), redrawing any set outside the physical
-// bounds (k0 > 0, 0 < β_k ≤ 1, γ_k ≥ 0), so every DEM run is valid. Normal
-// deviates come from swelldem::Rng (random.hpp), so a seeded ensemble is the
-// same on every machine. pointwise_band turns the N predicted
-// curves into quantiles of Δh/h0 at each x of a common grid.
+// A lab sample is one packing with parameters known only to their uncertainty, so the prediction
+// for it is a distribution: members that each draw a new packing and a parameter vector from the
+// fit's covariance (sample_parameters: fixed parameters stay fixed, draws outside the physical
+// bounds are redrawn, normal deviates from swelldem::Rng so a seeded ensemble is the same on every
+// machine). predictive_band() summarises N member curves at each x by their mean and standard
+// deviation s and gives the 95 % prediction interval for one more member,
+//   mean ± t(N−1, 0.975) · s · sqrt(1 + 1/N)
+// (the band for a new draw from a normal population whose mean and sd are estimated from N
+// samples; with few members a 2.5–97.5 % quantile of the members is far too narrow). It covers
+// the DEM's own scatter (packings and parameters), not the noise of a measurement.
+// compare_with_band() maps a measured curve onto the band (a time axis through eq. 3 with τ given
+// or fitted against the mean, as compare() does) and reports, per point, the mean, the band and
+// z = (measured − mean) / (s · sqrt(1 + 1/N)), and overall the fraction inside, RMSE, bias and
+// max of the measurement against the mean.
 #pragma once
 
 #include <cstdint>
@@ -24,14 +32,32 @@ namespace swelldem {
 std::vector<Eigen::Vector3d> sample_parameters(const Eigen::Vector3d& mean, const Eigen::Matrix3d& cov, int n,
                                                std::uint64_t seed);
 
-struct QuantileBand {
-  std::vector<double> x, lo, hi;  // lo/hi: quantiles q_lo and q_hi at each x
+struct PredictiveBand {
+  std::vector<double> x, mean, sd, lo, hi;  // sd: of the members; lo/hi: mean ∓ factor · sd
+  int members = 0;
+  double factor = 0.0;  // t(N−1, 0.975) · sqrt(1 + 1/N); 0 for a single member (no band)
+  PredictedCurve mean_curve() const;
 };
 
-// Quantiles (linear between order statistics, "type 7") of the curves at each
-// x of `grid` where every curve is defined (grid points outside any curve's
-// range are dropped: no extrapolation).
-QuantileBand pointwise_band(const std::vector<PredictedCurve>& curves, const std::vector<double>& grid,
-                            double q_lo = 0.025, double q_hi = 0.975);
+// The band of `curves` at each x of `grid` inside every curve's range (no extrapolation). Needs
+// at least one curve; with one, sd = 0 and the band is the curve.
+PredictiveBand predictive_band(const std::vector<PredictedCurve>& curves, const std::vector<double>& grid);
+
+struct BandPoint {
+  long line;
+  double time;                 // s, NaN without a time axis
+  double x, measured, mean, lo, hi;
+  double z;                    // (measured − mean) / (sd · sqrt(1 + 1/N)); NaN where sd = 0
+  bool inside;                 // lo <= measured <= hi
+};
+
+struct BandComparison {
+  CompareResult against_mean;  // the measurement against the mean curve (τ, RMSE, bias, max, R²)
+  std::vector<BandPoint> points;
+  double inside_fraction = 0;  // of the compared points
+};
+
+BandComparison compare_with_band(const MeasuredCurve& measured, const PredictiveBand& band,
+                                 const CompareOptions& options);
 
 }  // namespace swelldem

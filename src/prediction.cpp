@@ -1,0 +1,101 @@
+// The ensemble prediction (see prediction.hpp): members in parallel, then the band statistics.
+#include "swelldem/prediction.hpp"
+
+#include <atomic>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "swelldem/dem/guards.hpp"
+#include "swelldem/error.hpp"
+#include "swelldem/parallel.hpp"
+
+namespace swelldem {
+namespace {
+
+dem::Scene with_parameters(dem::Scene s, const Eigen::Vector3d& p) {
+  s.k0 = p[0];
+  s.beta_k = p[1];
+  s.gamma_k = p[2];
+  return s;
+}
+
+// One member: its packing (prepared, or the stored one), swelled with its own parameters and, when
+// asked, with the fitted ones. A guard stop in the preparation stops both.
+void run_member(EnsembleMember& m, const dem::Scene& base, const Eigen::Vector3d& fitted, const EnsembleOptions& o) {
+  dem::Scene at_fit = with_parameters(base, fitted);
+  at_fit.seed = m.packing_seed;
+  const dem::Scene own = with_parameters(at_fit, m.parameters);
+  std::optional<dem::Packing> packing;
+  try {
+    packing = o.packings ? dem::packing_for((*o.packings)[static_cast<std::size_t>(m.index)], at_fit)
+                         : dem::prepare(at_fit);
+  } catch (const dem::GuardStop& stop) {
+    m.run.stop_message = stop.what();
+    if (o.split_sources) m.at_fit = m.run;
+    return;
+  }
+  m.run = dem::swell(*packing, own, dem::RunOptions{});
+  if (o.split_sources) m.at_fit = dem::swell(*packing, at_fit, dem::RunOptions{});
+}
+
+std::vector<double> uniform_grid(const dem::Scene& s) {
+  const double x_end = s.x_end_fraction * s.x_max;
+  std::vector<double> g;
+  for (int k = 0; k <= s.curve_points; ++k) g.push_back(x_end * k / s.curve_points);
+  return g;
+}
+
+}  // namespace
+
+EnsemblePrediction predict_ensemble(const dem::Scene& scene, const Eigen::Vector3d& fitted,
+                                    const Eigen::Matrix3d& covariance, const EnsembleOptions& o) {
+  if (o.members < 1) throw InputError(fmt::format("an ensemble needs at least 1 member, got {}", o.members));
+  if (o.packings && o.packings->size() < static_cast<std::size_t>(o.members))
+    throw InputError(fmt::format("{} stored packings for {} members: prepare at least as many packings as members",
+                                 o.packings->size(), o.members));
+  dem::Scene base = scene;
+  base.deposition_stiffness = dem::deposition_stiffness(scene);  // one deposit per packing, whatever the draw
+  dem::validate(with_parameters(base, fitted));
+  const bool single = o.members == 1;
+  const auto draws = single ? std::vector<Eigen::Vector3d>{fitted} : sample_parameters(fitted, covariance, o.members, o.draw_seed);
+  EnsemblePrediction out;
+  out.members.resize(static_cast<std::size_t>(o.members));
+  EnsembleOptions opt = o;
+  opt.split_sources = o.split_sources && !single;
+  std::atomic<int> done{0};
+  parallel_for(out.members.size(), o.threads, [&](std::size_t i) {
+    EnsembleMember& m = out.members[i];
+    m.index = static_cast<int>(i);
+    m.packing_seed = o.packings ? (*o.packings)[i].scene.seed : scene.seed + i;
+    m.parameters = draws[i];
+    run_member(m, base, fitted, opt);
+    if (o.progress) o.progress(++done, o.members);
+  });
+  std::vector<PredictedCurve> curves, at_fit;
+  for (const auto& m : out.members) {
+    if (!m.complete()) {
+      out.stopped.push_back(m.index);
+      continue;
+    }
+    curves.push_back(predicted_curve_of(m.run.curve, fmt::format("member {}", m.index)));
+    if (m.at_fit) at_fit.push_back(predicted_curve_of(m.at_fit->curve, fmt::format("member {} at the fit", m.index)));
+  }
+  const std::size_t needed = single ? 1 : 2;
+  if (curves.size() < needed)
+    throw NumericalError(fmt::format("{} of {} ensemble members were stopped by a stability guard (member {}: {})",
+                                     out.stopped.size(), o.members, out.stopped.front(),
+                                     out.members[static_cast<std::size_t>(out.stopped.front())].stop_message()));
+  const std::vector<double> grid = uniform_grid(scene);
+  out.band = predictive_band(curves, grid);
+  if (!at_fit.empty()) {
+    out.packing_band = predictive_band(at_fit, out.band.x);
+    for (std::size_t k = 0; k < out.band.x.size(); ++k) {
+      const double a = out.band.sd[k], b = out.packing_band->sd[k];
+      out.parameter_sd.push_back(std::sqrt(std::max(0.0, a * a - b * b)));
+    }
+  }
+  return out;
+}
+
+}  // namespace swelldem
