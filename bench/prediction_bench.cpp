@@ -1,0 +1,101 @@
+// Coverage of the ensemble's predictive band (plain executable, never run by ctest).
+//
+//   prediction_bench coverage [F] [curves] [members]
+//     The ensemble of `swelldem calibrate` on the shipped compression data (the fit's parameters
+//     and covariance, `members` members, default 32, quasi-static driver at qs_tolerance 1e-2 and
+//     25 points) at plate force F (default 0.5 N), against `curves` (default 20) synthetic
+//     measured curves: DEM runs of packings the ensemble does not use (seeds 10001, 10002, ...)
+//     with the TRUE parameters of the shipped data (k0 = 4.29e8 N/m², beta_k = 0.01,
+//     gamma_k = 12) plus Gaussian noise of sd 1.5e-3, on the band's x grid. Prints, per curve and
+//     on average, the fraction of points inside the 95 % band and the RMSE against the ensemble
+//     mean. A band that holds the truth about 95 % of the time is honest; one that holds
+//     everything is too wide.
+#include <time.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "swelldem/calibrate.hpp"
+#include "swelldem/dem/simulation.hpp"
+#include "swelldem/parallel.hpp"
+#include "swelldem/random.hpp"
+
+using namespace swelldem;
+
+namespace {
+
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+void coverage(double force, int curves, int members) {
+  const CalibrateOptions defaults = default_calibrate_options();
+  dem::Scene scene = dem::load_scene(defaults.scene);
+  scene.driver = dem::Driver::quasi_static;
+  scene.qs_tolerance = 1e-2;
+  scene.curve_points = 25;
+  scene.force = force;
+  const auto data = fit::read_compression_csv(defaults.compression, defaults.compression_options);
+  const fit::FitResult fr = fit::fit_stiffness(data, defaults.fit);
+  const Eigen::Vector3d fitted(fr.k0(), fr.beta_k(), fr.gamma_k());
+  EnsembleOptions eo;
+  eo.members = members;
+  eo.threads = default_threads();
+  eo.split_sources = false;
+  const double c0 = cpu_seconds();
+  const EnsemblePrediction e = predict_ensemble(scene, fitted, fr.covariance, eo);
+  std::printf("coverage of the 95 %% band at F = %g N: %d members (%d complete; fit k0 = %.4g, gamma_k = %.4g), %.1f s "
+              "CPU; %d synthetic measured curves (seeds 10001-%d, true parameters, noise sd 1.5e-3)\n",
+              force, members, e.band.members, fr.k0(), fr.gamma_k(), cpu_seconds() - c0, curves, 10000 + curves);
+  std::vector<dem::RunResult> truth(static_cast<std::size_t>(curves));
+  parallel_for(truth.size(), default_threads(), [&](std::size_t i) {
+    dem::Scene t = scene;  // the true parameters of the shipped data: the scene file's
+    t.seed = 10001 + i;
+    truth[i] = dem::run_oedometer(t, dem::RunOptions{});
+  });
+  std::printf("%8s %10s %10s %10s\n", "seed", "inside", "rmse", "bias");
+  double sum_inside = 0, sum_rmse = 0;
+  int used = 0;
+  for (int i = 0; i < curves; ++i) {
+    if (!truth[i].complete) {
+      std::printf("%8d stopped: %s\n", 10001 + i, truth[i].stop_message.c_str());
+      continue;
+    }
+    Rng noise(424242 + static_cast<std::uint64_t>(i));
+    MeasuredCurve m;
+    m.file = fmt::format("synthetic seed {}", 10001 + i);
+    for (std::size_t k = 1; k < truth[i].curve.size(); ++k) {
+      m.x.push_back(truth[i].curve[k].x);
+      m.dh_h0.push_back(truth[i].curve[k].dh_h0 + 1.5e-3 * noise.normal());
+      m.line.push_back(static_cast<long>(k + 1));
+    }
+    CompareOptions co;
+    co.x_max = scene.x_max;
+    const BandComparison c = compare_with_band(m, e.band, co);
+    std::printf("%8d %10.3f %10.5f %+10.5f\n", 10001 + i, c.inside_fraction, c.against_mean.rmse, c.against_mean.bias);
+    sum_inside += c.inside_fraction;
+    sum_rmse += c.against_mean.rmse;
+    ++used;
+  }
+  std::printf("mean over %d curves: %.3f of the points inside the band (target 0.90-0.99), RMSE against the mean %.5f\n",
+              used, sum_inside / used, sum_rmse / used);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  const std::string mode = argc > 1 ? argv[1] : "";
+  if (mode != "coverage") {
+    std::printf("usage: prediction_bench coverage [F] [curves] [members]\n");
+    return 1;
+  }
+  coverage(argc > 2 ? std::atof(argv[2]) : 0.5, argc > 3 ? std::atoi(argv[3]) : 20, argc > 4 ? std::atoi(argv[4]) : 32);
+  return 0;
+}
