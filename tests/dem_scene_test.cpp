@@ -71,6 +71,20 @@ TEST(DemScene, OverridesSetAnyKey) {
   EXPECT_THROW(set_override(s, "n_particles=1.5"), InputError);
 }
 
+TEST(DemScene, IntegerOverrideBeyondItsTypeSaysOutOfRange) {
+  Scene s;
+  try {
+    set_override(s, "n_particles=2147483648");
+    FAIL();
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("out of range for n_particles"), std::string::npos) << what;
+    EXPECT_NE(what.find("2147483647"), std::string::npos) << what;
+    EXPECT_EQ(what.find("not a valid"), std::string::npos) << what;
+  }
+  EXPECT_THROW(set_override(s, "seed=-1"), InputError);  // no sign for an unsigned key: not an integer of its kind
+}
+
 TEST(DemScene, UnknownKeyRefusedWithItsLine) {
   try {
     parse_scene("force = 1.0\n# comment\nfrcition = 0.3\n", "scene.toml");

@@ -12,6 +12,7 @@
 #include <toml++/toml.h>
 
 #include "swelldem/dem/contact_laws.hpp"
+#include "swelldem/dem/resources.hpp"
 #include "swelldem/error.hpp"
 
 namespace swelldem::dem {
@@ -152,6 +153,9 @@ T parse_number(std::string_view text, const std::string& key) {
   T v{};
   const auto* end = text.data() + text.size();
   const auto res = std::from_chars(text.data(), end, v);
+  if (res.ec == std::errc::result_out_of_range && res.ptr == end)
+    throw InputError(fmt::format("--set {}={}: {} is out of range for {} (from {} to {})", key, text, text, key,
+                                 std::numeric_limits<T>::lowest(), std::numeric_limits<T>::max()));
   if (res.ec != std::errc() || res.ptr != end)
     throw InputError(fmt::format("--set {}={}: '{}' is not a valid {}", key, text, text,
                                  std::is_floating_point_v<T> ? "number" : "non-negative integer"));
@@ -364,6 +368,7 @@ void validate(const Scene& s) {
        fmt::format("deposition_stiffness = {} must be >= 0 (0 = k0)", s.deposition_stiffness));
   need(s.deposition_tolerance > 0 && s.settle_tolerance > 0, "deposition_tolerance and settle_tolerance must be > 0");
   need(s.settle_max_steps >= 1 && s.load_steps >= 1, "settle_max_steps and load_steps must be >= 1");
+  check_memory(s);  // last: needs valid diameters
 }
 
 }  // namespace swelldem::dem
