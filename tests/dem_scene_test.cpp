@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "support/cli.hpp"
 #include "swelldem/dem/scene.hpp"
 #include "swelldem/error.hpp"
 
@@ -113,6 +114,53 @@ TEST(DemScene, WrongTypeAndSyntaxRefusedWithTheirLine) {
   }
   EXPECT_THROW(parse_scene("[particles]\nn = 3\n", "scene.toml"), InputError);  // no sections
   EXPECT_THROW(load_scene("/nonexistent/scene.toml"), InputError);
+}
+
+// validate() with the sources of load_scene: a range error points at the key's line in the file.
+InputError refusal(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  const auto path = swelldem::test::scratch_dir("dem_scene_sources") / "scene.toml";
+  std::ofstream(path) << text;
+  SceneSources sources;
+  const Scene s = load_scene(path.string(), overrides, &sources);
+  try {
+    validate(s, sources);
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "accepted: " << text;
+  return InputError("accepted");
+}
+
+TEST(DemScene, RangeErrorsNameTheFileLineAndKey) {
+  const auto path = (std::filesystem::path(SWELLDEM_TEST_TMP) / "dem_scene_sources" / "scene.toml").string();
+  auto e = refusal("force = 1.0\n# diameters\nd_min = -0.000625\n");
+  EXPECT_EQ(e.where().file, path);
+  EXPECT_EQ(e.where().line, 3);
+  EXPECT_EQ(e.where().column_name, "d_min");
+  EXPECT_NE(std::string(e.what()).find(path + ":3:1"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("d_min = -0.000625"), std::string::npos) << e.what();
+  // Two keys in one refusal: the place of the first one named.
+  e = refusal("d_max = 0.0008\nwidth = 0.0005\n");
+  EXPECT_EQ(e.where().line, 2);
+  EXPECT_EQ(e.where().column_name, "width");
+  // The memory bound is a range error of n_particles too.
+  e = refusal("n_particles = 100000000\n");
+  EXPECT_EQ(e.where().line, 1);
+  // An override replaces the file's place by its own.
+  e = refusal("d_min = 0.000625\n", {"d_min=-1"});
+  EXPECT_EQ(e.where().file, "--set d_min=-1");
+  EXPECT_NE(std::string(e.what()).find("--set d_min=-1: invalid scene"), std::string::npos) << e.what();
+  // A key the file does not set (its default) has no place: none is invented.
+  e = refusal("force = 1.0\n", {"n_particles=0"});
+  EXPECT_EQ(e.where().file, "--set n_particles=0");
+  Scene bad;
+  bad.d_min = -1;
+  try {
+    validate(bad, {});
+    FAIL();
+  } catch (const InputError& err) {
+    EXPECT_TRUE(err.where().file.empty()) << err.what();
+  }
 }
 
 TEST(DemScene, ValidateExplainsRefusals) {

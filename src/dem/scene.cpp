@@ -1,6 +1,7 @@
 #include "swelldem/dem/scene.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -178,7 +179,7 @@ std::string format_value(const Scene& s, const Field& f) {
       f.member);
 }
 
-Scene from_table(const toml::table& root, const std::string& file) {
+Scene from_table(const toml::table& root, const std::string& file, SceneSources* sources = nullptr) {
   Scene s;
   for (const auto& [key, node] : root) {
     const std::string k(key.str());
@@ -187,8 +188,37 @@ Scene from_table(const toml::table& root, const std::string& file) {
       throw InputError(location_of(file, key.source(), k),
                        fmt::format("unknown scene key '{}'; known keys: {}", k, known_keys()));
     assign(s, *f, node, file);
+    if (sources != nullptr) (*sources)[k] = location_of(file, key.source(), k);
   }
   return s;
+}
+
+toml::table parse_scene_file(const std::string& path) {
+  try {
+    return toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    if (e.source().begin.line == 0)
+      throw InputError(Location{path, 0, 0, ""}, fmt::format("cannot read the scene file: {}", e.description()));
+    throw InputError(location_of(path, e.source(), ""), fmt::format("TOML syntax error: {}", e.description()));
+  }
+}
+
+// The place of the scene key that a refusal names first (as a whole word).
+const Location* source_named_in(const std::string& message, const SceneSources& sources) {
+  auto word_at = [&](std::size_t i, std::size_t n) {
+    auto part = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+    return (i == 0 || !part(message[i - 1])) && (i + n == message.size() || !part(message[i + n]));
+  };
+  const Location* best = nullptr;
+  std::size_t best_at = std::string::npos;
+  for (const auto& [key, where] : sources)
+    for (auto i = message.find(key); i != std::string::npos && i < best_at; i = message.find(key, i + 1))
+      if (word_at(i, key.size())) {
+        best = &where;
+        best_at = i;
+        break;
+      }
+  return best;
 }
 
 }  // namespace
@@ -202,21 +232,16 @@ Scene parse_scene(const std::string& text, const std::string& name) {
   }
 }
 
-Scene load_scene(const std::string& path) {
-  toml::table root;
-  try {
-    root = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    if (e.source().begin.line == 0)
-      throw InputError(Location{path, 0, 0, ""}, fmt::format("cannot read the scene file: {}", e.description()));
-    throw InputError(location_of(path, e.source(), ""), fmt::format("TOML syntax error: {}", e.description()));
-  }
-  return from_table(root, path);
-}
+Scene load_scene(const std::string& path) { return from_table(parse_scene_file(path), path); }
 
-Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
-  Scene scene = load_scene(path);
-  for (const auto& kv : overrides) set_override(scene, kv);
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides, SceneSources* sources) {
+  Scene scene = from_table(parse_scene_file(path), path, sources);
+  for (const auto& kv : overrides) {
+    set_override(scene, kv);
+    std::string key = kv.substr(0, kv.find('='));
+    key.erase(std::remove_if(key.begin(), key.end(), [](unsigned char c) { return std::isspace(c); }), key.end());
+    if (sources != nullptr) (*sources)[key] = Location{"--set " + kv, 0, 0, ""};
+  }
   return scene;
 }
 
@@ -317,7 +342,7 @@ double deposition_stiffness(const Scene& s) {
   return s.deposition_stiffness > 0 ? s.deposition_stiffness : s.k0;
 }
 
-void validate(const Scene& s) {
+static void check_values(const Scene& s) {
   auto need = [](bool ok, const std::string& why) {
     if (!ok) throw InputError("invalid scene: " + why);
   };
@@ -369,6 +394,16 @@ void validate(const Scene& s) {
   need(s.deposition_tolerance > 0 && s.settle_tolerance > 0, "deposition_tolerance and settle_tolerance must be > 0");
   need(s.settle_max_steps >= 1 && s.load_steps >= 1, "settle_max_steps and load_steps must be >= 1");
   check_memory(s);  // last: needs valid diameters
+}
+
+void validate(const Scene& s, const SceneSources& sources) {
+  try {
+    check_values(s);
+  } catch (const InputError& e) {
+    const Location* where = e.where().file.empty() ? source_named_in(e.what(), sources) : nullptr;
+    if (where == nullptr) throw;
+    throw InputError(*where, e.what());
+  }
 }
 
 }  // namespace swelldem::dem

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,7 @@
 
 #include "swelldem/dem/contact_laws.hpp"
 #include "swelldem/dem/drivers.hpp"
+#include "swelldem/error.hpp"
 
 namespace swelldem::dem {
 
@@ -91,16 +93,21 @@ std::vector<KeyDifference> differing_keys(const Scene& a, const Scene& b, KeySta
 // The stiffness every body has during the deposition: deposition_stiffness, or k0 when it is 0.
 double deposition_stiffness(const Scene& scene);
 
+// Where each key's value came from: its line in the scene file, or "--set key=value".
+using SceneSources = std::map<std::string, Location>;
+
 Scene load_scene(const std::string& path);                         // TOML; unknown key => InputError with line
-// The file, then each "key=value" override in order (what every command does with --set).
-Scene load_scene(const std::string& path, const std::vector<std::string>& overrides);
+// The file, then each "key=value" override in order (what every command does with --set). With
+// `sources`, records where each key was set, for validate().
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides, SceneSources* sources = nullptr);
 Scene parse_scene(const std::string& toml_text, const std::string& name);  // the same from text
 void set_override(Scene& scene, const std::string& key_eq_value);   // "--set key=value"; unknown key => InputError
 std::string to_toml(const Scene& scene);                           // round-trips through load_scene
 nlohmann::json to_json(const Scene& scene);
 // The inverse of to_json (every key required); `file` names the source in messages.
 Scene scene_from_json(const nlohmann::json& j, const std::string& file);
-// Refuses invalid values with an explanation (F <= 0, d_min > d_max, ...).
-void validate(const Scene& scene);
+// Refuses invalid values with an explanation (F <= 0, d_min > d_max, ...). With the sources of
+// load_scene, the refusal carries the place of the first key its message names (file:line:column).
+void validate(const Scene& scene, const SceneSources& sources = {});
 
 }  // namespace swelldem::dem
