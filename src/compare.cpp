@@ -61,6 +61,21 @@ double sse_at(const MeasuredCurve& m, const PredictedCurve& p, double x_max, dou
   return s;
 }
 
+// A fitted τ is only reported when the data pin it down: its standard error
+// is finite and its 95 % interval τ ± 1.96 se stays above 0.
+void check_tau_identified(const MeasuredCurve& m, double tau, double se) {
+  if (m.time.size() < 2) return;  // one point: no standard error, reported as such
+  if (!std::isfinite(se))
+    throw NumericalError(fmt::format("τ cannot be identified from {}: its covariance is rank-deficient at τ = {:.4g} s "
+                                     "(the objective is flat there); give τ with --tau",
+                                     m.file, tau));
+  if (1.96 * se >= tau)
+    throw NumericalError(fmt::format("τ cannot be identified from {}: τ = {:.4g} s with standard error {:.3g} s, so "
+                                     "its 95 % interval reaches 0; the measured curve does not follow the "
+                                     "prediction's shape; check the files or give τ with --tau",
+                                     m.file, tau, se));
+}
+
 // τ that best maps the measured time axis onto the prediction: a log scan for
 // a start that avoids local minima of the piecewise-linear objective, then a
 // bounded Ceres refinement. Returns {tau, standard error}.
@@ -100,6 +115,12 @@ std::pair<double, double> fit_tau(const MeasuredCurve& m, const PredictedCurve& 
   ceres::Solve(options, &problem, &summary);
   if (!summary.IsSolutionUsable())
     throw NumericalError(fmt::format("fitting τ to {} failed: {}", m.file, summary.message));
+  if (tau >= tau_max * (1.0 - 1e-9))
+    throw NumericalError(fmt::format(
+        "τ cannot be identified from {}: the best fit is the longest τ searched ({:.3g} s, 1000 times the last "
+        "measured time), which maps every measured time to x ≈ 0. The measured curve does not follow the "
+        "prediction's shape (e.g. it falls where the prediction rises); check the files or give τ with --tau.",
+        m.file, tau_max));
   double se = std::numeric_limits<double>::quiet_NaN();
   ceres::Covariance::Options cov_options;
   cov_options.algorithm_type = ceres::DENSE_SVD;
@@ -111,6 +132,7 @@ std::pair<double, double> fit_tau(const MeasuredCurve& m, const PredictedCurve& 
     const double sigma2 = 2.0 * summary.final_cost / static_cast<double>(m.time.size() - 1);
     se = std::sqrt(var * sigma2);
   }
+  check_tau_identified(m, tau, se);
   return {tau, se};
 }
 
@@ -194,6 +216,11 @@ CompareResult compare(const MeasuredCurve& m, const PredictedCurve& p, const Com
   res.x_max = options.x_max;
   std::vector<double> xs = m.x;
   if (m.has_time) {
+    if (!(options.x_max > 0.0) || !std::isfinite(options.x_max))
+      throw InputError(fmt::format("x_max = {} cannot map a time axis with eq. 3: it must be a finite number > 0",
+                                   options.x_max));
+    if (options.tau && (!(*options.tau > 0.0) || !std::isfinite(*options.tau)))
+      throw InputError(fmt::format("τ = {} s: it must be a finite number > 0", *options.tau));
     if (options.tau) {
       res.tau = *options.tau;
     } else {

@@ -147,6 +147,51 @@ TEST(Compare, FittedTauKeepsEveryMeasuredTimeInsideThePrediction) {
   EXPECT_LE(r.points.back().x, 0.49 + 1e-12);
 }
 
+TEST(Compare, UnidentifiableTauIsANumericalFailure) {
+  // The measurement falls where the prediction rises: the best τ maps every time to x ≈ 0 (it was
+  // reported as τ = 1.8e7 s with se 6.7e9 s).
+  const auto p = make_predicted_curve({0.0, 0.1, 0.2, 0.3, 0.4, 0.5}, {0.0, 0.01, 0.02, 0.03, 0.04, 0.05});
+  MeasuredCurve m;
+  m.file = "falling.csv";
+  m.has_time = true;
+  for (int i = 1; i <= 5; ++i) {
+    m.time.push_back(3600.0 * i);
+    m.dh_h0.push_back(-0.01 * (i - 1));
+    m.line.push_back(i + 1);
+  }
+  try {
+    compare(m, p, {});
+    FAIL() << "an unidentifiable tau was reported";
+  } catch (const NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("τ cannot be identified from falling.csv"), std::string::npos) << e.what();
+  }
+  // With τ given there is nothing to identify.
+  CompareOptions given;
+  given.tau = 7200.0;
+  EXPECT_EQ(compare(m, p, given).points.size(), 5u);
+}
+
+TEST(Compare, ATimeAxisNeedsAFinitePositiveTauAndXMax) {
+  const auto p = reference_prediction();
+  MeasuredCurve m;
+  m.file = "mem";
+  m.has_time = true;
+  m.time = {3600.0, 7200.0};
+  m.dh_h0 = {0.01, 0.02};
+  m.line = {2, 3};
+  for (double tau : {0.0, -1.0, std::nan(""), HUGE_VAL}) {
+    CompareOptions o;
+    o.tau = tau;
+    EXPECT_THROW(compare(m, p, o), InputError) << "tau = " << tau;
+  }
+  for (double x_max : {0.0, -0.5, std::nan(""), HUGE_VAL}) {
+    CompareOptions o;
+    o.tau = 7200.0;
+    o.x_max = x_max;
+    EXPECT_THROW(compare(m, p, o), InputError) << "x_max = " << x_max;
+  }
+}
+
 // Bad files: every refusal names the file, line and column.
 std::string write_file(const std::string& name, const std::string& text) {
   const auto dir = test::scratch_dir("compare_" + name);

@@ -85,8 +85,11 @@ struct CompareResult {
   double x_max = 0;
 };
 
-// Throws InputError when fewer than 2 points fall inside the predicted range,
-// NumericalError when the τ fit does not converge.
+// Throws InputError when fewer than 2 points fall inside the predicted range
+// or a time axis comes with x_max or τ not finite and > 0; NumericalError
+// when the τ fit does not converge or τ cannot be identified (the best τ is
+// the longest searched, the covariance is rank-deficient, or the 95 %
+// interval τ ± 1.96 se reaches 0).
 CompareResult compare(const MeasuredCurve& measured, const PredictedCurve& predicted, const CompareOptions& options);
 
 }  // namespace swelldem
