@@ -23,6 +23,12 @@ struct SyntheticOedometerOptions {
   std::uint64_t noise_seed = 4242;
 };
 
+// Refuses, before the DEM runs, options that could not make a curve from a
+// run of `scene`: τ, the sampling interval and the last time must be finite
+// and > 0 (noise >= 0), and the last sample time must map by eq. 3 inside the
+// run's x range [0, x_end_fraction x_max]. The message names the option.
+void check_synthetic_oedometer(const dem::Scene& scene, const SyntheticOedometerOptions& options);
+
 // CSV with columns time_h, dh_h0_percent. Throws InputError when a sample
 // time maps beyond the run's x range (shorten t_end_h or lengthen the run).
 std::string synthetic_oedometer_csv(const dem::RunResult& run, double x_max, const SyntheticOedometerOptions& options);
