@@ -7,8 +7,10 @@
 #include "commands.hpp"
 #include "swelldem/calibrate.hpp"
 #include "swelldem/error.hpp"
+#include "swelldem/io/output.hpp"
 #include "swelldem/parallel.hpp"
 #include "swelldem/report/calibrate_report.hpp"
+#include "options.hpp"
 
 namespace swelldem::cli {
 
@@ -30,15 +32,20 @@ void add_calibrate(CLI::App& root) {
       "compares the measured dh/h0 curve with the ensemble mean and its 95 % predictive band, and writes fit.json, "
       "fit.png, band.csv, members.csv, residuals.csv, compare.png, calibrate.json and report.md into --out. With no "
       "arguments it runs on the shipped data (data/compression, data/oedometer, data/scenes).");
-  c->add_option("--compression", o->c.compression, "compression-test CSV")->capture_default_str();
+  c->add_option("--compression", o->c.compression, "compression-test CSV")->capture_default_str()->check(input_file());
   c->add_option("--measured", o->c.measured, "measured oedometer CSV (x or time_s/time_min/time_h; dh_h0 or dh_h0_percent)")
-      ->capture_default_str();
-  c->add_option("--config", o->c.scene, "scene file (TOML)")->capture_default_str();
+      ->capture_default_str()
+      ->check(input_file());
+  c->add_option("--config", o->c.scene, "scene file (TOML)")->capture_default_str()->check(input_file());
   c->add_option("--set", o->c.overrides, "override a scene key, key=value (repeatable; after the driver settings)");
-  c->add_option("--force", o->force, "plate force F in N [default: the scene's]");
-  c->add_option("--stress-kpa", o->stress_kpa, "vertical stress in kPa, applied as F = p * W * d_mean");
-  c->add_option("--tau-h", o->tau_h, "tau of eq. 3 in hours for a measured time axis [default: fitted]");
-  c->add_option("--window-um", o->window_um, "displacement window of the compression fit, um")->capture_default_str();
+  c->add_option("--force", o->force, "plate force F in N [default: the scene's]")->check(positive());
+  c->add_option("--stress-kpa", o->stress_kpa, "vertical stress in kPa, applied as F = p * W * d_mean")
+      ->check(positive());
+  c->add_option("--tau-h", o->tau_h, "tau of eq. 3 in hours for a measured time axis [default: fitted]")
+      ->check(positive());
+  c->add_option("--window-um", o->window_um, "displacement window of the compression fit, um")
+      ->capture_default_str()
+      ->check(positive());
   c->add_option("--mode", o->mode, "fit mode: two-stage | global")->capture_default_str();
   c->add_option("--loss", o->loss, "robust loss: none | huber | cauchy")->capture_default_str();
   c->add_option("--fix", o->fix, "fix a parameter, name=value (k0 in N/m2); beta_k=0.01 is fixed by default");
@@ -54,7 +61,8 @@ void add_calibrate(CLI::App& root) {
       ->capture_default_str()
       ->check(CLI::IsMember(dem::driver_names()));
   c->add_option("--packings", o->c.packings,
-                "folder of stored packings (swelldem prepare --out), one per member, used instead of preparing them");
+                "folder of stored packings (swelldem prepare --out), one per member, used instead of preparing them")
+      ->check(CLI::ExistingDirectory);
   c->add_option("--seed", o->c.draw_seed, "seed of the parameter draws")->capture_default_str();
   c->add_option("--threads", o->c.threads, "members run in parallel [default: cores]")->check(CLI::Range(1, 1024));
   c->add_option("--out", o->c.out, "output folder")->capture_default_str();
@@ -63,11 +71,12 @@ void add_calibrate(CLI::App& root) {
   c->add_flag("--quiet", o->quiet, "no progress line");
   c->callback([o] {
     CalibrateOptions opt = o->c;
-    if (o->force > 0.0) opt.force = o->force;
-    else if (o->force != -1.0) throw InputError(fmt::format("--force must be > 0 N, got {}", o->force));
-    if (o->stress_kpa > 0.0) opt.stress_kpa = o->stress_kpa;
-    else if (o->stress_kpa != -1.0) throw InputError(fmt::format("--stress-kpa must be > 0, got {}", o->stress_kpa));
-    if (o->tau_h > 0.0) opt.tau = o->tau_h * 3600.0;
+    // The folder is claimed before the long computation: a second run into it is refused now, not at the end.
+    const io::OutputClaim claim(opt.out, io::TargetKind::folder,
+                                {opt.compression, opt.measured, opt.scene, opt.packings});
+    if (o->force != -1.0) opt.force = o->force;
+    if (o->stress_kpa != -1.0) opt.stress_kpa = o->stress_kpa;
+    if (o->tau_h != -1.0) opt.tau = o->tau_h * 3600.0;
     opt.compression_options.window = o->window_um * 1e-6;
     opt.fit.mode = fit::parse_mode(o->mode);
     opt.fit.loss = fit::parse_loss(o->loss);

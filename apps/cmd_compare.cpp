@@ -6,6 +6,7 @@
 #include "swelldem/compare.hpp"
 #include "swelldem/io/output.hpp"
 #include "swelldem/report/compare_report.hpp"
+#include "options.hpp"
 
 namespace swelldem::cli {
 
@@ -24,25 +25,30 @@ void add_compare(CLI::App& root) {
       "measured points outside its x range are reported and left out. Residual = predicted - measured.");
   c->add_option("--measured", o->measured,
                 "measured curve CSV: x (fraction) or time_s/time_min/time_h, and dh_h0 (fraction) or dh_h0_percent")
-      ->required();
+      ->required()
+      ->check(input_file());
   c->add_option("--predicted", o->predicted, "predicted curve CSV with columns x and dh_h0 (swelldem simulate's curve.csv)")
-      ->required();
-  c->add_option("--tau", o->tau, "tau of eq. 3 in seconds for a time axis [default: fitted with Ceres]");
-  c->add_option("--x-max", o->x_max, "x_max of eq. 3 for a time axis (fraction)")->capture_default_str();
+      ->required()
+      ->check(input_file());
+  c->add_option("--tau", o->tau, "tau of eq. 3 in seconds for a time axis [default: fitted with Ceres]")
+      ->check(positive());
+  c->add_option("--x-max", o->x_max, "x_max of eq. 3 for a time axis (fraction)")
+      ->capture_default_str()
+      ->check(positive());
   c->add_option("--out", o->out, "folder for residuals.csv, compare.png and compare.json")->capture_default_str();
   c->add_flag("--no-plot", o->no_plot, "do not draw compare.png");
   c->add_flag("--json", o->json, "print one JSON object on stdout instead of a table");
   c->callback([o] {
+    io::OutputDir out(o->out, {o->measured, o->predicted});
     const MeasuredCurve measured = read_measured_curve(o->measured);
     const PredictedCurve predicted = read_predicted_curve(o->predicted);
     CompareOptions options;
     options.x_max = o->x_max;
-    if (o->tau > 0.0) options.tau = o->tau;
+    if (o->tau != -1.0) options.tau = o->tau;
     const CompareResult result = compare(measured, predicted, options);
     auto j = report::to_json(result);
     j["measured"] = {{"file", o->measured}, {"sha256", io::sha256_file(o->measured)}};
     j["predicted"] = {{"file", o->predicted}, {"sha256", io::sha256_file(o->predicted)}};
-    io::OutputDir out(o->out);
     out.write("residuals.csv", report::residuals_csv(result));
     out.write("compare.json", j.dump(2) + "\n");
     if (!o->no_plot) report::plot_compare(out.path("compare.png"), result, predicted);

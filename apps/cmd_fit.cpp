@@ -1,6 +1,7 @@
 // swelldem fit — k0, beta_k, gamma_k of eq. 2 from single-particle compression tests.
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "commands.hpp"
 #include "swelldem/error.hpp"
@@ -8,6 +9,7 @@
 #include "swelldem/fit/fit_report.hpp"
 #include "swelldem/fit/stiffness_fit.hpp"
 #include "swelldem/io/output.hpp"
+#include "options.hpp"
 
 namespace swelldem::cli {
 
@@ -33,7 +35,7 @@ void add_fit(CLI::App& root) {
       "together with gamma_k; use --free beta_k to fit all three. Uncertainty: ceres::Covariance scaled by the "
       "reduced chi2 of the group means, 95 % intervals with Student t (water contents - free parameters dof). "
       "Unidentifiable or rank-deficient fits are refused with advice (exit 3).");
-  c->add_option("file", o->file, "compression-test CSV")->required();
+  c->add_option("file", o->file, "compression-test CSV")->required()->check(input_file());
   c->add_option("--out", o->out, "results folder: fit.json, residuals.csv, fit.png (written atomically)");
   c->add_flag("--json", o->json, "print one JSON object on stdout instead of a table");
   c->add_flag("--no-plot", o->no_plot, "with --out: do not draw fit.png");
@@ -51,13 +53,13 @@ void add_fit(CLI::App& root) {
       ->capture_default_str();
   c->add_option("--loss-scale", o->loss_scale,
                 "robust loss scale in standard deviations [default: 1.345 huber, 2.385 cauchy]")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   c->add_option("--window-um", o->window_um, "displacement window for the apparent stiffness (um)")
-      ->check(CLI::PositiveNumber)
+      ->check(positive())
       ->capture_default_str();
   c->add_option("--diameter-um", o->diameter_um,
                 "diameter (um) for tests without one [default: the mean of the file's diameters]")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   c->add_option("--fix", o->fix,
                 "fix a parameter, NAME=VALUE (k0 in N/m^2, beta_k, gamma_k); repeatable [default: beta_k=0.01]");
   c->add_option("--free", o->free, "fit a parameter that is fixed by default (beta_k); repeatable")
@@ -69,9 +71,11 @@ void add_fit(CLI::App& root) {
                 "Ceres iterations allowed per solve; a start that needs more counts as not converged")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  c->add_option("--min-r2", o->min_r2, "flag tests whose R^2 within the window is below this")->capture_default_str();
+  c->add_option("--min-r2", o->min_r2, "flag tests whose R^2 within the window is below this")
+      ->capture_default_str()
+      ->check(finite());
   c->add_option("--flag-z", o->flag_z, "flag tests further than this many robust sd from the curve")
-      ->check(CLI::PositiveNumber)
+      ->check(positive())
       ->capture_default_str();
   c->callback([o] {
     fit::CompressionOptions copt;
@@ -91,6 +95,8 @@ void add_fit(CLI::App& root) {
       const auto [i, v] = fit::parse_fix(f);
       fopt.fixed[static_cast<std::size_t>(i)] = v;
     }
+    std::optional<io::OutputClaim> claim;  // refuses an --out that holds the input before any work
+    if (!o->out.empty()) claim.emplace(o->out, io::TargetKind::folder, std::vector<std::filesystem::path>{o->file});
     const fit::CompressionData data = fit::read_compression_csv(o->file, copt);
     const fit::FitResult result = fit::fit_stiffness(data, fopt);
     if (!o->out.empty()) {

@@ -14,6 +14,7 @@
 #include "swelldem/io/output.hpp"
 #include "swelldem/parallel.hpp"
 #include "swelldem/report/progress.hpp"
+#include "options.hpp"
 
 namespace swelldem::cli {
 
@@ -34,7 +35,7 @@ void add_prepare(CLI::App& root) {
       "--packing FILE` and `calibrate --packings OUT` swell them without preparing again; a scene that differs "
       "from a packing only in k0, k_wall, force, friction, plate mass or the load ramp loads the stored deposit "
       "again (the same bits as a fresh preparation, at the cost of the loading alone).");
-  c->add_option("--config", o->config, "scene file (TOML)")->capture_default_str();
+  c->add_option("--config", o->config, "scene file (TOML)")->capture_default_str()->check(input_file());
   c->add_option("--set", o->sets, "override a scene key, key=value (repeatable), e.g. --set seed=11");
   c->add_option("--count", o->count, "packings: seeds seed, seed + 1, ..., seed + count - 1")
       ->capture_default_str()
@@ -44,8 +45,10 @@ void add_prepare(CLI::App& root) {
   c->add_flag("--json", o->json, "print the summary (prepare.json) on stdout");
   c->add_flag("--quiet", o->quiet, "no progress line");
   c->callback([o] {
-    const dem::Scene scene = dem::load_scene(o->config, o->sets);
-    dem::validate(scene);
+    dem::SceneSources sources;  // file:line of each key, for validate's refusals
+    const dem::Scene scene = dem::load_scene(o->config, o->sets, &sources);
+    dem::validate(scene, sources);
+    io::OutputDir out(o->out, {o->config});  // claimed before the preparation: a second run is refused now
     const auto n = static_cast<std::size_t>(o->count);
     std::vector<std::string> texts(n), stops(n);
     std::vector<nlohmann::json> rows(n);
@@ -71,7 +74,6 @@ void add_prepare(CLI::App& root) {
       bar.update(static_cast<double>(++done) / static_cast<double>(n));
     });
     bar.finish();
-    io::OutputDir out(o->out);
     std::size_t failed = 0;
     std::string first_stop;
     for (std::size_t i = 0; i < n; ++i) {

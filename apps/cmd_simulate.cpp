@@ -11,6 +11,7 @@
 #include "swelldem/error.hpp"
 #include "swelldem/io/output.hpp"
 #include "swelldem/report/run_report.hpp"
+#include "options.hpp"
 
 namespace swelldem::cli {
 
@@ -18,7 +19,7 @@ void add_simulate(CLI::App& root) {
   struct Options {
     std::string config = std::string(SWELLDEM_SOURCE_DIR) + "/data/scenes/oedometer.toml";
     std::string packing;
-    double force = -1.0;
+    double force = 0.0;
     std::vector<std::string> sets;
     std::string out = "simulate_out";
     int vtk_every = 0;
@@ -31,12 +32,16 @@ void add_simulate(CLI::App& root) {
       "Writes curve.csv, summary.json, curve.png (and VTK snapshots) into --out. A run stopped by a stability guard "
       "keeps curve.csv up to the stop, marks the folder with INCOMPLETE and summary.json \"complete\": false, and "
       "exits with status 3.\n" + registry_help());
-  auto* config = c->add_option("--config", o->config, "scene file (TOML, every key with its unit)")->capture_default_str();
+  auto* config = c->add_option("--config", o->config, "scene file (TOML, every key with its unit)")
+                     ->capture_default_str()
+                     ->check(input_file());
   c->add_option("--packing", o->packing,
                 "a prepared packing (swelldem prepare): the run swells it instead of preparing one. The scene is the "
                 "packing's own unless --config is given; deposition keys that differ from the packing's are refused, "
-                "loading keys that differ (k0, force, friction, ...) are applied by loading the packing again");
-  c->add_option("--force", o->force, "N, constant downward force on the top plate (> 0) [default: the scene's force]");
+                "loading keys that differ (k0, force, friction, ...) are applied by loading the packing again")
+      ->check(input_file());
+  auto* force = c->add_option("--force", o->force,
+                               "N, constant downward force on the top plate (> 0) [default: the scene's force]");
   c->add_option("--set", o->sets, "override a scene key: --set key=value (repeatable), e.g. --set n_particles=100");
   c->add_option("--out", o->out, "results folder")->capture_default_str();
   c->add_option("--vtk-every", o->vtk_every, "swelling steps between VTK snapshots in OUT/vtk (0 = none)")
@@ -45,14 +50,23 @@ void add_simulate(CLI::App& root) {
   c->add_flag("--json", o->json, "print one JSON summary object on stdout");
   c->add_flag("--quiet", o->quiet, "no progress bar");
   c->add_flag("--no-plot", o->no_plot, "do not draw curve.png (no gnuplot needed)");
-  c->callback([o, config] {
+  c->callback([o, config, force] {
     std::optional<dem::Packing> packing;
     if (!o->packing.empty()) packing = dem::read_packing(o->packing);
-    dem::Scene scene = packing && config->count() == 0 ? packing->scene : dem::load_scene(o->config);
-    for (const auto& kv : o->sets) dem::set_override(scene, kv);
-    if (o->force != -1.0) scene.force = o->force;
-    dem::validate(scene);
-    io::OutputDir out(o->out);
+    dem::SceneSources sources;  // file:line of each key, for validate's refusals
+    dem::Scene scene;
+    if (packing && config->count() == 0) {
+      scene = packing->scene;
+      for (const auto& kv : o->sets) dem::set_override(scene, kv);
+    } else {
+      scene = dem::load_scene(o->config, o->sets, &sources);
+    }
+    if (force->count() > 0) {
+      scene.force = o->force;
+      sources["force"] = Location{"--force", 0, 0, ""};
+    }
+    dem::validate(scene, sources);  // explains a refused force (why F must be > 0)
+    io::OutputDir out(o->out, {o->config, o->packing});
     report::Progress bar("simulate", o->quiet || o->json);
     dem::RunOptions run;
     run.progress = report::run_progress(bar);

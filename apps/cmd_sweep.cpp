@@ -11,6 +11,7 @@
 #include "swelldem/parallel.hpp"
 #include "swelldem/report/run_report.hpp"
 #include "swelldem/sweep.hpp"
+#include "options.hpp"
 
 namespace swelldem::cli {
 
@@ -32,11 +33,12 @@ void add_sweep(CLI::App& root) {
       "loaded under each force), in parallel "
       "(identical results for any thread count). Writes curve_F<force>N.csv per force, sweep.csv and sweep.png, and "
       "prints the DEM regime beside the 1D model's regime at the equivalent load.");
-  c->add_option("--config", o->config, "scene file (TOML)")->capture_default_str();
+  c->add_option("--config", o->config, "scene file (TOML)")->capture_default_str()->check(input_file());
   c->add_option("--set", o->sets, "override a scene key, key=value (repeatable)");
-  c->add_option("--forces", o->forces, "explicit list of forces in N (overrides --f-min/--f-max/--n)");
-  c->add_option("--f-min", o->f_min, "smallest force, N")->capture_default_str();
-  c->add_option("--f-max", o->f_max, "largest force, N")->capture_default_str();
+  c->add_option("--forces", o->forces, "explicit list of forces in N (overrides --f-min/--f-max/--n)")
+      ->check(positive());
+  c->add_option("--f-min", o->f_min, "smallest force, N")->capture_default_str()->check(positive());
+  c->add_option("--f-max", o->f_max, "largest force, N")->capture_default_str()->check(positive());
   c->add_option("--n", o->n, "number of log-spaced forces")->capture_default_str()->check(CLI::Range(1, 1000));
   c->add_option("--threads", o->threads, "parallel runs [default: cores]")->check(CLI::Range(1, 1024));
   c->add_option("--out", o->out, "output folder")->capture_default_str();
@@ -44,13 +46,19 @@ void add_sweep(CLI::App& root) {
   c->add_flag("--json", o->json, "print one JSON object on stdout instead of a table");
   c->add_flag("--quiet", o->quiet, "no progress line");
   c->callback([o] {
-    const dem::Scene scene = dem::load_scene(o->config, o->sets);
+    dem::SceneSources sources;  // file:line of each key, for validate's refusals
+    const dem::Scene scene = dem::load_scene(o->config, o->sets, &sources);
+    if (o->forces.empty() && o->f_min > o->f_max)
+      refuse_option("--f-min", fmt::format("{} N is above --f-max {} N", o->f_min, o->f_max));
     SweepOptions so;
     so.forces = o->forces.empty() ? log_spaced_forces(o->f_min, o->f_max, o->n) : o->forces;
+    dem::Scene first = scene;
+    first.force = so.forces.front();
+    dem::validate(first, sources);  // the scene's refusals before any run starts
+    io::OutputDir out(o->out, {o->config});
     so.threads = o->threads;
     so.quiet = o->quiet || o->json;
     const auto runs = run_sweep(scene, so);
-    io::OutputDir out(o->out);
     for (const auto& r : runs) out.write(fmt::format("curve_F{:.4g}N.csv", r.force), report::curve_csv(r.result));
     out.write("sweep.csv", sweep_csv(runs));
     auto j = sweep_json(runs);

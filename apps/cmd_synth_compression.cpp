@@ -1,12 +1,19 @@
 // swelldem synth-compression — synthetic single-particle compression tests with known eq. 2 parameters.
+#include <cmath>
 #include <cstdio>
 #include <memory>
+
+#include <fmt/format.h>
 
 #include "commands.hpp"
 #include "swelldem/fit/synthetic.hpp"
 #include "swelldem/io/output.hpp"
+#include "options.hpp"
 
 namespace swelldem::cli {
+namespace {
+constexpr double kMaxSyntheticRows = 1e7;
+}  // namespace
 
 void add_synth_compression(CLI::App& root) {
   struct Options {
@@ -29,28 +36,49 @@ void add_synth_compression(CLI::App& root) {
       ->check(CLI::IsMember({"um-N-percent", "mm-mN-fraction"}))
       ->capture_default_str();
   c->add_option("--seed", o->s.seed, "random seed")->capture_default_str();
-  c->add_option("--k0", o->s.k0, "k0 of eq. 2 (N/m^2)")->check(CLI::PositiveNumber)->capture_default_str();
-  c->add_option("--beta-k", o->s.beta_k, "beta_k of eq. 2, in (0, 1]")->capture_default_str();
-  c->add_option("--gamma-k", o->s.gamma_k, "gamma_k of eq. 2, >= 0")->capture_default_str();
-  c->add_option("--w-percent", o->w_percent, "water contents (%)")->delimiter(',')->capture_default_str();
+  c->add_option("--k0", o->s.k0, "k0 of eq. 2 (N/m^2)")->check(positive())->capture_default_str();
+  c->add_option("--beta-k", o->s.beta_k, "beta_k of eq. 2, in (0, 1]")->capture_default_str()->check(unit_interval());
+  c->add_option("--gamma-k", o->s.gamma_k, "gamma_k of eq. 2, >= 0")->capture_default_str()->check(non_negative());
+  c->add_option("--w-percent", o->w_percent, "water contents (%)")
+      ->delimiter(',')
+      ->capture_default_str()
+      ->check(non_negative());
   c->add_option("--tests", o->s.tests_per_group, "tests per water content")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   c->add_option("--diameter-min-um", o->d_min_um, "smallest diameter (um), uniform distribution")
-      ->capture_default_str();
-  c->add_option("--diameter-max-um", o->d_max_um, "largest diameter (um)")->capture_default_str();
-  c->add_option("--displacement-max-um", o->disp_max_um, "last displacement (um)")->capture_default_str();
-  c->add_option("--displacement-step-um", o->disp_step_um, "displacement step (um), from 0")->capture_default_str();
+      ->capture_default_str()
+      ->check(positive());
+  c->add_option("--diameter-max-um", o->d_max_um, "largest diameter (um)")->capture_default_str()->check(positive());
+  c->add_option("--displacement-max-um", o->disp_max_um, "last displacement (um)")
+      ->capture_default_str()
+      ->check(positive());
+  c->add_option("--displacement-step-um", o->disp_step_um, "displacement step (um), from 0")
+      ->capture_default_str()
+      ->check(positive());
   c->add_option("--cv-dry", o->s.cv_dry, "per-test scatter (coefficient of variation) at the driest group")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(non_negative());
   c->add_option("--cv-wet", o->s.cv_wet, "per-test scatter at the wettest group (linear in x between)")
-      ->capture_default_str();
-  c->add_option("--noise-N", o->s.noise, "standard deviation of the force noise (N)")->capture_default_str();
+      ->capture_default_str()
+      ->check(non_negative());
+  c->add_option("--noise-N", o->s.noise, "standard deviation of the force noise (N)")
+      ->capture_default_str()
+      ->check(non_negative());
   c->add_option("--breaks", o->s.breaks, "number of brittle tests (among the two driest groups)")
-      ->capture_default_str();
-  c->add_option("--break-min-um", o->break_min_um, "earliest break (um)")->capture_default_str();
-  c->add_option("--break-max-um", o->break_max_um, "latest break (um)")->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("--break-min-um", o->break_min_um, "earliest break (um)")->capture_default_str()->check(positive());
+  c->add_option("--break-max-um", o->break_max_um, "latest break (um)")->capture_default_str()->check(positive());
   c->callback([o] {
+    // Rows = water contents x tests x displacement points: refused above a bound before any allocation.
+    const double planned_rows = static_cast<double>(o->w_percent.size()) * o->s.tests_per_group *
+                        (std::floor(o->disp_max_um / o->disp_step_um) + 1.0);
+    if (planned_rows > kMaxSyntheticRows)
+      refuse_option("--displacement-step-um",
+                    fmt::format("the file would hold {:.3g} rows (water contents x --tests x displacement points), "
+                                "more than {:.0e}; use a larger step or fewer tests",
+                                planned_rows, kMaxSyntheticRows));
     fit::SyntheticOptions s = o->s;
     s.x.clear();
     for (double w : o->w_percent) s.x.push_back(w / 100.0);
@@ -62,7 +90,9 @@ void add_synth_compression(CLI::App& root) {
     s.break_max = o->break_max_um * 1e-6;
     const auto tests = fit::synthesize_compression(s);
     const auto units = o->units == "um-N-percent" ? fit::CsvUnits::um_N_percent : fit::CsvUnits::mm_mN_fraction;
-    io::write_file_atomic(o->out, fit::compression_csv(tests, units));
+    io::OutputFile out(o->out);
+    out.write(fit::compression_csv(tests, units));
+    out.commit();
     std::size_t rows = 0;
     for (const auto& t : tests) rows += t.displacement.size();
     std::string broken;

@@ -11,6 +11,7 @@
 #include "swelldem/io/output.hpp"
 #include "swelldem/report/run_report.hpp"
 #include "swelldem/synthetic_oedometer.hpp"
+#include "options.hpp"
 
 namespace swelldem::cli {
 
@@ -26,24 +27,31 @@ void add_synth_oedometer(CLI::App& root) {
   auto* c = root.add_subcommand("synth-oedometer",
                                 "Make a synthetic measured oedometer curve (time_h, dh_h0_percent) from a DEM run: "
                                 "x mapped to time by eq. 3, Gaussian noise added. For examples and tests only.");
-  c->add_option("--config", o->config, "scene file (TOML)")->capture_default_str();
+  c->add_option("--config", o->config, "scene file (TOML)")->capture_default_str()->check(input_file());
   c->add_option("--set", o->sets, "scene overrides key=value (repeatable) [default: seed=7, another packing]");
-  c->add_option("--tau-h", o->s.tau_h, "tau of eq. 3, hours")->capture_default_str();
-  c->add_option("--t-end-h", o->s.t_end_h, "last sample time, hours")->capture_default_str();
-  c->add_option("--dt-h", o->s.dt_h, "sampling interval, hours")->capture_default_str();
-  c->add_option("--noise", o->s.noise, "standard deviation of the noise on dh/h0 (fraction)")->capture_default_str();
+  c->add_option("--tau-h", o->s.tau_h, "tau of eq. 3, hours")->capture_default_str()->check(positive());
+  c->add_option("--t-end-h", o->s.t_end_h, "last sample time, hours")->capture_default_str()->check(positive());
+  c->add_option("--dt-h", o->s.dt_h, "sampling interval, hours")->capture_default_str()->check(positive());
+  c->add_option("--noise", o->s.noise, "standard deviation of the noise on dh/h0 (fraction)")
+      ->capture_default_str()
+      ->check(non_negative());
   c->add_option("--noise-seed", o->s.noise_seed, "seed of the noise")->capture_default_str();
   c->add_option("--out", o->out, "output CSV")->required();
   c->add_flag("--quiet", o->quiet, "no progress line");
   c->callback([o] {
-    const dem::Scene scene = dem::load_scene(o->config, o->sets);
+    dem::SceneSources sources;  // file:line of each key, for validate's refusals
+    const dem::Scene scene = dem::load_scene(o->config, o->sets, &sources);
+    dem::validate(scene, sources);
+    check_synthetic_oedometer(scene, o->s);  // before the DEM: a --t-end-h beyond the run's x range
+    io::OutputFile out(o->out, {o->config});
     report::Progress bar("synth-oedometer", o->quiet);
     dem::RunOptions ro;
     ro.progress = report::run_progress(bar);
     const auto run = dem::run_oedometer(scene, ro);
     bar.finish();
     if (!run.complete) throw NumericalError(run.stop_message);
-    io::write_file_atomic(o->out, synthetic_oedometer_csv(run, scene.x_max, o->s));
+    out.write(synthetic_oedometer_csv(run, scene.x_max, o->s));
+    out.commit();
     std::printf("wrote %s (DEM seed %llu, F = %g N, tau = %g h, noise %g)\n", o->out.c_str(),
                 static_cast<unsigned long long>(scene.seed), scene.force, o->s.tau_h, o->s.noise);
   });

@@ -1,17 +1,51 @@
 // swelldem — command line front end. One subcommand per task; see --help.
+//
+// Exit codes: 0 success; 1 usage (the command line does not parse: an unknown
+// command or option, a missing or extra argument, text where a number is
+// expected) or another error; 2 bad input (a value out of its range, an input
+// file that is missing or malformed, an output that would overwrite an input
+// or a folder that is not swelldem's); 3 numerical failure.
 #include <cstdio>
+#include <cstring>
 #include <exception>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
 #include "swelldem/error.hpp"
+#include "swelldem/io/interrupt.hpp"
+
+namespace {
+
+// "swelldem frobnicate": the first word must be a command (or --help, --version).
+bool unknown_command(const CLI::App& app, int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (argv[i][0] == '-') {
+      const std::string flag = argv[i];
+      if (flag == "-h" || flag == "--help" || flag == "--version") continue;
+      std::fprintf(stderr, "swelldem: unknown option '%s' before the command (swelldem --help lists the commands)\n",
+                   argv[i]);
+      return true;
+    }
+    for (const auto* sub : app.get_subcommands({})) if (sub->get_name() == argv[i]) return false;
+    std::string names;
+    for (const auto* sub : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + sub->get_name();
+    std::fprintf(stderr, "swelldem: unknown command '%s'; the commands are: %s (swelldem --help explains each)\n",
+                 argv[i], names.c_str());
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
+  swelldem::io::install_interrupt_cleanup();  // first: every thread started later inherits its signal mask
   CLI::App app{
       "swelldem: fit the stiffness law of swelling and softening particles and predict oedometer curves "
       "with an embedded 2D DEM (Vego et al., 'A simple discrete approach to explore the response of swelling "
-      "and softening particles')."};
+      "and softening particles'). Exit codes: 0 success, 1 usage error, 2 bad input, 3 numerical failure."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "swelldem 0.1.0");
   swelldem::cli::add_model1d(app);
@@ -24,10 +58,15 @@ int main(int argc, char** argv) {
   swelldem::cli::add_synth_oedometer(app);
   swelldem::cli::add_fit(app);
   swelldem::cli::add_synth_compression(app);
+  if (unknown_command(app, argc, argv)) return 1;
   try {
     app.parse(argc, argv);
+  } catch (const CLI::ValidationError& e) {  // a value refused by its option's check
+    app.exit(e);
+    return 2;
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    const int code = app.exit(e);  // prints help, the version or the error
+    return code == 0 ? 0 : 1;
   } catch (const swelldem::InputError& e) {
     std::fprintf(stderr, "swelldem: input error: %s\n", e.what());
     return 2;

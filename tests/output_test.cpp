@@ -1,0 +1,248 @@
+// Tests for include/swelldem/io/output.hpp: a results folder is staged and moved into place whole,
+// holds exactly one run's files, replaces only an earlier run's folder, never touches an input, and
+// clears a killed run's leftovers; single files follow the same rules.
+#include "swelldem/io/output.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "support/cli.hpp"
+#include "swelldem/error.hpp"
+
+namespace swelldem::io {
+namespace {
+namespace fs = std::filesystem;
+using test::scratch_dir;
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void put(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+
+// Every entry of a folder, recursively, as sorted relative paths.
+std::set<std::string> tree(const fs::path& dir) {
+  std::set<std::string> names;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) names.insert(e.path().lexically_relative(dir).string());
+  return names;
+}
+
+std::string refusal(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(OutputDir, StagesBesideTheTargetAndMovesItWhole) {
+  const auto dir = scratch_dir("output_stage");
+  {
+    OutputDir out(dir / "run");
+    out.write("a.csv", "1\n");
+    EXPECT_FALSE(fs::exists(dir / "run"));  // nothing at the target before the commit
+    // The staging folder and the lock sit beside the target, clearly named.
+    const auto entries = tree(dir);
+    EXPECT_TRUE(std::any_of(entries.begin(), entries.end(),
+                            [](const std::string& n) { return n.rfind(".run.swelldem-partial-", 0) == 0; }));
+    EXPECT_TRUE(entries.count(".run.swelldem-lock"));
+    fs::create_directories(out.path("vtk"));
+    out.write("vtk/p0.vtk", "v\n");
+    out.commit();
+  }
+  EXPECT_EQ(tree(dir), (std::set<std::string>{"run", "run/.swelldem-files", "run/a.csv", "run/vtk", "run/vtk/p0.vtk"}));
+  EXPECT_EQ(read(dir / "run" / kManifestName).substr(read(dir / "run" / kManifestName).find('\n') + 1),
+            "a.csv\nvtk/\nvtk/p0.vtk\n");
+}
+
+TEST(OutputDir, ARerunReplacesTheEarlierRunWhole) {
+  const auto dir = scratch_dir("output_rerun");
+  {
+    OutputDir out(dir / "run");
+    out.write("curve.csv", "old\n");
+    out.write("INCOMPLETE", "stopped\n");
+    fs::create_directories(out.path("vtk"));
+    out.write("vtk/p0.vtk", "v\n");
+    out.commit();
+  }
+  {
+    OutputDir out(dir / "run");
+    out.write("curve.csv", "new\n");
+    out.commit();
+  }
+  EXPECT_EQ(tree(dir), (std::set<std::string>{"run", "run/.swelldem-files", "run/curve.csv"}));
+  EXPECT_EQ(read(dir / "run" / "curve.csv"), "new\n");
+  // An earlier run's folder from which the user deleted a file is still replaced.
+  fs::remove(dir / "run" / "curve.csv");
+  OutputDir again(dir / "run");
+  again.write("b", "b");
+  again.commit();
+  EXPECT_TRUE(fs::exists(dir / "run" / "b"));
+}
+
+TEST(OutputDir, AFailedRunLeavesNothing) {
+  const auto dir = scratch_dir("output_failed");
+  {
+    OutputDir out(dir / "made" / "for" / "run");
+    out.write("a", "a");
+  }  // no commit: an exception went past it
+  EXPECT_TRUE(tree(dir).empty());  // neither the staging folder, the lock nor the parents it made
+  {
+    OutputDir out(dir / "run");
+    out.write("a", "1");
+    out.commit();
+  }
+  {
+    OutputDir out(dir / "run");
+    out.write("a", "2");
+  }
+  EXPECT_EQ(read(dir / "run" / "a"), "1");  // the earlier run is untouched
+  EXPECT_EQ(tree(dir), (std::set<std::string>{"run", "run/.swelldem-files", "run/a"}));
+}
+
+TEST(OutputDir, RefusesAFolderItDidNotMake) {
+  const auto dir = scratch_dir("output_foreign");
+  fs::create_directories(dir / "mine");
+  put(dir / "mine" / "notes.txt", "keep me");
+  const auto why = refusal([&] { OutputDir out(dir / "mine"); });
+  EXPECT_NE(why.find("'notes.txt'"), std::string::npos) << why;
+  EXPECT_EQ(read(dir / "mine" / "notes.txt"), "keep me");
+  // A file added to an earlier run's folder makes it the user's too.
+  {
+    OutputDir out(dir / "run");
+    out.write("a", "a");
+    out.commit();
+  }
+  put(dir / "run" / "extra", "x");
+  EXPECT_NE(refusal([&] { OutputDir out(dir / "run"); }).find("'extra'"), std::string::npos);
+  // A forged list naming a file is not enough without the list's first line.
+  fs::create_directories(dir / "forged");
+  put(dir / "forged" / kManifestName, "notes.txt\n");
+  put(dir / "forged" / "notes.txt", "x");
+  EXPECT_NE(refusal([&] { OutputDir out(dir / "forged"); }), "");
+  // An empty folder is fine; a file is not a folder.
+  fs::create_directories(dir / "empty");
+  OutputDir ok(dir / "empty");
+  put(dir / "plain", "x");
+  EXPECT_NE(refusal([&] { OutputDir out(dir / "plain"); }).find("not a folder"), std::string::npos);
+}
+
+TEST(OutputDir, NeverHoldsAnInput) {
+  const auto dir = scratch_dir("output_inputs");
+  fs::create_directories(dir / "Z" / "deep");
+  put(dir / "Z" / "deep" / "scene.toml", "force = 1.0\n");
+  const fs::path input = dir / "Z" / "deep" / "scene.toml";
+  for (const fs::path& target : {dir / "Z" / "deep", dir / "Z", dir / "Z" / "deep" / "..", dir / "Z" / "." / "deep"}) {
+    const auto why = refusal([&] { OutputDir out(target, {input}); });
+    EXPECT_NE(why.find("holds the input"), std::string::npos) << target << ": " << why;
+  }
+  EXPECT_NE(refusal([&] { OutputDir out(input, {input}); }).find("is the input"), std::string::npos);
+  // Through a symbolic link to the input's folder.
+  fs::create_directory_symlink(dir / "Z", dir / "link");
+  EXPECT_NE(refusal([&] { OutputDir out(dir / "link", {input}); }).find("holds the input"), std::string::npos);
+  EXPECT_EQ(read(input), "force = 1.0\n");
+  // A folder beside the input is fine.
+  OutputDir out(dir / "Z" / "run", {input});
+  out.write("a", "a");
+  out.commit();
+  EXPECT_EQ(read(input), "force = 1.0\n");
+}
+
+TEST(OutputDir, TheCurrentFolderIsStagedInside) {
+  const auto dir = scratch_dir("output_cwd");
+  const fs::path before = fs::current_path();
+  fs::current_path(dir);
+  {
+    OutputDir out(".");
+    out.write("a", "1");
+    const auto entries = tree(dir);
+    EXPECT_TRUE(std::any_of(entries.begin(), entries.end(),
+                            [](const std::string& n) { return n.rfind(".swelldem-partial-", 0) == 0; }));
+    out.commit();
+  }
+  {
+    OutputDir out(".");
+    out.write("b", "2");
+    out.commit();
+  }
+  EXPECT_EQ(tree(dir), (std::set<std::string>{".swelldem-files", "b"}));
+  EXPECT_EQ(fs::current_path(), dir);  // the folder itself was not replaced
+  fs::create_directories(dir / "sub");
+  fs::current_path(dir / "sub");
+  const auto why = refusal([&] { OutputDir out(".."); });
+  fs::current_path(before);
+  EXPECT_NE(why.find("the current folder is inside it"), std::string::npos) << why;
+}
+
+TEST(OutputDir, AKilledRunsLeftoversAreRemovedByTheNextRun) {
+  const auto dir = scratch_dir("output_leftovers");
+  fs::create_directories(dir / ".run.swelldem-partial-999999-0" / "vtk");
+  put(dir / ".run.swelldem-partial-999999-0" / "curve.csv", "half");
+  put(dir / ".run.swelldem-lock", "999999\n");  // no process holds its flock any more
+  put(dir / ".other.swelldem-partial-1-0", "another target's: kept");
+  {
+    OutputDir out(dir / "run");
+    out.write("a", "a");
+    out.commit();
+  }
+  EXPECT_EQ(tree(dir), (std::set<std::string>{".other.swelldem-partial-1-0", "run", "run/.swelldem-files", "run/a"}));
+}
+
+TEST(OutputClaim, AnOutputDirJoinsItsClaimOnce) {
+  const auto dir = scratch_dir("output_claim");
+  const OutputClaim claim(dir / "run", TargetKind::folder);
+  {
+    OutputDir out(dir / "run");
+    out.write("a", "a");
+    EXPECT_NE(refusal([&] { OutputDir twice(dir / "run"); }).find("writes it already"), std::string::npos);
+    out.commit();
+  }
+  EXPECT_TRUE(fs::exists(dir / ".run.swelldem-lock"));  // held until the claim ends
+}
+
+TEST(OutputFile, ReplacesAFileButNeverAnInput) {
+  const auto dir = scratch_dir("output_file");
+  {
+    OutputFile out(dir / "sub" / "curve.csv");
+    put(out.path(), "1\n");
+    EXPECT_FALSE(fs::exists(dir / "sub" / "curve.csv"));
+    out.commit();
+  }
+  {
+    OutputFile out(dir / "sub" / "curve.csv");
+    out.write("2\n");
+    out.commit();
+  }
+  EXPECT_EQ(tree(dir), (std::set<std::string>{"sub", "sub/curve.csv"}));
+  EXPECT_EQ(read(dir / "sub" / "curve.csv"), "2\n");
+  put(dir / "in.toml", "x");
+  EXPECT_NE(refusal([&] { OutputFile out(dir / "sub" / ".." / "in.toml", {dir / "in.toml"}); }).find("is the input"),
+            std::string::npos);
+  fs::create_hard_link(dir / "in.toml", dir / "hard.toml");
+  EXPECT_NE(refusal([&] { OutputFile out(dir / "hard.toml", {dir / "in.toml"}); }).find("is the input"),
+            std::string::npos);
+  EXPECT_NE(refusal([&] { OutputFile out(dir / "sub"); }).find("is a folder"), std::string::npos);
+  EXPECT_EQ(read(dir / "in.toml"), "x");
+}
+
+TEST(Sha256File, RefusesAFolder) {
+  const auto dir = scratch_dir("output_sha");
+  EXPECT_NE(refusal([&] { sha256_file(dir); }).find("is a folder"), std::string::npos);
+  put(dir / "f", "abc");
+  EXPECT_EQ(sha256_file(dir / "f"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");  // FIPS 180-2
+}
+
+}  // namespace
+}  // namespace swelldem::io
