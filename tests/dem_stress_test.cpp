@@ -1,4 +1,4 @@
-// Stability stress tests (CTest label `stress`, issue 6 item 5, the reduced set that CI runs):
+// Stability stress tests (CTest label `stress`, the reduced set that CI runs):
 // extreme loads, softening, softening rates, time-step factors, particle counts and swelling on a
 // 40-particle scene; the check is tests/support/stress_check.hpp. The full set (407 and 5000
 // particles) is dem_stress_full_test.cpp, label `stress_full`.

@@ -3,7 +3,7 @@
 // Force sweeps and uncertainty ensembles are sets of independent DEM runs.
 // parallel_for runs task(i) for every i on a few std::threads; each task
 // writes only its own result slot, so the outcome is the same whatever the
-// thread count (the SPEC §6 determinism rule). Work is handed out by an atomic
+// thread count (same inputs, same bits). Work is handed out by an atomic
 // counter, so a slow run does not hold up the others.
 #pragma once
 

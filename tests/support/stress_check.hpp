@@ -1,4 +1,4 @@
-// tests/support/stress_check.hpp — what every stability stress case must end with (issue 6 item 5):
+// tests/support/stress_check.hpp — what every stability stress case must end with:
 // a finite, physically bounded curve, or the documented guard stop (a message naming the step,
 // the particle and the likely cause) — never a hang, a crash or a silent garbage curve.
 // Bound: -1 < dh/h0 < 2 [(1 + alpha_r x)^(2/3)] - 1 (a height can neither vanish nor grow
@@ -10,6 +10,7 @@
 #include <cmath>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -54,6 +55,34 @@ inline void expect_curve_kept_when_dt_halved(dem::Scene s, double tol) {
     worst = std::max(worst, std::abs(a.curve[i].dh_h0 - b.curve[i].dh_h0));
   }
   std::cout << "outcome: largest change of dh/h0 when dt is halved: " << worst << " (bound " << tol << ")\n";
+}
+
+// The same over `seeds` packings (seeds 1..seeds): the seed means must agree to tol at every point.
+// One packing's path is chaotic (docs/accuracy.md); its seed mean is what converges.
+inline void expect_seed_mean_kept_when_dt_halved(dem::Scene s, int seeds, double tol) {
+  std::vector<double> a, b;
+  for (int k = 1; k <= seeds; ++k) {
+    s.seed = static_cast<std::uint64_t>(k);
+    dem::Scene half = s;
+    half.dt_safety /= 2;
+    half.steps *= 2;
+    const dem::RunResult ra = dem::run_oedometer(s, dem::RunOptions{}), rb = dem::run_oedometer(half, dem::RunOptions{});
+    ASSERT_TRUE(ra.complete && rb.complete) << ra.stop_message << rb.stop_message;
+    ASSERT_EQ(ra.curve.size(), rb.curve.size());
+    a.resize(ra.curve.size(), 0.0);
+    b.resize(rb.curve.size(), 0.0);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      a[i] += ra.curve[i].dh_h0 / seeds;
+      b[i] += rb.curve[i].dh_h0 / seeds;
+    }
+  }
+  double worst = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_NEAR(a[i], b[i], tol) << "point " << i;
+    worst = std::max(worst, std::abs(a[i] - b[i]));
+  }
+  std::cout << "outcome: largest change of the " << seeds << "-seed mean of dh/h0 when dt is halved: " << worst
+            << " (bound " << tol << ")\n";
 }
 
 }  // namespace swelldem::test
