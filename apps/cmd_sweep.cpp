@@ -10,6 +10,7 @@
 #include "swelldem/io/output.hpp"
 #include "swelldem/parallel.hpp"
 #include "swelldem/report/run_report.hpp"
+#include "swelldem/report/sweep_report.hpp"
 #include "swelldem/sweep.hpp"
 #include "options.hpp"
 
@@ -60,16 +61,16 @@ void add_sweep(CLI::App& root) {
     so.quiet = o->quiet || o->json;
     const auto runs = run_sweep(scene, so);
     for (const auto& r : runs) out.write(fmt::format("curve_F{:.4g}N.csv", r.force), report::curve_csv(r.result));
-    out.write("sweep.csv", sweep_csv(runs));
-    auto j = sweep_json(runs);
+    out.write("sweep.csv", report::sweep_csv(runs));
+    auto j = report::sweep_json(runs);
     j["scene"] = dem::to_json(scene);
     out.write("sweep.json", j.dump(2) + "\n");
-    if (!o->no_plot) plot_sweep(out.path("sweep.png"), runs);
+    if (!o->no_plot) report::plot_sweep(out.path("sweep.png"), runs);
     out.commit();
     bool all_complete = true;
     for (const auto& r : runs) all_complete = all_complete && r.result.complete;
     if (o->json) {
-      std::printf("%s\n", sweep_json(runs).dump(2).c_str());
+      std::printf("%s\n", report::sweep_json(runs).dump(2).c_str());
     } else {
       std::printf("%10s %12s %8s %12s  %-20s %-20s\n", "force_N", "peak_dh_h0", "peak_x", "final_dh_h0", "DEM regime",
                   "1D model regime");

@@ -8,6 +8,7 @@
 
 #include "swelldem/error.hpp"
 #include "swelldem/report/run_report.hpp"
+#include "swelldem/report/sweep_report.hpp"
 
 namespace swelldem {
 namespace {
@@ -65,10 +66,10 @@ TEST(RunSweep, SameCurvesWithOneAndTwoThreads) {
     EXPECT_EQ(one[i].dem_regime, two[i].dem_regime);
     EXPECT_EQ(one[i].force, o.forces[i]);
   }
-  const auto csv = sweep_csv(one);
+  const auto csv = report::sweep_csv(one);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "force_N,peak_dh_h0,peak_x,final_dh_h0,regime,model1d_regime,p_over_K0,h0_m,complete");
-  const auto j = sweep_json(one);
+  const auto j = report::sweep_json(one);
   ASSERT_EQ(j["runs"].size(), 3u);
   for (const char* k : {"force", "peak_dh_h0", "peak_x", "final_dh_h0", "regime"}) EXPECT_TRUE(j["runs"][0].contains(k)) << k;
 }

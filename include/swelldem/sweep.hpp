@@ -13,11 +13,8 @@
 // paper assumes.
 #pragma once
 
-#include <filesystem>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "swelldem/dem/scene.hpp"
 #include "swelldem/dem/simulation.hpp"
@@ -52,11 +49,5 @@ struct SweepOptions {
 };
 
 std::vector<SweepRun> run_sweep(const dem::Scene& scene, const SweepOptions& options);
-
-// Columns: force_N, peak_dh_h0, peak_x, final_dh_h0, regime, model1d_regime, p_over_K0, h0_m, complete
-std::string sweep_csv(const std::vector<SweepRun>& runs);
-nlohmann::json sweep_json(const std::vector<SweepRun>& runs);
-// Two panels like the paper's Fig. 2: Δh/h0 against normalised step, and against x.
-void plot_sweep(const std::filesystem::path& out, const std::vector<SweepRun>& runs);
 
 }  // namespace swelldem

@@ -1,0 +1,21 @@
+// report/sweep_report.hpp — how a force sweep leaves the program: sweep.csv, sweep.json and
+// sweep.png (the paper's Fig. 2: Δh/h0 against normalised step and against x, one line per force).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "swelldem/sweep.hpp"
+
+namespace swelldem::report {
+
+// Columns: force_N, peak_dh_h0, peak_x, final_dh_h0, regime, model1d_regime, p_over_K0, h0_m, complete
+std::string sweep_csv(const std::vector<SweepRun>& runs);
+nlohmann::json sweep_json(const std::vector<SweepRun>& runs);
+// Two panels like the paper's Fig. 2: Δh/h0 against normalised step, and against x.
+void plot_sweep(const std::filesystem::path& out, const std::vector<SweepRun>& runs);
+
+}  // namespace swelldem::report
