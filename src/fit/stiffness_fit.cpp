@@ -127,6 +127,49 @@ struct Setup {
   std::vector<double> gx, gy, gs;       // group x, mean/k_scale, weight scale/k_scale
 };
 
+// Profile with both linear parameters free: y = a + b e^(−γ x) with a = p0 β,
+// b = p0 (1 − β) from the 2×2 normal equations, clamped onto the bounds
+// (a = 0: β → 0; b = 0: β = 1, no softening) when the solution leaves them.
+bool profile_linear_pair(const Setup& s, double gamma, double& p0, double& beta) {
+  const std::size_t n = s.gx.size();
+  auto w = [&](std::size_t i) { return 1.0 / (s.gs[i] * s.gs[i]); };
+  double s11 = 0, s12 = 0, s22 = 0, t1 = 0, t2 = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double e = std::exp(-gamma * s.gx[i]);
+    s11 += w(i);
+    s12 += w(i) * e;
+    s22 += w(i) * e * e;
+    t1 += w(i) * s.gy[i];
+    t2 += w(i) * s.gy[i] * e;
+  }
+  const double det = s11 * s22 - s12 * s12;
+  double a = 0, b = 0;
+  if (std::abs(det) > 1e-14 * s11 * s22) {
+    a = (s22 * t1 - s12 * t2) / det;
+    b = (s11 * t2 - s12 * t1) / det;
+  }
+  if (!(std::abs(det) > 1e-14 * s11 * s22) || a < 0 || b < 0) {
+    const double b0 = s22 > 0 ? t2 / s22 : 0.0;
+    double c0 = 0, c1 = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double e = std::exp(-gamma * s.gx[i]);
+      c0 += w(i) * (s.gy[i] - b0 * e) * (s.gy[i] - b0 * e);
+      c1 += w(i) * (s.gy[i] - t1 / s11) * (s.gy[i] - t1 / s11);
+    }
+    if (c0 <= c1) {
+      a = 0;
+      b = b0;
+    } else {
+      a = t1 / s11;
+      b = 0;
+    }
+  }
+  p0 = a + b;
+  if (!(p0 > 0)) return false;
+  beta = a / p0;
+  return true;
+}
+
 // Weighted least squares of y = a + b e^(−γ x) for given γ with the fixed
 // parameters imposed; returns the start and its cost. Used for the profile scan.
 bool profile_point(const Setup& s, double gamma, Start& out, double& cost) {
@@ -156,43 +199,8 @@ bool profile_point(const Setup& s, double gamma, Start& out, double& cost) {
       den += w(i) * p0 * (1 - e) * (1 - e);
     }
     beta = den > 0 ? num / den : 0.01;
-  } else {
-    // a = p0 β, b = p0 (1 − β): 2×2 normal equations
-    double s11 = 0, s12 = 0, s22 = 0, t1 = 0, t2 = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double e = std::exp(-gamma * s.gx[i]);
-      s11 += w(i);
-      s12 += w(i) * e;
-      s22 += w(i) * e * e;
-      t1 += w(i) * s.gy[i];
-      t2 += w(i) * s.gy[i] * e;
-    }
-    const double det = s11 * s22 - s12 * s12;
-    double a = 0, b = 0;
-    if (std::abs(det) > 1e-14 * s11 * s22) {
-      a = (s22 * t1 - s12 * t2) / det;
-      b = (s11 * t2 - s12 * t1) / det;
-    }
-    if (!(std::abs(det) > 1e-14 * s11 * s22) || a < 0 || b < 0) {
-      // clamp onto the bounds: a = 0 (β → 0) or b = 0 (β = 1, no softening)
-      const double b0 = s22 > 0 ? t2 / s22 : 0.0;
-      double c0 = 0, c1 = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        const double e = std::exp(-gamma * s.gx[i]);
-        c0 += w(i) * (s.gy[i] - b0 * e) * (s.gy[i] - b0 * e);
-        c1 += w(i) * (s.gy[i] - t1 / s11) * (s.gy[i] - t1 / s11);
-      }
-      if (c0 <= c1) {
-        a = 0;
-        b = b0;
-      } else {
-        a = t1 / s11;
-        b = 0;
-      }
-    }
-    p0 = a + b;
-    if (!(p0 > 0)) return false;
-    beta = a / p0;
+  } else if (!profile_linear_pair(s, gamma, p0, beta)) {
+    return false;
   }
   if (!(p0 > 0) || !std::isfinite(p0)) return false;
   beta = std::clamp(beta, 1e-4, 1.0);
@@ -205,89 +213,93 @@ bool profile_point(const Setup& s, double gamma, Start& out, double& cost) {
   return std::isfinite(cost);
 }
 
-// Starting points: a log-linear fit (ln k ≈ ln k0 − γ x for small β), then
-// the local minima of a profile scan over γ, best first; near-duplicates dropped.
-std::vector<Start> starting_points(const Setup& s, int max_starts) {
-  std::vector<Start> starts;
+// The log-linear start: ln k ≈ ln k0 − γ x for small β, weighted by
+// var(ln y) ≈ (s/y)², with the fixed parameters imposed.
+Start log_linear_start(const Setup& s) {
   const std::size_t n = s.gx.size();
   const double x_max = *std::max_element(s.gx.begin(), s.gx.end());
-  {
-    double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double ly = std::log(std::max(s.gy[i], 1e-300));
-      const double w = (s.gy[i] / s.gs[i]) * (s.gy[i] / s.gs[i]);  // var(ln y) ≈ (s/y)²
-      sw += w;
-      sx += w * s.gx[i];
-      sy += w * ly;
-      sxx += w * s.gx[i] * s.gx[i];
-      sxy += w * s.gx[i] * ly;
-    }
-    Start st;
-    const double beta = s.free[1] ? 0.01 : s.fixed_value[1];
-    double slope = 0, icpt = sy / sw;
-    if (!s.free[0]) {
-      icpt = std::log(s.fixed_value[0]);
-      slope = sxx > 0 ? (sxy - icpt * sx) / sxx : 0.0;
-    } else if (!s.free[2]) {
-      slope = -s.fixed_value[2];
-      icpt = (sy - slope * sx) / sw;
-    } else {
-      const double det = sw * sxx - sx * sx;
-      slope = det > 0 ? (sw * sxy - sx * sy) / det : 0.0;
-      icpt = (sy - slope * sx) / sw;
-    }
-    st.p = {s.free[0] ? std::exp(icpt) : s.fixed_value[0], beta,
-            s.free[2] ? std::max(-slope, 0.1 / std::max(x_max, 1e-12)) : s.fixed_value[2]};
+  double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double ly = std::log(std::max(s.gy[i], 1e-300));
+    const double w = (s.gy[i] / s.gs[i]) * (s.gy[i] / s.gs[i]);  // var(ln y) ≈ (s/y)²
+    sw += w;
+    sx += w * s.gx[i];
+    sy += w * ly;
+    sxx += w * s.gx[i] * s.gx[i];
+    sxy += w * s.gx[i] * ly;
+  }
+  Start st;
+  const double beta = s.free[1] ? 0.01 : s.fixed_value[1];
+  double slope = 0, icpt = sy / sw;
+  if (!s.free[0]) {
+    icpt = std::log(s.fixed_value[0]);
+    slope = sxx > 0 ? (sxy - icpt * sx) / sxx : 0.0;
+  } else if (!s.free[2]) {
+    slope = -s.fixed_value[2];
+    icpt = (sy - slope * sx) / sw;
+  } else {
+    const double det = sw * sxx - sx * sx;
+    slope = det > 0 ? (sw * sxy - sx * sy) / det : 0.0;
+    icpt = (sy - slope * sx) / sw;
+  }
+  st.p = {s.free[0] ? std::exp(icpt) : s.fixed_value[0], beta,
+          s.free[2] ? std::max(-slope, 0.1 / std::max(x_max, 1e-12)) : s.fixed_value[2]};
+  return st;
+}
+
+// Adds to `starts` the local minima of a profile scan over γ, best first, one
+// per basin (the grid span between the neighbouring local maxima), none in a
+// basin a start already lies in and none whose profile cost is over 1.5 × the
+// best: Ceres only descends within a basin and the profile is exact in the
+// linear parameters, so such a start cannot win (on the shipped data: a
+// spurious basin near γ = 60 at 40 × the cost).
+void add_profile_starts(const Setup& s, int max_starts, std::vector<Start>& starts) {
+  const double x_max = *std::max_element(s.gx.begin(), s.gx.end());
+  std::vector<double> grid;
+  if (s.free[2]) {
+    grid.push_back(0.0);
+    const double lo = 0.1 / std::max(x_max, 1e-12), hi = 30.0 / std::max(x_max, 1e-12);
+    const int m = 40;
+    for (int i = 0; i < m; ++i) grid.push_back(lo * std::pow(hi / lo, i / double(m - 1)));
+  } else {
+    grid.push_back(s.fixed_value[2]);
+  }
+  std::vector<Start> pts(grid.size());
+  std::vector<double> cost(grid.size(), std::numeric_limits<double>::infinity());
+  std::vector<bool> ok(grid.size(), false);
+  for (std::size_t i = 0; i < grid.size(); ++i) ok[i] = profile_point(s, grid[i], pts[i], cost[i]);
+  std::vector<std::size_t> minima;
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    if (!ok[i]) continue;
+    const bool left = i == 0 || !ok[i - 1] || cost[i] <= cost[i - 1];
+    const bool right = i + 1 == grid.size() || !ok[i + 1] || cost[i] <= cost[i + 1];
+    if (left && right) minima.push_back(i);
+  }
+  std::sort(minima.begin(), minima.end(), [&](std::size_t a, std::size_t b) { return cost[a] < cost[b]; });
+  auto basin = [&](std::size_t m) {
+    std::size_t lo = m, hi = m;
+    while (lo > 0 && ok[lo - 1] && cost[lo - 1] >= cost[lo]) --lo;
+    while (hi + 1 < grid.size() && ok[hi + 1] && cost[hi + 1] >= cost[hi]) ++hi;
+    return std::pair<double, double>(lo == 0 ? -1.0 : grid[lo], hi + 1 == grid.size() ? 1e300 : grid[hi]);
+  };
+  const double best_cost = minima.empty() ? 0.0 : cost[minima.front()];
+  for (std::size_t i : minima) {
+    if (static_cast<int>(starts.size()) >= max_starts) break;
+    if (cost[i] > 1.5 * best_cost) break;
+    const auto [g_lo, g_hi] = basin(i);
+    bool covered = false;
+    for (const auto& o : starts) covered = covered || (o.p[2] >= g_lo && o.p[2] <= g_hi);
+    if (covered) continue;
+    Start st = pts[i];
+    if (s.free[2] && st.p[2] <= 0.0) st.p[2] = 0.1 / std::max(x_max, 1e-12);  // off the bound
     starts.push_back(st);
   }
-  if (max_starts > 1) {
-    std::vector<double> grid;
-    if (s.free[2]) {
-      grid.push_back(0.0);
-      const double lo = 0.1 / std::max(x_max, 1e-12), hi = 30.0 / std::max(x_max, 1e-12);
-      const int m = 40;
-      for (int i = 0; i < m; ++i) grid.push_back(lo * std::pow(hi / lo, i / double(m - 1)));
-    } else {
-      grid.push_back(s.fixed_value[2]);
-    }
-    std::vector<Start> pts(grid.size());
-    std::vector<double> cost(grid.size(), std::numeric_limits<double>::infinity());
-    std::vector<bool> ok(grid.size(), false);
-    for (std::size_t i = 0; i < grid.size(); ++i) ok[i] = profile_point(s, grid[i], pts[i], cost[i]);
-    // local minima of the profile, each with its basin (the grid span between
-    // the neighbouring local maxima); one start per basin, best first, and
-    // none in the basin the log-linear start already lies in, and none whose
-    // profile cost is over 1.5 × the best: Ceres only descends within a basin
-    // and the profile is exact in the linear parameters, so such a start
-    // cannot win (on the shipped data: a spurious basin near γ = 60 at 40 ×
-    // the cost).
-    std::vector<std::size_t> minima;
-    for (std::size_t i = 0; i < grid.size(); ++i) {
-      if (!ok[i]) continue;
-      const bool left = i == 0 || !ok[i - 1] || cost[i] <= cost[i - 1];
-      const bool right = i + 1 == grid.size() || !ok[i + 1] || cost[i] <= cost[i + 1];
-      if (left && right) minima.push_back(i);
-    }
-    std::sort(minima.begin(), minima.end(), [&](std::size_t a, std::size_t b) { return cost[a] < cost[b]; });
-    auto basin = [&](std::size_t m) {
-      std::size_t lo = m, hi = m;
-      while (lo > 0 && ok[lo - 1] && cost[lo - 1] >= cost[lo]) --lo;
-      while (hi + 1 < grid.size() && ok[hi + 1] && cost[hi + 1] >= cost[hi]) ++hi;
-      return std::pair<double, double>(lo == 0 ? -1.0 : grid[lo], hi + 1 == grid.size() ? 1e300 : grid[hi]);
-    };
-    const double best_cost = minima.empty() ? 0.0 : cost[minima.front()];
-    for (std::size_t i : minima) {
-      if (static_cast<int>(starts.size()) >= max_starts) break;
-      if (cost[i] > 1.5 * best_cost) break;
-      const auto [g_lo, g_hi] = basin(i);
-      bool covered = false;
-      for (const auto& o : starts) covered = covered || (o.p[2] >= g_lo && o.p[2] <= g_hi);
-      if (covered) continue;
-      Start st = pts[i];
-      if (s.free[2] && st.p[2] <= 0.0) st.p[2] = 0.1 / std::max(x_max, 1e-12);  // off the bound
-      starts.push_back(st);
-    }
-  }
+}
+
+// Starting points: the log-linear fit, then the profile scan's minima.
+std::vector<Start> starting_points(const Setup& s, int max_starts) {
+  std::vector<Start> starts{log_linear_start(s)};
+  if (max_starts > 1) add_profile_starts(s, max_starts, starts);
   return starts;
 }
 
@@ -358,6 +370,587 @@ struct Solved {
   int tried = 0, converged = 0;
 };
 
+// ---- the stages of fit_stiffness, in the order it runs them ---------------
+
+// What one fit carries from stage to stage: the data in scaled units, the
+// scatter of each group, the Ceres problems and the parameter blocks they share.
+struct FitState {
+  FitState(const CompressionData& d, const FitOptions& o)
+      : data(d), options(o), robust(o.loss != Loss::none), uniform(o.weights == Weights::uniform) {}
+  const CompressionData& data;
+  const FitOptions& options;
+  const bool robust, uniform;
+  Setup s;
+  std::vector<double> robust_sd;  // robust (MAD) scatter of each group, floored (N/m²)
+  std::vector<double> scale_si;   // per-residual scale of each group (N/m²)
+  std::unique_ptr<ceres::LossFunction> loss;  // outlives the problems, which do not own it
+  std::array<double, 3> p{};      // the parameter blocks: k0 / k_scale, beta_k, gamma_k
+  std::vector<double> z, tau;     // global mode: each test's random effect, each group's τ_g (N/m²)
+  std::unique_ptr<ceres::Problem> problem;   // two-stage
+  std::unique_ptr<ceres::Problem> gproblem;  // global (null in two-stage mode)
+  std::vector<double> test_weight;           // robust weight of each test (1 without a loss)
+
+  ceres::Problem& fitted() { return gproblem ? *gproblem : *problem; }
+  double k_scale() const { return s.k_scale; }
+};
+
+ceres::Problem::Options problem_options() {
+  ceres::Problem::Options po;
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.enable_fast_removal = false;
+  return po;
+}
+
+void check_options(const CompressionData& data, const FitOptions& options) {
+  if (data.groups.empty() || data.tests.empty()) throw InputError("no compression tests to fit");
+  if (options.starts < 1) throw InputError("--starts must be >= 1");
+  if (options.max_iterations < 1) throw InputError("--max-iterations must be >= 1");
+  if (options.loss_scale < 0 || !std::isfinite(options.loss_scale)) throw InputError("--loss-scale must be > 0");
+}
+
+// The stiffness scale (largest group mean, or a fixed k0) and the fixed values,
+// checked against the bounds of eq. 2.
+Setup make_setup(const CompressionData& data, const FitOptions& options) {
+  Setup s;
+  double k_scale = 0;
+  for (const auto& g : data.groups) k_scale = std::max(k_scale, g.mean);
+  if (options.fixed[0]) k_scale = *options.fixed[0];
+  if (!(k_scale > 0)) throw InputError("all apparent stiffnesses are zero: nothing to fit");
+  s.k_scale = k_scale;
+  for (std::size_t i = 0; i < 3; ++i) {
+    s.free[i] = !options.fixed[i].has_value();
+    if (!s.free[i]) {
+      const double v = *options.fixed[i];
+      const bool ok = i == 0 ? v > 0 : i == 1 ? (v > 0 && v <= 1) : v >= 0;
+      if (!ok)
+        throw InputError(fmt::format("--fix {}={}: outside its range ({})", kParameterNames[i], v,
+                                     i == 0 ? "k0 > 0" : i == 1 ? "0 < beta_k <= 1" : "gamma_k >= 0"));
+      s.fixed_value[i] = i == 0 ? v / k_scale : v;
+    }
+  }
+  return s;
+}
+
+void check_determined(const CompressionData& data, std::size_t n_free) {
+  if (n_free == 0) throw InputError("every parameter is fixed: nothing to fit");
+  if (data.groups.size() < n_free)
+    throw InputError(data.water_column,
+                     fmt::format("{} distinct water content{} but {} free parameters: eq. 2 is under-determined; "
+                                 "fix parameters with --fix (e.g. --fix beta_k=0.01) or add water contents",
+                                 data.groups.size(), data.groups.size() == 1 ? "" : "s", n_free));
+}
+
+// Weights 1/SE² need a scatter per group: at least 2 tests (3 with a robust loss).
+void check_group_sizes(const FitState& f) {
+  for (const auto& g : f.data.groups) {
+    const std::size_t need = f.robust ? 3 : 2;
+    if (!f.uniform && g.count < need) {
+      const auto& t = f.data.tests[g.tests.front()];
+      Location where = f.data.water_column;
+      where.line = t.line.empty() ? 0 : t.line.front();
+      throw InputError(where, fmt::format("water content {:g} has {} test{}: {} need at least {} tests per water "
+                                          "content to estimate the scatter; use --weights uniform or add tests",
+                                          g.x, g.count, g.count == 1 ? "" : "s",
+                                          f.robust ? "a robust loss and weights 1/SE²" : "weights 1/SE²", need));
+    }
+  }
+}
+
+// The group scatter used for weights and for flagging, the scaled group data,
+// and the per-residual scale of each group (N/m²): the SE of the mean
+// (two-stage), the robust scatter of one test (robust two-stage), or uniform.
+void group_scales(FitState& f) {
+  const auto& data = f.data;
+  const double k_scale = f.k_scale();
+  f.robust_sd.resize(data.groups.size());
+  for (std::size_t g = 0; g < data.groups.size(); ++g) {
+    const auto& G = data.groups[g];
+    f.robust_sd[g] = std::max(G.mad_sd, kRelFloor * std::max(std::abs(G.median), 1e-3 * k_scale));
+    f.s.gx.push_back(G.x);
+    f.s.gy.push_back(G.mean / k_scale);
+    const double se =
+        f.uniform ? 1.0 : std::max(G.se, kRelFloor * std::max(std::abs(G.mean), 1e-3 * k_scale)) / k_scale;
+    f.s.gs.push_back(se);
+  }
+  // pooled robust scatter for uniform robust fits
+  double pooled_robust = 0;
+  {
+    std::vector<double> dev;
+    for (const auto& t : data.tests) dev.push_back(std::abs(t.stiffness - data.groups[t.group].median));
+    std::sort(dev.begin(), dev.end());
+    pooled_robust = std::max(1.4826 * dev[dev.size() / 2], kRelFloor * k_scale);
+  }
+  f.scale_si.resize(data.groups.size());
+  for (std::size_t g = 0; g < data.groups.size(); ++g) {
+    const auto& G = data.groups[g];
+    if (f.uniform)
+      f.scale_si[g] = f.robust ? pooled_robust : 1.0;  // 1 N/m²: the reduced χ² is then the residual variance
+    else
+      f.scale_si[g] =
+          f.robust ? f.robust_sd[g] : std::max(G.se, kRelFloor * std::max(std::abs(G.mean), 1e-3 * k_scale));
+  }
+}
+
+// Stage 2 of the paper: eq. 2 against the group means, or against the single
+// tests with a robust loss.
+void build_two_stage_problem(FitState& f) {
+  const double k_scale = f.k_scale();
+  auto& p = f.p;
+  f.loss = make_loss(f.options.loss, f.options.loss_scale);
+  f.problem = std::make_unique<ceres::Problem>(problem_options());
+  if (!f.robust) {
+    for (std::size_t g = 0; g < f.s.gx.size(); ++g)
+      f.problem->AddResidualBlock(new ceres::AutoDiffCostFunction<MeanResidual, 1, 1, 1, 1>(
+                                      new MeanResidual{f.s.gx[g], f.s.gy[g], k_scale / f.scale_si[g]}),
+                                  nullptr, &p[0], &p[1], &p[2]);
+  } else {
+    for (const auto& t : f.data.tests)
+      f.problem->AddResidualBlock(new ceres::AutoDiffCostFunction<MeanResidual, 1, 1, 1, 1>(
+                                      new MeanResidual{t.x, t.stiffness / k_scale, k_scale / f.scale_si[t.group]}),
+                                  f.loss.get(), &p[0], &p[1], &p[2]);
+  }
+  set_bounds(*f.problem, p, f.s.free);
+}
+
+void record_solve(SolverReport& r, const ceres::Solver::Summary& sum, ceres::LinearSolverType solver) {
+  r.initial_cost = sum.initial_cost;
+  r.final_cost = sum.final_cost;
+  r.termination = ceres::TerminationTypeToString(sum.termination_type);
+  r.message = sum.message;
+  r.linear_solver = ceres::LinearSolverTypeToString(solver);
+}
+
+// Solves the two-stage problem from every starting point; the converged start
+// of least cost wins and is left in f.p.
+void multistart(FitState& f, SolverReport& report) {
+  const std::vector<Start> starts = starting_points(f.s, f.options.starts);
+  const ceres::Solver::Options so = solver_options(false, f.options.max_iterations);
+  auto& p = f.p;
+  Solved best;
+  bool have = false;
+  ceres::Solver::Summary last;
+  for (const auto& st : starts) {
+    for (std::size_t i = 0; i < 3; ++i) p[i] = f.s.free[i] ? st.p[i] : f.s.fixed_value[i];
+    ceres::Solver::Summary sum;
+    ceres::Solve(so, f.problem.get(), &sum);
+    ++best.tried;
+    last = sum;
+    if (!solver_converged(sum)) continue;
+    ++best.converged;
+    if (!have || sum.final_cost < best.summary.final_cost) {
+      best.p = p;
+      best.summary = sum;
+      have = true;
+    }
+  }
+  if (!have)
+    throw NumericalError(fmt::format("the fit of eq. 2 did not converge from any of {} starting points (last: {}); "
+                                     "check the data (plot them with --out), fix a parameter or allow more "
+                                     "iterations (--max-iterations, now {})",
+                                     best.tried, last.message, f.options.max_iterations));
+  p = best.p;
+  report.starts_tried = best.tried;
+  report.starts_converged = best.converged;
+  report.iterations = static_cast<int>(best.summary.iterations.size());
+  record_solve(report, best.summary, so.linear_solver_type);
+}
+
+// Global mode: the measurement noise σ from the per-test lines. The median
+// test's residual sd, not the pooled one: a few brittle tests (residuals of a
+// whole force drop) would otherwise set σ for everyone.
+double measurement_noise(const CompressionData& data) {
+  std::vector<double> per_test;
+  double f_rms = 0;
+  std::size_t nf = 0;
+  for (const auto& t : data.tests) {
+    per_test.push_back(std::sqrt(t.residual_ss / (static_cast<double>(t.n_window) - 1.0)));
+    for (std::size_t j = 0; j < t.force.size(); ++j)
+      if (in_window(t.displacement[j], data.window)) {
+        f_rms += t.force[j] * t.force[j];
+        ++nf;
+      }
+  }
+  f_rms = std::sqrt(f_rms / static_cast<double>(std::max<std::size_t>(nf, 1)));
+  std::sort(per_test.begin(), per_test.end());
+  double sigma = per_test[per_test.size() / 2];
+  return std::max(sigma, kRelFloor * f_rms);
+}
+
+// τ_g: the group's scatter of k_i net of what the measurement noise adds,
+// var(k_i) ≈ σ²/(Σδ² (2r)²).
+void random_effect_scales(FitState& f, double sigma) {
+  const auto& data = f.data;
+  for (std::size_t g = 0; g < data.groups.size(); ++g) {
+    const auto& G = data.groups[g];
+    double noise_var = 0;
+    for (std::size_t i : G.tests) {
+      const auto& t = data.tests[i];
+      noise_var += sigma * sigma / (t.sum_dd * t.diameter * t.diameter);
+    }
+    noise_var /= static_cast<double>(G.count);
+    const double spread = f.robust ? f.robust_sd[g] : G.sd;
+    const double floor = kRelFloor * std::max(std::abs(G.mean), 1e-3 * f.k_scale());
+    f.tau[g] = std::sqrt(std::max(spread * spread - noise_var, floor * floor));
+  }
+}
+
+// Every window point of every test, with one random effect per test started
+// at the test's own deviation from the two-stage curve.
+void build_global_problem(FitState& f, double sigma) {
+  const auto& data = f.data;
+  const double k_scale = f.k_scale();
+  auto& p = f.p;
+  f.gproblem = std::make_unique<ceres::Problem>(problem_options());
+  const double inv_sigma = 1.0 / sigma;
+  for (std::size_t i = 0; i < data.tests.size(); ++i) {
+    const auto& t = data.tests[i];
+    const double tg = f.tau[t.group] / k_scale;
+    f.z[i] = (t.stiffness / k_scale - eq2(p[0], p[1], p[2], t.x)) / tg;
+    if (!f.robust) {
+      auto* fn = new TestPointsResidual{t.x, inv_sigma, tg, {}, {}};
+      for (std::size_t j = 0; j < t.force.size(); ++j)
+        if (in_window(t.displacement[j], data.window)) {
+          fn->c.push_back(k_scale * t.diameter * t.displacement[j]);
+          fn->f.push_back(t.force[j]);
+        }
+      const int n = static_cast<int>(fn->c.size());
+      f.gproblem->AddResidualBlock(
+          new ceres::AutoDiffCostFunction<TestPointsResidual, ceres::DYNAMIC, 1, 1, 1, 1>(fn, n), nullptr, &p[0],
+          &p[1], &p[2], &f.z[i]);
+    } else {
+      // a robust loss acts on each point (the points after a brittle break)
+      for (std::size_t j = 0; j < t.force.size(); ++j) {
+        const double d = t.displacement[j];
+        if (!in_window(d, data.window)) continue;
+        f.gproblem->AddResidualBlock(new ceres::AutoDiffCostFunction<PointResidual, 1, 1, 1, 1, 1>(
+                                         new PointResidual{t.x, k_scale * t.diameter * d, t.force[j], inv_sigma, tg}),
+                                     f.loss.get(), &p[0], &p[1], &p[2], &f.z[i]);
+      }
+    }
+    f.gproblem->AddResidualBlock(new ceres::AutoDiffCostFunction<PriorResidual, 1, 1>(new PriorResidual),
+                                 f.loss.get(), &f.z[i]);
+  }
+  set_bounds(*f.gproblem, p, f.s.free);
+}
+
+// The global stage: every point, with per-test random effects, started from
+// the two-stage solution (Schur elimination of the random effects).
+void fit_global(FitState& f, FitResult& res) {
+  res.sigma_noise = measurement_noise(f.data);
+  random_effect_scales(f, res.sigma_noise);
+  build_global_problem(f, res.sigma_noise);
+  ceres::Solver::Options gso = solver_options(true, f.options.max_iterations);
+  auto* ordering = new ceres::ParameterBlockOrdering;
+  for (auto& zi : f.z) ordering->AddElementToGroup(&zi, 0);
+  for (auto& pi : f.p) ordering->AddElementToGroup(&pi, 1);
+  gso.linear_solver_ordering.reset(ordering);
+  ceres::Solver::Summary sum;
+  ceres::Solve(gso, f.gproblem.get(), &sum);
+  if (!solver_converged(sum))
+    throw NumericalError(fmt::format("the global fit of eq. 2 to all points did not converge: {} (--max-iterations, "
+                                     "now {})",
+                                     sum.message, f.options.max_iterations));
+  res.solver.iterations += static_cast<int>(sum.iterations.size());
+  record_solve(res.solver, sum, gso.linear_solver_type);
+}
+
+// Why a fit ended on a bound, as advice.
+std::string bound_reason(const FitState& f) {
+  const auto& p = f.p;
+  const auto& data = f.data;
+  // How much the fitted curve falls over the water contents given.
+  const double drop = 1.0 - eq2(p[0], p[1], p[2], data.groups.back().x) / eq2(p[0], p[1], p[2], data.groups.front().x);
+  if (drop < 0.05)
+    return fmt::format("the data show almost no softening (the fitted k falls by {:.2g} % between x = {:.3g} and "
+                       "{:.3g}), so beta_k and gamma_k are not determined: fit a constant k0 with --fix beta_k=1 "
+                       "--fix gamma_k=0, or add tests at higher water content",
+                       100.0 * drop, data.groups.front().x, data.groups.back().x);
+  if (f.s.free[1] && p[1] >= 1.0 - 1e-9)
+    return "beta_k = 1 means no softening, so gamma_k has no effect: the data show no significant decrease of k; "
+           "fit a constant k0 with --fix beta_k=1 --fix gamma_k=0, or fix beta_k below 1";
+  if (f.s.free[2] && p[2] <= 1e-9) return "gamma_k = 0 means no softening, so beta_k has no effect: fix gamma_k or beta_k";
+  if (f.s.free[1] && p[1] <= 1e-9)
+    return "beta_k and gamma_k cannot both be identified from these data: " + fix_advice(data);
+  return "k0 is not determined by these data";
+}
+
+// An estimate on its bound has no interval and means the data do not
+// determine it (or the model degenerates): an error.
+void check_bounds(const FitState& f) {
+  const auto& p = f.p;
+  const auto& free = f.s.free;
+  std::vector<int> at;
+  if (free[0] && p[0] <= 1e-9) at.push_back(0);
+  if (free[1] && (p[1] <= 1e-9 || p[1] >= 1.0 - 1e-9)) at.push_back(1);
+  if (free[2] && p[2] <= 1e-9) at.push_back(2);
+  if (at.empty()) return;
+  std::string what;
+  for (int i : at) {
+    if (!what.empty()) what += "; ";
+    const double v = i == 0 ? p[0] * f.k_scale() : p[static_cast<std::size_t>(i)];
+    what += fmt::format("{} = {:.6g}", kParameterNames[static_cast<std::size_t>(i)], v);
+  }
+  throw NumericalError(fmt::format("the fit ended on the bound of {} ({}): {}", join_names(at), what, bound_reason(f)));
+}
+
+// Robust weight of each test (1 without a loss): of its random effect
+// (global) or of its residual against the curve (two-stage).
+void robust_test_weights(FitState& f) {
+  const auto& data = f.data;
+  const auto& p = f.p;
+  f.test_weight.assign(data.tests.size(), 1.0);
+  for (std::size_t i = 0; i < data.tests.size() && f.robust; ++i) {
+    const auto& t = data.tests[i];
+    f.test_weight[i] = f.gproblem ? robust_weight(f.loss.get(), f.z[i])
+                                  : robust_weight(f.loss.get(), (t.stiffness - eq2(p[0], p[1], p[2], t.x) * f.k_scale()) /
+                                                                    f.scale_si[t.group]);
+  }
+}
+
+// q = Σ_g (mean_g − k(x_g))² / var(mean_g), with var(mean_g) from τ_g and σ
+// (global), the robust scatter (robust), or the SE of the mean; with a loss
+// the mean and its variance are robust-weighted.
+double group_chi2(const FitState& f, double sigma_noise) {
+  const auto& data = f.data;
+  const auto& p = f.p;
+  double q = 0;
+  for (std::size_t g = 0; g < data.groups.size(); ++g) {
+    const auto& G = data.groups[g];
+    double sw = 0, swk = 0;
+    for (std::size_t i : G.tests) {
+      sw += f.test_weight[i];
+      swk += f.test_weight[i] * data.tests[i].stiffness;
+    }
+    double per_test_var = 0;
+    if (f.gproblem) {
+      double noise_var = 0;
+      for (std::size_t i : G.tests)
+        noise_var += sigma_noise * sigma_noise / (data.tests[i].sum_dd * data.tests[i].diameter * data.tests[i].diameter);
+      per_test_var = f.tau[g] * f.tau[g] + noise_var / static_cast<double>(G.count);
+    } else {
+      per_test_var = f.robust ? f.scale_si[g] * f.scale_si[g]
+                              : f.scale_si[g] * f.scale_si[g] * static_cast<double>(G.count);
+    }
+    const double group_var = per_test_var / std::max(sw, 1e-12);
+    const double r = (swk / std::max(sw, 1e-12) - eq2(p[0], p[1], p[2], G.x) * f.k_scale());
+    q += r * r / group_var;
+  }
+  return q;
+}
+
+// Scale of the covariance. Uniform weights: the reduced χ² of the fit.
+// Weights 1/SE² (and τ_g, σ): these are estimated from ~10 tests per group,
+// and intervals from them alone are too short (coverage 89 % on the shipped
+// design); so the covariance is scaled by the group-level reduced χ²,
+// q = Σ_g (mean_g − k(x_g))² / var(mean_g) / (G − p), and intervals use
+// Student t with G − p degrees of freedom (Knapp–Hartung). For two-stage
+// without a loss q is the fit's own reduced χ². With G = p no scale can be
+// estimated and the weights are used as they are (z intervals).
+void covariance_scale(const FitState& f, FitResult& res) {
+  const auto& data = f.data;
+  res.n_residuals = f.gproblem ? res.n_points + data.tests.size() : (f.robust ? data.tests.size() : data.groups.size());
+  res.chi2 = 2.0 * res.solver.final_cost;
+  if (f.uniform && !f.gproblem) {
+    res.dof = static_cast<double>(res.n_residuals) - static_cast<double>(res.n_free);
+    if (!(res.dof >= 1))
+      throw NumericalError(fmt::format("uniform weights: {} residuals and {} free parameters leave no degree of "
+                                       "freedom to estimate the scatter; use --weights se or fix a parameter",
+                                       res.n_residuals, res.n_free));
+    res.reduced_chi2 = res.chi2 / res.dof;
+    res.covariance_scaled = true;
+    return;
+  }
+  res.dof = static_cast<double>(data.groups.size()) - static_cast<double>(res.n_free);
+  const double q = group_chi2(f, res.sigma_noise);
+  if (res.dof >= 1) {
+    res.reduced_chi2 = q / res.dof;
+    res.covariance_scaled = true;
+  } else {
+    res.reduced_chi2 = std::numeric_limits<double>::quiet_NaN();
+    res.covariance_scaled = false;
+  }
+}
+
+// Why ceres::Covariance found the problem rank deficient, as advice.
+std::string rank_deficiency_reason(FitState& f) {
+  const std::vector<int> weak = weak_direction(f.fitted(), f.p, f.s.free);
+  if (weak == std::vector<int>{2} && !f.s.free[1] && f.s.fixed_value[1] >= 1.0)
+    return "with beta_k = 1 the stiffness does not depend on gamma_k: also fix gamma_k=0 to fit a constant k0";
+  if (weak == std::vector<int>{1} && !f.s.free[2] && f.s.fixed_value[2] == 0.0)
+    return "with gamma_k = 0 the stiffness does not depend on beta_k: also fix beta_k=1 to fit a constant k0";
+  if (weak.size() == 1)
+    return fmt::format("the fit does not change with {}; fix it", kParameterNames[static_cast<std::size_t>(weak[0])]);
+  return fmt::format("{} cannot be identified together: {}", join_names(weak), fix_advice(f.data));
+}
+
+// The covariance of (k0, beta_k, gamma_k) in SI from ceres::Covariance,
+// scaled by the reduced χ² when covariance_scale() says so; zero for fixed.
+Eigen::Matrix3d compute_covariance(FitState& f, const FitResult& res) {
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  if (!f.options.covariance) return cov;
+  auto& p = f.p;
+  ceres::Covariance::Options co;
+  co.algorithm_type = f.gproblem ? ceres::SPARSE_QR : ceres::DENSE_SVD;
+  co.num_threads = 1;
+  co.apply_loss_function = true;
+  ceres::Covariance covariance(co);
+  std::vector<std::pair<const double*, const double*>> blocks;
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t j = i; j < 3; ++j)
+      if (f.s.free[i] && f.s.free[j]) blocks.emplace_back(&p[i], &p[j]);
+  if (!covariance.Compute(blocks, &f.fitted()))
+    throw NumericalError("the covariance of the fit is rank deficient: " + rank_deficiency_reason(f));
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t j = i; j < 3; ++j) {
+      if (!(f.s.free[i] && f.s.free[j])) continue;
+      double v = 0;
+      covariance.GetCovarianceBlock(&p[i], &p[j], &v);
+      const double si = i == 0 ? f.k_scale() : 1.0, sj = j == 0 ? f.k_scale() : 1.0;
+      cov(static_cast<int>(i), static_cast<int>(j)) = cov(static_cast<int>(j), static_cast<int>(i)) = v * si * sj;
+    }
+  if (res.covariance_scaled) cov *= res.reduced_chi2;
+  return cov;
+}
+
+// Values, standard errors, 95 % intervals (value ± t(dof)·se) and correlation.
+void fill_estimates(const FitState& f, FitResult& res, const Eigen::Matrix3d& cov) {
+  res.covariance = cov;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const double d = std::sqrt(cov(i, i) * cov(j, j));
+      res.correlation(i, j) = i == j ? 1.0 : (d > 0 ? cov(i, j) / d : 0.0);
+    }
+  const double critical = res.covariance_scaled ? student_t95(res.dof) : kZ95;
+  for (std::size_t i = 0; i < 3; ++i) {
+    auto& e = res.parameters[i];
+    e.value = i == 0 ? f.p[0] * f.k_scale() : f.p[i];
+    e.fixed = !f.s.free[i];
+    e.se = e.fixed ? 0.0
+                   : (f.options.covariance ? std::sqrt(std::max(0.0, cov(static_cast<int>(i), static_cast<int>(i))))
+                                           : std::numeric_limits<double>::quiet_NaN());
+    e.dof = e.fixed || !res.covariance_scaled ? std::numeric_limits<double>::infinity() : res.dof;
+    e.critical = e.fixed ? 0.0 : critical;
+    e.ci_low = e.value - e.critical * e.se;
+    e.ci_high = e.value + e.critical * e.se;
+  }
+}
+
+// Practical identifiability: an interval of beta_k or gamma_k that leaves
+// the admissible range, or a near-perfect correlation, means the data
+// cannot separate the parameters: an error. An interval of k0 reaching 0
+// alone only says k0 is imprecise (large scatter): a warning.
+void check_identifiability(const FitState& f, FitResult& res) {
+  if (!f.options.covariance) return;
+  std::vector<int> bad;
+  bool k0_out = false;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto& e = res.parameters[i];
+    if (e.fixed) continue;
+    const bool out = i == 0 ? e.ci_low <= 0 : i == 1 ? (e.ci_low <= 0 || e.ci_high > 1) : e.ci_low < 0;
+    if (out && i == 0) k0_out = true;
+    if (out && i > 0) bad.push_back(static_cast<int>(i));
+  }
+  for (int i = 0; i < 3; ++i)
+    for (int j = i + 1; j < 3; ++j)
+      if (std::abs(res.correlation(i, j)) > 0.999) {
+        if (std::find(bad.begin(), bad.end(), i) == bad.end()) bad.push_back(i);
+        if (std::find(bad.begin(), bad.end(), j) == bad.end()) bad.push_back(j);
+      }
+  if (!bad.empty() && k0_out && std::find(bad.begin(), bad.end(), 0) == bad.end()) bad.push_back(0);
+  std::sort(bad.begin(), bad.end());
+  if (!bad.empty()) {
+    std::string detail;
+    for (int i : bad) {
+      const auto& e = res.parameters[static_cast<std::size_t>(i)];
+      detail += fmt::format("{}{} = {:.4g}, 95 % interval [{:.4g}, {:.4g}]", detail.empty() ? "" : "; ",
+                            kParameterNames[static_cast<std::size_t>(i)], e.value, e.ci_low, e.ci_high);
+    }
+    const std::string advice =
+        f.s.free[1] ? fix_advice(f.data)
+                    : "the scatter of the tests is too large to resolve the softening: add tests per water content "
+                      "or water contents";
+    throw NumericalError(fmt::format("{} cannot {}be identified from these data ({}): {}", join_names(bad),
+                                     bad.size() > 1 ? "all " : "", detail, advice));
+  }
+  if (k0_out)
+    res.warnings.push_back(fmt::format("k0 is poorly determined: its 95 % interval [{:.4g}, {:.4g}] reaches 0",
+                                       res.parameters[0].ci_low, res.parameters[0].ci_high));
+}
+
+// Each group's mean against the curve; RMSE and R² of the group means.
+void group_results(const FitState& f, FitResult& res) {
+  const auto& data = f.data;
+  res.groups.resize(data.groups.size());
+  double ss = 0, mean_of_means = 0;
+  for (const auto& g : data.groups) mean_of_means += g.mean;
+  mean_of_means /= static_cast<double>(data.groups.size());
+  double ss_tot = 0;
+  for (std::size_t g = 0; g < data.groups.size(); ++g) {
+    const auto& G = data.groups[g];
+    auto& o = res.groups[g];
+    o.fitted = res.stiffness(G.x);
+    o.residual = G.mean - o.fitted;
+    o.z = G.se > 0 ? o.residual / G.se : 0.0;
+    o.band_se = res.stiffness_se(G.x);
+    o.tau = f.tau[g];
+    ss += o.residual * o.residual;
+    ss_tot += (G.mean - mean_of_means) * (G.mean - mean_of_means);
+  }
+  res.rmse = std::sqrt(ss / static_cast<double>(data.groups.size()));
+  res.r2 = ss_tot > 0 ? 1.0 - ss / ss_tot : 1.0;
+}
+
+// Global mode: a test's random effect, and the mean robust weight of its
+// window points; adds the squared point residuals to `ssp`.
+void point_results(const FitState& f, const FitResult& res, std::size_t i, TestFit& o, double& ssp) {
+  const auto& t = f.data.tests[i];
+  o.effect = f.tau[t.group] * f.z[i];
+  const double K = (o.fitted + o.effect) * t.diameter;
+  double wsum = 0;
+  for (std::size_t j = 0; j < t.force.size(); ++j) {
+    const double d = t.displacement[j];
+    if (!in_window(d, f.data.window)) continue;
+    ssp += (t.force[j] - K * d) * (t.force[j] - K * d);
+    wsum += robust_weight(f.loss.get(), (t.force[j] - K * d) / res.sigma_noise);
+  }
+  o.point_weight = wsum / static_cast<double>(t.n_window);
+}
+
+// A test is flagged for a low R² in the window (a brittle break) or a robust
+// standardised residual beyond flag_z.
+void flag_test(const FitOptions& options, const CompressionTest& t, TestFit& o) {
+  if (t.r2 < options.min_r2) {
+    o.flagged = true;
+    o.reason =
+        fmt::format("R2 = {:.3f} < {:g}: brittle break or non-linear curve in the window", t.r2, options.min_r2);
+  }
+  if (std::abs(o.z) > options.flag_z) {
+    o.flagged = true;
+    o.reason +=
+        fmt::format("{}robust z = {:.1f}: outlier against its water content", o.reason.empty() ? "" : "; ", o.z);
+  }
+}
+
+// Each test against the curve, its robust weight and its flags.
+void test_results(const FitState& f, FitResult& res) {
+  const auto& data = f.data;
+  res.tests.resize(data.tests.size());
+  double ssp = 0;
+  for (std::size_t i = 0; i < data.tests.size(); ++i) {
+    const auto& t = data.tests[i];
+    auto& o = res.tests[i];
+    o.fitted = res.stiffness(t.x);
+    o.residual = t.stiffness - o.fitted;
+    const auto& G = data.groups[t.group];
+    o.z = G.count >= 3 ? o.residual / f.robust_sd[t.group] : 0.0;
+    o.weight = f.test_weight[i];
+    if (f.gproblem) point_results(f, res, i, o, ssp);
+    flag_test(f.options, t, o);
+    if (o.flagged) res.flagged_tests.push_back(t.id);
+  }
+  if (f.gproblem) res.rmse_points = std::sqrt(ssp / static_cast<double>(std::max<std::size_t>(res.n_points, 1)));
+}
+
 }  // namespace
 
 int parameter_index(const std::string& name) {
@@ -425,473 +1018,34 @@ std::pair<int, double> parse_fix(const std::string& s) {
 FitResult fit_stiffness(const CompressionData& data, const FitOptions& options) {
   const auto t_start = std::chrono::steady_clock::now();
   quiet_ceres();
-  if (data.groups.empty() || data.tests.empty()) throw InputError("no compression tests to fit");
-  if (options.starts < 1) throw InputError("--starts must be >= 1");
-  if (options.max_iterations < 1) throw InputError("--max-iterations must be >= 1");
-  if (options.loss_scale < 0 || !std::isfinite(options.loss_scale)) throw InputError("--loss-scale must be > 0");
-
+  check_options(data, options);
   FitResult res;
   res.options = options;
   res.n_tests = data.tests.size();
   res.n_groups = data.groups.size();
   res.n_points = data.n_points_window();
 
-  // Fixed values: checked against the bounds of eq. 2.
-  Setup s;
-  double k_scale = 0;
-  for (const auto& g : data.groups) k_scale = std::max(k_scale, g.mean);
-  if (options.fixed[0]) k_scale = *options.fixed[0];
-  if (!(k_scale > 0)) throw InputError("all apparent stiffnesses are zero: nothing to fit");
-  s.k_scale = k_scale;
-  for (std::size_t i = 0; i < 3; ++i) {
-    s.free[i] = !options.fixed[i].has_value();
-    if (!s.free[i]) {
-      const double v = *options.fixed[i];
-      const bool ok = i == 0 ? v > 0 : i == 1 ? (v > 0 && v <= 1) : v >= 0;
-      if (!ok)
-        throw InputError(fmt::format("--fix {}={}: outside its range ({})", kParameterNames[i], v,
-                                     i == 0 ? "k0 > 0" : i == 1 ? "0 < beta_k <= 1" : "gamma_k >= 0"));
-      s.fixed_value[i] = i == 0 ? v / k_scale : v;
-    }
-  }
-  res.n_free = static_cast<std::size_t>(std::count(s.free.begin(), s.free.end(), true));
-  if (res.n_free == 0) throw InputError("every parameter is fixed: nothing to fit");
-  if (data.groups.size() < res.n_free)
-    throw InputError(data.water_column,
-                     fmt::format("{} distinct water content{} but {} free parameters: eq. 2 is under-determined; "
-                                 "fix parameters with --fix (e.g. --fix beta_k=0.01) or add water contents",
-                                 data.groups.size(), data.groups.size() == 1 ? "" : "s", res.n_free));
+  FitState f(data, options);
+  f.s = make_setup(data, options);
+  res.n_free = static_cast<std::size_t>(std::count(f.s.free.begin(), f.s.free.end(), true));
+  check_determined(data, res.n_free);
+  check_group_sizes(f);
+  group_scales(f);
 
-  const bool robust = options.loss != Loss::none;
-  const bool uniform = options.weights == Weights::uniform;
-  for (const auto& g : data.groups) {
-    const std::size_t need = robust ? 3 : 2;
-    if (!uniform && g.count < need) {
-      const auto& t = data.tests[g.tests.front()];
-      Location where = data.water_column;
-      where.line = t.line.empty() ? 0 : t.line.front();
-      throw InputError(where, fmt::format("water content {:g} has {} test{}: {} need at least {} tests per water "
-                                          "content to estimate the scatter; use --weights uniform or add tests",
-                                          g.x, g.count, g.count == 1 ? "" : "s",
-                                          robust ? "a robust loss and weights 1/SE²" : "weights 1/SE²", need));
-    }
-  }
+  build_two_stage_problem(f);
+  multistart(f, res.solver);
+  f.z.assign(data.tests.size(), 0.0);
+  f.tau.assign(data.groups.size(), 0.0);
+  if (options.mode == FitMode::global) fit_global(f, res);
 
-  // Group scatter used for weights and for flagging.
-  std::vector<double> robust_sd(data.groups.size());
-  for (std::size_t g = 0; g < data.groups.size(); ++g) {
-    const auto& G = data.groups[g];
-    robust_sd[g] = std::max(G.mad_sd, kRelFloor * std::max(std::abs(G.median), 1e-3 * k_scale));
-    s.gx.push_back(G.x);
-    s.gy.push_back(G.mean / k_scale);
-    const double se = uniform ? 1.0 : std::max(G.se, kRelFloor * std::max(std::abs(G.mean), 1e-3 * k_scale)) / k_scale;
-    s.gs.push_back(se);
-  }
-  // pooled robust scatter for uniform robust fits
-  double pooled_robust = 0;
-  {
-    std::vector<double> dev;
-    for (const auto& t : data.tests) dev.push_back(std::abs(t.stiffness - data.groups[t.group].median));
-    std::sort(dev.begin(), dev.end());
-    pooled_robust = std::max(1.4826 * dev[dev.size() / 2], kRelFloor * k_scale);
-  }
+  check_bounds(f);
+  robust_test_weights(f);
+  covariance_scale(f, res);
+  fill_estimates(f, res, compute_covariance(f, res));
+  check_identifiability(f, res);
 
-  // ---- stage 2: eq. 2 against the tests (robust) or the group means ------
-  std::array<double, 3> p{};
-  std::unique_ptr<ceres::LossFunction> loss = make_loss(options.loss, options.loss_scale);
-  ceres::Problem::Options po;
-  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  po.enable_fast_removal = false;
-  ceres::Problem problem(po);
-  // Per-residual scale of each group (N/m²): the SE of the mean (two-stage),
-  // the robust scatter of one test (robust two-stage), or uniform.
-  std::vector<double> scale_si(data.groups.size());
-  for (std::size_t g = 0; g < data.groups.size(); ++g) {
-    const auto& G = data.groups[g];
-    if (uniform)
-      scale_si[g] = robust ? pooled_robust : 1.0;  // 1 N/m²: the reduced χ² is then the residual variance
-    else
-      scale_si[g] = robust ? robust_sd[g] : std::max(G.se, kRelFloor * std::max(std::abs(G.mean), 1e-3 * k_scale));
-  }
-  if (!robust) {
-    for (std::size_t g = 0; g < s.gx.size(); ++g)
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<MeanResidual, 1, 1, 1, 1>(
-                                   new MeanResidual{s.gx[g], s.gy[g], k_scale / scale_si[g]}),
-                               nullptr, &p[0], &p[1], &p[2]);
-  } else {
-    for (const auto& t : data.tests)
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<MeanResidual, 1, 1, 1, 1>(
-                                   new MeanResidual{t.x, t.stiffness / k_scale, k_scale / scale_si[t.group]}),
-                               loss.get(), &p[0], &p[1], &p[2]);
-  }
-  set_bounds(problem, p, s.free);
-
-  const std::vector<Start> starts = starting_points(s, options.starts);
-  const ceres::Solver::Options so = solver_options(false, options.max_iterations);
-  Solved best;
-  bool have = false;
-  ceres::Solver::Summary last;
-  for (const auto& st : starts) {
-    for (std::size_t i = 0; i < 3; ++i) p[i] = s.free[i] ? st.p[i] : s.fixed_value[i];
-    ceres::Solver::Summary sum;
-    ceres::Solve(so, &problem, &sum);
-    ++best.tried;
-    last = sum;
-    if (!solver_converged(sum)) continue;
-    ++best.converged;
-    if (!have || sum.final_cost < best.summary.final_cost) {
-      best.p = p;
-      best.summary = sum;
-      have = true;
-    }
-  }
-  if (!have)
-    throw NumericalError(fmt::format("the fit of eq. 2 did not converge from any of {} starting points (last: {}); "
-                                     "check the data (plot them with --out), fix a parameter or allow more "
-                                     "iterations (--max-iterations, now {})",
-                                     best.tried, last.message, options.max_iterations));
-  p = best.p;
-  res.solver.starts_tried = best.tried;
-  res.solver.starts_converged = best.converged;
-  res.solver.iterations = static_cast<int>(best.summary.iterations.size());
-  res.solver.initial_cost = best.summary.initial_cost;
-  res.solver.final_cost = best.summary.final_cost;
-  res.solver.termination = ceres::TerminationTypeToString(best.summary.termination_type);
-  res.solver.message = best.summary.message;
-  res.solver.linear_solver = ceres::LinearSolverTypeToString(so.linear_solver_type);
-
-  // ---- global stage: every point, with per-test random effects -----------
-  std::vector<double> z(data.tests.size(), 0.0), tau(data.groups.size(), 0.0);
-  std::unique_ptr<ceres::Problem> gproblem;
-  if (options.mode == FitMode::global) {
-    // measurement noise σ from the per-test lines
-    std::vector<double> per_test;
-    double f_rms = 0;
-    std::size_t nf = 0;
-    for (const auto& t : data.tests) {
-      per_test.push_back(std::sqrt(t.residual_ss / (static_cast<double>(t.n_window) - 1.0)));
-      for (std::size_t j = 0; j < t.force.size(); ++j)
-        if (in_window(t.displacement[j], data.window)) {
-          f_rms += t.force[j] * t.force[j];
-          ++nf;
-        }
-    }
-    f_rms = std::sqrt(f_rms / static_cast<double>(std::max<std::size_t>(nf, 1)));
-    std::sort(per_test.begin(), per_test.end());
-    // The median test's residual sd, not the pooled one: a few brittle tests
-    // (residuals of a whole force drop) would otherwise set σ for everyone.
-    double sigma = per_test[per_test.size() / 2];
-    sigma = std::max(sigma, kRelFloor * f_rms);
-    res.sigma_noise = sigma;
-    // τ_g: the group's scatter of k_i net of what the measurement noise adds, var(k_i) ≈ σ²/(Σδ² (2r)²)
-    for (std::size_t g = 0; g < data.groups.size(); ++g) {
-      const auto& G = data.groups[g];
-      double noise_var = 0;
-      for (std::size_t i : G.tests) {
-        const auto& t = data.tests[i];
-        noise_var += sigma * sigma / (t.sum_dd * t.diameter * t.diameter);
-      }
-      noise_var /= static_cast<double>(G.count);
-      const double spread = robust ? robust_sd[g] : G.sd;
-      const double floor = kRelFloor * std::max(std::abs(G.mean), 1e-3 * k_scale);
-      tau[g] = std::sqrt(std::max(spread * spread - noise_var, floor * floor));
-    }
-    gproblem = std::make_unique<ceres::Problem>(po);
-    const double inv_sigma = 1.0 / sigma;
-    for (std::size_t i = 0; i < data.tests.size(); ++i) {
-      const auto& t = data.tests[i];
-      const double tg = tau[t.group] / k_scale;
-      z[i] = (t.stiffness / k_scale - eq2(p[0], p[1], p[2], t.x)) / tg;
-      if (!robust) {
-        auto* fn = new TestPointsResidual{t.x, inv_sigma, tg, {}, {}};
-        for (std::size_t j = 0; j < t.force.size(); ++j)
-          if (in_window(t.displacement[j], data.window)) {
-            fn->c.push_back(k_scale * t.diameter * t.displacement[j]);
-            fn->f.push_back(t.force[j]);
-          }
-        const int n = static_cast<int>(fn->c.size());
-        gproblem->AddResidualBlock(
-            new ceres::AutoDiffCostFunction<TestPointsResidual, ceres::DYNAMIC, 1, 1, 1, 1>(fn, n), nullptr, &p[0],
-            &p[1], &p[2], &z[i]);
-      } else {
-        // a robust loss acts on each point (the points after a brittle break)
-        for (std::size_t j = 0; j < t.force.size(); ++j) {
-          const double d = t.displacement[j];
-          if (!in_window(d, data.window)) continue;
-          gproblem->AddResidualBlock(new ceres::AutoDiffCostFunction<PointResidual, 1, 1, 1, 1, 1>(
-                                         new PointResidual{t.x, k_scale * t.diameter * d, t.force[j], inv_sigma, tg}),
-                                     loss.get(), &p[0], &p[1], &p[2], &z[i]);
-        }
-      }
-      gproblem->AddResidualBlock(new ceres::AutoDiffCostFunction<PriorResidual, 1, 1>(new PriorResidual), loss.get(),
-                                 &z[i]);
-    }
-    set_bounds(*gproblem, p, s.free);
-    ceres::Solver::Options gso = solver_options(true, options.max_iterations);
-    auto* ordering = new ceres::ParameterBlockOrdering;
-    for (auto& zi : z) ordering->AddElementToGroup(&zi, 0);
-    for (auto& pi : p) ordering->AddElementToGroup(&pi, 1);
-    gso.linear_solver_ordering.reset(ordering);
-    ceres::Solver::Summary sum;
-    ceres::Solve(gso, gproblem.get(), &sum);
-    if (!solver_converged(sum))
-      throw NumericalError(fmt::format("the global fit of eq. 2 to all points did not converge: {} (--max-iterations, "
-                                       "now {})",
-                                       sum.message, options.max_iterations));
-    res.solver.iterations += static_cast<int>(sum.iterations.size());
-    res.solver.initial_cost = sum.initial_cost;
-    res.solver.final_cost = sum.final_cost;
-    res.solver.termination = ceres::TerminationTypeToString(sum.termination_type);
-    res.solver.message = sum.message;
-    res.solver.linear_solver = ceres::LinearSolverTypeToString(gso.linear_solver_type);
-  }
-  ceres::Problem& fitted = gproblem ? *gproblem : problem;
-
-  // ---- bounds: an estimate on its bound has no interval and means the data
-  // do not determine it (or the model degenerates) ------------------------
-  {
-    std::vector<int> at;
-    if (s.free[0] && p[0] <= 1e-9) at.push_back(0);
-    if (s.free[1] && (p[1] <= 1e-9 || p[1] >= 1.0 - 1e-9)) at.push_back(1);
-    if (s.free[2] && p[2] <= 1e-9) at.push_back(2);
-    if (!at.empty()) {
-      std::string what;
-      for (int i : at) {
-        if (!what.empty()) what += "; ";
-        const double v = i == 0 ? p[0] * k_scale : p[static_cast<std::size_t>(i)];
-        what += fmt::format("{} = {:.6g}", kParameterNames[static_cast<std::size_t>(i)], v);
-      }
-      // How much the fitted curve falls over the water contents given.
-      const double drop = 1.0 - eq2(p[0], p[1], p[2], data.groups.back().x) / eq2(p[0], p[1], p[2], data.groups.front().x);
-      std::string why;
-      if (drop < 0.05)
-        why = fmt::format("the data show almost no softening (the fitted k falls by {:.2g} % between x = {:.3g} and "
-                          "{:.3g}), so beta_k and gamma_k are not determined: fit a constant k0 with --fix beta_k=1 "
-                          "--fix gamma_k=0, or add tests at higher water content",
-                          100.0 * drop, data.groups.front().x, data.groups.back().x);
-      else if (s.free[1] && p[1] >= 1.0 - 1e-9)
-        why = "beta_k = 1 means no softening, so gamma_k has no effect: the data show no significant decrease of k; "
-              "fit a constant k0 with --fix beta_k=1 --fix gamma_k=0, or fix beta_k below 1";
-      else if (s.free[2] && p[2] <= 1e-9)
-        why = "gamma_k = 0 means no softening, so beta_k has no effect: fix gamma_k or beta_k";
-      else if (s.free[1] && p[1] <= 1e-9)
-        why = "beta_k and gamma_k cannot both be identified from these data: " + fix_advice(data);
-      else
-        why = "k0 is not determined by these data";
-      throw NumericalError(fmt::format("the fit ended on the bound of {} ({}): {}", join_names(at), what, why));
-    }
-  }
-
-  // ---- covariance ---------------------------------------------------------
-  res.n_residuals = gproblem ? res.n_points + data.tests.size() : (robust ? data.tests.size() : data.groups.size());
-  res.chi2 = 2.0 * res.solver.final_cost;
-  // Robust weight of each test (1 without a loss).
-  std::vector<double> test_weight(data.tests.size(), 1.0);
-  for (std::size_t i = 0; i < data.tests.size() && robust; ++i) {
-    const auto& t = data.tests[i];
-    test_weight[i] = gproblem ? robust_weight(loss.get(), z[i])
-                              : robust_weight(loss.get(), (t.stiffness - eq2(p[0], p[1], p[2], t.x) * k_scale) /
-                                                              scale_si[t.group]);
-  }
-  // Scale of the covariance. Uniform weights: the reduced χ² of the fit.
-  // Weights 1/SE² (and τ_g, σ): these are estimated from ~10 tests per group,
-  // and intervals from them alone are too short (coverage 89 % on the shipped
-  // design); so the covariance is scaled by the group-level reduced χ²,
-  // q = Σ_g (mean_g − k(x_g))² / var(mean_g) / (G − p), and intervals use
-  // Student t with G − p degrees of freedom (Knapp–Hartung). Means and their
-  // variances are robust-weighted with a loss. For two-stage without a loss
-  // q is the fit's own reduced χ². With G = p no scale can be estimated and
-  // the weights are used as they are (z intervals).
-  std::vector<double> group_var(data.groups.size(), 0.0);  // var(mean_g) used by q
-  if (uniform && !gproblem) {
-    res.dof = static_cast<double>(res.n_residuals) - static_cast<double>(res.n_free);
-    if (!(res.dof >= 1))
-      throw NumericalError(fmt::format("uniform weights: {} residuals and {} free parameters leave no degree of "
-                                       "freedom to estimate the scatter; use --weights se or fix a parameter",
-                                       res.n_residuals, res.n_free));
-    res.reduced_chi2 = res.chi2 / res.dof;
-    res.covariance_scaled = true;
-  } else {
-    res.dof = static_cast<double>(data.groups.size()) - static_cast<double>(res.n_free);
-    double q = 0;
-    for (std::size_t g = 0; g < data.groups.size(); ++g) {
-      const auto& G = data.groups[g];
-      double sw = 0, swk = 0;
-      for (std::size_t i : G.tests) {
-        sw += test_weight[i];
-        swk += test_weight[i] * data.tests[i].stiffness;
-      }
-      double per_test_var = 0;
-      if (gproblem) {
-        double noise_var = 0;
-        for (std::size_t i : G.tests)
-          noise_var += res.sigma_noise * res.sigma_noise /
-                       (data.tests[i].sum_dd * data.tests[i].diameter * data.tests[i].diameter);
-        per_test_var = tau[g] * tau[g] + noise_var / static_cast<double>(G.count);
-      } else {
-        per_test_var = robust ? scale_si[g] * scale_si[g]
-                              : scale_si[g] * scale_si[g] * static_cast<double>(G.count);
-      }
-      group_var[g] = per_test_var / std::max(sw, 1e-12);
-      const double r = (swk / std::max(sw, 1e-12) - eq2(p[0], p[1], p[2], G.x) * k_scale);
-      q += r * r / group_var[g];
-    }
-    if (res.dof >= 1) {
-      res.reduced_chi2 = q / res.dof;
-      res.covariance_scaled = true;
-    } else {
-      res.reduced_chi2 = std::numeric_limits<double>::quiet_NaN();
-      res.covariance_scaled = false;
-    }
-  }
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  if (options.covariance) {
-    ceres::Covariance::Options co;
-    co.algorithm_type = gproblem ? ceres::SPARSE_QR : ceres::DENSE_SVD;
-    co.num_threads = 1;
-    co.apply_loss_function = true;
-    ceres::Covariance covariance(co);
-    std::vector<std::pair<const double*, const double*>> blocks;
-    for (std::size_t i = 0; i < 3; ++i)
-      for (std::size_t j = i; j < 3; ++j)
-        if (s.free[i] && s.free[j]) blocks.emplace_back(&p[i], &p[j]);
-    if (!covariance.Compute(blocks, &fitted)) {
-      const std::vector<int> weak = weak_direction(fitted, p, s.free);
-      std::string why;
-      if (weak == std::vector<int>{2} && !s.free[1] && s.fixed_value[1] >= 1.0)
-        why = "with beta_k = 1 the stiffness does not depend on gamma_k: also fix gamma_k=0 to fit a constant k0";
-      else if (weak == std::vector<int>{1} && !s.free[2] && s.fixed_value[2] == 0.0)
-        why = "with gamma_k = 0 the stiffness does not depend on beta_k: also fix beta_k=1 to fit a constant k0";
-      else if (weak.size() == 1)
-        why = fmt::format("the fit does not change with {}; fix it", kParameterNames[static_cast<std::size_t>(weak[0])]);
-      else
-        why = fmt::format("{} cannot be identified together: {}", join_names(weak), fix_advice(data));
-      throw NumericalError("the covariance of the fit is rank deficient: " + why);
-    }
-    for (std::size_t i = 0; i < 3; ++i)
-      for (std::size_t j = i; j < 3; ++j) {
-        if (!(s.free[i] && s.free[j])) continue;
-        double v = 0;
-        covariance.GetCovarianceBlock(&p[i], &p[j], &v);
-        const double si = i == 0 ? k_scale : 1.0, sj = j == 0 ? k_scale : 1.0;
-        cov(static_cast<int>(i), static_cast<int>(j)) = cov(static_cast<int>(j), static_cast<int>(i)) = v * si * sj;
-      }
-    if (res.covariance_scaled) cov *= res.reduced_chi2;
-  }
-  res.covariance = cov;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) {
-      const double d = std::sqrt(cov(i, i) * cov(j, j));
-      res.correlation(i, j) = i == j ? 1.0 : (d > 0 ? cov(i, j) / d : 0.0);
-    }
-  const double critical = res.covariance_scaled ? student_t95(res.dof) : kZ95;
-  for (std::size_t i = 0; i < 3; ++i) {
-    auto& e = res.parameters[i];
-    e.value = i == 0 ? p[0] * k_scale : p[i];
-    e.fixed = !s.free[i];
-    e.se = e.fixed ? 0.0 : (options.covariance ? std::sqrt(std::max(0.0, cov(static_cast<int>(i), static_cast<int>(i))))
-                                               : std::numeric_limits<double>::quiet_NaN());
-    e.dof = e.fixed || !res.covariance_scaled ? std::numeric_limits<double>::infinity() : res.dof;
-    e.critical = e.fixed ? 0.0 : critical;
-    e.ci_low = e.value - e.critical * e.se;
-    e.ci_high = e.value + e.critical * e.se;
-  }
-  // Practical identifiability: an interval of beta_k or gamma_k that leaves
-  // the admissible range, or a near-perfect correlation, means the data
-  // cannot separate the parameters: an error. An interval of k0 reaching 0
-  // alone only says k0 is imprecise (large scatter): a warning.
-  if (options.covariance) {
-    std::vector<int> bad;
-    bool k0_out = false;
-    for (std::size_t i = 0; i < 3; ++i) {
-      const auto& e = res.parameters[i];
-      if (e.fixed) continue;
-      const bool out = i == 0 ? e.ci_low <= 0 : i == 1 ? (e.ci_low <= 0 || e.ci_high > 1) : e.ci_low < 0;
-      if (out && i == 0) k0_out = true;
-      if (out && i > 0) bad.push_back(static_cast<int>(i));
-    }
-    for (int i = 0; i < 3; ++i)
-      for (int j = i + 1; j < 3; ++j)
-        if (std::abs(res.correlation(i, j)) > 0.999) {
-          if (std::find(bad.begin(), bad.end(), i) == bad.end()) bad.push_back(i);
-          if (std::find(bad.begin(), bad.end(), j) == bad.end()) bad.push_back(j);
-        }
-    if (!bad.empty() && k0_out && std::find(bad.begin(), bad.end(), 0) == bad.end()) bad.push_back(0);
-    std::sort(bad.begin(), bad.end());
-    if (!bad.empty()) {
-      std::string detail;
-      for (int i : bad) {
-        const auto& e = res.parameters[static_cast<std::size_t>(i)];
-        detail += fmt::format("{}{} = {:.4g}, 95 % interval [{:.4g}, {:.4g}]", detail.empty() ? "" : "; ",
-                              kParameterNames[static_cast<std::size_t>(i)], e.value, e.ci_low, e.ci_high);
-      }
-      const std::string advice =
-          s.free[1] ? fix_advice(data)
-                    : "the scatter of the tests is too large to resolve the softening: add tests per water content "
-                      "or water contents";
-      throw NumericalError(fmt::format("{} cannot {}be identified from these data ({}): {}", join_names(bad),
-                                       bad.size() > 1 ? "all " : "", detail, advice));
-    }
-    if (k0_out)
-      res.warnings.push_back(fmt::format("k0 is poorly determined: its 95 % interval [{:.4g}, {:.4g}] reaches 0",
-                                         res.parameters[0].ci_low, res.parameters[0].ci_high));
-  }
-
-  // ---- residuals, flags ---------------------------------------------------
-  const FitResult& r = res;
-  res.groups.resize(data.groups.size());
-  double ss = 0, mean_of_means = 0;
-  for (const auto& g : data.groups) mean_of_means += g.mean;
-  mean_of_means /= static_cast<double>(data.groups.size());
-  double ss_tot = 0;
-  for (std::size_t g = 0; g < data.groups.size(); ++g) {
-    const auto& G = data.groups[g];
-    auto& o = res.groups[g];
-    o.fitted = r.stiffness(G.x);
-    o.residual = G.mean - o.fitted;
-    o.z = G.se > 0 ? o.residual / G.se : 0.0;
-    o.band_se = r.stiffness_se(G.x);
-    o.tau = tau[g];
-    ss += o.residual * o.residual;
-    ss_tot += (G.mean - mean_of_means) * (G.mean - mean_of_means);
-  }
-  res.rmse = std::sqrt(ss / static_cast<double>(data.groups.size()));
-  res.r2 = ss_tot > 0 ? 1.0 - ss / ss_tot : 1.0;
-  res.tests.resize(data.tests.size());
-  double ssp = 0;
-  for (std::size_t i = 0; i < data.tests.size(); ++i) {
-    const auto& t = data.tests[i];
-    auto& o = res.tests[i];
-    o.fitted = r.stiffness(t.x);
-    o.residual = t.stiffness - o.fitted;
-    const auto& G = data.groups[t.group];
-    o.z = G.count >= 3 ? o.residual / robust_sd[t.group] : 0.0;
-    o.weight = test_weight[i];
-    if (gproblem) {
-      o.effect = tau[t.group] * z[i];
-      const double K = (o.fitted + o.effect) * t.diameter;
-      double wsum = 0;
-      for (std::size_t j = 0; j < t.force.size(); ++j) {
-        const double d = t.displacement[j];
-        if (!in_window(d, data.window)) continue;
-        ssp += (t.force[j] - K * d) * (t.force[j] - K * d);
-        wsum += robust_weight(loss.get(), (t.force[j] - K * d) / res.sigma_noise);
-      }
-      o.point_weight = wsum / static_cast<double>(t.n_window);
-    }
-    if (t.r2 < options.min_r2) {
-      o.flagged = true;
-      o.reason = fmt::format("R2 = {:.3f} < {:g}: brittle break or non-linear curve in the window", t.r2,
-                             options.min_r2);
-    }
-    if (std::abs(o.z) > options.flag_z) {
-      o.flagged = true;
-      o.reason += fmt::format("{}robust z = {:.1f}: outlier against its water content", o.reason.empty() ? "" : "; ",
-                              o.z);
-    }
-    if (o.flagged) res.flagged_tests.push_back(t.id);
-  }
-  if (gproblem) res.rmse_points = std::sqrt(ssp / static_cast<double>(std::max<std::size_t>(res.n_points, 1)));
+  group_results(f, res);
+  test_results(f, res);
   res.solver.converged = true;
   res.solver.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return res;
