@@ -1,6 +1,8 @@
-// fit_bench — time of one stiffness fit on the shipped data, and parameter error against noise level.
+// fit_bench — time of one stiffness fit on the shipped data, and parameter error against noise level;
+// with `decisions`, how often the fit's own decisions are right.
 //
 // Usage: fit_bench [--reps N] [--replicates R]
+//        fit_bench decisions [--replicates R]    (default R = 1000 per row)
 //   Part 1: median wall time of fit_stiffness() (two-stage, global; with and
 //   without ceres::Covariance) over N repetitions on data/compression/synthetic_couscous.csv
 //   (targets: two-stage with covariance < 0.1 ms, global < 10 ms).
@@ -9,6 +11,13 @@
 //   k0 and gamma_k, mean reported SE, 95 % coverage and median time per fit; written to
 //   bench/results/fit_noise.csv and plotted (error and time against noise, log-log) in
 //   bench/results/fit_noise.png.
+//   decisions: on R seeded synthetic data sets per row, (a) the rejection rate
+//   of the lack-of-fit test on correct eq. 2 data (shipped narrow design and
+//   the wide design of data/compression/synthetic_wide_range.csv, no brittle
+//   tests) at its level 0.01 and at 0.05, how often beta_k is freed and the
+//   95 % coverage of each parameter under the default model choice; (b) its
+//   power on a sigmoidal law; (c) what brittle tests do to the fit, kept in
+//   the group means (the default) or left out.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -58,14 +67,146 @@ void time_fit(const char* label, const CompressionData& data, const FitOptions& 
               r.solver.iterations);
 }
 
+// ---- decisions --------------------------------------------------------------
+
+SyntheticOptions narrow_design(std::uint64_t seed) {
+  SyntheticOptions s;  // the shipped data's design: x <= 0.181, beta_k = 0.01, gamma_k = 12
+  s.breaks = 0;
+  s.seed = seed;
+  return s;
+}
+
+SyntheticOptions wide_design(std::uint64_t seed) {
+  SyntheticOptions s = narrow_design(seed);  // data/compression/synthetic_wide_range.csv's design
+  s.x = {0.01, 0.05, 0.10, 0.15, 0.20, 0.25, 0.30, 0.35, 0.40, 0.45};
+  s.beta_k = 0.3;
+  s.gamma_k = 15.0;
+  return s;
+}
+
+struct Tally {
+  int n = 0, refused = 0, reject01 = 0, reject05 = 0, freed = 0;
+  long tests = 0, outliers = 0;  // tests, and tests flagged as outliers against their group
+  int cover[3] = {0, 0, 0}, free_n[3] = {0, 0, 0};
+  double err[3] = {0, 0, 0};  // sum of relative errors (bias)
+  double err2[3] = {0, 0, 0};
+  void add(const FitResult& r, const SyntheticOptions& s) {
+    const double truth[3] = {s.k0, s.beta_k, s.gamma_k};
+    ++n;
+    reject01 += r.lack_of_fit.rejected;
+    reject05 += r.lack_of_fit.tested && r.lack_of_fit.p_value < 0.05;
+    freed += r.beta_choice.free;
+    for (const auto& t : r.tests) {
+      ++tests;
+      outliers += std::abs(t.z) > r.options.flag_z;
+    }
+    for (std::size_t i = 0; i < 3; ++i) {
+      const auto& e = r.parameters[i];
+      const double d = e.value / truth[i] - 1.0;
+      err[i] += d;
+      err2[i] += d * d;
+      if (e.fixed) continue;
+      ++free_n[i];
+      cover[i] += e.ci_low <= truth[i] && truth[i] <= e.ci_high;
+    }
+  }
+  std::string coverage(std::size_t i) const {
+    return free_n[i] == 0 ? std::string("     -") : fmt::format("{:5.1f}%", 100.0 * cover[i] / free_n[i]);
+  }
+};
+
+// Fits R replicates of a design; a refused fit (NumericalError) is counted, not fitted.
+template <typename Design>
+Tally run_design(Design design, std::uint64_t seed0, int replicates, const FitOptions& o, int breaks = 0) {
+  Tally t;
+  for (int rep = 0; rep < replicates; ++rep) {
+    SyntheticOptions s = design(seed0 + static_cast<std::uint64_t>(rep));
+    s.breaks = breaks;
+    const auto data = make_compression_data(synthesize_compression(s), {});
+    try {
+      t.add(fit_stiffness(data, o), s);
+    } catch (const swelldem::NumericalError&) {
+      ++t.refused;
+    }
+  }
+  return t;
+}
+
+void print_rates(const char* label, const Tally& t) {
+  const double p = double(t.reject01) / t.n;
+  std::printf("  %-38s %5d %7d  %6.2f%% +- %4.2f  %6.2f%%  %6.1f%%   %s %s %s  %6.2f%%\n", label, t.n, t.refused,
+              100 * p, 100 * std::sqrt(p * (1 - p) / t.n), 100.0 * t.reject05 / t.n, 100.0 * t.freed / t.n,
+              t.coverage(0).c_str(), t.coverage(1).c_str(), t.coverage(2).c_str(), 100.0 * t.outliers / t.tests);
+}
+
+void bench_decisions(int replicates) {
+  std::printf("fit_bench decisions: %d seeded replicates per row\n\n", replicates);
+  std::printf("a. correct eq. 2 data, no brittle tests: lack-of-fit rejections (level 0.01, and at 0.05),\n"
+              "   beta_k freed by the default model choice, 95 %% coverage of k0, beta_k, gamma_k when fitted,\n"
+              "   share of the (clean) tests flagged as outliers against their group\n");
+  std::printf("  %-38s %5s %7s  %15s  %7s  %7s   %6s %6s %6s  %7s\n", "design / fit", "fits", "refused",
+              "reject at 0.01", "at 0.05", "freed", "k0", "beta", "gamma", "outlier");
+  FitOptions two, glob, hub, uni;
+  glob.mode = FitMode::global;
+  hub.loss = Loss::huber;
+  uni.weights = Weights::uniform;
+  for (const auto& [label, o] : {std::pair{"two-stage", two}, std::pair{"global", glob}, std::pair{"two-stage huber", hub},
+                                 std::pair{"two-stage uniform", uni}}) {
+    print_rates(fmt::format("narrow x <= 0.18, {}", label).c_str(), run_design(narrow_design, 300000, replicates, o));
+    print_rates(fmt::format("wide x <= 0.45, {}", label).c_str(), run_design(wide_design, 400000, replicates, o));
+  }
+  std::printf("\n   the model choice on the wide design with other true beta_k (two-stage)\n");
+  for (const double beta : {0.01, 0.05, 0.1, 0.2}) {
+    auto design = [beta](std::uint64_t seed) {
+      SyntheticOptions s = wide_design(seed);
+      s.beta_k = beta;
+      return s;
+    };
+    print_rates(fmt::format("wide x <= 0.45, true beta_k {:g}", beta).c_str(), run_design(design, 450000, replicates, two));
+  }
+  std::printf("\nb. power: a sigmoidal law k0 [0.2 + 0.8 / (1 + exp((x - 0.15)/0.02))] at 8 water contents 2-30 %%\n");
+  for (const double cv : {0.05, 0.15}) {
+    auto sigmoid = [cv](std::uint64_t seed) {
+      SyntheticOptions s = narrow_design(seed);
+      s.x = {0.02, 0.06, 0.10, 0.14, 0.18, 0.22, 0.26, 0.30};
+      s.cv_dry = s.cv_wet = cv;
+      s.stiffness = [](double x) { return 4.29e8 * (0.2 + 0.8 / (1.0 + std::exp((x - 0.15) / 0.02))); };
+      return s;
+    };
+    print_rates(fmt::format("sigmoid, per-test scatter cv {:.2f}", cv).c_str(),
+                run_design(sigmoid, 500000, replicates, two));
+  }
+  std::printf("\nc. brittle tests (shipped design, beta_k fixed at 0.01): kept in the group means or left out\n");
+  std::printf("  %-30s %5s %7s  %9s %9s  %9s %9s  %8s %8s  %8s\n", "brittle tests", "fits", "refused", "bias k0",
+              "rms k0", "bias gam", "rms gam", "cover k0", "cover g", "LOF 0.01");
+  for (int breaks : {0, 3, 6})
+    for (Brittle b : {Brittle::include, Brittle::exclude}) {
+      if (breaks == 0 && b == Brittle::exclude) continue;
+      FitOptions o;
+      o.choose_beta = false;
+      o.brittle = b;
+      const Tally t = run_design(narrow_design, 600000, replicates, o, breaks);
+      std::printf("  %-30s %5d %7d  %8.2f%% %8.2f%%  %8.2f%% %8.2f%%  %7.1f%% %7.1f%%  %7.2f%%\n",
+                  fmt::format("{} of 50, {}", breaks, to_string(b)).c_str(), t.n, t.refused, 100 * t.err[0] / t.n,
+                  100 * std::sqrt(t.err2[0] / t.n), 100 * t.err[2] / t.n, 100 * std::sqrt(t.err2[2] / t.n),
+                  100.0 * t.cover[0] / t.n, 100.0 * t.cover[2] / t.n, 100.0 * t.reject01 / t.n);
+    }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int reps = 2000, replicates = 200;
-  for (int i = 1; i + 1 < argc; i += 2) {
+  const bool decisions = argc > 1 && std::string(argv[1]) == "decisions";
+  if (decisions) replicates = 1000;
+  for (int i = decisions ? 2 : 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     if (a == "--reps") reps = std::atoi(argv[i + 1]);
     if (a == "--replicates") replicates = std::atoi(argv[i + 1]);
+  }
+  if (decisions) {
+    bench_decisions(replicates);
+    return 0;
   }
   const std::string path = std::string(SWELLDEM_SOURCE_DIR) + "/data/compression/synthetic_couscous.csv";
   std::printf("fit_bench: %s\n\n1. one fit on the shipped data (50 tests, 1250 window points)\n", path.c_str());

@@ -12,6 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "swelldem/fit/synthetic.hpp"
+#include "swelldem/io/output.hpp"
 #include "swelldem/report/plot.hpp"
 
 namespace fs = std::filesystem;
@@ -53,6 +55,24 @@ CliRun run(const std::string& args) {
 }
 
 const std::string kData = std::string(SWELLDEM_SOURCE_DIR) + "/data/compression/synthetic_couscous.csv";
+const std::string kWide = std::string(SWELLDEM_SOURCE_DIR) + "/data/compression/synthetic_wide_range.csv";
+// The recipe of kWide, as data/README.md gives it.
+const std::string kWideRecipe =
+    "--w-percent 1,5,10,15,20,25,30,35,40,45 --beta-k 0.3 --gamma-k 15 --seed 20240612";
+
+// Compression tests from a sigmoidal law (not eq. 2) with little scatter, as a CSV file.
+std::string sigmoidal_csv() {
+  swelldem::fit::SyntheticOptions s;
+  s.x = {0.02, 0.06, 0.10, 0.14, 0.18, 0.22, 0.26, 0.30};
+  s.cv_dry = s.cv_wet = 0.05;
+  s.breaks = 0;
+  s.seed = 31;
+  s.stiffness = [](double x) { return 4.29e8 * (0.2 + 0.8 / (1.0 + std::exp((x - 0.15) / 0.02))); };
+  const fs::path f = tmp("sigmoidal.csv");
+  swelldem::io::write_file_atomic(
+      f, swelldem::fit::compression_csv(swelldem::fit::synthesize_compression(s), swelldem::fit::CsvUnits::um_N_percent));
+  return f.string();
+}
 
 TEST(CmdFit, JsonHasTheDocumentedKeys) {
   const CliRun r = run("fit " + kData + " --json");
@@ -66,8 +86,19 @@ TEST(CmdFit, JsonHasTheDocumentedKeys) {
     EXPECT_EQ(p.at("ci95").size(), 2u) << name;
     EXPECT_TRUE(p.at("fixed").is_boolean()) << name;
   }
-  EXPECT_TRUE(j.at("parameters").at("beta_k").at("fixed").get<bool>());  // default: Table 1's 0.01
+  EXPECT_TRUE(j.at("parameters").at("beta_k").at("fixed").get<bool>());  // x <= 0.18: Table 1's 0.01
   EXPECT_DOUBLE_EQ(j.at("parameters").at("beta_k").at("value").get<double>(), 0.01);
+  EXPECT_EQ(j["parameters"]["beta_k"].at("chosen_by"), "data");
+  EXPECT_NE(j["parameters"]["beta_k"].at("why").get<std::string>().find("do not identify"), std::string::npos);
+  const auto& lof = j.at("lack_of_fit");
+  EXPECT_TRUE(lof.at("p_value").is_number());
+  EXPECT_FALSE(lof.at("rejected").get<bool>());
+  EXPECT_EQ(lof.at("level").get<double>(), 0.01);
+  // today's answer on the shipped data: the same numbers as with beta_k fixed as asked
+  const auto fixed = nlohmann::json::parse(run("fit " + kData + " --json --beta fixed").out);
+  EXPECT_EQ(fixed["parameters"]["beta_k"]["chosen_by"], "options");
+  for (const char* name : {"k0", "gamma_k"})
+    for (const char* key : {"value", "se"}) EXPECT_EQ(j["parameters"][name][key], fixed["parameters"][name][key]);
   EXPECT_FALSE(j.at("parameters").at("gamma_k").at("fixed").get<bool>());
   for (const char* key : {"rmse", "r2", "n_tests", "n_groups", "flagged_tests", "converged"})
     EXPECT_TRUE(j.contains(key)) << key;
@@ -139,6 +170,76 @@ TEST(CmdFit, UnidentifiableFitFailsWithAdviceAndWritesNothing) {
   EXPECT_NE(d.err.find("gamma_k"), std::string::npos) << d.err;
   EXPECT_EQ(d.err.find("WARNING"), std::string::npos) << d.err;
   EXPECT_EQ(std::count(d.err.begin(), d.err.end(), '\n'), 1) << d.err;
+}
+
+TEST(CmdFit, WideRangeDataFreeBetaAndHoldTheTruth) {
+  const CliRun r = run("fit " + kWide + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["parameters"]["beta_k"]["fixed"].get<bool>());
+  EXPECT_EQ(j["parameters"]["beta_k"]["chosen_by"], "data");
+  const std::pair<const char*, double> truth[] = {{"k0", 4.29e8}, {"beta_k", 0.3}, {"gamma_k", 15.0}};
+  for (const auto& [name, value] : truth) {
+    const auto& ci = j["parameters"][name]["ci95"];
+    EXPECT_LE(ci[0].get<double>(), value) << name;
+    EXPECT_GE(ci[1].get<double>(), value) << name;
+  }
+  EXPECT_FALSE(j["lack_of_fit"]["rejected"].get<bool>());
+}
+
+TEST(CmdFit, LackOfFitExitsThreeAfterWritingItsOutputs) {
+  const std::string data = sigmoidal_csv();
+  const fs::path out = tmp("out_lof");
+  fs::remove_all(out);
+  const CliRun r = run("fit " + data + " --no-plot --json --out " + out.string());
+  EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_NE(r.err.find("eq. 2 does not describe these data"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--accept-lack-of-fit"), std::string::npos) << r.err;
+  const auto j = nlohmann::json::parse(r.out);  // the results are still printed ...
+  EXPECT_TRUE(j["lack_of_fit"]["rejected"].get<bool>());
+  EXPECT_LT(j["lack_of_fit"]["p_value"].get<double>(), 0.01);
+  const auto saved = nlohmann::json::parse(slurp(out / "fit.json"));  // ... and written
+  EXPECT_TRUE(saved["lack_of_fit"]["rejected"].get<bool>());
+  // the text says so first, and where
+  const CliRun t = run("fit " + data);
+  EXPECT_EQ(t.status, 3);
+  EXPECT_NE(t.out.find("LACK OF FIT: eq. 2 does not describe these data"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("furthest from the fitted curve are at w = "), std::string::npos) << t.out;
+  // accepted: exit 0, the rejection still reported
+  const CliRun a = run("fit " + data + " --json --accept-lack-of-fit");
+  EXPECT_EQ(a.status, 0) << a.err;
+  const auto ja = nlohmann::json::parse(a.out);
+  EXPECT_TRUE(ja["lack_of_fit"]["rejected"].get<bool>());
+  EXPECT_TRUE(ja["lack_of_fit"]["accepted"].get<bool>());
+}
+
+TEST(CmdFit, BetaOptions) {
+  auto beta = [](const std::string& args) {
+    const CliRun r = run("fit " + kWide + " --json --accept-lack-of-fit " + args);  // beta_k fixed misfits these data
+    EXPECT_EQ(r.status, 0) << args << ": " << r.err;
+    return nlohmann::json::parse(r.out)["parameters"]["beta_k"];
+  };
+  EXPECT_FALSE(beta("")["fixed"].get<bool>());  // auto: identified and needed
+  EXPECT_TRUE(beta("--beta fixed")["fixed"].get<bool>());
+  EXPECT_EQ(beta("--fix beta_k=0.2")["value"].get<double>(), 0.2);  // --fix alone fixes
+  EXPECT_EQ(beta("--fix beta_k=0.2")["chosen_by"], "options");
+  EXPECT_EQ(beta("--fix beta_k=0.2 --beta auto")["chosen_by"], "data");  // 0.2 is then the fallback
+  EXPECT_FALSE(beta("--free beta_k")["fixed"].get<bool>());
+  EXPECT_EQ(beta("--free beta_k")["chosen_by"], "options");
+  for (const char* bad : {"--beta fixed --free beta_k", "--fix beta_k=0.2 --free beta_k", "--beta free --fix beta_k=0.2",
+                          "--beta auto --free beta_k", "--beta maybe"}) {
+    const CliRun r = run("fit " + kWide + " " + bad);
+    EXPECT_NE(r.status, 0) << bad;
+    EXPECT_NE(r.status, 3) << bad;
+    EXPECT_EQ(r.out, "") << bad;
+  }
+}
+
+TEST(CmdSynthCompression, RegeneratesTheWideRangeData) {
+  const fs::path f = tmp("synth_wide.csv");
+  const CliRun r = run("synth-compression " + kWideRecipe + " --out " + f.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(slurp(f), slurp(kWide));
 }
 
 TEST(CmdSynthCompression, RegeneratesTheShippedData) {

@@ -3,6 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/distributions/fisher_f.hpp>
+#include <boost/math/distributions/normal.hpp>
+#include <boost/math/distributions/students_t.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -31,6 +36,15 @@ FitOptions all_free(FitMode mode) {
   FitOptions o;
   o.mode = mode;
   o.fixed = {std::nullopt, std::nullopt, std::nullopt};
+  o.choose_beta = false;  // a parameter fixed later stays fixed
+  return o;
+}
+
+// The paper's model as given: beta_k fixed at 0.01, no choice by the data.
+FitOptions beta_fixed(FitMode mode = FitMode::two_stage) {
+  FitOptions o;
+  o.mode = mode;
+  o.choose_beta = false;
   return o;
 }
 
@@ -98,8 +112,7 @@ Coverage coverage(FitMode mode, bool beta_free, int replicates) {
     s.seed = 7000 + static_cast<std::uint64_t>(rep);
     if (beta_free) s.x = {0.0, 0.1, 0.2, 0.3, 0.4, 0.5};  // water contents that identify beta_k
     const auto data = make_compression_data(synthesize_compression(s), {});
-    FitOptions o;
-    o.mode = mode;
+    FitOptions o = beta_fixed(mode);
     if (beta_free) o.fixed[1].reset();
     const FitResult r = fit_stiffness(data, o);
     ++c.n;
@@ -316,9 +329,12 @@ TEST(StiffnessFitRefuses, FixedValuesOutsideTheBounds) {
   o.fixed[1] = 0.01;
   o.fixed[2] = -1;
   EXPECT_THROW(fit_stiffness(data, o), InputError);
-  o = FitOptions{};
+  o = beta_fixed();
   o.fixed = {1e8, 0.01, 12.0};
   EXPECT_THROW(fit_stiffness(data, o), InputError);  // nothing left to fit
+  o = FitOptions{};  // beta_k chosen by the data: an out-of-range fallback is refused before any fit
+  o.fixed[1] = 0.0;
+  EXPECT_THROW(fit_stiffness(data, o), InputError);
 }
 
 TEST(StiffnessFitRefuses, SingleTestGroupsNeedUniformWeights) {
@@ -394,6 +410,257 @@ TEST(StiffnessFit, ParsesOptions) {
   EXPECT_THROW(parse_fix("gamma_k"), InputError);
   EXPECT_EQ(parse_mode("global"), FitMode::global);
   EXPECT_THROW(parse_loss("l1"), InputError);
+}
+
+
+// ---- model choice: beta_k free when the data identify it ------------------
+
+// The recipe of data/compression/synthetic_wide_range.csv (see data/README.md).
+SyntheticOptions wide_range() {
+  SyntheticOptions s;
+  s.x = {0.01, 0.05, 0.10, 0.15, 0.20, 0.25, 0.30, 0.35, 0.40, 0.45};
+  s.beta_k = 0.3;
+  s.gamma_k = 15.0;
+  s.seed = 20240612;
+  return s;
+}
+
+bool holds(const ParameterEstimate& e, double truth) { return e.ci_low <= truth && truth <= e.ci_high; }
+
+TEST(StiffnessFitModelChoice, WideRangeFreesBetaAndRecoversAllThree) {
+  SyntheticOptions s = wide_range();
+  s.breaks = 0;
+  const auto data = make_compression_data(synthesize_compression(s), {});
+  for (FitMode mode : {FitMode::two_stage, FitMode::global}) {
+    FitOptions o;  // the default: beta_k chosen by the data
+    o.mode = mode;
+    const FitResult r = fit_stiffness(data, o);
+    EXPECT_TRUE(r.beta_choice.by_data);
+    EXPECT_TRUE(r.beta_choice.free) << r.beta_choice.reason;
+    EXPECT_FALSE(r.parameters[1].fixed);
+    EXPECT_NE(r.beta_choice.reason.find("identify"), std::string::npos) << r.beta_choice.reason;
+    EXPECT_TRUE(holds(r.parameters[0], s.k0)) << to_string(mode) << " k0 " << r.k0();
+    EXPECT_TRUE(holds(r.parameters[1], s.beta_k)) << to_string(mode) << " beta_k " << r.beta_k();
+    EXPECT_TRUE(holds(r.parameters[2], s.gamma_k)) << to_string(mode) << " gamma_k " << r.gamma_k();
+    EXPECT_FALSE(r.lack_of_fit.rejected) << r.lack_of_fit.p_value;
+    // the same as asking for beta_k free
+    FitOptions f = o;
+    f.fixed[1].reset();
+    EXPECT_EQ(fit_stiffness(data, f).beta_k(), r.beta_k());
+  }
+}
+
+TEST(StiffnessFitModelChoice, NarrowRangeKeepsBetaFixedWithTheReasonAndTheSameAnswer) {
+  const auto data = make_compression_data(synthesize_compression(SyntheticOptions{}), {});
+  const FitResult chosen = fit_stiffness(data, FitOptions{});
+  EXPECT_TRUE(chosen.beta_choice.by_data);
+  EXPECT_FALSE(chosen.beta_choice.free);
+  EXPECT_TRUE(chosen.parameters[1].fixed);
+  EXPECT_EQ(chosen.beta_k(), 0.01);
+  const std::string& why = chosen.beta_choice.reason;
+  EXPECT_NE(why.find("fixed at 0.01 (the paper's Table 1)"), std::string::npos) << why;
+  EXPECT_NE(why.find("cannot all be identified"), std::string::npos) << why;
+  // exactly the fit with beta_k fixed as asked
+  const FitResult fixed = fit_stiffness(data, beta_fixed());
+  EXPECT_FALSE(fixed.beta_choice.by_data);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(chosen.parameters[i].value, fixed.parameters[i].value) << i;
+    EXPECT_EQ(chosen.parameters[i].se, fixed.parameters[i].se) << i;
+  }
+}
+
+TEST(StiffnessFitModelChoice, DecisionIsTheFTestOfTheTwoFits) {
+  // F = (Q_fixed − Q_free) / (Q_free / dof_free) on the group-level χ² of each fit, against F(1, dof_free)
+  for (double beta : {0.01, 0.05, 0.3}) {
+    SyntheticOptions s = wide_range();
+    s.beta_k = beta;
+    s.breaks = 0;
+    const auto data = make_compression_data(synthesize_compression(s), {});
+    FitOptions free = all_free(FitMode::two_stage);
+    const FitResult a = fit_stiffness(data, beta_fixed()), b = fit_stiffness(data, free);
+    const double qa = a.reduced_chi2 * a.dof, qb = b.reduced_chi2 * b.dof;
+    const double f = (qa - qb) / (qb / b.dof);
+    const double p = boost::math::cdf(boost::math::complement(boost::math::fisher_f_distribution<double>(1.0, b.dof), f));
+    const FitResult r = fit_stiffness(data, FitOptions{});
+    EXPECT_NEAR(r.beta_choice.p_value, p, 1e-12) << beta;
+    EXPECT_EQ(r.beta_choice.free, p < 0.01) << beta << " p = " << p;
+    EXPECT_EQ(r.beta_k(), p < 0.01 ? b.beta_k() : 0.01) << beta;
+    EXPECT_NE(r.beta_choice.reason.find(p < 0.01 ? "reject beta_k = 0.01" : "do not reject it"), std::string::npos)
+        << r.beta_choice.reason;
+  }
+}
+
+TEST(StiffnessFitModelChoice, NoDegreeOfFreedomLeftKeepsBetaFixed) {
+  // three water contents identify three parameters exactly and leave nothing to test eq. 2 with
+  SyntheticOptions s = noise_free();
+  s.x = {0.05, 0.2, 0.45};
+  const FitResult r = fit_stiffness(make_compression_data(synthesize_compression(s), {}), FitOptions{});
+  EXPECT_FALSE(r.beta_choice.free);
+  EXPECT_NE(r.beta_choice.reason.find("no degree of freedom"), std::string::npos) << r.beta_choice.reason;
+  EXPECT_TRUE(r.lack_of_fit.tested);  // with beta_k fixed one is left
+}
+
+// ---- lack of fit ----------------------------------------------------------
+
+// k(x) with a sigmoidal drop at x = 0.15: not eq. 2.
+SyntheticOptions sigmoidal() {
+  SyntheticOptions s;
+  s.x = {0.02, 0.06, 0.10, 0.14, 0.18, 0.22, 0.26, 0.30};
+  s.cv_dry = s.cv_wet = 0.05;
+  s.breaks = 0;
+  s.seed = 31;
+  s.stiffness = [](double x) { return 4.29e8 * (0.2 + 0.8 / (1.0 + std::exp((x - 0.15) / 0.02))); };
+  return s;
+}
+
+TEST(StiffnessFitLackOfFit, SigmoidalLawIsRejected) {
+  const auto data = make_compression_data(synthesize_compression(sigmoidal()), {});
+  for (FitMode mode : {FitMode::two_stage, FitMode::global}) {
+    FitOptions o;
+    o.mode = mode;
+    const FitResult r = fit_stiffness(data, o);  // a result: the rejection is information, not an error
+    EXPECT_TRUE(r.lack_of_fit.tested);
+    EXPECT_TRUE(r.lack_of_fit.rejected) << to_string(mode) << " p = " << r.lack_of_fit.p_value;
+    EXPECT_LT(r.lack_of_fit.p_value, 1e-6);
+    EXPECT_EQ(r.lack_of_fit.level, 0.01);
+    ASSERT_EQ(r.lack_of_fit.worst_groups.size(), 3u);
+    const double z0 = std::abs(r.groups[r.lack_of_fit.worst_groups[0]].z);
+    for (const auto& g : r.groups) EXPECT_LE(std::abs(g.z), z0);
+  }
+}
+
+TEST(StiffnessFitLackOfFit, BetaFixedOnWideRangeDataIsRejectedAndFreeIsNot) {
+  SyntheticOptions s = wide_range();
+  s.breaks = 0;
+  const auto data = make_compression_data(synthesize_compression(s), {});
+  EXPECT_TRUE(fit_stiffness(data, beta_fixed()).lack_of_fit.rejected);
+  EXPECT_FALSE(fit_stiffness(data, FitOptions{}).lack_of_fit.rejected);
+}
+
+TEST(StiffnessFitLackOfFit, StatisticIsTheSumOfNormalScoresOfTheGroupT) {
+  // the definition, recomputed here: t_g = residual / SE with n_g − 1 dof → u_g of equal tail, Σ u² ~ χ²(G − p)
+  const auto data = make_compression_data(synthesize_compression(SyntheticOptions{}), {});
+  const FitResult r = fit_stiffness(data, beta_fixed());
+  double sum = 0;
+  for (std::size_t g = 0; g < data.groups.size(); ++g) {
+    const double t = r.groups[g].residual / data.groups[g].se;
+    const double tail = boost::math::cdf(
+        boost::math::complement(boost::math::students_t_distribution<double>(data.groups[g].count - 1.0), std::abs(t)));
+    const double u = boost::math::quantile(boost::math::complement(boost::math::normal_distribution<double>(), tail));
+    sum += u * u;
+  }
+  EXPECT_NEAR(r.lack_of_fit.statistic, sum, 1e-9 * sum);
+  EXPECT_EQ(r.lack_of_fit.dof, 3.0);
+  const double p = boost::math::cdf(boost::math::complement(boost::math::chi_squared_distribution<double>(3.0), sum));
+  EXPECT_NEAR(r.lack_of_fit.p_value, p, 1e-12);
+  EXPECT_FALSE(r.lack_of_fit.rejected);  // the shipped design is eq. 2 data
+  // as many groups as free parameters: nothing to test
+  SyntheticOptions two;
+  two.x = {0.05, 0.15};
+  const FitResult r2 = fit_stiffness(make_compression_data(synthesize_compression(two), {}), beta_fixed());
+  EXPECT_FALSE(r2.lack_of_fit.tested);
+  EXPECT_FALSE(r2.lack_of_fit.rejected);
+  EXPECT_TRUE(std::isnan(r2.lack_of_fit.p_value));
+}
+
+// ---- flags: against the test's own group ----------------------------------
+
+TEST(StiffnessFitFlags, TwoTestsTimesTenInsideTheirGroupsAreFlagged) {
+  SyntheticOptions s = wide_range();
+  s.breaks = 0;
+  auto tests = synthesize_compression(s);
+  for (auto* t : {&tests[13], &tests[14]})  // w5_04 and w5_05: two in the same group
+    for (double& f : t->force) f *= 10.0;
+  const auto data = make_compression_data(tests, {});
+  const FitResult r = fit_stiffness(data, FitOptions{});
+  for (std::size_t i : {13u, 14u}) {
+    EXPECT_TRUE(r.tests[i].flagged) << data.tests[i].id;
+    EXPECT_GT(r.tests[i].z, 10.0) << data.tests[i].id;
+    EXPECT_NE(r.tests[i].reason.find("against the other tests at its water content"), std::string::npos);
+  }
+}
+
+TEST(StiffnessFitFlags, AGroupOffTheCurveFlagsNoneOfItsTests) {
+  SyntheticOptions s = wide_range();
+  s.breaks = 0;
+  auto tests = synthesize_compression(s);
+  const auto clean = make_compression_data(tests, {});
+  for (auto& t : tests)
+    if (std::abs(t.x - 0.20) < 1e-12)
+      for (double& f : t.force) f *= 1.6;  // the whole group sits 60 % above eq. 2
+  const auto shifted = make_compression_data(tests, {});
+  FitOptions o = beta_fixed();  // and beta_k fixed: the curve misses the wet groups as well
+  o.accept_lack_of_fit = true;
+  const FitResult a = fit_stiffness(clean, o), b = fit_stiffness(shifted, o);
+  EXPECT_TRUE(b.lack_of_fit.rejected);
+  // a test's z depends on its group only: scaling a group scales its median and scatter alike
+  EXPECT_EQ(a.flagged_tests, b.flagged_tests);
+  for (std::size_t i = 0; i < tests.size(); ++i) EXPECT_NEAR(a.tests[i].z, b.tests[i].z, 1e-6) << tests[i].id;
+  for (std::size_t i : shifted.groups[4].tests) EXPECT_FALSE(b.tests[i].flagged) << tests[i].id;
+}
+
+TEST(StiffnessFitFlags, ScaleIsQnOfTheGroup) {
+  // stiffnesses 1..10 (× 1e8 N/m²) in one group: the 15th smallest of the 45 distances is 2 (nine 1s, eight 2s),
+  // so Qn = 10/13.8 · 2.2219 · 2e8; the 10e8 test lies (10 − 5.5)/Qn from the median 5.5e8
+  std::vector<CompressionTest> tests;
+  for (int g = 0; g < 3; ++g)
+    for (int i = 1; i <= 10; ++i) {
+      CompressionTest t;
+      t.id = std::to_string(g);
+      t.id += '_';
+      t.id += std::to_string(i);
+      t.x = 0.05 * (g + 1);
+      t.diameter = 700e-6;
+      const double k = (g == 0 ? i : 11.0 - g) * 1e8;
+      for (int j = 0; j <= 5; ++j) {
+        t.displacement.push_back(j * 5e-6);
+        t.force.push_back(k * t.diameter * j * 5e-6 * (g == 0 ? 1.0 : 1.0 + 0.01 * i));
+        t.line.push_back(0);
+      }
+      tests.push_back(t);
+    }
+  const auto data = make_compression_data(tests, {});
+  FitOptions o = beta_fixed();
+  o.fixed[2] = 5.0;  // only k0 free: these groups do not follow eq. 2
+  o.accept_lack_of_fit = true;
+  const FitResult r = fit_stiffness(data, o);
+  const double qn = 10.0 / 13.8 * 2.2219 * 2e8;
+  EXPECT_NEAR(r.groups[0].flag_scale, qn, 1e-6 * qn);
+  EXPECT_NEAR(r.tests[9].z, (10e8 - 5.5e8) / qn, 1e-6);
+}
+
+// ---- brittle tests ----------------------------------------------------------
+
+TEST(StiffnessFitBrittle, ExcludedTestsStayFlaggedAndTheFitIsThatOfTheOthers) {
+  const auto tests = synthesize_compression(SyntheticOptions{});
+  const auto data = make_compression_data(tests, {});
+  FitOptions o = beta_fixed();
+  o.brittle = Brittle::exclude;
+  const FitResult r = fit_stiffness(data, o);
+  EXPECT_EQ(r.n_brittle, 3u);
+  EXPECT_EQ(r.n_excluded, 3u);
+  std::vector<CompressionTest> kept;
+  for (const auto& t : data.tests) {
+    if (t.r2 >= o.min_r2) kept.push_back(t);
+  }
+  for (const auto& id : synthetic_broken_ids(SyntheticOptions{})) {
+    const auto it = std::find_if(data.tests.begin(), data.tests.end(), [&](const auto& t) { return t.id == id; });
+    const auto i = static_cast<std::size_t>(it - data.tests.begin());
+    EXPECT_TRUE(r.tests[i].flagged && r.tests[i].excluded) << id;
+    EXPECT_EQ(r.tests[i].weight, 0.0) << id;
+  }
+  EXPECT_EQ(r.groups[1].count, 7u);  // w = 7.89 % lost its three brittle tests
+  const FitResult others = fit_stiffness(make_compression_data(kept, {}), beta_fixed());
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(r.parameters[i].value, others.parameters[i].value, 1e-12 * std::abs(others.parameters[i].value));
+  EXPECT_NEAR(r.parameters[0].se, others.parameters[0].se, 1e-9 * others.parameters[0].se);
+  EXPECT_EQ(r.n_points, others.n_points);
+  // kept in (the default): the brittle tests pull k0 down, and the fit says so
+  const FitResult in = fit_stiffness(data, beta_fixed());
+  EXPECT_EQ(in.n_excluded, 0u);
+  EXPECT_LT(in.k0(), r.k0());
+  ASSERT_FALSE(in.warnings.empty());
+  EXPECT_NE(in.warnings.back().find("--brittle exclude"), std::string::npos);
 }
 
 }  // namespace

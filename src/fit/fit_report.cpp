@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "swelldem/error.hpp"
 #include "swelldem/report/plot.hpp"
 
 namespace swelldem::fit {
@@ -30,6 +31,90 @@ std::string unit_of(const std::string& column) {
 
 const char* unit_name(int i) { return i == 0 ? "N/m^2" : "1"; }
 
+// "w = 4.05 %" or "x = 0.0405"
+std::string water_at(const CompressionData& d, double x) {
+  return fmt::format("{} = {:g}{}", percent(d) ? "w" : "x", water_out(d, x), percent(d) ? " %" : "");
+}
+
+nlohmann::json lack_of_fit_json(const FitResult& r) {
+  const LackOfFit& l = r.lack_of_fit;
+  nlohmann::json worst = nlohmann::json::array();
+  for (std::size_t g : l.worst_groups) worst.push_back({{"x", r.groups[g].x}, {"z", r.groups[g].z}});
+  return {{"tested", l.tested},
+          {"p_value", number(l.p_value)},
+          {"rejected", l.rejected},
+          {"level", l.level},
+          {"accepted", l.rejected && r.options.accept_lack_of_fit},
+          {"statistic", number(l.statistic)},
+          {"dof", l.dof},
+          {"method",
+           r.options.weights == Weights::uniform
+               ? "uniform weights: lack of fit against pure error, F = [sum n (mean - k(x))^2 / (groups - free "
+                 "parameters)] / [sum (n - 1) sd^2 / (tests - groups)]"
+               : "each group mean against the curve: t = (mean - k(x)) / SE with n - 1 dof, mapped to the normal "
+                 "score of equal tail probability; sum of squares against chi2(groups - free parameters)"},
+          {"worst_groups", worst}};
+}
+
+}  // namespace
+
+std::string lack_of_fit_message(const CompressionData& d, const FitResult& r) {
+  const LackOfFit& l = r.lack_of_fit;
+  if (!l.rejected) return "";
+  std::string where;
+  for (std::size_t g : l.worst_groups)
+    where += fmt::format("{}{} (z = {:.1f})", where.empty() ? "" : ", ", water_at(d, r.groups[g].x), r.groups[g].z);
+  return fmt::format("eq. 2 does not describe these data: the lack-of-fit test rejects it (p = {:.2g} < {:g}); "
+                     "the group means furthest from the fitted curve are at {}",
+                     l.p_value, l.level, where);
+}
+
+void refuse_lack_of_fit(const CompressionData& d, const FitResult& r) {
+  if (!r.lack_of_fit.rejected || r.options.accept_lack_of_fit) return;
+  throw NumericalError(lack_of_fit_message(d, r) +
+                       "; the fitted parameters do not calibrate eq. 2 (give --accept-lack-of-fit to go on with "
+                       "them anyway)");
+}
+
+std::string fit_decisions_markdown(const CompressionData& d, const FitResult& r) {
+  std::string md = fmt::format("**β_k** {} ({}).\n\n", r.beta_choice.reason,
+                               r.beta_choice.by_data ? "chosen by the data" : "set by the options");
+  const LackOfFit& l = r.lack_of_fit;
+  if (!l.tested)
+    md += "**Lack of fit.** Not tested: as many water contents as free parameters leave no degree of freedom.\n\n";
+  else if (!l.rejected)
+    md += fmt::format("**Lack of fit.** p = {:.2g} (level {:g}): eq. 2 is not rejected by the group means.\n\n",
+                      l.p_value, l.level);
+  else
+    md += fmt::format("**Lack of fit.** {}.{}\n\n", lack_of_fit_message(d, r),
+                      r.options.accept_lack_of_fit ? " The run went on because --accept-lack-of-fit was given." : "");
+  if (r.n_brittle > 0)
+    md += fmt::format("**Brittle tests.** {} test{} with a window R² below {:g}: {}.\n\n", r.n_brittle,
+                      r.n_brittle == 1 ? "" : "s", r.options.min_r2,
+                      r.n_excluded > 0 ? "left out of the group means and the fit" : "kept in the group means");
+  return md;
+}
+
+namespace {
+
+std::string decisions_text(const CompressionData& d, const FitResult& r) {
+  std::string s = fmt::format("  beta_k {}\n", r.beta_choice.reason);
+  const LackOfFit& l = r.lack_of_fit;
+  if (!l.tested)
+    s += "  lack of fit: not tested (as many water contents as free parameters)\n";
+  else if (!l.rejected)
+    s += fmt::format("  lack of fit: p = {:.2g} (statistic {:.3g} on {:g} dof): eq. 2 is not rejected at {:g}\n",
+                     l.p_value, l.statistic, l.dof, l.level);
+  else
+    s += fmt::format("\n  LACK OF FIT: {}.\n  The numbers below describe the best eq. 2 curve, not a calibration{}.\n",
+                     lack_of_fit_message(d, r),
+                     r.options.accept_lack_of_fit ? " (accepted with --accept-lack-of-fit)" : "");
+  if (r.n_excluded > 0)
+    s += fmt::format("  {} brittle test{} (window R2 < {:g}) left out of the fit\n", r.n_excluded,
+                     r.n_excluded == 1 ? "" : "s", r.options.min_r2);
+  return s + "\n";
+}
+
 }  // namespace
 
 nlohmann::json to_json(const FitResult& r) {
@@ -44,6 +129,9 @@ nlohmann::json to_json(const FitResult& r) {
                                   {"dof", number(e.dof)},
                                   {"unit", unit_name(static_cast<int>(i))}};
   }
+  params["beta_k"]["chosen_by"] = r.beta_choice.by_data ? "data" : "options";
+  params["beta_k"]["why"] = r.beta_choice.reason;
+  params["beta_k"]["choice_p_value"] = number(r.beta_choice.p_value);  // F test of free against fixed (null if none)
   j["parameters"] = params;
   j["parameter_order"] = {kParameterNames[0], kParameterNames[1], kParameterNames[2]};
   j["covariance"] = matrix(r.covariance);
@@ -64,6 +152,8 @@ nlohmann::json to_json(const FitResult& r) {
   j["reduced_chi2"] = number(r.reduced_chi2);
   j["dof"] = r.dof;
   j["covariance_scaled"] = r.covariance_scaled;
+  j["lack_of_fit"] = lack_of_fit_json(r);
+  j["brittle"] = {{"handling", to_string(r.options.brittle)}, {"n_brittle", r.n_brittle}, {"n_excluded", r.n_excluded}};
   if (r.options.mode == FitMode::global) {
     j["rmse_points_N"] = r.rmse_points;
     j["sigma_noise_N"] = r.sigma_noise;
@@ -87,7 +177,13 @@ nlohmann::json fit_json(const CompressionData& d, const FitResult& r) {
                   {"loss_scale", r.options.loss_scale},
                   {"starts", r.options.starts},
                   {"min_r2", r.options.min_r2},
-                  {"flag_z", r.options.flag_z}};
+                  {"flag_z", r.options.flag_z},
+                  {"beta", r.options.choose_beta && r.options.fixed[1] ? "auto"
+                           : r.options.fixed[1]                       ? "fixed"
+                                                                      : "free"},
+                  {"brittle", to_string(r.options.brittle)},
+                  {"lack_of_fit_level", r.options.lack_of_fit_level},
+                  {"accept_lack_of_fit", r.options.accept_lack_of_fit}};
   nlohmann::json groups = nlohmann::json::array();
   for (std::size_t g = 0; g < d.groups.size(); ++g) {
     const auto& G = d.groups[g];
@@ -101,11 +197,15 @@ nlohmann::json fit_json(const CompressionData& d, const FitResult& r) {
                       {"se", G.se},
                       {"median", G.median},
                       {"mad_sd", G.mad_sd},
+                      {"used_count", o.count},
+                      {"used_mean", number(o.mean)},
+                      {"used_se", number(o.se)},
                       {"fitted", o.fitted},
-                      {"residual", o.residual},
+                      {"residual", number(o.residual)},
                       {"z", o.z},
                       {"fitted_se", o.band_se},
                       {"tau", o.tau},
+                      {"flag_scale", o.flag_scale},
                       {"tests", ids}});
   }
   j["groups"] = groups;
@@ -129,6 +229,7 @@ nlohmann::json fit_json(const CompressionData& d, const FitResult& r) {
                      {"effect", o.effect},
                      {"point_weight", o.point_weight},
                      {"flagged", o.flagged},
+                     {"excluded", o.excluded},
                      {"reason", o.reason},
                      {"first_line", t.line.empty() ? 0 : t.line.front()}});
   }
@@ -156,7 +257,8 @@ std::string fit_text(const CompressionData& d, const FitResult& r) {
   const char* weights = r.options.weights == Weights::uniform ? "uniform weights" : "weights 1/SE^2 of the group means";
   if (r.options.mode == FitMode::global)
     weights = "all points; per-test random effects";
-  s += fmt::format("  mode {} ({}), loss {}\n\n", to_string(r.options.mode), weights, to_string(r.options.loss));
+  s += fmt::format("  mode {} ({}), loss {}\n", to_string(r.options.mode), weights, to_string(r.options.loss));
+  s += decisions_text(d, r);
   s += fmt::format("  {:<14} {:>12} {:>11}   {}\n", "parameter", "value", "SE", "95 % interval");
   for (std::size_t i = 0; i < 3; ++i) {
     const auto& e = r.parameters[i];
@@ -193,8 +295,10 @@ std::string fit_text(const CompressionData& d, const FitResult& r) {
   for (std::size_t g = 0; g < d.groups.size(); ++g) {
     const auto& G = d.groups[g];
     const auto& o = r.groups[g];
-    s += fmt::format("  {:>8.4g} {:>5} {:>12.4g} {:>11.3g} {:>12.4g} {:>11.3g} {:>7.2f}\n", water_out(d, G.x), G.count,
-                     G.mean, G.sd, o.fitted, o.residual, o.z);
+    const std::string count =
+        o.count == G.count ? fmt::format("{}", G.count) : fmt::format("{}/{}", o.count, G.count);
+    s += fmt::format("  {:>8.4g} {:>5} {:>12.4g} {:>11.3g} {:>12.4g} {:>11.3g} {:>7.2f}\n", water_out(d, G.x), count,
+                     o.mean, o.sd, o.fitted, o.residual, o.z);
   }
   s += "\n";
   if (r.flagged_tests.empty()) {
@@ -243,7 +347,8 @@ void plot_fit(const std::filesystem::path& out, const CompressionData& d, const 
   std::vector<std::vector<double>> tests, flagged, groups, band;
   for (std::size_t i = 0; i < d.tests.size(); ++i)
     (r.tests[i].flagged ? flagged : tests).push_back({water_out(d, d.tests[i].x), d.tests[i].stiffness});
-  for (const auto& G : d.groups) groups.push_back({water_out(d, G.x), G.mean, G.sd});
+  for (const auto& o : r.groups)  // the means the fit used (without the brittle tests when they are left out)
+    if (o.count > 0) groups.push_back({water_out(d, o.x), o.mean, o.sd});
   double crit = 0;
   for (const auto& e : r.parameters)
     if (!e.fixed) crit = e.critical;

@@ -7,10 +7,14 @@
 #include <memory>
 #include <mutex>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/distributions/fisher_f.hpp>
+#include <boost/math/distributions/normal.hpp>
 #include <boost/math/distributions/students_t.hpp>
 #include <ceres/ceres.h>
 #include <fmt/format.h>
@@ -356,13 +360,24 @@ std::vector<int> weak_direction(ceres::Problem& problem, std::array<double, 3>& 
   return involved;
 }
 
-std::string fix_advice(const CompressionData& data) {
-  const double x_max = data.groups.back().x;
+std::string fix_advice(double x_max) {
   return fmt::format(
       "the water contents reach only x = {:.3g}; fix one parameter (e.g. --fix beta_k=0.01 as the paper's Table 1) "
       "or add tests at higher water content",
       x_max);
 }
+
+// A refusal whose message is "problem: advice"; the model choice quotes the
+// problem alone.
+class Refusal : public NumericalError {
+ public:
+  Refusal(const std::string& problem, const std::string& advice)
+      : NumericalError(problem + ": " + advice), problem_(problem) {}
+  const std::string& problem() const { return problem_; }
+
+ private:
+  std::string problem_;
+};
 
 struct Solved {
   std::array<double, 3> p{};
@@ -372,6 +387,8 @@ struct Solved {
 
 // ---- the stages of fit_stiffness, in the order it runs them ---------------
 
+constexpr std::size_t kLeftOut = static_cast<std::size_t>(-1);
+
 // What one fit carries from stage to stage: the data in scaled units, the
 // scatter of each group, the Ceres problems and the parameter blocks they share.
 struct FitState {
@@ -380,6 +397,12 @@ struct FitState {
   const CompressionData& data;
   const FitOptions& options;
   const bool robust, uniform;
+  // The tests the fit uses: every test, or all but the brittle ones. groups
+  // are the groups of those tests (indices into data.tests), data_group the
+  // index of each in data.groups, group_of the fit group of each test.
+  std::vector<CompressionGroup> groups;
+  std::vector<std::size_t> data_group;
+  std::vector<std::size_t> group_of;  // kLeftOut for a test the fit leaves out
   Setup s;
   std::vector<double> robust_sd;  // robust (MAD) scatter of each group, floored (N/m²)
   std::vector<double> scale_si;   // per-residual scale of each group (N/m²)
@@ -392,7 +415,63 @@ struct FitState {
 
   ceres::Problem& fitted() { return gproblem ? *gproblem : *problem; }
   double k_scale() const { return s.k_scale; }
+  bool used(std::size_t test) const { return group_of[test] != kLeftOut; }
+  double x_max() const { return groups.back().x; }
 };
+
+// Mean, sd, SE, median and MAD scatter of the given tests of one water
+// content: the statistics CompressionGroup holds, over a subset.
+CompressionGroup summarise(const CompressionData& data, double x, const std::vector<std::size_t>& tests) {
+  CompressionGroup g;
+  g.x = x;
+  g.tests = tests;
+  g.count = tests.size();
+  std::vector<double> k;
+  for (std::size_t i : tests) k.push_back(data.tests[i].stiffness);
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  };
+  double mean = 0.0, ss = 0.0;
+  for (double v : k) mean += v;
+  mean /= static_cast<double>(k.size());
+  for (double v : k) ss += (v - mean) * (v - mean);
+  g.mean = mean;
+  g.sd = k.size() > 1 ? std::sqrt(ss / static_cast<double>(k.size() - 1)) : 0.0;
+  g.se = g.sd / std::sqrt(static_cast<double>(k.size()));
+  g.median = median(k);
+  std::vector<double> dev;
+  for (double v : k) dev.push_back(std::abs(v - g.median));
+  g.mad_sd = 1.4826 * median(dev);
+  return g;
+}
+
+// The tests the fit uses. Brittle::include: all of them, in the groups as
+// read. Brittle::exclude: a test whose window R² is below min_r2 is left out
+// and its group's statistics are those of the others (a group left without
+// tests drops out of the fit).
+void select_tests(FitState& f, FitResult& res) {
+  const auto& data = f.data;
+  f.group_of.assign(data.tests.size(), kLeftOut);
+  for (const auto& t : data.tests) res.n_brittle += t.r2 < f.options.min_r2 ? 1 : 0;
+  const bool exclude = f.options.brittle == Brittle::exclude && res.n_brittle > 0;
+  for (std::size_t g = 0; g < data.groups.size(); ++g) {
+    const auto& G = data.groups[g];
+    std::vector<std::size_t> kept;
+    for (std::size_t i : G.tests)
+      if (!exclude || !(data.tests[i].r2 < f.options.min_r2)) kept.push_back(i);
+    res.n_excluded += G.tests.size() - kept.size();
+    if (kept.empty()) continue;
+    for (std::size_t i : kept) f.group_of[i] = f.groups.size();
+    f.data_group.push_back(g);
+    f.groups.push_back(kept.size() == G.tests.size() ? G : summarise(data, G.x, kept));
+  }
+  if (f.groups.empty()) throw InputError(fmt::format("every test has a window R2 below --min-r2 {:g}: nothing left "
+                                                     "to fit with --brittle exclude", f.options.min_r2));
+  for (std::size_t i = 0; i < data.tests.size(); ++i)
+    if (f.used(i)) res.n_points += data.tests[i].n_window;
+}
 
 ceres::Problem::Options problem_options() {
   ceres::Problem::Options po;
@@ -406,43 +485,48 @@ void check_options(const CompressionData& data, const FitOptions& options) {
   if (options.starts < 1) throw InputError("--starts must be >= 1");
   if (options.max_iterations < 1) throw InputError("--max-iterations must be >= 1");
   if (options.loss_scale < 0 || !std::isfinite(options.loss_scale)) throw InputError("--loss-scale must be > 0");
+  if (!(options.lack_of_fit_level > 0 && options.lack_of_fit_level < 1))
+    throw InputError(fmt::format("--lack-of-fit-level must be in (0, 1), got {}", options.lack_of_fit_level));
+  if (!(options.beta_level > 0 && options.beta_level < 1))
+    throw InputError(fmt::format("the level of the beta_k test must be in (0, 1), got {}", options.beta_level));
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (!options.fixed[i]) continue;
+    const double v = *options.fixed[i];
+    const bool ok = i == 0 ? v > 0 : i == 1 ? (v > 0 && v <= 1) : v >= 0;
+    if (!ok)
+      throw InputError(fmt::format("--fix {}={}: outside its range ({})", kParameterNames[i], v,
+                                   i == 0 ? "k0 > 0" : i == 1 ? "0 < beta_k <= 1" : "gamma_k >= 0"));
+  }
 }
 
-// The stiffness scale (largest group mean, or a fixed k0) and the fixed values,
-// checked against the bounds of eq. 2.
-Setup make_setup(const CompressionData& data, const FitOptions& options) {
+// The stiffness scale (largest group mean, or a fixed k0) and the fixed values
+// in scaled units (check_options() has checked them against the bounds of eq. 2).
+Setup make_setup(const std::vector<CompressionGroup>& groups, const FitOptions& options) {
   Setup s;
   double k_scale = 0;
-  for (const auto& g : data.groups) k_scale = std::max(k_scale, g.mean);
+  for (const auto& g : groups) k_scale = std::max(k_scale, g.mean);
   if (options.fixed[0]) k_scale = *options.fixed[0];
   if (!(k_scale > 0)) throw InputError("all apparent stiffnesses are zero: nothing to fit");
   s.k_scale = k_scale;
   for (std::size_t i = 0; i < 3; ++i) {
     s.free[i] = !options.fixed[i].has_value();
-    if (!s.free[i]) {
-      const double v = *options.fixed[i];
-      const bool ok = i == 0 ? v > 0 : i == 1 ? (v > 0 && v <= 1) : v >= 0;
-      if (!ok)
-        throw InputError(fmt::format("--fix {}={}: outside its range ({})", kParameterNames[i], v,
-                                     i == 0 ? "k0 > 0" : i == 1 ? "0 < beta_k <= 1" : "gamma_k >= 0"));
-      s.fixed_value[i] = i == 0 ? v / k_scale : v;
-    }
+    if (!s.free[i]) s.fixed_value[i] = i == 0 ? *options.fixed[i] / k_scale : *options.fixed[i];
   }
   return s;
 }
 
-void check_determined(const CompressionData& data, std::size_t n_free) {
+void check_determined(const FitState& f, std::size_t n_free) {
   if (n_free == 0) throw InputError("every parameter is fixed: nothing to fit");
-  if (data.groups.size() < n_free)
-    throw InputError(data.water_column,
+  if (f.groups.size() < n_free)
+    throw InputError(f.data.water_column,
                      fmt::format("{} distinct water content{} but {} free parameters: eq. 2 is under-determined; "
                                  "fix parameters with --fix (e.g. --fix beta_k=0.01) or add water contents",
-                                 data.groups.size(), data.groups.size() == 1 ? "" : "s", n_free));
+                                 f.groups.size(), f.groups.size() == 1 ? "" : "s", n_free));
 }
 
 // Weights 1/SE² need a scatter per group: at least 2 tests (3 with a robust loss).
 void check_group_sizes(const FitState& f) {
-  for (const auto& g : f.data.groups) {
+  for (const auto& g : f.groups) {
     const std::size_t need = f.robust ? 3 : 2;
     if (!f.uniform && g.count < need) {
       const auto& t = f.data.tests[g.tests.front()];
@@ -462,9 +546,9 @@ void check_group_sizes(const FitState& f) {
 void group_scales(FitState& f) {
   const auto& data = f.data;
   const double k_scale = f.k_scale();
-  f.robust_sd.resize(data.groups.size());
-  for (std::size_t g = 0; g < data.groups.size(); ++g) {
-    const auto& G = data.groups[g];
+  f.robust_sd.resize(f.groups.size());
+  for (std::size_t g = 0; g < f.groups.size(); ++g) {
+    const auto& G = f.groups[g];
     f.robust_sd[g] = std::max(G.mad_sd, kRelFloor * std::max(std::abs(G.median), 1e-3 * k_scale));
     f.s.gx.push_back(G.x);
     f.s.gy.push_back(G.mean / k_scale);
@@ -476,13 +560,14 @@ void group_scales(FitState& f) {
   double pooled_robust = 0;
   {
     std::vector<double> dev;
-    for (const auto& t : data.tests) dev.push_back(std::abs(t.stiffness - data.groups[t.group].median));
+    for (std::size_t i = 0; i < data.tests.size(); ++i)
+      if (f.used(i)) dev.push_back(std::abs(data.tests[i].stiffness - f.groups[f.group_of[i]].median));
     std::sort(dev.begin(), dev.end());
     pooled_robust = std::max(1.4826 * dev[dev.size() / 2], kRelFloor * k_scale);
   }
-  f.scale_si.resize(data.groups.size());
-  for (std::size_t g = 0; g < data.groups.size(); ++g) {
-    const auto& G = data.groups[g];
+  f.scale_si.resize(f.groups.size());
+  for (std::size_t g = 0; g < f.groups.size(); ++g) {
+    const auto& G = f.groups[g];
     if (f.uniform)
       f.scale_si[g] = f.robust ? pooled_robust : 1.0;  // 1 N/m²: the reduced χ² is then the residual variance
     else
@@ -504,10 +589,13 @@ void build_two_stage_problem(FitState& f) {
                                       new MeanResidual{f.s.gx[g], f.s.gy[g], k_scale / f.scale_si[g]}),
                                   nullptr, &p[0], &p[1], &p[2]);
   } else {
-    for (const auto& t : f.data.tests)
-      f.problem->AddResidualBlock(new ceres::AutoDiffCostFunction<MeanResidual, 1, 1, 1, 1>(
-                                      new MeanResidual{t.x, t.stiffness / k_scale, k_scale / f.scale_si[t.group]}),
+    for (std::size_t i = 0; i < f.data.tests.size(); ++i) {
+      if (!f.used(i)) continue;
+      const auto& t = f.data.tests[i];
+      f.problem->AddResidualBlock(new ceres::AutoDiffCostFunction<MeanResidual, 1, 1, 1, 1>(new MeanResidual{
+                                      t.x, t.stiffness / k_scale, k_scale / f.scale_si[f.group_of[i]]}),
                                   f.loss.get(), &p[0], &p[1], &p[2]);
+    }
   }
   set_bounds(*f.problem, p, f.s.free);
 }
@@ -558,11 +646,14 @@ void multistart(FitState& f, SolverReport& report) {
 // Global mode: the measurement noise σ from the per-test lines. The median
 // test's residual sd, not the pooled one: a few brittle tests (residuals of a
 // whole force drop) would otherwise set σ for everyone.
-double measurement_noise(const CompressionData& data) {
+double measurement_noise(const FitState& f) {
+  const auto& data = f.data;
   std::vector<double> per_test;
   double f_rms = 0;
   std::size_t nf = 0;
-  for (const auto& t : data.tests) {
+  for (std::size_t i = 0; i < data.tests.size(); ++i) {
+    if (!f.used(i)) continue;
+    const auto& t = data.tests[i];
     per_test.push_back(std::sqrt(t.residual_ss / (static_cast<double>(t.n_window) - 1.0)));
     for (std::size_t j = 0; j < t.force.size(); ++j)
       if (in_window(t.displacement[j], data.window)) {
@@ -580,8 +671,8 @@ double measurement_noise(const CompressionData& data) {
 // var(k_i) ≈ σ²/(Σδ² (2r)²).
 void random_effect_scales(FitState& f, double sigma) {
   const auto& data = f.data;
-  for (std::size_t g = 0; g < data.groups.size(); ++g) {
-    const auto& G = data.groups[g];
+  for (std::size_t g = 0; g < f.groups.size(); ++g) {
+    const auto& G = f.groups[g];
     double noise_var = 0;
     for (std::size_t i : G.tests) {
       const auto& t = data.tests[i];
@@ -603,8 +694,9 @@ void build_global_problem(FitState& f, double sigma) {
   f.gproblem = std::make_unique<ceres::Problem>(problem_options());
   const double inv_sigma = 1.0 / sigma;
   for (std::size_t i = 0; i < data.tests.size(); ++i) {
+    if (!f.used(i)) continue;
     const auto& t = data.tests[i];
-    const double tg = f.tau[t.group] / k_scale;
+    const double tg = f.tau[f.group_of[i]] / k_scale;
     f.z[i] = (t.stiffness / k_scale - eq2(p[0], p[1], p[2], t.x)) / tg;
     if (!f.robust) {
       auto* fn = new TestPointsResidual{t.x, inv_sigma, tg, {}, {}};
@@ -636,7 +728,7 @@ void build_global_problem(FitState& f, double sigma) {
 // The global stage: every point, with per-test random effects, started from
 // the two-stage solution (Schur elimination of the random effects).
 void fit_global(FitState& f, FitResult& res) {
-  res.sigma_noise = measurement_noise(f.data);
+  res.sigma_noise = measurement_noise(f);
   random_effect_scales(f, res.sigma_noise);
   build_global_problem(f, res.sigma_noise);
   ceres::Solver::Options gso = solver_options(true, f.options.max_iterations);
@@ -657,20 +749,20 @@ void fit_global(FitState& f, FitResult& res) {
 // Why a fit ended on a bound, as advice.
 std::string bound_reason(const FitState& f) {
   const auto& p = f.p;
-  const auto& data = f.data;
+  const double x_lo = f.groups.front().x, x_hi = f.groups.back().x;
   // How much the fitted curve falls over the water contents given.
-  const double drop = 1.0 - eq2(p[0], p[1], p[2], data.groups.back().x) / eq2(p[0], p[1], p[2], data.groups.front().x);
+  const double drop = 1.0 - eq2(p[0], p[1], p[2], x_hi) / eq2(p[0], p[1], p[2], x_lo);
   if (drop < 0.05)
     return fmt::format("the data show almost no softening (the fitted k falls by {:.2g} % between x = {:.3g} and "
                        "{:.3g}), so beta_k and gamma_k are not determined: fit a constant k0 with --fix beta_k=1 "
                        "--fix gamma_k=0, or add tests at higher water content",
-                       100.0 * drop, data.groups.front().x, data.groups.back().x);
+                       100.0 * drop, x_lo, x_hi);
   if (f.s.free[1] && p[1] >= 1.0 - 1e-9)
     return "beta_k = 1 means no softening, so gamma_k has no effect: the data show no significant decrease of k; "
            "fit a constant k0 with --fix beta_k=1 --fix gamma_k=0, or fix beta_k below 1";
   if (f.s.free[2] && p[2] <= 1e-9) return "gamma_k = 0 means no softening, so beta_k has no effect: fix gamma_k or beta_k";
   if (f.s.free[1] && p[1] <= 1e-9)
-    return "beta_k and gamma_k cannot both be identified from these data: " + fix_advice(data);
+    return "beta_k and gamma_k cannot both be identified from these data: " + fix_advice(x_hi);
   return "k0 is not determined by these data";
 }
 
@@ -690,7 +782,7 @@ void check_bounds(const FitState& f) {
     const double v = i == 0 ? p[0] * f.k_scale() : p[static_cast<std::size_t>(i)];
     what += fmt::format("{} = {:.6g}", kParameterNames[static_cast<std::size_t>(i)], v);
   }
-  throw NumericalError(fmt::format("the fit ended on the bound of {} ({}): {}", join_names(at), what, bound_reason(f)));
+  throw Refusal(fmt::format("the fit ended on the bound of {} ({})", join_names(at), what), bound_reason(f));
 }
 
 // Robust weight of each test (1 without a loss): of its random effect
@@ -699,11 +791,13 @@ void robust_test_weights(FitState& f) {
   const auto& data = f.data;
   const auto& p = f.p;
   f.test_weight.assign(data.tests.size(), 1.0);
-  for (std::size_t i = 0; i < data.tests.size() && f.robust; ++i) {
+  for (std::size_t i = 0; i < data.tests.size(); ++i) {
+    if (!f.used(i)) f.test_weight[i] = 0.0;
+    if (!f.used(i) || !f.robust) continue;
     const auto& t = data.tests[i];
     f.test_weight[i] = f.gproblem ? robust_weight(f.loss.get(), f.z[i])
                                   : robust_weight(f.loss.get(), (t.stiffness - eq2(p[0], p[1], p[2], t.x) * f.k_scale()) /
-                                                                    f.scale_si[t.group]);
+                                                                    f.scale_si[f.group_of[i]]);
   }
 }
 
@@ -714,8 +808,8 @@ double group_chi2(const FitState& f, double sigma_noise) {
   const auto& data = f.data;
   const auto& p = f.p;
   double q = 0;
-  for (std::size_t g = 0; g < data.groups.size(); ++g) {
-    const auto& G = data.groups[g];
+  for (std::size_t g = 0; g < f.groups.size(); ++g) {
+    const auto& G = f.groups[g];
     double sw = 0, swk = 0;
     for (std::size_t i : G.tests) {
       sw += f.test_weight[i];
@@ -748,7 +842,8 @@ double group_chi2(const FitState& f, double sigma_noise) {
 // estimated and the weights are used as they are (z intervals).
 void covariance_scale(const FitState& f, FitResult& res) {
   const auto& data = f.data;
-  res.n_residuals = f.gproblem ? res.n_points + data.tests.size() : (f.robust ? data.tests.size() : data.groups.size());
+  const std::size_t n_used = data.tests.size() - res.n_excluded;
+  res.n_residuals = f.gproblem ? res.n_points + n_used : (f.robust ? n_used : f.groups.size());
   res.chi2 = 2.0 * res.solver.final_cost;
   if (f.uniform && !f.gproblem) {
     res.dof = static_cast<double>(res.n_residuals) - static_cast<double>(res.n_free);
@@ -760,7 +855,7 @@ void covariance_scale(const FitState& f, FitResult& res) {
     res.covariance_scaled = true;
     return;
   }
-  res.dof = static_cast<double>(data.groups.size()) - static_cast<double>(res.n_free);
+  res.dof = static_cast<double>(f.groups.size()) - static_cast<double>(res.n_free);
   const double q = group_chi2(f, res.sigma_noise);
   if (res.dof >= 1) {
     res.reduced_chi2 = q / res.dof;
@@ -780,7 +875,7 @@ std::string rank_deficiency_reason(FitState& f) {
     return "with gamma_k = 0 the stiffness does not depend on beta_k: also fix beta_k=1 to fit a constant k0";
   if (weak.size() == 1)
     return fmt::format("the fit does not change with {}; fix it", kParameterNames[static_cast<std::size_t>(weak[0])]);
-  return fmt::format("{} cannot be identified together: {}", join_names(weak), fix_advice(f.data));
+  return fmt::format("{} cannot be identified together: {}", join_names(weak), fix_advice(f.x_max()));
 }
 
 // The covariance of (k0, beta_k, gamma_k) in SI from ceres::Covariance,
@@ -799,7 +894,7 @@ Eigen::Matrix3d compute_covariance(FitState& f, const FitResult& res) {
     for (std::size_t j = i; j < 3; ++j)
       if (f.s.free[i] && f.s.free[j]) blocks.emplace_back(&p[i], &p[j]);
   if (!covariance.Compute(blocks, &f.fitted()))
-    throw NumericalError("the covariance of the fit is rank deficient: " + rank_deficiency_reason(f));
+    throw Refusal("the covariance of the fit is rank deficient", rank_deficiency_reason(f));
   for (std::size_t i = 0; i < 3; ++i)
     for (std::size_t j = i; j < 3; ++j) {
       if (!(f.s.free[i] && f.s.free[j])) continue;
@@ -866,45 +961,124 @@ void check_identifiability(const FitState& f, FitResult& res) {
                             kParameterNames[static_cast<std::size_t>(i)], e.value, e.ci_low, e.ci_high);
     }
     const std::string advice =
-        f.s.free[1] ? fix_advice(f.data)
+        f.s.free[1] ? fix_advice(f.x_max())
                     : "the scatter of the tests is too large to resolve the softening: add tests per water content "
                       "or water contents";
-    throw NumericalError(fmt::format("{} cannot {}be identified from these data ({}): {}", join_names(bad),
-                                     bad.size() > 1 ? "all " : "", detail, advice));
+    throw Refusal(fmt::format("{} cannot {}be identified from these data ({})", join_names(bad),
+                              bad.size() > 1 ? "all " : "", detail),
+                  advice);
   }
   if (k0_out)
     res.warnings.push_back(fmt::format("k0 is poorly determined: its 95 % interval [{:.4g}, {:.4g}] reaches 0",
                                        res.parameters[0].ci_low, res.parameters[0].ci_high));
 }
 
-// Each group's mean against the curve; RMSE and R² of the group means.
+// Each group's mean (of the tests the fit used) against the curve; RMSE and
+// R² of the group means. A group the fit left without tests has count 0.
 void group_results(const FitState& f, FitResult& res) {
   const auto& data = f.data;
-  res.groups.resize(data.groups.size());
-  double ss = 0, mean_of_means = 0;
-  for (const auto& g : data.groups) mean_of_means += g.mean;
-  mean_of_means /= static_cast<double>(data.groups.size());
-  double ss_tot = 0;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  res.groups.assign(data.groups.size(), GroupFit{});
   for (std::size_t g = 0; g < data.groups.size(); ++g) {
-    const auto& G = data.groups[g];
     auto& o = res.groups[g];
-    o.fitted = res.stiffness(G.x);
+    o.x = data.groups[g].x;
+    o.fitted = res.stiffness(data.groups[g].x);
+    o.band_se = res.stiffness_se(data.groups[g].x);
+    o.mean = o.sd = o.se = o.residual = nan;
+  }
+  double ss = 0, mean_of_means = 0;
+  for (const auto& g : f.groups) mean_of_means += g.mean;
+  mean_of_means /= static_cast<double>(f.groups.size());
+  double ss_tot = 0;
+  for (std::size_t g = 0; g < f.groups.size(); ++g) {
+    const auto& G = f.groups[g];
+    auto& o = res.groups[f.data_group[g]];
+    o.count = G.count;
+    o.mean = G.mean;
+    o.sd = G.sd;
+    o.se = G.se;
     o.residual = G.mean - o.fitted;
     o.z = G.se > 0 ? o.residual / G.se : 0.0;
-    o.band_se = res.stiffness_se(G.x);
     o.tau = f.tau[g];
     ss += o.residual * o.residual;
     ss_tot += (G.mean - mean_of_means) * (G.mean - mean_of_means);
   }
-  res.rmse = std::sqrt(ss / static_cast<double>(data.groups.size()));
+  res.rmse = std::sqrt(ss / static_cast<double>(f.groups.size()));
   res.r2 = ss_tot > 0 ? 1.0 - ss / ss_tot : 1.0;
+}
+
+// Lack of fit: each group's t = (mean − k(x_g)) / SE with n_g − 1 degrees of
+// freedom becomes the normal score u with the same tail probability, and
+// Σ u² is compared with χ²(groups − free parameters). Mapping t to u first
+// keeps the level: Σ t² against χ² rejects correct data at about twice the
+// level with ~10 tests per group (their SEs are estimates). The SE is floored
+// as the weights are, so exact synthetic data do not divide by zero.
+// Uniform weights assume one variance for every test: there the test is the
+// classical one, F = [Σ n_g r_g² / (G − p)] / [Σ (n_g − 1) sd_g² / (N − G)]
+// against F(G − p, N − G) (lack of fit against pure error).
+void lack_of_fit_uniform(const FitState& f, FitResult& res) {
+  LackOfFit& l = res.lack_of_fit;
+  double ss_lof = 0, ss_pe = 0, n = 0;
+  std::vector<std::pair<double, std::size_t>> by_z;
+  for (std::size_t g = 0; g < f.groups.size(); ++g) {
+    const auto& G = f.groups[g];
+    const double r = res.groups[f.data_group[g]].residual, count = static_cast<double>(G.count);
+    ss_lof += count * r * r;
+    ss_pe += (count - 1.0) * G.sd * G.sd;
+    n += count;
+    by_z.emplace_back(std::abs(res.groups[f.data_group[g]].z), f.data_group[g]);
+  }
+  const double groups = static_cast<double>(f.groups.size());
+  l.dof = groups - static_cast<double>(res.n_free);
+  const double pe_dof = n - groups;
+  l.tested = l.dof >= 1 && pe_dof >= 1 && ss_pe > 0;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  l.statistic = l.tested ? (ss_lof / l.dof) / (ss_pe / pe_dof) : nan;
+  l.p_value =
+      l.tested ? boost::math::cdf(boost::math::complement(boost::math::fisher_f_distribution<double>(l.dof, pe_dof),
+                                                          l.statistic))
+               : nan;
+  l.rejected = l.tested && l.p_value < l.level;
+  std::sort(by_z.begin(), by_z.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (std::size_t i = 0; i < by_z.size() && i < 3; ++i) l.worst_groups.push_back(by_z[i].second);
+}
+
+void lack_of_fit(const FitState& f, FitResult& res) {
+  LackOfFit& l = res.lack_of_fit;
+  l.level = f.options.lack_of_fit_level;
+  if (f.uniform) return lack_of_fit_uniform(f, res);
+  std::vector<std::pair<double, std::size_t>> by_z;
+  double sum = 0, n = 0;
+  for (std::size_t g = 0; g < f.groups.size(); ++g) {
+    const auto& G = f.groups[g];
+    if (G.count < 2) continue;
+    const double se = std::max(G.se, kRelFloor * std::max(std::abs(G.mean), 1e-3 * f.k_scale()));
+    const double t = res.groups[f.data_group[g]].residual / se;
+    const boost::math::students_t_distribution<double> student(static_cast<double>(G.count) - 1.0);
+    // the tail the t lies in, so that |u| is exact far out in either tail
+    const double tail = boost::math::cdf(boost::math::complement(student, std::abs(t)));
+    const double u = tail > 0 ? -boost::math::quantile(boost::math::normal_distribution<double>(), tail) : 40.0;
+    sum += u * u;
+    n += 1;
+    by_z.emplace_back(std::abs(t), f.data_group[g]);
+  }
+  l.dof = n - static_cast<double>(res.n_free);
+  l.tested = l.dof >= 1;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  l.statistic = l.tested ? sum : nan;
+  l.p_value = l.tested ? boost::math::cdf(boost::math::complement(boost::math::chi_squared_distribution<double>(l.dof),
+                                                                  sum))
+                       : nan;
+  l.rejected = l.tested && l.p_value < l.level;
+  std::sort(by_z.begin(), by_z.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (std::size_t i = 0; i < by_z.size() && i < 3; ++i) l.worst_groups.push_back(by_z[i].second);
 }
 
 // Global mode: a test's random effect, and the mean robust weight of its
 // window points; adds the squared point residuals to `ssp`.
 void point_results(const FitState& f, const FitResult& res, std::size_t i, TestFit& o, double& ssp) {
   const auto& t = f.data.tests[i];
-  o.effect = f.tau[t.group] * f.z[i];
+  o.effect = f.tau[f.group_of[i]] * f.z[i];
   const double K = (o.fitted + o.effect) * t.diameter;
   double wsum = 0;
   for (std::size_t j = 0; j < t.force.size(); ++j) {
@@ -916,25 +1090,53 @@ void point_results(const FitState& f, const FitResult& res, std::size_t i, TestF
   o.point_weight = wsum / static_cast<double>(t.n_window);
 }
 
-// A test is flagged for a low R² in the window (a brittle break) or a robust
-// standardised residual beyond flag_z.
+// A test is flagged for a low R² in the window (a brittle break) or for a
+// robust z beyond flag_z against the other tests of its water content.
 void flag_test(const FitOptions& options, const CompressionTest& t, TestFit& o) {
   if (t.r2 < options.min_r2) {
     o.flagged = true;
-    o.reason =
-        fmt::format("R2 = {:.3f} < {:g}: brittle break or non-linear curve in the window", t.r2, options.min_r2);
+    o.reason = fmt::format("R2 = {:.3f} < {:g}: brittle break or non-linear curve in the window{}", t.r2,
+                           options.min_r2, o.excluded ? "; left out of the fit" : "");
   }
   if (std::abs(o.z) > options.flag_z) {
     o.flagged = true;
-    o.reason +=
-        fmt::format("{}robust z = {:.1f}: outlier against its water content", o.reason.empty() ? "" : "; ", o.z);
+    o.reason += fmt::format("{}robust z = {:.1f} against the other tests at its water content: outlier",
+                            o.reason.empty() ? "" : "; ", o.z);
   }
 }
 
-// Each test against the curve, its robust weight and its flags.
+// Rousseeuw and Croux's Qn: d_n · 2.2219 · the k-th smallest of the n(n−1)/2
+// distances |k_i − k_j|, k = h(h−1)/2 with h = ⌊n/2⌋ + 1; d_n their
+// small-sample factor (n > 9: n/(n + 1.4) odd, n/(n + 3.8) even). A standard
+// deviation for normal data like the MAD's, with 50 % breakdown too, but
+// steadier on ~10 tests: the flag rule |z| > 3.5 marks 0.5 % of clean normal
+// tests with Qn against 1.7 % with the MAD (n = 10, simulated).
+double qn_scatter(const CompressionData& data, const CompressionGroup& g) {
+  const std::size_t n = g.tests.size();
+  if (n < 2) return 0.0;
+  std::vector<double> dist;
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = a + 1; b < n; ++b)
+      dist.push_back(std::abs(data.tests[g.tests[a]].stiffness - data.tests[g.tests[b]].stiffness));
+  const std::size_t h = n / 2 + 1, k = h * (h - 1) / 2;
+  std::nth_element(dist.begin(), dist.begin() + static_cast<std::ptrdiff_t>(k - 1), dist.end());
+  constexpr double small[10] = {0, 0, 0.399, 0.994, 0.512, 0.844, 0.611, 0.857, 0.669, 0.872};
+  const double nd = static_cast<double>(n);
+  const double dn = n <= 9 ? small[n] : n % 2 == 1 ? nd / (nd + 1.4) : nd / (nd + 3.8);
+  return dn * 2.2219 * dist[k - 1];
+}
+
+// Each test against the curve, its robust weight and its flags. The z of a
+// test is (k − median) / Qn scatter of its group as read (every test of the
+// group, so a misfit of the curve flags nothing).
 void test_results(const FitState& f, FitResult& res) {
   const auto& data = f.data;
   res.tests.resize(data.tests.size());
+  for (std::size_t g = 0; g < data.groups.size(); ++g) {
+    const auto& G = data.groups[g];
+    res.groups[g].flag_scale =
+        std::max(qn_scatter(data, G), kRelFloor * std::max(std::abs(G.median), 1e-3 * f.k_scale()));
+  }
   double ssp = 0;
   for (std::size_t i = 0; i < data.tests.size(); ++i) {
     const auto& t = data.tests[i];
@@ -942,13 +1144,142 @@ void test_results(const FitState& f, FitResult& res) {
     o.fitted = res.stiffness(t.x);
     o.residual = t.stiffness - o.fitted;
     const auto& G = data.groups[t.group];
-    o.z = G.count >= 3 ? o.residual / f.robust_sd[t.group] : 0.0;
+    o.z = G.count >= 3 ? (t.stiffness - G.median) / res.groups[t.group].flag_scale : 0.0;
     o.weight = f.test_weight[i];
-    if (f.gproblem) point_results(f, res, i, o, ssp);
+    o.excluded = !f.used(i);
+    if (f.gproblem && f.used(i)) point_results(f, res, i, o, ssp);
     flag_test(f.options, t, o);
     if (o.flagged) res.flagged_tests.push_back(t.id);
   }
   if (f.gproblem) res.rmse_points = std::sqrt(ssp / static_cast<double>(std::max<std::size_t>(res.n_points, 1)));
+}
+
+// The whole fit for the free and fixed parameters the options give.
+FitResult fit_model(const CompressionData& data, const FitOptions& options) {
+  check_options(data, options);
+  FitResult res;
+  res.options = options;
+  res.n_tests = data.tests.size();
+  res.n_groups = data.groups.size();
+
+  FitState f(data, options);
+  select_tests(f, res);
+  f.s = make_setup(f.groups, options);
+  res.n_free = static_cast<std::size_t>(std::count(f.s.free.begin(), f.s.free.end(), true));
+  check_determined(f, res.n_free);
+  check_group_sizes(f);
+  group_scales(f);
+
+  build_two_stage_problem(f);
+  multistart(f, res.solver);
+  f.z.assign(data.tests.size(), 0.0);
+  f.tau.assign(f.groups.size(), 0.0);
+  if (options.mode == FitMode::global) fit_global(f, res);
+
+  check_bounds(f);
+  robust_test_weights(f);
+  covariance_scale(f, res);
+  fill_estimates(f, res, compute_covariance(f, res));
+  check_identifiability(f, res);
+
+  group_results(f, res);
+  lack_of_fit(f, res);
+  test_results(f, res);
+  if (res.n_brittle > 0 && options.brittle == Brittle::include)
+    res.warnings.push_back(fmt::format("{} brittle test{} (window R2 < {:g}) {} in the group means (a break inside the "
+                                       "window lowers a test's stiffness); --brittle exclude leaves them out",
+                                       res.n_brittle, res.n_brittle == 1 ? "" : "s", options.min_r2,
+                                       res.n_brittle == 1 ? "is" : "are"));
+  res.solver.converged = true;
+  return res;
+}
+
+FitResult fit_as_given(const CompressionData& data, const FitOptions& options) {
+  FitResult r = fit_model(data, options);
+  r.beta_choice.by_data = false;
+  r.beta_choice.free = !options.fixed[1].has_value();
+  r.beta_choice.reason = r.beta_choice.free ? "free, as asked"
+                                            : fmt::format("fixed at {:g}, as asked{}", *options.fixed[1],
+                                                          *options.fixed[1] == 0.01 ? " (the paper's Table 1)" : "");
+  return r;
+}
+
+// The fit with beta_k free, when it passes every check a fit must pass
+// (converged off the bounds, full-rank covariance, 95 % intervals of beta_k
+// and gamma_k inside their ranges, no correlation beyond 0.999) and leaves a
+// degree of freedom; otherwise none, and why not. An error of the free fit that
+// does not depend on beta_k comes again from the fixed one.
+std::optional<FitResult> fit_beta_free(const CompressionData& data, const FitOptions& options, std::string& why_not) {
+  FitOptions free_beta = options;
+  free_beta.fixed[1].reset();
+  try {
+    FitResult r = fit_model(data, free_beta);
+    if (r.lack_of_fit.tested && r.covariance_scaled) return r;
+    why_not = fmt::format("with beta_k free no degree of freedom is left ({} water contents with 2 or more tests, "
+                          "{} free parameters)",
+                          r.lack_of_fit.dof + static_cast<double>(r.n_free), r.n_free);
+  } catch (const Refusal& e) {
+    why_not = "with beta_k free, " + e.problem();
+  } catch (const NumericalError& e) {
+    why_not = std::string("with beta_k free, ") + e.what();
+  } catch (const InputError& e) {
+    why_not = std::string("with beta_k free, ") + e.what();
+  }
+  return std::nullopt;
+}
+
+// Extra-sum-of-squares F test of beta_k fixed (nested) against free, on the
+// group-level χ² of each fit (the q that scales its covariance):
+// F = (Q_fixed − Q_free) / (Q_free / dof_free) against F(1, dof_free).
+double nested_p_value(const FitResult& fixed, const FitResult& free) {
+  const double q_free = free.reduced_chi2 * free.dof, q_fixed = fixed.reduced_chi2 * fixed.dof;
+  const double scale = q_free / free.dof;
+  if (!(scale > 0)) return q_fixed > q_free ? 0.0 : 1.0;  // exact data
+  const double f = std::max(0.0, (q_fixed - q_free) / scale);
+  return boost::math::cdf(boost::math::complement(boost::math::fisher_f_distribution<double>(1.0, free.dof), f));
+}
+
+// The model chosen by the data: beta_k is fitted when the fit with it free
+// passes every check and the F test rejects beta_k at its fixed value (level
+// options.beta_level); otherwise it stays fixed. Deciding by a test of the
+// value, not by the width of its interval, keeps beta_k fixed on narrow data
+// where a tight-looking interval would be a chance event.
+FitResult fit_choosing_beta(const CompressionData& data, const FitOptions& options) {
+  const double v = *options.fixed[1];
+  const std::string fixed_at = fmt::format("fixed at {:g}{}", v, v == 0.01 ? " (the paper's Table 1)" : "");
+  std::string why_not;
+  std::optional<FitResult> free = fit_beta_free(data, options, why_not);
+  if (!free) {
+    FitResult r = fit_model(data, options);
+    r.beta_choice = {true, false, fixed_at + ": the data do not identify it (" + why_not + ")"};
+    return r;
+  }
+  const ParameterEstimate& b = free->parameters[1];
+  FitResult fixed;
+  try {
+    fixed = fit_model(data, options);
+  } catch (const NumericalError& e) {
+    free->beta_choice = {true, true,
+                         fmt::format("free: the data identify it (95 % interval [{:.3g}, {:.3g}]) and with beta_k {} "
+                                     "the fit is refused ({})",
+                                     b.ci_low, b.ci_high, fixed_at, e.what())};
+    return *free;
+  }
+  const double p = nested_p_value(fixed, *free);
+  if (p < options.beta_level) {
+    free->beta_choice = {true, true,
+                         fmt::format("free: the data identify it (95 % interval [{:.3g}, {:.3g}]) and reject "
+                                     "beta_k = {:g} (F test of the group means, p = {:.2g} < {:g})",
+                                     b.ci_low, b.ci_high, v, p, options.beta_level),
+                         p};
+    return *free;
+  }
+  fixed.beta_choice = {true, false,
+                       fmt::format("{}: the data do not reject it (F test of beta_k free against fixed, p = {:.2g} "
+                                   ">= {:g})",
+                                   fixed_at, p, options.beta_level),
+                       p};
+  return fixed;
 }
 
 }  // namespace
@@ -978,6 +1309,7 @@ double student_t95(double dof) {
 std::string to_string(FitMode m) { return m == FitMode::two_stage ? "two-stage" : "global"; }
 std::string to_string(Weights w) { return w == Weights::standard_error ? "se" : "uniform"; }
 std::string to_string(Loss l) { return l == Loss::none ? "none" : l == Loss::huber ? "huber" : "cauchy"; }
+std::string to_string(Brittle b) { return b == Brittle::include ? "include" : "exclude"; }
 
 FitMode parse_mode(const std::string& s) {
   if (s == "two-stage") return FitMode::two_stage;
@@ -994,6 +1326,11 @@ Loss parse_loss(const std::string& s) {
   if (s == "huber") return Loss::huber;
   if (s == "cauchy") return Loss::cauchy;
   throw InputError(fmt::format("unknown loss '{}': expected none, huber or cauchy", s));
+}
+Brittle parse_brittle(const std::string& s) {
+  if (s == "include") return Brittle::include;
+  if (s == "exclude") return Brittle::exclude;
+  throw InputError(fmt::format("unknown brittle handling '{}': expected include or exclude", s));
 }
 
 std::pair<int, double> parse_fix(const std::string& s) {
@@ -1019,34 +1356,7 @@ FitResult fit_stiffness(const CompressionData& data, const FitOptions& options) 
   const auto t_start = std::chrono::steady_clock::now();
   quiet_ceres();
   check_options(data, options);
-  FitResult res;
-  res.options = options;
-  res.n_tests = data.tests.size();
-  res.n_groups = data.groups.size();
-  res.n_points = data.n_points_window();
-
-  FitState f(data, options);
-  f.s = make_setup(data, options);
-  res.n_free = static_cast<std::size_t>(std::count(f.s.free.begin(), f.s.free.end(), true));
-  check_determined(data, res.n_free);
-  check_group_sizes(f);
-  group_scales(f);
-
-  build_two_stage_problem(f);
-  multistart(f, res.solver);
-  f.z.assign(data.tests.size(), 0.0);
-  f.tau.assign(data.groups.size(), 0.0);
-  if (options.mode == FitMode::global) fit_global(f, res);
-
-  check_bounds(f);
-  robust_test_weights(f);
-  covariance_scale(f, res);
-  fill_estimates(f, res, compute_covariance(f, res));
-  check_identifiability(f, res);
-
-  group_results(f, res);
-  test_results(f, res);
-  res.solver.converged = true;
+  FitResult res = options.choose_beta && options.fixed[1] ? fit_choosing_beta(data, options) : fit_as_given(data, options);
   res.solver.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return res;
 }

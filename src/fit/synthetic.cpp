@@ -66,7 +66,9 @@ std::vector<CompressionTest> synthesize_compression(const SyntheticOptions& o) {
   std::vector<CompressionTest> tests;
   for (std::size_t g = 0; g < o.x.size(); ++g) {
     const double x = o.x[g];
-    const double k = law.stiffness(x);  // eq. 2
+    const double k = o.stiffness ? o.stiffness(x) : law.stiffness(x);  // eq. 2 unless another law is given
+    if (!(k > 0.0) || !std::isfinite(k))
+      throw InputError(fmt::format("synthetic data: the stiffness law gives k = {} at x = {}", k, x));
     const double s = x_hi > x_lo ? (x - x_lo) / (x_hi - x_lo) : 0.0;
     const double cv = o.cv_dry + (o.cv_wet - o.cv_dry) * s;
     // lognormal factor of mean 1 and coefficient of variation cv

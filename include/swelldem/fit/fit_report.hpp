@@ -29,13 +29,27 @@ namespace swelldem::fit {
 // parameters → k0, beta_k, gamma_k: value, se, ci95 [low, high], fixed, dof;
 // covariance and correlation (3×3, order k0, beta_k, gamma_k); rmse, r2,
 // n_tests, n_groups, n_points, flagged_tests, converged, mode, weights, loss,
-// reduced_chi2, dof, covariance_scaled.
+// reduced_chi2, dof, covariance_scaled; beta_k also has chosen_by ("data" or
+// "options") and why; lack_of_fit (tested, p_value, rejected, level,
+// accepted, statistic, dof, method, worst_groups); brittle (handling,
+// n_brittle, n_excluded).
 nlohmann::json to_json(const FitResult& result);
 // The summary plus input (file, sha256, columns), options, groups, tests and
 // the solver summary: the content of fit.json.
 nlohmann::json fit_json(const CompressionData& data, const FitResult& result);
-// A table for the terminal.
+// A table for the terminal; a rejected lack-of-fit test is said first.
 std::string fit_text(const CompressionData& data, const FitResult& result);
+// "eq. 2 does not describe these data: ... p = ..., the group means furthest
+// from the curve are at ..." when the lack-of-fit test rejects eq. 2, else "".
+std::string lack_of_fit_message(const CompressionData& data, const FitResult& result);
+// Throws NumericalError with that message (and how to go on) when eq. 2 is
+// rejected and options.accept_lack_of_fit is false: where a caller stops
+// before using the parameters (fit exits 3 after writing its outputs;
+// calibrate stops before the DEM).
+void refuse_lack_of_fit(const CompressionData& data, const FitResult& result);
+// Markdown paragraphs for a report: how beta_k was chosen and why, the
+// lack-of-fit test, the brittle tests.
+std::string fit_decisions_markdown(const CompressionData& data, const FitResult& result);
 // One row per sample point: test_id, water content, displacement, force (the
 // file's units), in_window, line_force (the test's own line k̃ δ),
 // model_force (eq. 2: k(x)·2r·δ, plus the test's random effect in global mode), residual.

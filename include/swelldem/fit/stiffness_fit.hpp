@@ -1,6 +1,6 @@
 // fit/stiffness_fit.hpp — fit of eq. 2, k(x) = k0 [β_k + (1 − β_k) e^(−γ_k x)], with Ceres.
 //
-// Second stage of the stiffness fitter (SPEC §2.3–2.5). Two modes:
+// Second stage of the stiffness fitter (docs/fit.md has the statistics). Two modes:
 //  * two-stage (the paper's): eq. 2 against the group means of the per-test
 //    stiffness k_i, weighted by 1/SE² of each mean (or uniformly). With a
 //    robust loss the residuals are the single tests, (k_i − k(x_g)) / s_g with
@@ -25,17 +25,37 @@
 // converge, ends on a bound, or whose parameters cannot all be identified is a
 // NumericalError that says which parameters and what to do; too few water
 // contents for the free parameters is an InputError pointing at the column.
+//
+// Three decisions are made from the data and reported with their reason:
+//  * the model: by default (choose_beta) β_k is fitted when the data identify
+//    it and need it — the fit with β_k free passes every check above, leaves a
+//    degree of freedom, and an extra-sum-of-squares F test of the group means
+//    rejects β_k = 0.01 at beta_level (0.01) — and otherwise fixed at 0.01
+//    (Table 1).
+//  * lack of fit: each group mean against the curve, t_g = (mean_g − k(x_g)) /
+//    SE_g with n_g − 1 degrees of freedom, mapped to a normal score u_g, and
+//    Σ u_g² against χ² with (groups − free parameters) degrees of freedom.
+//    With uniform weights (one variance for all tests) it is the classical
+//    F test of lack of fit against pure error instead.
+//    Rejected below lack_of_fit_level (0.01). The fit is still returned;
+//    refuse_lack_of_fit() (fit_report.hpp) is where callers stop.
+//  * flags: a test is an outlier against the other tests of its group (robust
+//    z from the group's median and Qn scatter), not against the curve; a test
+//    whose window R² is below min_r2 is flagged brittle, and with
+//    Brittle::exclude it is left out of the group means and the fit.
 // Ceres stays inside src/fit/stiffness_fit.cpp.
 //
 // Usage:
 //   auto data = swelldem::fit::read_compression_csv(path, {});
-//   swelldem::fit::FitOptions opt;                  // two-stage, β_k fixed at 0.01
+//   swelldem::fit::FitOptions opt;                  // two-stage, beta_k chosen by the data
 //   swelldem::fit::FitResult fit = swelldem::fit::fit_stiffness(data, opt);
 //   fit.k0(), fit.beta_k(), fit.gamma_k(), fit.covariance (3×3, zeros for fixed)
+//   fit.beta_choice.reason, fit.lack_of_fit.p_value, fit.lack_of_fit.rejected
 #pragma once
 
 #include <array>
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,6 +70,7 @@ namespace swelldem::fit {
 enum class FitMode { two_stage, global };
 enum class Weights { standard_error, uniform };  // two-stage: 1/SE² of the group means, or all equal
 enum class Loss { none, huber, cauchy };
+enum class Brittle { include, exclude };  // tests with window R² < min_r2: in the group means, or left out
 
 // Parameter order everywhere: 0 = k0 (N/m²), 1 = beta_k, 2 = gamma_k.
 inline constexpr std::array<const char*, 3> kParameterNames = {"k0", "beta_k", "gamma_k"};
@@ -63,9 +84,16 @@ struct FitOptions {
   // Fixed parameters (value) or free (nullopt). Default: β_k = 0.01 as in the
   // paper's Table 1, because data up to x ≈ 0.18 barely identify it.
   std::array<std::optional<double>, 3> fixed = {std::nullopt, 0.01, std::nullopt};
+  // With β_k fixed above: fit it free first and keep it free when the data
+  // identify it (see the top of this file); false: β_k stays fixed.
+  bool choose_beta = true;
+  double beta_level = 0.01;  // ... freed when the F test rejects the fixed value below this p-value
+  Brittle brittle = Brittle::include;
+  double lack_of_fit_level = 0.01;  // the lack-of-fit test rejects eq. 2 below this p-value
+  bool accept_lack_of_fit = false;  // read by refuse_lack_of_fit(): go on although rejected
   int starts = 3;           // at most this many starting points
   double min_r2 = 0.95;     // a test with a lower R² is flagged
-  double flag_z = 3.5;      // a test whose robust standardised residual exceeds this is flagged
+  double flag_z = 3.5;      // a test whose robust z against its group exceeds this is flagged (Iglewicz–Hoaglin's 3.5)
   bool covariance = true;   // false: skip ceres::Covariance (SEs reported as NaN)
   int max_iterations = 200; // Ceres iterations allowed per solve; a solve that needs more did not converge
 };
@@ -82,20 +110,25 @@ struct ParameterEstimate {
 struct TestFit {
   double fitted = 0.0;      // k(x_g) from eq. 2 (N/m²)
   double residual = 0.0;    // k_i − fitted (N/m²)
-  double z = 0.0;           // residual / robust scatter of the group (MAD)
+  double z = 0.0;           // (k_i − group median) / flag_scale of its group: against the other tests, not the curve
   double weight = 1.0;      // robust weight the loss gave (1 without a loss)
   double effect = 0.0;      // global mode: fitted K_i/(2r) − k(x_g), the test's random effect (N/m²)
   double point_weight = 1.0;  // global mode: mean robust weight of the test's window points (a break lowers it)
   bool flagged = false;
+  bool excluded = false;    // left out of the fit (a brittle test with Brittle::exclude)
   std::string reason;       // why it is flagged ("" if not)
 };
 
 struct GroupFit {
+  double x = 0.0;           // water content (fraction)
+  std::size_t count = 0;    // tests the fit used (all, or without the brittle ones)
+  double mean = 0.0, sd = 0.0, se = 0.0;  // of those tests (N/m²)
   double fitted = 0.0;      // k(x_g) (N/m²)
   double residual = 0.0;    // mean − fitted
   double z = 0.0;           // residual / SE of the mean
   double band_se = 0.0;     // standard error of the fitted curve at x_g (delta method)
   double tau = 0.0;         // global mode: random-effect scatter τ_g used (N/m²)
+  double flag_scale = 0.0;  // robust (Qn) scatter of all the group's tests, the scale of the tests' z (N/m²)
 };
 
 struct SolverReport {
@@ -108,6 +141,25 @@ struct SolverReport {
   std::string message;      // Ceres message
   std::string linear_solver;
   double seconds = 0.0;     // wall time of fit_stiffness
+};
+
+// How β_k came to be free or fixed.
+struct BetaChoice {
+  bool by_data = false;     // true: decided by the data (choose_beta); false: as the options say
+  bool free = false;
+  std::string reason;
+  double p_value = std::numeric_limits<double>::quiet_NaN();  // of the F test, when both fits were made
+};
+
+// Goodness of fit of eq. 2 against the group means (see the top of this file).
+struct LackOfFit {
+  bool tested = false;      // false: no degree of freedom left (groups ≤ free parameters)
+  double statistic = 0.0;   // Σ u_g² (uniform weights: the F ratio)
+  double dof = 0.0;         // groups with ≥ 2 tests − free parameters
+  double p_value = 0.0;     // NaN when not tested
+  double level = 0.01;
+  bool rejected = false;    // p_value < level
+  std::vector<std::size_t> worst_groups;  // indices of up to 3 groups, largest |z| first
 };
 
 struct FitResult {
@@ -125,7 +177,11 @@ struct FitResult {
   // With uniform weights: the fit's reduced χ² and residuals − p degrees of
   // freedom. With G = p nothing can be estimated: unscaled, z intervals.
   bool covariance_scaled = false;  // true: multiplied by reduced_chi2 (see above)
+  BetaChoice beta_choice;
+  LackOfFit lack_of_fit;
   std::size_t n_tests = 0, n_groups = 0, n_points = 0, n_free = 0;
+  std::size_t n_excluded = 0;  // tests left out of the fit (brittle, with Brittle::exclude)
+  std::size_t n_brittle = 0;   // tests whose window R² is below min_r2
   std::size_t n_residuals = 0;
   double chi2 = 0.0;        // 2 × final cost of the fit (Σ of squared scaled residuals, robustified)
   double dof = 0.0;         // degrees of freedom of the covariance scale: G − p (or residuals − p, uniform)
@@ -156,9 +212,11 @@ FitResult fit_stiffness(const CompressionData& data, const FitOptions& options);
 std::string to_string(FitMode m);
 std::string to_string(Weights w);
 std::string to_string(Loss l);
+std::string to_string(Brittle b);
 FitMode parse_mode(const std::string& s);    // "two-stage" | "global"
 Weights parse_weights(const std::string& s); // "se" | "uniform"
 Loss parse_loss(const std::string& s);       // "none" | "huber" | "cauchy"
+Brittle parse_brittle(const std::string& s); // "include" | "exclude"
 // "beta_k=0.01" → index and value; throws InputError naming the accepted names.
 std::pair<int, double> parse_fix(const std::string& s);
 

@@ -8,7 +8,8 @@
 // driest to the wettest group: dry grains scatter more), additive measurement
 // noise e ~ N(0, σ²), and optional brittle breaks: at a displacement inside
 // the window the force drops to a fraction of its value and the slope after
-// the break is reduced by the same fraction.
+// the break is reduced by the same fraction. Another law k(x) can stand in for
+// eq. 2 (SyntheticOptions::stiffness).
 //
 // Reproducible everywhere: the only random source is swelldem::Rng
 // (random.hpp: std::mt19937_64 with 53-bit uniforms and Box–Muller normals,
@@ -22,6 +23,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -33,6 +35,9 @@ struct SyntheticOptions {
   double k0 = 4.29e8;     // N/m², eq. 2
   double beta_k = 0.01;
   double gamma_k = 12.0;
+  // k(x) in N/m² used instead of eq. 2 when set: data from another law, to
+  // check that the fitter says when eq. 2 does not describe them.
+  std::function<double(double)> stiffness;
   std::vector<double> x = {0.0405, 0.0789, 0.0980, 0.1155, 0.181};  // water contents (fraction)
   int tests_per_group = 10;
   double diameter_min = 625e-6;   // m

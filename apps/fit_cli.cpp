@@ -1,0 +1,134 @@
+#include "fit_cli.hpp"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+
+#include "options.hpp"
+
+namespace swelldem::cli {
+
+void add_fit_options(CLI::App& c, FitCli& o) {
+  const std::string group = "Fit of eq. 2";
+  c.add_option("--mode", o.mode,
+               "two-stage: eq. 2 against the group means (the paper); global: all raw points in the window, "
+               "with a random effect per test")
+      ->check(CLI::IsMember({"two-stage", "global"}))
+      ->capture_default_str()
+      ->group(group);
+  c.add_option("--weights", o.weights, "two-stage weights: se (1/SE^2 of each group mean) or uniform")
+      ->check(CLI::IsMember({"se", "uniform"}))
+      ->capture_default_str()
+      ->group(group);
+  c.add_option("--loss", o.loss,
+               "robust loss: none, huber or cauchy. two-stage: acts on single tests (outlying tests); global: on "
+               "single tests and single points (the points after a brittle break)")
+      ->check(CLI::IsMember({"none", "huber", "cauchy"}))
+      ->capture_default_str()
+      ->group(group);
+  c.add_option("--loss-scale", o.loss_scale,
+               "robust loss scale in standard deviations [default: 1.345 huber, 2.385 cauchy]")
+      ->check(positive())
+      ->group(group);
+  o.beta_option =
+      c.add_option("--beta", o.beta,
+                   "how beta_k is chosen. auto: fitted when the data identify and need it (the fit with beta_k free "
+                   "passes every check, leaves a degree of freedom, and an F test of the group means rejects the "
+                   "fixed value at p < 0.01), otherwise fixed at 0.01 (the paper's Table 1) or at the --fix beta_k "
+                   "value; free: always fitted (refused when not identified); fixed: fixed at 0.01 or the --fix "
+                   "value. --fix beta_k=V alone means --beta fixed")
+          ->check(CLI::IsMember({"auto", "free", "fixed"}))
+          ->capture_default_str()
+          ->group(group);
+  c.add_option("--fix", o.fix, "fix a parameter, NAME=VALUE (k0 in N/m^2, beta_k, gamma_k); repeatable")
+      ->group(group);
+  c.add_option("--free", o.free, "fit a parameter (beta_k: the same as --beta free); repeatable")
+      ->check(CLI::IsMember({"k0", "beta_k", "gamma_k"}))
+      ->group(group);
+  c.add_option("--brittle", o.brittle,
+               "tests whose window R^2 is below --min-r2 (brittle breaks): include them in the group means, or "
+               "exclude them from the fit (they stay flagged either way)")
+      ->check(CLI::IsMember({"include", "exclude"}))
+      ->capture_default_str()
+      ->group(group);
+  c.add_option("--min-r2", o.min_r2, "flag tests whose R^2 within the window is below this (brittle)")
+      ->capture_default_str()
+      ->check(finite())
+      ->group(group);
+  c.add_option("--flag-z", o.flag_z,
+               "flag tests further than this many robust sd (Qn) from the median of their own water content")
+      ->check(positive())
+      ->capture_default_str()
+      ->group(group);
+  c.add_option("--lack-of-fit-level", o.lack_of_fit_level,
+               "level of the lack-of-fit test of eq. 2 against the group means: rejected when p is below it")
+      ->check(CLI::Range(1e-12, 0.5))
+      ->capture_default_str()
+      ->group(group);
+  c.add_flag("--accept-lack-of-fit", o.accept_lack_of_fit,
+             "go on when the lack-of-fit test rejects eq. 2 (the rejection is still reported); without it fit "
+             "exits 3 after writing its outputs and calibrate stops before the DEM")
+      ->group(group);
+  c.add_option("--starts", o.starts, "at most this many starting points (log-linear + profile scan over gamma_k)")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str()
+      ->group(group);
+  c.add_option("--max-iterations", o.max_iterations,
+               "Ceres iterations allowed per solve; a start that needs more counts as not converged")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str()
+      ->group(group);
+}
+
+namespace {
+
+// beta_k from --beta, --fix beta_k=V and --free beta_k; contradictions are usage errors.
+void choose_beta(const FitCli& o, bool fix_beta, bool free_beta, fit::FitOptions& f) {
+  const bool given = o.beta_option != nullptr && o.beta_option->count() > 0;
+  auto conflict = [](const std::string& what) { refuse_option("--beta", what + " contradict each other"); };
+  if (o.beta == "free") {
+    if (fix_beta) conflict("--beta free and --fix beta_k");
+    f.fixed[1].reset();
+  } else if (o.beta == "fixed") {
+    if (free_beta) conflict("--beta fixed and --free beta_k");
+    f.choose_beta = false;
+  } else if (free_beta) {
+    if (given) conflict("--beta auto and --free beta_k");
+    f.fixed[1].reset();
+  } else {
+    f.choose_beta = given || !fix_beta;  // --fix beta_k=V alone fixes beta_k; with --beta auto V is the fallback
+  }
+}
+
+}  // namespace
+
+fit::FitOptions fit_options(const FitCli& o) {
+  fit::FitOptions f;
+  f.mode = fit::parse_mode(o.mode);
+  f.weights = fit::parse_weights(o.weights);
+  f.loss = fit::parse_loss(o.loss);
+  f.loss_scale = o.loss_scale;
+  f.brittle = fit::parse_brittle(o.brittle);
+  f.starts = o.starts;
+  f.max_iterations = o.max_iterations;
+  f.min_r2 = o.min_r2;
+  f.flag_z = o.flag_z;
+  f.lack_of_fit_level = o.lack_of_fit_level;
+  f.accept_lack_of_fit = o.accept_lack_of_fit;
+  bool fix_beta = false;
+  for (const auto& s : o.fix) {
+    const auto [i, v] = fit::parse_fix(s);
+    if (std::find(o.free.begin(), o.free.end(), fit::kParameterNames[static_cast<std::size_t>(i)]) != o.free.end())
+      refuse_option("--fix", fmt::format("--fix {} and --free {} contradict each other", s,
+                                         fit::kParameterNames[static_cast<std::size_t>(i)]));
+    f.fixed[static_cast<std::size_t>(i)] = v;
+    fix_beta = fix_beta || i == 1;
+  }
+  const bool free_beta = std::find(o.free.begin(), o.free.end(), "beta_k") != o.free.end();
+  for (const auto& name : o.free)
+    if (name != "beta_k") f.fixed[static_cast<std::size_t>(fit::parameter_index(name))].reset();
+  choose_beta(o, fix_beta, free_beta, f);
+  return f;
+}
+
+}  // namespace swelldem::cli
