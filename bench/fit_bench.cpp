@@ -150,8 +150,8 @@ void bench_decisions(int replicates) {
   glob.mode = FitMode::global;
   hub.loss = Loss::huber;
   uni.weights = Weights::uniform;
-  for (const auto& [label, o] : {std::pair{"two-stage", two}, std::pair{"global", glob}, std::pair{"two-stage huber", hub},
-                                 std::pair{"two-stage uniform", uni}}) {
+  for (const auto& [label, o] : {std::pair{"two-stage", two}, std::pair{"global", glob},
+                                 std::pair{"two-stage huber", hub}, std::pair{"two-stage uniform", uni}}) {
     print_rates(fmt::format("narrow x <= 0.18, {}", label).c_str(), run_design(narrow_design, 300000, replicates, o));
     print_rates(fmt::format("wide x <= 0.45, {}", label).c_str(), run_design(wide_design, 400000, replicates, o));
   }
@@ -162,7 +162,8 @@ void bench_decisions(int replicates) {
       s.beta_k = beta;
       return s;
     };
-    print_rates(fmt::format("wide x <= 0.45, true beta_k {:g}", beta).c_str(), run_design(design, 450000, replicates, two));
+    print_rates(fmt::format("wide x <= 0.45, true beta_k {:g}", beta).c_str(),
+                run_design(design, 450000, replicates, two));
   }
   std::printf("\nb. power: a sigmoidal law k0 [0.2 + 0.8 / (1 + exp((x - 0.15)/0.02))] at 8 water contents 2-30 %%\n");
   for (const double cv : {0.05, 0.15}) {

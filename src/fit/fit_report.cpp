@@ -77,8 +77,9 @@ void refuse_lack_of_fit(const CompressionData& d, const FitResult& r) {
 }
 
 std::string fit_decisions_markdown(const CompressionData& d, const FitResult& r) {
-  std::string md = fmt::format("**β_k** {} ({}).\n\n", r.beta_choice.reason,
-                               r.beta_choice.by_data ? "chosen by the data" : "set by the options");
+  std::string md =
+      fmt::format("**β_k**, {}: {}.\n\n", r.beta_choice.by_data ? "chosen by the data" : "as the options set it",
+                  r.beta_choice.reason);
   const LackOfFit& l = r.lack_of_fit;
   if (!l.tested)
     md += "**Lack of fit.** Not tested: as many water contents as free parameters leave no degree of freedom.\n\n";

@@ -760,7 +760,8 @@ std::string bound_reason(const FitState& f) {
   if (f.s.free[1] && p[1] >= 1.0 - 1e-9)
     return "beta_k = 1 means no softening, so gamma_k has no effect: the data show no significant decrease of k; "
            "fit a constant k0 with --fix beta_k=1 --fix gamma_k=0, or fix beta_k below 1";
-  if (f.s.free[2] && p[2] <= 1e-9) return "gamma_k = 0 means no softening, so beta_k has no effect: fix gamma_k or beta_k";
+  if (f.s.free[2] && p[2] <= 1e-9)
+    return "gamma_k = 0 means no softening, so beta_k has no effect: fix gamma_k or beta_k";
   if (f.s.free[1] && p[1] <= 1e-9)
     return "beta_k and gamma_k cannot both be identified from these data: " + fix_advice(x_hi);
   return "k0 is not determined by these data";
@@ -795,9 +796,8 @@ void robust_test_weights(FitState& f) {
     if (!f.used(i)) f.test_weight[i] = 0.0;
     if (!f.used(i) || !f.robust) continue;
     const auto& t = data.tests[i];
-    f.test_weight[i] = f.gproblem ? robust_weight(f.loss.get(), f.z[i])
-                                  : robust_weight(f.loss.get(), (t.stiffness - eq2(p[0], p[1], p[2], t.x) * f.k_scale()) /
-                                                                    f.scale_si[f.group_of[i]]);
+    const double r = (t.stiffness - eq2(p[0], p[1], p[2], t.x) * f.k_scale()) / f.scale_si[f.group_of[i]];
+    f.test_weight[i] = robust_weight(f.loss.get(), f.gproblem ? f.z[i] : r);
   }
 }
 
@@ -819,7 +819,8 @@ double group_chi2(const FitState& f, double sigma_noise) {
     if (f.gproblem) {
       double noise_var = 0;
       for (std::size_t i : G.tests)
-        noise_var += sigma_noise * sigma_noise / (data.tests[i].sum_dd * data.tests[i].diameter * data.tests[i].diameter);
+        noise_var +=
+            sigma_noise * sigma_noise / (data.tests[i].sum_dd * data.tests[i].diameter * data.tests[i].diameter);
       per_test_var = f.tau[g] * f.tau[g] + noise_var / static_cast<double>(G.count);
     } else {
       per_test_var = f.robust ? f.scale_si[g] * f.scale_si[g]
@@ -1356,7 +1357,8 @@ FitResult fit_stiffness(const CompressionData& data, const FitOptions& options) 
   const auto t_start = std::chrono::steady_clock::now();
   quiet_ceres();
   check_options(data, options);
-  FitResult res = options.choose_beta && options.fixed[1] ? fit_choosing_beta(data, options) : fit_as_given(data, options);
+  FitResult res =
+      options.choose_beta && options.fixed[1] ? fit_choosing_beta(data, options) : fit_as_given(data, options);
   res.solver.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return res;
 }
