@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "fit_cli.hpp"
 #include "swelldem/calibrate.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/io/output.hpp"
@@ -18,9 +19,8 @@ void add_calibrate(CLI::App& root) {
   struct Options {
     CalibrateOptions c = default_calibrate_options();
     double force = -1.0, stress_kpa = -1.0, tau_h = -1.0, window_um = 25.0;
-    std::string mode = "two-stage", loss = "none", driver = "quasi_static";
-    std::vector<std::string> fix;
-    bool free_beta = false;
+    std::string driver = "quasi_static";
+    FitCli fit;
     bool json = false, quiet = false, no_plot = false;
   };
   auto o = std::make_shared<Options>();
@@ -46,10 +46,7 @@ void add_calibrate(CLI::App& root) {
   c->add_option("--window-um", o->window_um, "displacement window of the compression fit, um")
       ->capture_default_str()
       ->check(positive());
-  c->add_option("--mode", o->mode, "fit mode: two-stage | global")->capture_default_str();
-  c->add_option("--loss", o->loss, "robust loss: none | huber | cauchy")->capture_default_str();
-  c->add_option("--fix", o->fix, "fix a parameter, name=value (k0 in N/m2); beta_k=0.01 is fixed by default");
-  c->add_flag("--free-beta", o->free_beta, "fit beta_k too (barely identifiable when data stop at x ~ 0.18)");
+  add_fit_options(*c, o->fit);
   c->add_option("--members", o->c.members,
                 "ensemble members, each a new packing and a parameter draw (1: one run with the fitted parameters, "
                 "no band)")
@@ -78,13 +75,7 @@ void add_calibrate(CLI::App& root) {
     if (o->stress_kpa != -1.0) opt.stress_kpa = o->stress_kpa;
     if (o->tau_h != -1.0) opt.tau = o->tau_h * 3600.0;
     opt.compression_options.window = o->window_um * 1e-6;
-    opt.fit.mode = fit::parse_mode(o->mode);
-    opt.fit.loss = fit::parse_loss(o->loss);
-    if (o->free_beta) opt.fit.fixed[1].reset();
-    for (const auto& f : o->fix) {
-      const auto [i, v] = fit::parse_fix(f);
-      opt.fit.fixed[static_cast<std::size_t>(i)] = v;
-    }
+    opt.fit = fit_options(o->fit);
     opt.driver = dem::driver_from_name(o->driver);
     opt.quiet = o->quiet || o->json;
     opt.plots = !o->no_plot;

@@ -3,6 +3,7 @@
 // a failure half-way leaves no output folder behind.
 #include "swelldem/calibrate.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -13,6 +14,8 @@
 
 #include "support/cli.hpp"
 #include "swelldem/dem/scene.hpp"
+#include "swelldem/error.hpp"
+#include "swelldem/fit/synthetic.hpp"
 #include "swelldem/io/output.hpp"
 
 #include <nlohmann/json.hpp>
@@ -129,10 +132,64 @@ TEST(Calibrate, AFailureHalfWayLeavesNoOutputFolder) {
   EXPECT_FALSE(fs::exists(o.out));
 }
 
+TEST(Calibrate, ALackOfFitStopsBeforeTheDemUnlessAccepted) {
+  const auto dir = test::scratch_dir("calibrate_lof");
+  CalibrateOptions o = tiny_options(dir);
+  fit::SyntheticOptions s;  // a sigmoidal drop of k, not eq. 2
+  s.x = {0.02, 0.06, 0.10, 0.14, 0.18, 0.22, 0.26, 0.30};
+  s.cv_dry = s.cv_wet = 0.05;
+  s.breaks = 0;
+  s.stiffness = [](double x) { return 4.29e8 * (0.2 + 0.8 / (1.0 + std::exp((x - 0.15) / 0.02))); };
+  o.compression = (dir / "sigmoidal.csv").string();
+  io::write_file_atomic(o.compression, fit::compression_csv(fit::synthesize_compression(s), fit::CsvUnits::um_N_percent));
+  o.members = 1;
+  o.plots = false;
+  try {
+    calibrate(o);
+    ADD_FAILURE() << "calibrated with a law eq. 2 does not describe";
+  } catch (const NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("eq. 2 does not describe these data"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--accept-lack-of-fit"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(o.out));
+  o.fit.accept_lack_of_fit = true;
+  CalibrationResult r;
+  calibrate_and_write(o, r);
+  EXPECT_TRUE(r.fit.lack_of_fit.rejected);
+  const std::string md = slurp(fs::path(o.out) / "report.md");
+  EXPECT_NE(md.find("**Lack of fit.** eq. 2 does not describe these data"), std::string::npos) << md;
+  EXPECT_NE(md.find("--accept-lack-of-fit was given"), std::string::npos);
+  EXPECT_NE(md.find("**β_k**, chosen by the data: "), std::string::npos);  // and how beta_k was chosen
+}
+
 TEST(Calibrate, StressIsConvertedWithLayerThickness) {
   dem::Scene s;
   // F = p W d_mean: 10 kPa * 16 mm * 712.5 um = 0.114 N
   EXPECT_NEAR(force_from_stress(s, 10e3), 10e3 * 16e-3 * 712.5e-6, 1e-15);
+}
+
+// The options of one group of a --help text, e.g. "Fit of eq. 2".
+std::set<std::string> options_of_group(const std::string& help, const std::string& group) {
+  std::set<std::string> names;
+  const auto at = help.find("\n" + group + ":\n");
+  if (at == std::string::npos) return names;
+  std::istringstream in(help.substr(at + group.size() + 3));
+  for (std::string line; std::getline(in, line) && !line.empty();) {
+    const auto dash = line.find_first_not_of(' ');
+    if (dash != std::string::npos && line.compare(dash, 2, "--") == 0)
+      names.insert(line.substr(dash, line.find_first_of(" ,", dash) - dash));
+  }
+  return names;
+}
+
+TEST(CliCalibrate, TakesTheFitOptionsOfFit) {
+  const auto c = test::run_cli("calibrate --help"), f = test::run_cli("fit --help");
+  const auto in_calibrate = options_of_group(c.out, "Fit of eq. 2"), in_fit = options_of_group(f.out, "Fit of eq. 2");
+  EXPECT_GE(in_fit.size(), 12u);
+  EXPECT_EQ(in_calibrate, in_fit);
+  for (const char* opt : {"--beta", "--fix", "--free", "--accept-lack-of-fit", "--brittle", "--mode", "--loss"})
+    EXPECT_EQ(in_fit.count(opt), 1u) << opt;
+  EXPECT_EQ(c.out.find("--free-beta"), std::string::npos);
 }
 
 TEST(CliCalibrate, HelpListsTheMainOptions) {

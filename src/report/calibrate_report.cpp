@@ -214,6 +214,7 @@ std::string report_markdown(const CalibrationResult& r, const std::vector<std::s
   md += fmt::format("| k0 | {} |\n", fmt_param(fr.parameters[0], "N/m²"));
   md += fmt::format("| β_k | {} |\n", fmt_param(fr.parameters[1], ""));
   md += fmt::format("| γ_k | {} |\n\n", fmt_param(fr.parameters[2], ""));
+  md += fit::fit_decisions_markdown(r.data, fr);
   md += fmt::format("RMSE of the group means {:.4g} N/m², R² = {:.4f}, reduced χ² = {:.3g}.", fr.rmse, fr.r2,
                     fr.reduced_chi2);
   if (!fr.flagged_tests.empty()) {
