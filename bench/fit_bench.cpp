@@ -196,19 +196,8 @@ void bench_decisions(int replicates) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  int reps = 2000, replicates = 200;
-  const bool decisions = argc > 1 && std::string(argv[1]) == "decisions";
-  if (decisions) replicates = 1000;
-  for (int i = decisions ? 2 : 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i];
-    if (a == "--reps") reps = std::atoi(argv[i + 1]);
-    if (a == "--replicates") replicates = std::atoi(argv[i + 1]);
-  }
-  if (decisions) {
-    bench_decisions(replicates);
-    return 0;
-  }
+// Part 1: median wall time of one fit on the shipped data.
+void bench_timing(int reps) {
   const std::string path = std::string(SWELLDEM_SOURCE_DIR) + "/data/compression/synthetic_couscous.csv";
   std::printf("fit_bench: %s\n\n1. one fit on the shipped data (50 tests, 1250 window points)\n", path.c_str());
   {
@@ -222,6 +211,7 @@ int main(int argc, char** argv) {
   }
   const CompressionData data = read_compression_csv(path, {});
   FitOptions two, two_nc, glob, glob_nc, two_h, glob_h;
+  for (FitOptions* o : {&two, &two_nc, &glob, &glob_nc, &two_h, &glob_h}) o->choose_beta = false;  // as given
   two_nc.covariance = false;
   glob.mode = glob_nc.mode = glob_h.mode = FitMode::global;
   glob_nc.covariance = false;
@@ -229,10 +219,15 @@ int main(int argc, char** argv) {
   time_fit("two-stage, with covariance", data, two, reps);
   time_fit("two-stage, no covariance", data, two_nc, reps);
   time_fit("two-stage huber, with covariance", data, two_h, reps);
+  time_fit("two-stage, beta_k chosen (default)", data, FitOptions{}, reps);
   time_fit("global, with covariance", data, glob, std::max(20, reps / 20));
   time_fit("global, no covariance", data, glob_nc, std::max(20, reps / 20));
   time_fit("global huber, with covariance", data, glob_h, std::max(20, reps / 20));
 
+}
+
+// Part 2: parameter error, reported SE, coverage and time against the noise level.
+void bench_noise(int replicates) {
   std::printf("\n2. parameter error against noise level (%d replicates per level; scatter cv %.2f..%.2f and "
               "force noise %.3g N times s; beta_k fixed at 0.01, no brittle tests)\n",
               replicates, SyntheticOptions{}.cv_dry, SyntheticOptions{}.cv_wet, SyntheticOptions{}.noise);
@@ -256,6 +251,7 @@ int main(int argc, char** argv) {
         const auto d = make_compression_data(synthesize_compression(so), {});
         FitOptions o;
         o.mode = mode;
+        o.choose_beta = false;
         const auto t0 = Clock::now();
         FitResult r;
         try {
@@ -303,5 +299,22 @@ int main(int argc, char** argv) {
     swelldem::report::render(dir / "fit_noise.png", body, 1400, 600);
     std::printf("written %s\n", (dir / "fit_noise.png").string().c_str());
   }
+}
+
+int main(int argc, char** argv) {
+  int reps = 2000, replicates = 200;
+  const bool decisions = argc > 1 && std::string(argv[1]) == "decisions";
+  if (decisions) replicates = 1000;
+  for (int i = decisions ? 2 : 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i];
+    if (a == "--reps") reps = std::atoi(argv[i + 1]);
+    if (a == "--replicates") replicates = std::atoi(argv[i + 1]);
+  }
+  if (decisions) {
+    bench_decisions(replicates);
+    return 0;
+  }
+  bench_timing(reps);
+  bench_noise(replicates);
   return 0;
 }

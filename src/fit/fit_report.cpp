@@ -162,29 +162,9 @@ nlohmann::json to_json(const FitResult& r) {
   return j;
 }
 
-nlohmann::json fit_json(const CompressionData& d, const FitResult& r) {
-  nlohmann::json j = to_json(r);
-  j["input"] = {{"file", d.file},
-                {"sha256", d.sha256},
-                {"columns",
-                 {{"water", d.units.water},
-                  {"displacement", d.units.displacement},
-                  {"force", d.units.force},
-                  {"diameter", d.units.diameter.empty() ? nlohmann::json(nullptr) : nlohmann::json(d.units.diameter)}}},
-                {"window_m", d.window}};
-  j["options"] = {{"mode", to_string(r.options.mode)},
-                  {"weights", to_string(r.options.weights)},
-                  {"loss", to_string(r.options.loss)},
-                  {"loss_scale", r.options.loss_scale},
-                  {"starts", r.options.starts},
-                  {"min_r2", r.options.min_r2},
-                  {"flag_z", r.options.flag_z},
-                  {"beta", r.options.choose_beta && r.options.fixed[1] ? "auto"
-                           : r.options.fixed[1]                       ? "fixed"
-                                                                      : "free"},
-                  {"brittle", to_string(r.options.brittle)},
-                  {"lack_of_fit_level", r.options.lack_of_fit_level},
-                  {"accept_lack_of_fit", r.options.accept_lack_of_fit}};
+namespace {
+
+nlohmann::json groups_json(const CompressionData& d, const FitResult& r) {
   nlohmann::json groups = nlohmann::json::array();
   for (std::size_t g = 0; g < d.groups.size(); ++g) {
     const auto& G = d.groups[g];
@@ -209,7 +189,10 @@ nlohmann::json fit_json(const CompressionData& d, const FitResult& r) {
                       {"flag_scale", o.flag_scale},
                       {"tests", ids}});
   }
-  j["groups"] = groups;
+  return groups;
+}
+
+nlohmann::json tests_json(const CompressionData& d, const FitResult& r) {
   nlohmann::json tests = nlohmann::json::array();
   for (std::size_t i = 0; i < d.tests.size(); ++i) {
     const auto& t = d.tests[i];
@@ -234,7 +217,36 @@ nlohmann::json fit_json(const CompressionData& d, const FitResult& r) {
                      {"reason", o.reason},
                      {"first_line", t.line.empty() ? 0 : t.line.front()}});
   }
-  j["tests"] = tests;
+  return tests;
+}
+
+}  // namespace
+
+nlohmann::json fit_json(const CompressionData& d, const FitResult& r) {
+  nlohmann::json j = to_json(r);
+  j["input"] = {{"file", d.file},
+                {"sha256", d.sha256},
+                {"columns",
+                 {{"water", d.units.water},
+                  {"displacement", d.units.displacement},
+                  {"force", d.units.force},
+                  {"diameter", d.units.diameter.empty() ? nlohmann::json(nullptr) : nlohmann::json(d.units.diameter)}}},
+                {"window_m", d.window}};
+  j["options"] = {{"mode", to_string(r.options.mode)},
+                  {"weights", to_string(r.options.weights)},
+                  {"loss", to_string(r.options.loss)},
+                  {"loss_scale", r.options.loss_scale},
+                  {"starts", r.options.starts},
+                  {"min_r2", r.options.min_r2},
+                  {"flag_z", r.options.flag_z},
+                  {"beta", r.options.choose_beta && r.options.fixed[1] ? "auto"
+                           : r.options.fixed[1]                       ? "fixed"
+                                                                      : "free"},
+                  {"brittle", to_string(r.options.brittle)},
+                  {"lack_of_fit_level", r.options.lack_of_fit_level},
+                  {"accept_lack_of_fit", r.options.accept_lack_of_fit}};
+  j["groups"] = groups_json(d, r);
+  j["tests"] = tests_json(d, r);
   j["solver"] = {{"converged", r.solver.converged},
                  {"termination", r.solver.termination},
                  {"message", r.solver.message},
