@@ -7,6 +7,7 @@ bash scripts/setup.sh
 bash scripts/build.sh
 B=build/bench
 "$B/fit_bench"
+"$B/fit_bench" decisions
 "$B/dem_bench" throughput
 "$B/dem_bench" kernels
 "$B/dem_bench" prepare 32 0.5
