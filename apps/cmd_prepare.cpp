@@ -34,7 +34,8 @@ void add_prepare(CLI::App& root) {
       "next --count - 1 seeds, one file per seed, OUT/packing_<seed>.json, plus OUT/prepare.json. `simulate "
       "--packing FILE` and `calibrate --packings OUT` swell them without preparing again; a scene that differs "
       "from a packing only in k0, k_wall, force, friction, plate mass or the load ramp loads the stored deposit "
-      "again (the same bits as a fresh preparation, at the cost of the loading alone).");
+      "again at the cost of the loading alone (the same bits as a fresh preparation deposited at the stored "
+      "packing's stiffness).");
   c->add_option("--config", o->config, "scene file (TOML)")->capture_default_str()->check(input_file());
   c->add_option("--set", o->sets, "override a scene key, key=value (repeatable), e.g. --set seed=11");
   c->add_option("--count", o->count, "packings: seeds seed, seed + 1, ..., seed + count - 1")
