@@ -7,7 +7,7 @@
 #include "fit_cli.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/fit/compression.hpp"
-#include "swelldem/fit/fit_report.hpp"
+#include "swelldem/report/fit_report.hpp"
 #include "swelldem/fit/stiffness_fit.hpp"
 #include "swelldem/io/output.hpp"
 #include "options.hpp"
@@ -55,15 +55,15 @@ void add_fit(CLI::App& root) {
     const fit::FitResult result = fit::fit_stiffness(data, fopt);
     if (!o->out.empty()) {
       io::OutputDir out(o->out);
-      fit::write_fit_outputs(out, data, result, !o->no_plot);
+      report::write_fit_outputs(out, data, result, !o->no_plot);
       out.commit();
     }
     if (o->json)
-      std::printf("%s\n", fit::to_json(result).dump(2).c_str());
+      std::printf("%s\n", report::to_json(result).dump(2).c_str());
     else
-      std::printf("%s", fit::fit_text(data, result).c_str());
+      std::printf("%s", report::fit_text(data, result).c_str());
     std::fflush(stdout);
-    fit::refuse_lack_of_fit(data, result);  // after the outputs: they are information
+    report::refuse_lack_of_fit(data, result);  // after the outputs: they are information
   });
 }
 

@@ -9,7 +9,7 @@
 
 #include "swelldem/dem/packing_file.hpp"
 #include "swelldem/error.hpp"
-#include "swelldem/fit/fit_report.hpp"
+#include "swelldem/report/fit_report.hpp"
 #include "swelldem/io/output.hpp"
 #include "swelldem/report/calibrate_report.hpp"
 #include "swelldem/report/progress.hpp"
@@ -106,7 +106,7 @@ CalibrationResult calibrate(const CalibrateOptions& o) {
 
   // 1. Fit eq. 2.
   r.fit = fit::fit_stiffness(r.data, o.fit);
-  fit::refuse_lack_of_fit(r.data, r.fit);  // before the DEM, unless --accept-lack-of-fit
+  report::refuse_lack_of_fit(r.data, r.fit);  // before the DEM, unless --accept-lack-of-fit
   const Eigen::Vector3d fitted(r.fit.k0(), r.fit.beta_k(), r.fit.gamma_k());
 
   // 2. The ensemble prediction.

@@ -1,5 +1,8 @@
-# One GoogleTest executable per test file, named after the unit it tests
-# (tests/model1d_test.cpp tests include/swelldem/model1d.hpp).
+# One GoogleTest executable per test file, named after what it tests: a unit of the library
+# (tests/model1d_test.cpp tests include/swelldem/model1d.hpp; GoogleTest suites named after the
+# unit; a unit's file may also run the command that fronts it, e.g. calibrate_test), or a command
+# run as a user would through the built binary (tests/cli_<command>_test.cpp, suites Cli<Command>;
+# cli_output_test.cpp and cli_exit_codes_test.cpp cover every command).
 find_package(GTest REQUIRED)
 include(GoogleTest)
 

@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "swelldem/fit/fit_report.hpp"
+#include "swelldem/report/fit_report.hpp"
 #include "swelldem/report/compare_report.hpp"
 #include "swelldem/report/plot.hpp"
 #include "swelldem/report/run_report.hpp"
@@ -214,7 +214,7 @@ std::string report_markdown(const CalibrationResult& r, const std::vector<std::s
   md += fmt::format("| k0 | {} |\n", fmt_param(fr.parameters[0], "N/m²"));
   md += fmt::format("| β_k | {} |\n", fmt_param(fr.parameters[1], ""));
   md += fmt::format("| γ_k | {} |\n\n", fmt_param(fr.parameters[2], ""));
-  md += fit::fit_decisions_markdown(r.data, fr);
+  md += report::fit_decisions_markdown(r.data, fr);
   md += fmt::format("RMSE of the group means {:.4g} N/m², R² = {:.4f}, reduced χ² = {:.3g}.", fr.rmse, fr.r2,
                     fr.reduced_chi2);
   if (!fr.flagged_tests.empty()) {
@@ -299,10 +299,10 @@ std::vector<std::string> write_calibration(const io::OutputDir& out, const Calib
     files.push_back(name);
   };
   // The fit's own files; its per-point residuals are fit_residuals.csv here, since residuals.csv is the comparison's.
-  write("fit.json", fit::fit_json(r.data, r.fit).dump(2) + "\n");
-  write("fit_residuals.csv", fit::residuals_csv(r.data, r.fit));
+  write("fit.json", report::fit_json(r.data, r.fit).dump(2) + "\n");
+  write("fit_residuals.csv", report::residuals_csv(r.data, r.fit));
   if (plots) {
-    fit::plot_fit(out.path("fit.png"), r.data, r.fit);
+    report::plot_fit(out.path("fit.png"), r.data, r.fit);
     files.push_back("fit.png");
   }
   write("scene.toml", dem::to_toml(r.scene));

@@ -38,7 +38,7 @@
 //    With uniform weights (one variance for all tests) it is the classical
 //    F test of lack of fit against pure error instead.
 //    Rejected below lack_of_fit_level (0.01). The fit is still returned;
-//    refuse_lack_of_fit() (fit_report.hpp) is where callers stop.
+//    report::refuse_lack_of_fit() (report/fit_report.hpp) is where callers stop.
 //  * flags: a test is an outlier against the other tests of its group (robust
 //    z from the group's median and Qn scatter), not against the curve; a test
 //    whose window R² is below min_r2 is flagged brittle, and with

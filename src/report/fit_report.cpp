@@ -1,4 +1,4 @@
-#include "swelldem/fit/fit_report.hpp"
+#include "swelldem/report/fit_report.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,9 @@
 #include "swelldem/error.hpp"
 #include "swelldem/report/plot.hpp"
 
-namespace swelldem::fit {
+namespace swelldem::report {
+
+using namespace swelldem::fit;  // the fit's types and helpers, written out here
 namespace {
 
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
@@ -395,4 +397,4 @@ void write_fit_outputs(const io::OutputDir& out, const CompressionData& d, const
   if (plot) plot_fit(out.path("fit.png"), d, r);
 }
 
-}  // namespace swelldem::fit
+}  // namespace swelldem::report

@@ -24,7 +24,7 @@ std::string read(const fs::path& p) {
   return s.str();
 }
 
-TEST(DemCli, WritesTheResultsFolder) {
+TEST(CliSimulate, WritesTheResultsFolder) {
   const auto dir = scratch_dir("dem_cli_ok") / "run";
   const auto r = run_cli("simulate" + kSmall + "--force 0.2 --vtk-every 1000 --json --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.out;
@@ -50,7 +50,7 @@ TEST(DemCli, WritesTheResultsFolder) {
   EXPECT_NE(read(dir / "scene.toml").find("force = 0.2"), std::string::npos);
 }
 
-TEST(DemCli, GuardStopKeepsTheCurveMarkedIncomplete) {
+TEST(CliSimulate, GuardStopKeepsTheCurveMarkedIncomplete) {
   const auto dir = scratch_dir("dem_cli_guard") / "run";
   const auto r = run_cli("simulate" + kSmall + "--no-plot --set beta_k=1e-4 --force 5 --out " + dir.string());
   EXPECT_EQ(r.status, 3) << r.out;
@@ -62,7 +62,7 @@ TEST(DemCli, GuardStopKeepsTheCurveMarkedIncomplete) {
   EXPECT_NE(j["stop_message"].get<std::string>().find("particle"), std::string::npos);
 }
 
-TEST(DemCli, RefusesBadInput) {
+TEST(CliSimulate, RefusesBadInput) {
   const auto dir = scratch_dir("dem_cli_bad");
   auto r = run_cli("simulate --quiet --force 0 --out " + (dir / "a").string());
   EXPECT_EQ(r.status, 2) << r.out;

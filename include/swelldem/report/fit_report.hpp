@@ -1,4 +1,4 @@
-// fit/fit_report.hpp — how a stiffness fit leaves the program.
+// report/fit_report.hpp — how a stiffness fit leaves the program.
 //
 // Kept apart from the fit so the numerics stay free of I/O: a JSON summary
 // (the keys other tools rely on), the full fit.json (plus groups, tests,
@@ -8,10 +8,10 @@
 // input file's columns; stiffness k is in N/m² (the paper's k̃/2r̄).
 //
 // Usage:
-//   nlohmann::json j = swelldem::fit::to_json(result);       // summary
-//   std::cout << swelldem::fit::fit_text(data, result);
+//   nlohmann::json j = swelldem::report::to_json(result);       // summary
+//   std::cout << swelldem::report::fit_text(data, result);
 //   swelldem::io::OutputDir out("results");
-//   swelldem::fit::write_fit_outputs(out, data, result);      // fit.json, residuals.csv, fit.png
+//   swelldem::report::write_fit_outputs(out, data, result);      // fit.json, residuals.csv, fit.png
 //   out.commit();
 #pragma once
 
@@ -24,7 +24,7 @@
 #include "swelldem/fit/stiffness_fit.hpp"
 #include "swelldem/io/output.hpp"
 
-namespace swelldem::fit {
+namespace swelldem::report {
 
 // parameters → k0, beta_k, gamma_k: value, se, ci95 [low, high], fixed, dof;
 // covariance and correlation (3×3, order k0, beta_k, gamma_k); rmse, r2,
@@ -33,32 +33,32 @@ namespace swelldem::fit {
 // "options") and why; lack_of_fit (tested, p_value, rejected, level,
 // accepted, statistic, dof, method, worst_groups); brittle (handling,
 // n_brittle, n_excluded).
-nlohmann::json to_json(const FitResult& result);
+nlohmann::json to_json(const fit::FitResult& result);
 // The summary plus input (file, sha256, columns), options, groups, tests and
 // the solver summary: the content of fit.json.
-nlohmann::json fit_json(const CompressionData& data, const FitResult& result);
+nlohmann::json fit_json(const fit::CompressionData& data, const fit::FitResult& result);
 // A table for the terminal; a rejected lack-of-fit test is said first.
-std::string fit_text(const CompressionData& data, const FitResult& result);
+std::string fit_text(const fit::CompressionData& data, const fit::FitResult& result);
 // "eq. 2 does not describe these data: ... p = ..., the group means furthest
 // from the curve are at ..." when the lack-of-fit test rejects eq. 2, else "".
-std::string lack_of_fit_message(const CompressionData& data, const FitResult& result);
+std::string lack_of_fit_message(const fit::CompressionData& data, const fit::FitResult& result);
 // Throws NumericalError with that message (and how to go on) when eq. 2 is
 // rejected and options.accept_lack_of_fit is false: where a caller stops
 // before using the parameters (fit exits 3 after writing its outputs;
 // calibrate stops before the DEM).
-void refuse_lack_of_fit(const CompressionData& data, const FitResult& result);
+void refuse_lack_of_fit(const fit::CompressionData& data, const fit::FitResult& result);
 // Markdown paragraphs for a report: how beta_k was chosen and why, the
 // lack-of-fit test, the brittle tests.
-std::string fit_decisions_markdown(const CompressionData& data, const FitResult& result);
+std::string fit_decisions_markdown(const fit::CompressionData& data, const fit::FitResult& result);
 // One row per sample point: test_id, water content, displacement, force (the
 // file's units), in_window, line_force (the test's own line k̃ δ),
 // model_force (eq. 2: k(x)·2r·δ, plus the test's random effect in global mode), residual.
-std::string residuals_csv(const CompressionData& data, const FitResult& result);
+std::string residuals_csv(const fit::CompressionData& data, const fit::FitResult& result);
 // k against water content: single tests, group means ± sd, flagged tests, the
 // fitted curve and its pointwise 95 % confidence band (.png or .svg).
-void plot_fit(const std::filesystem::path& out, const CompressionData& data, const FitResult& result);
+void plot_fit(const std::filesystem::path& out, const fit::CompressionData& data, const fit::FitResult& result);
 // fit.json, residuals.csv and (with plot) fit.png into the staged folder.
-void write_fit_outputs(const io::OutputDir& out, const CompressionData& data, const FitResult& result,
+void write_fit_outputs(const io::OutputDir& out, const fit::CompressionData& data, const fit::FitResult& result,
                        bool plot = true);
 
-}  // namespace swelldem::fit
+}  // namespace swelldem::report

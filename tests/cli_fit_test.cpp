@@ -74,7 +74,7 @@ std::string sigmoidal_csv() {
   return f.string();
 }
 
-TEST(CmdFit, JsonHasTheDocumentedKeys) {
+TEST(CliFit, JsonHasTheDocumentedKeys) {
   const CliRun r = run("fit " + kData + " --json");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err, "");  // Ceres/glog print nothing on a normal run
@@ -111,14 +111,14 @@ TEST(CmdFit, JsonHasTheDocumentedKeys) {
   EXPECT_GT(hi, j["parameters"]["gamma_k"]["value"].get<double>());
 }
 
-TEST(CmdFit, TableNamesTheParameters) {
+TEST(CliFit, TableNamesTheParameters) {
   const CliRun r = run("fit " + kData + " --mode global --loss huber");
   ASSERT_EQ(r.status, 0) << r.err;
   for (const char* s : {"k0", "beta_k", "fixed", "gamma_k", "95 % interval", "flagged tests", "converged"})
     EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
 }
 
-TEST(CmdFit, OutWritesFitJsonResidualsAndPlot) {
+TEST(CliFit, OutWritesFitJsonResidualsAndPlot) {
   const fs::path out = tmp("out_ok");
   fs::remove_all(out);
   const bool plot = swelldem::report::gnuplot_available();
@@ -140,7 +140,7 @@ TEST(CmdFit, OutWritesFitJsonResidualsAndPlot) {
     EXPECT_EQ(e.path().filename().string().find(".out_ok.partial"), std::string::npos) << e.path();
 }
 
-TEST(CmdFit, BadFileFailsWithLineAndColumnAndWritesNothing) {
+TEST(CliFit, BadFileFailsWithLineAndColumnAndWritesNothing) {
   const fs::path bad = tmp("bad.csv");
   {
     std::ofstream f(bad);
@@ -157,7 +157,7 @@ TEST(CmdFit, BadFileFailsWithLineAndColumnAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
-TEST(CmdFit, UnidentifiableFitFailsWithAdviceAndWritesNothing) {
+TEST(CliFit, UnidentifiableFitFailsWithAdviceAndWritesNothing) {
   const fs::path out = tmp("out_unid");
   fs::remove_all(out);
   const CliRun r = run("fit " + kData + " --free beta_k --out " + out.string());
@@ -172,7 +172,7 @@ TEST(CmdFit, UnidentifiableFitFailsWithAdviceAndWritesNothing) {
   EXPECT_EQ(std::count(d.err.begin(), d.err.end(), '\n'), 1) << d.err;
 }
 
-TEST(CmdFit, WideRangeDataFreeBetaAndHoldTheTruth) {
+TEST(CliFit, WideRangeDataFreeBetaAndHoldTheTruth) {
   const CliRun r = run("fit " + kWide + " --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -187,7 +187,7 @@ TEST(CmdFit, WideRangeDataFreeBetaAndHoldTheTruth) {
   EXPECT_FALSE(j["lack_of_fit"]["rejected"].get<bool>());
 }
 
-TEST(CmdFit, LackOfFitExitsThreeAfterWritingItsOutputs) {
+TEST(CliFit, LackOfFitExitsThreeAfterWritingItsOutputs) {
   const std::string data = sigmoidal_csv();
   const fs::path out = tmp("out_lof");
   fs::remove_all(out);
@@ -213,7 +213,7 @@ TEST(CmdFit, LackOfFitExitsThreeAfterWritingItsOutputs) {
   EXPECT_TRUE(ja["lack_of_fit"]["accepted"].get<bool>());
 }
 
-TEST(CmdFit, BetaOptions) {
+TEST(CliFit, BetaOptions) {
   auto beta = [](const std::string& args) {
     const CliRun r = run("fit " + kWide + " --json --accept-lack-of-fit " + args);  // beta_k fixed misfits these data
     EXPECT_EQ(r.status, 0) << args << ": " << r.err;
