@@ -6,8 +6,8 @@ foreach(src ${SWELLDEM_BENCH_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE swelldem swelldem_warnings)
 endforeach()
-# dem_bench and fit_bench read and write its stored reference and results under the source tree's bench/.
-foreach(target dem_bench fit_bench)
+# dem_bench, fit_bench and prediction_bench read and write its stored reference and results under the source tree's bench/.
+foreach(target dem_bench fit_bench prediction_bench)
   if(TARGET ${target})
     target_compile_definitions(${target} PRIVATE SWELLDEM_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   endif()

@@ -30,6 +30,7 @@
 
 #include <fmt/format.h>
 
+#include "seed_mean_reference.hpp"
 #include "swelldem/dem/guards.hpp"
 #include "swelldem/dem/preparation.hpp"
 #include "swelldem/dem/simulation.hpp"
@@ -200,24 +201,8 @@ Scene ensemble_driver(Scene s) {
   return s;
 }
 
-// The stored seed mean of the quasi-static driver (qs_tolerance 1e-2, 25 points) over many seeds,
-// made with every body at k0 throughout the preparation (docs/benchmarks.md): x, mean, sd, seeds.
-struct SeedMean {
-  std::vector<double> x, mean, sd;
-  double seeds = 0;
-};
-SeedMean read_seed_mean(double force) {
-  const auto path = std::filesystem::path(SWELLDEM_BENCH_DIR) / "reference" / fmt::format("F{:g}N_seed_mean_qs.csv", force);
-  const swelldem::io::Table t = swelldem::io::read_csv(path.string());
-  SeedMean m;
-  for (std::size_t i = 0; i < t.rows.size(); ++i) {
-    m.x.push_back(t.number(i, t.column("x")));
-    m.mean.push_back(t.number(i, t.column("dh_h0_mean")));
-    m.sd.push_back(t.number(i, t.column("dh_h0_sd")));
-    m.seeds = t.number(i, t.column("seeds"));
-  }
-  return m;
-}
+using swelldem::bench::read_seed_mean;
+using swelldem::bench::SeedMean;
 
 void prepare_study(int seeds, double force, const std::vector<std::string>& overrides) {
   Scene s = ensemble_driver(Scene{});

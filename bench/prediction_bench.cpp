@@ -10,8 +10,18 @@
 //     on average, the fraction of points inside the 95 % band and the RMSE against the ensemble
 //     mean. A band that holds the truth about 95 % of the time is honest; one that holds
 //     everything is too wide.
+//
+//   prediction_bench members [F] [max_members]
+//     Run time against error of the ensemble's answer: `max_members` (default 64) members with the
+//     TRUE parameters (no parameter draws, so the members differ by their packing alone) at plate
+//     force F (0.5 N or 5 N: the forces with a stored seed mean), and for N = 4, 8, 16, ... members
+//     (the first N) the CPU they cost, the RMSE of their mean against the stored many-seed mean
+//     (bench/reference), the standard error that N packings' mean can claim, and the band's mean
+//     half-width. It says how many members a prediction needs for its mean to be good to a given
+//     error, and what that costs.
 #include <time.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -19,6 +29,7 @@
 
 #include <fmt/format.h>
 
+#include "seed_mean_reference.hpp"
 #include "swelldem/calibrate.hpp"
 #include "swelldem/dem/simulation.hpp"
 #include "swelldem/parallel.hpp"
@@ -87,15 +98,69 @@ void coverage(double force, int curves, int members) {
               used, sum_inside / used, sum_rmse / used);
 }
 
+// The first n members' curves, summarised on the reference's x grid (inside every curve's range).
+PredictiveBand band_of_first(const EnsemblePrediction& e, std::size_t n, const std::vector<double>& grid) {
+  std::vector<PredictedCurve> curves;
+  for (std::size_t i = 0; i < n; ++i) curves.push_back(predicted_curve_of(e.members[i].run.curve));
+  return predictive_band(curves, grid);
+}
+
+void members_study(double force, int max_members) {
+  const CalibrateOptions defaults = default_calibrate_options();
+  dem::Scene scene = dem::load_scene(defaults.scene);
+  scene.driver = dem::Driver::quasi_static;
+  scene.qs_tolerance = 1e-2;
+  scene.curve_points = 25;
+  scene.force = force;
+  const bench::SeedMean ref = bench::read_seed_mean(force);
+  EnsembleOptions eo;
+  eo.members = max_members;
+  eo.threads = default_threads();
+  eo.split_sources = false;
+  const Eigen::Vector3d truth(scene.k0, scene.beta_k, scene.gamma_k);
+  const double c0 = cpu_seconds();
+  const auto w0 = std::chrono::steady_clock::now();
+  const EnsemblePrediction e = predict_ensemble(scene, truth, Eigen::Matrix3d::Zero(), eo);
+  const double cpu = cpu_seconds() - c0;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  if (!e.stopped.empty()) {
+    std::printf("%zu members stopped on a guard; the study needs them all\n", e.stopped.size());
+    std::exit(1);
+  }
+  const double per_member = cpu / max_members;
+  std::printf("members against error at F = %g N: %d members with the true parameters (seeds 1-%d), %.1f s CPU "
+              "(%.2f s per member: preparation and swelling), %.1f s wall on %d threads; reference: %.0f-seed mean\n",
+              force, max_members, max_members, cpu, per_member, wall, eo.threads, ref.seeds);
+  std::printf("%8s %10s %12s %12s %12s\n", "members", "CPU s", "rmse(mean)", "se(mean)", "half-width");
+  for (int n = 4; n <= max_members; n *= 2) {
+    const PredictiveBand b = band_of_first(e, static_cast<std::size_t>(n), ref.x);
+    double sq = 0, se2 = 0, half = 0;
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < b.x.size(); ++i) {
+      while (k < ref.x.size() && ref.x[k] < b.x[i]) ++k;  // b.x is a subset of ref.x
+      const double d = b.mean[i] - ref.mean[k];
+      sq += d * d;
+      se2 += b.sd[i] * b.sd[i] / n + ref.sd[k] * ref.sd[k] / ref.seeds;
+      half += b.hi[i] - b.mean[i];
+    }
+    const double m = static_cast<double>(b.x.size());
+    std::printf("%8d %10.1f %12.5f %12.5f %12.5f\n", n, per_member * n, std::sqrt(sq / m), std::sqrt(se2 / m), half / m);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   const std::string mode = argc > 1 ? argv[1] : "";
-  if (mode != "coverage") {
-    std::printf("usage: prediction_bench coverage [F] [curves] [members]\n");
+  const double force = argc > 2 ? std::atof(argv[2]) : 0.5;
+  if (mode == "coverage") {
+    coverage(force, argc > 3 ? std::atoi(argv[3]) : 20, argc > 4 ? std::atoi(argv[4]) : 32);
+  } else if (mode == "members") {
+    members_study(force, argc > 3 ? std::atoi(argv[3]) : 64);
+  } else {
+    std::printf("usage: prediction_bench coverage [F] [curves] [members] | members [F] [max_members]\n");
     return 1;
   }
-  coverage(argc > 2 ? std::atof(argv[2]) : 0.5, argc > 3 ? std::atoi(argv[3]) : 20, argc > 4 ? std::atoi(argv[4]) : 32);
   return 0;
 }

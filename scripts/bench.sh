@@ -12,3 +12,6 @@ B=build/bench
 "$B/dem_bench" kernels
 "$B/dem_bench" prepare 32 0.5
 "$B/dem_bench" reload 32
+"$B/prediction_bench" members 0.5 64
+"$B/prediction_bench" coverage 0.5
+"$B/prediction_bench" coverage 2
