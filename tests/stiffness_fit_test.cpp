@@ -663,4 +663,18 @@ TEST(StiffnessFitBrittle, ExcludedTestsStayFlaggedAndTheFitIsThatOfTheOthers) {
   EXPECT_NE(in.warnings.back().find("--brittle exclude"), std::string::npos);
 }
 
+TEST(StiffnessFitBrittle, GlobalModeLeavesTheExcludedTestsOutOfTheProblem) {
+  // The global problem has a random effect per used test only: an excluded test has no block to order.
+  const auto data = make_compression_data(synthesize_compression(SyntheticOptions{}), {});
+  FitOptions o = beta_fixed();
+  o.mode = FitMode::global;
+  o.brittle = Brittle::exclude;
+  const FitResult r = fit_stiffness(data, o);
+  EXPECT_TRUE(r.solver.converged);
+  EXPECT_EQ(r.n_excluded, 3u);
+  FitOptions kept = beta_fixed();
+  kept.mode = FitMode::global;
+  EXPECT_LT(fit_stiffness(data, kept).k0(), r.k0());  // the brittle tests pull k0 down in global mode too
+}
+
 }  // namespace

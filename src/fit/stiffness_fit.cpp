@@ -733,7 +733,8 @@ void fit_global(FitState& f, FitResult& res) {
   build_global_problem(f, res.sigma_noise);
   ceres::Solver::Options gso = solver_options(true, f.options.max_iterations);
   auto* ordering = new ceres::ParameterBlockOrdering;
-  for (auto& zi : f.z) ordering->AddElementToGroup(&zi, 0);
+  for (std::size_t i = 0; i < f.z.size(); ++i)
+    if (f.used(i)) ordering->AddElementToGroup(&f.z[i], 0);  // tests left out have no block
   for (auto& pi : f.p) ordering->AddElementToGroup(&pi, 1);
   gso.linear_solver_ordering.reset(ordering);
   ceres::Solver::Summary sum;
