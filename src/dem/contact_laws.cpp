@@ -1,6 +1,8 @@
 #include "swelldem/dem/contact_laws.hpp"
 
 #include <cmath>
+#include <mutex>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -92,10 +94,9 @@ double restitution_for_damping(ContactLaw law, double eta) {
   return collide(exponent(law), eta, 2e-4);
 }
 
-double damping_for_restitution(ContactLaw law, double e) {
-  if (!(e > 0.0 && e <= 1.0))
-    throw InputError(fmt::format("invalid restitution coefficient {}: must be in (0, 1] (1 = no damping)", e));
-  if (e == 1.0) return 0.0;
+namespace {
+// eta(e) by bisection on the integrated collision: some 40 integrations, about 30 ms.
+double solve_damping(ContactLaw law, double e) {
   // restitution_for_damping decreases with eta: bracket by doubling, then bisect.
   double hi = 0.01;
   while (restitution_for_damping(law, hi) > e) {
@@ -112,6 +113,26 @@ double damping_for_restitution(ContactLaw law, double e) {
       hi = mid;
   }
   return 0.5 * (lo + hi);
+}
+}  // namespace
+
+double damping_for_restitution(ContactLaw law, double e) {
+  if (!(e > 0.0 && e <= 1.0))
+    throw InputError(fmt::format("invalid restitution coefficient {}: must be in (0, 1] (1 = no damping)", e));
+  if (e == 1.0) return 0.0;
+  // Every engine asks (a preparation builds three), so the answers are remembered: a pure function
+  // of (law, e), the same bits whether computed or recalled.
+  static std::mutex mutex;
+  static std::vector<std::tuple<ContactLaw, double, double>> known;  // law, e, eta
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    for (const auto& [l, ek, eta] : known)
+      if (l == law && ek == e) return eta;
+  }
+  const double eta = solve_damping(law, e);
+  const std::lock_guard<std::mutex> lock(mutex);
+  known.emplace_back(law, e, eta);
+  return eta;
 }
 
 }  // namespace swelldem::dem

@@ -65,7 +65,8 @@ double exponent(ContactLaw law);  // n in F_n = K delta^n
 // Mindlin: k_t / k_n = 2(1 - nu)/(2 - nu). Throws InputError unless 0 <= nu < 0.5.
 double kappa(double nu);
 
-// eta such that a head-on collision has restitution e (0 < e <= 1; e = 1 -> 0).
+// eta such that a head-on collision has restitution e (0 < e <= 1; e = 1 -> 0). Computed once per
+// (law, e) in a process (about 30 ms), then remembered (thread-safe).
 double damping_for_restitution(ContactLaw law, double e);
 // The inverse map: restitution of the dimensionless collision for a given eta >= 0.
 double restitution_for_damping(ContactLaw law, double eta);
