@@ -35,6 +35,12 @@ target_compile_options(swelldem_warnings INTERFACE -Wall -Wextra -Wpedantic
 # Library sources: every .cpp under src/ (one unit per header in include/).
 file(GLOB_RECURSE SWELLDEM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 add_library(swelldem STATIC ${SWELLDEM_SOURCES})
+# The DEM engine's hot loops vectorise only if sqrt need not set errno and a select may evaluate
+# both sides (no FP trap is enabled anyway): neither option changes a computed value. They are
+# compiled for several instruction sets (engine.cpp); no contraction into FMA keeps the bits the
+# same in each.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/dem/engine.cpp PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
 target_include_directories(swelldem PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_include_directories(swelldem SYSTEM PRIVATE ${FCCP_INCLUDE_DIR})
 target_link_libraries(swelldem

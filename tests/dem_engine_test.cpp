@@ -2,15 +2,17 @@
 // on the bottom wall), energy conservation and its convergence order, the restitution set by the
 // viscous damping, sticking and sliding on an incline (Coulomb), rolling without slip, and the
 // Verlet list (results independent of the skin, bitwise), friction switched off mid-run, the
-// local damping's (1 - alpha) g fall, set mid-run.
+// local damping's (1 - alpha) g fall, set mid-run; a step split over threads gives the same bits.
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include <gtest/gtest.h>
 
 #include "swelldem/dem/preparation.hpp"
 #include "swelldem/dem/engine.hpp"
 #include "swelldem/error.hpp"
+#include "swelldem/parallel.hpp"
 
 namespace {
 using namespace swelldem::dem;
@@ -274,6 +276,52 @@ TEST(DemEngine, NeighbourListIndependentOfSkin) {
   const auto [b, builds_b] = run(0.5);
   EXPECT_EQ(a, b);
   EXPECT_GT(builds_a, builds_b);
+}
+
+// A big layer (4 800 spheres, jittered lattice closer than a diameter: every sphere starts in
+// contact) under gravity, walls and a loaded plate, friction and damping: 300 steps with one and
+// with two threads give the same bits (fixed partition of the pairs and particles, every sum in
+// one fixed order), while the layer moves and the neighbour list is rebuilt.
+TEST(DemEngine, TwoThreadsGiveTheBitsOfOne) {
+  const int cols = 80, rows = 60;
+  const double pitch = 0.70e-3, width = cols * pitch;
+  Particles p;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> radius(0.3125e-3, 0.4e-3), jitter(-0.02e-3, 0.02e-3);
+  for (int row = 0; row < rows; ++row)
+    for (int col = 0; col < cols; ++col)
+      p.add((col + 0.5) * pitch + jitter(rng), (row + 0.5) * pitch + jitter(rng), radius(rng), kRho, kK0);
+  EngineParams q;  // gravity, friction, restitution from the defaults
+  q.restitution = 0.5;
+  q.local_damping = 0.3;
+  q.walls = Walls{true, true, true, width, kK0};
+  auto run = [&](int threads) {
+    q.threads = threads;
+    Engine e(q, p);
+    e.plate() = Plate{true, rows * pitch + 0.3e-3, 0.0, 1e-4, 5.0, 0.0};
+    for (int i = 0; i < 300; ++i) e.step();
+    EXPECT_EQ(e.threads(), threads);
+    EXPECT_GT(e.stats().pair_contacts, 3000);  // a dense layer, not a gas
+    EXPECT_GT(e.neighbour_builds(), 1);
+    return std::pair{e.state(), e.stats()};
+  };
+  const auto [one, s1] = run(1);
+  const auto [two, s2] = run(2);
+  for (auto field : {&Particles::x, &Particles::y, &Particles::vx, &Particles::vy, &Particles::omega})
+    EXPECT_EQ(one.particles.*field, two.particles.*field);
+  EXPECT_EQ(one.plate.y, two.plate.y);
+  EXPECT_EQ(one.pair_ft, two.pair_ft);
+  EXPECT_EQ(s1.sum_normal_force, s2.sum_normal_force);
+  EXPECT_EQ(s1.max_overlap_particle, s2.max_overlap_particle);
+  EXPECT_NE(one.particles.y, p.y);  // it moved
+}
+
+// Automatic threads: one thread below the break-even particle count, the machine's cores above.
+TEST(DemEngine, AutomaticThreadsOnlyForBigLayers) {
+  EXPECT_EQ(engine_threads(0, kAutoThreadsMinParticles - 1), 1);
+  EXPECT_EQ(engine_threads(0, kAutoThreadsMinParticles), swelldem::default_threads());
+  EXPECT_EQ(engine_threads(3, 10), 3);
+  EXPECT_THROW(engine_threads(-1, 10), swelldem::InputError);
 }
 
 }  // namespace

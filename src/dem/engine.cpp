@@ -3,14 +3,17 @@
 #include "swelldem/dem/engine.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <utility>
 
 #include <fmt/format.h>
 
 #include "swelldem/error.hpp"
 #include "swelldem/material.hpp"
+#include "swelldem/parallel.hpp"
 
 namespace swelldem::dem {
 
@@ -34,7 +37,53 @@ void Particles::add(double x_, double y_, double r_, double rho, double k_) {
 namespace {
 inline double harmonic(double a, double b) { return 2.0 * a * b / (a + b); }  // k_c = 2 k_i k_j / (k_i + k_j)
 inline double sgn(double v) { return (v > 0.0 ? 1.0 : 0.0) - (v < 0.0 ? 1.0 : 0.0); }  // branch-free
+// Part t of T of [0, n): contiguous, in order, sizes differing by at most one.
+inline std::pair<std::size_t, std::size_t> part(std::size_t n, int t, int T) {
+  return {n * static_cast<std::size_t>(t) / static_cast<std::size_t>(T),
+          n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(T)};
+}
+// Blocks of the contact statistics: pairs and particles are summed per fixed block, the blocks in
+// order, so no sum depends on how the blocks are shared out among threads.
+constexpr std::size_t kPairBlock = 512, kParticleBlock = 512;
+inline std::size_t blocks_of(std::size_t n, std::size_t block) { return (n + block - 1) / block; }
+
+// The hot loops are compiled three times, for AVX-512, AVX2 and baseline x86-64, and run with the
+// widest the CPU has: a contact's cost is mostly square roots and divisions, and the divider takes
+// 8, 4 or 2 of them at once. Every clone does the same IEEE operations in the same order (no
+// contraction into FMA: -ffp-contract=off), so every clone gives the same bits. `loop` is a lambda
+// marked SWELLDEM_INLINE, inlined into (and so compiled for) each clone.
+#define SWELLDEM_INLINE __attribute__((always_inline))
+#if defined(__x86_64__)
+template <class F>
+__attribute__((target("avx512f"))) void on_avx512(const F& loop) { loop(); }
+template <class F>
+__attribute__((target("avx2"))) void on_avx2(const F& loop) { loop(); }
+enum class Simd { baseline, avx2, avx512 };
+inline Simd widest_simd() {
+  static const Simd level = __builtin_cpu_supports("avx512f") ? Simd::avx512
+                            : __builtin_cpu_supports("avx2")  ? Simd::avx2
+                                                              : Simd::baseline;
+  return level;
+}
+template <class F>
+void with_widest_simd(const F& loop) {
+  switch (widest_simd()) {
+    case Simd::avx512: on_avx512(loop); break;
+    case Simd::avx2: on_avx2(loop); break;
+    case Simd::baseline: loop(); break;
+  }
+}
+#else
+template <class F>
+void with_widest_simd(const F& loop) { loop(); }
+#endif
 }  // namespace
+
+int engine_threads(int requested, std::size_t n) {
+  if (requested < 0) throw InputError("invalid DEM parameters: threads must be >= 0 (0 = automatic)");
+  if (requested > 0) return requested;
+  return n >= kAutoThreadsMinParticles && !in_parallel_runs() ? default_threads() : 1;
+}
 
 Engine::Engine(const EngineParams& params, Particles particles) : params_(params), p_(std::move(particles)) {
   check_particles();
@@ -43,6 +92,7 @@ Engine::Engine(const EngineParams& params, Particles particles) : params_(params
   const double d_max = 2.0 * *std::max_element(p_.r.begin(), p_.r.end());
   skin_ = params_.skin > 0 ? params_.skin : 0.15 * d_max;
   for (auto& h : ftw_) h.assign(p_.size(), 0.0);
+  team_ = WorkerTeam(engine_threads(params_.threads, p_.size()));
   select_force_loop();
   dvx_.assign(p_.size(), 0.0);
   dvy_.assign(p_.size(), 0.0);
@@ -85,6 +135,7 @@ void Engine::check_particles() const {
   need(q.mu >= 0 && q.mu_wall >= 0, "friction must be >= 0");
   need(q.local_damping >= 0 && q.local_damping < 1, "local_damping must be in [0, 1)");
   need(q.dt_safety > 0 && q.dt_fixed >= 0, "dt_safety must be > 0 and dt >= 0");
+  need(q.threads >= 0, "threads must be >= 0 (0 = automatic)");
   need(std::isfinite(q.gx) && std::isfinite(q.gy), "gravity must be finite");
   const std::size_t n = p_.size();
   need(n >= 1, "at least one particle");
@@ -189,6 +240,12 @@ void Engine::set_dt_fixed(double dt) {
   estimate_dt();
 }
 
+void Engine::set_threads(int threads) {
+  const int t = engine_threads(threads, p_.size());
+  params_.threads = threads;
+  if (t != team_.size()) team_ = WorkerTeam(t);
+}
+
 void Engine::estimate_dt() {
   if (params_.dt_fixed > 0) {
     dt_ = params_.dt_fixed;
@@ -231,10 +288,12 @@ void Engine::step() {
 namespace {
 // The particle half of a kick, a free function on restrict pointers so that it vectorises.
 template <bool Gravity, bool LocalDamping, bool Rotation, bool First>
-void kick_particles(std::size_t n, double* __restrict vx, double* __restrict vy, double* __restrict w,
-                    const double* __restrict fx, const double* __restrict fy, const double* __restrict tq,
-                    const double* __restrict m, const double* __restrict im, const double* __restrict iI,
-                    double* __restrict dvx, double* __restrict dvy, double gx, double gy, double alpha, double h) {
+SWELLDEM_INLINE inline void kick_particles(std::size_t n, double* __restrict vx, double* __restrict vy,
+                                           double* __restrict w, const double* __restrict fx,
+                                           const double* __restrict fy, const double* __restrict tq,
+                                           const double* __restrict m, const double* __restrict im,
+                                           const double* __restrict iI, double* __restrict dvx,
+                                           double* __restrict dvy, double gx, double gy, double alpha, double h) {
   for (std::size_t i = 0; i < n; ++i) {
     double Fx = fx[i], Fy = fy[i];
     if constexpr (Gravity) {
@@ -268,9 +327,16 @@ void kick_particles(std::size_t n, double* __restrict vx, double* __restrict vy,
 template <bool Gravity, bool LocalDamping, bool Rotation, bool First>
 void Engine::kick(double h) {
   const double alpha = params_.local_damping;
-  kick_particles<Gravity, LocalDamping, Rotation, First>(
-      p_.size(), p_.vx.data(), p_.vy.data(), p_.omega.data(), p_.fx.data(), p_.fy.data(), p_.torque.data(),
-      p_.m.data(), p_.inv_m.data(), p_.inv_I.data(), dvx_.data(), dvy_.data(), params_.gx, params_.gy, alpha, h);
+  auto particles = [&](int t, int T) {
+    const auto [i0, i1] = part(p_.size(), t, T);
+    with_widest_simd([&]() SWELLDEM_INLINE {
+      kick_particles<Gravity, LocalDamping, Rotation, First>(
+          i1 - i0, p_.vx.data() + i0, p_.vy.data() + i0, p_.omega.data() + i0, p_.fx.data() + i0,
+          p_.fy.data() + i0, p_.torque.data() + i0, p_.m.data() + i0, p_.inv_m.data() + i0, p_.inv_I.data() + i0,
+          dvx_.data() + i0, dvy_.data() + i0, params_.gx, params_.gy, alpha, h);
+    });
+  };
+  team_.run(particles);
   if (plate_.active) {  // the plate is weightless: only the load and the particles act on it
     double F = plate_.contact_force - plate_.load;
     if constexpr (LocalDamping) F -= alpha * std::abs(F) * sgn(plate_.v);
@@ -280,40 +346,230 @@ void Engine::kick(double h) {
   }
 }
 
-void Engine::drift(double h) {
-  const std::size_t n = p_.size();
-  double* __restrict x = p_.x.data();
-  double* __restrict y = p_.y.data();
-  const double* __restrict vx = p_.vx.data();
-  const double* __restrict vy = p_.vy.data();
-  const double* __restrict xb = xb_.data();
-  const double* __restrict yb = yb_.data();
-  if (plate_.active) plate_.y += plate_.v * h;
-  if (all_pairs_) {  // a few particles: every pair is in the list, no displacement tracking, no search ever
-    for (std::size_t i = 0; i < n; ++i) {
-      x[i] += vx[i] * h;
-      y[i] += vy[i] * h;
-    }
-    return;
-  }
-  double moved2 = 0.0;
+namespace {
+// The particle half of a drift; returns true when a particle moved `reach` or more from where the
+// Verlet list was built (or is not finite).
+SWELLDEM_INLINE inline bool drift_particles(std::size_t n, double* __restrict x, double* __restrict y,
+                                            const double* __restrict vx, const double* __restrict vy,
+                                            const double* __restrict xb, const double* __restrict yb, double reach,
+                                            double h) {
+  const double reach2 = reach * reach;
+  bool far = false;
   for (std::size_t i = 0; i < n; ++i) {
     x[i] += vx[i] * h;
     y[i] += vy[i] * h;
     const double dx = x[i] - xb[i], dy = y[i] - yb[i];
-    moved2 = std::max(moved2, dx * dx + dy * dy);
+    far |= !(dx * dx + dy * dy < reach2);
+  }
+  return far;
+}
+}  // namespace
+
+void Engine::drift(double h) {
+  if (plate_.active) plate_.y += plate_.v * h;
+  if (all_pairs_) {  // a few particles: every pair is in the list, no displacement tracking, no search ever
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      p_.x[i] += p_.vx[i] * h;
+      p_.y[i] += p_.vy[i] * h;
+    }
+    return;
   }
   // Verlet list valid while every particle moved + grew less than skin/2 since the build.
-  if (!(std::sqrt(moved2) + max_growth_ < 0.5 * skin_)) need_build_ = true;
+  const double reach = 0.5 * skin_ - max_growth_;
+  std::atomic<bool> far{!(reach > 0.0)};
+  auto particles = [&](int t, int T) {
+    const auto [i0, i1] = part(p_.size(), t, T);
+    if (drift_particles(i1 - i0, p_.x.data() + i0, p_.y.data() + i0, p_.vx.data() + i0, p_.vy.data() + i0,
+                        xb_.data() + i0, yb_.data() + i0, reach, h))
+      far.store(true, std::memory_order_relaxed);
+  };
+  team_.run(particles);
+  if (far.load(std::memory_order_relaxed)) need_build_ = true;
 }
 
 // ---------------------------------------------------------------------------------------------
 // Force loop. For every pair of the Verlet list and every wall: overlap, normal law, damping,
 // tangential spring with Coulomb cap. Forces on i from j: -F_n n + F_t t, n from i to j,
 // t = (-n_y, n_x). Tangential history ft = force along t, incremented by k_t v_t dt.
+//   pass 1, per block of pairs: pair_forces, each pair on its own and branch-free (a pair not
+//     touching computes and discards), writing only its own results; then pair_statistics,
+//     the block's sums in 8 fixed lanes. Both vectorise; blocks go to threads at will.
+//   pass 2, per block of particles: particle_forces, each particle sums its pairs' forces in
+//     pair order (the order a scatter in pair order would add them), then its walls.
+namespace {
+
+// The arrays pass 1 reads and writes (an Engine's; results: one value per pair).
+struct PairArrays {
+  const std::int32_t *pi, *pj;
+  const double *x, *y, *vx, *vy, *w, *r, *k, *im;
+  const double *dvx, *dvy;  // v(t+dt) - v(t+dt/2), predicted
+  double* ft;               // tangential history, updated
+  double *fx, *fy, *ti, *tj;  // force on pi from pj, torques on pi and pj
+  double *fn, *delta, *kn, *half_rs, *ratio;  // for the statistics, 0 when not touching
+};
+constexpr std::size_t kPairOutputs = 9;
+struct PairCoefficients {
+  double eta, kappa, mu, dt;
+};
+
+template <class Law, bool Friction>
+SWELLDEM_INLINE inline void pair_forces(std::size_t c0, std::size_t c1, const PairArrays a, const PairCoefficients q) {
+#pragma GCC ivdep
+  for (std::size_t c = c0; c < c1; ++c) {
+    const std::int32_t i = a.pi[c], j = a.pj[c];
+    const double dx = a.x[j] - a.x[i], dy = a.y[j] - a.y[i];
+    const double d2 = dx * dx + dy * dy, rs = a.r[i] + a.r[j];
+    const bool touch = d2 < rs * rs;
+    // One division for k_c = 2 k_i k_j / (k_i + k_j), R* = r_i r_j / (r_i + r_j) and
+    // m* = m_i m_j / (m_i + m_j) = 1 / (1/m_i + 1/m_j).
+    const double sk = a.k[i] + a.k[j], sim = a.im[i] + a.im[j];
+    const double s = 1.0 / (sk * rs * sim);
+    const double kc = 2.0 * a.k[i] * a.k[j] * (rs * sim) * s;
+    const double rstar = a.r[i] * a.r[j] * (sk * sim) * s;
+    const double mstar = sk * rs * s;
+    const double d = std::sqrt(d2), inv_d = 1.0 / d;
+    const double nx = dx * inv_d, ny = dy * inv_d, delta = touch ? rs - d : 0.0;
+    const NormalResponse e = Law::normal(kc, rstar, delta);
+    // -d(delta)/dt at the end of the step (predicted), for the damping
+    const double vn = (a.vx[j] - a.vx[i] + a.dvx[j] - a.dvx[i]) * nx + (a.vy[j] - a.vy[i] + a.dvy[j] - a.dvy[i]) * ny;
+    double fn = e.force - q.eta * std::sqrt(mstar * e.stiffness) * vn;
+    fn = touch && fn > 0.0 ? fn : 0.0;  // no attraction
+    double fxi = -fn * nx, fyi = -fn * ny;
+    if constexpr (Friction) {
+      const double ai = a.r[i] - 0.5 * delta, aj = a.r[j] - 0.5 * delta;  // lever arms to the contact plane
+      const double tx = -ny, ty = nx;
+      const double vt = (a.vx[j] - a.vx[i]) * tx + (a.vy[j] - a.vy[i]) * ty - (a.w[i] * ai + a.w[j] * aj);
+      double f = a.ft[c] + q.kappa * e.stiffness * vt * q.dt;  // incremental spring, k_t = kappa k_n
+      const double cap = q.mu * fn;                             // Coulomb
+      f = f > cap ? cap : (f < -cap ? -cap : f);
+      fxi += f * tx;
+      fyi += f * ty;
+      a.ft[c] = touch ? f : 0.0;
+      a.ti[c] = touch ? ai * f : 0.0;
+      a.tj[c] = touch ? aj * f : 0.0;
+    }
+    a.fx[c] = touch ? fxi : 0.0;
+    a.fy[c] = touch ? fyi : 0.0;
+    a.fn[c] = fn;
+    a.delta[c] = delta;
+    a.kn[c] = touch ? e.stiffness : 0.0;
+    a.half_rs[c] = touch ? 0.5 * rs : 0.0;
+    a.ratio[c] = delta / std::min(a.r[i], a.r[j]);  // overlap / smaller radius
+  }
+}
+
+// A block's statistics summed in 8 lanes (lane l takes pairs c0 + l, c0 + l + 8, ...), the lanes
+// then added in order: a fixed order whatever the vector width. `first` of the largest ratio: the
+// first pair in pair order that has it.
+struct Lanes {
+  double fn[8] = {}, delta[8] = {}, half_rs[8] = {}, kn[8] = {}, ratio[8] = {};
+  std::int64_t count[8] = {}, first[8] = {-1, -1, -1, -1, -1, -1, -1, -1};
+};
+SWELLDEM_INLINE inline void add_lanes(Lanes& L, std::size_t c, std::size_t lanes, const PairArrays& a) {
+  for (std::size_t l = 0; l < lanes; ++l) {
+    const std::size_t e = c + l;
+    L.fn[l] += a.fn[e];
+    L.delta[l] += a.delta[e];
+    L.half_rs[l] += a.half_rs[e];
+    L.count[l] += a.half_rs[e] > 0.0;
+    L.kn[l] = a.kn[e] > L.kn[l] ? a.kn[e] : L.kn[l];
+    const bool larger = a.ratio[e] > L.ratio[l];
+    L.ratio[l] = larger ? a.ratio[e] : L.ratio[l];
+    L.first[l] = larger ? static_cast<std::int64_t>(e) : L.first[l];
+  }
+}
+SWELLDEM_INLINE inline ContactStats pair_statistics(std::size_t c0, std::size_t c1, const PairArrays a) {
+  Lanes L;
+  std::size_t c = c0;
+  for (; c + 8 <= c1; c += 8) add_lanes(L, c, 8, a);
+  add_lanes(L, c, c1 - c, a);
+  ContactStats s;
+  long first = -1;
+  for (std::size_t l = 0; l < 8; ++l) {
+    s.sum_normal_force += L.fn[l];
+    s.sum_overlap += L.delta[l];
+    s.sum_radius += L.half_rs[l];
+    s.pair_contacts += L.count[l];
+    s.kn_max = std::max(s.kn_max, L.kn[l]);
+    if (L.ratio[l] > s.max_overlap_ratio || (L.ratio[l] == s.max_overlap_ratio && L.first[l] >= 0 && L.first[l] < first)) {
+      s.max_overlap_ratio = L.ratio[l];
+      first = static_cast<long>(L.first[l]);
+    }
+  }
+  if (first >= 0) s.max_overlap_particle = a.r[a.pi[first]] <= a.r[a.pj[first]] ? a.pi[first] : a.pj[first];
+  return s;
+}
+
+// Adds block b's statistics to the total of the blocks before it.
+void add_block(ContactStats& total, const ContactStats& b) {
+  if (b.max_overlap_ratio > total.max_overlap_ratio) {
+    total.max_overlap_ratio = b.max_overlap_ratio;
+    total.max_overlap_particle = b.max_overlap_particle;
+  }
+  total.kn_max = std::max(total.kn_max, b.kn_max);
+  total.sum_normal_force += b.sum_normal_force;
+  total.sum_overlap += b.sum_overlap;
+  total.sum_radius += b.sum_radius;
+  total.pair_contacts += b.pair_contacts;
+  total.wall_contacts += b.wall_contacts;
+}
+
+}  // namespace
+
 template <class Law, bool Friction>
 void Engine::forces() {
-  const std::size_t n = p_.size();
+  const std::size_t n = p_.size(), np = pi_.size();
+  if (pair_out_.size() != kPairOutputs * np) pair_out_.resize(kPairOutputs * np);
+  double* out = pair_out_.data();
+  auto column = [&](std::size_t k) { return out + k * np; };
+  const PairArrays arrays{pi_.data(), pj_.data(), p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(),
+                          p_.omega.data(), p_.r.data(), p_.k.data(), p_.inv_m.data(), dvx_.data(), dvy_.data(),
+                          ft_.data(), column(0), column(1), column(2), column(3), column(4), column(5), column(6),
+                          column(7), column(8)};
+  const PairCoefficients coefficients{eta_, kappa_, params_.mu, dt_};
+  const std::size_t pair_blocks = blocks_of(np, kPairBlock), particle_blocks = blocks_of(n, kParticleBlock);
+  pair_stats_.assign(pair_blocks, ContactStats{});
+  wall_stats_.assign(particle_blocks, ContactStats{});
+  block_plate_.assign(particle_blocks, 0.0);
+  auto pairs = [&](int t, int T) {
+    const auto [b0, b1] = part(pair_blocks, t, T);
+    for (std::size_t b = b0; b < b1; ++b) {
+      const std::size_t c0 = b * kPairBlock, c1 = std::min(np, c0 + kPairBlock);
+      with_widest_simd([&]() SWELLDEM_INLINE {
+        pair_forces<Law, Friction>(c0, c1, arrays, coefficients);
+        pair_stats_[b] = pair_statistics(c0, c1, arrays);
+      });
+    }
+  };
+  team_.run(pairs);
+  auto particles = [&](int t, int T) {
+    const auto [b0, b1] = part(particle_blocks, t, T);
+    for (std::size_t b = b0; b < b1; ++b)
+      particle_forces<Law, Friction>(b * kParticleBlock, std::min(n, (b + 1) * kParticleBlock), wall_stats_[b],
+                                     block_plate_[b]);
+  };
+  team_.run(particles);
+  // Pairs' blocks in order, then the walls' blocks in order.
+  ContactStats s;
+  for (const ContactStats& b : pair_stats_) add_block(s, b);
+  double plate_force = 0.0;
+  for (std::size_t b = 0; b < particle_blocks; ++b) {
+    add_block(s, wall_stats_[b]);
+    plate_force += block_plate_[b];
+  }
+  stats_ = s;
+  plate_.contact_force = plate_force;
+}
+
+// Pass 2 for particles [i0, i1): the sums of their pairs' forces and torques, then their walls,
+// with the walls' statistics and the plate's force.
+template <class Law, bool Friction>
+void Engine::particle_forces(std::size_t i0, std::size_t i1, ContactStats& s, double& plate_force) {
+  const std::size_t np = pi_.size();
+  const double* __restrict c_fx = pair_out_.data();
+  const double* __restrict c_fy = c_fx + np;
+  const double* __restrict c_ti = c_fy + np;
+  const double* __restrict c_tj = c_ti + np;
   const double* __restrict x = p_.x.data();
   const double* __restrict y = p_.y.data();
   const double* __restrict vx = p_.vx.data();
@@ -321,104 +577,33 @@ void Engine::forces() {
   const double* __restrict w = p_.omega.data();
   const double* __restrict r = p_.r.data();
   const double* __restrict m = p_.m.data();
-  const double* __restrict im = p_.inv_m.data();
   const double* __restrict k = p_.k.data();
-  const double* __restrict dvx_p = dvx_.data();  // v(t+dt) - v(t+dt/2), predicted
+  const double* __restrict dvx_p = dvx_.data();
   const double* __restrict dvy_p = dvy_.data();
   double* __restrict fx = p_.fx.data();
   double* __restrict fy = p_.fy.data();
   double* __restrict tq = p_.torque.data();
-  std::fill(p_.fx.begin(), p_.fx.end(), 0.0);
-  std::fill(p_.fy.begin(), p_.fy.end(), 0.0);
-  if constexpr (Friction) std::fill(p_.torque.begin(), p_.torque.end(), 0.0);
-  const double eta = eta_, kappa = kappa_, mu = params_.mu, dt = dt_;
-  ContactStats s;
-
-  const std::size_t np = pi_.size();
-  const std::int32_t* __restrict pi = pi_.data();
-  const std::int32_t* __restrict pj = pj_.data();
-  double* __restrict ft = ft_.data();
-  // Two passes over the pairs. Pass 1 (no scatter, so the CPU overlaps many pairs' sqrt/div
-  // chains): geometry, normal force with damping, statistics. Pass 2: tangential spring and the
-  // scatter of forces and torques, in pair order (fixed summation order: deterministic).
-  if (cn_.size() != 5 * np) cn_.resize(5 * np);
-  double* __restrict c_fn = cn_.data();
-  double* __restrict c_nx = c_fn + np;
-  double* __restrict c_ny = c_nx + np;
-  double* __restrict c_delta = c_ny + np;
-  double* __restrict c_kn = c_delta + np;
-  for (std::size_t c = 0; c < np; ++c) {
-    const std::int32_t i = pi[c], j = pj[c];
-    const double dx = x[j] - x[i], dy = y[j] - y[i];
-    const double d2 = dx * dx + dy * dy, rs = r[i] + r[j];
-    if (d2 >= rs * rs) {
-      c_delta[c] = -1.0;  // not touching
-      continue;
+  for (std::size_t i = i0; i < i1; ++i) {
+    double sx = 0.0, sy = 0.0, st = 0.0;
+    for (std::int32_t q = col_start_[i]; q < col_start_[i + 1]; ++q) {  // pairs (h, i), h < i: minus the force on h
+      const std::size_t c = static_cast<std::size_t>(col_pairs_[static_cast<std::size_t>(q)]);
+      sx -= c_fx[c];
+      sy -= c_fy[c];
+      if constexpr (Friction) st += c_tj[c];
     }
-    // One division for k_c = 2 k_i k_j / (k_i + k_j), R* = r_i r_j / (r_i + r_j) and
-    // m* = m_i m_j / (m_i + m_j) = 1 / (1/m_i + 1/m_j); it does not wait for the geometry.
-    const double sk = k[i] + k[j], sim = im[i] + im[j];
-    const double q = 1.0 / (sk * rs * sim);
-    const double kc = 2.0 * k[i] * k[j] * (rs * sim) * q;
-    const double rstar = r[i] * r[j] * (sk * sim) * q;
-    const double mstar = sk * rs * q;
-    const double d = std::sqrt(d2), inv_d = 1.0 / d;
-    const double nx = dx * inv_d, ny = dy * inv_d, delta = rs - d;
-    const NormalResponse e = Law::normal(kc, rstar, delta);
-    // -d(delta)/dt at the end of the step (predicted), for the damping
-    const double vn = (vx[j] - vx[i] + dvx_p[j] - dvx_p[i]) * nx + (vy[j] - vy[i] + dvy_p[j] - dvy_p[i]) * ny;
-    double fn = e.force - eta * std::sqrt(mstar * e.stiffness) * vn;
-    fn = fn > 0.0 ? fn : 0.0;  // no attraction
-    c_fn[c] = fn;
-    c_nx[c] = nx;
-    c_ny[c] = ny;
-    c_delta[c] = delta;
-    c_kn[c] = e.stiffness;
-    s.kn_max = std::max(s.kn_max, e.stiffness);
-    s.sum_normal_force += fn;
-    ++s.pair_contacts;
-    const double rmin = std::min(r[i], r[j]);
-    s.sum_overlap += delta;
-    s.sum_radius += 0.5 * rs;
-    if (delta > s.max_overlap_ratio * rmin) {
-      s.max_overlap_ratio = delta / rmin;
-      s.max_overlap_particle = r[i] <= r[j] ? i : j;
+    for (std::size_t c = static_cast<std::size_t>(row_start_[i]); c < static_cast<std::size_t>(row_start_[i + 1]); ++c) {
+      sx += c_fx[c];  // pairs (i, j), i < j
+      sy += c_fy[c];
+      if constexpr (Friction) st += c_ti[c];
     }
-  }
-  for (std::size_t c = 0; c < np; ++c) {
-    const double delta = c_delta[c];
-    if (!(delta > 0.0)) {
-      if constexpr (Friction) ft[c] = 0.0;
-      continue;
-    }
-    const std::int32_t i = pi[c], j = pj[c];
-    const double fn = c_fn[c], nx = c_nx[c], ny = c_ny[c];
-    double fxi = -fn * nx, fyi = -fn * ny;
-    if constexpr (Friction) {
-      const double ai = r[i] - 0.5 * delta, aj = r[j] - 0.5 * delta;  // lever arms to the contact plane
-      const double tx = -ny, ty = nx;
-      const double vt = (vx[j] - vx[i]) * tx + (vy[j] - vy[i]) * ty - (w[i] * ai + w[j] * aj);
-      double f = ft[c] + kappa * c_kn[c] * vt * dt;  // incremental spring, k_t = kappa k_n
-      const double cap = mu * fn;                     // Coulomb
-      f = f > cap ? cap : (f < -cap ? -cap : f);
-      ft[c] = f;
-      fxi += f * tx;
-      fyi += f * ty;
-      tq[i] += ai * f;
-      tq[j] += aj * f;
-    } else {
-      (void)kappa, (void)mu, (void)dt, (void)w;
-    }
-    fx[i] += fxi;
-    fy[i] += fyi;
-    fx[j] -= fxi;
-    fy[j] -= fyi;
+    fx[i] = sx;
+    fy[i] = sy;
+    if constexpr (Friction) tq[i] = st;
   }
 
   // Walls: n from the particle to the wall, the wall as body j (rigid, not rotating, R* = r_i, m* = m_i).
   const Walls& W = params_.walls;
-  const double kw = W.k, mu_w = params_.mu_wall, pdv = plate_dv_;
-  double plate_force = 0.0;
+  const double eta = eta_, kappa = kappa_, dt = dt_, kw = W.k, mu_w = params_.mu_wall, pdv = plate_dv_;
   auto wall = [&](std::size_t i, double delta, double nx, double ny, double wvy, double wdvy, double& hist) {
     const double kc = W.k > 0 ? harmonic(k[i], kw) : k[i];
     const NormalResponse e = Law::normal(kc, r[i], delta);
@@ -439,7 +624,7 @@ void Engine::forces() {
       fyi += f * ty;
       tq[i] += a * f;
     } else {
-      (void)hist;
+      (void)hist, (void)kappa, (void)dt, (void)mu_w, (void)w;
     }
     fx[i] += fxi;
     fy[i] += fyi;
@@ -460,7 +645,7 @@ void Engine::forces() {
   double* hp = ftw_[3].data();
   const bool left = W.left, right = W.right, bottom = W.bottom, plate = plate_.active;
   const double width = W.width, py = plate_.y, pv = plate_.v;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = i0; i < i1; ++i) {
     if (left) {
       const double delta = r[i] - x[i];
       if (delta > 0.0) wall(i, delta, -1.0, 0.0, 0.0, 0.0, hl[i]);
@@ -482,10 +667,7 @@ void Engine::forces() {
       else hp[i] = 0.0;
     }
   }
-  plate_.contact_force = plate_force;
-  stats_ = s;
 }
-
 // ---------------------------------------------------------------------------------------------
 // Neighbour search: cell list (cell = largest diameter + skin) -> Verlet list of pairs i < j
 // closer than r_i + r_j + skin, sorted by (i, j). The tangential history of pairs present in
@@ -574,11 +756,31 @@ void Engine::adopt_pairs(std::vector<std::int32_t> new_i, std::vector<std::int32
   pi_ = std::move(new_i);
   pj_ = std::move(new_j);
   ft_ = std::move(new_ft);
+  index_pairs();
   xb_ = p_.x;
   yb_ = p_.y;
   rb_ = p_.r;
   max_growth_ = 0.0;
   ++builds_;
+}
+
+// The list by particle (row_start_, col_start_, col_pairs_): where pass 2 finds a particle's pairs.
+void Engine::index_pairs() {
+  const std::size_t n = p_.size(), np = pi_.size();
+  row_start_.assign(n + 1, 0);
+  col_start_.assign(n + 1, 0);
+  for (std::size_t c = 0; c < np; ++c) {
+    ++row_start_[static_cast<std::size_t>(pi_[c]) + 1];
+    ++col_start_[static_cast<std::size_t>(pj_[c]) + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    row_start_[i + 1] += row_start_[i];
+    col_start_[i + 1] += col_start_[i];
+  }
+  col_pairs_.resize(np);
+  std::vector<std::int32_t> fill(col_start_.begin(), col_start_.end() - 1);
+  for (std::size_t c = 0; c < np; ++c)
+    col_pairs_[static_cast<std::size_t>(fill[static_cast<std::size_t>(pj_[c])]++)] = static_cast<std::int32_t>(c);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -27,8 +27,14 @@
 //
 // The force loop is a template on the law and on the features a scene uses
 // (friction, gravity, local damping): a frictionless scene has no tangential
-// code in its force loop and no rotation in its kick. No globals; an Engine is
-// used by one thread at a time.
+// code in its force loop and no rotation in its kick. It runs in two passes:
+// every pair of the list on its own (contact law, damping, tangential spring:
+// no branch and no write to a particle, so the compiler vectorises it), then
+// every particle sums the forces of its pairs in pair order and adds its walls.
+// Each particle's sum thus has one fixed order, and the contact statistics are
+// summed over fixed blocks of particles in block order: splitting the passes
+// over threads (EngineParams::threads) cannot change a bit. No globals; an
+// Engine is used by one thread at a time (its own workers aside).
 //
 // state() takes the engine's state between two steps as a value (EngineState:
 // what a stored packing holds); an Engine built from it continues the run:
@@ -42,6 +48,7 @@
 #include <vector>
 
 #include "swelldem/dem/contact_laws.hpp"
+#include "swelldem/dem/worker_team.hpp"
 
 namespace swelldem::dem {
 
@@ -105,7 +112,16 @@ struct EngineParams {
                                     // search); 0 = always search (the benchmark's general-kernel baseline)
   double skin = 0.0;                // m, Verlet skin; 0 => 0.15 * largest diameter
   Walls walls;
+  // Threads for one engine's step (results do not depend on it): k >= 1 = k threads; 0 = automatic:
+  // every core from kAutoThreadsMinParticles particles on, one thread below (threads do not pay)
+  // and inside parallel runs (parallel.hpp: the cores are busy with runs already).
+  int threads = 0;
 };
+
+// The break-even particle count of a second thread on this machine (dem_bench threads).
+inline constexpr std::size_t kAutoThreadsMinParticles = 3000;
+// The threads an engine of n particles uses for a requested count (0 = automatic, see EngineParams).
+int engine_threads(int requested, std::size_t n);
 
 // What the force loop measures as it goes (no extra pass).
 struct ContactStats {
@@ -178,11 +194,16 @@ class Engine {
   void estimate_dt();
   // Fixes the time step at dt (s) from now on; 0 = re-estimated every step (the default).
   void set_dt_fixed(double dt);
+  // Threads for the step from now on (EngineParams::threads: 0 = automatic); results do not change.
+  void set_threads(int threads);
+  int threads() const { return team_.size(); }
 
  private:
-  // The two hot loops, instantiated for the features the scene uses (chosen once, at construction).
+  // The hot loops, instantiated for the features the scene uses (chosen once, at construction).
   template <class Law, bool Friction>
   void forces();
+  template <class Law, bool Friction>
+  void particle_forces(std::size_t i0, std::size_t i1, ContactStats& s, double& plate_force);
   template <bool Gravity, bool LocalDamping, bool Rotation, bool First>
   void kick(double h);
   template <bool Gravity, bool LocalDamping, bool Rotation>
@@ -194,6 +215,7 @@ class Engine {
   void check_particles() const;
   void build_neighbours();
   void adopt_pairs(std::vector<std::int32_t> new_i, std::vector<std::int32_t> new_j);
+  void index_pairs();
 
   EngineParams params_;
   Particles p_;
@@ -210,11 +232,20 @@ class Engine {
   double m_min_ = 0.0, kn_floor_ = 0.0;
   bool forces_valid_ = false;
   ContactStats stats_;
+  WorkerTeam team_;
 
   // Verlet list: pairs (pi_, pj_) with pi_ < pj_, sorted; ft_ = tangential force history of each pair.
   std::vector<std::int32_t> pi_, pj_;
   std::vector<double> ft_;
-  std::vector<double> cn_;  // per-pair scratch of the force loop's first pass (fn, n, delta, k_n)
+  // The list by particle: pairs c in [row_start_[i], row_start_[i+1]) have pi_[c] = i; the pairs
+  // with pj_[c] = j are col_pairs_[col_start_[j] .. col_start_[j+1]), c increasing.
+  std::vector<std::int32_t> row_start_, col_start_, col_pairs_;
+  // Pass 1's results, pair_count() values each (see engine.cpp).
+  std::vector<double> pair_out_;
+  // Statistics per fixed block of pairs and of particles (walls), and the plate's force per block of
+  // particles: summed in block order, a fixed order whatever the threads.
+  std::vector<ContactStats> pair_stats_, wall_stats_;
+  std::vector<double> block_plate_;
   // Tangential history of the wall contacts: left, right, bottom, plate.
   std::array<std::vector<double>, 4> ftw_;
   // State at the last build: positions and radii; displacement and growth since then.
