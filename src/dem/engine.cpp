@@ -45,6 +45,9 @@ inline std::pair<std::size_t, std::size_t> part(std::size_t n, int t, int T) {
 // Blocks of the contact statistics: pairs and particles are summed per fixed block, the blocks in
 // order, so no sum depends on how the blocks are shared out among threads.
 constexpr std::size_t kPairBlock = 512, kParticleBlock = 512;
+// The force loop's chunks of particles: pass 1 on a chunk's pairs (i, j), then pass 2 on its
+// particles, while pass 1's results are still in cache (a multiple of kParticleBlock).
+constexpr std::size_t kChunk = 4 * kParticleBlock;
 inline std::size_t blocks_of(std::size_t n, std::size_t block) { return (n + block - 1) / block; }
 
 // The hot loops are compiled three times, for AVX-512, AVX2 and baseline x86-64, and run with the
@@ -204,14 +207,33 @@ void Engine::set_local_damping(double alpha) {
 
 void Engine::materials_changed() {
   const std::size_t n = p_.size();
-  double m_min = std::numeric_limits<double>::infinity(), k_max = 0, r_min = m_min, r_max = 0, growth = 0;
+  struct Extremes {
+    double m_min = std::numeric_limits<double>::infinity(), k_max = 0, r_min = m_min, r_max = 0, growth = 0;
+  };
   const bool have_build = rb_.size() == n;
-  for (std::size_t i = 0; i < n; ++i) {
-    m_min = std::min(m_min, p_.m[i]);
-    k_max = std::max(k_max, p_.k[i]);
-    r_min = std::min(r_min, p_.r[i]);
-    r_max = std::max(r_max, p_.r[i]);
-    if (have_build) growth = std::max(growth, p_.r[i] - rb_[i]);
+  std::vector<Extremes> parts(static_cast<std::size_t>(team_.size()));
+  auto scan = [&](int t, int T) {  // minima and maxima: the same whatever the parts
+    const auto [i0, i1] = part(n, t, T);
+    Extremes e;
+    for (std::size_t i = i0; i < i1; ++i) {
+      e.m_min = std::min(e.m_min, p_.m[i]);
+      e.k_max = std::max(e.k_max, p_.k[i]);
+      e.r_min = std::min(e.r_min, p_.r[i]);
+      e.r_max = std::max(e.r_max, p_.r[i]);
+    }
+    if (have_build)
+      for (std::size_t i = i0; i < i1; ++i) e.growth = std::max(e.growth, p_.r[i] - rb_[i]);
+    parts[static_cast<std::size_t>(t)] = e;
+  };
+  team_.run(scan);
+  double m_min = parts[0].m_min, k_max = parts[0].k_max, r_min = parts[0].r_min, r_max = parts[0].r_max,
+         growth = parts[0].growth;
+  for (const Extremes& e : parts) {
+    m_min = std::min(m_min, e.m_min);
+    k_max = std::max(k_max, e.k_max);
+    r_min = std::min(r_min, e.r_min);
+    r_max = std::max(r_max, e.r_max);
+    growth = std::max(growth, e.growth);
   }
   m_min_ = m_min;
   max_growth_ = growth;
@@ -394,8 +416,8 @@ void Engine::drift(double h) {
 //   pass 1, per block of pairs: pair_forces, each pair on its own and branch-free (a pair not
 //     touching computes and discards), writing only its own results; then pair_statistics,
 //     the block's sums in 8 fixed lanes. Both vectorise; blocks go to threads at will.
-//   pass 2, per block of particles: particle_forces, each particle sums its pairs' forces in
-//     pair order (the order a scatter in pair order would add them), then its walls.
+//   pass 2, per block of particles: particle_forces, each particle sums the forces its pairs
+//     exert on it in pair order (the order a scatter in pair order would add them), then its walls.
 namespace {
 
 // The arrays pass 1 reads and writes (an Engine's; results: one value per pair).
@@ -404,10 +426,13 @@ struct PairArrays {
   const double *x, *y, *vx, *vy, *w, *r, *k, *im;
   const double *dvx, *dvy;  // v(t+dt) - v(t+dt/2), predicted
   double* ft;               // tangential history, updated
-  double *fx, *fy, *ti, *tj;  // force on pi from pj, torques on pi and pj
-  double *fn, *delta, *kn, *half_rs, *ratio;  // for the statistics, 0 when not touching
+  // Per pair c: the force on pi (on pj: minus it), and the torques on pi and pj at t[2c], t[2c + 1].
+  double *fx, *fy, *t;
+  // Per pair of the block [c0, c1) at c - c0, for the statistics (0 when not touching).
+  double *fn, *delta, *kn, *half_rs, *ratio;
 };
-constexpr std::size_t kPairOutputs = 9;
+constexpr std::size_t kPairOutputs = 4;  // doubles per pair in pair_out_: fx, fy and two torques
+constexpr std::size_t kBlockOutputs = 5;  // doubles per pair of a block for its statistics
 struct PairCoefficients {
   double eta, kappa, mu, dt;
 };
@@ -445,16 +470,17 @@ SWELLDEM_INLINE inline void pair_forces(std::size_t c0, std::size_t c1, const Pa
       fxi += f * tx;
       fyi += f * ty;
       a.ft[c] = touch ? f : 0.0;
-      a.ti[c] = touch ? ai * f : 0.0;
-      a.tj[c] = touch ? aj * f : 0.0;
+      a.t[2 * c] = touch ? ai * f : 0.0;
+      a.t[2 * c + 1] = touch ? aj * f : 0.0;
     }
     a.fx[c] = touch ? fxi : 0.0;
     a.fy[c] = touch ? fyi : 0.0;
-    a.fn[c] = fn;
-    a.delta[c] = delta;
-    a.kn[c] = touch ? e.stiffness : 0.0;
-    a.half_rs[c] = touch ? 0.5 * rs : 0.0;
-    a.ratio[c] = delta / std::min(a.r[i], a.r[j]);  // overlap / smaller radius
+    const std::size_t b = c - c0;
+    a.fn[b] = fn;
+    a.delta[b] = delta;
+    a.kn[b] = touch ? e.stiffness : 0.0;
+    a.half_rs[b] = touch ? 0.5 * rs : 0.0;
+    a.ratio[b] = delta / std::min(a.r[i], a.r[j]);  // overlap / smaller radius
   }
 }
 
@@ -467,7 +493,7 @@ struct Lanes {
 };
 SWELLDEM_INLINE inline void add_lanes(Lanes& L, std::size_t c, std::size_t lanes, const PairArrays& a) {
   for (std::size_t l = 0; l < lanes; ++l) {
-    const std::size_t e = c + l;
+    const std::size_t e = c + l;  // in the block's scratch
     L.fn[l] += a.fn[e];
     L.delta[l] += a.delta[e];
     L.half_rs[l] += a.half_rs[e];
@@ -480,9 +506,9 @@ SWELLDEM_INLINE inline void add_lanes(Lanes& L, std::size_t c, std::size_t lanes
 }
 SWELLDEM_INLINE inline ContactStats pair_statistics(std::size_t c0, std::size_t c1, const PairArrays a) {
   Lanes L;
-  std::size_t c = c0;
-  for (; c + 8 <= c1; c += 8) add_lanes(L, c, 8, a);
-  add_lanes(L, c, c1 - c, a);
+  std::size_t c = 0;  // the block's pairs, from its scratch
+  for (; c + 8 <= c1 - c0; c += 8) add_lanes(L, c, 8, a);
+  add_lanes(L, c, c1 - c0 - c, a);
   ContactStats s;
   long first = -1;
   for (std::size_t l = 0; l < 8; ++l) {
@@ -496,7 +522,10 @@ SWELLDEM_INLINE inline ContactStats pair_statistics(std::size_t c0, std::size_t 
       first = static_cast<long>(L.first[l]);
     }
   }
-  if (first >= 0) s.max_overlap_particle = a.r[a.pi[first]] <= a.r[a.pj[first]] ? a.pi[first] : a.pj[first];
+  if (first >= 0) {
+    const std::size_t f = c0 + static_cast<std::size_t>(first);
+    s.max_overlap_particle = a.r[a.pi[f]] <= a.r[a.pj[f]] ? a.pi[f] : a.pj[f];
+  }
   return s;
 }
 
@@ -521,34 +550,54 @@ void Engine::forces() {
   const std::size_t n = p_.size(), np = pi_.size();
   if (pair_out_.size() != kPairOutputs * np) pair_out_.resize(kPairOutputs * np);
   double* out = pair_out_.data();
-  auto column = [&](std::size_t k) { return out + k * np; };
   const PairArrays arrays{pi_.data(), pj_.data(), p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(),
                           p_.omega.data(), p_.r.data(), p_.k.data(), p_.inv_m.data(), dvx_.data(), dvy_.data(),
-                          ft_.data(), column(0), column(1), column(2), column(3), column(4), column(5), column(6),
-                          column(7), column(8)};
+                          ft_.data(), out, out + np, out + 2 * np, nullptr, nullptr, nullptr, nullptr, nullptr};
+  const std::size_t scratch = kBlockOutputs * kPairBlock;  // each thread's block statistics scratch
+  if (block_scratch_.size() != scratch * static_cast<std::size_t>(team_.size()))
+    block_scratch_.assign(scratch * static_cast<std::size_t>(team_.size()), 0.0);
   const PairCoefficients coefficients{eta_, kappa_, params_.mu, dt_};
-  const std::size_t pair_blocks = blocks_of(np, kPairBlock), particle_blocks = blocks_of(n, kParticleBlock);
+  // Chunk k holds particles [k kChunk, (k+1) kChunk) and their pairs (i, j): pairs
+  // [chunk_pairs_[k], chunk_pairs_[k+1]), in blocks of kPairBlock from the chunk's first pair.
+  const std::size_t chunks = chunk_pairs_.size() - 1, particle_blocks = blocks_of(n, kParticleBlock);
+  std::size_t pair_blocks = 0;
+  for (std::size_t k = 0; k < chunks; ++k) pair_blocks += blocks_of(chunk_pairs_[k + 1] - chunk_pairs_[k], kPairBlock);
   pair_stats_.assign(pair_blocks, ContactStats{});
   wall_stats_.assign(particle_blocks, ContactStats{});
   block_plate_.assign(particle_blocks, 0.0);
-  auto pairs = [&](int t, int T) {
-    const auto [b0, b1] = part(pair_blocks, t, T);
-    for (std::size_t b = b0; b < b1; ++b) {
-      const std::size_t c0 = b * kPairBlock, c1 = std::min(np, c0 + kPairBlock);
-      with_widest_simd([&]() SWELLDEM_INLINE {
-        pair_forces<Law, Friction>(c0, c1, arrays, coefficients);
-        pair_stats_[b] = pair_statistics(c0, c1, arrays);
-      });
-    }
-  };
-  team_.run(pairs);
-  auto particles = [&](int t, int T) {
-    const auto [b0, b1] = part(particle_blocks, t, T);
-    for (std::size_t b = b0; b < b1; ++b)
-      particle_forces<Law, Friction>(b * kParticleBlock, std::min(n, (b + 1) * kParticleBlock), wall_stats_[b],
-                                     block_plate_[b]);
-  };
-  team_.run(particles);
+  for (std::size_t k = 0, first_block = 0; k < chunks; ++k) {
+    // Pass 1: the chunk's pairs. Pass 2 then needs nothing else: a pair (h, i) of its particle i has
+    // h < i, in this chunk or an earlier one.
+    const std::size_t c0 = chunk_pairs_[k], blocks = blocks_of(chunk_pairs_[k + 1] - c0, kPairBlock);
+    auto pairs = [&](int t, int T) {
+      const auto [b0, b1] = part(blocks, t, T);
+      PairArrays a = arrays;
+      double* mine = block_scratch_.data() + static_cast<std::size_t>(t) * scratch;
+      a.fn = mine;
+      a.delta = mine + kPairBlock;
+      a.kn = mine + 2 * kPairBlock;
+      a.half_rs = mine + 3 * kPairBlock;
+      a.ratio = mine + 4 * kPairBlock;
+      for (std::size_t b = b0; b < b1; ++b) {
+        const std::size_t from = c0 + b * kPairBlock, to = std::min(chunk_pairs_[k + 1], from + kPairBlock);
+        with_widest_simd([&]() SWELLDEM_INLINE {
+          pair_forces<Law, Friction>(from, to, a, coefficients);
+          pair_stats_[first_block + b] = pair_statistics(from, to, a);
+        });
+      }
+    };
+    team_.run(pairs);
+    first_block += blocks;
+    const std::size_t i0 = k * kChunk, first = i0 / kParticleBlock;
+    const std::size_t i_blocks = blocks_of(std::min(n, i0 + kChunk) - i0, kParticleBlock);
+    auto particles = [&](int t, int T) {
+      const auto [b0, b1] = part(i_blocks, t, T);
+      for (std::size_t b = first + b0; b < first + b1; ++b)
+        particle_forces<Law, Friction>(b * kParticleBlock, std::min(n, (b + 1) * kParticleBlock), wall_stats_[b],
+                                       block_plate_[b]);
+    };
+    team_.run(particles);
+  }
   // Pairs' blocks in order, then the walls' blocks in order.
   ContactStats s;
   for (const ContactStats& b : pair_stats_) add_block(s, b);
@@ -566,10 +615,11 @@ void Engine::forces() {
 template <class Law, bool Friction>
 void Engine::particle_forces(std::size_t i0, std::size_t i1, ContactStats& s, double& plate_force) {
   const std::size_t np = pi_.size();
-  const double* __restrict c_fx = pair_out_.data();
-  const double* __restrict c_fy = c_fx + np;
-  const double* __restrict c_ti = c_fy + np;
-  const double* __restrict c_tj = c_ti + np;
+  const double* __restrict on_x = pair_out_.data();  // pass 1's force on pi of each pair
+  const double* __restrict on_y = on_x + np;
+  const double* __restrict on_t = on_y + np;  // the torques on pi and pj of each pair
+  const std::int32_t* __restrict incidence = incidence_.data();
+  const std::int32_t* __restrict start = incidence_start_.data();
   const double* __restrict x = p_.x.data();
   const double* __restrict y = p_.y.data();
   const double* __restrict vx = p_.vx.data();
@@ -585,16 +635,12 @@ void Engine::particle_forces(std::size_t i0, std::size_t i1, ContactStats& s, do
   double* __restrict tq = p_.torque.data();
   for (std::size_t i = i0; i < i1; ++i) {
     double sx = 0.0, sy = 0.0, st = 0.0;
-    for (std::int32_t q = col_start_[i]; q < col_start_[i + 1]; ++q) {  // pairs (h, i), h < i: minus the force on h
-      const std::size_t c = static_cast<std::size_t>(col_pairs_[static_cast<std::size_t>(q)]);
-      sx -= c_fx[c];
-      sy -= c_fy[c];
-      if constexpr (Friction) st += c_tj[c];
-    }
-    for (std::size_t c = static_cast<std::size_t>(row_start_[i]); c < static_cast<std::size_t>(row_start_[i + 1]); ++c) {
-      sx += c_fx[c];  // pairs (i, j), i < j
-      sy += c_fy[c];
-      if constexpr (Friction) st += c_ti[c];
+    for (std::int32_t q = start[i]; q < start[i + 1]; ++q) {  // i's side of its pairs, in pair order
+      const auto h = static_cast<std::size_t>(incidence[q]);  // 2 c on pi, 2 c + 1 on pj
+      const double side = (h & 1) ? -1.0 : 1.0;                // Newton's third law: x + (-f) is x - f
+      sx += side * on_x[h >> 1];
+      sy += side * on_y[h >> 1];
+      if constexpr (Friction) st += on_t[h];
     }
     fx[i] = sx;
     fy[i] = sy;
@@ -686,7 +732,10 @@ void Engine::build_neighbours() {
     adopt_pairs(std::move(all_i), std::move(all_j));
     return;
   }
-  if (first_non_finite() >= 0) return;  // the guards report it; keep the old list
+  if (first_non_finite() >= 0) {  // the guards report it; keep the old list
+    if (chunk_pairs_.empty()) index_pairs();
+    return;
+  }
   double xmin = p_.x[0], xmax = xmin, ymin = p_.y[0], ymax = ymin, r_max = 0;
   for (std::size_t i = 0; i < n; ++i) {
     xmin = std::min(xmin, p_.x[i]);
@@ -764,23 +813,26 @@ void Engine::adopt_pairs(std::vector<std::int32_t> new_i, std::vector<std::int32
   ++builds_;
 }
 
-// The list by particle (row_start_, col_start_, col_pairs_): where pass 2 finds a particle's pairs.
+// The list by particle: where pass 2 finds each particle's side of its pairs. Particle i's entries
+// are incidence_[incidence_start_[i] .. incidence_start_[i+1]): 2 c for a pair (i, j), 2 c + 1 for
+// a pair (h, i), in increasing c (the pairs (h, i), h < i, come before the pairs (i, j)).
 void Engine::index_pairs() {
   const std::size_t n = p_.size(), np = pi_.size();
-  row_start_.assign(n + 1, 0);
-  col_start_.assign(n + 1, 0);
+  incidence_start_.assign(n + 1, 0);
   for (std::size_t c = 0; c < np; ++c) {
-    ++row_start_[static_cast<std::size_t>(pi_[c]) + 1];
-    ++col_start_[static_cast<std::size_t>(pj_[c]) + 1];
+    ++incidence_start_[static_cast<std::size_t>(pi_[c]) + 1];
+    ++incidence_start_[static_cast<std::size_t>(pj_[c]) + 1];
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    row_start_[i + 1] += row_start_[i];
-    col_start_[i + 1] += col_start_[i];
+  for (std::size_t i = 0; i < n; ++i) incidence_start_[i + 1] += incidence_start_[i];
+  incidence_.resize(2 * np);
+  chunk_pairs_.assign(blocks_of(n, kChunk) + 1, 0);
+  for (std::size_t c = 0; c < np; ++c) ++chunk_pairs_[static_cast<std::size_t>(pi_[c]) / kChunk + 1];
+  for (std::size_t k = 1; k < chunk_pairs_.size(); ++k) chunk_pairs_[k] += chunk_pairs_[k - 1];
+  std::vector<std::int32_t> fill(incidence_start_.begin(), incidence_start_.end() - 1);
+  for (std::size_t c = 0; c < np; ++c) {  // c increasing: each particle's entries in pair order
+    incidence_[static_cast<std::size_t>(fill[static_cast<std::size_t>(pi_[c])]++)] = static_cast<std::int32_t>(2 * c);
+    incidence_[static_cast<std::size_t>(fill[static_cast<std::size_t>(pj_[c])]++)] = static_cast<std::int32_t>(2 * c + 1);
   }
-  col_pairs_.resize(np);
-  std::vector<std::int32_t> fill(col_start_.begin(), col_start_.end() - 1);
-  for (std::size_t c = 0; c < np; ++c)
-    col_pairs_[static_cast<std::size_t>(fill[static_cast<std::size_t>(pj_[c])]++)] = static_cast<std::int32_t>(c);
 }
 
 // ---------------------------------------------------------------------------------------------

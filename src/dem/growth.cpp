@@ -25,14 +25,15 @@ void Growth::update(Engine& engine) {
   const double kr = softening_.ratio(x);                 // eq. 2: k / k0
   const double inv_vol = 1.0 / volume, inv_inertia = inv_vol / (f * f);  // I = 2/5 m r²
   Particles& p = engine.particles();
-  const std::size_t n = p.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    p.r[i] = r0_[i] * f;
-    p.m[i] = m0_[i] * volume;
-    p.inv_m[i] = inv_m0_[i] * inv_vol;
-    p.inv_I[i] = inv_I0_[i] * inv_inertia;
-    p.k[i] = k0_[i] * kr;
-  }
+  engine.update_particles([&](std::size_t i0, std::size_t i1) {
+    for (std::size_t i = i0; i < i1; ++i) {
+      p.r[i] = r0_[i] * f;
+      p.m[i] = m0_[i] * volume;
+      p.inv_m[i] = inv_m0_[i] * inv_vol;
+      p.inv_I[i] = inv_I0_[i] * inv_inertia;
+      p.k[i] = k0_[i] * kr;
+    }
+  });
   engine.materials_changed();
 }
 

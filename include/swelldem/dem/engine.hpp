@@ -31,10 +31,12 @@
 // every pair of the list on its own (contact law, damping, tangential spring:
 // no branch and no write to a particle, so the compiler vectorises it), then
 // every particle sums the forces of its pairs in pair order and adds its walls.
-// Each particle's sum thus has one fixed order, and the contact statistics are
-// summed over fixed blocks of particles in block order: splitting the passes
-// over threads (EngineParams::threads) cannot change a bit. No globals; an
-// Engine is used by one thread at a time (its own workers aside).
+// Both passes go chunk by chunk of 2048 particles (pass 1 on a chunk's pairs,
+// then pass 2 on its particles, while the pair results are in cache). Each
+// particle's sum has one fixed order, and the contact statistics are summed
+// over fixed blocks in block order: splitting the passes over threads
+// (EngineParams::threads) cannot change a bit. No globals; an Engine is used
+// by one thread at a time (its own workers aside).
 //
 // state() takes the engine's state between two steps as a value (EngineState:
 // what a stored packing holds); an Engine built from it continues the run:
@@ -154,6 +156,17 @@ class Engine {
   // Call after changing r, m, inv_m, inv_I or k (the growth hook does): updates the time-step
   // floor and the skin budget (radius growth counts against the Verlet skin).
   void materials_changed();
+  // Calls update(i0, i1) on disjoint ranges covering the particles [0, size()), on the engine's
+  // threads, and returns when all are done: for per-particle updates (the growth hook), which must
+  // write particles of their own range only (then nothing depends on the thread count).
+  template <class Update>
+  void update_particles(const Update& update) {
+    auto task = [&](int t, int T) {
+      const std::size_t n = p_.size(), threads = static_cast<std::size_t>(T), k = static_cast<std::size_t>(t);
+      update(n * k / threads, n * (k + 1) / threads);
+    };
+    team_.run(task);
+  }
 
   Particles& particles() { return p_; }
   const Particles& particles() const { return p_; }
@@ -237,14 +250,15 @@ class Engine {
   // Verlet list: pairs (pi_, pj_) with pi_ < pj_, sorted; ft_ = tangential force history of each pair.
   std::vector<std::int32_t> pi_, pj_;
   std::vector<double> ft_;
-  // The list by particle: pairs c in [row_start_[i], row_start_[i+1]) have pi_[c] = i; the pairs
-  // with pj_[c] = j are col_pairs_[col_start_[j] .. col_start_[j+1]), c increasing.
-  std::vector<std::int32_t> row_start_, col_start_, col_pairs_;
+  // The list by particle (index_pairs): the entries of pass 1's results that act on each particle.
+  std::vector<std::int32_t> incidence_start_, incidence_;
+  std::vector<std::size_t> chunk_pairs_;  // the first pair of each chunk of particles (engine.cpp), and np
   // Pass 1's results, pair_count() values each (see engine.cpp).
   std::vector<double> pair_out_;
   // Statistics per fixed block of pairs and of particles (walls), and the plate's force per block of
   // particles: summed in block order, a fixed order whatever the threads.
   std::vector<ContactStats> pair_stats_, wall_stats_;
+  std::vector<double> block_scratch_;  // per thread, a block of pairs' values for its statistics
   std::vector<double> block_plate_;
   // Tangential history of the wall contacts: left, right, bottom, plate.
   std::array<std::vector<double>, 4> ftw_;
