@@ -4,6 +4,15 @@
 //   dem_bench throughput [steps]   default 407-particle scene, one thread: preparation at F = 0.5 N,
 //                                  then `steps` (default 100000) swelling steps of the rate driver
 //                                  (step + growth hook + guards): particle-steps per CPU second.
+//   dem_bench throughput [steps] [copies] [threads]  with copies > 1: the packing tiled side by
+//                                  side `copies` times (wider box, force x copies: the same stress).
+//   dem_bench scaling [steps]      the throughput at 407, 4 070 and 40 700 particles (the packing
+//                                  tiled 1, 10 and 100 times; the first `steps`, default 2000, of a
+//                                  100 000-step swelling), one thread: ns per particle-step.
+//   dem_bench threads [steps]      1 against 2 threads in one run, the same runs on tiled packings
+//                                  of 407 to 40 700 particles: the speed-up and the break-even N.
+//   dem_bench lammps_data FILE     writes the prepared packing (F = 0.5 N) and the plate as a row
+//                                  of spheres as a LAMMPS data file (bench/peers/run.sh).
 //   dem_bench kernels [steps]      what a scene pays for: each specialised kernel against the
 //                                  general kernel on the same scene (mu = 0, x unchanged, g = 0, the
 //                                  two-particle column), interleaved repetitions, 95 % CI.
@@ -48,6 +57,12 @@ double cpu_seconds() {
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
+// Wall time, for runs with several threads (their CPU time adds up).
+double wall_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 // The swelling phase's oedometer on a prepared packing (what swell() starts from).
 Oedometer swelling_oedometer(const Packing& p, const Scene& s) {
@@ -58,12 +73,90 @@ Oedometer swelling_oedometer(const Packing& p, const Scene& s) {
   return o;
 }
 
-void throughput(long steps) {
+// The loaded packing tiled `copies` times side by side in a box `copies` times wider, under
+// `copies` times the force (the same stress): copy c is shifted by c widths; pair histories are
+// copied, the side walls' only for the outer copies. At each seam two particles that touched the
+// walls may touch each other (their wall overlaps add: small, like any contact).
+struct Tiled {
+  Scene scene;
+  EngineState state;
+};
+Tiled tiled(const Packing& p, const Scene& s, int copies) {
+  Tiled t{s, {}};
+  t.scene.width = s.width * copies;
+  t.scene.force = s.force * copies;
+  t.scene.n_particles = s.n_particles * copies;
+  const EngineState& one = p.loaded;
+  const std::size_t n = one.particles.size();
+  EngineState& st = t.state;
+  st.plate = one.plate;
+  st.plate.mass *= copies;
+  st.plate.load *= copies;
+  st.plate.contact_force *= copies;
+  st.time = one.time;
+  st.steps = one.steps;
+  for (int c = 0; c < copies; ++c) {
+    const Particles& q = one.particles;
+    for (std::size_t i = 0; i < n; ++i) {
+      Particles& d = st.particles;
+      d.x.push_back(q.x[i] + c * s.width);
+      for (auto [to, from] : {std::pair{&d.y, &q.y}, {&d.vx, &q.vx}, {&d.vy, &q.vy}, {&d.omega, &q.omega},
+                              {&d.fx, &q.fx}, {&d.fy, &q.fy}, {&d.torque, &q.torque}, {&d.r, &q.r}, {&d.m, &q.m},
+                              {&d.inv_m, &q.inv_m}, {&d.inv_I, &q.inv_I}, {&d.k, &q.k}})
+        to->push_back((*from)[i]);
+    }
+    const auto off = static_cast<std::int32_t>(c * static_cast<long>(n));
+    for (std::size_t k = 0; k < one.pair_i.size(); ++k) {
+      st.pair_i.push_back(one.pair_i[k] + off);
+      st.pair_j.push_back(one.pair_j[k] + off);
+      st.pair_ft.push_back(one.pair_ft[k]);
+    }
+    for (std::size_t w = 0; w < 4; ++w)
+      for (std::size_t i = 0; i < n; ++i)
+        st.wall_ft[w].push_back((w == 0 && c > 0) || (w == 1 && c + 1 < copies) ? 0.0 : one.wall_ft[w][i]);
+  }
+  return t;
+}
+
+// The first `steps` swelling steps of a rate-driver run of `law_steps` steps (step + growth hook +
+// guards) on `copies` tiles of the packing with `threads` engine threads: CPU seconds, or wall
+// seconds (`wall`; several threads).
+double swell_tiled(const Packing& p, const Scene& s, int copies, int threads, long steps, long law_steps,
+                   bool wall = false, long* builds = nullptr) {
+  Tiled t = tiled(p, s, copies);
+  Oedometer o = make_oedometer(t.scene, std::move(t.state), p.cloud_height);
+  o.h0 = p.h0;
+  o.phase = Phase::swelling;
+  o.engine.set_threads(threads);
+  o.engine.evaluate_forces();
+  const swelldem::GrowthLaw law(s.x_max, static_cast<double>(law_steps) / std::log(100.0));
+  const double c0 = wall ? wall_seconds() : cpu_seconds();
+  for (long k = 1; k <= steps; ++k) {
+    o.engine.step();
+    o.growth.apply(o.engine, law.x(static_cast<double>(k)));
+    check_guards(o, k % 100 == 0);
+  }
+  const double seconds = (wall ? wall_seconds() : cpu_seconds()) - c0;
+  if (builds) *builds = o.engine.neighbour_builds();
+  return seconds;
+}
+
+void throughput(long steps, int copies, int threads) {
   Scene s;
   s.force = 0.5;
   const double c0 = cpu_seconds();
   const Packing p = prepare(s);
   const double c_prep = cpu_seconds() - c0;
+  if (copies > 1 || threads > 1) {
+    long builds = 0;
+    const double c = swell_tiled(p, s, copies, threads, steps, steps, threads > 1, &builds);
+    const double n = double(s.n_particles) * copies;
+    std::printf("DEM throughput, %d tiles of the default packing (%.0f particles, F = %g N), %d thread(s)\n", copies, n,
+                s.force * copies, threads);
+    std::printf("  swelling    %ld steps: %.3f s, %.4g particle-steps/s, %.2f us/step, %.2f ns/particle-step (builds %ld)\n",
+                steps, c, steps * n / c, 1e6 * c / steps, 1e9 * c / (steps * n), builds);
+    return;
+  }
   Oedometer o = swelling_oedometer(p, s);
   const swelldem::GrowthLaw law(s.x_max, static_cast<double>(steps) / std::log(100.0));
   const double c1 = cpu_seconds();
@@ -81,6 +174,93 @@ void throughput(long steps) {
               o.engine.neighbour_builds());
 }
 
+// Cost per particle-step at 1, 10 and 100 tiles of the default packing, one thread: each runs the
+// first `steps` steps of the same 100 000-step swelling (the same growth per step), the smaller
+// layers repeated to the particle-steps of the largest; three interleaved repetitions, the median.
+constexpr long kLawSteps = 100000;
+void scaling(long steps) {
+  Scene s;
+  s.force = 0.5;
+  const Packing p = prepare(s);
+  const int tiles[] = {1, 10, 100};
+  std::vector<double> t[3];
+  long builds[3] = {};
+  for (int rep = 0; rep < 3; ++rep)
+    for (int k = 0; k < 3; ++k) {
+      double sum = 0;
+      for (int r = 0; r < 100 / tiles[k]; ++r) sum += swell_tiled(p, s, tiles[k], 1, steps, kLawSteps, false, &builds[k]);
+      t[k].push_back(sum);
+    }
+  std::printf("cost per particle-step against N: the default packing tiled (same stress), the first %ld of %ld swelling "
+              "steps, %ld particle-steps per measurement, one thread, CPU time, median of 3\n",
+              steps, kLawSteps, 100 * steps * s.n_particles);
+  double base = 0;
+  for (int k = 0; k < 3; ++k) {
+    std::sort(t[k].begin(), t[k].end());
+    const double n = double(s.n_particles) * tiles[k], runs = 100.0 / tiles[k];
+    const double per = 1e9 * t[k][1] / (runs * double(steps) * n);
+    if (k == 0) base = per;
+    std::printf("  N = %6.0f: %8.2f us/step, %6.2f ns/particle-step (%+.1f %% against N = %d; %ld builds per run)\n", n,
+                1e6 * t[k][1] / (runs * double(steps)), per, 100 * (per / base - 1), s.n_particles, builds[k]);
+  }
+}
+
+// One against two engine threads on tiled packings: the first `steps` steps of the same 100 000-step
+// swelling, repeated on the smaller layers, wall time, three interleaved repetitions, the median.
+void threads_study(long steps) {
+  Scene s;
+  s.force = 0.5;
+  const Packing p = prepare(s);
+  std::printf("engine threads: 1 against 2 in one run, tiled default packing, the first %ld of %ld swelling steps, "
+              "wall time, median of 3\n",
+              steps, kLawSteps);
+  for (int copies : {1, 2, 4, 6, 8, 10, 20, 100}) {
+    std::vector<double> one, two;
+    const int runs = std::max(1, 20 / copies);
+    for (int rep = 0; rep < 3; ++rep) {
+      double a = 0, b = 0;
+      for (int r = 0; r < runs; ++r) {
+        a += swell_tiled(p, s, copies, 1, steps, kLawSteps, true);
+        b += swell_tiled(p, s, copies, 2, steps, kLawSteps, true);
+      }
+      one.push_back(a / runs);
+      two.push_back(b / runs);
+    }
+    std::sort(one.begin(), one.end());
+    std::sort(two.begin(), two.end());
+    std::printf("  N = %6d: 1 thread %9.2f us/step, 2 threads %9.2f us/step, speed-up %.2fx\n", s.n_particles * copies,
+                1e6 * one[1] / steps, 1e6 * two[1] / steps, one[1] / two[1]);
+  }
+}
+
+// The prepared packing (F = 0.5 N) as a LAMMPS data file (atom_style sphere: id type diameter
+// density x y z): particles of type 1; the plate as a row of touching spheres of type 2 whose lower
+// faces are at the plate's height, one per d_max of width, the plate's mass shared among them.
+void lammps_data(const std::string& file) {
+  Scene s;
+  s.force = 0.5;
+  const Packing p = prepare(s);
+  const Particles& q = p.loaded.particles;
+  const Oedometer o = swelling_oedometer(p, s);
+  const int row = static_cast<int>(std::floor(s.width / s.d_max));
+  const double d_row = s.width / row, r_row = 0.5 * d_row;
+  const double rho_row = p.loaded.plate.mass / row / swelldem::sphere_mass(1.0, r_row);
+  std::FILE* f = std::fopen(file.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write " + file);
+  std::fprintf(f, "swelldem default packing at F = %g N, seed %llu (dem_bench lammps_data)\n\n%zu atoms\n2 atom types\n\n",
+               s.force, static_cast<unsigned long long>(s.seed), q.size() + row);
+  std::fprintf(f, "0 %.17g xlo xhi\n0 %.17g ylo yhi\n-0.001 0.001 zlo zhi\n\nAtoms # sphere\n\n", s.width,
+               3.0 * p.loaded.plate.y);
+  for (std::size_t i = 0; i < q.size(); ++i)
+    std::fprintf(f, "%zu 1 %.17g %.17g %.17g %.17g 0\n", i + 1, 2 * q.r[i], q.m[i] / swelldem::sphere_mass(1.0, q.r[i]),
+                 q.x[i], q.y[i]);
+  for (int k = 0; k < row; ++k)
+    std::fprintf(f, "%zu 2 %.17g %.17g %.17g %.17g 0\n", q.size() + k + 1, d_row, rho_row, (k + 0.5) * d_row,
+                 p.loaded.plate.y + r_row);
+  std::fclose(f);
+  std::printf("particles %zu plate_spheres %d dt %.9g k0 %.9g force %g width %.9g plate_y %.9g\n", q.size(), row,
+              o.engine.dt(), s.k0, s.force, s.width, p.loaded.plate.y);
+}
 // Interleaved repetitions of a general/specialised pair: rep k times the general variant, then the
 // specialised one, so slow phases of a shared machine hit both alike. Prints the median time per
 // step of each and the geometric mean of the per-repetition ratios with its 95 % confidence
@@ -321,7 +501,11 @@ int main(int argc, char** argv) try {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // line by line, also into a log file
   const std::string mode = argc > 1 ? argv[1] : "";
   const long arg = argc > 2 ? std::atol(argv[2]) : 0;
-  if (mode == "throughput") throughput(arg > 0 ? arg : 100000);
+  if (mode == "throughput")
+    throughput(arg > 0 ? arg : 100000, argc > 3 ? std::atoi(argv[3]) : 1, argc > 4 ? std::atoi(argv[4]) : 1);
+  else if (mode == "scaling") scaling(arg > 0 ? arg : 2000);
+  else if (mode == "threads") threads_study(arg > 0 ? arg : 2000);
+  else if (mode == "lammps_data" && argc > 2) lammps_data(argv[2]);
   else if (mode == "kernels") kernels(arg > 0 ? arg : 20000);
   else if (mode == "prepare")
     prepare_study(arg > 0 ? static_cast<int>(arg) : 32, argc > 3 ? std::atof(argv[3]) : 0.5,
@@ -330,7 +514,7 @@ int main(int argc, char** argv) try {
     reload_study(arg > 0 ? static_cast<int>(arg) : 32, argc > 3 ? std::atof(argv[3]) : 0.909,
                  argc > 4 ? std::atof(argv[4]) : 0.5);
   else {
-    std::printf("usage: dem_bench throughput|kernels|prepare|reload [N] ...\n");
+    std::printf("usage: dem_bench throughput|scaling|threads|lammps_data|kernels|prepare|reload [N] ...\n");
     return 1;
   }
   return 0;
