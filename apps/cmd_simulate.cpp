@@ -23,6 +23,7 @@ void add_simulate(CLI::App& root) {
     std::vector<std::string> sets;
     std::string out = "simulate_out";
     int vtk_every = 0;
+    int threads = 0;
     bool json = false, quiet = false, no_plot = false;
   };
   auto o = std::make_shared<Options>();
@@ -47,6 +48,10 @@ void add_simulate(CLI::App& root) {
   c->add_option("--vtk-every", o->vtk_every, "swelling steps between VTK snapshots in OUT/vtk (0 = none)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  c->add_option("--threads", o->threads,
+                "threads of the DEM engine in the swelling phase; the curve is the same bits for any count "
+                "[default: 0 = automatic, all cores from 3000 particles on, one below]")
+      ->check(CLI::Range(0, 1024));
   c->add_flag("--json", o->json, "print one JSON summary object on stdout");
   c->add_flag("--quiet", o->quiet, "no progress bar");
   c->add_flag("--no-plot", o->no_plot, "do not draw curve.png (no gnuplot needed)");
@@ -71,6 +76,7 @@ void add_simulate(CLI::App& root) {
     dem::RunOptions run;
     run.progress = report::run_progress(bar);
     run.snapshot_every = o->vtk_every;
+    run.threads = o->threads;
     if (o->vtk_every > 0) {
       std::filesystem::create_directories(out.path("vtk"));
       run.snapshot = [&out](const dem::Engine& e, long step, double x) {

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -48,6 +49,23 @@ TEST(CliSimulate, WritesTheResultsFolder) {
     EXPECT_NE(vtk.find(part), std::string::npos) << part;
   // The scene written next to the results reproduces the run's parameters.
   EXPECT_NE(read(dir / "scene.toml").find("force = 0.2"), std::string::npos);
+}
+
+// --threads splits the swelling phase's engine: the same curve, byte for byte, for 1 and 2 threads.
+TEST(CliSimulate, ThreadsDoNotChangeTheCurve) {
+  std::string curve[2];
+  for (int t = 1; t <= 2; ++t) {
+    const auto dir = scratch_dir("dem_cli_threads") / fmt::format("t{}", t);
+    const auto r = run_cli(fmt::format("simulate{}--no-plot --threads {} --out {}", kSmall, t, dir.string()));
+    ASSERT_EQ(r.status, 0) << r.out;
+    curve[t - 1] = read(dir / "curve.csv");
+  }
+  EXPECT_GT(curve[0].size(), 100u);
+  EXPECT_EQ(curve[0], curve[1]);
+  const auto bad_dir = scratch_dir("dem_cli_threads") / "bad";
+  const auto bad = run_cli(fmt::format("simulate{}--threads -1 --out {}", kSmall, bad_dir.string()));
+  EXPECT_EQ(bad.status, 2);  // a value refused by the option's range
+  EXPECT_NE(bad.out.find("--threads"), std::string::npos) << bad.out;
 }
 
 TEST(CliSimulate, GuardStopKeepsTheCurveMarkedIncomplete) {

@@ -48,6 +48,7 @@ void swelling_phase(const Packing& p, const Scene& scene, const RunOptions& opti
   Oedometer o = make_oedometer(scene, p.loaded, p.cloud_height);
   o.h0 = p.h0;
   o.phase = Phase::swelling;
+  o.engine.set_threads(options.threads);
   o.engine.evaluate_forces();  // the contact statistics the first increment reads
   result.h0 = p.h0;
   result.plate_mass = o.engine.plate().mass;

@@ -43,6 +43,9 @@ struct RunOptions {
   // with the engine, the swelling step and x (the command line writes VTK files with it).
   long snapshot_every = 0;
   std::function<void(const Engine&, long step, double x)> snapshot;
+  // Threads of the swelling phase's engine (EngineParams::threads: 0 = automatic, one thread below
+  // kAutoThreadsMinParticles particles). The curve does not depend on it, bit for bit.
+  int threads = 0;
 };
 
 struct RunResult {
