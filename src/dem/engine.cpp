@@ -620,6 +620,7 @@ void Engine::particle_forces(std::size_t i0, std::size_t i1, ContactStats& s, do
   const double* __restrict on_t = on_y + np;  // the torques on pi and pj of each pair
   const std::int32_t* __restrict incidence = incidence_.data();
   const std::int32_t* __restrict start = incidence_start_.data();
+  static constexpr double kSide[2] = {1.0, -1.0};  // a load, not a branch on the side
   const double* __restrict x = p_.x.data();
   const double* __restrict y = p_.y.data();
   const double* __restrict vx = p_.vx.data();
@@ -637,7 +638,7 @@ void Engine::particle_forces(std::size_t i0, std::size_t i1, ContactStats& s, do
     double sx = 0.0, sy = 0.0, st = 0.0;
     for (std::int32_t q = start[i]; q < start[i + 1]; ++q) {  // i's side of its pairs, in pair order
       const auto h = static_cast<std::size_t>(incidence[q]);  // 2 c on pi, 2 c + 1 on pj
-      const double side = (h & 1) ? -1.0 : 1.0;                // Newton's third law: x + (-f) is x - f
+      const double side = kSide[h & 1];                        // Newton's third law: x + (-f) is x - f
       sx += side * on_x[h >> 1];
       sy += side * on_y[h >> 1];
       if constexpr (Friction) st += on_t[h];
