@@ -686,28 +686,24 @@ void Engine::particle_forces(std::size_t i0, std::size_t i1, ContactStats& s, do
     }
     return fn;
   };
-  double* hl = ftw_[0].data();
-  double* hr = ftw_[1].data();
-  double* hb = ftw_[2].data();
-  double* hp = ftw_[3].data();
-  const bool left = W.left, right = W.right, bottom = W.bottom, plate = plate_.active;
+  // The left, right and bottom walls, in this order: only the particles near each at the last
+  // build (index_walls); a particle's wall forces add in the order left, right, bottom, plate.
   const double width = W.width, py = plate_.y, pv = plate_.v;
+  for (std::size_t side = 0; side < 3; ++side) {
+    const std::vector<std::int32_t>& near = wall_near_[side];
+    double* hist = ftw_[side].data();
+    const double nx = side == 0 ? -1.0 : (side == 1 ? 1.0 : 0.0), ny = side == 2 ? -1.0 : 0.0;
+    for (auto q = std::lower_bound(near.begin(), near.end(), static_cast<std::int32_t>(i0));
+         q != near.end() && static_cast<std::size_t>(*q) < i1; ++q) {
+      const auto i = static_cast<std::size_t>(*q);
+      const double delta = side == 0 ? r[i] - x[i] : (side == 1 ? r[i] - (width - x[i]) : r[i] - y[i]);
+      if (delta > 0.0) wall(i, delta, nx, ny, 0.0, 0.0, hist[i]);
+      else hist[i] = 0.0;
+    }
+  }
+  double* hp = ftw_[3].data();  // the plate moves: every particle is looked at
+  const bool plate = plate_.active;
   for (std::size_t i = i0; i < i1; ++i) {
-    if (left) {
-      const double delta = r[i] - x[i];
-      if (delta > 0.0) wall(i, delta, -1.0, 0.0, 0.0, 0.0, hl[i]);
-      else hl[i] = 0.0;
-    }
-    if (right) {
-      const double delta = r[i] - (width - x[i]);
-      if (delta > 0.0) wall(i, delta, 1.0, 0.0, 0.0, 0.0, hr[i]);
-      else hr[i] = 0.0;
-    }
-    if (bottom) {
-      const double delta = r[i] - y[i];
-      if (delta > 0.0) wall(i, delta, 0.0, -1.0, 0.0, 0.0, hb[i]);
-      else hb[i] = 0.0;
-    }
     if (plate) {
       const double delta = r[i] - (py - y[i]);
       if (delta > 0.0) plate_force += wall(i, delta, 0.0, 1.0, pv, pdv, hp[i]);
@@ -807,6 +803,7 @@ void Engine::adopt_pairs(std::vector<std::int32_t> new_i, std::vector<std::int32
   pj_ = std::move(new_j);
   ft_ = std::move(new_ft);
   index_pairs();
+  index_walls();
   xb_ = p_.x;
   yb_ = p_.y;
   rb_ = p_.r;
@@ -833,6 +830,22 @@ void Engine::index_pairs() {
   for (std::size_t c = 0; c < np; ++c) {  // c increasing: each particle's entries in pair order
     incidence_[static_cast<std::size_t>(fill[static_cast<std::size_t>(pi_[c])]++)] = static_cast<std::int32_t>(2 * c);
     incidence_[static_cast<std::size_t>(fill[static_cast<std::size_t>(pj_[c])]++)] = static_cast<std::int32_t>(2 * c + 1);
+  }
+}
+
+// The particles that may touch the left, right and bottom walls before the next build: those
+// within a skin of them now (until then every particle moves and grows by less than skin/2). With
+// every pair listed (a few particles, never searched again), every particle.
+void Engine::index_walls() {
+  const Walls& W = params_.walls;
+  const double reach = all_pairs_ ? std::numeric_limits<double>::infinity() : skin_;
+  for (auto& near : wall_near_) near.clear();
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    const double x = p_.x[i], y = p_.y[i], r = p_.r[i];
+    const auto id = static_cast<std::int32_t>(i);
+    if (W.left && x - r < reach) wall_near_[0].push_back(id);
+    if (W.right && W.width - x - r < reach) wall_near_[1].push_back(id);
+    if (W.bottom && y - r < reach) wall_near_[2].push_back(id);
   }
 }
 

@@ -229,6 +229,7 @@ class Engine {
   void build_neighbours();
   void adopt_pairs(std::vector<std::int32_t> new_i, std::vector<std::int32_t> new_j);
   void index_pairs();
+  void index_walls();
 
   EngineParams params_;
   Particles p_;
@@ -262,6 +263,8 @@ class Engine {
   std::vector<double> block_plate_;
   // Tangential history of the wall contacts: left, right, bottom, plate.
   std::array<std::vector<double>, 4> ftw_;
+  // The particles near the left, right and bottom walls at the last build, in index order.
+  std::array<std::vector<std::int32_t>, 3> wall_near_;
   // State at the last build: positions and radii; displacement and growth since then.
   std::vector<double> xb_, yb_, rb_;
   double max_growth_ = 0.0;
