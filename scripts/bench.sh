@@ -10,6 +10,9 @@ B=build/bench
 "$B/fit_bench" decisions
 "$B/dem_bench" throughput
 "$B/dem_bench" kernels
+"$B/dem_bench" scaling
+"$B/dem_bench" threads
+bash bench/peers/run.sh
 "$B/dem_bench" prepare 32 0.5
 "$B/dem_bench" reload 32
 "$B/prediction_bench" members 0.5 64
