@@ -49,8 +49,9 @@ void add_simulate(CLI::App& root) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   c->add_option("--threads", o->threads,
-                "threads of the DEM engine in the swelling phase; the curve is the same bits for any count "
-                "[default: 0 = automatic, all cores from 3000 particles on, one below]")
+                fmt::format("threads of the DEM engine in the swelling phase; the curve is the same bits for any "
+                            "count [default: 0 = automatic, all cores from {} particles on, one below]",
+                            dem::kAutoThreadsMinParticles))
       ->check(CLI::Range(0, 1024));
   c->add_flag("--json", o->json, "print one JSON summary object on stdout");
   c->add_flag("--quiet", o->quiet, "no progress bar");
