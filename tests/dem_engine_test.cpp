@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -322,6 +323,12 @@ TEST(DemEngine, AutomaticThreadsOnlyForBigLayers) {
   EXPECT_EQ(engine_threads(0, kAutoThreadsMinParticles), swelldem::default_threads());
   EXPECT_EQ(engine_threads(3, 10), 3);
   EXPECT_THROW(engine_threads(-1, 10), swelldem::InputError);
+  // Inside runs spread over several threads (sweeps, ensembles) the cores are busy: one thread.
+  std::vector<int> inside(2, 0);
+  swelldem::parallel_for(2, 2, [&](std::size_t i) { inside[i] = engine_threads(0, kAutoThreadsMinParticles); });
+  EXPECT_EQ(inside, (std::vector<int>{1, 1}));
+  swelldem::parallel_for(1, 1, [&](std::size_t i) { inside[i] = engine_threads(0, kAutoThreadsMinParticles); });
+  EXPECT_EQ(inside[0], swelldem::default_threads());
 }
 
 }  // namespace
