@@ -120,8 +120,9 @@ struct EngineParams {
   int threads = 0;
 };
 
-// The break-even particle count of a second thread on this machine (dem_bench threads).
-inline constexpr std::size_t kAutoThreadsMinParticles = 3000;
+// From this many particles on a second thread pays (dem_bench threads: on the team's 2-core
+// machine 1.00x at 8 140 particles, 1.13x at 40 700).
+inline constexpr std::size_t kAutoThreadsMinParticles = 20000;
 // The threads an engine of n particles uses for a requested count (0 = automatic, see EngineParams).
 int engine_threads(int requested, std::size_t n);
 
