@@ -418,6 +418,8 @@ void Engine::drift(double h) {
 //     the block's sums in 8 fixed lanes. Both vectorise; blocks go to threads at will.
 //   pass 2, per block of particles: particle_forces, each particle sums the forces its pairs
 //     exert on it in pair order (the order a scatter in pair order would add them), then its walls.
+// Both passes go chunk by chunk of kChunk particles: pass 1 on the chunk's pairs (i, j), then
+// pass 2 on its particles (their pairs (h, i) have h < i: this chunk or an earlier one).
 namespace {
 
 // The arrays pass 1 reads and writes (an Engine's; results: one value per pair).

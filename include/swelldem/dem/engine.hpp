@@ -2,7 +2,8 @@
 //
 // Where to look (a newcomer's map):
 //   contact laws ......... dem/contact_hertz_mindlin.hpp, dem/contact_linear.hpp (one inline function each)
-//   force loop ........... src/dem/engine.cpp, Engine::forces<Law, Friction>
+//   force loop ........... src/dem/engine.cpp, Engine::forces<Law, Friction>: pair_forces (pass 1, the
+//                          contact law, damping, tangential spring) and particle_forces (pass 2, sums, walls)
 //   integrator ........... src/dem/engine.cpp, Engine::step (velocity Verlet), Engine::kick<Gravity, LocalDamping, Rotation>
 //   growth / softening ... dem/growth.hpp (the hook the drivers call after each step)
 //   preparation .......... dem/preparation.hpp (cloud, deposition, loading: a Packing)
