@@ -16,6 +16,8 @@ endif()
 option(SWELLDEM_WERROR "Treat compiler warnings as errors" OFF)
 option(SWELLDEM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SWELLDEM_BUILD_BENCH "Build the benchmarks in bench/" ON)
+# Ensembles, sweeps and packings spread over MPI ranks (mpirun -np P swelldem ...); Open MPI.
+option(SWELLDEM_MPI "Distribute independent runs over MPI ranks" OFF)
 
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -27,13 +29,22 @@ find_package(tomlplusplus REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Math (Student t quantile)
 find_path(FCCP_INCLUDE_DIR libfccp/csv.h REQUIRED)
+if(SWELLDEM_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
 
 add_library(swelldem_warnings INTERFACE)
 target_compile_options(swelldem_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<BOOL:${SWELLDEM_WERROR}>:-Werror>)
 
 # Library sources: every .cpp under src/ (one unit per header in include/).
+# The distribution layer has two implementations; exactly one is built.
 file(GLOB_RECURSE SWELLDEM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+if(SWELLDEM_MPI)
+  list(FILTER SWELLDEM_SOURCES EXCLUDE REGEX "/distribute_serial\\.cpp$")
+else()
+  list(FILTER SWELLDEM_SOURCES EXCLUDE REGEX "/distribute_mpi\\.cpp$")
+endif()
 add_library(swelldem STATIC ${SWELLDEM_SOURCES})
 target_include_directories(swelldem PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_include_directories(swelldem SYSTEM PRIVATE ${FCCP_INCLUDE_DIR})
@@ -42,6 +53,11 @@ target_link_libraries(swelldem
   PRIVATE Ceres::ceres tomlplusplus::tomlplusplus OpenSSL::Crypto Boost::headers swelldem_warnings)
 target_compile_definitions(swelldem PUBLIC
   SWELLDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(SWELLDEM_MPI)
+  # The C interface only: the deprecated C++ bindings are left out (they also warn).
+  target_link_libraries(swelldem PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(swelldem PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+endif()
 
 file(GLOB SWELLDEM_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
 add_executable(swelldem_cli ${SWELLDEM_APP_SOURCES})

@@ -61,7 +61,9 @@ void add_calibrate(CLI::App& root) {
                 "folder of stored packings (swelldem prepare --out), one per member, used instead of preparing them")
       ->check(CLI::ExistingDirectory);
   c->add_option("--seed", o->c.draw_seed, "seed of the parameter draws")->capture_default_str();
-  c->add_option("--threads", o->c.threads, "members run in parallel [default: cores]")->check(CLI::Range(1, 1024));
+  c->add_option("--threads", o->c.threads,
+                "members run in parallel, per MPI rank under mpirun [default: the cores this process may use]")
+      ->check(CLI::Range(1, 1024));
   c->add_option("--out", o->c.out, "output folder")->capture_default_str();
   c->add_flag("--no-plot", o->no_plot, "no PNG figures");
   c->add_flag("--json", o->json, "print the summary (calibrate.json) as one JSON object on stdout");
@@ -81,6 +83,9 @@ void add_calibrate(CLI::App& root) {
     opt.plots = !o->no_plot;
     CalibrationResult r;
     const auto files = calibrate_and_write(opt, r);
+    for (int i : r.prediction.stopped)
+      std::fprintf(stderr, "member %d stopped by a stability guard and left out of the band: %s\n", i,
+                   r.prediction.members[static_cast<std::size_t>(i)].stop_message().c_str());
     if (o->json) {
       auto j = report::calibration_json(r);
       j["out"] = opt.out;

@@ -1,7 +1,9 @@
 // swelldem prepare — loaded packings, one file per seed, for simulate --packing and calibrate --packings.
 #include <cstdio>
+#include <filesystem>
 #include <memory>
-#include <mutex>
+#include <optional>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -10,9 +12,10 @@
 #include "swelldem/dem/packing_file.hpp"
 #include "swelldem/dem/preparation.hpp"
 #include "swelldem/dem/scene.hpp"
+#include "swelldem/distribute.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/io/output.hpp"
-#include "swelldem/parallel.hpp"
+#include "swelldem/parallel.hpp"  // default_threads
 #include "swelldem/report/progress.hpp"
 #include "options.hpp"
 
@@ -41,7 +44,9 @@ void add_prepare(CLI::App& root) {
   c->add_option("--count", o->count, "packings: seeds seed, seed + 1, ..., seed + count - 1")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
-  c->add_option("--threads", o->threads, "packings prepared in parallel [default: cores]")->check(CLI::Range(1, 1024));
+  c->add_option("--threads", o->threads,
+                "packings prepared in parallel, per MPI rank under mpirun [default: the cores this process may use]")
+      ->check(CLI::Range(1, 1024));
   c->add_option("--out", o->out, "output folder")->required();
   c->add_flag("--json", o->json, "print the summary (prepare.json) on stdout");
   c->add_flag("--quiet", o->quiet, "no progress line");
@@ -49,44 +54,58 @@ void add_prepare(CLI::App& root) {
     dem::SceneSources sources;  // file:line of each key, for validate's refusals
     const dem::Scene scene = dem::load_scene(o->config, o->sets, &sources);
     dem::validate(scene, sources);
-    io::OutputDir out(o->out, {o->config});  // claimed before the preparation: a second run is refused now
+    // Claimed before the preparation (a second run into it is refused now) by rank 0, which writes the outputs.
+    std::optional<io::OutputDir> out;
+    if (distribute::is_root()) out.emplace(o->out, std::vector<std::filesystem::path>{o->config});
     const auto n = static_cast<std::size_t>(o->count);
+    report::Progress bar(fmt::format("prepare ({} packings)", n), o->quiet || o->json);
+    // One packing per seed over the ranks and threads: its file's text, or the guard stop's message.
+    const auto bytes = distribute::run_members(
+        n, o->threads,
+        [&](std::size_t i) {
+          dem::Scene s = scene;
+          s.seed = scene.seed + i;
+          try {
+            const dem::Packing p = dem::prepare(s);
+            return distribute::to_bytes({{"text", dem::packing_json(p)},
+                                         {"row",
+                                          {{"seed", s.seed},
+                                           {"file", dem::packing_file_name(s.seed)},
+                                           {"h0", p.h0},
+                                           {"deposition_steps", p.deposition_steps},
+                                           {"loading_steps", p.loading_steps}}}});
+          } catch (const dem::GuardStop& e) {
+            return distribute::to_bytes({{"stop", e.what()}, {"row", {{"seed", s.seed}, {"stop_message", e.what()}}}});
+          }
+        },
+        [&](std::size_t done, std::size_t total) { bar.update(static_cast<double>(done) / static_cast<double>(total)); });
+    bar.finish();
     std::vector<std::string> texts(n), stops(n);
     std::vector<nlohmann::json> rows(n);
-    report::Progress bar(fmt::format("prepare ({} packings)", n), o->quiet || o->json);
-    std::mutex m;
-    std::size_t done = 0;
-    parallel_for(n, o->threads, [&](std::size_t i) {
-      dem::Scene s = scene;
-      s.seed = scene.seed + i;
-      try {
-        const dem::Packing p = dem::prepare(s);
-        texts[i] = dem::packing_json(p);
-        rows[i] = {{"seed", s.seed},
-                   {"file", dem::packing_file_name(s.seed)},
-                   {"h0", p.h0},
-                   {"deposition_steps", p.deposition_steps},
-                   {"loading_steps", p.loading_steps}};
-      } catch (const dem::GuardStop& e) {
-        stops[i] = e.what();
-        rows[i] = {{"seed", s.seed}, {"stop_message", stops[i]}};
-      }
-      const std::lock_guard<std::mutex> lock(m);
-      bar.update(static_cast<double>(++done) / static_cast<double>(n));
-    });
-    bar.finish();
+    for (std::size_t i = 0; i < n; ++i) {
+      const nlohmann::json j = distribute::from_bytes(bytes[i]);
+      rows[i] = j.at("row");
+      if (j.contains("stop")) stops[i] = j.at("stop").get<std::string>();
+      else texts[i] = j.at("text").get<std::string>();
+    }
     std::size_t failed = 0;
     std::string first_stop;
     for (std::size_t i = 0; i < n; ++i) {
       if (stops[i].empty()) {
-        out.write(rows[i]["file"].get<std::string>(), texts[i]);
-      } else if (failed++ == 0) {
-        first_stop = stops[i];
+        out->write(rows[i]["file"].get<std::string>(), texts[i]);
+      } else {
+        std::fprintf(stderr, "packing %zu (seed %llu) stopped: %s\n", i,
+                     static_cast<unsigned long long>(scene.seed + i), stops[i].c_str());
+        if (failed++ == 0) first_stop = stops[i];
       }
     }
-    const nlohmann::json summary = {{"scene", dem::to_json(scene)}, {"packings", rows}, {"failed", failed}};
-    out.write("prepare.json", summary.dump(2) + "\n");
-    out.commit();
+    const nlohmann::json summary = {{"scene", dem::to_json(scene)},
+                                    {"packings", rows},
+                                    {"failed", failed},
+                                    {"ranks", distribute::ranks()},
+                                    {"threads", o->threads}};
+    out->write("prepare.json", summary.dump(2) + "\n");
+    out->commit();
     if (o->json) std::printf("%s\n", summary.dump(2).c_str());
     else if (!o->quiet) std::fprintf(stderr, "wrote %zu packings to %s/\n", n - failed, o->out.c_str());
     if (failed > 0)

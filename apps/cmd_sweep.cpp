@@ -1,11 +1,15 @@
 // swelldem sweep — the paper's force sensitivity study (Fig. 2), in parallel.
 #include <cstdio>
+#include <filesystem>
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include <fmt/format.h>
 
 #include "commands.hpp"
 #include "swelldem/dem/scene.hpp"
+#include "swelldem/distribute.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/io/output.hpp"
 #include "swelldem/parallel.hpp"
@@ -41,7 +45,9 @@ void add_sweep(CLI::App& root) {
   c->add_option("--f-min", o->f_min, "smallest force, N")->capture_default_str()->check(positive());
   c->add_option("--f-max", o->f_max, "largest force, N")->capture_default_str()->check(positive());
   c->add_option("--n", o->n, "number of log-spaced forces")->capture_default_str()->check(CLI::Range(1, 1000));
-  c->add_option("--threads", o->threads, "parallel runs [default: cores]")->check(CLI::Range(1, 1024));
+  c->add_option("--threads", o->threads,
+                "runs in parallel, per MPI rank under mpirun [default: the cores this process may use]")
+      ->check(CLI::Range(1, 1024));
   c->add_option("--out", o->out, "output folder")->capture_default_str();
   c->add_flag("--no-plot", o->no_plot, "do not draw sweep.png");
   c->add_flag("--json", o->json, "print one JSON object on stdout instead of a table");
@@ -56,21 +62,26 @@ void add_sweep(CLI::App& root) {
     dem::Scene first = scene;
     first.force = so.forces.front();
     dem::validate(first, sources);  // the scene's refusals before any run starts
-    io::OutputDir out(o->out, {o->config});
+    // Claimed before the runs (a second run into it is refused now) by rank 0, which writes the outputs.
+    std::optional<io::OutputDir> out;
+    if (distribute::is_root()) out.emplace(o->out, std::vector<std::filesystem::path>{o->config});
     so.threads = o->threads;
     so.quiet = o->quiet || o->json;
     const auto runs = run_sweep(scene, so);
-    for (const auto& r : runs) out.write(fmt::format("curve_F{:.4g}N.csv", r.force), report::curve_csv(r.result));
-    out.write("sweep.csv", report::sweep_csv(runs));
+    for (const auto& r : runs) out->write(fmt::format("curve_F{:.4g}N.csv", r.force), report::curve_csv(r.result));
+    out->write("sweep.csv", report::sweep_csv(runs));
     auto j = report::sweep_json(runs);
-    j["scene"] = dem::to_json(scene);
-    out.write("sweep.json", j.dump(2) + "\n");
-    if (!o->no_plot) report::plot_sweep(out.path("sweep.png"), runs);
-    out.commit();
+    j["ranks"] = distribute::ranks();
+    j["threads"] = o->threads;
+    auto file = j;
+    file["scene"] = dem::to_json(scene);
+    out->write("sweep.json", file.dump(2) + "\n");
+    if (!o->no_plot) report::plot_sweep(out->path("sweep.png"), runs);
+    out->commit();
     bool all_complete = true;
     for (const auto& r : runs) all_complete = all_complete && r.result.complete;
     if (o->json) {
-      std::printf("%s\n", report::sweep_json(runs).dump(2).c_str());
+      std::printf("%s\n", j.dump(2).c_str());
     } else {
       std::printf("%10s %12s %8s %12s  %-20s %-20s\n", "force_N", "peak_dh_h0", "peak_x", "final_dh_h0", "DEM regime",
                   "1D model regime");
@@ -78,10 +89,11 @@ void add_sweep(CLI::App& root) {
         std::printf("%10.4g %12.5f %8.4f %12.5f  %-20s %-20s%s\n", r.force, r.result.peak_dh_h0, r.result.peak_x,
                     r.result.final_dh_h0, to_string(r.dem_regime).c_str(), to_string(r.model1d_regime).c_str(),
                     r.result.complete ? "" : "  (stopped early)");
-      std::printf("written to %s/\n", o->out.c_str());
+      std::printf("written to %s/ (ranks: %d, threads: %d)\n", o->out.c_str(), distribute::ranks(), o->threads);
     }
-    for (const auto& r : runs)
-      if (!r.result.complete) std::fprintf(stderr, "F = %g N: %s\n", r.force, r.result.stop_message.c_str());
+    for (std::size_t i = 0; i < runs.size(); ++i)
+      if (!runs[i].result.complete)
+        std::fprintf(stderr, "run %zu (F = %g N) stopped: %s\n", i, runs[i].force, runs[i].result.stop_message.c_str());
     if (!all_complete) throw NumericalError("at least one run of the sweep was stopped by a stability guard");
   });
 }

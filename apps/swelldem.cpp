@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "swelldem/distribute.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/io/interrupt.hpp"
 
@@ -38,10 +39,15 @@ bool unknown_command(const CLI::App& app, int argc, char** argv) {
   return false;
 }
 
-}  // namespace
+// Under mpirun only rank 0 prints results; another rank's own errors are printed with its rank.
+const char* rank_tag() {
+  static const std::string tag = swelldem::distribute::is_root()
+                                     ? std::string()
+                                     : "rank " + std::to_string(swelldem::distribute::rank()) + ": ";
+  return tag.c_str();
+}
 
-int main(int argc, char** argv) {
-  swelldem::io::install_interrupt_cleanup();  // first: every thread started later inherits its signal mask
+int run(int argc, char** argv) {
   CLI::App app{
       "swelldem: fit the stiffness law of swelling and softening particles and predict oedometer curves "
       "with an embedded 2D DEM (Vego et al., 'A simple discrete approach to explore the response of swelling "
@@ -58,24 +64,36 @@ int main(int argc, char** argv) {
   swelldem::cli::add_synth_oedometer(app);
   swelldem::cli::add_fit(app);
   swelldem::cli::add_synth_compression(app);
-  if (unknown_command(app, argc, argv)) return 1;
+  if (swelldem::distribute::is_root() ? unknown_command(app, argc, argv) : false) return 1;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ValidationError& e) {  // a value refused by its option's check
-    app.exit(e);
+    if (swelldem::distribute::is_root()) app.exit(e);
     return 2;
   } catch (const CLI::ParseError& e) {
+    if (!swelldem::distribute::is_root()) return e.get_exit_code() == 0 ? 0 : 1;  // rank 0 prints it
     const int code = app.exit(e);  // prints help, the version or the error
     return code == 0 ? 0 : 1;
   } catch (const swelldem::InputError& e) {
-    std::fprintf(stderr, "swelldem: input error: %s\n", e.what());
+    std::fprintf(stderr, "swelldem: %sinput error: %s\n", rank_tag(), e.what());
     return 2;
   } catch (const swelldem::NumericalError& e) {
-    std::fprintf(stderr, "swelldem: numerical error: %s\n", e.what());
+    std::fprintf(stderr, "swelldem: %snumerical error: %s\n", rank_tag(), e.what());
     return 3;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "swelldem: error: %s\n", e.what());
+    std::fprintf(stderr, "swelldem: %serror: %s\n", rank_tag(), e.what());
     return 1;
+  } catch (const swelldem::distribute::RankFinished&) {
+    return 0;  // this rank's members went to rank 0, which writes the results
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  swelldem::io::install_interrupt_cleanup();  // first: every thread started later inherits its signal mask
+  const swelldem::distribute::Session mpi(argc, argv);  // MPI's own threads start here, with that mask
+  if (!swelldem::distribute::is_root() && std::freopen("/dev/null", "w", stdout) == nullptr) return 1;
+  return run(argc, argv);
 }

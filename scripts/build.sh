@@ -1,8 +1,15 @@
 #!/usr/bin/env bash
 # Configures and builds swelldem into build/ (Release). Extra arguments go to cmake.
 # SWELLDEM_WERROR=ON turns warnings into errors (CI does this).
+# SWELLDEM_MPI=ON builds the MPI variant into build-mpi/ (after `SWELLDEM_MPI=ON bash scripts/setup.sh`).
+# SWELLDEM_TARGETS builds only the targets named (space-separated) instead of all.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${SWELLDEM_JOBS:-$(nproc)}
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSWELLDEM_WERROR="${SWELLDEM_WERROR:-OFF}" "$@" >/dev/null
-cmake --build build -j "$jobs"
+mpi=${SWELLDEM_MPI:-OFF}
+dir=build
+if [[ $mpi == ON ]]; then dir=build-mpi; fi
+cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release -DSWELLDEM_WERROR="${SWELLDEM_WERROR:-OFF}" -DSWELLDEM_MPI="$mpi" "$@" >/dev/null
+targets=()
+for t in ${SWELLDEM_TARGETS:-}; do targets+=(--target "$t"); done
+cmake --build "$dir" -j "$jobs" "${targets[@]}"

@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Installs every Debian package that swelldem's build, tests and plots need.
 # Safe to run twice: packages already present are not touched.
+# SWELLDEM_MPI=ON (or the argument --mpi) adds Open MPI for the MPI build (cmake -DSWELLDEM_MPI=ON).
 set -euo pipefail
+mpi=${SWELLDEM_MPI:-OFF}
+if [[ ${1:-} == --mpi ]]; then mpi=ON; fi
 
 packages=(
   g++ cmake make pkg-config
@@ -10,6 +13,7 @@ packages=(
   libgtest-dev libgmock-dev libssl-dev libboost-dev
   gnuplot-nox
 )
+if [[ $mpi == ON ]]; then packages+=(libopenmpi-dev openmpi-bin); fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -1,14 +1,14 @@
 // The ensemble prediction (see prediction.hpp): members in parallel, then the band statistics.
 #include "swelldem/prediction.hpp"
 
-#include <atomic>
 #include <cmath>
 
 #include <fmt/format.h>
 
 #include "swelldem/dem/guards.hpp"
+#include "swelldem/dem/run_result_json.hpp"
+#include "swelldem/distribute.hpp"
 #include "swelldem/error.hpp"
-#include "swelldem/parallel.hpp"
 
 namespace swelldem {
 namespace {
@@ -39,6 +39,56 @@ void run_member(EnsembleMember& m, const dem::Scene& base, const Eigen::Vector3d
   if (o.split_sources) m.at_fit = dem::swell(*packing, at_fit, dem::RunOptions{});
 }
 
+// The fitted parameters and the draws as rank 0 has them, on every rank: member i runs with the
+// same inputs whichever rank runs it.
+void share_inputs(Eigen::Vector3d& fitted, std::vector<Eigen::Vector3d>& draws) {
+  auto row = [](const Eigen::Vector3d& p) { return nlohmann::json::array({p[0], p[1], p[2]}); };
+  nlohmann::json j = {{"fitted", row(fitted)}, {"draws", nlohmann::json::array()}};
+  for (const auto& d : draws) j["draws"].push_back(row(d));
+  const nlohmann::json shared = distribute::from_bytes(distribute::from_root(distribute::to_bytes(j)));
+  auto vec = [](const nlohmann::json& a) { return Eigen::Vector3d(a[0].get<double>(), a[1].get<double>(), a[2].get<double>()); };
+  fitted = vec(shared["fitted"]);
+  draws.clear();
+  for (const auto& d : shared["draws"]) draws.push_back(vec(d));
+}
+
+// Member i's identity (index, packing seed, parameters): known on every rank before any run.
+EnsembleMember member_of(std::size_t i, const dem::Scene& scene, const std::vector<Eigen::Vector3d>& draws,
+                         const EnsembleOptions& o) {
+  EnsembleMember m;
+  m.index = static_cast<int>(i);
+  m.packing_seed = o.packings ? (*o.packings)[i].scene.seed : scene.seed + i;
+  m.parameters = draws[i];
+  return m;
+}
+
+// Runs every member over the ranks and threads; rank 0 gets them all, in index order.
+std::vector<EnsembleMember> run_members(const dem::Scene& scene, const dem::Scene& base, const Eigen::Vector3d& fitted,
+                                        const std::vector<Eigen::Vector3d>& draws, const EnsembleOptions& o) {
+  const auto n = static_cast<std::size_t>(o.members);
+  const auto bytes = distribute::run_members(
+      n, o.threads,
+      [&](std::size_t i) {
+        EnsembleMember m = member_of(i, scene, draws, o);
+        run_member(m, base, fitted, o);
+        nlohmann::json j = {{"run", dem::run_result_to_json(m.run)}};
+        if (m.at_fit) j["at_fit"] = dem::run_result_to_json(*m.at_fit);
+        return distribute::to_bytes(j);
+      },
+      [&](std::size_t done, std::size_t total) {
+        if (o.progress) o.progress(static_cast<int>(done), static_cast<int>(total));
+      });
+  std::vector<EnsembleMember> members;
+  for (std::size_t i = 0; i < n; ++i) {
+    EnsembleMember m = member_of(i, scene, draws, o);
+    const nlohmann::json j = distribute::from_bytes(bytes[i]);
+    m.run = dem::run_result_from_json(j.at("run"));
+    if (j.contains("at_fit")) m.at_fit = dem::run_result_from_json(j.at("at_fit"));
+    members.push_back(std::move(m));
+  }
+  return members;
+}
+
 std::vector<double> uniform_grid(const dem::Scene& s) {
   const double x_end = s.x_end_fraction * s.x_max;
   std::vector<double> g;
@@ -56,22 +106,15 @@ EnsemblePrediction predict_ensemble(const dem::Scene& scene, const Eigen::Vector
                                  o.packings->size(), o.members));
   dem::Scene base = scene;
   base.deposition_stiffness = dem::deposition_stiffness(scene);  // one deposit per packing, whatever the draw
-  dem::validate(with_parameters(base, fitted));
+  Eigen::Vector3d fit = fitted;
+  dem::validate(with_parameters(base, fit));
   const bool single = o.members == 1;
-  const auto draws = single ? std::vector<Eigen::Vector3d>{fitted} : sample_parameters(fitted, covariance, o.members, o.draw_seed);
-  EnsemblePrediction out;
-  out.members.resize(static_cast<std::size_t>(o.members));
+  auto draws = single ? std::vector<Eigen::Vector3d>{fit} : sample_parameters(fit, covariance, o.members, o.draw_seed);
+  share_inputs(fit, draws);
   EnsembleOptions opt = o;
   opt.split_sources = o.split_sources && !single;
-  std::atomic<int> done{0};
-  parallel_for(out.members.size(), o.threads, [&](std::size_t i) {
-    EnsembleMember& m = out.members[i];
-    m.index = static_cast<int>(i);
-    m.packing_seed = o.packings ? (*o.packings)[i].scene.seed : scene.seed + i;
-    m.parameters = draws[i];
-    run_member(m, base, fitted, opt);
-    if (o.progress) o.progress(++done, o.members);
-  });
+  EnsemblePrediction out;
+  out.members = run_members(scene, base, fit, draws, opt);
   std::vector<PredictedCurve> curves, at_fit;
   for (const auto& m : out.members) {
     if (!m.complete()) {

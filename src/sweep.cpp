@@ -2,14 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <mutex>
 #include <optional>
 
 #include <fmt/format.h>
 
 #include "swelldem/dem/guards.hpp"
+#include "swelldem/dem/run_result_json.hpp"
+#include "swelldem/distribute.hpp"
 #include "swelldem/error.hpp"
-#include "swelldem/parallel.hpp"
 #include "swelldem/report/progress.hpp"
 
 namespace swelldem {
@@ -41,9 +41,30 @@ double equivalent_p_over_K0(const dem::Scene& scene, double force) {
   return overlap / d_mean;  // eq. 4 at x = 0: u0 = 2 r0 p / K0
 }
 
+namespace {
+
+// A force's run with the DEM regime of its curve and the 1D model's at the equivalent load.
+SweepRun classified(const dem::Scene& scene, double force, dem::RunResult result, double tolerance) {
+  SweepRun run;
+  run.force = force;
+  run.result = std::move(result);
+  std::vector<double> dh;
+  for (const auto& p : run.result.curve) dh.push_back(p.dh_h0);
+  run.dem_regime = classify_curve(dh, tolerance);
+  run.p_over_K0 = equivalent_p_over_K0(scene, force);
+  if (run.p_over_K0 < 0.5) {
+    const Model1d m({1.0, scene.beta_k, scene.gamma_k, scene.alpha_r, run.p_over_K0});
+    run.model1d_regime = m.analyse(scene.x_max).regime;
+  } else {
+    run.model1d_regime = Regime::compaction;
+  }
+  return run;
+}
+
+}  // namespace
+
 std::vector<SweepRun> run_sweep(const dem::Scene& scene, const SweepOptions& o) {
   if (o.forces.empty()) throw InputError("a sweep needs at least one force");
-  std::vector<SweepRun> runs(o.forces.size());
   report::Progress progress(fmt::format("sweep ({} forces)", o.forces.size()), o.quiet);
   // One deposition for every force: each run loads the deposited packing under its own force.
   dem::Scene first = scene;
@@ -55,33 +76,26 @@ std::vector<SweepRun> run_sweep(const dem::Scene& scene, const SweepOptions& o) 
   } catch (const dem::GuardStop& e) {
     stop = e.what();
   }
-  std::mutex progress_mutex;
-  std::size_t done = 0;
-  parallel_for(runs.size(), o.threads, [&](std::size_t i) {
+  // The forces over the ranks and threads, one progress line for the sweep, not one per run.
+  const auto bytes = distribute::run_members(
+      o.forces.size(), o.threads,
+      [&](std::size_t i) {
+        dem::Scene s = scene;
+        s.force = o.forces[i];
+        dem::RunResult r;
+        if (packing) r = dem::swell(*packing, s, dem::RunOptions{});
+        else r.stop_message = stop;
+        return distribute::to_bytes(dem::run_result_to_json(r));
+      },
+      [&](std::size_t done, std::size_t total) {
+        progress.update(static_cast<double>(done) / static_cast<double>(total), fmt::format("{}/{} forces", done, total));
+      });
+  std::vector<SweepRun> runs;
+  for (std::size_t i = 0; i < o.forces.size(); ++i) {
     dem::Scene s = scene;
     s.force = o.forces[i];
-    SweepRun& run = runs[i];
-    run.force = s.force;
-    if (packing) {
-      run.result = dem::swell(*packing, s, dem::RunOptions{});  // one progress line for the sweep, not one per run
-    } else {
-      run.result.stop_message = stop;
-    }
-    std::vector<double> dh;
-    for (const auto& p : run.result.curve) dh.push_back(p.dh_h0);
-    run.dem_regime = classify_curve(dh, o.regime_tolerance);
-    run.p_over_K0 = equivalent_p_over_K0(s, s.force);
-    if (run.p_over_K0 < 0.5) {
-      const Model1d m({1.0, s.beta_k, s.gamma_k, s.alpha_r, run.p_over_K0});
-      run.model1d_regime = m.analyse(s.x_max).regime;
-    } else {
-      run.model1d_regime = Regime::compaction;
-    }
-    const std::lock_guard<std::mutex> lock(progress_mutex);
-    ++done;
-    progress.update(static_cast<double>(done) / static_cast<double>(runs.size()),
-                    fmt::format("F = {:.3g} N done", s.force));
-  });
+    runs.push_back(classified(s, s.force, dem::run_result_from_json(distribute::from_bytes(bytes[i])), o.regime_tolerance));
+  }
   return runs;
 }
 

@@ -7,6 +7,12 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 file(GLOB SWELLDEM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+# Tests named *_mpi_test run the program under mpirun: MPI build only, label `mpi`. They compare
+# with the build without MPI when SWELLDEM_SERIAL_CLI names its swelldem binary.
+if(NOT SWELLDEM_MPI)
+  list(FILTER SWELLDEM_TEST_SOURCES EXCLUDE REGEX "_mpi_test\\.cpp$")
+endif()
+set(SWELLDEM_SERIAL_CLI "" CACHE FILEPATH "swelldem built without MPI, for the MPI tests to compare with")
 foreach(src ${SWELLDEM_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
@@ -18,7 +24,11 @@ foreach(src ${SWELLDEM_TEST_SOURCES})
   add_dependencies(${name} swelldem_cli)
   # Tests whose name contains "stress_full" carry the label `stress_full` (run by hand, not in CI),
   # other tests whose name contains "stress" the label `stress`, the rest `unit`.
-  if(name MATCHES "stress_full")
+  if(name MATCHES "_mpi_test$")
+    target_compile_definitions(${name} PRIVATE
+      SWELLDEM_MPIEXEC="${MPIEXEC_EXECUTABLE}" SWELLDEM_SERIAL_CLI="${SWELLDEM_SERIAL_CLI}")
+    gtest_discover_tests(${name} PROPERTIES LABELS mpi RUN_SERIAL ON DISCOVERY_TIMEOUT 60)
+  elseif(name MATCHES "stress_full")
     gtest_discover_tests(${name} PROPERTIES LABELS stress_full DISCOVERY_TIMEOUT 60 TIMEOUT 1800)
   elseif(name MATCHES "stress")
     gtest_discover_tests(${name} PROPERTIES LABELS stress DISCOVERY_TIMEOUT 60)

@@ -7,6 +7,8 @@
 // counter, so a slow run does not hold up the others.
 #pragma once
 
+#include <sched.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cstddef>
@@ -16,8 +18,13 @@
 
 namespace swelldem {
 
-// Threads to use when the user did not say: the machine's cores.
-inline int default_threads() { return std::max(1u, std::thread::hardware_concurrency()); }
+// Threads to use when the user did not say: the cores this process may run on (its CPU affinity,
+// which mpirun and Slurm narrow to a rank's share), else the machine's.
+inline int default_threads() {
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return std::max(1u, std::thread::hardware_concurrency());
+}
 
 // Calls task(i) for i in [0, n) on at most `threads` threads. If tasks throw,
 // the exception of the lowest i is rethrown after every thread has joined.

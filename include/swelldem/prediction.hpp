@@ -8,8 +8,9 @@
 // with split_sources also under the fitted k0 and swelled with the fitted parameters: those runs
 // alone give the packing scatter, and what the full spread adds is the parameter uncertainty.
 // A member stopped by a stability guard is left out and listed with its index and cause.
-// Members are keyed by their index (draws are made before any run), so the result does not depend
-// on which thread ran which member.
+// Members are keyed by their index (draws are made before any run, on rank 0, and shared), so the
+// result does not depend on which rank or thread ran which member. The members are spread over
+// MPI ranks and threads (distribute.hpp); under mpirun, predict_ensemble returns on rank 0 only.
 #pragma once
 
 #include <cstdint>
@@ -30,9 +31,9 @@ struct EnsembleOptions {
   int members = 32;
   std::uint64_t draw_seed = 2024;   // seed of the parameter draws
   bool split_sources = true;        // also swell every packing with the fitted parameters
-  int threads = 1;
+  int threads = 1;                  // per rank
   const std::vector<dem::Packing>* packings = nullptr;  // stored packings, one per member (none: prepared)
-  std::function<void(int done, int total)> progress;   // after each member, from the thread that ran it
+  std::function<void(int done, int total)> progress;   // on rank 0, after each member, one call at a time
 };
 
 struct EnsembleMember {

@@ -1,8 +1,9 @@
 // sweep.hpp — the paper's force sensitivity study (Fig. 2), run in parallel.
 //
 // One DEM run per force on the same packing (same scene, same seed), spread
-// over threads with parallel_for: each run is independent and deterministic,
-// so the curves do not depend on the thread count. Each DEM curve is
+// over MPI ranks and threads (distribute.hpp): each run is independent and
+// deterministic, so the curves do not depend on the rank or thread count.
+// Under mpirun, run_sweep returns on rank 0 only (distribute::RankFinished). Each DEM curve is
 // classified into the regimes of the 1D model, and the 1D model's own regime
 // for the same parameters is given beside it, so a user sees where the simple
 // model holds. The 1D model is placed at the same load by matching the
@@ -43,7 +44,7 @@ struct SweepRun {
 
 struct SweepOptions {
   std::vector<double> forces;  // N
-  int threads = 1;
+  int threads = 1;             // per rank
   bool quiet = true;           // progress on a terminal when false
   double regime_tolerance = 2e-3;
 };

@@ -6,11 +6,13 @@
 
 #include <fmt/format.h>
 
+#include "swelldem/distribute.hpp"
+
 namespace swelldem::report {
 
 Progress::Progress(std::string label, bool quiet)
     : label_(std::move(label)),
-      enabled_(!quiet && ::isatty(STDERR_FILENO) == 1),
+      enabled_(!quiet && distribute::is_root() && ::isatty(STDERR_FILENO) == 1),
       start_(std::chrono::steady_clock::now()),
       last_(start_ - std::chrono::seconds(1)) {}
 

@@ -1,7 +1,7 @@
 // report/progress.hpp — a progress line for long runs.
 //
 // Shown only when stderr is a terminal and the user did not ask for --quiet,
-// so logs and pipes stay clean. Updates are rate-limited (10 per second), so
+// so logs and pipes stay clean, and only by MPI rank 0. Updates are rate-limited (10 per second), so
 // calling update() from a hot loop's outer level costs nothing measurable.
 #pragma once
 

@@ -1,0 +1,73 @@
+// distribute.hpp — independent members spread over MPI ranks and their threads, gathered on rank 0.
+//
+// An ensemble, a force sweep and a set of packings are lists of independent runs. run_members()
+// has the shape of parallel_for: it calls task(i) for the indices this rank owns, each rank on its
+// own `threads` threads, and hands rank 0 every index's result in index order. A result is keyed
+// by its index, never by the rank or thread that made it, and crosses between ranks as bytes
+// (MessagePack of a JSON value, doubles bit for bit), so a run gives the same bits on any number
+// of ranks and threads. Without MPI (the default build) and on one rank it is parallel_for; the
+// results pass through the same encoding, so every build takes the same path through the
+// caller's code.
+//
+// Built with -DSWELLDEM_MPI=ON, the calls to MPI live in src/distribute_mpi.cpp alone. Rank 0
+// hands out the indices on request (dynamic assignment: a slow member does not hold the others
+// up; SWELLDEM_MPI_SCHEDULE=static gives rank r the indices i with i mod P = r) and collects the
+// results as they arrive. Only the main thread of a rank calls MPI, and it waits by polling with
+// short sleeps, so a rank that waits leaves its core to the rank that computes.
+//
+// Only rank 0 goes on past run_members(): on the other ranks it ends by throwing RankFinished,
+// which main() turns into a quiet exit, so those ranks never reach the code that writes outputs,
+// prints results or makes output folders. An exception thrown by a task (an input or numerical
+// error, not a guard stop, which a task returns as its result) is carried to rank 0 and rethrown
+// there, the lowest index first, as parallel_for does. A rank that dies is MPI's to report:
+// mpirun ends every rank, and since rank 0 writes only after every result has arrived, nothing is
+// written.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace swelldem::distribute {
+
+// MPI for the life of the program: made first in main() (before any thread starts) and ended when
+// it goes out of scope. Nothing without MPI.
+class Session {
+ public:
+  Session(int& argc, char**& argv);
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+};
+
+bool mpi_build();  // built with -DSWELLDEM_MPI=ON
+int rank();        // this process's rank (0 without MPI)
+int ranks();       // ranks in the job (1 without MPI)
+inline bool is_root() { return rank() == 0; }
+
+// Thrown on ranks other than 0 once their part of a run is done (see above). Not a
+// std::exception, so no error handler takes it for a failure.
+struct RankFinished {};
+
+using Task = std::function<std::string(std::size_t index)>;
+// Called on rank 0 after each member's result arrived (done of total), one call at a time.
+using Done = std::function<void(std::size_t done, std::size_t total)>;
+
+// task(i) for i in [0, n) over the ranks, `threads` at a time on each. Rank 0 gets the n results
+// in index order; the other ranks throw RankFinished.
+std::vector<std::string> run_members(std::size_t n, int threads, const Task& task, const Done& done = {});
+
+// Rank 0's `bytes` on every rank (the inputs every member must share, whoever runs it).
+std::string from_root(const std::string& bytes);
+
+// The byte form of a result: MessagePack, which keeps every double's bits.
+inline std::string to_bytes(const nlohmann::json& j) {
+  const std::vector<std::uint8_t> b = nlohmann::json::to_msgpack(j);
+  return {b.begin(), b.end()};
+}
+inline nlohmann::json from_bytes(const std::string& s) { return nlohmann::json::from_msgpack(s); }
+
+}  // namespace swelldem::distribute

@@ -1,0 +1,126 @@
+// RunResult <-> JSON (see run_result_json.hpp).
+#include "swelldem/dem/run_result_json.hpp"
+
+#include <fmt/format.h>
+
+#include "swelldem/error.hpp"
+
+namespace swelldem::dem {
+namespace {
+
+// Every field is listed below; a new one changes these sizes (LP64, libstdc++) and must be added.
+#if defined(__GLIBCXX__) && defined(__LP64__)
+static_assert(sizeof(CurvePoint) == 72, "CurvePoint changed: update run_result_json (1 long, 8 doubles)");
+static_assert(sizeof(RunResult) == 208,
+              "RunResult changed: update run_result_json (11 doubles, 6 longs, 2 bools, the curve, the message)");
+#endif
+
+template <class T>
+void read(const nlohmann::json& j, const char* key, T& value) {
+  const auto it = j.find(key);
+  if (it == j.end()) throw InputError(fmt::format("run result: '{}' is missing", key));
+  try {
+    value = it->get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(fmt::format("run result: '{}' has the wrong type", key));
+  }
+}
+
+// The points as one array per field (compact, and each array reads back in one go).
+nlohmann::json curve_to_json(const std::vector<CurvePoint>& c) {
+  nlohmann::json j = nlohmann::json::object();
+  auto column = [&](const char* key, auto member) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& p : c) a.push_back(p.*member);
+    j[key] = std::move(a);
+  };
+  column("step", &CurvePoint::step);
+  column("t", &CurvePoint::t);
+  column("x", &CurvePoint::x);
+  column("h", &CurvePoint::h);
+  column("dh_h0", &CurvePoint::dh_h0);
+  column("kinetic_energy", &CurvePoint::kinetic_energy);
+  column("unbalanced_force", &CurvePoint::unbalanced_force);
+  column("max_overlap_ratio", &CurvePoint::max_overlap_ratio);
+  column("coordination", &CurvePoint::coordination);
+  return j;
+}
+
+std::vector<CurvePoint> curve_from_json(const nlohmann::json& j) {
+  std::vector<long> step;
+  read(j, "step", step);
+  std::vector<CurvePoint> c(step.size());
+  auto column = [&](const char* key, auto member) {
+    std::vector<double> v;
+    read(j, key, v);
+    if (v.size() != c.size()) throw InputError(fmt::format("run result: curve column '{}' has {} values, not {}", key, v.size(), c.size()));
+    for (std::size_t k = 0; k < c.size(); ++k) c[k].*member = v[k];
+  };
+  for (std::size_t k = 0; k < c.size(); ++k) c[k].step = step[k];
+  column("t", &CurvePoint::t);
+  column("x", &CurvePoint::x);
+  column("h", &CurvePoint::h);
+  column("dh_h0", &CurvePoint::dh_h0);
+  column("kinetic_energy", &CurvePoint::kinetic_energy);
+  column("unbalanced_force", &CurvePoint::unbalanced_force);
+  column("max_overlap_ratio", &CurvePoint::max_overlap_ratio);
+  column("coordination", &CurvePoint::coordination);
+  return c;
+}
+
+}  // namespace
+
+nlohmann::json run_result_to_json(const RunResult& r) {
+  return {{"h0", r.h0},
+          {"curve", curve_to_json(r.curve)},
+          {"complete", r.complete},
+          {"stop_message", r.stop_message},
+          {"steps", r.steps},
+          {"swelling_steps", r.swelling_steps},
+          {"deposition_steps", r.deposition_steps},
+          {"loading_steps", r.loading_steps},
+          {"packing_reloaded", r.packing_reloaded},
+          {"wall_s", r.wall_s},
+          {"particle_steps_per_s", r.particle_steps_per_s},
+          {"peak_dh_h0", r.peak_dh_h0},
+          {"peak_x", r.peak_x},
+          {"final_dh_h0", r.final_dh_h0},
+          {"final_x", r.final_x},
+          {"plate_mass", r.plate_mass},
+          {"tau", r.tau},
+          {"dt_min", r.dt_min},
+          {"dt_max", r.dt_max},
+          {"neighbour_builds", r.neighbour_builds},
+          {"unconverged_increments", r.unconverged_increments}};
+}
+
+RunResult run_result_from_json(const nlohmann::json& j) {
+  if (!j.is_object()) throw InputError("run result: not an object");
+  RunResult r;
+  read(j, "h0", r.h0);
+  const auto curve = j.find("curve");
+  if (curve == j.end() || !curve->is_object()) throw InputError("run result: 'curve' is missing");
+  r.curve = curve_from_json(*curve);
+  read(j, "complete", r.complete);
+  read(j, "stop_message", r.stop_message);
+  read(j, "steps", r.steps);
+  read(j, "swelling_steps", r.swelling_steps);
+  read(j, "deposition_steps", r.deposition_steps);
+  read(j, "loading_steps", r.loading_steps);
+  read(j, "packing_reloaded", r.packing_reloaded);
+  read(j, "wall_s", r.wall_s);
+  read(j, "particle_steps_per_s", r.particle_steps_per_s);
+  read(j, "peak_dh_h0", r.peak_dh_h0);
+  read(j, "peak_x", r.peak_x);
+  read(j, "final_dh_h0", r.final_dh_h0);
+  read(j, "final_x", r.final_x);
+  read(j, "plate_mass", r.plate_mass);
+  read(j, "tau", r.tau);
+  read(j, "dt_min", r.dt_min);
+  read(j, "dt_max", r.dt_max);
+  read(j, "neighbour_builds", r.neighbour_builds);
+  read(j, "unconverged_increments", r.unconverged_increments);
+  return r;
+}
+
+}  // namespace swelldem::dem

@@ -1,0 +1,192 @@
+// Tests for include/swelldem/distribute.hpp under mpirun (MPI build only): a sweep, an ensemble
+// (calibrate) and a set of packings give the same bytes on 1, 2 and 3 ranks as without mpirun and
+// as the build without MPI (SWELLDEM_SERIAL_CLI, when set); a guard stop under MPI is reported
+// with its index and the rest completes; a rank that dies fails the job and leaves no output.
+// The run facts (ranks, threads, wall times, the date) are the only differences allowed.
+#include <unistd.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/cli.hpp"
+
+namespace fs = std::filesystem;
+
+namespace swelldem {
+namespace {
+
+struct Run {
+  int status;
+  std::string out;  // stdout and stderr
+};
+
+Run shell(const std::string& cmd) {
+  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
+  const int st = ::pclose(p);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+std::string mpirun(int np) {
+  return std::string(SWELLDEM_MPIEXEC) + " --oversubscribe" + (::geteuid() == 0 ? " --allow-run-as-root" : "") +
+         " -np " + std::to_string(np) + " ";
+}
+
+// The build without MPI when given, else this build outside mpirun (one rank).
+std::string serial_cli() {
+  const std::string s = SWELLDEM_SERIAL_CLI;
+  return s.empty() ? std::string(SWELLDEM_CLI) : s;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A JSON file without the run facts.
+std::string without_run_facts(const std::string& text) {
+  nlohmann::json j = nlohmann::json::parse(text);
+  const std::set<std::string> facts = {"ranks", "threads", "wall_s", "date", "particle_steps_per_s", "out"};
+  auto strip = [&](auto& self, nlohmann::json& v) -> void {
+    if (v.is_object()) {
+      for (const auto& f : facts) v.erase(f);
+      for (auto& [k, e] : v.items()) self(self, e);
+    } else if (v.is_array()) {
+      for (auto& e : v) self(self, e);
+    }
+  };
+  strip(strip, j);
+  return j.dump(1);
+}
+
+// report.md without its first line of run facts ("Made by ... on DATE (wall time, ranks, threads)").
+std::string without_made_by(const std::string& md) {
+  std::istringstream in(md);
+  std::string line, out;
+  while (std::getline(in, line))
+    if (line.rfind("Made by", 0) != 0) out += line + "\n";
+  return out;
+}
+
+// Every file of `a` equals the one of `b` byte for byte (JSON and report.md up to the run facts).
+void expect_same_folder(const fs::path& a, const fs::path& b) {
+  std::set<std::string> names_a, names_b;
+  for (const auto& e : fs::directory_iterator(a)) names_a.insert(e.path().filename().string());
+  for (const auto& e : fs::directory_iterator(b)) names_b.insert(e.path().filename().string());
+  ASSERT_EQ(names_a, names_b) << a << " vs " << b;
+  ASSERT_GT(names_a.size(), 1u);
+  for (const auto& n : names_a) {
+    const std::string x = slurp(a / n), y = slurp(b / n);
+    if (fs::path(n).extension() == ".json") EXPECT_EQ(without_run_facts(x), without_run_facts(y)) << n;
+    else if (n == "report.md") EXPECT_EQ(without_made_by(x), without_made_by(y)) << n;
+    else EXPECT_TRUE(x == y) << n << " differs between " << a << " and " << b;
+  }
+}
+
+// Nothing in `dir` but the named entries (no staging folder of any rank left behind).
+void expect_only(const fs::path& dir, const std::set<std::string>& names) {
+  std::set<std::string> found;
+  for (const auto& e : fs::directory_iterator(dir)) found.insert(e.path().filename().string());
+  EXPECT_EQ(found, names) << dir;
+}
+
+const std::string kSweep = " sweep --quiet --no-plot --threads 1 --set n_particles=24 --set width=4e-3 "
+                           "--set steps=4000 --set curve_points=8 --forces 0.05 0.2 0.6 1.5 ";
+
+TEST(DistributeMpi, SweepSameBytesOnOneTwoThreeRanksAndWithoutMpi) {
+  const auto dir = test::scratch_dir("mpi_sweep");
+  auto r = shell(serial_cli() + kSweep + "--out " + (dir / "serial").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (int np : {1, 2, 3}) {
+    const auto out = dir / ("np" + std::to_string(np));
+    r = shell(mpirun(np) + SWELLDEM_CLI + kSweep + "--json --out " + out.string());
+    ASSERT_EQ(r.status, 0) << r.out;
+    expect_same_folder(dir / "serial", out);
+    const auto j = nlohmann::json::parse(r.out);  // one JSON object: the other ranks print nothing
+    EXPECT_EQ(j["ranks"], np);
+    EXPECT_EQ(j["threads"], 1);
+    EXPECT_EQ(nlohmann::json::parse(slurp(out / "sweep.json"))["ranks"], np);
+  }
+  expect_only(dir, {"serial", "np1", "np2", "np3"});
+}
+
+TEST(DistributeMpi, EnsembleSameBytesOnTwoAndThreeRanksAndWithoutMpi) {
+  const auto dir = test::scratch_dir("mpi_ensemble");
+  const std::string args = " calibrate --quiet --no-plot --members 5 --threads 2 --force 0.2 --set n_particles=24 "
+                           "--set width=4e-3 --out ";
+  auto r = shell(serial_cli() + args + (dir / "serial").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (int np : {2, 3}) {
+    const auto out = dir / ("np" + std::to_string(np));
+    r = shell(mpirun(np) + SWELLDEM_CLI + args + out.string());
+    ASSERT_EQ(r.status, 0) << r.out;
+    EXPECT_NE(r.out.find("ranks: " + std::to_string(np) + ", threads: 2"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("swelldem calibrate"), r.out.rfind("swelldem calibrate")) << "printed twice:\n" << r.out;
+    expect_same_folder(dir / "serial", out);
+    const auto j = nlohmann::json::parse(slurp(out / "calibrate.json"));
+    EXPECT_EQ(j["ranks"], np);
+    EXPECT_EQ(j["threads"], 2);
+  }
+  expect_only(dir, {"serial", "np2", "np3"});
+}
+
+TEST(DistributeMpi, PackingsSameBytesOnTwoRanks) {
+  const auto dir = test::scratch_dir("mpi_prepare");
+  const std::string args = " prepare --quiet --count 3 --threads 1 --set n_particles=24 --set width=4e-3 --out ";
+  auto r = shell(serial_cli() + args + (dir / "serial").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  r = shell(mpirun(2) + SWELLDEM_CLI + args + (dir / "np2").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  expect_same_folder(dir / "serial", dir / "np2");
+  EXPECT_TRUE(fs::exists(dir / "np2" / "packing_3.json"));  // seeds 1, 2, 3
+}
+
+TEST(DistributeMpi, GuardStopReportedWithItsIndexAndTheRestCompletes) {
+  const auto dir = test::scratch_dir("mpi_guard");
+  // Softened to beta_k = 1e-4, the packing cannot carry 5 N: run 1 stops, run 0 (0.05 N) completes.
+  const std::string args = " sweep --quiet --no-plot --threads 1 --set n_particles=30 --set steps=2000 "
+                           "--set curve_points=4 --set beta_k=1e-4 --forces 0.05 5 --out ";
+  const auto serial = shell(serial_cli() + args + (dir / "serial").string());
+  const auto r = shell(mpirun(2) + SWELLDEM_CLI + args + (dir / "np2").string());
+  EXPECT_EQ(r.status, 3) << r.out;
+  EXPECT_EQ(serial.status, 3) << serial.out;
+  EXPECT_NE(r.out.find("run 1 (F = 5 N) stopped: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("load too high for the softened stiffness"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("run 0 "), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(slurp(dir / "np2" / "sweep.json"));
+  ASSERT_EQ(j["runs"].size(), 2u);
+  EXPECT_EQ(j["runs"][0]["complete"], true);
+  EXPECT_EQ(j["runs"][1]["complete"], false);
+  expect_same_folder(dir / "serial", dir / "np2");
+}
+
+TEST(DistributeMpi, RankThatDiesFailsTheJobWithNoOutput) {
+  const auto dir = test::scratch_dir("mpi_death");
+  // A sweep long enough to be caught running; one rank (a child of mpirun) is killed.
+  const std::string cmd = mpirun(2) + SWELLDEM_CLI +
+                          " sweep --quiet --no-plot --threads 1 --set n_particles=60 --forces 0.1 0.2 0.3 0.4 --out " +
+                          (dir / "out").string();
+  const std::string script = "( " + cmd + " ) > " + (dir / "log").string() + " 2>&1 & job=$!; "
+                             "for k in $(seq 100); do sleep 0.1; n=$(pgrep -P $job | wc -l); [ $n -ge 2 ] && break; done; "
+                             "sleep 1; kill -KILL $(pgrep -P $job | tail -n 1); wait $job";
+  const auto r = shell("bash -c '" + script + "'");
+  const std::string log = slurp(dir / "log");
+  EXPECT_NE(r.status, 0) << log;
+  EXPECT_NE(log.find("signal 9"), std::string::npos) << log;  // mpirun names the rank that died and why
+  expect_only(dir, {"log"});                                   // no output folder, no staging folder
+}
+
+}  // namespace
+}  // namespace swelldem
