@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "swelldem/dem/packing_file.hpp"
+#include "swelldem/distribute.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/report/fit_report.hpp"
 #include "swelldem/io/output.hpp"
@@ -89,6 +90,7 @@ CalibrationResult calibrate(const CalibrateOptions& o) {
   CalibrationResult r;
   r.date = now_utc();
   r.threads = o.threads;
+  r.ranks = distribute::ranks();
   // Inputs first: every refusal happens before any long computation.
   const dem::Scene scene = prediction_scene(o, r);
   r.stress_kpa = o.stress_kpa;

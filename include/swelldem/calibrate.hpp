@@ -63,7 +63,8 @@ struct InputFile {
 struct CalibrationResult {
   std::string date;                     // UTC, when the run started
   double wall_s = 0;
-  int threads = 1;
+  int threads = 1;                      // per rank
+  int ranks = 1;                        // MPI ranks the ensemble ran on (1 without MPI)
   InputFile compression, measured, scene_file;
   std::vector<std::string> overrides;
   std::string force_how;                // how F was obtained, in words

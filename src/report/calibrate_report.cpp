@@ -193,8 +193,8 @@ std::string report_markdown(const CalibrationResult& r, const std::vector<std::s
   auto has = [&](const std::string& f) { return std::find(files.begin(), files.end(), f) != files.end(); };
   const auto& fr = r.fit;
   std::string md = "# swelldem calibration report\n\n";
-  md += fmt::format("Made by `swelldem calibrate` on {} (wall time {:.1f} s, {} threads).\n\n", r.date, r.wall_s,
-                    r.threads);
+  md += fmt::format("Made by `swelldem calibrate` on {} (wall time {:.1f} s, {} {} × {} threads).\n\n", r.date,
+                    r.wall_s, r.ranks, r.ranks == 1 ? "rank" : "ranks", r.threads);
   md += "## 1. Inputs\n\n| input | file | sha256 |\n|---|---|---|\n";
   for (const auto& [what, in] : {std::pair{"compression", &r.compression}, std::pair{"measured", &r.measured},
                                  std::pair{"scene", &r.scene_file}})
@@ -273,6 +273,7 @@ nlohmann::json calibration_json(const CalibrationResult& r) {
       {"date", r.date},
       {"wall_s", r.wall_s},
       {"threads", r.threads},
+      {"ranks", r.ranks},
       {"members", p.members.size()},
       {"members_complete", p.band.members},
       {"draw_seed", r.draw_seed},
@@ -344,7 +345,8 @@ std::string calibration_text(const CalibrationResult& r, const std::string& out)
   s += fmt::format("  vs measured:   {:.0f} % of {} points inside the 95 % band; RMSE {:.4g}, bias {:+.4g}, max {:.4g} "
                    "against the mean\n",
                    100.0 * r.comparison.inside_fraction, cr.points.size(), cr.rmse, cr.bias, cr.max_abs);
-  s += fmt::format("  report:        {}/report.md ({:.1f} s in all)\n", out, r.wall_s);
+  s += fmt::format("  report:        {}/report.md ({:.1f} s in all; ranks: {}, threads: {})\n", out, r.wall_s, r.ranks,
+                   r.threads);
   return s;
 }
 
