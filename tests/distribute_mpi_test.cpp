@@ -58,7 +58,7 @@ std::string slurp(const fs::path& p) {
 // A JSON file without the run facts.
 std::string without_run_facts(const std::string& text) {
   nlohmann::json j = nlohmann::json::parse(text);
-  const std::set<std::string> facts = {"ranks", "threads", "wall_s", "date", "particle_steps_per_s", "out"};
+  const std::set<std::string> facts = {"ranks", "threads", "wall_s", "date", "particle_steps_per_s", "seconds"};
   auto strip = [&](auto& self, nlohmann::json& v) -> void {
     if (v.is_object()) {
       for (const auto& f : facts) v.erase(f);
