@@ -30,7 +30,7 @@ namespace swelldem::distribute {
 namespace {
 
 constexpr int kRequest = 1, kAssign = 2, kResult = 3, kDone = 4;
-constexpr auto kPoll = std::chrono::milliseconds(1);  // a waiting main thread's sleep between looks
+constexpr auto kPoll = std::chrono::milliseconds(1);  // a main thread looks for messages this often
 
 enum class Schedule { dynamic, static_cyclic };
 
@@ -64,7 +64,8 @@ Outcome run_one(const Task& task, std::size_t i) {
   return o;
 }
 
-// Worker threads fed with indices by the main thread; finished outcomes are collected with take().
+// Worker threads fed with indices by the main thread; finished outcomes are collected with take(),
+// which wakes the main thread as soon as one is ready.
 class Pool {
  public:
   Pool(int threads, const Task& task) : task_(task) {
@@ -87,8 +88,10 @@ class Pool {
     closed_ = true;
     cv_.notify_all();
   }
-  std::vector<Outcome> take() {
-    const std::lock_guard<std::mutex> lock(m_);
+  // The outcomes finished since the last call, waiting up to `wait` for one.
+  std::vector<Outcome> take(std::chrono::milliseconds wait) {
+    std::unique_lock<std::mutex> lock(m_);
+    finished_cv_.wait_for(lock, wait, [this] { return !finished_.empty(); });
     return std::exchange(finished_, {});
   }
 
@@ -104,11 +107,12 @@ class Pool {
       Outcome o = run_one(task_, i);
       lock.lock();
       finished_.push_back(std::move(o));
+      finished_cv_.notify_one();
     }
   }
   const Task& task_;
   std::mutex m_;
-  std::condition_variable cv_;
+  std::condition_variable cv_, finished_cv_;
   std::deque<std::size_t> queue_;
   std::vector<Outcome> finished_;
   bool closed_ = false;
@@ -155,6 +159,13 @@ void wait_polling(MPI_Request& request) {
     if (flag) return;
     std::this_thread::sleep_for(kPoll);
   }
+}
+
+// Every rank leaves a call together, so that no message of the next call meets this one.
+void end_of_call() {
+  MPI_Request r;
+  MPI_Ibarrier(MPI_COMM_WORLD, &r);
+  wait_polling(r);
 }
 
 // Rank 0: hands out indices (dynamic), runs its own share, collects every outcome.
@@ -215,15 +226,14 @@ std::vector<std::string> run_root(std::size_t n, int threads, const Task& task, 
       for (; busy < pool.size() && c.next < n; ++busy) pool.give(c.next++);
       if (c.next >= n) pool.close();
     }
-    bool moved = false;
-    for (auto& o : pool.take()) {
+    for (auto& o : pool.take(kPoll)) {
       c.store(std::move(o));
       --busy;
-      moved = true;
     }
-    while (c.serve(finished_ranks)) moved = true;
-    if (!moved) std::this_thread::sleep_for(kPoll);
+    while (c.serve(finished_ranks)) {
+    }
   }
+  end_of_call();
   return c.results();
 }
 
@@ -240,7 +250,6 @@ void run_other(std::size_t n, int threads, const Task& task, Schedule how) {
     for (; open_slots < pool.size(); ++open_slots) MPI_Send(nullptr, 0, MPI_BYTE, 0, kRequest, MPI_COMM_WORLD);
   }
   while (how == Schedule::dynamic ? open_slots > 0 || sent < given : sent < given) {
-    bool moved = false;
     int flag = 0;
     MPI_Status st;
     MPI_Iprobe(0, kAssign, MPI_COMM_WORLD, &flag, &st);
@@ -253,17 +262,16 @@ void run_other(std::size_t n, int threads, const Task& task, Schedule how) {
         pool.give(static_cast<std::size_t>(i));
         ++given;
       }
-      moved = true;
+      continue;
     }
-    for (const auto& o : pool.take()) {
+    for (const auto& o : pool.take(kPoll)) {
       send_bytes(encode(o), 0, kResult);
       ++sent;
       if (how == Schedule::dynamic) MPI_Send(nullptr, 0, MPI_BYTE, 0, kRequest, MPI_COMM_WORLD);
-      moved = true;
     }
-    if (!moved) std::this_thread::sleep_for(kPoll);
   }
   MPI_Send(nullptr, 0, MPI_BYTE, 0, kDone, MPI_COMM_WORLD);
+  end_of_call();
 }
 
 // A library user that made no Session (a test) is one rank.
