@@ -1,12 +1,16 @@
 // swelldem calibrate — the main job: fit eq. 2, predict with a DEM ensemble, compare, report.
 #include <cstdio>
+#include <filesystem>
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include <fmt/format.h>
 
 #include "commands.hpp"
 #include "fit_cli.hpp"
 #include "swelldem/calibrate.hpp"
+#include "swelldem/distribute.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/io/output.hpp"
 #include "swelldem/parallel.hpp"
@@ -70,9 +74,12 @@ void add_calibrate(CLI::App& root) {
   c->add_flag("--quiet", o->quiet, "no progress line");
   c->callback([o] {
     CalibrateOptions opt = o->c;
-    // The folder is claimed before the long computation: a second run into it is refused now, not at the end.
-    const io::OutputClaim claim(opt.out, io::TargetKind::folder,
-                                {opt.compression, opt.measured, opt.scene, opt.packings});
+    // The folder is claimed before the long computation (a second run into it is refused now, not at
+    // the end) by rank 0, which writes the outputs.
+    std::optional<io::OutputClaim> claim;
+    if (distribute::is_root())
+      claim.emplace(opt.out, io::TargetKind::folder,
+                    std::vector<std::filesystem::path>{opt.compression, opt.measured, opt.scene, opt.packings});
     if (o->force != -1.0) opt.force = o->force;
     if (o->stress_kpa != -1.0) opt.stress_kpa = o->stress_kpa;
     if (o->tau_h != -1.0) opt.tau = o->tau_h * 3600.0;

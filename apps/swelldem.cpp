@@ -39,15 +39,28 @@ bool unknown_command(const CLI::App& app, int argc, char** argv) {
   return false;
 }
 
-// Under mpirun only rank 0 prints results; another rank's own errors are printed with its rank.
-const char* rank_tag() {
-  static const std::string tag = swelldem::distribute::is_root()
-                                     ? std::string()
-                                     : "rank " + std::to_string(swelldem::distribute::rank()) + ": ";
-  return tag.c_str();
+// The commands whose members spread over MPI ranks; under mpirun any other runs on rank 0 alone.
+bool distributed(const std::string& command) {
+  return command == "calibrate" || command == "sweep" || command == "prepare";
 }
 
-int run(int argc, char** argv) {
+// The first word that is not an option: the command.
+std::string command_word(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (argv[i][0] != '-') return argv[i];
+  return {};
+}
+
+// How a run ended: its exit code, for a failure what to print on stderr (empty when printed
+// already), and whether the other ranks know of it already.
+struct Ending {
+  int code = 0;
+  std::string message;
+  bool settled = false;
+};
+
+Ending run(int argc, char** argv) {
+  namespace distribute = swelldem::distribute;
   CLI::App app{
       "swelldem: fit the stiffness law of swelling and softening particles and predict oedometer curves "
       "with an embedded 2D DEM (Vego et al., 'A simple discrete approach to explore the response of swelling "
@@ -64,36 +77,59 @@ int run(int argc, char** argv) {
   swelldem::cli::add_synth_oedometer(app);
   swelldem::cli::add_fit(app);
   swelldem::cli::add_synth_compression(app);
-  if (swelldem::distribute::is_root() ? unknown_command(app, argc, argv) : false) return 1;
+  if (distribute::is_root() && unknown_command(app, argc, argv)) return {1, {}};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ValidationError& e) {  // a value refused by its option's check
-    if (swelldem::distribute::is_root()) app.exit(e);
-    return 2;
+    if (distribute::is_root()) app.exit(e);
+    return {2, {}};
   } catch (const CLI::ParseError& e) {
-    if (!swelldem::distribute::is_root()) return e.get_exit_code() == 0 ? 0 : 1;  // rank 0 prints it
+    if (!distribute::is_root()) return {e.get_exit_code() == 0 ? 0 : 1, {}};  // rank 0 prints it
     const int code = app.exit(e);  // prints help, the version or the error
-    return code == 0 ? 0 : 1;
+    return {code == 0 ? 0 : 1, {}};
   } catch (const swelldem::InputError& e) {
-    std::fprintf(stderr, "swelldem: %sinput error: %s\n", rank_tag(), e.what());
-    return 2;
+    return {2, std::string("input error: ") + e.what()};
   } catch (const swelldem::NumericalError& e) {
-    std::fprintf(stderr, "swelldem: %snumerical error: %s\n", rank_tag(), e.what());
-    return 3;
+    return {3, std::string("numerical error: ") + e.what()};
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "swelldem: %serror: %s\n", rank_tag(), e.what());
-    return 1;
-  } catch (const swelldem::distribute::RankFinished&) {
-    return 0;  // this rank's members went to rank 0, which writes the results
+    return {1, std::string("error: ") + e.what()};
+  } catch (const distribute::RankFinished&) {
+    return {0, {}, true};  // this rank's members went to rank 0, which writes the results
+  } catch (const distribute::RootFailed& e) {
+    return {e.code, {}, true};  // rank 0 failed before the members and reported why
   }
-  return 0;
+  return {0, {}};
+}
+
+// Under mpirun another rank's own errors are printed with its rank; none is left waiting.
+int finish(const Ending& e) {
+  namespace distribute = swelldem::distribute;
+  if (e.code == 0 || e.settled) return e.code;
+  const auto next = distribute::after_failure(e.code);
+  if (next == distribute::AfterFailure::quiet || e.message.empty()) {
+    if (next == distribute::AfterFailure::report_and_abort) distribute::abort_job(e.code);
+    return e.code;
+  }
+  const std::string who = distribute::is_root() ? "" : "rank " + std::to_string(distribute::rank()) + ": ";
+  std::fprintf(stderr, "swelldem: %s%s\n", who.c_str(), e.message.c_str());
+  if (next == distribute::AfterFailure::report_and_abort) distribute::abort_job(e.code);
+  return e.code;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  namespace distribute = swelldem::distribute;
   swelldem::io::install_interrupt_cleanup();  // first: every thread started later inherits its signal mask
-  const swelldem::distribute::Session mpi(argc, argv);  // MPI's own threads start here, with that mask
-  if (!swelldem::distribute::is_root() && std::freopen("/dev/null", "w", stdout) == nullptr) return 1;
-  return run(argc, argv);
+  const distribute::Session mpi(argc, argv);  // MPI's own threads start here, with that mask
+  if (distribute::ranks() > 1 && !distributed(command_word(argc, argv))) {
+    const std::string c = command_word(argc, argv);
+    if (!distribute::is_root()) return 0;
+    distribute::rank0_alone();
+    if (!c.empty())
+      std::fprintf(stderr, "swelldem: '%s' runs on rank 0 alone (only calibrate, sweep and prepare spread over ranks)\n",
+                   c.c_str());
+  }
+  if (!distribute::is_root() && std::freopen("/dev/null", "w", stdout) == nullptr) return 1;
+  return finish(run(argc, argv));
 }

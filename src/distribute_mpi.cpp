@@ -4,7 +4,8 @@
 // talks to the other ranks (MPI_THREAD_FUNNELED). Dynamic assignment: every worker slot asks rank
 // 0 for an index, runs it, sends the result and asks again; rank 0's own slots take theirs from
 // the same counter. Static assignment: rank r runs the indices i with i mod P = r. Either way a
-// result goes to rank 0 as soon as it is made. Messages: REQUEST (empty), ASSIGN (an index, or -1
+// result goes to rank 0 as soon as it is made. Messages: CONTROL (rank 0 to the others: go on with
+// the bytes shared, or rank 0 failed with an exit code), REQUEST (empty), ASSIGN (an index, or -1
 // when none is left), RESULT (index, kind, bytes), DONE (the rank has sent everything).
 #include <mpi.h>
 
@@ -19,6 +20,7 @@
 #include <mutex>
 #include <string_view>
 #include <thread>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -29,7 +31,7 @@
 namespace swelldem::distribute {
 namespace {
 
-constexpr int kRequest = 1, kAssign = 2, kResult = 3, kDone = 4;
+constexpr int kRequest = 1, kAssign = 2, kResult = 3, kDone = 4, kControl = 5;
 constexpr auto kPoll = std::chrono::milliseconds(1);  // a main thread looks for messages this often
 
 enum class Schedule { dynamic, static_cyclic };
@@ -153,19 +155,44 @@ std::string receive_bytes(const MPI_Status& st) {
   return s;
 }
 
-void wait_polling(MPI_Request& request) {
-  for (int flag = 0;;) {
-    MPI_Test(&request, &flag, MPI_STATUS_IGNORE);
-    if (flag) return;
-    std::this_thread::sleep_for(kPoll);
-  }
+// Where this rank stands in the run: rank 0 tells the others to go on, or that it failed, each
+// time they wait for it (CONTROL: a 4-byte exit code, 0 to go on, then the bytes shared).
+struct RunState {
+  bool in_members = false;  // inside run_members (from its first message on)
+  bool released = false;    // rank 0: every other rank has finished its members
+};
+RunState& state() {
+  static RunState p;
+  return p;
 }
 
-// Every rank leaves a call together, so that no message of the next call meets this one.
-void end_of_call() {
-  MPI_Request r;
-  MPI_Ibarrier(MPI_COMM_WORLD, &r);
-  wait_polling(r);
+void send_control(int code, const std::string& bytes) {
+  std::string s(4, '\0');
+  const std::int32_t c = code;
+  std::memcpy(s.data(), &c, 4);
+  s += bytes;
+  for (int r = 1; r < ranks(); ++r) send_bytes(s, r, kControl);
+}
+
+// Another rank: rank 0's next CONTROL message, waited for by polling.
+std::pair<int, std::string> receive_control() {
+  MPI_Status st;
+  for (int flag = 0;;) {
+    MPI_Iprobe(0, kControl, MPI_COMM_WORLD, &flag, &st);
+    if (flag) break;
+    std::this_thread::sleep_for(kPoll);
+  }
+  const std::string s = receive_bytes(st);
+  std::int32_t c = 0;
+  std::memcpy(&c, s.data(), 4);
+  return {c, s.substr(4)};
+}
+
+// Another rank: the bytes rank 0 sends with its go-ahead; RootFailed when rank 0 failed instead.
+std::string go_ahead() {
+  auto [code, bytes] = receive_control();
+  if (code != 0) throw RootFailed{code};
+  return bytes;
 }
 
 // Rank 0: hands out indices (dynamic), runs its own share, collects every outcome.
@@ -233,8 +260,8 @@ std::vector<std::string> run_root(std::size_t n, int threads, const Task& task, 
     while (c.serve(finished_ranks)) {
     }
   }
-  end_of_call();
-  return c.results();
+  state().released = true;
+  return c.results();  // a member's error is thrown here, once every rank is done
 }
 
 // Another rank: runs what it is given (dynamic) or owns (static), sends each outcome to rank 0.
@@ -271,7 +298,6 @@ void run_other(std::size_t n, int threads, const Task& task, Schedule how) {
     }
   }
   MPI_Send(nullptr, 0, MPI_BYTE, 0, kDone, MPI_COMM_WORLD);
-  end_of_call();
 }
 
 // A library user that made no Session (a test) is one rank.
@@ -315,32 +341,57 @@ int rank() {
   return v;
 }
 
+namespace {
+bool alone = false;  // rank0_alone() was called
+}  // namespace
+
 int ranks() {
   int v = 1;
-  if (started()) MPI_Comm_size(MPI_COMM_WORLD, &v);
+  if (started() && !alone) MPI_Comm_size(MPI_COMM_WORLD, &v);
   return v;
 }
+
+void rank0_alone() { alone = true; }
 
 std::vector<std::string> run_members(std::size_t n, int threads, const Task& task, const Done& done) {
   const Schedule how = schedule();
   if (ranks() == 1) return run_alone(n, threads, task, done);
   if (!is_root()) {
+    go_ahead();
+    state().in_members = true;
     run_other(n, threads, task, how);
     throw RankFinished{};
   }
+  send_control(0, {});
+  state().in_members = true;
   return run_root(n, threads, task, done, how);
 }
 
 std::string from_root(const std::string& bytes) {
   if (ranks() == 1) return bytes;
-  std::uint64_t size = bytes.size();
-  MPI_Request r;
-  MPI_Ibcast(&size, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD, &r);
-  wait_polling(r);
-  std::string s = is_root() ? bytes : std::string(static_cast<std::size_t>(size), '\0');
-  MPI_Ibcast(s.data(), static_cast<int>(size), MPI_BYTE, 0, MPI_COMM_WORLD, &r);
-  wait_polling(r);
-  return s;
+  if (!is_root()) return go_ahead();
+  send_control(0, bytes);
+  return bytes;
+}
+
+AfterFailure after_failure(int code) {
+  if (ranks() == 1) return AfterFailure::report;
+  RunState& p = state();
+  if (is_root()) {
+    if (p.released) return AfterFailure::report;
+    if (p.in_members) return AfterFailure::report_and_abort;
+    send_control(code, {});  // every other rank waits for rank 0 (or will): it ends with RootFailed
+    return AfterFailure::report;
+  }
+  if (p.in_members) return AfterFailure::report_and_abort;
+  // Failed before its members: rank 0 has failed the same way (it tells so), or went on without it.
+  return receive_control().first != 0 ? AfterFailure::quiet : AfterFailure::report_and_abort;
+}
+
+void abort_job(int code) {
+  std::fflush(stderr);
+  MPI_Abort(MPI_COMM_WORLD, code);
+  std::_Exit(code);
 }
 
 }  // namespace swelldem::distribute

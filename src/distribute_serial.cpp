@@ -1,4 +1,5 @@
 // The distribution layer of the build without MPI (see distribute.hpp): one rank, parallel_for.
+#include <cstdlib>
 #include <mutex>
 
 #include "swelldem/distribute.hpp"
@@ -12,6 +13,7 @@ Session::~Session() = default;
 bool mpi_build() { return false; }
 int rank() { return 0; }
 int ranks() { return 1; }
+void rank0_alone() {}
 
 std::vector<std::string> run_members(std::size_t n, int threads, const Task& task, const Done& done) {
   std::vector<std::string> results(n);
@@ -27,5 +29,9 @@ std::vector<std::string> run_members(std::size_t n, int threads, const Task& tas
 }
 
 std::string from_root(const std::string& bytes) { return bytes; }
+
+AfterFailure after_failure(int) { return AfterFailure::report; }
+
+void abort_job(int code) { std::exit(code); }
 
 }  // namespace swelldem::distribute

@@ -37,8 +37,9 @@ Run shell(const std::string& cmd) {
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
 }
 
+// Under `timeout`: a rank left waiting would hang the job, and that must fail the test, not CI.
 std::string mpirun(int np) {
-  return std::string(SWELLDEM_MPIEXEC) + " --oversubscribe" + (::geteuid() == 0 ? " --allow-run-as-root" : "") +
+  return "timeout 300 " + std::string(SWELLDEM_MPIEXEC) + " --oversubscribe" + (::geteuid() == 0 ? " --allow-run-as-root" : "") +
          " -np " + std::to_string(np) + " ";
 }
 
@@ -80,19 +81,29 @@ std::string without_made_by(const std::string& md) {
   return out;
 }
 
-// Every file of `a` equals the one of `b` byte for byte (JSON and report.md up to the run facts).
-void expect_same_folder(const fs::path& a, const fs::path& b) {
+// The files that state how a run was made (ranks, threads, wall and solver times, the date); every
+// other file carries none.
+const std::set<std::string> kRunFactFiles = {"calibrate.json", "fit.json", "report.md", "sweep.json", "prepare.json"};
+
+// Every file of `a` equals the one of `b` byte for byte, except those of kRunFactFiles, which
+// equal it once their run facts are taken out. Returns how many files were compared byte for byte.
+std::size_t expect_same_folder(const fs::path& a, const fs::path& b) {
   std::set<std::string> names_a, names_b;
   for (const auto& e : fs::directory_iterator(a)) names_a.insert(e.path().filename().string());
   for (const auto& e : fs::directory_iterator(b)) names_b.insert(e.path().filename().string());
-  ASSERT_EQ(names_a, names_b) << a << " vs " << b;
-  ASSERT_GT(names_a.size(), 1u);
+  EXPECT_EQ(names_a, names_b) << a << " vs " << b;
+  std::size_t bytewise = 0;
   for (const auto& n : names_a) {
+    if (names_b.count(n) == 0) continue;
     const std::string x = slurp(a / n), y = slurp(b / n);
-    if (fs::path(n).extension() == ".json") EXPECT_EQ(without_run_facts(x), without_run_facts(y)) << n;
-    else if (n == "report.md") EXPECT_EQ(without_made_by(x), without_made_by(y)) << n;
-    else EXPECT_TRUE(x == y) << n << " differs between " << a << " and " << b;
+    if (n == "report.md") EXPECT_EQ(without_made_by(x), without_made_by(y)) << n;
+    else if (kRunFactFiles.count(n) != 0) EXPECT_EQ(without_run_facts(x), without_run_facts(y)) << n;
+    else {
+      EXPECT_TRUE(x == y) << n << " differs between " << a << " and " << b;
+      ++bytewise;
+    }
   }
+  return bytewise;
 }
 
 // Nothing in `dir` but the named entries (no staging folder of any rank left behind).
@@ -113,7 +124,7 @@ TEST(DistributeMpi, SweepSameBytesOnOneTwoThreeRanksAndWithoutMpi) {
     const auto out = dir / ("np" + std::to_string(np));
     r = shell(mpirun(np) + SWELLDEM_CLI + kSweep + "--json --out " + out.string());
     ASSERT_EQ(r.status, 0) << r.out;
-    expect_same_folder(dir / "serial", out);
+    EXPECT_EQ(expect_same_folder(dir / "serial", out), 6u);  // curve_F*N.csv (4), sweep.csv, .swelldem-files
     const auto j = nlohmann::json::parse(r.out);  // one JSON object: the other ranks print nothing
     EXPECT_EQ(j["ranks"], np);
     EXPECT_EQ(j["threads"], 1);
@@ -122,24 +133,25 @@ TEST(DistributeMpi, SweepSameBytesOnOneTwoThreeRanksAndWithoutMpi) {
   expect_only(dir, {"serial", "np1", "np2", "np3"});
 }
 
-TEST(DistributeMpi, EnsembleSameBytesOnTwoAndThreeRanksAndWithoutMpi) {
+TEST(DistributeMpi, EnsembleSameBytesOnOneTwoThreeRanksAndWithoutMpi) {
   const auto dir = test::scratch_dir("mpi_ensemble");
-  const std::string args = " calibrate --quiet --no-plot --members 5 --threads 2 --force 0.2 --set n_particles=24 "
-                           "--set width=4e-3 --out ";
+  const std::string args = " calibrate --quiet --no-plot --members 5 --threads 2 --force 0.2 --tau-h 5 "
+                           "--set n_particles=24 --set width=4e-3 --out ";
   auto r = shell(serial_cli() + args + (dir / "serial").string());
   ASSERT_EQ(r.status, 0) << r.out;
-  for (int np : {2, 3}) {
+  for (int np : {1, 2, 3}) {
     const auto out = dir / ("np" + std::to_string(np));
     r = shell(mpirun(np) + SWELLDEM_CLI + args + out.string());
     ASSERT_EQ(r.status, 0) << r.out;
     EXPECT_NE(r.out.find("ranks: " + std::to_string(np) + ", threads: 2"), std::string::npos) << r.out;
     EXPECT_EQ(r.out.find("swelldem calibrate"), r.out.rfind("swelldem calibrate")) << "printed twice:\n" << r.out;
-    expect_same_folder(dir / "serial", out);
+    // band.csv, members.csv, residuals.csv, fit_residuals.csv, scene.toml, .swelldem-files
+    EXPECT_EQ(expect_same_folder(dir / "serial", out), 6u);
     const auto j = nlohmann::json::parse(slurp(out / "calibrate.json"));
     EXPECT_EQ(j["ranks"], np);
     EXPECT_EQ(j["threads"], 2);
   }
-  expect_only(dir, {"serial", "np2", "np3"});
+  expect_only(dir, {"serial", "np1", "np2", "np3"});
 }
 
 TEST(DistributeMpi, PackingsSameBytesOnTwoRanks) {
@@ -149,7 +161,7 @@ TEST(DistributeMpi, PackingsSameBytesOnTwoRanks) {
   ASSERT_EQ(r.status, 0) << r.out;
   r = shell(mpirun(2) + SWELLDEM_CLI + args + (dir / "np2").string());
   ASSERT_EQ(r.status, 0) << r.out;
-  expect_same_folder(dir / "serial", dir / "np2");
+  EXPECT_EQ(expect_same_folder(dir / "serial", dir / "np2"), 4u);  // packing_1..3.json, .swelldem-files
   EXPECT_TRUE(fs::exists(dir / "np2" / "packing_3.json"));  // seeds 1, 2, 3
 }
 
@@ -169,19 +181,55 @@ TEST(DistributeMpi, GuardStopReportedWithItsIndexAndTheRestCompletes) {
   ASSERT_EQ(j["runs"].size(), 2u);
   EXPECT_EQ(j["runs"][0]["complete"], true);
   EXPECT_EQ(j["runs"][1]["complete"], false);
-  expect_same_folder(dir / "serial", dir / "np2");
+  EXPECT_EQ(expect_same_folder(dir / "serial", dir / "np2"), 4u);  // curve_F*N.csv (2), sweep.csv, .swelldem-files
+}
+
+// How often `needle` occurs in `text`.
+std::size_t count(const std::string& text, const std::string& needle) {
+  std::size_t n = 0;
+  for (auto p = text.find(needle); p != std::string::npos; p = text.find(needle, p + 1)) ++n;
+  return n;
+}
+
+TEST(DistributeMpi, RefusalOnRankZeroAloneEndsEveryRankWithOneMessage) {
+  // Rank 0 alone claims the output folder; the other ranks wait for it and must be let go.
+  const auto dir = test::scratch_dir("mpi_refusal");
+  fs::create_directories(dir / "theirs");
+  std::ofstream(dir / "theirs" / "notes.txt") << "not swelldem's\n";
+  const auto r = shell(mpirun(3) + SWELLDEM_CLI + kSweep + "--out " + (dir / "theirs").string());
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_EQ(count(r.out, "which no earlier swelldem run wrote there"), 1u) << r.out;
+  EXPECT_EQ(slurp(dir / "theirs" / "notes.txt"), "not swelldem's\n");
+  expect_only(dir, {"theirs"});
+  expect_only(dir / "theirs", {"notes.txt"});
+}
+
+TEST(DistributeMpi, InputErrorOnEveryRankPrintedOnce) {
+  const auto dir = test::scratch_dir("mpi_input_error");
+  const auto r = shell(mpirun(2) + SWELLDEM_CLI + kSweep + "--set n_particles=-3 --out " + (dir / "out").string());
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_EQ(count(r.out, "n_particles = -3 must be >= 1"), 1u) << r.out;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+TEST(DistributeMpi, CommandWithoutMembersRunsOnRankZeroAlone) {
+  const auto dir = test::scratch_dir("mpi_alone");
+  const auto r = shell(mpirun(2) + SWELLDEM_CLI + " model1d --json --x-max 0.4 --out " + (dir / "out").string());
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("'model1d' runs on rank 0 alone"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir / "out"));
 }
 
 TEST(DistributeMpi, RankThatDiesFailsTheJobWithNoOutput) {
   const auto dir = test::scratch_dir("mpi_death");
   // A sweep long enough to be caught running; one rank (a child of mpirun) is killed.
-  const std::string cmd = mpirun(2) + SWELLDEM_CLI +
+  const std::string cmd = mpirun(2).substr(std::string("timeout 300 ").size()) + SWELLDEM_CLI +
                           " sweep --quiet --no-plot --threads 1 --set n_particles=60 --forces 0.1 0.2 0.3 0.4 --out " +
                           (dir / "out").string();
   const std::string script = "( " + cmd + " ) > " + (dir / "log").string() + " 2>&1 & job=$!; "
                              "for k in $(seq 100); do sleep 0.1; n=$(pgrep -P $job | wc -l); [ $n -ge 2 ] && break; done; "
                              "sleep 1; kill -KILL $(pgrep -P $job | tail -n 1); wait $job";
-  const auto r = shell("bash -c '" + script + "'");
+  const auto r = shell("timeout 300 bash -c '" + script + "'");
   const std::string log = slurp(dir / "log");
   EXPECT_NE(r.status, 0) << log;
   EXPECT_NE(log.find("signal 9"), std::string::npos) << log;  // mpirun names the rank that died and why

@@ -16,12 +16,13 @@
 // short sleeps, so a rank that waits leaves its core to the rank that computes.
 //
 // Only rank 0 goes on past run_members(): on the other ranks it ends by throwing RankFinished,
-// which main() turns into a quiet exit, so those ranks never reach the code that writes outputs,
-// prints results or makes output folders. An exception thrown by a task (an input or numerical
+// which main() turns into a quiet exit, so those ranks never reach the code that writes outputs
+// or prints results; a command claims its output folder on rank 0 alone (is_root()). An exception thrown by a task (an input or numerical
 // error, not a guard stop, which a task returns as its result) is carried to rank 0 and rethrown
-// there, the lowest index first, as parallel_for does. A rank that dies is MPI's to report:
-// mpirun ends every rank, and since rank 0 writes only after every result has arrived, nothing is
-// written.
+// there, the lowest index first, as parallel_for does. An error before the members (bad input,
+// an output folder refused on rank 0) ends every rank in order (after_failure). A rank that dies
+// is MPI's to report: mpirun ends every rank (rank 0 by SIGTERM, whose cleanup removes its staged
+// output), and since rank 0 writes only after every result has arrived, nothing is written.
 #pragma once
 
 #include <cstddef>
@@ -47,10 +48,31 @@ bool mpi_build();  // built with -DSWELLDEM_MPI=ON
 int rank();        // this process's rank (0 without MPI)
 int ranks();       // ranks in the job (1 without MPI)
 inline bool is_root() { return rank() == 0; }
+// On rank 0, for a command that is not distributed: the other ranks end at once and leave it, and
+// from now on this job is rank 0 alone (ranks() is 1).
+void rank0_alone();
 
 // Thrown on ranks other than 0 once their part of a run is done (see above). Not a
 // std::exception, so no error handler takes it for a failure.
 struct RankFinished {};
+
+// Thrown on ranks other than 0, where they wait for rank 0 (run_members, from_root), when rank 0
+// failed before it handed out the members (an input refused, an output folder taken, the fit
+// failed): rank 0 reports the error; this rank ends quietly with rank 0's exit code.
+struct RootFailed {
+  int code;
+};
+
+// What main() does with a run that failed on this rank with exit code `code` (not 0), so that no
+// rank is left waiting. Rank 0 before the members: tells the others (they end with RootFailed)
+// and reports. Another rank before the members: learns whether rank 0 failed too (then rank 0 has
+// reported it: quiet) or went on without it (report and abort). Any rank during the members (an
+// error outside the members' tasks, which are carried to rank 0): report and abort. Without MPI,
+// on one rank and after the members: report.
+enum class AfterFailure { report, quiet, report_and_abort };
+AfterFailure after_failure(int code);
+// Ends every rank of the job at once (MPI_Abort) with exit code `code`.
+[[noreturn]] void abort_job(int code);
 
 using Task = std::function<std::string(std::size_t index)>;
 // Called on rank 0 after each member's result arrived (done of total), one call at a time.
