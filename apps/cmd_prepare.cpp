@@ -107,7 +107,8 @@ void add_prepare(CLI::App& root) {
     out->write("prepare.json", summary.dump(2) + "\n");
     out->commit();
     if (o->json) std::printf("%s\n", summary.dump(2).c_str());
-    else if (!o->quiet) std::fprintf(stderr, "wrote %zu packings to %s/\n", n - failed, o->out.c_str());
+    else if (!o->quiet) std::fprintf(stderr, "wrote %zu packings to %s/ (ranks: %d, threads: %d)\n", n - failed, o->out.c_str(),
+                                   distribute::ranks(), o->threads);
     if (failed > 0)
       throw NumericalError(fmt::format("{} of {} packings stopped on a stability guard and were not written (see "
                                        "prepare.json); first: {}",
