@@ -9,6 +9,8 @@
 // takes one (the cores are already busy with runs).
 #pragma once
 
+#include <sched.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cstddef>
@@ -18,8 +20,13 @@
 
 namespace swelldem {
 
-// Threads to use when the user did not say: the machine's cores.
-inline int default_threads() { return std::max(1u, std::thread::hardware_concurrency()); }
+// Threads to use when the user did not say: the cores this process may run on (its CPU affinity,
+// which mpirun and Slurm narrow to a rank's share), else the machine's.
+inline int default_threads() {
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return std::max(1u, std::thread::hardware_concurrency());
+}
 
 // True on the threads of a parallel_for that uses more than one.
 inline bool& in_parallel_runs() {
