@@ -1,12 +1,16 @@
 // swelldem calibrate — the main job: fit eq. 2, predict with a DEM ensemble, compare, report.
 #include <cstdio>
+#include <filesystem>
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include <fmt/format.h>
 
 #include "commands.hpp"
 #include "fit_cli.hpp"
 #include "swelldem/calibrate.hpp"
+#include "swelldem/distribute.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/io/output.hpp"
 #include "swelldem/parallel.hpp"
@@ -61,16 +65,21 @@ void add_calibrate(CLI::App& root) {
                 "folder of stored packings (swelldem prepare --out), one per member, used instead of preparing them")
       ->check(CLI::ExistingDirectory);
   c->add_option("--seed", o->c.draw_seed, "seed of the parameter draws")->capture_default_str();
-  c->add_option("--threads", o->c.threads, "members run in parallel [default: cores]")->check(CLI::Range(1, 1024));
+  c->add_option("--threads", o->c.threads,
+                "members run in parallel, per MPI rank under mpirun [default: the cores this process may use]")
+      ->check(CLI::Range(1, 1024));
   c->add_option("--out", o->c.out, "output folder")->capture_default_str();
   c->add_flag("--no-plot", o->no_plot, "no PNG figures");
   c->add_flag("--json", o->json, "print the summary (calibrate.json) as one JSON object on stdout");
   c->add_flag("--quiet", o->quiet, "no progress line");
   c->callback([o] {
     CalibrateOptions opt = o->c;
-    // The folder is claimed before the long computation: a second run into it is refused now, not at the end.
-    const io::OutputClaim claim(opt.out, io::TargetKind::folder,
-                                {opt.compression, opt.measured, opt.scene, opt.packings});
+    // The folder is claimed before the long computation (a second run into it is refused now, not at
+    // the end) by rank 0, which writes the outputs.
+    std::optional<io::OutputClaim> claim;
+    if (distribute::is_root())
+      claim.emplace(opt.out, io::TargetKind::folder,
+                    std::vector<std::filesystem::path>{opt.compression, opt.measured, opt.scene, opt.packings});
     if (o->force != -1.0) opt.force = o->force;
     if (o->stress_kpa != -1.0) opt.stress_kpa = o->stress_kpa;
     if (o->tau_h != -1.0) opt.tau = o->tau_h * 3600.0;
@@ -81,6 +90,9 @@ void add_calibrate(CLI::App& root) {
     opt.plots = !o->no_plot;
     CalibrationResult r;
     const auto files = calibrate_and_write(opt, r);
+    for (int i : r.prediction.stopped)
+      std::fprintf(stderr, "member %d stopped by a stability guard and left out of the band: %s\n", i,
+                   r.prediction.members[static_cast<std::size_t>(i)].stop_message().c_str());
     if (o->json) {
       auto j = report::calibration_json(r);
       j["out"] = opt.out;

@@ -2,7 +2,8 @@
 //
 // Where to look (a newcomer's map):
 //   contact laws ......... dem/contact_hertz_mindlin.hpp, dem/contact_linear.hpp (one inline function each)
-//   force loop ........... src/dem/engine.cpp, Engine::forces<Law, Friction>
+//   force loop ........... src/dem/engine.cpp, Engine::forces<Law, Friction>: pair_forces (pass 1, the
+//                          contact law, damping, tangential spring) and particle_forces (pass 2, sums, walls)
 //   integrator ........... src/dem/engine.cpp, Engine::step (velocity Verlet), Engine::kick<Gravity, LocalDamping, Rotation>
 //   growth / softening ... dem/growth.hpp (the hook the drivers call after each step)
 //   preparation .......... dem/preparation.hpp (cloud, deposition, loading: a Packing)
@@ -27,8 +28,16 @@
 //
 // The force loop is a template on the law and on the features a scene uses
 // (friction, gravity, local damping): a frictionless scene has no tangential
-// code in its force loop and no rotation in its kick. No globals; an Engine is
-// used by one thread at a time.
+// code in its force loop and no rotation in its kick. It runs in two passes:
+// every pair of the list on its own (contact law, damping, tangential spring:
+// no branch and no write to a particle, so the compiler vectorises it), then
+// every particle sums the forces of its pairs in pair order and adds its walls.
+// Both passes go chunk by chunk of 2048 particles (pass 1 on a chunk's pairs,
+// then pass 2 on its particles, while the pair results are in cache). Each
+// particle's sum has one fixed order, and the contact statistics are summed
+// over fixed blocks in block order: splitting the passes over threads
+// (EngineParams::threads) cannot change a bit. No globals; an Engine is used
+// by one thread at a time (its own workers aside).
 //
 // state() takes the engine's state between two steps as a value (EngineState:
 // what a stored packing holds); an Engine built from it continues the run:
@@ -42,6 +51,7 @@
 #include <vector>
 
 #include "swelldem/dem/contact_laws.hpp"
+#include "swelldem/dem/worker_team.hpp"
 
 namespace swelldem::dem {
 
@@ -105,7 +115,17 @@ struct EngineParams {
                                     // search); 0 = always search (the benchmark's general-kernel baseline)
   double skin = 0.0;                // m, Verlet skin; 0 => 0.15 * largest diameter
   Walls walls;
+  // Threads for one engine's step (results do not depend on it): k >= 1 = k threads; 0 = automatic:
+  // every core from kAutoThreadsMinParticles particles on, one thread below (threads do not pay)
+  // and inside parallel runs (parallel.hpp: the cores are busy with runs already).
+  int threads = 0;
 };
+
+// From this many particles on a second thread pays (dem_bench threads: on the team's 2-core
+// machine 1.00x at 8 140 particles, 1.13x at 40 700).
+inline constexpr std::size_t kAutoThreadsMinParticles = 20000;
+// The threads an engine of n particles uses for a requested count (0 = automatic, see EngineParams).
+int engine_threads(int requested, std::size_t n);
 
 // What the force loop measures as it goes (no extra pass).
 struct ContactStats {
@@ -138,6 +158,17 @@ class Engine {
   // Call after changing r, m, inv_m, inv_I or k (the growth hook does): updates the time-step
   // floor and the skin budget (radius growth counts against the Verlet skin).
   void materials_changed();
+  // Calls update(i0, i1) on disjoint ranges covering the particles [0, size()), on the engine's
+  // threads, and returns when all are done: for per-particle updates (the growth hook), which must
+  // write particles of their own range only (then nothing depends on the thread count).
+  template <class Update>
+  void update_particles(const Update& update) {
+    auto task = [&](int t, int T) {
+      const std::size_t n = p_.size(), threads = static_cast<std::size_t>(T), k = static_cast<std::size_t>(t);
+      update(n * k / threads, n * (k + 1) / threads);
+    };
+    team_.run(task);
+  }
 
   Particles& particles() { return p_; }
   const Particles& particles() const { return p_; }
@@ -178,11 +209,16 @@ class Engine {
   void estimate_dt();
   // Fixes the time step at dt (s) from now on; 0 = re-estimated every step (the default).
   void set_dt_fixed(double dt);
+  // Threads for the step from now on (EngineParams::threads: 0 = automatic); results do not change.
+  void set_threads(int threads);
+  int threads() const { return team_.size(); }
 
  private:
-  // The two hot loops, instantiated for the features the scene uses (chosen once, at construction).
+  // The hot loops, instantiated for the features the scene uses (chosen once, at construction).
   template <class Law, bool Friction>
   void forces();
+  template <class Law, bool Friction>
+  void particle_forces(std::size_t i0, std::size_t i1, ContactStats& s, double& plate_force);
   template <bool Gravity, bool LocalDamping, bool Rotation, bool First>
   void kick(double h);
   template <bool Gravity, bool LocalDamping, bool Rotation>
@@ -194,6 +230,8 @@ class Engine {
   void check_particles() const;
   void build_neighbours();
   void adopt_pairs(std::vector<std::int32_t> new_i, std::vector<std::int32_t> new_j);
+  void index_pairs();
+  void index_walls();
 
   EngineParams params_;
   Particles p_;
@@ -210,13 +248,25 @@ class Engine {
   double m_min_ = 0.0, kn_floor_ = 0.0;
   bool forces_valid_ = false;
   ContactStats stats_;
+  WorkerTeam team_;
 
   // Verlet list: pairs (pi_, pj_) with pi_ < pj_, sorted; ft_ = tangential force history of each pair.
   std::vector<std::int32_t> pi_, pj_;
   std::vector<double> ft_;
-  std::vector<double> cn_;  // per-pair scratch of the force loop's first pass (fn, n, delta, k_n)
+  // The list by particle (index_pairs): the entries of pass 1's results that act on each particle.
+  std::vector<std::int32_t> incidence_start_, incidence_;
+  std::vector<std::size_t> chunk_pairs_;  // the first pair of each chunk of particles (engine.cpp), and np
+  // Pass 1's results, pair_count() values each (see engine.cpp).
+  std::vector<double> pair_out_;
+  // Statistics per fixed block of pairs and of particles (walls), and the plate's force per block of
+  // particles: summed in block order, a fixed order whatever the threads.
+  std::vector<ContactStats> pair_stats_, wall_stats_;
+  std::vector<double> block_scratch_;  // per thread, a block of pairs' values for its statistics
+  std::vector<double> block_plate_;
   // Tangential history of the wall contacts: left, right, bottom, plate.
   std::array<std::vector<double>, 4> ftw_;
+  // The particles near the left, right and bottom walls at the last build, in index order.
+  std::array<std::vector<std::int32_t>, 3> wall_near_;
   // State at the last build: positions and radii; displacement and growth since then.
   std::vector<double> xb_, yb_, rb_;
   double max_growth_ = 0.0;
