@@ -99,6 +99,7 @@ class Pool {
 
  private:
   void work() {
+    in_parallel_runs() = true;  // members of a multi-rank job run side by side: one engine thread each
     for (;;) {
       std::unique_lock<std::mutex> lock(m_);
       cv_.wait(lock, [this] { return closed_ || !queue_.empty(); });
