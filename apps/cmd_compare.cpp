@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "input_cli.hpp"
 #include "swelldem/compare.hpp"
 #include "swelldem/io/output.hpp"
 #include "swelldem/report/compare_report.hpp"
@@ -16,6 +17,7 @@ void add_compare(CLI::App& root) {
     double tau = -1.0;
     double x_max = 0.5;
     bool json = false, no_plot = false;
+    InputArgs input;
   };
   auto o = std::make_shared<Options>();
   auto* c = root.add_subcommand(
@@ -30,6 +32,7 @@ void add_compare(CLI::App& root) {
   c->add_option("--predicted", o->predicted, "predicted curve CSV with columns x and dh_h0 (swelldem simulate's curve.csv)")
       ->required()
       ->check(input_file());
+  add_input_options(*c, o->input, measured_column_roles(), "measured curve");
   c->add_option("--tau", o->tau, "tau of eq. 3 in seconds for a time axis [default: fitted with Ceres]")
       ->check(positive());
   c->add_option("--x-max", o->x_max, "x_max of eq. 3 for a time axis (fraction)")
@@ -40,7 +43,7 @@ void add_compare(CLI::App& root) {
   c->add_flag("--json", o->json, "print one JSON object on stdout instead of a table");
   c->callback([o] {
     io::OutputDir out(o->out, {o->measured, o->predicted});
-    const MeasuredCurve measured = read_measured_curve(o->measured);
+    const MeasuredCurve measured = read_measured_curve(o->measured, read_options(o->input));
     const PredictedCurve predicted = read_predicted_curve(o->predicted);
     CompareOptions options;
     options.x_max = o->x_max;

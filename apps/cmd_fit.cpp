@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "fit_cli.hpp"
+#include "input_cli.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/fit/compression.hpp"
 #include "swelldem/report/fit_report.hpp"
@@ -21,6 +22,7 @@ void add_fit(CLI::App& root) {
     double window_um = 25.0;
     double diameter_um = 0.0;
     FitCli fit;
+    InputArgs input;
   };
   auto o = std::make_shared<Options>();
   auto* c = root.add_subcommand(
@@ -33,7 +35,10 @@ void add_fit(CLI::App& root) {
       "(water contents - free parameters dof). A lack-of-fit test checks eq. 2 against the group means: when it "
       "rejects, the results are written and printed but fit exits 3 (--accept-lack-of-fit). Unidentifiable or "
       "rank-deficient fits are refused with advice (exit 3).");
-  c->add_option("file", o->file, "compression-test CSV")->required()->check(input_file());
+  c->add_option("file", o->file, "compression-test CSV, or a manifest (a CSV with a file column, one row per test)")
+      ->required()
+      ->check(input_file());
+  add_input_options(*c, o->input, fit::compression_column_roles(), "compression-test CSV (with a manifest: its test files)");
   c->add_option("--out", o->out, "results folder: fit.json, residuals.csv, fit.png (written atomically)");
   c->add_flag("--json", o->json, "print one JSON object on stdout instead of a table");
   c->add_flag("--no-plot", o->no_plot, "with --out: do not draw fit.png");
@@ -48,6 +53,7 @@ void add_fit(CLI::App& root) {
     fit::CompressionOptions copt;
     copt.window = o->window_um * 1e-6;
     copt.diameter = o->diameter_um * 1e-6;
+    copt.input = read_options(o->input);
     const fit::FitOptions fopt = fit_options(o->fit);
     std::optional<io::OutputClaim> claim;  // refuses an --out that holds the input before any work
     if (!o->out.empty()) claim.emplace(o->out, io::TargetKind::folder, std::vector<std::filesystem::path>{o->file});

@@ -8,15 +8,27 @@
 #include <fmt/format.h>
 
 #include "swelldem/error.hpp"
+#include "swelldem/io/columns.hpp"
+#include "swelldem/io/input_file.hpp"
 #include "swelldem/io/table.hpp"
+#include "swelldem/io/units.hpp"
 #include "swelldem/material.hpp"
 
 namespace swelldem {
 namespace {
 
-const io::Quantity kMeasuredX{"water content x (fraction)", "", {{"x", 1.0}}, false};
-const io::Quantity kTime{"time", "time", {{"time_s", 1.0}, {"time_min", 60.0}, {"time_h", 3600.0}}, false};
-const io::Quantity kDhH0{"relative height change", "dh_h0", {{"dh_h0", 1.0}, {"dh_h0_percent", 0.01}}, true};
+constexpr io::Unit kDhUnits[] = {{"-", 1.0, ""},
+                                 {"1", 1.0, ""},
+                                 {"fraction", 1.0, ""},
+                                 {"%", 0.01, "percent"},
+                                 {"percent", 0.01, "percent"}};
+const io::Role kMeasuredX{"x", "water content x (fraction)", {"x"}, io::kFractionUnits, 1.0, false, true};
+const io::Role kTime{"time", "time", {"time", "elapsed time"}, io::kTimeUnits, std::nullopt, false, false};
+const io::Role kDhH0{"dh_h0", "relative height change dh/h0", {"dh_h0", "dh/h0", "\xCE\x94h/h0", "\xCE\xB4h/h0"},
+                     kDhUnits, 1.0, true, false};
+const char* kExpectedMeasured =
+    "expected a names row with an x axis (x, a fraction) or a time axis (time_s, 'Time (h)', ...) and dh_h0 "
+    "(a fraction) or dh_h0_percent ('\xCE\x94h/h0 [%]', ...)";
 
 double scalar(double v) { return v; }
 template <class J>
@@ -138,29 +150,61 @@ std::pair<double, double> fit_tau(const MeasuredCurve& m, const PredictedCurve& 
 
 }  // namespace
 
-MeasuredCurve read_measured_curve(const std::string& path) {
-  const io::Table t = io::read_csv(path);
-  MeasuredCurve m;
-  m.file = path;
-  const auto cx = io::resolve(t, kMeasuredX);
-  const auto ct = io::resolve(t, kTime);
-  const auto cd = io::resolve(t, kDhH0);
+namespace {
+
+// The axis must increase from row to row: a repeated or out-of-order time or
+// x is refused, never sorted (the rows would no longer match the file).
+void check_increasing(const io::Table& t, std::size_t r, const io::ResolvedColumn& c, const std::vector<double>& axis) {
+  if (axis.size() < 2 || axis.back() > axis[axis.size() - 2]) return;
+  const auto cell = [&](std::size_t row) { return t.rows[row][static_cast<std::size_t>(c.index)]; };
+  throw InputError(t.at(r, c.index),
+                   fmt::format("{} '{}' is {} '{}' at line {}: a measured curve's {} must increase from row to row "
+                               "(no repeated or out-of-order points)",
+                               c.header, cell(r), axis.back() == axis[axis.size() - 2] ? "equal to" : "before",
+                               cell(r - 1), t.row_line[r - 1], c.header));
+}
+
+MeasuredCurve measured_from(io::Table& t, const io::ReadOptions& input) {
+  const auto cols = io::resolve_columns(t, {kMeasuredX, kTime, kDhH0}, input.columns);
+  const io::ResolvedColumn &cx = cols[0], &ct = cols[1], &cd = cols[2];
   if (cx.present() == ct.present())
-    throw InputError(Location{path, t.header_line, 0, ""},
-                     cx.present() ? "both an x column and a time column are given: keep one"
-                                  : "an x axis is required: a column `x` (fraction) or one of " +
-                                        io::accepted_names(kTime));
+    throw InputError(Location{t.file, t.header_line, 0, ""},
+                     cx.present() ? fmt::format("both an x column ('{}') and a time column ('{}') are given: keep one",
+                                                cx.header, ct.header)
+                                  : "an x axis is required: a column x (fraction) or a time column (" +
+                                        io::describe(kTime) + ")");
+  MeasuredCurve m;
+  m.file = t.file;
   m.has_time = ct.present();
+  const auto& c = m.has_time ? ct : cx;
+  auto& axis = m.has_time ? m.time : m.x;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
-    const auto& c = m.has_time ? ct : cx;
     const double v = t.number(r, c.index) * c.to_si;
-    if (v < 0.0) throw InputError(t.at(r, c.index), fmt::format("{} must be >= 0, got {}", c.name, t.rows[r][static_cast<std::size_t>(c.index)]));
-    (m.has_time ? m.time : m.x).push_back(v);
+    if (v < 0.0)
+      throw InputError(t.at(r, c.index),
+                       fmt::format("{} must be >= 0, got {}", c.header, t.rows[r][static_cast<std::size_t>(c.index)]));
+    axis.push_back(v);
+    check_increasing(t, r, c, axis);
     m.dh_h0.push_back(t.number(r, cd.index) * cd.to_si);
     m.line.push_back(t.row_line[r]);
   }
-  if (m.dh_h0.size() < 2) throw InputError(Location{path, 0, 0, ""}, "a measured curve needs at least 2 points");
+  if (m.dh_h0.size() < 2)
+    throw InputError(Location{t.file, t.row_line.front(), 0, ""}, "a measured curve needs at least 2 points");
   return m;
+}
+
+}  // namespace
+
+std::vector<std::string> measured_column_roles() { return {kMeasuredX.key, kTime.key, kDhH0.key}; }
+
+MeasuredCurve parse_measured_curve(std::string_view text, const std::string& name, const io::ReadOptions& input) {
+  io::check_mapping_roles(input.columns, {kMeasuredX, kTime, kDhH0});
+  io::Table t = io::parse_csv(text, name, input, kExpectedMeasured);
+  return measured_from(t, input);
+}
+
+MeasuredCurve read_measured_curve(const std::string& path, const io::ReadOptions& input) {
+  return parse_measured_curve(io::read_input_file(path, "measured curve CSV"), path, input);
 }
 
 PredictedCurve make_predicted_curve(std::vector<double> x, std::vector<double> dh_h0, std::string name) {
@@ -188,15 +232,19 @@ PredictedCurve make_predicted_curve(std::vector<double> x, std::vector<double> d
 }
 
 PredictedCurve read_predicted_curve(const std::string& path) {
-  const io::Table t = io::read_csv(path);
-  const auto cx = io::resolve(t, {"x", "", {{"x", 1.0}}, true});
-  const auto cd = io::resolve(t, {"dh_h0", "", {{"dh_h0", 1.0}}, true});
+  const io::Table t = io::read_csv(path, {}, "predicted curve CSV");
+  const int cx = t.column("x"), cd = t.column("dh_h0");
+  if (cx < 0 || cd < 0)
+    throw InputError(Location{path, t.header_line, 0, ""},
+                     fmt::format("a predicted curve needs the columns x and dh_h0 (swelldem simulate's curve.csv); "
+                                 "missing: {}",
+                                 cx < 0 ? "x" : "dh_h0"));
   std::vector<double> x, y;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
-    x.push_back(t.number(r, cx.index));
-    y.push_back(t.number(r, cd.index));
+    x.push_back(t.number(r, cx));
+    y.push_back(t.number(r, cd));
     if (r > 0 && x.back() < x[x.size() - 2])
-      throw InputError(t.at(r, cx.index), "x must not decrease along a predicted curve");
+      throw InputError(t.at(r, cx), "x must not decrease along a predicted curve");
   }
   return make_predicted_curve(std::move(x), std::move(y), path);
 }

@@ -225,12 +225,56 @@ TEST(MeasuredCurve, RefusesBadFilesWithLineAndColumn) {
   expect_refused("nonnum.csv", "x,dh_h0\n0.1,0.01\n0.2,abc\n", {":3:2", "dh_h0", "not a number"});
   expect_refused("nan.csv", "x,dh_h0\n0.1,nan\n", {":2:2", "NaN"});
   expect_refused("neg.csv", "time_s,dh_h0\n-5,0.01\n1,0\n", {":2:1", "time_s", ">= 0"});
-  expect_refused("unit.csv", "time_days,dh_h0\n1,0.01\n2,0\n", {":1:1", "time_days", "time_s, time_min or time_h"});
+  expect_refused("unit.csv", "time_days,dh_h0\n1,0.01\n2,0\n", {":1:1", "time_days", "'days'", "s, min or h"});
   expect_refused("noaxis.csv", "dh_h0,other\n0.01,1\n0.02,2\n", {":1", "x axis is required"});
   expect_refused("both.csv", "x,time_s,dh_h0\n0.1,1,0.01\n0.2,2,0\n", {":1", "keep one"});
   expect_refused("short.csv", "x,dh_h0\n0.1,0.01\n0.2\n", {":3:2", "short"});
-  expect_refused("nody.csv", "x,height\n0.1,0.01\n0.2,0\n", {":1", "missing", "dh_h0 or dh_h0_percent"});
+  expect_refused("nody.csv", "x,height\n0.1,0.01\n0.2,0\n", {":1", "no column for the relative height change", "dh_h0",
+                                                            "'x', 'height'"});
   expect_refused("empty.csv", "", {"empty"});
+}
+
+TEST(MeasuredCurve, RefusesRepeatedAndOutOfOrderPointsNeverSorting) {
+  expect_refused("dup.csv", "time_h,dh_h0\n1,0.01\n2,0.02\n2,0.03\n3,0.04\n",
+                 {":4:1 (column 'time_h')", "'2' is equal to '2' at line 3", "must increase"});
+  expect_refused("order.csv", "x,dh_h0\n0.1,0.01\n0.3,0.02\n0.2,0.03\n", {":4:1", "'0.2' is before '0.3' at line 3"});
+  // The same time written in two units of one column is caught after conversion.
+  expect_refused("conv.csv", "Time (min);dh_h0\n60;0\n60,0;0,1\n", {":3:1", "equal to"});
+}
+
+TEST(MeasuredCurve, ReadsLabHeadersSemicolonsAndDecimalCommas) {
+  const auto a = parse_measured_curve("Versuch;\xC3\x96" "dometer, F = 0,5 N\nTime (h);\xCE\x94h/h0 [%]\n0,5;1,5\n2;-3\n", "a.csv");
+  const auto b = parse_measured_curve("time\tdh/h0\n(h)\t(%)\n0.5\t1.5\n2\t-3\n", "b.tsv");
+  const auto c = parse_measured_curve("Zeit [h],Hoehe\n0.5,0.015\n2,-0.03\n", "c.csv",
+                                      {0, 0, 0, {{"time", "Zeit", ""}, {"dh_h0", "Hoehe", ""}}});
+  for (const auto* m : {&a, &b, &c}) {
+    ASSERT_TRUE(m->has_time) << m->file;
+    EXPECT_DOUBLE_EQ(m->time[1], 7200.0) << m->file;
+    EXPECT_DOUBLE_EQ(m->dh_h0[0], 0.015) << m->file;
+    EXPECT_DOUBLE_EQ(m->dh_h0[1], -0.03) << m->file;
+  }
+  EXPECT_EQ(a.line[0], 3);
+  EXPECT_EQ(b.line[0], 3);
+}
+
+TEST(MeasuredCurve, ShippedSemicolonSampleIsTheShippedCurve) {
+  const auto de = read_measured_curve(SWELLDEM_SOURCE_DIR "/data/oedometer/measured_F0.5N_de.csv");
+  const auto ref = read_measured_curve(SWELLDEM_SOURCE_DIR "/data/oedometer/measured_F0.5N.csv");
+  EXPECT_EQ(de.time, ref.time);
+  EXPECT_EQ(de.dh_h0, ref.dh_h0);
+  ASSERT_EQ(de.line.size(), ref.line.size());
+  EXPECT_EQ(de.line.front(), ref.line.front() + 1);  // one metadata line above the names
+}
+
+TEST(MeasuredCurve, RefusesADirectoryAndUnknownMappings) {
+  try {
+    read_measured_curve(SWELLDEM_SOURCE_DIR "/data");
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot open the measured curve CSV: it is a directory"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(parse_measured_curve("x,dh_h0\n0,0\n1,1\n", "m.csv", {0, 0, 0, {{"force", "F", ""}}}), InputError);
 }
 
 TEST(CliCompare, JsonKeysAndFiles) {

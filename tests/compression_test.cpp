@@ -8,7 +8,9 @@
 #include <fstream>
 #include <string>
 
+#include "support/cli.hpp"
 #include "swelldem/error.hpp"
+#include "swelldem/fit/stiffness_fit.hpp"
 
 namespace {
 
@@ -120,24 +122,24 @@ TEST(Compression, WindowSelectsThePoints) {
 // ---- every refusal names the line or the column ---------------------------
 
 TEST(CompressionRefuses, EmptyFile) {
-  expect_refused("", {"t.csv:1:1", "empty"});
-  expect_refused("\n  \n", {"t.csv:1:1", "empty"});
+  expect_refused("", {"t.csv:1:", "empty", "expected a names row with a test id"});
+  expect_refused("\n  \n", {"t.csv:1:", "empty"});
 }
 
-TEST(CompressionRefuses, HeaderOnly) { expect_refused("test_id,x,displacement_um,force_N\n", {"t.csv:2:1", "no data"}); }
+TEST(CompressionRefuses, HeaderOnly) {
+  expect_refused("test_id,x,displacement_um,force_N\n", {"t.csv:2:", "not followed by any data row"});
+}
 
 TEST(CompressionRefuses, MissingRequiredColumn) {
-  expect_refused("test_id,x,displacement_um\na,0.1,10\n", {"t.csv:1", "force", "force_N or force_mN"});
-  expect_refused("x,displacement_um,force_N\n0.1,10,1\n", {"t.csv:1", "test_id"});
-  expect_refused("test_id,displacement_um,force_N\na,10,1\n", {"t.csv:1", "x or w_percent"});
+  expect_refused("test_id,x,displacement_um\na,0.1,10\n", {"t.csv:1:", "no column for the force", "force_N", "N or mN"});
+  expect_refused("x,displacement_um,force_N\n0.1,10,1\n", {"t.csv:1:", "test id", "test_id"});
+  expect_refused("test_id,displacement_um,force_N\na,10,1\n", {"t.csv:1:", "water content", "w_percent"});
 }
 
 TEST(CompressionRefuses, ColumnWithUnknownUnit) {
-  expect_refused("test_id,x,displacement_um,force_kN\na,0.1,10,1\n",
-                 {"t.csv:1:4", "force_kN", "force_N or force_mN"});
-  expect_refused("test_id,x,displacement_in,force_N\na,0.1,10,1\n",
-                 {"t.csv:1:3", "displacement_um, displacement_mm or displacement_m"});
-  expect_refused("test_id,x,diameter,displacement_um,force_N\na,0.1,1,10,1\n", {"t.csv:1:3", "diameter_um"});
+  expect_refused("test_id,x,displacement_um,force_kN\na,0.1,10,1\n", {"t.csv:1:4", "'kN'", "N or mN"});
+  expect_refused("test_id,x,displacement_in,force_N\na,0.1,10,1\n", {"t.csv:1:3", "'in'", "m, mm, um"});
+  expect_refused("test_id,x,diameter,displacement_um,force_N\na,0.1,1,10,1\n", {"t.csv:1:3", "diameter", "no unit"});
 }
 
 TEST(CompressionRefuses, DuplicateHeaders) {
@@ -203,6 +205,171 @@ TEST(Compression, ReadsAFileAndHashesIt) {
   EXPECT_EQ(d.file, path.string());
   EXPECT_EQ(d.sha256.size(), 64u);
   EXPECT_EQ(d.tests.size(), 3u);
+}
+
+// ---- lab files as they come ------------------------------------------------
+
+const std::string kData = SWELLDEM_SOURCE_DIR "/data/compression/";
+
+std::string read_bytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void write_bytes(const std::filesystem::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+
+void expect_same_fit(const CompressionData& a, const CompressionData& b) {
+  ASSERT_EQ(a.tests.size(), b.tests.size());
+  for (std::size_t i = 0; i < a.tests.size(); ++i) {
+    EXPECT_EQ(a.tests[i].id, b.tests[i].id);
+    EXPECT_EQ(a.tests[i].x, b.tests[i].x);
+    EXPECT_NEAR(a.tests[i].stiffness, b.tests[i].stiffness, 1e-12 * b.tests[i].stiffness) << a.tests[i].id;
+  }
+  const FitResult fa = fit_stiffness(a, {}), fb = fit_stiffness(b, {});
+  for (std::size_t k = 0; k < 3; ++k) {
+    const auto &pa = fa.parameters[k], &pb = fb.parameters[k];
+    EXPECT_NEAR(pa.value, pb.value, 1e-9 * std::abs(pb.value)) << k;
+    EXPECT_NEAR(pa.se, pb.se, 1e-9 * std::abs(pb.se)) << k;
+  }
+  EXPECT_EQ(a.units.water, b.units.water);
+}
+
+TEST(CompressionLab, ShippedManifestGivesTheSameFitAsTheLongFile) {
+  // 50 files as a testing machine writes them: metadata lines, a names row, a
+  // units row, Extension in mm, Load in N; a manifest with id, w and diameter.
+  const auto manifest = read_compression_csv(kData + "lab_export/manifest.csv", {});
+  const auto long_file = read_compression_csv(kData + "synthetic_couscous.csv", {});
+  EXPECT_TRUE(manifest.manifest);
+  EXPECT_EQ(manifest.tests[3].file, kData + "lab_export/w4.05_04.csv");
+  EXPECT_EQ(manifest.tests[3].source_line, 5);
+  EXPECT_EQ(manifest.tests[3].line.front(), 8);  // the first data row of its own file
+  EXPECT_EQ(manifest.units.displacement, "displacement_mm");
+  expect_same_fit(manifest, long_file);
+}
+
+TEST(CompressionLab, GermanSemicolonFileWithColumnMappingsGivesTheSameFit) {
+  CompressionOptions o;
+  for (const char* m : {"test_id=Probe", "w_percent=Wassergehalt", "diameter=Durchmesser", "displacement=Weg",
+                        "force=Kraft"})
+    o.input.columns.push_back(swelldem::io::parse_column_mapping(m));
+  const auto de = read_compression_csv(kData + "synthetic_couscous_de.csv", o);
+  EXPECT_EQ(de.units.diameter, "diameter_um");
+  expect_same_fit(de, read_compression_csv(kData + "synthetic_couscous.csv", {}));
+}
+
+TEST(CompressionLab, ShippedSamplesAreWhatTheScriptMakesFromTheShippedData) {
+  const auto dir = swelldem::test::scratch_dir("lab_samples");
+  const auto r = swelldem::test::run_command("bash " SWELLDEM_SOURCE_DIR "/scripts/lab_samples.sh " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  std::size_t n = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    const auto rel = std::filesystem::relative(e.path(), dir);
+    EXPECT_EQ(read_bytes(e.path()), read_bytes(std::filesystem::path(SWELLDEM_SOURCE_DIR "/data") / rel)) << rel;
+    ++n;
+  }
+  EXPECT_EQ(n, 53u);  // manifest, 50 test files, the German long file, the German measured curve
+}
+
+TEST(CompressionLab, LongFileWithMetadataUnitsRowAndSynonyms) {
+  const auto d = parse("Exported by;TestXpert\n"
+                       "Sample;W (%);Particle diameter;Deflection;Load\n"
+                       ";;[mm];(um);(mN)\n"
+                       "a;5;0,7;10;1000\na;5;0,7;20;2000\nb;5;0,7;10;1200\nb;5;0,7;20;2400\n"
+                       "c;10;0,65;10;500\nc;10;0,65;20;1000\n");
+  const auto ref = parse(good_csv());
+  ASSERT_EQ(d.tests.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i)
+    EXPECT_NEAR(d.tests[i].stiffness, ref.tests[i].stiffness, 1e-12 * ref.tests[i].stiffness);
+  EXPECT_EQ(d.units.force, "force_mN");
+  EXPECT_EQ(d.water_column.line, 2);
+}
+
+TEST(CompressionLab, RefusesAManifestRowWhoseFileIsMissing) {
+  const auto dir = swelldem::test::scratch_dir("manifest_missing");
+  write_bytes(dir / "a.csv", "Extension (mm),Load (N)\n0.01,1\n0.02,2\n");
+  write_bytes(dir / "m.csv", "test_id,x,diameter_um,file\na,0.1,700,a.csv\nb,0.2,700,sub/b.csv\n");
+  try {
+    read_compression_csv((dir / "m.csv").string(), {});
+    FAIL();
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find((dir / "m.csv").string() + ":3:4 (column 'file')"), std::string::npos) << m;
+    EXPECT_NE(m.find("'sub/b.csv'"), std::string::npos) << m;
+    EXPECT_NE(m.find("does not exist"), std::string::npos) << m;
+  }
+}
+
+TEST(CompressionLab, ManifestRefusalsNameTheTestsOwnFile) {
+  const auto dir = swelldem::test::scratch_dir("manifest_refusals");
+  write_bytes(dir / "a.csv", "Extension (mm),Load (N)\n0.01,1\n0.02,2\n");
+  write_bytes(dir / "b.csv", "meta,1\nExtension (mm),Load (N)\n0.01,1\n0.02,-2\n");
+  std::filesystem::create_directories(dir / "d.csv");
+  const auto m = (dir / "m.csv").string();
+  auto refused = [&](const std::string& manifest, const std::vector<std::string>& needles) {
+    write_bytes(m, manifest);
+    try {
+      read_compression_csv(m, {});
+      ADD_FAILURE() << manifest;
+    } catch (const InputError& e) {
+      for (const auto& n : needles) EXPECT_NE(std::string(e.what()).find(n), std::string::npos) << e.what();
+    }
+  };
+  refused("test_id,x,file\na,0.1,a.csv\nb,0.2,b.csv\n", {(dir / "b.csv").string() + ":4:2", "negative"});
+  refused("test_id,x,file\na,0.1,a.csv\na,0.2,a.csv\n", {m + ":3:1", "already listed at line 2"});
+  refused("test_id,x,file\na,0.1,a.csv\nb,0.2,./a.csv\n", {m + ":3:3", "already listed at line 2"});
+  refused("test_id,x,file\na,0.1,a.csv\nb,0.2,d.csv\n", {m + ":3:3", "directory"});
+  refused("test_id,x,file\na,0.1,\n", {m + ":2:3", "empty file name"});
+  refused("test_id,x,file\na,0.1,a.csv\n", {m + ":2", "has no diameter"});
+}
+
+TEST(CompressionLab, RefusesAnAmbiguousForceColumnNamingBoth) {
+  expect_refused("test_id,x,diameter_um,displacement_um,Load (N),Force (mN)\na,0.1,700,10,1,1000\n",
+                 {"t.csv:1:6", "two columns could be the force", "'Load (N)' (column 5)", "'Force (mN)' (column 6)"});
+}
+
+TEST(CompressionLab, RefusesMixedDecimalMarks) {
+  expect_refused("test_id;x;diameter_um;displacement_um;force_N\na;0,1;700;10;1\na;0,1;700;20;2.5\n",
+                 {"t.csv:3:5", "mixed decimal marks", "'2.5'", "line 2 column 2", "'0,1'"});
+}
+
+TEST(CompressionLab, RefusesAUnitsRowWithAnUnknownUnit) {
+  expect_refused("test_id,x,diameter,displacement,force\n,,(um),(um),(kN)\na,0.1,700,10,1\n",
+                 {"t.csv:2:5", "'kN'", "not known for the force", "N or mN"});
+}
+
+TEST(CompressionLab, ColumnMappingsAreChecked) {
+  CompressionOptions o;
+  o.input.columns = {swelldem::io::parse_column_mapping("weight=G")};
+  expect_refused(good_csv(), {"unknown role 'weight'", "test_id, x, w_percent"}, o);
+  o.input.columns = {swelldem::io::parse_column_mapping("force=Kraft")};
+  expect_refused(good_csv(), {"t.csv:1:", "--column force=Kraft", "no column named 'Kraft'"}, o);
+}
+
+// ---- files that are never data ------------------------------------------------
+
+TEST(CompressionRefuses, ForceZeroOverTheWholeWindowNamingFileLineAndColumn) {
+  expect_refused("test_id,x,diameter_um,displacement_um,force_N\na,0.1,700,0,0\na,0.1,700,10,0\na,0.1,700,20,0\n"
+                 "b,0.2,700,10,1\nb,0.2,700,20,2\n",
+                 {"t.csv:3:5 (column 'force_N')", "test 'a'", "zero force at every point"});
+}
+
+TEST(CompressionRefuses, NulAndLatin1BytesWithLineAndColumn) {
+  expect_refused(std::string("test_id,x,displacement_um,force_N\na,0.1,10,0.5") + '\0' + "156\n", {"t.csv:2:4", "NUL"});
+  expect_refused("test_id,x,displacement_um,force_N\nw\xE9_1,0.1,10,1\nw\xE9_1,0.1,20,2\n",
+                 {"t.csv:2:1", "0xE9", "not valid UTF-8"});
+}
+
+TEST(CompressionRefuses, ADirectoryOrADeviceAsTheFile) {
+  for (const char* p : {SWELLDEM_SOURCE_DIR "/data", "/dev/null"}) {
+    try {
+      read_compression_csv(p, {});
+      ADD_FAILURE() << p;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(std::string(p) + ": cannot open the compression-test CSV: it is a", 0), 0u)
+          << e.what();
+    }
+  }
 }
 
 }  // namespace

@@ -15,7 +15,10 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
+
+#include "swelldem/io/table.hpp"
 
 namespace swelldem {
 
@@ -28,9 +31,20 @@ struct MeasuredCurve {
   std::vector<long> line;         // file line of each point
 };
 
-// Columns: `x` or one of `time_s`, `time_min`, `time_h`; `dh_h0` (fraction) or
-// `dh_h0_percent`. Other columns are ignored. Same strictness as every reader.
-MeasuredCurve read_measured_curve(const std::string& path);
+// Roles (io/columns.hpp; the --column ROLE in brackets), read with the header
+// rules of every lab file (`Time (h)`, `Δh/h0 [%]`, a units row, metadata
+// lines, `;` and decimal commas):
+//   [x]      x, a fraction (no unit)                     } exactly one axis
+//   [time]   time, elapsed time; s, min or h             }
+//   [dh_h0]  dh_h0, dh/h0, Δh/h0: a fraction (no unit) or in % (dh_h0_percent)
+// Other columns are ignored. The axis must increase strictly from row to row:
+// a repeated or out-of-order point is refused with its line, never sorted.
+MeasuredCurve read_measured_curve(const std::string& path, const io::ReadOptions& input = {});
+// The same for text in memory; `name` is used in messages.
+MeasuredCurve parse_measured_curve(std::string_view text, const std::string& name, const io::ReadOptions& input = {});
+
+// The ROLE words of --column for a measured curve.
+std::vector<std::string> measured_column_roles();
 
 struct PredictedCurve {
   std::string file;

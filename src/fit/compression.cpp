@@ -3,34 +3,47 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <numeric>
-#include <sstream>
+#include <optional>
 
 #include <fmt/format.h>
 
+#include "swelldem/io/columns.hpp"
+#include "swelldem/io/input_file.hpp"
 #include "swelldem/io/output.hpp"
-#include "swelldem/io/table.hpp"
+#include "swelldem/io/units.hpp"
 
 namespace swelldem::fit {
 namespace {
 
-const io::Quantity kTestId{"test id", "test_id", {{"test_id", 1.0}}, true};
-const io::Quantity kWater{"water content", "", {{"x", 1.0}, {"w_percent", 0.01}}, true};
-const io::Quantity kDisplacement{"displacement",
-                                 "displacement",
-                                 {{"displacement_um", 1e-6}, {"displacement_mm", 1e-3}, {"displacement_m", 1.0}},
-                                 true};
-const io::Quantity kForce{"force", "force", {{"force_N", 1.0}, {"force_mN", 1e-3}}, true};
-const io::Quantity kDiameter{"diameter",
-                             "diameter",
-                             {{"diameter_um", 1e-6}, {"diameter_mm", 1e-3}, {"diameter_m", 1.0}},
-                             false};
+using io::ResolvedColumn;
+using io::Role;
+
+const Role kTestId{"test_id", "test id", {"test_id", "test id", "test", "sample", "sample_id", "sample id", "specimen"},
+                   {}, std::nullopt, true, false};
+const Role kWaterX{"x", "water content x (fraction)", {"x"}, io::kFractionUnits, 1.0, false, true};
+const Role kWaterPercent{"w_percent", "water content w (%)", {"w", "water content", "moisture content", "moisture"},
+                         io::kPercentUnits, std::nullopt, false, true};
+const Role kDisplacement{"displacement", "displacement", {"displacement", "extension", "deflection", "position"},
+                         io::kLengthUnits, std::nullopt, true, false};
+const Role kForce{"force", "force", {"force", "load"}, io::kForceUnits, std::nullopt, true, false};
+const Role kDiameter{"diameter", "diameter", {"diameter", "particle diameter"}, io::kLengthUnits, std::nullopt, false,
+                     false};
+const Role kFile{"file", "test file", {"file", "filename", "file name"}, {}, std::nullopt, false, false};
 
 const char* kExpected =
-    "expected columns: test_id; w_percent or x; displacement_um, displacement_mm or displacement_m; "
-    "force_N or force_mN; optional diameter_um, diameter_mm or diameter_m";
+    "expected a names row with a test id (test_id), the water content (x or w_percent), the displacement "
+    "(displacement_um, 'Extension (mm)', ...), the force (force_N, 'Load [N]', ...) and optionally the diameter; "
+    "or a manifest with test_id, x or w_percent and file";
+const char* kExpectedTestFile =
+    "expected a names row with the displacement (displacement_um, 'Extension (mm)', ...) and the force "
+    "(force_N, 'Load [N]', ...)";
+
+const std::vector<Role>& all_roles() {
+  static const std::vector<Role> roles{kTestId, kWaterX, kWaterPercent, kDisplacement, kForce, kDiameter, kFile};
+  return roles;
+}
 
 double median_of(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -39,38 +52,233 @@ double median_of(std::vector<double> v) {
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-// The table layer reports an empty file or a header-only file without a line;
-// these two refusals are made here first so the message points at a line and
-// says what the file should hold.
-void check_not_empty(const std::string& text, const std::string& name) {
-  long line = 0, last_nonblank = 0, nonblank = 0;
-  std::istringstream in(text);
-  std::string s;
-  while (std::getline(in, s)) {
-    ++line;
-    if (s.find_first_not_of(" \t\r\n\xEF\xBB\xBF,") != std::string::npos) {
-      ++nonblank;
-      last_nonblank = line;
-    }
-  }
-  if (nonblank == 0) throw InputError(Location{name, 1, 1, ""}, fmt::format("the file is empty; {}", kExpected));
-  if (nonblank == 1)
-    throw InputError(Location{name, last_nonblank + 1, 1, ""},
-                     "the file has a header but no data rows: expected one row per sample point");
+Location header_cell(const io::Table& t, const ResolvedColumn& c) {
+  return c.present() ? Location{t.file, t.header_line, c.index + 1L, c.header} : Location{t.file, t.header_line, 0, ""};
 }
 
-// Where the columns of a file are, so refusals made after reading can point at them.
-struct Context {
-  std::string file;
-  long disp_col = 0;
-  std::string disp_name;
-  long dia_col = 0;
-  std::string dia_name;
+// Where the refusals made after reading point: the columns of a test's file.
+struct TestPlace {
+  Location displacement;  // file and column of the displacements (line: per point)
+  Location force;
+  Location diameter;      // file, line and column where the test's diameter is (or would be) given
 };
 
-CompressionData compute(std::vector<CompressionTest> tests, const CompressionOptions& options, const Context& where);
+// The water-content column: x (fraction) or w in percent, exactly one of them.
+struct Water {
+  ResolvedColumn column;
+  bool percent = false;
+};
+
+Water pick_water(const io::Table& t, const ResolvedColumn& x, const ResolvedColumn& w) {
+  if (x.present() && w.present())
+    throw InputError(header_cell(t, x.index > w.index ? x : w),
+                     fmt::format("the water content is given twice, as '{}' and '{}': keep one column", w.header,
+                                 x.header));
+  if (!x.present() && !w.present())
+    throw InputError(Location{t.file, t.header_line, 0, ""},
+                     fmt::format("no column for the water content: expected x ({}) or w_percent ({}), or one mapped "
+                                 "with --column x=HEADER or --column w_percent=HEADER",
+                                 io::describe(kWaterX), io::describe(kWaterPercent)));
+  return x.present() ? Water{x, false} : Water{w, true};
+}
+
+// x (fraction) of a row; percentages are divided by 100 so 4.05 % and 0.0405 read alike.
+double water_of(const io::Table& t, std::size_t r, const Water& w) {
+  const double raw = t.number(r, w.column.index);
+  if (raw < 0.0) throw InputError(t.at(r, w.column.index), fmt::format("water content {} is negative", raw));
+  return w.percent ? raw / 100.0 : raw * w.column.to_si;
+}
+
+// Diameter of a row in m; nullopt for an empty cell (or no diameter column).
+std::optional<double> diameter_of(const io::Table& t, std::size_t r, const ResolvedColumn& c) {
+  if (!c.present() || t.rows[r][static_cast<std::size_t>(c.index)].empty()) return std::nullopt;
+  const double v = t.number(r, c.index);
+  if (!(v > 0.0)) throw InputError(t.at(r, c.index), fmt::format("diameter {} must be positive", v));
+  return v * c.to_si;
+}
+
+// One sample point (displacement, force) of row r, in SI, appended to the test.
+void add_point(const io::Table& t, std::size_t r, const ResolvedColumn& d, const ResolvedColumn& f,
+               CompressionTest& test) {
+  const double d_raw = t.number(r, d.index);
+  if (d_raw < 0.0)
+    throw InputError(t.at(r, d.index),
+                     fmt::format("displacement {} is negative: displacements are measured from first contact", d_raw));
+  const double f_raw = t.number(r, f.index);
+  if (f_raw < 0.0) throw InputError(t.at(r, f.index), fmt::format("force {} is negative", f_raw));
+  test.displacement.push_back(d_raw * d.to_si);
+  test.force.push_back(f_raw * f.to_si);
+  test.line.push_back(t.row_line[r]);
+}
+
+CompressionUnits units_of(const Water& w, const ResolvedColumn& d, const ResolvedColumn& f, const ResolvedColumn& dia) {
+  CompressionUnits u;
+  u.water = w.percent ? "w_percent" : "x";
+  u.water_to_si = w.percent ? 0.01 : 1.0;
+  u.displacement = "displacement_" + d.unit;
+  u.displacement_to_si = d.to_si;
+  u.force = "force_" + f.unit;
+  u.force_to_si = f.to_si;
+  if (dia.present()) {
+    u.diameter = "diameter_" + dia.unit;
+    u.diameter_to_si = dia.to_si;
+  }
+  return u;
+}
+
+CompressionData compute(std::vector<CompressionTest> tests, const CompressionOptions& options,
+                        const std::vector<TestPlace>& places);
+
+// A test's rows agree on the water content and the diameter.
+void check_same_test(const io::Table& t, std::size_t r, const Water& w, const ResolvedColumn& dia,
+                     const CompressionTest& test, double x, const std::optional<double>& d, long diameter_line) {
+  if (x != test.x)
+    throw InputError(t.at(r, w.column.index),
+                     fmt::format("water content of test '{}' changes within the test ({} here, {} at line {}): "
+                                 "one test has one water content",
+                                 test.id, t.rows[r][static_cast<std::size_t>(w.column.index)],
+                                 w.percent ? test.x * 100.0 : test.x, test.source_line));
+  if (d.has_value() != test.diameter_given)
+    throw InputError(t.at(r, dia.index),
+                     fmt::format("test '{}' has a diameter on some rows and an empty diameter cell on others "
+                                 "(the test starts at line {}): give it on every row or on none",
+                                 test.id, test.source_line));
+  if (d && *d != test.diameter)
+    throw InputError(t.at(r, dia.index), fmt::format("diameter of test '{}' changes within the test (was given at "
+                                                     "line {})",
+                                                     test.id, diameter_line));
+}
+
+// Long format: one row per sample point, tests told apart by their id.
+CompressionData read_long(io::Table& t, const CompressionOptions& o) {
+  const auto cols = io::resolve_columns(t, {kTestId, kWaterX, kWaterPercent, kDisplacement, kForce, kDiameter},
+                                        o.input.columns);
+  const ResolvedColumn &id_col = cols[0], &d_col = cols[3], &f_col = cols[4], &dia_col = cols[5];
+  const Water water = pick_water(t, cols[1], cols[2]);
+  std::vector<CompressionTest> tests;
+  std::vector<TestPlace> places;
+  std::map<std::string, std::size_t> index;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    const std::string& id = t.rows[r][static_cast<std::size_t>(id_col.index)];
+    if (id.empty()) throw InputError(t.at(r, id_col.index), "empty test id: every row must name its test");
+    const double x = water_of(t, r, water);
+    const std::optional<double> dia = diameter_of(t, r, dia_col);
+    auto [it, inserted] = index.try_emplace(id, tests.size());
+    if (inserted) {
+      CompressionTest test;
+      test.id = id;
+      test.x = x;
+      test.diameter = dia.value_or(0.0);
+      test.diameter_given = dia.has_value();
+      test.file = t.file;
+      test.source_line = t.row_line[r];
+      tests.push_back(std::move(test));
+      places.push_back({header_cell(t, d_col), header_cell(t, f_col), header_cell(t, dia_col)});
+      places.back().diameter.line = t.row_line[r];
+    }
+    CompressionTest& test = tests[it->second];
+    check_same_test(t, r, water, dia_col, test, x, dia, places[it->second].diameter.line);
+    add_point(t, r, d_col, f_col, test);
+  }
+  CompressionData data = compute(std::move(tests), o, places);
+  data.file = t.file;
+  data.units = units_of(water, d_col, f_col, dia_col);
+  data.water_column = header_cell(t, water.column);
+  return data;
+}
+
+// A manifest's test file: its displacement and force columns, read into `test`.
+void read_test_file(const std::string& path, const CompressionOptions& o, CompressionTest& test, TestPlace& place,
+                    ResolvedColumn& d_col, ResolvedColumn& f_col) {
+  io::Table t = io::parse_csv(io::read_input_file(path, "compression-test file"), path, o.input, kExpectedTestFile);
+  const auto cols = io::resolve_columns(t, {kDisplacement, kForce}, o.input.columns);
+  d_col = cols[0];
+  f_col = cols[1];
+  for (std::size_t r = 0; r < t.rows.size(); ++r) add_point(t, r, d_col, f_col, test);
+  place.displacement = header_cell(t, d_col);
+  place.force = header_cell(t, f_col);
+}
+
+// The test file a manifest row names, resolved against the manifest's folder;
+// a missing, unreadable or repeated file is refused at the manifest's cell.
+std::string test_file_of(const io::Table& m, std::size_t r, int col, std::map<std::string, long>& seen) {
+  const std::string& cell = m.rows[r][static_cast<std::size_t>(col)];
+  if (cell.empty()) throw InputError(m.at(r, col), "empty file name: every manifest row names its test's file");
+  std::filesystem::path p(cell);
+  if (p.is_relative()) p = std::filesystem::path(m.file).parent_path() / p;
+  const std::string path = p.lexically_normal().string();
+  if (const auto problem = io::input_file_problem(path))
+    throw InputError(m.at(r, col), fmt::format("cannot open the test file '{}' ({}): {}", cell, path, *problem));
+  const auto [it, inserted] = seen.try_emplace(std::filesystem::weakly_canonical(path).string(), m.row_line[r]);
+  if (!inserted)
+    throw InputError(m.at(r, col), fmt::format("the test file '{}' is already listed at line {}", cell, it->second));
+  return path;
+}
+
+// Manifest: one row per test (id, water content, optional diameter, file).
+CompressionData read_manifest(io::Table& m, const CompressionOptions& o) {
+  const auto cols = io::resolve_columns(m, {kTestId, kWaterX, kWaterPercent, kDiameter, kFile}, o.input.columns);
+  const ResolvedColumn &id_col = cols[0], &dia_col = cols[3], &file_col = cols[4];
+  const Water water = pick_water(m, cols[1], cols[2]);
+  std::vector<CompressionTest> tests;
+  std::vector<TestPlace> places;
+  std::map<std::string, long> ids, files;
+  ResolvedColumn d_col, f_col;
+  CompressionUnits units;
+  for (std::size_t r = 0; r < m.rows.size(); ++r) {
+    CompressionTest test;
+    test.id = m.rows[r][static_cast<std::size_t>(id_col.index)];
+    if (test.id.empty()) throw InputError(m.at(r, id_col.index), "empty test id: every manifest row names its test");
+    if (const auto [it, inserted] = ids.try_emplace(test.id, m.row_line[r]); !inserted)
+      throw InputError(m.at(r, id_col.index),
+                       fmt::format("test '{}' is already listed at line {}: one row per test", test.id, it->second));
+    test.x = water_of(m, r, water);
+    const std::optional<double> dia = diameter_of(m, r, dia_col);
+    test.diameter = dia.value_or(0.0);
+    test.diameter_given = dia.has_value();
+    test.source_line = m.row_line[r];
+    test.file = test_file_of(m, r, file_col.index, files);
+    TestPlace place{{}, {}, header_cell(m, dia_col)};
+    place.diameter.line = m.row_line[r];
+    read_test_file(test.file, o, test, place, d_col, f_col);
+    if (r == 0) units = units_of(water, d_col, f_col, dia_col);
+    tests.push_back(std::move(test));
+    places.push_back(place);
+  }
+  CompressionData data = compute(std::move(tests), o, places);
+  data.file = m.file;
+  data.manifest = true;
+  data.units = units;
+  data.water_column = header_cell(m, water.column);
+  return data;
+}
+
+// The table of `text` when it is a manifest (it has a `file` column), read with
+// detection only: the reading options are for its test files.
+std::optional<io::Table> as_manifest(const std::string& text, const std::string& name, const CompressionOptions& o) {
+  std::vector<io::ColumnMapping> file_mapping;
+  for (const auto& m : o.input.columns)
+    if (m.role == kFile.key) file_mapping.push_back(m);
+  try {
+    io::Table t = io::parse_csv(text, name, {}, kExpected);
+    if (io::resolve_columns(t, {kFile}, file_mapping)[0].present()) return t;
+  } catch (const InputError&) {
+    // Not readable as a manifest: the long-format reading says why.
+  }
+  if (!file_mapping.empty()) {
+    io::Table t = io::parse_csv(text, name, {}, kExpected);
+    io::resolve_columns(t, {kFile}, file_mapping);  // refuses the missing mapped column
+  }
+  return std::nullopt;
+}
 
 }  // namespace
+
+std::vector<std::string> compression_column_roles() {
+  std::vector<std::string> keys;
+  for (const auto& r : all_roles()) keys.push_back(r.key);
+  return keys;
+}
 
 std::size_t CompressionData::n_points_window() const {
   std::size_t n = 0;
@@ -80,117 +288,31 @@ std::size_t CompressionData::n_points_window() const {
 
 CompressionData parse_compression_csv(const std::string& text, const std::string& name,
                                       const CompressionOptions& options) {
-  check_not_empty(text, name);
-  const io::Table table = io::parse_csv(text, name);
-  const io::ResolvedColumn id_col = io::resolve(table, kTestId);
-  const io::ResolvedColumn w_col = io::resolve(table, kWater);
-  const io::ResolvedColumn d_col = io::resolve(table, kDisplacement);
-  const io::ResolvedColumn f_col = io::resolve(table, kForce);
-  const io::ResolvedColumn dia_col = io::resolve(table, kDiameter);
-
-  CompressionUnits units;
-  units.water = w_col.name;
-  units.water_to_si = w_col.to_si;
-  units.displacement = d_col.name;
-  units.displacement_to_si = d_col.to_si;
-  units.force = f_col.name;
-  units.force_to_si = f_col.to_si;
-  if (dia_col.present()) {
-    units.diameter = dia_col.name;
-    units.diameter_to_si = dia_col.to_si;
-  }
-
-  std::vector<CompressionTest> tests;
-  std::map<std::string, std::size_t> index;
-  std::vector<long> first_line;             // line where each test starts
-  std::vector<long> diameter_line;          // line where each test's diameter was first given (0: none)
-  for (std::size_t r = 0; r < table.rows.size(); ++r) {
-    const std::string& id = table.rows[r][static_cast<std::size_t>(id_col.index)];
-    if (id.empty()) throw InputError(table.at(r, id_col.index), "empty test_id: every row must name its test");
-    // x and percentages: converted by division for percent so 4.05 % and 0.0405 read alike.
-    const double w_raw = table.number(r, w_col.index);
-    if (w_raw < 0.0)
-      throw InputError(table.at(r, w_col.index), fmt::format("water content {} is negative", w_raw));
-    const double x = w_col.name == "w_percent" ? w_raw / 100.0 : w_raw;
-    const double d_raw = table.number(r, d_col.index);
-    if (d_raw < 0.0)
-      throw InputError(table.at(r, d_col.index),
-                       fmt::format("displacement {} is negative: displacements are measured from first contact", d_raw));
-    const double f_raw = table.number(r, f_col.index);
-    if (f_raw < 0.0) throw InputError(table.at(r, f_col.index), fmt::format("force {} is negative", f_raw));
-
-    double dia = 0.0;
-    bool dia_given = false;
-    if (dia_col.present() && !table.rows[r][static_cast<std::size_t>(dia_col.index)].empty()) {
-      const double v = table.number(r, dia_col.index);
-      if (!(v > 0.0))
-        throw InputError(table.at(r, dia_col.index), fmt::format("diameter {} must be positive", v));
-      dia = v * dia_col.to_si;
-      dia_given = true;
-    }
-
-    auto [it, inserted] = index.try_emplace(id, tests.size());
-    if (inserted) {
-      CompressionTest t;
-      t.id = id;
-      t.x = x;
-      t.diameter = dia;
-      t.diameter_given = dia_given;
-      tests.push_back(std::move(t));
-      first_line.push_back(table.row_line[r]);
-      diameter_line.push_back(dia_given ? table.row_line[r] : 0);
-    }
-    CompressionTest& t = tests[it->second];
-    const std::size_t ti = it->second;
-    if (x != t.x)
-      throw InputError(table.at(r, w_col.index),
-                       fmt::format("water content of test '{}' changes within the test ({} here, {} at line {}): "
-                                   "one test has one water content",
-                                   id, w_raw, t.x / w_col.to_si, first_line[ti]));
-    if (!inserted && dia_given != t.diameter_given)
-      throw InputError(table.at(r, dia_col.index),
-                       fmt::format("test '{}' has a diameter on some rows and an empty diameter cell on others "
-                                   "(the test starts at line {}): give it on every row or on none",
-                                   id, first_line[ti]));
-    if (dia_given && dia != t.diameter)
-      throw InputError(table.at(r, dia_col.index),
-                       fmt::format("diameter of test '{}' changes within the test (was given at line {})", id,
-                                   diameter_line[ti]));
-    t.displacement.push_back(d_raw * d_col.to_si);
-    t.force.push_back(f_raw * f_col.to_si);
-    t.line.push_back(table.row_line[r]);
-  }
-
-  const Context where{name, d_col.index + 1L, d_col.name, dia_col.present() ? dia_col.index + 1L : 0L,
-                      dia_col.present() ? dia_col.name : ""};
-  CompressionData data = compute(std::move(tests), options, where);
-  data.file = name;
-  data.units = units;
-  data.water_column = Location{name, table.header_line, w_col.index + 1L, w_col.name};
-  return data;
+  io::check_mapping_roles(options.input.columns, all_roles());
+  if (auto manifest = as_manifest(text, name, options)) return read_manifest(*manifest, options);
+  io::Table table = io::parse_csv(text, name, options.input, kExpected);
+  return read_long(table, options);
 }
 
 CompressionData read_compression_csv(const std::string& path, const CompressionOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(Location{path, 0, 0, ""}, "cannot open the file for reading");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  CompressionData data = parse_compression_csv(buf.str(), path, options);
+  CompressionData data = parse_compression_csv(io::read_input_file(path, "compression-test CSV"), path, options);
   data.sha256 = io::sha256_file(path);
   return data;
 }
 
 namespace {
 
-CompressionData compute(std::vector<CompressionTest> tests, const CompressionOptions& options, const Context& where) {
+void check_options(const CompressionOptions& options) {
   if (!(options.window > 0.0) || !std::isfinite(options.window))
     throw InputError(fmt::format("the displacement window must be positive (got {} m)", options.window));
   if (options.diameter < 0.0 || !std::isfinite(options.diameter))
     throw InputError(fmt::format("the diameter must be positive (got {} m)", options.diameter));
-  if (tests.empty()) throw InputError("no compression tests");
+}
 
-  // Diameter of tests that do not give one (SPEC §2.2): the value passed by
-  // the user, else the mean of the tests that give one.
+// Diameter of tests that do not give one: the value passed by the user, else
+// the mean of the tests that give one.
+void fill_diameters(std::vector<CompressionTest>& tests, const CompressionOptions& options,
+                    const std::vector<TestPlace>& places) {
   double mean_dia = 0.0;
   std::size_t n_dia = 0;
   for (const auto& t : tests)
@@ -199,56 +321,67 @@ CompressionData compute(std::vector<CompressionTest> tests, const CompressionOpt
       ++n_dia;
     }
   if (n_dia > 0) mean_dia /= static_cast<double>(n_dia);
-  for (auto& t : tests) {
+  for (std::size_t i = 0; i < tests.size(); ++i) {
+    CompressionTest& t = tests[i];
     if (t.diameter_given) continue;
     if (options.diameter > 0.0)
       t.diameter = options.diameter;
     else if (n_dia > 0)
       t.diameter = mean_dia;
-    else {
-      throw InputError(Location{where.file, t.line.empty() ? 0 : t.line.front(), where.dia_col, where.dia_name},
-                       fmt::format("test '{}' has no diameter: the file has no diameter_um, diameter_mm or "
-                                          "diameter_m values and no --diameter-um was given; k = k̃/(2r) needs one",
-                                          t.id));
-    }
+    else
+      throw InputError(places.empty() ? Location{} : places[i].diameter,
+                       fmt::format("test '{}' has no diameter: there are no diameter values and no --diameter-um "
+                                   "was given; k = k̃/(2r) needs one",
+                                   t.id));
   }
+}
 
-  for (auto& t : tests) {
-    double sdd = 0.0, sfd = 0.0, sf = 0.0, sff = 0.0;
-    std::size_t n = 0;
-    for (std::size_t j = 0; j < t.displacement.size(); ++j) {
-      const double d = t.displacement[j];
-      if (!in_window(d, options.window)) continue;
-      const double f = t.force[j];
-      sdd += d * d;
-      sfd += f * d;
-      sf += f;
-      sff += f * f;
-      ++n;
-    }
-    if (n < 2) {
-      const long line = t.line.empty() ? 0 : t.line.front();
-      throw InputError(Location{where.file, line, where.disp_col, where.disp_name},
-                       fmt::format("test '{}' has {} point{} with 0 < displacement <= {:g} um (the window); at "
-                                   "least 2 are needed for its stiffness",
-                                   t.id, n, n == 1 ? "" : "s", options.window * 1e6));
-    }
-    t.n_window = n;
-    t.sum_dd = sdd;
-    t.sum_fd = sfd;
-    t.apparent_stiffness = sfd / sdd;  // k̃ = Σ F δ / Σ δ² (SPEC §2.1)
-    t.stiffness = t.apparent_stiffness / t.diameter;  // k = k̃ / (2 r̄) (paper appendix)
-    // Σ (F − k̃ δ)² = Σ F² − k̃ Σ F δ at the least-squares slope.
-    t.residual_ss = std::max(0.0, sff - t.apparent_stiffness * sfd);
-    const double ss_tot = sff - sf * sf / static_cast<double>(n);
-    t.r2 = ss_tot > 0.0 ? 1.0 - t.residual_ss / ss_tot : 1.0;
+Location at_line(Location where, long line) {
+  where.line = line;
+  return where;
+}
+
+// k̃, k and R² of one test from its points in the window.
+void test_stiffness(CompressionTest& t, double window, const TestPlace* place) {
+  double sdd = 0.0, sfd = 0.0, sf = 0.0, sff = 0.0;
+  std::size_t n = 0;
+  long first = 0;
+  for (std::size_t j = 0; j < t.displacement.size(); ++j) {
+    const double d = t.displacement[j];
+    if (!in_window(d, window)) continue;
+    const double f = t.force[j];
+    sdd += d * d;
+    sfd += f * d;
+    sf += f;
+    sff += f * f;
+    if (n++ == 0 && j < t.line.size()) first = t.line[j];
   }
+  const long line = t.line.empty() ? 0 : t.line.front();
+  if (n < 2)
+    throw InputError(place != nullptr ? at_line(place->displacement, line) : Location{},
+                     fmt::format("test '{}' has {} point{} with 0 < displacement <= {:g} um (the window); at "
+                                 "least 2 are needed for its stiffness",
+                                 t.id, n, n == 1 ? "" : "s", window * 1e6));
+  if (!(sfd > 0.0))
+    throw InputError(place != nullptr ? at_line(place->force, first) : Location{},
+                     fmt::format("test '{}' has zero force at every point with 0 < displacement <= {:g} um (the "
+                                 "window): no stiffness can be measured from it (no contact, or a load cell not "
+                                 "recording?)",
+                                 t.id, window * 1e6));
+  t.n_window = n;
+  t.sum_dd = sdd;
+  t.sum_fd = sfd;
+  t.apparent_stiffness = sfd / sdd;                 // k̃ = Σ F δ / Σ δ² (paper appendix)
+  t.stiffness = t.apparent_stiffness / t.diameter;  // k = k̃ / (2 r̄) (paper appendix)
+  // Σ (F − k̃ δ)² = Σ F² − k̃ Σ F δ at the least-squares slope.
+  t.residual_ss = std::max(0.0, sff - t.apparent_stiffness * sfd);
+  const double ss_tot = sff - sf * sf / static_cast<double>(n);
+  t.r2 = ss_tot > 0.0 ? 1.0 - t.residual_ss / ss_tot : 1.0;
+}
 
-  CompressionData data;
-  data.window = options.window;
-  data.tests = std::move(tests);
-  // Groups: tests with the same water content (equal to 1e-9 relative, so
-  // 4.05 % and 0.0405 written by different tools still meet).
+// Groups: tests with the same water content (equal to 1e-9 relative, so 4.05 %
+// and 0.0405 written by different tools still meet), with their statistics.
+void make_groups(CompressionData& data) {
   std::vector<std::size_t> order(data.tests.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),
@@ -281,13 +414,26 @@ CompressionData compute(std::vector<CompressionTest> tests, const CompressionOpt
     for (double v : k) dev.push_back(std::abs(v - g.median));
     g.mad_sd = 1.4826 * median_of(dev);
   }
+}
+
+CompressionData compute(std::vector<CompressionTest> tests, const CompressionOptions& options,
+                        const std::vector<TestPlace>& places) {
+  check_options(options);
+  if (tests.empty()) throw InputError("no compression tests");
+  fill_diameters(tests, options, places);
+  for (std::size_t i = 0; i < tests.size(); ++i)
+    test_stiffness(tests[i], options.window, places.empty() ? nullptr : &places[i]);
+  CompressionData data;
+  data.window = options.window;
+  data.tests = std::move(tests);
+  make_groups(data);
   return data;
 }
 
 }  // namespace
 
 CompressionData make_compression_data(std::vector<CompressionTest> tests, const CompressionOptions& options) {
-  return compute(std::move(tests), options, Context{});
+  return compute(std::move(tests), options, {});
 }
 
 }  // namespace swelldem::fit

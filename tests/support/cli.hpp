@@ -40,6 +40,16 @@ inline CliResult run_cli(const std::string& args) {
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
 }
 
+// Runs any shell command, stdout and stderr together.
+inline CliResult run_command(const std::string& command) {
+  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
+  const int st = ::pclose(p);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
 // A fresh, empty scratch folder for one test.
 inline std::filesystem::path scratch_dir(const std::string& name) {
   const auto dir = std::filesystem::path(SWELLDEM_TEST_TMP) / name;

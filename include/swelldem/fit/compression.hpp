@@ -1,12 +1,23 @@
 // fit/compression.hpp — single-particle compression tests → apparent stiffness → groups.
 //
-// First stage of the stiffness fitter (SPEC §2.1–2.2, paper appendix). A lab
-// CSV in long format (one row per sample point) is read through the strict
-// io::Table layer; units come from the column names and are converted to SI
-// once, here. Each test gets its apparent stiffness k̃ = Σ F δ / Σ δ² (least
-// squares line through the origin over 0 < δ ≤ window), normalised by its
-// diameter, k = k̃ / (2 r̄), and a centred R². Tests are grouped by water
-// content (fraction). The raw points are kept so the global fit can use them.
+// First stage of the stiffness fitter (paper appendix). Lab files are read
+// through the strict io layer (io/table.hpp, io/columns.hpp); units come from
+// the headers and are converted to SI once, here. Each test gets its apparent
+// stiffness k̃ = Σ F δ / Σ δ² (least squares line through the origin over
+// 0 < δ ≤ window), normalised by its diameter, k = k̃ / (2 r̄), and a centred
+// R². Tests are grouped by water content (fraction). The raw points are kept
+// so the global fit can use them.
+//
+// Two layouts are read, told apart by a `file` column:
+//   long format  one file, one row per sample point: test id, water content
+//                (x or w in %), displacement, force, optional diameter;
+//   manifest     one row per test: test id, water content, optional diameter
+//                and `file`, the path (relative to the manifest) of that
+//                test's own file, which holds a displacement and a force
+//                column as a testing machine writes them (metadata lines, a
+//                units row, `;` and decimal commas are all accepted).
+// With a manifest, the reading options (separator, decimal mark, header row)
+// apply to the test files; the manifest itself is always detected.
 //
 // Usage:
 //   swelldem::fit::CompressionOptions opt;          // window 25 µm
@@ -22,15 +33,18 @@
 #include <vector>
 
 #include "swelldem/error.hpp"
+#include "swelldem/io/table.hpp"
 
 namespace swelldem::fit {
 
 struct CompressionOptions {
   double window = 25e-6;   // m: points with 0 < δ ≤ window enter the stiffness
   double diameter = 0.0;   // m: diameter for tests without one (0 = none given)
+  io::ReadOptions input;   // separator, decimal mark, header row, --column mappings
 };
 
-// Units the file used, so results can be shown back in them.
+// Canonical column names (swelldem's spelling, whatever the file wrote), so
+// results can be shown back in the file's units.
 struct CompressionUnits {
   std::string water = "x";                 // "x" or "w_percent"
   double water_to_si = 1.0;                // 1 or 0.01
@@ -50,6 +64,9 @@ struct CompressionTest {
   std::vector<double> displacement;  // m, every point of the test, file order
   std::vector<double> force;         // N
   std::vector<long> line;            // file line of each point (0: not from a file)
+  std::string file;                  // file holding the points ("" when built in memory)
+  long source_line = 0;              // line of CompressionData::file defining the test: its first row,
+                                     // or its manifest row (0: not from a file)
 
   // Filled by make_compression_data():
   std::size_t n_window = 0;          // points with 0 < δ ≤ window
@@ -74,8 +91,9 @@ struct CompressionGroup {
 };
 
 struct CompressionData {
-  std::string file;                  // as given ("" when built in memory)
-  std::string sha256;                // of the file's bytes ("" when built in memory)
+  std::string file;                  // as given ("" when built in memory): the long file or the manifest
+  std::string sha256;                // of that file's bytes ("" when built in memory)
+  bool manifest = false;             // true: each test's points come from CompressionTest::file
   CompressionUnits units;
   Location water_column;             // header cell of the water-content column, for messages
   double window = 25e-6;
@@ -91,14 +109,26 @@ inline bool in_window(double displacement, double window) {
   return displacement > 0.0 && displacement <= window * (1.0 + 1e-9);
 }
 
-// Reads a compression-test CSV. Columns: test_id; w_percent or x; displacement_um,
-// displacement_mm or displacement_m; force_N or force_mN; optional diameter_um,
-// diameter_mm or diameter_m (empty cells allowed when all cells of a test are
-// empty). Other columns are ignored. Throws InputError with file:line:column.
+// Reads a compression-test CSV or a manifest. Roles (io/columns.hpp; the
+// --column ROLE in brackets), any of the names, with a unit where one is due:
+//   test id      [test_id]  test_id, test id, test, sample, sample_id, specimen
+//   water        [x]        x, a fraction; or [w_percent] w, water content, moisture
+//                           content, moisture, in % (w_percent, "w (%)")
+//   displacement            displacement, extension, deflection, position; m, mm, um
+//   force                   force, load; N, mN
+//   diameter (optional)     diameter, particle diameter; m, mm, um. Empty cells are
+//                           allowed when all cells of a test are empty.
+//   file (manifest)         file, filename, file name
+// Other columns are ignored. Refuses a force that is zero over a test's whole
+// window (no stiffness can be measured). Throws InputError with file:line:column.
 CompressionData read_compression_csv(const std::string& path, const CompressionOptions& options);
-// The same for text in memory; `name` is used in messages.
+// The same for text in memory; `name` is used in messages, and a manifest's
+// relative paths are taken from its folder.
 CompressionData parse_compression_csv(const std::string& text, const std::string& name,
                                       const CompressionOptions& options);
+
+// The ROLE words of --column for a compression-test file or manifest.
+std::vector<std::string> compression_column_roles();
 
 // Computes per-test stiffness, R² and the groups for tests given in SI.
 // Refuses tests with fewer than 2 points in the window and tests without a

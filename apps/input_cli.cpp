@@ -1,0 +1,65 @@
+#include "input_cli.hpp"
+
+#include <algorithm>
+
+#include "swelldem/error.hpp"
+
+namespace swelldem::cli {
+namespace {
+
+char separator_of(const std::string& s) {
+  if (s == "," || s == "comma") return ',';
+  if (s == ";" || s == "semicolon") return ';';
+  if (s == "tab" || s == "\\t" || s == "\t") return '\t';
+  return 0;
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& e : v) s += (s.empty() ? "" : ", ") + e;
+  return s;
+}
+
+}  // namespace
+
+void add_input_options(CLI::App& cmd, InputArgs& args, const std::vector<std::string>& roles, const std::string& file,
+                       const std::string& prefix) {
+  const auto check_column = [roles](const std::string& spec) -> std::string {
+    try {
+      const auto m = io::parse_column_mapping(spec);
+      if (std::find(roles.begin(), roles.end(), m.role) == roles.end())
+        return "unknown role '" + m.role + "'; the roles are " + join(roles);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  cmd.add_option("--" + prefix + "column", args.columns,
+                 "map a column of the " + file + " to a role, ROLE=HEADER or ROLE=HEADER:unit (the unit when the "
+                 "header has none; repeatable); roles: " + join(roles))
+      ->check(CLI::Validator(check_column, "ROLE=HEADER[:unit]"));
+  cmd.add_option("--" + prefix + "header-row", args.header_row,
+                 "line number of the names row of the " + file + " [default: the last line without a number above "
+                 "the numbers]")
+      ->check(CLI::PositiveNumber);
+  cmd.add_option("--" + prefix + "delimiter", args.delimiter,
+                 "cell separator of the " + file + ": ',', ';' or tab [default: detected]")
+      ->check(CLI::Validator(
+          [](const std::string& s) { return separator_of(s) != 0 ? std::string() : "expected ',', ';' or tab"; },
+          "SEP"));
+  cmd.add_option("--" + prefix + "decimal", args.decimal,
+                 "decimal mark of the " + file + ": '.' or ',' [default: '.' with ',' separators; either, not mixed, "
+                 "with ';' or tab]")
+      ->check(CLI::IsMember({".", ","}));
+}
+
+io::ReadOptions read_options(const InputArgs& args) {
+  io::ReadOptions o;
+  for (const auto& spec : args.columns) o.columns.push_back(io::parse_column_mapping(spec));
+  o.header_row = args.header_row;
+  o.delimiter = args.delimiter.empty() ? 0 : separator_of(args.delimiter);
+  o.decimal = args.decimal.empty() ? 0 : args.decimal.front();
+  return o;
+}
+
+}  // namespace swelldem::cli

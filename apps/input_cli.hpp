@@ -1,0 +1,36 @@
+// apps/input_cli.hpp — the options that say how to read a lab file, shared by
+// every command that reads one (fit, compare, calibrate).
+//
+// --column ROLE=HEADER[:unit] (repeatable), --header-row N, --delimiter and
+// --decimal fill an io::ReadOptions; detection does the rest. Syntax errors
+// are usage errors found by CLI11 while parsing, before any file is read;
+// a header or unit that the file does not have is an input error of the file.
+// A command that reads two lab files adds the options twice, the second time
+// with a prefix (calibrate: --measured-column, ...).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "swelldem/io/table.hpp"
+
+namespace swelldem::cli {
+
+struct InputArgs {
+  std::vector<std::string> columns;
+  long header_row = 0;
+  std::string delimiter, decimal;
+};
+
+// Adds --<prefix>column, --<prefix>header-row, --<prefix>delimiter and
+// --<prefix>decimal to `cmd`. `roles` are the ROLE words --column accepts;
+// `file` names the file they apply to in the help text.
+void add_input_options(CLI::App& cmd, InputArgs& args, const std::vector<std::string>& roles, const std::string& file,
+                       const std::string& prefix = "");
+
+// The reading options the arguments ask for.
+io::ReadOptions read_options(const InputArgs& args);
+
+}  // namespace swelldem::cli
