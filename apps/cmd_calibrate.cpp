@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "fit_cli.hpp"
+#include "input_cli.hpp"
 #include "swelldem/calibrate.hpp"
 #include "swelldem/distribute.hpp"
 #include "swelldem/error.hpp"
@@ -26,6 +27,7 @@ void add_calibrate(CLI::App& root) {
     std::string driver = "quasi_static";
     FitCli fit;
     bool json = false, quiet = false, no_plot = false;
+    InputArgs compression_input, measured_input;
   };
   auto o = std::make_shared<Options>();
   o->c.threads = default_threads();
@@ -36,10 +38,14 @@ void add_calibrate(CLI::App& root) {
       "compares the measured dh/h0 curve with the ensemble mean and its 95 % predictive band, and writes fit.json, "
       "fit.png, band.csv, members.csv, residuals.csv, compare.png, calibrate.json and report.md into --out. With no "
       "arguments it runs on the shipped data (data/compression, data/oedometer, data/scenes).");
-  c->add_option("--compression", o->c.compression, "compression-test CSV")->capture_default_str()->check(input_file());
+  c->add_option("--compression", o->c.compression, "compression-test CSV or manifest")
+      ->capture_default_str()
+      ->check(input_file());
   c->add_option("--measured", o->c.measured, "measured oedometer CSV (x or time_s/time_min/time_h; dh_h0 or dh_h0_percent)")
       ->capture_default_str()
       ->check(input_file());
+  add_input_options(*c, o->compression_input, fit::compression_column_roles(), "compression-test CSV or its test files");
+  add_input_options(*c, o->measured_input, measured_column_roles(), "measured curve", "measured-");
   c->add_option("--config", o->c.scene, "scene file (TOML)")->capture_default_str()->check(input_file());
   c->add_option("--set", o->c.overrides, "override a scene key, key=value (repeatable; after the driver settings)");
   c->add_option("--force", o->force, "plate force F in N [default: the scene's]")->check(positive());
@@ -85,6 +91,8 @@ void add_calibrate(CLI::App& root) {
     if (o->tau_h != -1.0) opt.tau = o->tau_h * 3600.0;
     opt.compression_options.window = o->window_um * 1e-6;
     opt.fit = fit_options(o->fit);
+    opt.compression_options.input = read_options(o->compression_input);
+    opt.measured_input = read_options(o->measured_input);
     opt.driver = dem::driver_from_name(o->driver);
     opt.quiet = o->quiet || o->json;
     opt.plots = !o->no_plot;

@@ -96,7 +96,7 @@ CalibrationResult calibrate(const CalibrateOptions& o) {
   r.stress_kpa = o.stress_kpa;
   r.overrides = o.overrides;
   r.data = fit::read_compression_csv(o.compression, o.compression_options);
-  const MeasuredCurve measured = read_measured_curve(o.measured);
+  const MeasuredCurve measured = read_measured_curve(o.measured, o.measured_input);
   r.compression = {o.compression, r.data.sha256};
   r.measured = {o.measured, io::sha256_file(o.measured)};
   r.scene_file = {o.scene, io::sha256_file(o.scene)};
