@@ -18,6 +18,11 @@ option(SWELLDEM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SWELLDEM_BUILD_BENCH "Build the benchmarks in bench/" ON)
 # Ensembles, sweeps and packings spread over MPI ranks (mpirun -np P swelldem ...); Open MPI.
 option(SWELLDEM_MPI "Distribute independent runs over MPI ranks" OFF)
+# Fuzzing (not in CI): configure a separate build with clang++, e.g.
+#   cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DSWELLDEM_FUZZ=ON
+# The whole library is then built with AddressSanitizer and UndefinedBehavior-
+# Sanitizer and libFuzzer coverage; scripts/fuzz.sh builds and runs the targets.
+option(SWELLDEM_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
 
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -64,6 +69,14 @@ if(SWELLDEM_MPI)
   target_link_libraries(swelldem PRIVATE MPI::MPI_CXX)
   target_compile_definitions(swelldem PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 endif()
+if(SWELLDEM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SWELLDEM_FUZZ=ON needs clang++ (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(SWELLDEM_SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_compile_options(swelldem PRIVATE -fsanitize=fuzzer-no-link ${SWELLDEM_SANITIZE} -g)
+  target_link_options(swelldem PUBLIC ${SWELLDEM_SANITIZE})
+endif()
 
 file(GLOB SWELLDEM_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
 add_executable(swelldem_cli ${SWELLDEM_APP_SOURCES})
@@ -76,4 +89,7 @@ if(SWELLDEM_BUILD_TESTS)
 endif()
 if(SWELLDEM_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(SWELLDEM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -37,6 +37,9 @@ void add_input_options(CLI::App& cmd, InputArgs& args, const std::vector<std::st
   cmd.add_option("--" + prefix + "column", args.columns,
                  "map a column of the " + file + " to a role, ROLE=HEADER or ROLE=HEADER:unit (the unit when the "
                  "header has none; repeatable); roles: " + join(roles))
+      ->expected(1)  // one mapping per --column, so a file after it is not taken for a mapping
+      ->take_all()
+      ->allow_extra_args(false)
       ->check(CLI::Validator(check_column, "ROLE=HEADER[:unit]"));
   cmd.add_option("--" + prefix + "header-row", args.header_row,
                  "line number of the names row of the " + file + " [default: the last line without a number above "
@@ -50,7 +53,8 @@ void add_input_options(CLI::App& cmd, InputArgs& args, const std::vector<std::st
   cmd.add_option("--" + prefix + "decimal", args.decimal,
                  "decimal mark of the " + file + ": '.' or ',' [default: '.' with ',' separators; either, not mixed, "
                  "with ';' or tab]")
-      ->check(CLI::IsMember({".", ","}));
+      ->check(CLI::Validator([](const std::string& s) { return s == "." || s == "," ? "" : "expected '.' or ','"; },
+                             "MARK"));
 }
 
 io::ReadOptions read_options(const InputArgs& args) {

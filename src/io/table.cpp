@@ -8,10 +8,14 @@
 #include <fmt/format.h>
 // libfccp copies file names with strncpy into fixed buffers; GCC warns about
 // that inside the library's header, which is not ours to change.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wstringop-truncation"
+#endif
 #include <libfccp/csv.h>
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
+#endif
 
 #include "swelldem/io/input_file.hpp"
 #include "swelldem/io/units.hpp"

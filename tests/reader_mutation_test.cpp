@@ -1,0 +1,157 @@
+// Mutation test of every reader of user files: seeded byte flips, random
+// bytes, truncations, deleted ranges and inserted NUL, CR, quotes,
+// separators, number fragments, UTF-8 and latin-1 bytes over the shipped
+// files. Every case must end in a result or a clean refusal (an InputError
+// naming the file); through the command line, in exit 0 with its output, or
+// exit 2 (input) or 3 (numerical) with a message naming the file and no output
+// folder left behind. Never a crash, another exception, or a raw exception text.
+//
+// Run time (a reason for a test above 2 s): about 3 s for the 11 000
+// in-process cases, about 8 s for the 250 command-line cases, which are
+// process start-ups. ctest runs the two as separate tests.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "support/cli.hpp"
+#include "support/mutation.hpp"
+#include "swelldem/compare.hpp"
+#include "swelldem/dem/scene.hpp"
+#include "swelldem/fit/compression.hpp"
+
+namespace swelldem::test {
+namespace {
+
+const std::string kData = SWELLDEM_SOURCE_DIR "/data/";
+constexpr std::uint64_t kSeed = 20240611;
+
+fit::CompressionOptions german_columns() {
+  fit::CompressionOptions o;
+  for (const char* m : {"test_id=Probe", "w_percent=Wassergehalt", "diameter=Durchmesser", "displacement=Weg",
+                        "force=Kraft"})
+    o.input.columns.push_back(io::parse_column_mapping(m));
+  return o;
+}
+
+void write_bytes(const std::filesystem::path& p, const std::string& bytes) {
+  std::ofstream(p, std::ios::binary) << bytes;
+}
+
+// A five-test manifest (one test per water content) beside copies of its test
+// files, so that one test file can be replaced by its mutation.
+std::filesystem::path small_manifest(const std::filesystem::path& dir) {
+  const auto src = std::filesystem::path(kData) / "compression/lab_export";
+  std::string manifest = "test_id,w_percent,diameter_um,file\n";
+  std::ifstream in(src / "manifest.csv");
+  std::string line;
+  std::getline(in, line);
+  for (int n = 0; std::getline(in, line); ++n) {
+    if (n % 10 != 5) continue;  // w*_06: the brittle test w7.89_06 is among them
+    manifest += line + "\n";
+    const std::string file = line.substr(line.rfind(',') + 1);
+    std::filesystem::copy_file(src / file, dir / file, std::filesystem::copy_options::overwrite_existing);
+  }
+  write_bytes(dir / "manifest.csv", manifest);
+  return dir / "manifest.csv";
+}
+
+// Every reader of a user file, with the shipped file it is fed mutations of.
+// A new reader (a stored packing, for one) is one more entry here.
+std::vector<ReaderCase> readers(const std::filesystem::path& scratch) {
+  const auto manifest = small_manifest(scratch);
+  const auto test_file = scratch / "w7.89_06.csv";
+  return {
+      {"compression CSV", kData + "compression/synthetic_couscous.csv", 3000,
+       [](const std::string& b, const std::string& f) { fit::parse_compression_csv(b, f, {}); }, ""},
+      {"compression CSV with --column", kData + "compression/synthetic_couscous_de.csv", 1500,
+       [o = german_columns()](const std::string& b, const std::string& f) { fit::parse_compression_csv(b, f, o); }, ""},
+      {"compression manifest", kData + "compression/lab_export/manifest.csv", 1000,
+       [](const std::string& b, const std::string& f) { fit::parse_compression_csv(b, f, {}); }, ""},
+      {"compression test file", kData + "compression/lab_export/w7.89_06.csv", 1000,
+       [manifest, test_file](const std::string& b, const std::string&) {
+         write_bytes(test_file, b);
+         fit::read_compression_csv(manifest.string(), {});
+       },
+       test_file.string()},
+      {"measured curve CSV", kData + "oedometer/measured_F0.5N.csv", 1500,
+       [](const std::string& b, const std::string& f) { parse_measured_curve(b, f); }, ""},
+      {"measured curve CSV with ';'", kData + "oedometer/measured_F0.5N_de.csv", 1000,
+       [](const std::string& b, const std::string& f) { parse_measured_curve(b, f); }, ""},
+      {"scene TOML", kData + "scenes/oedometer.toml", 2000,
+       [](const std::string& b, const std::string& f) { dem::parse_scene(b, f); }, ""},
+  };
+}
+
+TEST(ReaderMutation, EveryMutationEndsInAResultOrACleanRefusal) {
+  const auto scratch = scratch_dir("reader_mutation");
+  std::size_t total = 0;
+  for (const ReaderCase& r : readers(scratch)) {
+    const Tally t = run_mutations(r, kSeed, scratch);
+    total += t.accepted + t.refused + t.failures.size();
+    for (const auto& f : t.failures) ADD_FAILURE() << f;
+    // Not vacuous: the mutations both break files and leave some readable.
+    EXPECT_GT(t.refused, r.cases / 10) << r.name;
+    EXPECT_GT(t.accepted, 0u) << r.name;
+    std::printf("  %-32s %5zu cases: %5zu read, %5zu refused, %zu failed\n", r.name.c_str(), r.cases, t.accepted,
+                t.refused, t.failures.size());
+  }
+  EXPECT_GE(total, 10000u);
+}
+
+// One command run on a mutated file: a result (exit 0, output written) or a
+// refusal (exit 2 naming the file, or exit 3) with no output folder.
+void expect_clean_cli(const std::string& args, const std::string& file, const std::filesystem::path& out,
+                      const std::string& what) {
+  std::filesystem::remove_all(out);
+  const CliResult r = run_cli(args + " --out " + out.string());
+  const bool exists = std::filesystem::exists(out);
+  if (r.status == 0) {
+    EXPECT_TRUE(exists) << what;
+  } else if (r.status == 2) {
+    EXPECT_NE(r.out.find("swelldem: input error: " + file), std::string::npos) << what << "\n" << r.out;
+    EXPECT_FALSE(exists) << what;
+  } else if (r.status == 3) {
+    EXPECT_NE(r.out.find("swelldem: numerical error: "), std::string::npos) << what << "\n" << r.out;
+    EXPECT_FALSE(exists) << what;
+  } else {
+    ADD_FAILURE() << what << ": exit " << r.status << "\n" << r.out;
+  }
+}
+
+TEST(ReaderMutation, ThroughTheCommandLine) {
+  const auto dir = scratch_dir("reader_mutation_cli");
+  const auto predicted = dir / "curve.csv";
+  {
+    std::ofstream p(predicted);
+    p << "x,dh_h0\n";
+    for (int i = 0; i <= 100; ++i) p << 0.00495 * i << "," << 0.2 * 0.00495 * i << "\n";
+  }
+  struct Command {
+    std::string seed, name, args;  // args: before the file
+    std::size_t cases;
+  };
+  const std::vector<Command> commands{
+      {kData + "compression/synthetic_couscous.csv", "long.csv", "fit --no-plot", 100},
+      {kData + "compression/synthetic_couscous_de.csv", "de.csv",
+       "fit --no-plot --column test_id=Probe --column w_percent=Wassergehalt --column diameter=Durchmesser "
+       "--column displacement=Weg --column force=Kraft",
+       50},
+      {kData + "oedometer/measured_F0.5N.csv", "measured.csv",
+       "compare --no-plot --predicted " + predicted.string() + " --measured", 100},
+  };
+  std::size_t n = 0;
+  for (const auto& c : commands) {
+    const std::string seed = read_file_bytes(c.seed);
+    const auto file = (dir / c.name).string();
+    for (std::size_t i = 0; i < c.cases; ++i, ++n) {
+      write_bytes(file, mutated(seed, kSeed + 1, i));
+      expect_clean_cli(c.args + " " + file, file, dir / "out", c.name + " case " + std::to_string(i));
+    }
+  }
+  EXPECT_EQ(n, 250u);
+}
+
+}  // namespace
+}  // namespace swelldem::test
