@@ -76,6 +76,13 @@ if(SWELLDEM_FUZZ)
   set(SWELLDEM_SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_compile_options(swelldem PRIVATE -fsanitize=fuzzer-no-link ${SWELLDEM_SANITIZE} -g)
   target_link_options(swelldem PUBLIC ${SWELLDEM_SANITIZE})
+  # Debian ships toml++ as a shared library, which the sanitizers and the
+  # fuzzer's coverage would not see: the scene reader gets it header-only.
+  # toml++ 3.3 reaches __builtin_unreachable for some non-ASCII characters (a
+  # bug of that version, fixed upstream since); that one check is off here so
+  # that fuzzing goes on past it.
+  set_source_files_properties(src/dem/scene.cpp PROPERTIES COMPILE_OPTIONS
+    "-UTOML_HEADER_ONLY;-DTOML_HEADER_ONLY=1;-UTOML_SHARED_LIB;-DTOML_SHARED_LIB=0;-fno-sanitize=unreachable")
 endif()
 
 file(GLOB SWELLDEM_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)

@@ -11,7 +11,7 @@ seconds=${1:-60}
 shift || true
 targets=("$@")
 ((${#targets[@]})) || targets=(compression_csv measured_csv scene_toml)
-command -v clang++ >/dev/null || { echo "fuzz: clang++ is needed (apt-get install clang)"; exit 1; }
+SWELLDEM_FUZZ=1 bash scripts/setup.sh
 
 cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release -DSWELLDEM_FUZZ=ON \
   -DSWELLDEM_BUILD_TESTS=OFF -DSWELLDEM_BUILD_BENCH=OFF >/dev/null

@@ -14,6 +14,8 @@ packages=(
   gnuplot-nox
 )
 if [[ $mpi == ON ]]; then packages+=(libopenmpi-dev openmpi-bin); fi
+# Only for fuzzing (scripts/fuzz.sh, not CI): clang with libFuzzer.
+if [[ "${SWELLDEM_FUZZ:-0}" == 1 ]]; then packages+=(clang); fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -225,6 +225,14 @@ std::string separator_hint(std::string_view text, std::size_t n, char sep) {
   return "";
 }
 
+// The same hint for a line that the file's separator leaves whole.
+std::string unsplit_hint(std::string_view text, char sep) {
+  if (cell_count(text, sep) != 1) return "";
+  for (char other : kSeparators)
+    if (other != sep && cell_count(text, other) >= 2) return separator_hint(text, cell_count(text, other), sep);
+  return "";
+}
+
 // A line above the names row that has the first data row's cells, with numbers
 // where it has them, would be data silently lost.
 void refuse_data_above(const std::vector<CellLine>& lines, const Place& p, Marks m, char sep,
@@ -276,8 +284,9 @@ Place find_header(const std::vector<CellLine>& lines, const ReadOptions& o, Mark
   if (p.first_data >= lines.size())
     throw InputError(Location{name, lines[p.first_data - 1].number + 1, 0, ""},
                      fmt::format("the names row (line {}) is not followed by any data row: expected one row per "
-                                 "sample point",
-                                 lines[p.names].number));
+                                 "sample point{}",
+                                 lines[p.names].number,
+                                 unsplit_hint(raw[static_cast<std::size_t>(lines[p.names].number - 1)].text, sep)));
   if (o.header_row == 0) refuse_data_above(lines, p, m, sep, raw, name);
   return p;
 }
@@ -421,8 +430,9 @@ double Table::number(std::size_t row, int col) const {
   return v;
 }
 
-void settle_decimal(Table& t, const std::vector<int>& columns) {
+void settle_decimal(Table& t, std::vector<int> columns) {
   if (t.decimal != 0) return;
+  std::sort(columns.begin(), columns.end());  // file order within a row
   Location first;
   char first_mark = 0;
   std::string first_cell;

@@ -95,7 +95,7 @@ Table parse_csv(std::string_view text, const std::string& name, const ReadOption
 // refuses a file whose numbers mix decimal points and decimal commas, naming
 // both cells. Columns that hold text (test ids) are left out so "w4.05_01"
 // cannot decide anything.
-void settle_decimal(Table& table, const std::vector<int>& columns);
+void settle_decimal(Table& table, std::vector<int> columns);
 
 // True for a cell a units row may hold: "(mm)", "[N]", a known unit ("mm", see
 // io/units.hpp) or nothing.
