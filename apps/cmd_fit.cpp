@@ -58,6 +58,11 @@ void add_fit(CLI::App& root) {
     std::optional<io::OutputClaim> claim;  // refuses an --out that holds the input before any work
     if (!o->out.empty()) claim.emplace(o->out, io::TargetKind::folder, std::vector<std::filesystem::path>{o->file});
     const fit::CompressionData data = fit::read_compression_csv(o->file, copt);
+    if (claim) {  // a manifest's test files are inputs too
+      const auto files = fit::input_files(data);
+      const io::OutputClaim tests(o->out, io::TargetKind::folder,
+                                  std::vector<std::filesystem::path>(files.begin(), files.end()));
+    }
     const fit::FitResult result = fit::fit_stiffness(data, fopt);
     if (!o->out.empty()) {
       io::OutputDir out(o->out);

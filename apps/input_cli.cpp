@@ -29,8 +29,8 @@ void add_input_options(CLI::App& cmd, InputArgs& args, const std::vector<std::st
       const auto m = io::parse_column_mapping(spec);
       if (std::find(roles.begin(), roles.end(), m.role) == roles.end())
         return "unknown role '" + m.role + "'; the roles are " + join(roles);
-    } catch (const InputError& e) {
-      return e.what();
+    } catch (const InputError&) {
+      return "'" + spec + "': expected ROLE=HEADER or ROLE=HEADER:unit";
     }
     return "";
   };
@@ -44,7 +44,7 @@ void add_input_options(CLI::App& cmd, InputArgs& args, const std::vector<std::st
   cmd.add_option("--" + prefix + "header-row", args.header_row,
                  "line number of the names row of the " + file + " [default: the last line without a number above "
                  "the numbers]")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1L, 100000000L));
   cmd.add_option("--" + prefix + "delimiter", args.delimiter,
                  "cell separator of the " + file + ": ',', ';' or tab [default: detected]")
       ->check(CLI::Validator(

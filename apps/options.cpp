@@ -1,16 +1,12 @@
 #include "options.hpp"
 
-#include <unistd.h>
-
 #include <cmath>
-#include <filesystem>
 #include <functional>
 
 #include <fmt/format.h>
 
 #include "swelldem/error.hpp"
-
-namespace fs = std::filesystem;
+#include "swelldem/io/input_file.hpp"
 
 namespace swelldem::cli {
 namespace {
@@ -48,13 +44,8 @@ CLI::Validator unit_interval() {
 CLI::Validator input_file() {
   return CLI::Validator(
       [](std::string& path) -> std::string {
-        std::error_code ec;
-        const auto st = fs::status(path, ec);
-        if (!fs::exists(st)) return fmt::format("'{}': no such file", path);
-        if (fs::is_directory(st)) return fmt::format("'{}' is a folder, not a file", path);
-        if (!fs::is_regular_file(st)) return fmt::format("'{}' is not a regular file", path);
-        if (::access(path.c_str(), R_OK) != 0) return fmt::format("'{}' cannot be read (permission denied)", path);
-        return "";
+        const auto problem = io::input_file_problem(path);  // the one check of every input file
+        return problem ? fmt::format("'{}': {}", path, *problem) : "";
       },
       "FILE");
 }

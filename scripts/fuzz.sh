@@ -2,7 +2,8 @@
 # Builds the libFuzzer targets in build-fuzz/ (clang++, AddressSanitizer and
 # UndefinedBehaviorSanitizer) and runs each for SECONDS (default 60) on a
 # corpus seeded with the shipped files. Not part of CI.
-#   bash scripts/fuzz.sh [SECONDS] [TARGET...]   TARGET: compression_csv measured_csv scene_toml
+#   bash scripts/fuzz.sh [SECONDS] [TARGET...]
+#   TARGET: compression_csv measured_csv scene_toml packing_json
 # A finding is written to build-fuzz/crash-<target>-*; rerun it with
 #   build-fuzz/tests/fuzz/fuzz_<target> FILE
 set -euo pipefail
@@ -10,12 +11,12 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 shift || true
 targets=("$@")
-((${#targets[@]})) || targets=(compression_csv measured_csv scene_toml)
+((${#targets[@]})) || targets=(compression_csv measured_csv scene_toml packing_json)
 SWELLDEM_FUZZ=1 bash scripts/setup.sh
 
 cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release -DSWELLDEM_FUZZ=ON \
   -DSWELLDEM_BUILD_TESTS=OFF -DSWELLDEM_BUILD_BENCH=OFF >/dev/null
-cmake --build build-fuzz -j "${SWELLDEM_JOBS:-$(nproc)}" --target "${targets[@]/#/fuzz_}"
+cmake --build build-fuzz -j "${SWELLDEM_JOBS:-$(nproc)}" --target "${targets[@]/#/fuzz_}" packing_seed
 
 # seed TARGET FILE...: each file whole and its first 2000 bytes.
 seed() {
@@ -34,15 +35,20 @@ seed compression_csv data/compression/synthetic_couscous.csv data/compression/sy
 grep -E '^(test_id|w4.05_01|w7.89_06|w18.1_10),' $lab/manifest.csv >build-fuzz/corpus/compression_csv/manifest3.csv
 seed measured_csv data/oedometer/measured_F0.5N.csv data/oedometer/measured_F0.5N_de.csv
 seed scene_toml data/scenes/oedometer.toml
+# Packings are prepared here (6 and 40 particles): a stored one would go stale with the scene keys.
+build-fuzz/tests/fuzz/packing_seed build-fuzz/packing_6.json 6
+build-fuzz/tests/fuzz/packing_seed build-fuzz/packing_40.json 40
+seed packing_json build-fuzz/packing_6.json build-fuzz/packing_40.json
 
 status=0
 for t in "${targets[@]}"; do
-  dict=tests/fuzz/csv.dict
+  dict=tests/fuzz/csv.dict max_len=8192
   [[ $t == scene_toml ]] && dict=tests/fuzz/toml.dict
+  [[ $t == packing_json ]] && dict=tests/fuzz/json.dict max_len=32768
   log="build-fuzz/fuzz-$t.log"
   echo "fuzz: $t for $seconds s (log: $log)"
   if ! "build-fuzz/tests/fuzz/fuzz_$t" "build-fuzz/corpus/$t" -dict="$dict" -max_total_time="$seconds" \
-    -max_len=8192 -timeout=10 -artifact_prefix="build-fuzz/crash-$t-" -print_final_stats=1 >"$log" 2>&1; then
+    -max_len="$max_len" -timeout=10 -artifact_prefix="build-fuzz/crash-$t-" -print_final_stats=1 >"$log" 2>&1; then
     echo "fuzz: $t stopped on a finding"
     status=1
   fi

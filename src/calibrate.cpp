@@ -29,28 +29,40 @@ std::string now_utc() {
   return buf;
 }
 
-// The scene file, the prediction's driver settings, the user's overrides, then the force.
+// The scene file and the user's overrides (each key's place kept for validate's refusals), the
+// prediction's driver settings where no --set gave the key, then the force.
 dem::Scene prediction_scene(const CalibrateOptions& o, CalibrationResult& r) {
-  dem::Scene scene = dem::load_scene(o.scene);
-  scene.driver = o.driver;
+  dem::SceneSources sources;
+  dem::Scene scene = dem::load_scene(o.scene, o.overrides, &sources);
+  auto set_by_user = [&sources](const std::string& key) {
+    const auto it = sources.find(key);
+    return it != sources.end() && it->second.file.rfind("--set ", 0) == 0;
+  };
+  auto driver_sets = [&](const std::string& key, auto& field, auto value) {
+    if (set_by_user(key)) return;
+    field = value;
+    sources[key] = Location{"--driver " + std::string(dem::to_string(o.driver)), 0, 0, ""};
+  };
+  driver_sets("driver", scene.driver, o.driver);
   if (o.driver == dem::Driver::quasi_static) {
-    scene.qs_tolerance = 1e-2;
-    scene.curve_points = 25;
+    driver_sets("qs_tolerance", scene.qs_tolerance, 1e-2);
+    driver_sets("curve_points", scene.curve_points, 25);
   }
-  for (const auto& kv : o.overrides) dem::set_override(scene, kv);
   if (o.force && o.stress_kpa) throw InputError("give either --force or --stress-kpa, not both");
   r.force_how = "from the scene file";
   if (o.force) {
     scene.force = *o.force;
+    sources["force"] = Location{"--force", 0, 0, ""};
     r.force_how = "given with --force";
   } else if (o.stress_kpa) {
     scene.force = force_from_stress(scene, *o.stress_kpa * 1e3);
+    sources["force"] = Location{"--stress-kpa", 0, 0, ""};
     r.force_how = fmt::format(
         "from the stress p = {:.6g} kPa as F = p · W · d̄ with W = {:.6g} mm and d̄ = {:.6g} µm (the 2D layer is one "
         "mean diameter thick)",
         *o.stress_kpa, scene.width * 1e3, 0.5 * (scene.d_min + scene.d_max) * 1e6);
   }
-  dem::validate(scene);
+  dem::validate(scene, sources);
   return scene;
 }
 
@@ -96,6 +108,9 @@ CalibrationResult calibrate(const CalibrateOptions& o) {
   r.stress_kpa = o.stress_kpa;
   r.overrides = o.overrides;
   r.data = fit::read_compression_csv(o.compression, o.compression_options);
+  const auto compression_files = fit::input_files(r.data);  // a manifest's test files are inputs too
+  const io::OutputClaim claim(o.out, io::TargetKind::folder,
+                              std::vector<fs::path>(compression_files.begin(), compression_files.end()));
   const MeasuredCurve measured = read_measured_curve(o.measured, o.measured_input);
   r.compression = {o.compression, r.data.sha256};
   r.measured = {o.measured, io::sha256_file(o.measured)};

@@ -162,6 +162,41 @@ TEST(Calibrate, ALackOfFitStopsBeforeTheDemUnlessAccepted) {
   EXPECT_NE(md.find("**β_k**, chosen by the data: "), std::string::npos);  // and how beta_k was chosen
 }
 
+// The scene is read as simulate reads it: a refused value names the file, its line and the key (or
+// the option that set it), before anything runs; a folder given as the scene is refused by name.
+TEST(Calibrate, SceneRefusalsNameTheFileLineAndKey) {
+  const auto dir = test::scratch_dir("calibrate_scene");
+  CalibrateOptions o = tiny_options(dir);
+  auto refusal = [&o]() -> InputError {
+    CalibrationResult r;
+    try {
+      calibrate_and_write(o, r);
+    } catch (const InputError& e) {
+      return e;
+    }
+    ADD_FAILURE() << "accepted";
+    return InputError("accepted");
+  };
+  std::ofstream(o.scene) << "n_particles = 24\nwidth = 0.004\n# diameters\nd_min = -0.000625\n";
+  InputError e = refusal();
+  EXPECT_EQ(e.where().file, o.scene) << e.what();
+  EXPECT_EQ(e.where().line, 4) << e.what();
+  EXPECT_EQ(e.where().column_name, "d_min") << e.what();
+  EXPECT_NE(std::string(e.what()).find(o.scene + ":4:1 (column 'd_min'): invalid scene"), std::string::npos) << e.what();
+  // An override is named as such; the force of --force by the option.
+  std::ofstream(o.scene) << "n_particles = 24\nwidth = 0.004\n";
+  o.overrides = {"d_max=0.0001"};
+  EXPECT_EQ(refusal().where().file, "--set d_max=0.0001");
+  o.overrides.clear();
+  o.force = -1.0;
+  EXPECT_EQ(refusal().where().file, "--force");
+  o.force.reset();
+  o.scene = dir.string();
+  EXPECT_NE(std::string(refusal().what()).find(dir.string() + ": cannot open the scene file: it is a directory"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(o.out));
+}
+
 TEST(Calibrate, StressIsConvertedWithLayerThickness) {
   dem::Scene s;
   // F = p W d_mean: 10 kPa * 16 mm * 712.5 um = 0.114 N

@@ -80,11 +80,11 @@ TEST(CliExitCodes, Simulate) {
       {"simulate --force -1 --out {d}/out", 2, "--force: invalid scene: force = -1 N: the top plate needs"},
       {"simulate --force nan --out {d}/out", 2, "--force: invalid scene: force = nan N"},
       {"simulate --vtk-every -1 --out {d}/out", 2, "--vtk-every"},
-      {"simulate --config {d}/afolder --out {d}/out", 2, "--config: '{d}/afolder' is a folder, not a file"},
-      {"simulate --config {d}/nothere.toml --out {d}/out", 2, "--config: '{d}/nothere.toml': no such file"},
+      {"simulate --config {d}/afolder --out {d}/out", 2, "--config: '{d}/afolder': it is a directory, not a file"},
+      {"simulate --config {d}/nothere.toml --out {d}/out", 2, "--config: '{d}/nothere.toml': the file does not exist"},
       {"simulate --set n_particles=100000000 --out {d}/out", 2, "more than the 4 GiB a run may use"},
       {"simulate --set n_particles=2147483648 --out {d}/out", 2, "2147483648 is out of range for n_particles"},
-      {"simulate --packing {d}/afolder --out {d}/out", 2, "--packing: '{d}/afolder' is a folder, not a file"},
+      {"simulate --packing {d}/afolder --out {d}/out", 2, "--packing: '{d}/afolder': it is a directory, not a file"},
       {"simulate" + kSmall + "--out {d}/out2", 0, ""},
   });
 }
@@ -93,7 +93,7 @@ TEST(CliExitCodes, Prepare) {
   check({
       {"prepare", 1, "--out is required"},
       {"prepare --count 0 --out {d}/out", 2, "--count"},
-      {"prepare --config {d}/afolder --out {d}/out", 2, "--config: '{d}/afolder' is a folder, not a file"},
+      {"prepare --config {d}/afolder --out {d}/out", 2, "--config: '{d}/afolder': it is a directory, not a file"},
       {"prepare --set d_min=-1 --out {d}/out", 2, "--set d_min=-1: invalid scene"},
   });
 }
@@ -108,7 +108,7 @@ TEST(CliExitCodes, Compare) {
       {"compare --measured {d}/rising.csv --predicted {d}/pred.csv --x-max 0 --out {d}/out", 2, "--x-max"},
       {"compare --measured {d}/rising.csv --predicted {d}/pred.csv --x-max nan --out {d}/out", 2, "--x-max"},
       {"compare --measured {d}/rising.csv --predicted {d}/pred.csv --x-max inf --out {d}/out", 2, "--x-max"},
-      {"compare --measured {d}/afolder --predicted {d}/pred.csv --out {d}/out", 2, "is a folder, not a file"},
+      {"compare --measured {d}/afolder --predicted {d}/pred.csv --out {d}/out", 2, "is a directory, not a file"},
       {"compare --measured {d}/falling.csv --predicted {d}/pred.csv --no-plot --out {d}/out", 3,
        "τ cannot be identified"},
   });
@@ -122,7 +122,7 @@ TEST(CliExitCodes, Calibrate) {
       {"calibrate --force 0 --out {d}/out", 2, "--force"},
       {"calibrate --stress-kpa inf --out {d}/out", 2, "--stress-kpa"},
       {"calibrate --window-um nan --out {d}/out", 2, "--window-um"},
-      {"calibrate --config {d}/afolder --out {d}/out", 2, "--config: '{d}/afolder' is a folder, not a file"},
+      {"calibrate --config {d}/afolder --out {d}/out", 2, "--config: '{d}/afolder': it is a directory, not a file"},
       {"calibrate --measured {d}/afolder --out {d}/out", 2, "--measured"},
       {"calibrate --packings {d}/nothere --out {d}/out", 2, "--packings"},
       {"calibrate --compression {d}/in/comp.csv --out {d}/in", 2, "holds the input '{d}/in/comp.csv'"},
@@ -132,7 +132,7 @@ TEST(CliExitCodes, Calibrate) {
 TEST(CliExitCodes, Fit) {
   check({
       {"fit", 1, "file is required"},
-      {"fit {d}/afolder", 2, "is a folder, not a file"},
+      {"fit {d}/afolder", 2, "is a directory, not a file"},
       {"fit " + kCompression + " --starts 0", 2, "--starts"},
       {"fit " + kCompression + " --loss-scale nan", 2, "--loss-scale"},
       {"fit " + kCompression + " --window-um 0", 2, "--window-um"},
@@ -147,7 +147,7 @@ TEST(CliExitCodes, Sweep) {
       {"sweep --f-min 5 --f-max 1 --out {d}/out", 2, "--f-min: 5 N is above --f-max 1 N"},
       {"sweep --forces=-2 --out {d}/out", 2, "--forces"},
       {"sweep --n 0 --out {d}/out", 2, "--n"},
-      {"sweep --config {d}/afolder --out {d}/out", 2, "is a folder"},
+      {"sweep --config {d}/afolder --out {d}/out", 2, "is a directory"},
       {"sweep --set d_min=-1 --out {d}/out", 2, "--set d_min=-1: invalid scene"},
   });
 }
@@ -178,7 +178,7 @@ TEST(CliExitCodes, Synthetic) {
       {"synth-oedometer", 1, "--out is required"},
       {"synth-oedometer --out {d}/out --tau-h 0", 2, "--tau-h"},
       {"synth-oedometer --out {d}/out --noise -1", 2, "--noise"},
-      {"synth-oedometer --config {d}/afolder --out {d}/out", 2, "is a folder"},
+      {"synth-oedometer --config {d}/afolder --out {d}/out", 2, "is a directory"},
       // Refused before the DEM: the scene's DEM would stop at its first step (exit 3).
       {"synth-oedometer --config {d}/fails.toml --out {d}/out --t-end-h 1000 --quiet", 2,
        "--t-end-h: t = 1000 h maps to x = 0.5000"},

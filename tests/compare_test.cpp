@@ -299,7 +299,7 @@ TEST(CliCompare, JsonKeysAndFiles) {
   const auto bad = test::run_cli("compare --measured " + (dir / "nothere.csv").string() + " --predicted " +
                                  (dir / "curve.csv").string() + " --out " + (dir / "out2").string());
   EXPECT_NE(bad.status, 0);
-  EXPECT_NE(bad.out.find("no such file"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("the file does not exist"), std::string::npos) << bad.out;
   EXPECT_FALSE(std::filesystem::exists(dir / "out2"));
 }
 

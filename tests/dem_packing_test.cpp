@@ -149,6 +149,28 @@ TEST(DemPacking, BadFilesAreRefusedWithTheirPlace) {
   scene.replace(scene.find("\"n_particles\":40"), 16, "\"n_particles\":-4");
   EXPECT_TRUE(contains(refusal(scene), "n_particles"));
   EXPECT_THROW(read_packing(std::string(SWELLDEM_TEST_TMP) + "/no/such/packing.json"), InputError);
+  // Found by the reader mutation test: a number beyond a double's range was a raw
+  // json.exception.out_of_range.406 without the file; now a refusal with its place.
+  std::string huge = "{\n  \"format\": \"swelldem-packing\",\n  \"version\": 1e999\n}";
+  const std::string overflow = refusal(huge);
+  EXPECT_TRUE(contains(overflow, "bad.json:3:14: not a packing file (a number beyond the range of a double")) << overflow;
+  huge = good;
+  huge.replace(huge.find("\"h0\":") + 5, 0, "1e999");
+  EXPECT_TRUE(contains(refusal(huge), "number overflow parsing '1e999"));
+  // A scene value that validate() refuses names the file and the key, not only the value.
+  std::string force = good;
+  const auto f = force.find("\"force\":") + 8;
+  force.replace(f, force.find_first_of(",}", f) - f, "-1.0");
+  const std::string refused = refusal(force);
+  EXPECT_TRUE(contains(refused, "bad.json (column 'scene.force'): invalid scene: force = -1 N")) << refused;
+  // A folder as the packing file is refused as every input file is.
+  const auto dir = test::scratch_dir("dem_packing_folder");
+  try {
+    read_packing(dir);
+    ADD_FAILURE() << "a folder was read as a packing";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(contains(e.what(), "cannot open the packing file: it is a directory, not a file")) << e.what();
+  }
 }
 
 // swelldem prepare writes one packing per seed; simulate --packing swells one of them.

@@ -116,6 +116,19 @@ TEST(DemScene, WrongTypeAndSyntaxRefusedWithTheirLine) {
   EXPECT_THROW(load_scene("/nonexistent/scene.toml"), InputError);
 }
 
+// A folder is refused by name, not read as an empty scene (which would run on the defaults).
+TEST(DemScene, AFolderAsTheSceneFileIsRefused) {
+  const auto dir = swelldem::test::scratch_dir("dem_scene_folder");
+  try {
+    load_scene(dir.string(), {});
+    FAIL() << "a folder was read as a scene";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().file, dir.string());
+    EXPECT_NE(std::string(e.what()).find("cannot open the scene file: it is a directory, not a file"), std::string::npos)
+        << e.what();
+  }
+}
+
 // validate() with the sources of load_scene: a range error points at the key's line in the file.
 InputError refusal(const std::string& text, const std::vector<std::string>& overrides = {}) {
   const auto path = swelldem::test::scratch_dir("dem_scene_sources") / "scene.toml";

@@ -6,7 +6,12 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "support/cli.hpp"
 
@@ -56,11 +61,20 @@ TEST(InputCli, OverridesReachTheReader) {
   EXPECT_NE(row.out.find(de + ":2:3: row has 5 cells but the header has 2 columns"), std::string::npos) << row.out;
 }
 
-TEST(InputCli, UsageErrorsAreFoundBeforeAnyFileIsRead) {
-  for (const char* bad : {"--column weight=G", "--column force", "--delimiter :", "--decimal ;", "--header-row 0"}) {
-    const auto r = run_cli(std::string("fit ") + bad + " " + kData + "compression/synthetic_couscous.csv");
-    EXPECT_NE(r.status, 0) << bad;
-    EXPECT_NE(r.status, 2) << bad << ": a usage error, not an input error\n" << r.out;
+// A reading option's value is checked by its option, before any file is read: exit 2 (a value
+// refused by its check, as for every option), the option named, the file not.
+TEST(InputCli, OptionValuesAreRefusedBeforeAnyFileIsRead) {
+  const std::vector<std::pair<std::string, std::string>> bad{
+      {"--column weight=G", "--column: unknown role 'weight'; the roles are test_id, x, w_percent"},
+      {"--column force", "--column: 'force': expected ROLE=HEADER or ROLE=HEADER:unit"},
+      {"--delimiter :", "--delimiter: expected ',', ';' or tab"},
+      {"--decimal ';'", "--decimal: expected '.' or ','"},
+      {"--header-row 0", "--header-row: Value 0 not in range 1 to"}};
+  for (const auto& [args, message] : bad) {
+    const auto r = run_cli("fit " + args + " " + kData + "compression/synthetic_couscous.csv");
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find(message), std::string::npos) << args << "\n" << r.out;
+    EXPECT_EQ(r.out.find("synthetic_couscous.csv"), std::string::npos) << args << "\n" << r.out;
   }
   const auto role = run_cli("compare --measured-column time=Zeit --measured m.csv --predicted p.csv");
   EXPECT_NE(role.status, 0);  // --measured-column belongs to calibrate only
@@ -93,9 +107,38 @@ TEST(InputCli, CompareReadsTheSemicolonSampleLikeTheShippedCurve) {
 TEST(InputCli, ADirectoryAsTheFileIsAnInputError) {
   const auto r = run_cli("fit " + kData + "compression");
   EXPECT_EQ(r.status, 2) << r.out;
-  EXPECT_NE(r.out.find(kData + "compression: cannot open the compression-test CSV: it is a directory"),
-            std::string::npos)
-      << r.out;
+  EXPECT_NE(r.out.find("'" + kData + "compression': it is a directory, not a file"), std::string::npos) << r.out;
+}
+
+// A manifest's test files are inputs: an --out that holds one is refused and the file kept, even
+// when the folder is an earlier run's results (which a run replaces whole). Here a test file was put
+// in place of the earlier run's residuals.csv.
+TEST(InputCli, AnOutputFolderHoldingAManifestsTestFileIsRefused) {
+  const auto dir = scratch_dir("input_cli_manifest_out");
+  const auto res = dir / "res";
+  ASSERT_EQ(run_cli("fit --no-plot " + kData + "compression/synthetic_couscous.csv --out " + res.string()).status, 0);
+  std::filesystem::copy_file(kData + "compression/lab_export/w4.05_01.csv", res / "residuals.csv",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::string manifest;
+  std::ifstream in(kData + "compression/lab_export/manifest.csv");
+  for (std::string line; std::getline(in, line);) {
+    const std::string file = line.substr(line.rfind(',') + 1);
+    if (file == "file") manifest += line + "\n";
+    else if (file == "w4.05_01.csv") manifest += line.substr(0, line.rfind(',') + 1) + "res/residuals.csv\n";
+    else manifest += line.substr(0, line.rfind(',') + 1) + kData + "compression/lab_export/" + file + "\n";
+  }
+  std::ofstream(dir / "manifest.csv") << manifest;
+  auto bytes = [](const std::filesystem::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  };
+  const std::string before = bytes(res / "residuals.csv");
+  const auto r = run_cli("fit --no-plot " + (dir / "manifest.csv").string() + " --out " + res.string());
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("holds the input '" + (res / "residuals.csv").string() + "'"), std::string::npos) << r.out;
+  EXPECT_EQ(bytes(res / "residuals.csv"), before);
+  const auto ok = run_cli("fit --no-plot " + (dir / "manifest.csv").string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(ok.status, 0) << ok.out;
 }
 
 }  // namespace

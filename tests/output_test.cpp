@@ -239,7 +239,7 @@ TEST(OutputFile, ReplacesAFileButNeverAnInput) {
 
 TEST(Sha256File, RefusesAFolder) {
   const auto dir = scratch_dir("output_sha");
-  EXPECT_NE(refusal([&] { sha256_file(dir); }).find("is a folder"), std::string::npos);
+  EXPECT_NE(refusal([&] { sha256_file(dir); }).find("it is a directory, not a file"), std::string::npos);
   put(dir / "f", "abc");
   EXPECT_EQ(sha256_file(dir / "f"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");  // FIPS 180-2
 }

@@ -6,7 +6,7 @@
 // exit 2 (input) or 3 (numerical) with a message naming the file and no output
 // folder left behind. Never a crash, another exception, or a raw exception text.
 //
-// Run time (a reason for a test above 2 s): about 3 s for the 11 000
+// Run time (a reason for a test above 2 s): about 3 s for the 12 000
 // in-process cases, about 8 s for the 250 command-line cases, which are
 // process start-ups. ctest runs the two as separate tests.
 #include <gtest/gtest.h>
@@ -18,6 +18,8 @@
 #include "support/cli.hpp"
 #include "support/mutation.hpp"
 #include "swelldem/compare.hpp"
+#include "swelldem/dem/packing_file.hpp"
+#include "swelldem/dem/preparation.hpp"
 #include "swelldem/dem/scene.hpp"
 #include "swelldem/fit/compression.hpp"
 
@@ -57,8 +59,18 @@ std::filesystem::path small_manifest(const std::filesystem::path& dir) {
   return dir / "manifest.csv";
 }
 
+// A packing of six particles (swelldem prepare's file), prepared here: a packing
+// file holds every scene key, so a shipped one would go stale with the scene.
+std::filesystem::path small_packing(const std::filesystem::path& dir) {
+  dem::Scene s;
+  s.n_particles = 6;
+  const auto p = dir / "packing_1.json";
+  write_bytes(p, dem::packing_json(dem::prepare(s)));
+  return p;
+}
+
 // Every reader of a user file, with the shipped file it is fed mutations of.
-// A new reader (a stored packing, for one) is one more entry here.
+// A new reader is one more entry here.
 std::vector<ReaderCase> readers(const std::filesystem::path& scratch) {
   const auto manifest = small_manifest(scratch);
   const auto test_file = scratch / "w7.89_06.csv";
@@ -81,6 +93,8 @@ std::vector<ReaderCase> readers(const std::filesystem::path& scratch) {
        [](const std::string& b, const std::string& f) { parse_measured_curve(b, f); }, ""},
       {"scene TOML", kData + "scenes/oedometer.toml", 2000,
        [](const std::string& b, const std::string& f) { dem::parse_scene(b, f); }, ""},
+      {"stored packing", small_packing(scratch), 1000,
+       [](const std::string& b, const std::string& f) { dem::parse_packing(b, f); }, ""},
   };
 }
 

@@ -2,13 +2,12 @@
 #include "swelldem/dem/packing_file.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "swelldem/error.hpp"
+#include "swelldem/io/input_file.hpp"
 
 namespace swelldem::dem {
 namespace {
@@ -163,6 +162,28 @@ Location place_of(const std::string& text, std::size_t byte, const std::string& 
   return Location{name, line, column, ""};
 }
 
+// A number too large for a double ("number overflow parsing '1e999'") carries no byte offset: its
+// place is that of the first occurrence of the number's text.
+Location place_of_overflow(const std::string& text, const std::string& message, const std::string& name) {
+  const auto open = message.find('\''), close = message.rfind('\'');
+  if (open == std::string::npos || close <= open + 1) return Location{name, 0, 0, ""};
+  const auto at = text.find(message.substr(open + 1, close - open - 1));
+  return at == std::string::npos ? Location{name, 0, 0, ""} : place_of(text, at, name);
+}
+
+// validate() with each key placed at its JSON path, so a refused value names the file and the key.
+void validate_stored_scene(const Scene& scene, const std::string& name) {
+  SceneSources sources;
+  const json keys = to_json(scene);
+  for (auto it = keys.begin(); it != keys.end(); ++it) sources[it.key()] = Location{name, 0, 0, "scene." + it.key()};
+  try {
+    validate(scene, sources);
+  } catch (const InputError& e) {
+    if (!e.where().file.empty()) throw;
+    throw InputError(Location{name, 0, 0, "scene"}, e.what());
+  }
+}
+
 }  // namespace
 
 std::string packing_json(const Packing& p) {
@@ -186,6 +207,9 @@ Packing parse_packing(const std::string& text, const std::string& name) {
     // e.byte is 1-based: the byte after the last one read.
     throw InputError(place_of(text, e.byte > 0 ? e.byte - 1 : 0, name),
                      fmt::format("not a packing file (JSON syntax error: {})", e.what()));
+  } catch (const json::out_of_range& e) {
+    throw InputError(place_of_overflow(text, e.what(), name),
+                     fmt::format("not a packing file (a number beyond the range of a double: {})", e.what()));
   }
   const Reader rd(name);
   const json& format = rd.member(j, "", "format");
@@ -198,7 +222,7 @@ Packing parse_packing(const std::string& text, const std::string& name) {
   Packing p;
   p.source = name;
   p.scene = scene_from_json(rd.member(j, "", "scene"), name);
-  validate(p.scene);
+  validate_stored_scene(p.scene, name);
   p.cloud_height = rd.number(j, "", "cloud_height");
   p.h0 = rd.number(j, "", "h0");
   if (!(p.h0 > 0) || !(p.cloud_height > 0)) rd.fail("h0", "h0 and cloud_height must be > 0");
@@ -211,14 +235,7 @@ Packing parse_packing(const std::string& text, const std::string& name) {
 }
 
 Packing read_packing(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw InputError(Location{path.string(), 0, 0, ""}, "not a packing file: no such regular file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(Location{path.string(), 0, 0, ""}, "cannot open the packing file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_packing(text.str(), path.string());
+  return parse_packing(io::read_input_file(path, "packing file"), path.string());
 }
 
 std::string packing_file_name(std::uint64_t seed) { return fmt::format("packing_{}.json", seed); }

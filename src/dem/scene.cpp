@@ -15,6 +15,7 @@
 #include "swelldem/dem/contact_laws.hpp"
 #include "swelldem/dem/resources.hpp"
 #include "swelldem/error.hpp"
+#include "swelldem/io/input_file.hpp"
 
 namespace swelldem::dem {
 namespace {
@@ -193,12 +194,13 @@ Scene from_table(const toml::table& root, const std::string& file, SceneSources*
   return s;
 }
 
+// A folder, a pipe or a missing file is refused by name before toml++ sees it: toml++ reads a folder
+// as an empty file, which would run on the defaults.
 toml::table parse_scene_file(const std::string& path) {
+  const std::string text = io::read_input_file(path, "scene file");
   try {
-    return toml::parse_file(path);
+    return toml::parse(text, path);
   } catch (const toml::parse_error& e) {
-    if (e.source().begin.line == 0)
-      throw InputError(Location{path, 0, 0, ""}, fmt::format("cannot read the scene file: {}", e.description()));
     throw InputError(location_of(path, e.source(), ""), fmt::format("TOML syntax error: {}", e.description()));
   }
 }

@@ -280,6 +280,14 @@ std::vector<std::string> compression_column_roles() {
   return keys;
 }
 
+std::vector<std::string> input_files(const CompressionData& data) {
+  std::vector<std::string> files;
+  if (!data.file.empty()) files.push_back(data.file);
+  for (const auto& t : data.tests)
+    if (!t.file.empty() && std::find(files.begin(), files.end(), t.file) == files.end()) files.push_back(t.file);
+  return files;
+}
+
 std::size_t CompressionData::n_points_window() const {
   std::size_t n = 0;
   for (const auto& t : tests) n += t.n_window;

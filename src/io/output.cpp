@@ -22,6 +22,7 @@
 #include <openssl/evp.h>
 
 #include "swelldem/error.hpp"
+#include "swelldem/io/input_file.hpp"
 #include "swelldem/io/interrupt.hpp"
 
 namespace fs = std::filesystem;
@@ -352,10 +353,7 @@ void write_file_atomic(const fs::path& path, std::string_view content) {
 }
 
 std::string sha256_file(const fs::path& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec))
-    throw InputError(Location{path.string(), 0, 0, ""},
-                     fs::is_directory(path, ec) ? "is a folder, not a file" : "is not a readable regular file");
+  require_regular_file(path, "input file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(Location{path.string(), 0, 0, ""}, "cannot open the file for hashing");
   EVP_MD_CTX* ctx = EVP_MD_CTX_new();

@@ -127,6 +127,10 @@ CompressionData read_compression_csv(const std::string& path, const CompressionO
 CompressionData parse_compression_csv(const std::string& text, const std::string& name,
                                       const CompressionOptions& options);
 
+// Every file the data was read from: the long file or the manifest, then each
+// test file a manifest names (once each), for an output folder to keep clear of.
+std::vector<std::string> input_files(const CompressionData& data);
+
 // The ROLE words of --column for a compression-test file or manifest.
 std::vector<std::string> compression_column_roles();
 
