@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -108,9 +109,11 @@ CalibrationResult calibrate(const CalibrateOptions& o) {
   r.stress_kpa = o.stress_kpa;
   r.overrides = o.overrides;
   r.data = fit::read_compression_csv(o.compression, o.compression_options);
-  const auto compression_files = fit::input_files(r.data);  // a manifest's test files are inputs too
-  const io::OutputClaim claim(o.out, io::TargetKind::folder,
-                              std::vector<fs::path>(compression_files.begin(), compression_files.end()));
+  std::optional<io::OutputClaim> claim;  // a manifest's test files are inputs too: --out must not hold one
+  if (!o.out.empty()) {
+    const auto files = fit::input_files(r.data);
+    claim.emplace(o.out, io::TargetKind::folder, std::vector<fs::path>(files.begin(), files.end()));
+  }
   const MeasuredCurve measured = read_measured_curve(o.measured, o.measured_input);
   r.compression = {o.compression, r.data.sha256};
   r.measured = {o.measured, io::sha256_file(o.measured)};
