@@ -109,8 +109,10 @@ CalibrationResult calibrate(const CalibrateOptions& o) {
   r.stress_kpa = o.stress_kpa;
   r.overrides = o.overrides;
   r.data = fit::read_compression_csv(o.compression, o.compression_options);
-  std::optional<io::OutputClaim> claim;  // a manifest's test files are inputs too: --out must not hold one
-  if (!o.out.empty()) {
+  // A manifest's test files are inputs too: --out must not hold one. Rank 0 writes the outputs, so
+  // it alone claims the folder (the other ranks learn of a refusal from it).
+  std::optional<io::OutputClaim> claim;
+  if (!o.out.empty() && distribute::is_root()) {
     const auto files = fit::input_files(r.data);
     claim.emplace(o.out, io::TargetKind::folder, std::vector<fs::path>(files.begin(), files.end()));
   }
