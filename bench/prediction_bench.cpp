@@ -45,13 +45,19 @@ double cpu_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-void coverage(double force, int curves, int members) {
-  const CalibrateOptions defaults = default_calibrate_options();
+// The shipped scene with calibrate's swelling settings (quasi-static, qs_tolerance 1e-2, 25 points) at F.
+dem::Scene ensemble_scene(const CalibrateOptions& defaults, double force) {
   dem::Scene scene = dem::load_scene(defaults.scene);
   scene.driver = dem::Driver::quasi_static;
   scene.qs_tolerance = 1e-2;
   scene.curve_points = 25;
   scene.force = force;
+  return scene;
+}
+
+void coverage(double force, int curves, int members) {
+  const CalibrateOptions defaults = default_calibrate_options();
+  const dem::Scene scene = ensemble_scene(defaults, force);
   const auto data = fit::read_compression_csv(defaults.compression, defaults.compression_options);
   const fit::FitResult fr = fit::fit_stiffness(data, defaults.fit);
   const Eigen::Vector3d fitted(fr.k0(), fr.beta_k(), fr.gamma_k());
@@ -106,12 +112,7 @@ PredictiveBand band_of_first(const EnsemblePrediction& e, std::size_t n, const s
 }
 
 void members_study(double force, int max_members) {
-  const CalibrateOptions defaults = default_calibrate_options();
-  dem::Scene scene = dem::load_scene(defaults.scene);
-  scene.driver = dem::Driver::quasi_static;
-  scene.qs_tolerance = 1e-2;
-  scene.curve_points = 25;
-  scene.force = force;
+  const dem::Scene scene = ensemble_scene(default_calibrate_options(), force);
   const bench::SeedMean ref = bench::read_seed_mean(force);
   EnsembleOptions eo;
   eo.members = max_members;
