@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "support/cli.hpp"
 #include "swelldem/error.hpp"
@@ -75,6 +76,35 @@ TEST(Compression, GroupsByWaterContentWithMeanSdAndCount) {
   EXPECT_EQ(d.units.water, "w_percent");
   EXPECT_EQ(d.water_column.line, 1);
   EXPECT_EQ(d.water_column.column, 2);
+}
+
+// Each case worked by hand. {10, 1, 4, 3, 2} (given unsorted): mean 20/5 = 4;
+// squared deviations 36 + 9 + 0 + 1 + 4 = 50, sd = √(50/4) = √12.5, se = √12.5/√5
+// = √2.5; sorted 1 2 3 4 10, median 3; |v − 3| = 7 2 1 0 1, median 1, MAD sd 1.4826.
+// {1, 2, 4, 9}: mean 4; 9 + 4 + 0 + 25 = 38, sd = √(38/3), se = √(38/3)/2; median
+// (2 + 4)/2 = 3; |v − 3| = 2 1 1 6, median (1 + 2)/2 = 1.5, MAD sd 1.4826 · 1.5.
+// {2, 5}: mean 3.5; 2.25 + 2.25 = 4.5, sd √4.5, se √4.5/√2 = 1.5; median 3.5;
+// |v − 3.5| = 1.5 1.5, MAD sd 1.4826 · 1.5. {7}: one value, sd, se and MAD sd 0.
+TEST(Compression, GroupStatisticsMatchTheHandWorkedValues) {
+  struct Case {
+    std::vector<double> values;
+    GroupStatistics expected;
+  };
+  const std::vector<Case> cases{
+      {{10, 1, 4, 3, 2}, {4.0, std::sqrt(12.5), std::sqrt(2.5), 3.0, 1.4826}},
+      {{1, 2, 4, 9}, {4.0, std::sqrt(38.0 / 3.0), std::sqrt(38.0 / 3.0) / 2.0, 3.0, 1.4826 * 1.5}},
+      {{2, 5}, {3.5, std::sqrt(4.5), 1.5, 3.5, 1.4826 * 1.5}},
+      {{7}, {7.0, 0.0, 0.0, 7.0, 0.0}},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(::testing::PrintToString(c.values));
+    const GroupStatistics s = group_statistics(c.values);
+    EXPECT_DOUBLE_EQ(s.mean, c.expected.mean);
+    EXPECT_DOUBLE_EQ(s.sd, c.expected.sd);
+    EXPECT_DOUBLE_EQ(s.se, c.expected.se);
+    EXPECT_DOUBLE_EQ(s.median, c.expected.median);
+    EXPECT_DOUBLE_EQ(s.mad_sd, c.expected.mad_sd);
+  }
 }
 
 TEST(Compression, AcceptsWhatLabSoftwareWrites) {

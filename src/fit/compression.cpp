@@ -405,22 +405,9 @@ void make_groups(CompressionData& data) {
     data.tests[i].group = data.groups.size() - 1;
   }
   for (auto& g : data.groups) {
-    std::sort(g.tests.begin(), g.tests.end());
-    g.count = g.tests.size();
-    std::vector<double> k;
-    for (std::size_t i : g.tests) k.push_back(data.tests[i].stiffness);
-    double mean = 0.0;
-    for (double v : k) mean += v;
-    mean /= static_cast<double>(k.size());
-    double ss = 0.0;
-    for (double v : k) ss += (v - mean) * (v - mean);
-    g.mean = mean;
-    g.sd = k.size() > 1 ? std::sqrt(ss / static_cast<double>(k.size() - 1)) : 0.0;
-    g.se = g.sd / std::sqrt(static_cast<double>(k.size()));
-    g.median = median_of(k);
-    std::vector<double> dev;
-    for (double v : k) dev.push_back(std::abs(v - g.median));
-    g.mad_sd = 1.4826 * median_of(dev);
+    std::vector<std::size_t> members = std::move(g.tests);
+    std::sort(members.begin(), members.end());
+    g = summarise_group(data.tests, g.x, members);
   }
 }
 
@@ -442,6 +429,39 @@ CompressionData compute(std::vector<CompressionTest> tests, const CompressionOpt
 
 CompressionData make_compression_data(std::vector<CompressionTest> tests, const CompressionOptions& options) {
   return compute(std::move(tests), options, {});
+}
+
+GroupStatistics group_statistics(const std::vector<double>& values) {
+  GroupStatistics s;
+  const double n = static_cast<double>(values.size());
+  for (double v : values) s.mean += v;
+  s.mean /= n;
+  double ss = 0.0;
+  for (double v : values) ss += (v - s.mean) * (v - s.mean);
+  s.sd = values.size() > 1 ? std::sqrt(ss / (n - 1.0)) : 0.0;
+  s.se = s.sd / std::sqrt(n);
+  s.median = median_of(values);
+  std::vector<double> dev;
+  for (double v : values) dev.push_back(std::abs(v - s.median));
+  s.mad_sd = 1.4826 * median_of(dev);
+  return s;
+}
+
+CompressionGroup summarise_group(const std::vector<CompressionTest>& tests, double x,
+                                 const std::vector<std::size_t>& members) {
+  CompressionGroup g;
+  g.x = x;
+  g.tests = members;
+  g.count = members.size();
+  std::vector<double> k;
+  for (std::size_t i : members) k.push_back(tests[i].stiffness);
+  const GroupStatistics s = group_statistics(k);
+  g.mean = s.mean;
+  g.sd = s.sd;
+  g.se = s.se;
+  g.median = s.median;
+  g.mad_sd = s.mad_sd;
+  return g;
 }
 
 }  // namespace swelldem::fit

@@ -419,34 +419,6 @@ struct FitState {
   double x_max() const { return groups.back().x; }
 };
 
-// Mean, sd, SE, median and MAD scatter of the given tests of one water
-// content: the statistics CompressionGroup holds, over a subset.
-CompressionGroup summarise(const CompressionData& data, double x, const std::vector<std::size_t>& tests) {
-  CompressionGroup g;
-  g.x = x;
-  g.tests = tests;
-  g.count = tests.size();
-  std::vector<double> k;
-  for (std::size_t i : tests) k.push_back(data.tests[i].stiffness);
-  auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-  };
-  double mean = 0.0, ss = 0.0;
-  for (double v : k) mean += v;
-  mean /= static_cast<double>(k.size());
-  for (double v : k) ss += (v - mean) * (v - mean);
-  g.mean = mean;
-  g.sd = k.size() > 1 ? std::sqrt(ss / static_cast<double>(k.size() - 1)) : 0.0;
-  g.se = g.sd / std::sqrt(static_cast<double>(k.size()));
-  g.median = median(k);
-  std::vector<double> dev;
-  for (double v : k) dev.push_back(std::abs(v - g.median));
-  g.mad_sd = 1.4826 * median(dev);
-  return g;
-}
-
 // The tests the fit uses. Brittle::include: all of them, in the groups as
 // read. Brittle::exclude: a test whose window R² is below min_r2 is left out
 // and its group's statistics are those of the others (a group left without
@@ -465,7 +437,7 @@ void select_tests(FitState& f, FitResult& res) {
     if (kept.empty()) continue;
     for (std::size_t i : kept) f.group_of[i] = f.groups.size();
     f.data_group.push_back(g);
-    f.groups.push_back(kept.size() == G.tests.size() ? G : summarise(data, G.x, kept));
+    f.groups.push_back(kept.size() == G.tests.size() ? G : summarise_group(data.tests, G.x, kept));
   }
   if (f.groups.empty()) throw InputError(fmt::format("every test has a window R2 below --min-r2 {:g}: nothing left "
                                                      "to fit with --brittle exclude", f.options.min_r2));

@@ -90,6 +90,25 @@ struct CompressionGroup {
   double mad_sd = 0.0;               // 1.4826 · median |k − median|: a robust sd
 };
 
+// The statistics a group holds, of a non-empty set of values: the mean, the
+// sample standard deviation (n − 1 in the denominator; 0 for one value), the
+// standard error sd / √n, the median (the mean of the middle two for an even
+// count) and the robust sd 1.4826 · median |v − median|.
+struct GroupStatistics {
+  double mean = 0.0;
+  double sd = 0.0;
+  double se = 0.0;
+  double median = 0.0;
+  double mad_sd = 0.0;
+};
+GroupStatistics group_statistics(const std::vector<double>& values);
+
+// The group of the given tests (indices into `tests`, kept in the order given)
+// at water content x, with the statistics of their stiffnesses: the groups as
+// read, and the subsets of them a fit keeps, are summarised alike.
+CompressionGroup summarise_group(const std::vector<CompressionTest>& tests, double x,
+                                 const std::vector<std::size_t>& members);
+
 struct CompressionData {
   std::string file;                  // as given ("" when built in memory): the long file or the manifest
   std::string sha256;                // of that file's bytes ("" when built in memory)
