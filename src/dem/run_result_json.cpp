@@ -1,6 +1,8 @@
 // RunResult <-> JSON (see run_result_json.hpp).
 #include "swelldem/dem/run_result_json.hpp"
 
+#include <array>
+
 #include <fmt/format.h>
 
 #include "swelldem/error.hpp"
@@ -26,6 +28,21 @@ void read(const nlohmann::json& j, const char* key, T& value) {
   }
 }
 
+// The curve's double fields, each stored as the array under its key; `step`,
+// the one integer field, is written and read on its own.
+struct CurveColumn {
+  const char* key;
+  double CurvePoint::*member;
+};
+constexpr std::array<CurveColumn, 8> kCurveColumns{{{"t", &CurvePoint::t},
+                                                    {"x", &CurvePoint::x},
+                                                    {"h", &CurvePoint::h},
+                                                    {"dh_h0", &CurvePoint::dh_h0},
+                                                    {"kinetic_energy", &CurvePoint::kinetic_energy},
+                                                    {"unbalanced_force", &CurvePoint::unbalanced_force},
+                                                    {"max_overlap_ratio", &CurvePoint::max_overlap_ratio},
+                                                    {"coordination", &CurvePoint::coordination}}};
+
 // The points as one array per field (compact, and each array reads back in one go).
 nlohmann::json curve_to_json(const std::vector<CurvePoint>& c) {
   nlohmann::json j = nlohmann::json::object();
@@ -35,14 +52,7 @@ nlohmann::json curve_to_json(const std::vector<CurvePoint>& c) {
     j[key] = std::move(a);
   };
   column("step", &CurvePoint::step);
-  column("t", &CurvePoint::t);
-  column("x", &CurvePoint::x);
-  column("h", &CurvePoint::h);
-  column("dh_h0", &CurvePoint::dh_h0);
-  column("kinetic_energy", &CurvePoint::kinetic_energy);
-  column("unbalanced_force", &CurvePoint::unbalanced_force);
-  column("max_overlap_ratio", &CurvePoint::max_overlap_ratio);
-  column("coordination", &CurvePoint::coordination);
+  for (const auto& col : kCurveColumns) column(col.key, col.member);
   return j;
 }
 
@@ -50,21 +60,15 @@ std::vector<CurvePoint> curve_from_json(const nlohmann::json& j) {
   std::vector<long> step;
   read(j, "step", step);
   std::vector<CurvePoint> c(step.size());
-  auto column = [&](const char* key, auto member) {
-    std::vector<double> v;
-    read(j, key, v);
-    if (v.size() != c.size()) throw InputError(fmt::format("run result: curve column '{}' has {} values, not {}", key, v.size(), c.size()));
-    for (std::size_t k = 0; k < c.size(); ++k) c[k].*member = v[k];
-  };
   for (std::size_t k = 0; k < c.size(); ++k) c[k].step = step[k];
-  column("t", &CurvePoint::t);
-  column("x", &CurvePoint::x);
-  column("h", &CurvePoint::h);
-  column("dh_h0", &CurvePoint::dh_h0);
-  column("kinetic_energy", &CurvePoint::kinetic_energy);
-  column("unbalanced_force", &CurvePoint::unbalanced_force);
-  column("max_overlap_ratio", &CurvePoint::max_overlap_ratio);
-  column("coordination", &CurvePoint::coordination);
+  for (const auto& col : kCurveColumns) {
+    std::vector<double> v;
+    read(j, col.key, v);
+    if (v.size() != c.size())
+      throw InputError(
+          fmt::format("run result: curve column '{}' has {} values, not {}", col.key, v.size(), c.size()));
+    for (std::size_t k = 0; k < c.size(); ++k) c[k].*(col.member) = v[k];
+  }
   return c;
 }
 
