@@ -308,19 +308,6 @@ bool started() {
   return yes != 0;
 }
 
-// One rank: parallel_for, as in the build without MPI.
-std::vector<std::string> run_alone(std::size_t n, int threads, const Task& task, const Done& done) {
-  std::vector<std::string> results(n);
-  std::mutex m;
-  std::size_t count = 0;
-  parallel_for(n, threads, [&](std::size_t i) {
-    results[i] = task(i);
-    const std::lock_guard<std::mutex> lock(m);
-    if (done) done(++count, n);
-  });
-  return results;
-}
-
 }  // namespace
 
 Session::Session(int& argc, char**& argv) {
@@ -356,7 +343,7 @@ void rank0_alone() { alone = true; }
 
 std::vector<std::string> run_members(std::size_t n, int threads, const Task& task, const Done& done) {
   const Schedule how = schedule();
-  if (ranks() == 1) return run_alone(n, threads, task, done);
+  if (ranks() == 1) return run_members_here(n, threads, task, done);  // as without MPI
   if (!is_root()) {
     go_ahead();
     state().in_members = true;

@@ -1,9 +1,7 @@
-// The distribution layer of the build without MPI (see distribute.hpp): one rank, parallel_for.
+// The distribution layer of the build without MPI (see distribute.hpp): one rank, run_members_here.
 #include <cstdlib>
-#include <mutex>
 
 #include "swelldem/distribute.hpp"
-#include "swelldem/parallel.hpp"
 
 namespace swelldem::distribute {
 
@@ -16,16 +14,7 @@ int ranks() { return 1; }
 void rank0_alone() {}
 
 std::vector<std::string> run_members(std::size_t n, int threads, const Task& task, const Done& done) {
-  std::vector<std::string> results(n);
-  std::mutex m;
-  std::size_t count = 0;
-  parallel_for(n, threads, [&](std::size_t i) {
-    results[i] = task(i);
-    const std::lock_guard<std::mutex> lock(m);
-    ++count;
-    if (done) done(count, n);
-  });
-  return results;
+  return run_members_here(n, threads, task, done);
 }
 
 std::string from_root(const std::string& bytes) { return bytes; }

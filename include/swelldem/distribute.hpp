@@ -27,10 +27,13 @@
 
 #include <cstddef>
 #include <functional>
+#include <mutex>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "swelldem/parallel.hpp"
 
 namespace swelldem::distribute {
 
@@ -81,6 +84,22 @@ using Done = std::function<void(std::size_t done, std::size_t total)>;
 // task(i) for i in [0, n) over the ranks, `threads` at a time on each. Rank 0 gets the n results
 // in index order; the other ranks throw RankFinished.
 std::vector<std::string> run_members(std::size_t n, int threads, const Task& task, const Done& done = {});
+
+// run_members in this process alone: task(i) for i in [0, n) by parallel_for on `threads`
+// threads, the results in index order. It is run_members without MPI, and on one rank with it.
+inline std::vector<std::string> run_members_here(std::size_t n, int threads, const Task& task,
+                                                 const Done& done = {}) {
+  std::vector<std::string> results(n);
+  std::mutex m;
+  std::size_t count = 0;
+  parallel_for(n, threads, [&](std::size_t i) {
+    results[i] = task(i);
+    const std::lock_guard<std::mutex> lock(m);
+    ++count;
+    if (done) done(count, n);
+  });
+  return results;
+}
 
 // Rank 0's `bytes` on every rank (the inputs every member must share, whoever runs it).
 std::string from_root(const std::string& bytes);
