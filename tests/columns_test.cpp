@@ -5,27 +5,19 @@
 
 #include <gtest/gtest.h>
 
+#include "support/refusal.hpp"
 #include "swelldem/error.hpp"
 
 namespace swelldem::io {
 namespace {
+
+using test::expect_refusal;
 
 const Role kForce{"force", "force", {"force", "load"}, kForceUnits, std::nullopt, true, false};
 const Role kDisp{"displacement", "displacement", {"displacement", "extension", "position"}, kLengthUnits,
                  std::nullopt, true, false};
 const Role kX{"x", "water content x", {"x"}, kFractionUnits, 1.0, false, true};
 const Role kId{"test_id", "test id", {"test_id", "sample"}, {}, std::nullopt, false, false};
-
-template <class F>
-void expect_refusal(F&& f, std::initializer_list<std::string> fragments) {
-  try {
-    f();
-    ADD_FAILURE() << "accepted";
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    for (const auto& frag : fragments) EXPECT_NE(what.find(frag), std::string::npos) << "'" << frag << "' not in: " << what;
-  }
-}
 
 std::vector<ResolvedColumn> resolve(const std::string& text, const std::vector<Role>& roles,
                                     const std::vector<ColumnMapping>& m = {}) {

@@ -7,10 +7,13 @@
 
 #include <string>
 
+#include "support/refusal.hpp"
 #include "swelldem/error.hpp"
 
 namespace swelldem::io {
 namespace {
+
+using test::expect_refusal;
 
 using namespace std::string_literals;
 
@@ -27,18 +30,6 @@ TEST(Table, ReadsBomCrlfQuotesAndBlankLines) {
   EXPECT_DOUBLE_EQ(t.number(1, 1), 2e-3);
   EXPECT_EQ(t.row_line[1], 4);  // blank line 3 skipped, line numbers kept
   EXPECT_EQ(t.delimiter, ',');
-}
-
-// Runs `f`, expects an InputError whose message contains every fragment.
-template <class F>
-void expect_refusal(F&& f, std::initializer_list<std::string> fragments) {
-  try {
-    f();
-    ADD_FAILURE() << "accepted";
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    for (const auto& frag : fragments) EXPECT_NE(what.find(frag), std::string::npos) << "'" << frag << "' not in: " << what;
-  }
 }
 
 TEST(Table, RefusesEmptyAndHeaderOnly) {
