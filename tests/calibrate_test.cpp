@@ -235,5 +235,84 @@ TEST(CliCalibrate, HelpListsTheMainOptions) {
     EXPECT_NE(r.out.find(opt), std::string::npos) << opt;
 }
 
+const std::string kLabExport = SWELLDEM_SOURCE_DIR "/data/compression/lab_export/";
+// The smallest ensemble the CLI tests run: 2 members of 24 particles, no plots (well under a second).
+const std::string kTinyCalibrate =
+    "calibrate --quiet --no-plot --members 2 --threads 2 --force 0.2 --tau-h 5 --set n_particles=24 --set width=4e-3";
+
+// The shipped manifest with every test file named by its path in data/, but the file of test `id`,
+// named `file` (a path relative to wherever the manifest is written).
+std::string shipped_manifest_but(const std::string& id, const std::string& file) {
+  std::istringstream in(slurp(kLabExport + "manifest.csv"));
+  std::string out, line;
+  std::getline(in, line);
+  out += line + "\n";  // the names row: test_id,w_percent,diameter_um,file
+  while (std::getline(in, line)) {
+    const auto comma = line.rfind(',');
+    const bool that_test = line.rfind(id + ",", 0) == 0;
+    out += line.substr(0, comma + 1) + (that_test ? file : kLabExport + line.substr(comma + 1)) + "\n";
+  }
+  return out;
+}
+
+// A lab-export test file (time, extension, load) with every load doubled. Doubling is exact in
+// binary, and so is the stiffness k = sum(F d) / sum(d^2) / (2 r) made from the doubled loads.
+std::string loads_doubled(const std::string& text) {
+  std::istringstream in(text);
+  std::ostringstream out;
+  out.precision(17);
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] < '0' || line[0] > '9') {
+      out << line << "\n";  // metadata, names and units rows
+      continue;
+    }
+    const auto comma = line.rfind(',');
+    out << line.substr(0, comma + 1) << 2.0 * std::stod(line.substr(comma + 1)) << "\n";
+  }
+  return out.str();
+}
+
+// calibrate reads the test files a manifest names, relative to the manifest: one test's file there
+// holds twice the shipped loads, and that test alone comes out twice as stiff as with the shipped files.
+TEST(CliCalibrate, ReadsTheTestFilesItsManifestNames) {
+  const auto dir = test::scratch_dir("cli_calibrate_manifest");
+  fs::create_directories(dir / "lab");
+  std::ofstream(dir / "lab" / "w4.05_01.csv") << loads_doubled(slurp(kLabExport + "w4.05_01.csv"));
+  std::ofstream(dir / "manifest.csv") << shipped_manifest_but("w4.05_01", "lab/w4.05_01.csv");
+  const auto shipped = test::run_cli("fit --no-plot " + kLabExport + "manifest.csv --out " + (dir / "shipped").string());
+  ASSERT_EQ(shipped.status, 0) << shipped.out;
+  const auto r = test::run_cli(kTinyCalibrate + " --compression " + (dir / "manifest.csv").string() + " --out " +
+                               (dir / "out").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto cal = nlohmann::json::parse(slurp(dir / "out" / "calibrate.json"));
+  EXPECT_EQ(cal["inputs"]["compression"]["file"], (dir / "manifest.csv").string());
+  const auto fit = nlohmann::json::parse(slurp(dir / "out" / "fit.json"));
+  const auto ref = nlohmann::json::parse(slurp(dir / "shipped" / "fit.json"));
+  EXPECT_EQ(fit["input"]["columns"]["displacement"], "displacement_mm");  // the test files' "Extension", "(mm)"
+  ASSERT_EQ(fit["tests"].size(), 50u);
+  ASSERT_EQ(ref["tests"].size(), 50u);
+  for (std::size_t i = 0; i < 50; ++i) {
+    const auto &a = fit["tests"][i], &b = ref["tests"][i];
+    ASSERT_EQ(a["id"], b["id"]);
+    const double factor = a["id"] == "w4.05_01" ? 2.0 : 1.0;
+    EXPECT_EQ(a["k"].get<double>(), factor * b["k"].get<double>()) << a["id"];
+  }
+}
+
+// A manifest row whose file is missing: exit 2 naming the manifest's line and column and the file,
+// before anything runs, and no output folder.
+TEST(CliCalibrate, RefusesAManifestRowWhoseFileIsMissing) {
+  const auto dir = test::scratch_dir("cli_calibrate_manifest_missing");
+  std::ofstream(dir / "manifest.csv") << shipped_manifest_but("w4.05_02", "lab/nothere.csv");
+  const auto r = test::run_cli(kTinyCalibrate + " --compression " + (dir / "manifest.csv").string() + " --out " +
+                               (dir / "out").string());
+  EXPECT_EQ(r.status, 2) << r.out;
+  // w4.05_02 is the second test: line 3 of the manifest; the file is its 4th column.
+  EXPECT_NE(r.out.find((dir / "manifest.csv").string() + ":3:4 (column 'file')"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("'lab/nothere.csv'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("does not exist"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
 }  // namespace
 }  // namespace swelldem
