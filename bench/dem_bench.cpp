@@ -21,6 +21,10 @@
 //                                  and the seed-mean curve (quasi-static driver, qs_tolerance 1e-2,
 //                                  25 points) against the stored seed mean of many packings made
 //                                  with every body at k0 throughout (bench/reference/F<F>N_seed_mean_qs.csv).
+//   dem_bench prepare_ab [seeds] [F] key=value ...  the default preparation against one with the
+//                                  overrides on the same seeds: CPU time per packing, and per-packing
+//                                  scalars (h0, the curve's mean, its last point) compared by their
+//                                  means (Welch's z): a test that correlated curve points cannot fool.
 //   dem_bench reload [seeds] [k0_factor] [F]  a packing prepared at the default k0 and F = 0.5 N, used
 //                                  at k0_factor x k0 (default 0.909: the fit of the shipped data) and F:
 //                                  loaded again from its deposit against a fresh preparation at the
@@ -442,6 +446,70 @@ void prepare_study(int seeds, double force, const std::vector<std::string>& over
               points, worst, std::sqrt(sum_z2 / points));
 }
 
+// The same seeds prepared two ways, the default preparation (A) and one with `overrides` (B), each
+// swelled with the ensemble's driver. A curve's neighbouring points are strongly correlated, so the
+// two are compared on scalars of each packing (one value per seed, Welch's z of the difference of
+// their means): h0 / d_mean (the loaded packing's height), the curve's mean over x, and its last
+// point.
+struct Prepared {
+  double cpu = 0;
+  long deposition_steps = 0, loading_steps = 0;
+  std::vector<double> h0, curve_mean, final_value;
+};
+// One seed's packing prepared under `s` and swelled, added to `out`.
+void prepare_seed(Scene s, int seed, Prepared& out) {
+  s.seed = static_cast<std::uint64_t>(seed);
+  const double c0 = cpu_seconds();
+  const Packing p = prepare(s);
+  out.cpu += cpu_seconds() - c0;
+  out.deposition_steps += p.deposition_steps;
+  out.loading_steps += p.loading_steps;
+  const RunResult r = swell(p, s, RunOptions{});
+  if (!r.complete) {
+    std::printf("seed %d stopped: %s\n", seed, r.stop_message.c_str());
+    std::exit(1);
+  }
+  double sum = 0;
+  for (std::size_t i = 1; i < r.curve.size(); ++i) sum += r.curve[i].dh_h0;
+  out.h0.push_back(p.h0 / (0.5 * (s.d_min + s.d_max)));
+  out.curve_mean.push_back(sum / double(r.curve.size() - 1));
+  out.final_value.push_back(r.curve.back().dh_h0);
+}
+void mean_sd(const std::vector<double>& v, double& mean, double& sd) {
+  mean = 0;
+  for (double a : v) mean += a / double(v.size());
+  double ss = 0;
+  for (double a : v) ss += (a - mean) * (a - mean);
+  sd = std::sqrt(ss / double(v.size() - 1));
+}
+void prepare_ab(int seeds, double force, const std::vector<std::string>& overrides) {
+  Scene a = ensemble_driver(Scene{});
+  a.force = force;
+  Scene b = a;
+  for (const auto& kv : overrides) set_override(b, kv);
+  std::printf("default preparation (A) against (B):");
+  for (const auto& kv : overrides) std::printf(" %s", kv.c_str());
+  std::printf("; F = %g N, seeds 1-%d each, one thread, CPU time\n", force, seeds);
+  Prepared A, B;
+  for (int k = 1; k <= seeds; ++k) {  // interleaved: the machine's slow phases fall on both
+    prepare_seed(a, k, A);
+    prepare_seed(b, k, B);
+  }
+  for (const auto& [name, P] : {std::pair{"A", &A}, {"B", &B}})
+    std::printf("  %s: %.3f s CPU per packing, %.0f deposition + %.0f loading steps\n", name, P->cpu / seeds,
+                double(P->deposition_steps) / seeds, double(P->loading_steps) / seeds);
+  std::printf("  %-26s %12s %12s %12s %10s %6s\n", "per packing", "A mean", "B mean", "B - A", "se", "z");
+  for (const auto& [name, va, vb] : {std::tuple{"h0 / d_mean", &A.h0, &B.h0},
+                                     {"dh/h0, mean over the curve", &A.curve_mean, &B.curve_mean},
+                                     {"dh/h0 at the last point", &A.final_value, &B.final_value}}) {
+    double ma, sa, mb, sb;
+    mean_sd(*va, ma, sa);
+    mean_sd(*vb, mb, sb);
+    const double se = std::sqrt((sa * sa + sb * sb) / seeds);
+    std::printf("  %-26s %12.6g %12.6g %+12.4g %10.3g %6.2f\n", name, ma, mb, mb - ma, se, (mb - ma) / se);
+  }
+}
+
 // A stored packing used at another k0 and force: loaded again from its deposit (deposited at the
 // stored k0) against a fresh preparation at the new values (deposited at the new k0), same seeds.
 void reload_study(int seeds, double k0_factor, double force) {
@@ -510,11 +578,14 @@ int main(int argc, char** argv) try {
   else if (mode == "prepare")
     prepare_study(arg > 0 ? static_cast<int>(arg) : 32, argc > 3 ? std::atof(argv[3]) : 0.5,
                   std::vector<std::string>(argv + std::min(argc, 4), argv + argc));
+  else if (mode == "prepare_ab")
+    prepare_ab(arg > 0 ? static_cast<int>(arg) : 32, argc > 3 ? std::atof(argv[3]) : 0.5,
+               std::vector<std::string>(argv + std::min(argc, 4), argv + argc));
   else if (mode == "reload")
     reload_study(arg > 0 ? static_cast<int>(arg) : 32, argc > 3 ? std::atof(argv[3]) : 0.909,
                  argc > 4 ? std::atof(argv[4]) : 0.5);
   else {
-    std::printf("usage: dem_bench throughput|scaling|threads|lammps_data|kernels|prepare|reload [N] ...\n");
+    std::printf("usage: dem_bench throughput|scaling|threads|lammps_data|kernels|prepare|prepare_ab|reload [N] ...\n");
     return 1;
   }
   return 0;

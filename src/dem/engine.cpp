@@ -82,6 +82,12 @@ void with_widest_simd(const F& loop) { loop(); }
 #endif
 }  // namespace
 
+std::pair<std::size_t, std::size_t> Engine::particle_range(int t, int T) const {
+  const std::size_t n = p_.size();
+  const auto [k0, k1] = part(blocks_of(n, kChunk), t, T);
+  return {std::min(n, k0 * kChunk), std::min(n, k1 * kChunk)};
+}
+
 int engine_threads(int requested, std::size_t n) {
   if (requested < 0) throw InputError("invalid DEM parameters: threads must be >= 0 (0 = automatic)");
   if (requested > 0) return requested;
@@ -213,7 +219,7 @@ void Engine::materials_changed() {
   const bool have_build = rb_.size() == n;
   std::vector<Extremes> parts(static_cast<std::size_t>(team_.size()));
   auto scan = [&](int t, int T) {  // minima and maxima: the same whatever the parts
-    const auto [i0, i1] = part(n, t, T);
+    const auto [i0, i1] = particle_range(t, T);
     Extremes e;
     for (std::size_t i = i0; i < i1; ++i) {
       e.m_min = std::min(e.m_min, p_.m[i]);
@@ -350,7 +356,7 @@ template <bool Gravity, bool LocalDamping, bool Rotation, bool First>
 void Engine::kick(double h) {
   const double alpha = params_.local_damping;
   auto particles = [&](int t, int T) {
-    const auto [i0, i1] = part(p_.size(), t, T);
+    const auto [i0, i1] = particle_range(t, T);
     with_widest_simd([&]() SWELLDEM_INLINE {
       kick_particles<Gravity, LocalDamping, Rotation, First>(
           i1 - i0, p_.vx.data() + i0, p_.vy.data() + i0, p_.omega.data() + i0, p_.fx.data() + i0,
@@ -400,7 +406,7 @@ void Engine::drift(double h) {
   const double reach = 0.5 * skin_ - max_growth_;
   std::atomic<bool> far{!(reach > 0.0)};
   auto particles = [&](int t, int T) {
-    const auto [i0, i1] = part(p_.size(), t, T);
+    const auto [i0, i1] = particle_range(t, T);
     if (drift_particles(i1 - i0, p_.x.data() + i0, p_.y.data() + i0, p_.vx.data() + i0, p_.vy.data() + i0,
                         xb_.data() + i0, yb_.data() + i0, reach, h))
       far.store(true, std::memory_order_relaxed);
@@ -562,43 +568,47 @@ void Engine::forces() {
   // Chunk k holds particles [k kChunk, (k+1) kChunk) and their pairs (i, j): pairs
   // [chunk_pairs_[k], chunk_pairs_[k+1]), in blocks of kPairBlock from the chunk's first pair.
   const std::size_t chunks = chunk_pairs_.size() - 1, particle_blocks = blocks_of(n, kParticleBlock);
-  std::size_t pair_blocks = 0;
-  for (std::size_t k = 0; k < chunks; ++k) pair_blocks += blocks_of(chunk_pairs_[k + 1] - chunk_pairs_[k], kPairBlock);
-  pair_stats_.assign(pair_blocks, ContactStats{});
+  pair_stats_.assign(chunk_blocks_.back(), ContactStats{});
   wall_stats_.assign(particle_blocks, ContactStats{});
   block_plate_.assign(particle_blocks, 0.0);
-  for (std::size_t k = 0, first_block = 0; k < chunks; ++k) {
-    // Pass 1: the chunk's pairs. Pass 2 then needs nothing else: a pair (h, i) of its particle i has
-    // h < i, in this chunk or an earlier one.
-    const std::size_t c0 = chunk_pairs_[k], blocks = blocks_of(chunk_pairs_[k + 1] - c0, kPairBlock);
-    auto pairs = [&](int t, int T) {
-      const auto [b0, b1] = part(blocks, t, T);
-      PairArrays a = arrays;
-      double* mine = block_scratch_.data() + static_cast<std::size_t>(t) * scratch;
-      a.fn = mine;
-      a.delta = mine + kPairBlock;
-      a.kn = mine + 2 * kPairBlock;
-      a.half_rs = mine + 3 * kPairBlock;
-      a.ratio = mine + 4 * kPairBlock;
-      for (std::size_t b = b0; b < b1; ++b) {
-        const std::size_t from = c0 + b * kPairBlock, to = std::min(chunk_pairs_[k + 1], from + kPairBlock);
-        with_widest_simd([&]() SWELLDEM_INLINE {
-          pair_forces<Law, Friction>(from, to, a, coefficients);
-          pair_stats_[first_block + b] = pair_statistics(from, to, a);
-        });
-      }
+  // Thread t takes the chunks [K t/T, K (t+1)/T) (its particles, the ones its kicks and drift
+  // move): pass 1 and pass 2 chunk by chunk. A particle block with a pair in an earlier thread's
+  // chunk (block_low_chunk_) waits for the second round, after every thread's pass 1. Two hand-overs
+  // per evaluation, and each particle's data stays on one core.
+  auto pair_block = [&](PairArrays& a, std::size_t k, std::size_t b) {
+    const std::size_t from = chunk_pairs_[k] + b * kPairBlock, to = std::min(chunk_pairs_[k + 1], from + kPairBlock);
+    with_widest_simd([&]() SWELLDEM_INLINE {
+      pair_forces<Law, Friction>(from, to, a, coefficients);
+      pair_stats_[chunk_blocks_[k] + b] = pair_statistics(from, to, a);
+    });
+  };
+  auto particle_block = [&](std::size_t b) {
+    particle_forces<Law, Friction>(b * kParticleBlock, std::min(n, (b + 1) * kParticleBlock), wall_stats_[b],
+                                   block_plate_[b]);
+  };
+  auto own_chunks = [&](int t, int T) {
+    const auto [k0, k1] = part(chunks, t, T);
+    PairArrays a = arrays;
+    double* mine = block_scratch_.data() + static_cast<std::size_t>(t) * scratch;
+    a.fn = mine;
+    a.delta = mine + kPairBlock;
+    a.kn = mine + 2 * kPairBlock;
+    a.half_rs = mine + 3 * kPairBlock;
+    a.ratio = mine + 4 * kPairBlock;
+    for (std::size_t k = k0; k < k1; ++k) {
+      for (std::size_t b = 0; b < chunk_blocks_[k + 1] - chunk_blocks_[k]; ++b) pair_block(a, k, b);
+      for (std::size_t b = k * kChunk / kParticleBlock; b < std::min(particle_blocks, (k + 1) * kChunk / kParticleBlock); ++b)
+        if (block_low_chunk_[b] >= k0) particle_block(b);
+    }
+  };
+  team_.run(own_chunks);
+  if (team_.size() > 1) {
+    auto waiting_blocks = [&](int t, int T) {
+      const auto [k0, k1] = part(chunks, t, T);
+      for (std::size_t b = k0 * kChunk / kParticleBlock; b < std::min(particle_blocks, k1 * kChunk / kParticleBlock); ++b)
+        if (block_low_chunk_[b] < k0) particle_block(b);
     };
-    team_.run(pairs);
-    first_block += blocks;
-    const std::size_t i0 = k * kChunk, first = i0 / kParticleBlock;
-    const std::size_t i_blocks = blocks_of(std::min(n, i0 + kChunk) - i0, kParticleBlock);
-    auto particles = [&](int t, int T) {
-      const auto [b0, b1] = part(i_blocks, t, T);
-      for (std::size_t b = first + b0; b < first + b1; ++b)
-        particle_forces<Law, Friction>(b * kParticleBlock, std::min(n, (b + 1) * kParticleBlock), wall_stats_[b],
-                                       block_plate_[b]);
-    };
-    team_.run(particles);
+    team_.run(waiting_blocks);
   }
   // Pairs' blocks in order, then the walls' blocks in order.
   ContactStats s;
@@ -828,10 +838,23 @@ void Engine::index_pairs() {
   chunk_pairs_.assign(blocks_of(n, kChunk) + 1, 0);
   for (std::size_t c = 0; c < np; ++c) ++chunk_pairs_[static_cast<std::size_t>(pi_[c]) / kChunk + 1];
   for (std::size_t k = 1; k < chunk_pairs_.size(); ++k) chunk_pairs_[k] += chunk_pairs_[k - 1];
+  chunk_blocks_.assign(chunk_pairs_.size(), 0);
+  for (std::size_t k = 1; k < chunk_blocks_.size(); ++k)
+    chunk_blocks_[k] = chunk_blocks_[k - 1] + blocks_of(chunk_pairs_[k] - chunk_pairs_[k - 1], kPairBlock);
   std::vector<std::int32_t> fill(incidence_start_.begin(), incidence_start_.end() - 1);
   for (std::size_t c = 0; c < np; ++c) {  // c increasing: each particle's entries in pair order
     incidence_[static_cast<std::size_t>(fill[static_cast<std::size_t>(pi_[c])]++)] = static_cast<std::int32_t>(2 * c);
     incidence_[static_cast<std::size_t>(fill[static_cast<std::size_t>(pj_[c])]++)] = static_cast<std::int32_t>(2 * c + 1);
+  }
+  // The earliest chunk whose pass 1 a particle block's pass 2 reads: that of the smallest pi among
+  // its particles' pairs (pairs are sorted by pi, so the first entry of each particle is its smallest).
+  block_low_chunk_.assign(blocks_of(n, kParticleBlock), 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t low = i / kChunk;
+    if (incidence_start_[i] < incidence_start_[i + 1])
+      low = std::min(low, static_cast<std::size_t>(pi_[static_cast<std::size_t>(incidence_[static_cast<std::size_t>(incidence_start_[i])] >> 1)]) / kChunk);
+    std::size_t& b = block_low_chunk_[i / kParticleBlock];
+    b = i % kParticleBlock == 0 ? low : std::min(b, low);
   }
 }
 

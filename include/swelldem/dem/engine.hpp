@@ -33,10 +33,13 @@
 // no branch and no write to a particle, so the compiler vectorises it), then
 // every particle sums the forces of its pairs in pair order and adds its walls.
 // Both passes go chunk by chunk of 2048 particles (pass 1 on a chunk's pairs,
-// then pass 2 on its particles, while the pair results are in cache). Each
-// particle's sum has one fixed order, and the contact statistics are summed
-// over fixed blocks in block order: splitting the passes over threads
-// (EngineParams::threads) cannot change a bit. No globals; an Engine is used
+// then pass 2 on its particles, while the pair results are in cache). With
+// several threads (EngineParams::threads) each takes whole chunks, the same
+// particles in the force loop, the kicks, the drift and the growth hook, so a
+// particle's data stays on one core and a step hands work over a few times
+// only. Each particle's sum has one fixed order, and the contact statistics
+// are summed over fixed blocks in block order: the thread count cannot change
+// a bit. No globals; an Engine is used
 // by one thread at a time (its own workers aside).
 //
 // state() takes the engine's state between two steps as a value (EngineState:
@@ -48,6 +51,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "swelldem/dem/contact_laws.hpp"
@@ -121,9 +125,10 @@ struct EngineParams {
   int threads = 0;
 };
 
-// From this many particles on a second thread pays (dem_bench threads: on the team's 2-core
-// machine 1.00x at 8 140 particles, 1.13x at 40 700).
-inline constexpr std::size_t kAutoThreadsMinParticles = 20000;
+// From this many particles on a second thread pays (dem_bench threads, on a 2-core machine: 0.87x
+// at 2 442 particles, 1.17x at 3 256, 1.30x at 4 070, 1.96x at 40 700; one chunk of 2048 particles
+// or fewer leaves the second thread without work).
+inline constexpr std::size_t kAutoThreadsMinParticles = 3000;
 // The threads an engine of n particles uses for a requested count (0 = automatic, see EngineParams).
 int engine_threads(int requested, std::size_t n);
 
@@ -164,8 +169,8 @@ class Engine {
   template <class Update>
   void update_particles(const Update& update) {
     auto task = [&](int t, int T) {
-      const std::size_t n = p_.size(), threads = static_cast<std::size_t>(T), k = static_cast<std::size_t>(t);
-      update(n * k / threads, n * (k + 1) / threads);
+      const auto [i0, i1] = particle_range(t, T);
+      update(i0, i1);
     };
     team_.run(task);
   }
@@ -182,6 +187,9 @@ class Engine {
   long neighbour_builds() const { return builds_; }
   std::size_t pair_count() const { return pi_.size(); }
   const ContactStats& stats() const { return stats_; }
+  // The particles thread t of T works on in every loop of a step: whole chunks of the force loop
+  // (engine.cpp), so that each particle's data stays with one thread; [first, last).
+  std::pair<std::size_t, std::size_t> particle_range(int t, int T) const;
 
   Measures measure() const;
   // Elastic energy stored in the normal springs (verification of energy conservation).
@@ -256,6 +264,8 @@ class Engine {
   // The list by particle (index_pairs): the entries of pass 1's results that act on each particle.
   std::vector<std::int32_t> incidence_start_, incidence_;
   std::vector<std::size_t> chunk_pairs_;  // the first pair of each chunk of particles (engine.cpp), and np
+  std::vector<std::size_t> chunk_blocks_;  // the first pair block of each chunk, and the number of pair blocks
+  std::vector<std::size_t> block_low_chunk_;  // per particle block: the earliest chunk holding one of its pairs
   // Pass 1's results, pair_count() values each (see engine.cpp).
   std::vector<double> pair_out_;
   // Statistics per fixed block of pairs and of particles (walls), and the plate's force per block of
