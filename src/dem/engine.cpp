@@ -173,31 +173,6 @@ EngineState Engine::state() const {
   return s;
 }
 
-// The loops for the features the scene uses. Frictionless: no tangential code in the force loop
-// and no rotation in the kick (nothing exerts a torque, so nothing can spin up).
-void Engine::select_force_loop() {
-  const bool friction = params_.mu > 0 || params_.mu_wall > 0;
-  forces_ = with_contact_law(params_.law, [friction](auto law) -> ForceLoop {
-    using Law = decltype(law);
-    return friction ? &Engine::forces<Law, true> : &Engine::forces<Law, false>;
-  });
-  if (!friction) std::fill(p_.torque.begin(), p_.torque.end(), 0.0);  // no stale torque from a frictional phase
-  const bool gravity = params_.gx != 0.0 || params_.gy != 0.0, local = params_.local_damping > 0.0;
-  using Pick = void (Engine::*)();
-  static constexpr Pick table[8] = {
-      &Engine::pick_kicks<false, false, false>, &Engine::pick_kicks<false, false, true>,
-      &Engine::pick_kicks<false, true, false>,  &Engine::pick_kicks<false, true, true>,
-      &Engine::pick_kicks<true, false, false>,  &Engine::pick_kicks<true, false, true>,
-      &Engine::pick_kicks<true, true, false>,   &Engine::pick_kicks<true, true, true>};
-  (this->*table[4 * int(gravity) + 2 * int(local) + int(friction)])();
-}
-
-template <bool Gravity, bool LocalDamping, bool Rotation>
-void Engine::pick_kicks() {
-  kick_first_ = &Engine::kick<Gravity, LocalDamping, Rotation, true>;
-  kick_second_ = &Engine::kick<Gravity, LocalDamping, Rotation, false>;
-}
-
 void Engine::set_friction(double mu, double mu_wall) {
   if (!(mu >= 0 && mu_wall >= 0)) throw InputError("invalid DEM parameters: friction must be >= 0");
   params_.mu = mu;
@@ -942,6 +917,33 @@ long Engine::fastest_particle() const {
     }
   }
   return best;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The loops for the features the scene uses. Frictionless: no tangential code in the force loop
+// and no rotation in the kick (nothing exerts a torque, so nothing can spin up). Defined last, below
+// every loop's template, so that every compiler instantiates the loops whose addresses it takes.
+void Engine::select_force_loop() {
+  const bool friction = params_.mu > 0 || params_.mu_wall > 0;
+  forces_ = with_contact_law(params_.law, [friction](auto law) -> ForceLoop {
+    using Law = decltype(law);
+    return friction ? &Engine::forces<Law, true> : &Engine::forces<Law, false>;
+  });
+  if (!friction) std::fill(p_.torque.begin(), p_.torque.end(), 0.0);  // no stale torque from a frictional phase
+  const bool gravity = params_.gx != 0.0 || params_.gy != 0.0, local = params_.local_damping > 0.0;
+  using Pick = void (Engine::*)();
+  static constexpr Pick table[8] = {
+      &Engine::pick_kicks<false, false, false>, &Engine::pick_kicks<false, false, true>,
+      &Engine::pick_kicks<false, true, false>,  &Engine::pick_kicks<false, true, true>,
+      &Engine::pick_kicks<true, false, false>,  &Engine::pick_kicks<true, false, true>,
+      &Engine::pick_kicks<true, true, false>,   &Engine::pick_kicks<true, true, true>};
+  (this->*table[4 * int(gravity) + 2 * int(local) + int(friction)])();
+}
+
+template <bool Gravity, bool LocalDamping, bool Rotation>
+void Engine::pick_kicks() {
+  kick_first_ = &Engine::kick<Gravity, LocalDamping, Rotation, true>;
+  kick_second_ = &Engine::kick<Gravity, LocalDamping, Rotation, false>;
 }
 
 }  // namespace swelldem::dem

@@ -1,15 +1,12 @@
 # libFuzzer targets, one per reader of user files (SWELLDEM_FUZZ=ON, clang only).
 # The library itself is instrumented by the top-level CMakeLists.txt; these
 # link libFuzzer's main. Run them with scripts/fuzz.sh.
-add_library(fuzz_engine OBJECT engine_for_clang.cpp)  # see engine_for_clang.cpp
-target_link_libraries(fuzz_engine PRIVATE swelldem)
-target_compile_options(fuzz_engine PRIVATE -fsanitize=fuzzer-no-link ${SWELLDEM_SANITIZE} -g)
 foreach(name compression_csv measured_csv scene_toml packing_json)
-  add_executable(fuzz_${name} fuzz_${name}.cpp $<TARGET_OBJECTS:fuzz_engine>)
+  add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_link_libraries(fuzz_${name} PRIVATE swelldem)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer ${SWELLDEM_SANITIZE} -g)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
 endforeach()
 # The packing target's seed is prepared at fuzzing time (scripts/fuzz.sh).
-add_executable(packing_seed packing_seed.cpp $<TARGET_OBJECTS:fuzz_engine>)
+add_executable(packing_seed packing_seed.cpp)
 target_link_libraries(packing_seed PRIVATE swelldem)
