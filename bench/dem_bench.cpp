@@ -456,8 +456,9 @@ struct Prepared {
   long deposition_steps = 0, loading_steps = 0;
   std::vector<double> h0, curve_mean, final_value;
 };
-// One seed's packing prepared under `s` and swelled, added to `out`.
-void prepare_seed(Scene s, int seed, Prepared& out) {
+// One seed's packing prepared under `s` and swelled, added to `out`; false (nothing added but the
+// CPU time) when a guard stopped the swelling.
+bool prepare_seed(Scene s, int seed, Prepared& out) {
   s.seed = static_cast<std::uint64_t>(seed);
   const double c0 = cpu_seconds();
   const Packing p = prepare(s);
@@ -466,14 +467,15 @@ void prepare_seed(Scene s, int seed, Prepared& out) {
   out.loading_steps += p.loading_steps;
   const RunResult r = swell(p, s, RunOptions{});
   if (!r.complete) {
-    std::printf("seed %d stopped: %s\n", seed, r.stop_message.c_str());
-    std::exit(1);
+    std::printf("  seed %d stopped: %s\n", seed, r.stop_message.c_str());
+    return false;
   }
   double sum = 0;
   for (std::size_t i = 1; i < r.curve.size(); ++i) sum += r.curve[i].dh_h0;
   out.h0.push_back(p.h0 / (0.5 * (s.d_min + s.d_max)));
   out.curve_mean.push_back(sum / double(r.curve.size() - 1));
   out.final_value.push_back(r.curve.back().dh_h0);
+  return true;
 }
 void mean_sd(const std::vector<double>& v, double& mean, double& sd) {
   mean = 0;
@@ -491,10 +493,22 @@ void prepare_ab(int seeds, double force, const std::vector<std::string>& overrid
   for (const auto& kv : overrides) std::printf(" %s", kv.c_str());
   std::printf("; F = %g N, seeds 1-%d each, one thread, CPU time\n", force, seeds);
   Prepared A, B;
+  int used = 0;
   for (int k = 1; k <= seeds; ++k) {  // interleaved: the machine's slow phases fall on both
-    prepare_seed(a, k, A);
-    prepare_seed(b, k, B);
+    const std::size_t na = A.h0.size(), nb = B.h0.size();
+    const bool ok_a = prepare_seed(a, k, A), ok_b = prepare_seed(b, k, B);
+    if (ok_a && ok_b) {
+      ++used;
+      continue;
+    }
+    for (Prepared* P : {&A, &B}) {  // a seed a guard stopped in either is left out of both
+      const std::size_t keep = P == &A ? na : nb;
+      P->h0.resize(keep);
+      P->curve_mean.resize(keep);
+      P->final_value.resize(keep);
+    }
   }
+  std::printf("  %d of %d seeds swelled to the end in both\n", used, seeds);
   for (const auto& [name, P] : {std::pair{"A", &A}, {"B", &B}})
     std::printf("  %s: %.3f s CPU per packing, %.0f deposition + %.0f loading steps\n", name, P->cpu / seeds,
                 double(P->deposition_steps) / seeds, double(P->loading_steps) / seeds);
@@ -505,7 +519,7 @@ void prepare_ab(int seeds, double force, const std::vector<std::string>& overrid
     double ma, sa, mb, sb;
     mean_sd(*va, ma, sa);
     mean_sd(*vb, mb, sb);
-    const double se = std::sqrt((sa * sa + sb * sb) / seeds);
+    const double se = std::sqrt((sa * sa + sb * sb) / used);
     std::printf("  %-26s %12.6g %12.6g %+12.4g %10.3g %6.2f\n", name, ma, mb, mb - ma, se, (mb - ma) / se);
   }
 }
