@@ -331,7 +331,8 @@ template <bool Gravity, bool LocalDamping, bool Rotation, bool First>
 void Engine::kick(double h) {
   const double alpha = params_.local_damping;
   auto particles = [&](int t, int T) {
-    const auto [i0, i1] = particle_range(t, T);
+    const auto range = particle_range(t, T);  // not a structured binding: clang 14 cannot capture one
+    const std::size_t i0 = range.first, i1 = range.second;
     with_widest_simd([&]() SWELLDEM_INLINE {
       kick_particles<Gravity, LocalDamping, Rotation, First>(
           i1 - i0, p_.vx.data() + i0, p_.vy.data() + i0, p_.omega.data() + i0, p_.fx.data() + i0,
