@@ -72,10 +72,10 @@ struct Scene {
   double deposition_gravity = 16;     // gravity multiplier during the deposition; the loading ramps it to 1
   double deposition_stiffness = 0;    // N/m² (N/m linear): every body's stiffness during the deposition (0 = k0);
                                       // the loading ramps it to k0 and k_wall
-  double deposition_tolerance = 1e-2;  // unbalanced-force ratio ending the deposition (the loading settles it further)
+  double deposition_tolerance = 2e-2;  // unbalanced-force ratio ending the deposition (the loading settles it further)
   double settle_tolerance = 1e-4;   // unbalanced-force ratio defining the equilibrium under F (h0)
   long settle_max_steps = 2000000;  // steps allowed for each of deposition and equilibrium
-  long load_steps = 20000;          // steps over which F is ramped from 0 once the plate is placed
+  long load_steps = 12000;          // steps over which F is ramped from 0 once the plate is placed
 };
 
 // The phase of a run that reads a key. A stored packing fits a scene whose deposition keys are
