@@ -71,6 +71,11 @@ void add_calibrate(CLI::App& root) {
                 "folder of stored packings (swelldem prepare --out), one per member, used instead of preparing them")
       ->check(CLI::ExistingDirectory);
   c->add_option("--seed", o->c.draw_seed, "seed of the parameter draws")->capture_default_str();
+  c->add_option("--noise-sd", o->c.noise_sd,
+                "standard deviation of the measurement's own noise, in dh/h0: the band becomes the interval for one "
+                "measured point, t sqrt(sd^2 (1 + 1/N) + noise^2) [default: 0, the DEM's band alone]")
+      ->capture_default_str()
+      ->check(non_negative());
   c->add_option("--threads", o->c.threads,
                 "members run in parallel, per MPI rank under mpirun [default: the cores this process may use]")
       ->check(CLI::Range(1, 1024));

@@ -8,8 +8,9 @@
 //     with the TRUE parameters of the shipped data (k0 = 4.29e8 N/m², beta_k = 0.01,
 //     gamma_k = 12) plus Gaussian noise of sd 1.5e-3, on the band's x grid. Prints, per curve and
 //     on average, the fraction of points inside the 95 % band and the RMSE against the ensemble
-//     mean. A band that holds the truth about 95 % of the time is honest; one that holds
-//     everything is too wide.
+//     mean; also the curves without their noise in that band, and the noisy curves in the band
+//     that holds the noise (calibrate --noise-sd). A band that holds the truth about 95 % of the
+//     time is honest; one that holds everything is too wide.
 //
 //   prediction_bench members [F] [max_members]
 //     Run time against error of the ensemble's answer: `max_members` (default 64) members with the
@@ -76,8 +77,12 @@ void coverage(double force, int curves, int members) {
     t.seed = 10001 + i;
     truth[i] = dem::run_oedometer(t, dem::RunOptions{});
   });
-  std::printf("%8s %10s %10s %10s\n", "seed", "inside", "rmse", "bias");
-  double sum_inside = 0, sum_rmse = 0;
+  // "inside": the measurement (the curve plus noise) in calibrate's default band, the DEM's alone;
+  // "noiseless": the curve itself in that band; "noise_sd": the measurement in the band that also
+  // holds the noise (calibrate --noise-sd 1.5e-3, the noise these curves were made with).
+  const PredictiveBand noisy = with_measurement_noise(e.band, 1.5e-3);
+  std::printf("%8s %10s %10s %10s %10s %10s\n", "seed", "inside", "rmse", "bias", "noiseless", "noise_sd");
+  double sum_inside = 0, sum_rmse = 0, sum_clean = 0, sum_noisy = 0;
   int used = 0;
   for (int i = 0; i < curves; ++i) {
     if (!truth[i].complete) {
@@ -85,23 +90,31 @@ void coverage(double force, int curves, int members) {
       continue;
     }
     Rng noise(424242 + static_cast<std::uint64_t>(i));
-    MeasuredCurve m;
+    MeasuredCurve m, clean;
     m.file = fmt::format("synthetic seed {}", 10001 + i);
     for (std::size_t k = 1; k < truth[i].curve.size(); ++k) {
       m.x.push_back(truth[i].curve[k].x);
       m.dh_h0.push_back(truth[i].curve[k].dh_h0 + 1.5e-3 * noise.normal());
       m.line.push_back(static_cast<long>(k + 1));
     }
+    clean = m;
+    for (std::size_t k = 1; k < truth[i].curve.size(); ++k) clean.dh_h0[k - 1] = truth[i].curve[k].dh_h0;
     CompareOptions co;
     co.x_max = scene.x_max;
     const BandComparison c = compare_with_band(m, e.band, co);
-    std::printf("%8d %10.3f %10.5f %+10.5f\n", 10001 + i, c.inside_fraction, c.against_mean.rmse, c.against_mean.bias);
+    const double clean_inside = compare_with_band(clean, e.band, co).inside_fraction;
+    const double noisy_inside = compare_with_band(m, noisy, co).inside_fraction;
+    std::printf("%8d %10.3f %10.5f %+10.5f %10.3f %10.3f\n", 10001 + i, c.inside_fraction, c.against_mean.rmse,
+                c.against_mean.bias, clean_inside, noisy_inside);
     sum_inside += c.inside_fraction;
+    sum_clean += clean_inside;
+    sum_noisy += noisy_inside;
     sum_rmse += c.against_mean.rmse;
     ++used;
   }
-  std::printf("mean over %d curves: %.3f of the points inside the band (target 0.90-0.99), RMSE against the mean %.5f\n",
-              used, sum_inside / used, sum_rmse / used);
+  std::printf("mean over %d curves: %.3f of the points inside the band (target 0.90-0.99), RMSE against the mean %.5f; "
+              "without the noise %.3f; in the band with --noise-sd 1.5e-3 %.3f\n",
+              used, sum_inside / used, sum_rmse / used, sum_clean / used, sum_noisy / used);
 }
 
 // The first n members' curves, summarised on the reference's x grid (inside every curve's range).

@@ -140,6 +140,7 @@ CalibrationResult calibrate(const CalibrateOptions& o) {
   eo.packings = stored.empty() ? nullptr : &stored;
   eo.progress = [&bar](int done, int total) { bar.update(static_cast<double>(done) / total, fmt::format("{}/{}", done, total)); };
   r.prediction = predict_ensemble(scene, fitted, r.fit.covariance, eo);
+  r.prediction.band = with_measurement_noise(r.prediction.band, o.noise_sd);
   r.draw_seed = o.draw_seed;
   bar.finish();
   r.scene = scene;

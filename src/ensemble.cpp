@@ -68,7 +68,8 @@ PredictiveBand predictive_band(const std::vector<PredictedCurve>& curves, const 
   PredictiveBand b;
   const auto n = static_cast<double>(curves.size());
   b.members = static_cast<int>(curves.size());
-  b.factor = curves.size() > 1 ? fit::student_t95(n - 1.0) * std::sqrt(1.0 + 1.0 / n) : 0.0;
+  b.t = curves.size() > 1 ? fit::student_t95(n - 1.0) : 0.0;
+  b.factor = curves.size() > 1 ? b.t * std::sqrt(1.0 + 1.0 / n) : 0.0;
   std::vector<double> v(curves.size());
   for (double x : grid) {
     bool all = true;
@@ -92,6 +93,23 @@ PredictiveBand predictive_band(const std::vector<PredictedCurve>& curves, const 
   return b;
 }
 
+double PredictiveBand::half_width(double sd) const {
+  if (noise_sd == 0.0) return factor * sd;
+  return std::sqrt(factor * sd * (factor * sd) + t * noise_sd * (t * noise_sd));
+}
+
+PredictiveBand with_measurement_noise(PredictiveBand band, double noise_sd) {
+  if (!(noise_sd >= 0.0 && std::isfinite(noise_sd)))
+    throw InputError(fmt::format("the measurement's noise sd = {} must be >= 0", noise_sd));
+  band.noise_sd = noise_sd;
+  for (std::size_t k = 0; k < band.x.size(); ++k) {
+    const double half = band.half_width(band.sd[k]);
+    band.lo[k] = band.mean[k] - half;
+    band.hi[k] = band.mean[k] + half;
+  }
+  return band;
+}
+
 BandComparison compare_with_band(const MeasuredCurve& measured, const PredictiveBand& band,
                                  const CompareOptions& options) {
   BandComparison out;
@@ -100,9 +118,11 @@ BandComparison compare_with_band(const MeasuredCurve& measured, const Predictive
   std::size_t inside = 0;
   for (const auto& p : out.against_mean.points) {
     const double sd = at(band.x, band.sd, p.x), mean = p.predicted;
-    const double half = band.factor * sd;
+    const double half = band.half_width(sd);
+    // the sd of (measured − mean): the members' sd (1 + 1/N) and the measurement's noise
+    const double spread = band.noise_sd == 0.0 ? sd * inflate : std::sqrt(sd * inflate * (sd * inflate) + band.noise_sd * band.noise_sd);
     BandPoint q{p.line, p.time, p.x, p.measured, mean, mean - half, mean + half,
-                sd > 0 ? (p.measured - mean) / (sd * inflate) : std::numeric_limits<double>::quiet_NaN(),
+                spread > 0 ? (p.measured - mean) / spread : std::numeric_limits<double>::quiet_NaN(),
                 std::abs(p.measured - mean) <= half};
     inside += q.inside ? 1 : 0;
     out.points.push_back(q);

@@ -122,6 +122,7 @@ TEST(CliExitCodes, Calibrate) {
       {"calibrate --force 0 --out {d}/out", 2, "--force"},
       {"calibrate --stress-kpa inf --out {d}/out", 2, "--stress-kpa"},
       {"calibrate --window-um nan --out {d}/out", 2, "--window-um"},
+      {"calibrate --noise-sd -1e-3 --out {d}/out", 2, "--noise-sd"},
       {"calibrate --config {d}/afolder --out {d}/out", 2, "--config: '{d}/afolder': it is a directory, not a file"},
       {"calibrate --measured {d}/afolder --out {d}/out", 2, "--measured"},
       {"calibrate --packings {d}/nothere --out {d}/out", 2, "--packings"},

@@ -95,6 +95,42 @@ TEST(PredictiveBand, IsThePredictionIntervalOfOneMoreMember) {
   EXPECT_NEAR(b.hi[1] - b.mean[1], b.factor * std::sqrt(2.5), 1e-12);
 }
 
+// With a measurement's noise σ the half-width is t(N−1, 0.975) sqrt(sd² (1 + 1/N) + σ²): the same
+// five members (sd² = 2.5 at x = 1, 0 at x = 0), σ = 0.5, t(4, 0.975) = 2.7764451051977987.
+TEST(PredictiveBand, WithMeasurementNoiseIsTheIntervalForOneMeasuredPoint) {
+  std::vector<PredictedCurve> curves;
+  for (double v : {1.0, 2.0, 3.0, 4.0, 5.0}) curves.push_back(make_predicted_curve({0.0, 0.5, 1.0}, {0.0, v, v}));
+  const PredictiveBand dem = predictive_band(curves, {0.0, 0.5, 1.0});
+  const PredictiveBand b = with_measurement_noise(dem, 0.5);
+  const double t = 2.7764451051977987, spread = std::sqrt(2.5 * 1.2 + 0.25);  // 3.0 + 0.25 under the root
+  EXPECT_NEAR(b.hi[0] - b.mean[0], t * 0.5, 1e-9);  // members agree: the noise alone
+  EXPECT_NEAR(b.hi[2] - b.mean[2], t * spread, 1e-9);
+  EXPECT_NEAR(b.mean[2] - b.lo[2], t * spread, 1e-9);
+  EXPECT_EQ(b.mean, dem.mean);
+  EXPECT_EQ(b.sd, dem.sd);
+  // No noise: the band as it was, bit for bit.
+  const PredictiveBand same = with_measurement_noise(dem, 0.0);
+  EXPECT_EQ(same.lo, dem.lo);
+  EXPECT_EQ(same.hi, dem.hi);
+  EXPECT_THROW(with_measurement_noise(dem, -1e-3), InputError);
+  // Points 2.7 total sd above the mean: z = 2.7 and, since t(4) > 2.7, inside; without the noise
+  // term the same points lie outside the narrower band.
+  MeasuredCurve m;
+  m.file = "two points";
+  m.x = {0.5, 1.0};
+  m.dh_h0 = {3.0 + 2.7 * spread, 3.0 + 2.7 * spread};  // 4.87 above: beyond t sqrt(2.5 * 1.2) = 4.81
+  m.line = {2, 3};
+  CompareOptions co;
+  co.x_max = 1.0;
+  const BandComparison c = compare_with_band(m, b, co);
+  ASSERT_EQ(c.points.size(), 2u);
+  for (const BandPoint& p : c.points) {
+    EXPECT_NEAR(p.z, 2.7, 1e-9);
+    EXPECT_TRUE(p.inside);
+  }
+  EXPECT_EQ(compare_with_band(m, dem, co).inside_fraction, 0.0);
+}
+
 // A "measured" curve from the model's own predictive distribution — another packing, parameters
 // drawn from the same covariance with another seed, no noise — lies inside the band at most
 // points; the same curve shifted by three half-widths of the band at its end does not.

@@ -43,6 +43,7 @@ struct CalibrateOptions {
   int members = 32;                     // ensemble members (1: one run with the fitted parameters)
   dem::Driver driver = dem::Driver::quasi_static;  // quasi_static: qs_tolerance 1e-2 and 25 points unless overridden
   std::uint64_t draw_seed = 2024;       // seed of the parameter draws
+  double noise_sd = 0;                  // sd of the measurement's own noise in Δh/h0: the band holds it too (0 = none)
   std::string packings;                 // folder of stored packings (swelldem prepare); "" = prepare them
   int threads = 1;
   bool quiet = true;

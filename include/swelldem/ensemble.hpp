@@ -10,10 +10,12 @@
 //   mean ± t(N−1, 0.975) · s · sqrt(1 + 1/N)
 // (the band for a new draw from a normal population whose mean and sd are estimated from N
 // samples; with few members a 2.5–97.5 % quantile of the members is far too narrow). It covers
-// the DEM's own scatter (packings and parameters), not the noise of a measurement.
+// the DEM's own scatter (packings and parameters), not the noise of a measurement; a measured
+// point also carries its own noise σ, and with_measurement_noise() gives the band for one
+// measured point, mean ± t(N−1, 0.975) · sqrt(s² (1 + 1/N) + σ²).
 // compare_with_band() maps a measured curve onto the band (a time axis through eq. 3 with τ given
 // or fitted against the mean, as compare() does) and reports, per point, the mean, the band and
-// z = (measured − mean) / (s · sqrt(1 + 1/N)), and overall the fraction inside, RMSE, bias and
+// z = (measured − mean) / sqrt(s² (1 + 1/N) + σ²), and overall the fraction inside, RMSE, bias and
 // max of the measurement against the mean.
 #pragma once
 
@@ -36,6 +38,10 @@ struct PredictiveBand {
   std::vector<double> x, mean, sd, lo, hi;  // sd: of the members; lo/hi: mean ∓ factor · sd
   int members = 0;
   double factor = 0.0;  // t(N−1, 0.975) · sqrt(1 + 1/N); 0 for a single member (no band)
+  double t = 0.0;       // t(N−1, 0.975); 0 for a single member
+  double noise_sd = 0.0;  // σ, a measurement's noise the band includes (with_measurement_noise); 0 = none
+  // Half-width at a point where the members' sd is `sd`: t · sqrt(sd² (1 + 1/N) + σ²).
+  double half_width(double sd) const;
   PredictedCurve mean_curve() const;
 };
 
@@ -43,11 +49,15 @@ struct PredictiveBand {
 // at least one curve; with one, sd = 0 and the band is the curve.
 PredictiveBand predictive_band(const std::vector<PredictedCurve>& curves, const std::vector<double>& grid);
 
+// The band for one measured point whose own noise has standard deviation noise_sd (in Δh/h0):
+// lo and hi widened to mean ∓ half_width(sd). noise_sd = 0 leaves the band as it is.
+PredictiveBand with_measurement_noise(PredictiveBand band, double noise_sd);
+
 struct BandPoint {
   long line;
   double time;                 // s, NaN without a time axis
   double x, measured, mean, lo, hi;
-  double z;                    // (measured − mean) / (sd · sqrt(1 + 1/N)); NaN where sd = 0
+  double z;                    // (measured − mean) / sqrt(sd² (1 + 1/N) + σ²); NaN where that is 0
   bool inside;                 // lo <= measured <= hi
 };
 

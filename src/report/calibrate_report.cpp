@@ -153,9 +153,13 @@ std::string prediction_section(const CalibrationResult& r) {
   md += fmt::format(
       "**The band** is the 95 % prediction interval for one more member at each x: mean ± t({}, 0.975) · sd · "
       "√(1 + 1/{}) = mean ± {:.3f} sd, with mean and sd over the {} members (a quantile of so few members would be "
-      "far too narrow). It holds the DEM's scatter over packings and parameters, not the noise of a measurement. "
+      "far too narrow). It holds the DEM's scatter over packings and parameters{}. "
       "Band and members: `band.csv`, `members.csv`.\n\n",
-      complete - 1, complete, p.band.factor, complete);
+      complete - 1, complete, p.band.factor, complete,
+      p.band.noise_sd > 0
+          ? fmt::format(" and a measurement's noise of sd {:.3g} (--noise-sd): mean ± {:.3f} · √(sd² (1 + 1/{}) + {:.3g}²)",
+                        p.band.noise_sd, p.band.t, complete, p.band.noise_sd)
+          : ", not the noise of a measurement (give it with --noise-sd)");
   if (p.packing_band) {
     md += "Where the spread comes from: the same packings swelled with the fitted parameters give the packing "
           "scatter alone; what the full spread adds, √(sd² − sd_packings²), is the parameter uncertainty.\n\n";
@@ -264,7 +268,7 @@ nlohmann::json calibration_json(const CalibrationResult& r) {
     compare["tau_fitted"] = cr.tau_fitted;
     if (cr.tau_fitted) compare["tau_se"] = number(cr.tau_se);
   }
-  nlohmann::json band = {{"factor", p.band.factor}, {"mean_sd", mean_of(p.band.sd)}};
+  nlohmann::json band = {{"factor", p.band.factor}, {"mean_sd", mean_of(p.band.sd)}, {"noise_sd", p.band.noise_sd}};
   if (p.packing_band) {
     band["mean_sd_packings"] = mean_of(p.packing_band->sd);
     band["mean_sd_parameters"] = mean_of(p.parameter_sd);
