@@ -191,6 +191,30 @@ std::size_t count(const std::string& text, const std::string& needle) {
   return n;
 }
 
+// An ensemble member that a guard stops (at 2 N this small layer's member 0 reaches the overlap
+// guard late in swelling; the other five complete) is left out of the band, named once with its
+// index, and the outputs are the serial run's byte for byte.
+TEST(DistributeMpi, EnsembleMemberStoppedByAGuardLeftOutAlikeOnTwoRanks) {
+  const auto dir = test::scratch_dir("mpi_ensemble_guard");
+  const std::string args = " calibrate --quiet --no-plot --members 6 --threads 1 --force 2 --tau-h 5 "
+                           "--set n_particles=24 --set width=4e-3 --out ";
+  const auto serial = shell(serial_cli() + args + (dir / "serial").string());
+  ASSERT_EQ(serial.status, 0) << serial.out;
+  const auto r = shell(mpirun(2) + SWELLDEM_CLI + args + (dir / "np2").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(count(r.out, "member 0 stopped by a stability guard"), 1u) << r.out;
+  EXPECT_EQ(r.out.find("member 1 stopped"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(slurp(dir / "np2" / "calibrate.json"));
+  EXPECT_EQ(j["members"], 6);
+  EXPECT_EQ(j["members_complete"], 5);
+  ASSERT_EQ(j["stopped"].size(), 1u);
+  EXPECT_EQ(j["stopped"][0]["index"], 0);
+  EXPECT_NE(j["stopped"][0]["stop_message"].get<std::string>().find("overlap"), std::string::npos);
+  EXPECT_EQ(slurp(dir / "np2" / "members.csv").rfind("x,member_1,", 0), 0u);  // member 0 left out
+  EXPECT_EQ(expect_same_folder(dir / "serial", dir / "np2"), 6u);
+}
+
+
 TEST(DistributeMpi, RefusalOnRankZeroAloneEndsEveryRankWithOneMessage) {
   // Rank 0 alone claims the output folder; the other ranks wait for it and must be let go.
   const auto dir = test::scratch_dir("mpi_refusal");
