@@ -299,6 +299,55 @@ TEST(CliCalibrate, ReadsTheTestFilesItsManifestNames) {
   }
 }
 
+// calibrate.json and report.md name every test file the manifest names, as resolved, with the sha256
+// of its bytes (fit.json too); one test file changed behind the unchanged manifest changes its entry
+// alone. Here that test's file is a copy of the shipped one beside the manifest, then its loads doubled.
+TEST(CliCalibrate, RecordsEveryTestFileItsManifestNamesWithItsSha256) {
+  const auto dir = test::scratch_dir("cli_calibrate_manifest_sha256");
+  fs::create_directories(dir / "lab");
+  const fs::path own = dir / "lab" / "w4.05_01.csv";
+  fs::copy_file(kLabExport + "w4.05_01.csv", own);
+  std::ofstream(dir / "manifest.csv") << shipped_manifest_but("w4.05_01", "lab/w4.05_01.csv");
+  auto calibrate = [&](const std::string& out) {
+    const auto r = test::run_cli(kTinyCalibrate + " --compression " + (dir / "manifest.csv").string() + " --out " +
+                                 (dir / out).string());
+    EXPECT_EQ(r.status, 0) << r.out;
+    return nlohmann::json::parse(slurp(dir / out / "calibrate.json"))["inputs"]["compression"];
+  };
+  const auto before = calibrate("a");
+  EXPECT_EQ(before["sha256"], io::sha256_file(dir / "manifest.csv"));
+  const auto& files = before["test_files"];
+  ASSERT_EQ(files.size(), 50u);
+  EXPECT_EQ(files[0], nlohmann::json({{"test_id", "w4.05_01"}, {"file", own.string()},
+                                      {"sha256", io::sha256_file(kLabExport + "w4.05_01.csv")}}));
+  const std::string md = slurp(dir / "a" / "report.md");
+  std::istringstream manifest(slurp(kLabExport + "manifest.csv"));
+  std::string row;
+  std::getline(manifest, row);  // names row
+  for (std::size_t i = 0; std::getline(manifest, row); ++i) {
+    ASSERT_LT(i, files.size());
+    const std::string id = row.substr(0, row.find(','));
+    const std::string file = i == 0 ? own.string() : kLabExport + row.substr(row.rfind(',') + 1);
+    EXPECT_EQ(files[i]["test_id"], id);
+    EXPECT_EQ(files[i]["file"], file);
+    EXPECT_EQ(files[i]["sha256"], io::sha256_file(file)) << id;
+    EXPECT_NE(md.find("| compression test " + id + " | `" + file + "` | `" + io::sha256_file(file) + "` |"),
+              std::string::npos)
+        << id;
+  }
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir / "a" / "fit.json"))["input"]["test_files"], files);
+
+  std::ofstream(own, std::ios::trunc) << loads_doubled(slurp(kLabExport + "w4.05_01.csv"));
+  const auto after = calibrate("b");
+  EXPECT_EQ(after["sha256"], before["sha256"]);
+  ASSERT_EQ(after["test_files"].size(), 50u);
+  auto changed = files[0];
+  changed["sha256"] = io::sha256_file(own);
+  EXPECT_NE(changed["sha256"], files[0]["sha256"]);
+  EXPECT_EQ(after["test_files"][0], changed);
+  for (std::size_t i = 1; i < 50; ++i) EXPECT_EQ(after["test_files"][i], files[i]) << i;
+}
+
 // A manifest row whose file is missing: exit 2 naming the manifest's line and column and the file,
 // before anything runs, and no output folder.
 TEST(CliCalibrate, RefusesAManifestRowWhoseFileIsMissing) {

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -128,6 +129,7 @@ TEST(CliFit, OutWritesFitJsonResidualsAndPlot) {
   EXPECT_EQ(j.at("groups").size(), 5u);
   EXPECT_EQ(j.at("tests").size(), 50u);
   EXPECT_EQ(j.at("input").at("sha256").get<std::string>().size(), 64u);
+  EXPECT_EQ(j.at("input").at("test_files"), nlohmann::json::array());  // a long file: its own hash covers every test
   EXPECT_TRUE(j.contains("solver"));
   const std::string csv = slurp(out / "residuals.csv");
   EXPECT_EQ(csv.rfind("test_id,w_percent,displacement_um,force_N,in_window,", 0), 0u) << csv.substr(0, 100);
@@ -138,6 +140,61 @@ TEST(CliFit, OutWritesFitJsonResidualsAndPlot) {
   // nothing else left behind (staging folders, scripts)
   for (const auto& e : fs::directory_iterator(out.parent_path()))
     EXPECT_EQ(e.path().filename().string().find(".out_ok.partial"), std::string::npos) << e.path();
+}
+
+// The sha256 of every file in `dir`, by file name, as coreutils' sha256sum gives it: a route to
+// the hash that shares no code with swelldem.
+std::map<std::string, std::string> sha256sum_of(const fs::path& dir) {
+  FILE* pipe = ::popen(("cd " + dir.string() + " && sha256sum *").c_str(), "r");
+  std::map<std::string, std::string> sums;
+  if (pipe == nullptr) return sums;
+  char line[4096];
+  while (std::fgets(line, sizeof line, pipe) != nullptr) {
+    const std::string l(line);
+    const auto gap = l.find("  ");  // "<hash>  <name>\n"
+    if (gap != std::string::npos) sums[l.substr(gap + 2, l.size() - gap - 3)] = l.substr(0, gap);
+  }
+  EXPECT_EQ(::pclose(pipe), 0);
+  return sums;
+}
+
+// fit.json names every test file a manifest names, in the manifest's order and as resolved against
+// its folder, with the sha256 of its bytes; one test file changed behind the unchanged manifest
+// (a blank line appended: the same numbers, other bytes) changes that file's entry and no other.
+TEST(CliFit, FitJsonNamesEveryTestFileOfAManifestWithItsSha256) {
+  const fs::path dir = tmp("manifest_sha256");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy(std::string(SWELLDEM_SOURCE_DIR) + "/data/compression/lab_export", dir / "lab");
+  auto fit_json = [&](const std::string& out) {
+    const CliRun r = run("fit --no-plot " + (dir / "lab" / "manifest.csv").string() + " --out " + (dir / out).string());
+    EXPECT_EQ(r.status, 0) << r.err;
+    return r.status == 0 ? nlohmann::json::parse(slurp(dir / out / "fit.json")) : nlohmann::json{};
+  };
+  const auto before = fit_json("a");
+  const auto sums = sha256sum_of(dir / "lab");
+  ASSERT_EQ(sums.size(), 51u);  // the manifest and its 50 test files
+  const auto& files = before["input"]["test_files"];
+  ASSERT_EQ(files.size(), 50u);
+  EXPECT_EQ(before["input"]["sha256"], sums.at("manifest.csv"));
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const std::string id = before["tests"][i]["id"];  // the manifest's order
+    EXPECT_EQ(files[i]["test_id"], id);
+    EXPECT_EQ(files[i]["file"], (dir / "lab" / (id + ".csv")).string());
+    EXPECT_EQ(files[i]["sha256"], sums.at(id + ".csv")) << id;
+  }
+  std::ofstream(dir / "lab" / "w9.8_03.csv", std::ios::app) << "\n";
+  const auto after = fit_json("b");
+  const std::string changed = sha256sum_of(dir / "lab").at("w9.8_03.csv");
+  EXPECT_NE(changed, sums.at("w9.8_03.csv"));
+  EXPECT_EQ(after["input"]["sha256"], before["input"]["sha256"]);
+  ASSERT_EQ(after["input"]["test_files"].size(), 50u);
+  for (std::size_t i = 0; i < 50; ++i) {
+    auto expected = files[i];
+    if (expected["test_id"] == "w9.8_03") expected["sha256"] = changed;
+    EXPECT_EQ(after["input"]["test_files"][i], expected) << i;
+  }
+  EXPECT_EQ(after["parameters"], before["parameters"]);  // the same numbers were read
 }
 
 TEST(CliFit, BadFileFailsWithLineAndColumnAndWritesNothing) {

@@ -6,12 +6,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "support/cli.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/fit/stiffness_fit.hpp"
+#include "swelldem/io/output.hpp"
 
 namespace {
 
@@ -275,6 +277,23 @@ TEST(CompressionLab, ShippedManifestGivesTheSameFitAsTheLongFile) {
   EXPECT_EQ(manifest.tests[3].line.front(), 8);  // the first data row of its own file
   EXPECT_EQ(manifest.units.displacement, "displacement_mm");
   expect_same_fit(manifest, long_file);
+}
+
+// Each test of a manifest keeps the sha256 of its own file, as resolved against the manifest's
+// folder (50 different files: 50 different hashes); a long file's tests keep none, the long file's
+// own hash covering them.
+TEST(CompressionLab, ManifestTestsKeepTheSha256OfTheirOwnFiles) {
+  const auto manifest = read_compression_csv(kData + "lab_export/manifest.csv", {});
+  ASSERT_EQ(manifest.tests.size(), 50u);
+  std::set<std::string> distinct;
+  for (const auto& t : manifest.tests) {
+    EXPECT_EQ(t.file, kData + "lab_export/" + t.id + ".csv");
+    EXPECT_EQ(t.sha256, swelldem::io::sha256_file(t.file)) << t.id;
+    distinct.insert(t.sha256);
+  }
+  EXPECT_EQ(distinct.size(), 50u);
+  EXPECT_EQ(distinct.count(manifest.sha256), 0u);
+  for (const auto& t : read_compression_csv(kData + "synthetic_couscous.csv", {}).tests) EXPECT_EQ(t.sha256, "") << t.id;
 }
 
 TEST(CompressionLab, GermanSemicolonFileWithColumnMappingsGivesTheSameFit) {

@@ -187,10 +187,11 @@ CompressionData read_long(io::Table& t, const CompressionOptions& o) {
   return data;
 }
 
-// A manifest's test file: its displacement and force columns, read into `test`.
+// A manifest's test file: its displacement and force columns and its sha256, read into `test`.
 void read_test_file(const std::string& path, const CompressionOptions& o, CompressionTest& test, TestPlace& place,
                     ResolvedColumn& d_col, ResolvedColumn& f_col) {
   io::Table t = io::parse_csv(io::read_input_file(path, "compression-test file"), path, o.input, kExpectedTestFile);
+  test.sha256 = io::sha256_file(path);
   const auto cols = io::resolve_columns(t, {kDisplacement, kForce}, o.input.columns);
   d_col = cols[0];
   f_col = cols[1];

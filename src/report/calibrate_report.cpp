@@ -193,17 +193,27 @@ std::string comparison_section(const CalibrationResult& r, bool has_png) {
   return md;
 }
 
+// The inputs table: each input file with its sha256; below a manifest, every test file it named.
+std::string inputs_table(const CalibrationResult& r) {
+  std::string md = "| input | file | sha256 |\n|---|---|---|\n";
+  auto row = [&](const std::string& what, const std::string& file, const std::string& sha256) {
+    md += fmt::format("| {} | `{}` | `{}` |\n", what, file, sha256);
+  };
+  row("compression", r.compression.file, r.compression.sha256);
+  if (r.data.manifest)
+    for (const auto& t : r.data.tests) row(fmt::format("compression test {}", t.id), t.file, t.sha256);
+  row("measured", r.measured.file, r.measured.sha256);
+  row("scene", r.scene_file.file, r.scene_file.sha256);
+  return md + "\n";
+}
+
 std::string report_markdown(const CalibrationResult& r, const std::vector<std::string>& files) {
   auto has = [&](const std::string& f) { return std::find(files.begin(), files.end(), f) != files.end(); };
   const auto& fr = r.fit;
   std::string md = "# swelldem calibration report\n\n";
   md += fmt::format("Made by `swelldem calibrate` on {} (wall time {:.1f} s, {} {} × {} threads).\n\n", r.date,
                     r.wall_s, r.ranks, r.ranks == 1 ? "rank" : "ranks", r.threads);
-  md += "## 1. Inputs\n\n| input | file | sha256 |\n|---|---|---|\n";
-  for (const auto& [what, in] : {std::pair{"compression", &r.compression}, std::pair{"measured", &r.measured},
-                                 std::pair{"scene", &r.scene_file}})
-    md += fmt::format("| {} | `{}` | `{}` |\n", what, in->file, in->sha256);
-  md += "\n";
+  md += "## 1. Inputs\n\n" + inputs_table(r);
   if (!r.overrides.empty()) {
     md += "Scene overrides:";
     for (const auto& o : r.overrides) md += fmt::format(" `{}`", o);
@@ -288,7 +298,8 @@ nlohmann::json calibration_json(const CalibrationResult& r) {
       {"band", band},
       {"compare", compare},
       {"inputs",
-       {{"compression", {{"file", r.compression.file}, {"sha256", r.compression.sha256}}},
+       {{"compression",
+         {{"file", r.compression.file}, {"sha256", r.compression.sha256}, {"test_files", test_files_json(r.data)}}},
         {"measured", {{"file", r.measured.file}, {"sha256", r.measured.sha256}}},
         {"scene", {{"file", r.scene_file.file}, {"sha256", r.scene_file.sha256}}},
         {"overrides", r.overrides},

@@ -224,10 +224,18 @@ nlohmann::json tests_json(const CompressionData& d, const FitResult& r) {
 
 }  // namespace
 
+nlohmann::json test_files_json(const CompressionData& d) {
+  nlohmann::json files = nlohmann::json::array();
+  if (!d.manifest) return files;
+  for (const auto& t : d.tests) files.push_back({{"test_id", t.id}, {"file", t.file}, {"sha256", t.sha256}});
+  return files;
+}
+
 nlohmann::json fit_json(const CompressionData& d, const FitResult& r) {
   nlohmann::json j = to_json(r);
   j["input"] = {{"file", d.file},
                 {"sha256", d.sha256},
+                {"test_files", test_files_json(d)},
                 {"columns",
                  {{"water", d.units.water},
                   {"displacement", d.units.displacement},

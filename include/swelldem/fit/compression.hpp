@@ -16,6 +16,8 @@
 //                test's own file, which holds a displacement and a force
 //                column as a testing machine writes them (metadata lines, a
 //                units row, `;` and decimal commas are all accepted).
+//                Each test file's sha256 is kept with its test, so a result
+//                can name every file it was made from, not only the manifest.
 // With a manifest, the reading options (separator, decimal mark, header row)
 // apply to the test files; the manifest itself is always detected.
 //
@@ -65,6 +67,8 @@ struct CompressionTest {
   std::vector<double> force;         // N
   std::vector<long> line;            // file line of each point (0: not from a file)
   std::string file;                  // file holding the points ("" when built in memory)
+  std::string sha256;                // of `file`'s bytes when it is the test's own file (a manifest's);
+                                     // "" for a long file's tests (CompressionData::sha256) and in memory
   long source_line = 0;              // line of CompressionData::file defining the test: its first row,
                                      // or its manifest row (0: not from a file)
 

@@ -34,9 +34,14 @@ namespace swelldem::report {
 // accepted, statistic, dof, method, worst_groups); brittle (handling,
 // n_brittle, n_excluded).
 nlohmann::json to_json(const fit::FitResult& result);
-// The summary plus input (file, sha256, columns), options, groups, tests and
-// the solver summary: the content of fit.json.
+// The summary plus input (file, sha256, test_files, columns), options, groups,
+// tests and the solver summary: the content of fit.json.
 nlohmann::json fit_json(const fit::CompressionData& data, const fit::FitResult& result);
+// Every test file a manifest named and that was read, in the manifest's order:
+// [{"test_id", "file" (as resolved against the manifest's folder), "sha256"}, ...];
+// an empty array for a long file (its own sha256 covers every test). fit.json and
+// calibrate.json both carry it under their compression input.
+nlohmann::json test_files_json(const fit::CompressionData& data);
 // A table for the terminal; a rejected lack-of-fit test is said first.
 std::string fit_text(const fit::CompressionData& data, const fit::FitResult& result);
 // "eq. 2 does not describe these data: ... p = ..., the group means furthest
