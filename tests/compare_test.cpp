@@ -4,11 +4,15 @@
 
 #include <cmath>
 #include <fstream>
+#include <initializer_list>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "support/cli.hpp"
+#include "support/refusal.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/material.hpp"
 
@@ -200,16 +204,14 @@ std::string write_file(const std::string& name, const std::string& text) {
   return path;
 }
 
+// Writes `text` as `name`, expects its reading refused with a message naming the file and holding
+// every fragment.
 void expect_refused(const std::string& name, const std::string& text, std::initializer_list<const char*> fragments) {
   const auto path = write_file(name, text);
-  try {
-    read_measured_curve(path);
-    ADD_FAILURE() << name << " accepted";
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(path), std::string::npos) << what;
-    for (const char* f : fragments) EXPECT_NE(what.find(f), std::string::npos) << "'" << f << "' not in " << what;
-  }
+  std::vector<std::string> expected{path};
+  expected.insert(expected.end(), fragments.begin(), fragments.end());
+  SCOPED_TRACE(name);
+  test::expect_refusal([&] { read_measured_curve(path); }, expected);
 }
 
 TEST(MeasuredCurve, ReadsPercentAndHours) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "support/cli.hpp"
+#include "support/refusal.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/fit/stiffness_fit.hpp"
 #include "swelldem/io/output.hpp"
@@ -38,13 +39,8 @@ CompressionData parse(const std::string& text, CompressionOptions o = {}) {
 
 // Parses `text`, expects an InputError whose message contains every needle.
 void expect_refused(const std::string& text, const std::vector<std::string>& needles, CompressionOptions o = {}) {
-  try {
-    parse(text, o);
-    FAIL() << "accepted:\n" << text;
-  } catch (const InputError& e) {
-    const std::string m = e.what();
-    for (const auto& n : needles) EXPECT_NE(m.find(n), std::string::npos) << "message: " << m << "\nmissing: " << n;
-  }
+  SCOPED_TRACE("input:\n" + text);
+  swelldem::test::expect_refusal([&] { parse(text, o); }, needles);
 }
 
 TEST(Compression, ApparentStiffnessIsTheLeastSquaresSlopeThroughTheOrigin) {

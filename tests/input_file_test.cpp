@@ -10,19 +10,18 @@
 #include <gtest/gtest.h>
 
 #include "support/cli.hpp"
+#include "support/refusal.hpp"
 #include "swelldem/error.hpp"
 
 namespace swelldem::io {
 namespace {
 
+// Expects `p` refused as a scene file: a message that starts with the path and the file's role and
+// holds `fragment`.
 void expect_refused(const std::filesystem::path& p, const std::string& fragment) {
-  try {
-    require_regular_file(p, "scene file");
-    ADD_FAILURE() << p << " accepted";
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(what.rfind(p.string() + ": cannot open the scene file: ", 0), 0u) << what;
-    EXPECT_NE(what.find(fragment), std::string::npos) << what;
+  SCOPED_TRACE(p.string());
+  if (const auto what = test::expect_refusal([&] { require_regular_file(p, "scene file"); }, {fragment})) {
+    EXPECT_EQ(what->rfind(p.string() + ": cannot open the scene file: ", 0), 0u) << *what;
   }
 }
 
