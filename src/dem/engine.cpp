@@ -82,9 +82,14 @@ void with_widest_simd(const F& loop) { loop(); }
 #endif
 }  // namespace
 
+// Thread t of T: its chunks [k0, k1), the same in the force loop and in every particle-wise loop.
+std::pair<std::size_t, std::size_t> Engine::thread_chunks(int t, int T) const {
+  return part(blocks_of(p_.size(), kChunk), t, T);
+}
+
 std::pair<std::size_t, std::size_t> Engine::particle_range(int t, int T) const {
   const std::size_t n = p_.size();
-  const auto [k0, k1] = part(blocks_of(n, kChunk), t, T);
+  const auto [k0, k1] = thread_chunks(t, T);
   return {std::min(n, k0 * kChunk), std::min(n, k1 * kChunk)};
 }
 
@@ -547,7 +552,7 @@ void Engine::forces() {
   const PairCoefficients coefficients{eta_, kappa_, params_.mu, dt_};
   // Chunk k holds particles [k kChunk, (k+1) kChunk) and their pairs (i, j): pairs
   // [chunk_pairs_[k], chunk_pairs_[k+1]), in blocks of kPairBlock from the chunk's first pair.
-  const std::size_t chunks = chunk_pairs_.size() - 1, particle_blocks = blocks_of(n, kParticleBlock);
+  const std::size_t particle_blocks = blocks_of(n, kParticleBlock);
   pair_stats_.assign(chunk_blocks_.back(), ContactStats{});
   wall_stats_.assign(particle_blocks, ContactStats{});
   block_plate_.assign(particle_blocks, 0.0);
@@ -566,8 +571,12 @@ void Engine::forces() {
     particle_forces<Law, Friction>(b * kParticleBlock, std::min(n, (b + 1) * kParticleBlock), wall_stats_[b],
                                    block_plate_[b]);
   };
+  // The particle blocks of chunks [k0, k1).
+  auto blocks_of_chunks = [&](std::size_t k0, std::size_t k1) {
+    return std::pair{k0 * kChunk / kParticleBlock, std::min(particle_blocks, k1 * kChunk / kParticleBlock)};
+  };
   auto own_chunks = [&](int t, int T) {
-    const auto [k0, k1] = part(chunks, t, T);
+    const auto [k0, k1] = thread_chunks(t, T);
     PairArrays a = arrays;
     double* mine = block_scratch_.data() + static_cast<std::size_t>(t) * scratch;
     a.fn = mine;
@@ -577,15 +586,17 @@ void Engine::forces() {
     a.ratio = mine + 4 * kPairBlock;
     for (std::size_t k = k0; k < k1; ++k) {
       for (std::size_t b = 0; b < chunk_blocks_[k + 1] - chunk_blocks_[k]; ++b) pair_block(a, k, b);
-      for (std::size_t b = k * kChunk / kParticleBlock; b < std::min(particle_blocks, (k + 1) * kChunk / kParticleBlock); ++b)
+      const auto [b0, b1] = blocks_of_chunks(k, k + 1);
+      for (std::size_t b = b0; b < b1; ++b)
         if (block_low_chunk_[b] >= k0) particle_block(b);
     }
   };
   team_.run(own_chunks);
   if (team_.size() > 1) {
     auto waiting_blocks = [&](int t, int T) {
-      const auto [k0, k1] = part(chunks, t, T);
-      for (std::size_t b = k0 * kChunk / kParticleBlock; b < std::min(particle_blocks, k1 * kChunk / kParticleBlock); ++b)
+      const auto [k0, k1] = thread_chunks(t, T);
+      const auto [b0, b1] = blocks_of_chunks(k0, k1);
+      for (std::size_t b = b0; b < b1; ++b)
         if (block_low_chunk_[b] < k0) particle_block(b);
     };
     team_.run(waiting_blocks);

@@ -235,6 +235,7 @@ class Engine {
   using ForceLoop = void (Engine::*)();
   using KickLoop = void (Engine::*)(double);
   void select_force_loop();
+  std::pair<std::size_t, std::size_t> thread_chunks(int t, int T) const;
   void check_particles() const;
   void build_neighbours();
   void adopt_pairs(std::vector<std::int32_t> new_i, std::vector<std::int32_t> new_j);
