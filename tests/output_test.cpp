@@ -47,6 +47,15 @@ std::string refusal(const std::function<void()>& f) {
   return "";
 }
 
+// FIPS 180-2's test vector for "abc", and the empty message; a file of the same bytes hashes alike.
+TEST(Sha256, BytesAndFileGiveTheStandardDigests) {
+  EXPECT_EQ(io::sha256_bytes("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(io::sha256_bytes(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  const auto dir = test::scratch_dir("sha256");
+  std::ofstream(dir / "abc.txt", std::ios::binary) << "abc";
+  EXPECT_EQ(io::sha256_file(dir / "abc.txt"), io::sha256_bytes("abc"));
+}
+
 TEST(OutputDir, StagesBesideTheTargetAndMovesItWhole) {
   const auto dir = scratch_dir("output_stage");
   {

@@ -190,8 +190,9 @@ CompressionData read_long(io::Table& t, const CompressionOptions& o) {
 // A manifest's test file: its displacement and force columns and its sha256, read into `test`.
 void read_test_file(const std::string& path, const CompressionOptions& o, CompressionTest& test, TestPlace& place,
                     ResolvedColumn& d_col, ResolvedColumn& f_col) {
-  io::Table t = io::parse_csv(io::read_input_file(path, "compression-test file"), path, o.input, kExpectedTestFile);
-  test.sha256 = io::sha256_file(path);
+  const std::string bytes = io::read_input_file(path, "compression-test file");
+  test.sha256 = io::sha256_bytes(bytes);  // of the bytes parsed here
+  io::Table t = io::parse_csv(bytes, path, o.input, kExpectedTestFile);
   const auto cols = io::resolve_columns(t, {kDisplacement, kForce}, o.input.columns);
   d_col = cols[0];
   f_col = cols[1];
@@ -304,8 +305,9 @@ CompressionData parse_compression_csv(const std::string& text, const std::string
 }
 
 CompressionData read_compression_csv(const std::string& path, const CompressionOptions& options) {
-  CompressionData data = parse_compression_csv(io::read_input_file(path, "compression-test CSV"), path, options);
-  data.sha256 = io::sha256_file(path);
+  const std::string bytes = io::read_input_file(path, "compression-test CSV");
+  CompressionData data = parse_compression_csv(bytes, path, options);
+  data.sha256 = io::sha256_bytes(bytes);  // of the bytes parsed
   return data;
 }
 

@@ -352,26 +352,42 @@ void write_file_atomic(const fs::path& path, std::string_view content) {
   fs::rename(tmp, path);
 }
 
-std::string sha256_file(const fs::path& path) {
-  require_regular_file(path, "input file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(Location{path.string(), 0, 0, ""}, "cannot open the file for hashing");
+namespace {
+// The hex digest of a SHA-256 context fed by `feed(update)`, update(data, size) adding bytes.
+template <class Feed>
+std::string sha256_hex(const Feed& feed) {
   EVP_MD_CTX* ctx = EVP_MD_CTX_new();
   EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr);
-  std::array<char, 1 << 16> buf{};
-  while (in) {
-    in.read(buf.data(), buf.size());
-    EVP_DigestUpdate(ctx, buf.data(), static_cast<std::size_t>(in.gcount()));
-  }
-  const bool read_error = in.bad();
+  feed([ctx](const char* data, std::size_t size) { EVP_DigestUpdate(ctx, data, size); });
   std::array<unsigned char, EVP_MAX_MD_SIZE> md{};
   unsigned int len = 0;
   EVP_DigestFinal_ex(ctx, md.data(), &len);
   EVP_MD_CTX_free(ctx);
-  if (read_error) throw InputError(Location{path.string(), 0, 0, ""}, "read error while hashing");
   std::string hex;
   for (unsigned i = 0; i < len; ++i) hex += fmt::format("{:02x}", md[i]);
   return hex;
+}
+}  // namespace
+
+std::string sha256_file(const fs::path& path) {
+  require_regular_file(path, "input file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(Location{path.string(), 0, 0, ""}, "cannot open the file for hashing");
+  bool read_error = false;
+  const std::string hex = sha256_hex([&](const auto& update) {
+    std::array<char, 1 << 16> buf{};
+    while (in) {
+      in.read(buf.data(), buf.size());
+      update(buf.data(), static_cast<std::size_t>(in.gcount()));
+    }
+    read_error = in.bad();
+  });
+  if (read_error) throw InputError(Location{path.string(), 0, 0, ""}, "read error while hashing");
+  return hex;
+}
+
+std::string sha256_bytes(std::string_view bytes) {
+  return sha256_hex([&](const auto& update) { update(bytes.data(), bytes.size()); });
 }
 
 // ----- results folder ----------------------------------------------------------------------------

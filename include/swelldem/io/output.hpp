@@ -45,6 +45,9 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
 // Hex SHA-256 of a regular file's bytes (OpenSSL), to record which input made
 // a result. Anything but a readable regular file is refused (InputError).
 std::string sha256_file(const std::filesystem::path& path);
+// Hex SHA-256 of bytes already read (the same value sha256_file gives for a file of
+// these bytes): a reader that parsed a file hashes what it parsed.
+std::string sha256_bytes(std::string_view bytes);
 
 // The name of the list of a results folder's files, written last by commit().
 inline constexpr const char* kManifestName = ".swelldem-files";
