@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "support/cli.hpp"
+#include "support/files.hpp"
 #include "swelldem/dem/scene.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/fit/synthetic.hpp"
@@ -42,13 +43,6 @@ CalibrateOptions tiny_options(const fs::path& dir) {
   return o;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 bool has_partial_sibling(const fs::path& dir) {
   for (const auto& e : fs::directory_iterator(dir))
     if (e.path().filename().string().find(".partial") != std::string::npos) return true;
@@ -76,7 +70,7 @@ TEST(Calibrate, WritesEveryFileAndTheReportRefersOnlyToThem) {
                         "calibrate.json", "scene.toml", "fit_residuals.csv"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   for (const auto& f : files) EXPECT_TRUE(fs::exists(out / f)) << f;
-  const std::string md = slurp(out / "report.md");
+  const std::string md = test::read_file(out / "report.md");
   const auto mentioned = files_mentioned(md);
   EXPECT_GE(mentioned.size(), 8u);
   for (const auto& f : mentioned) EXPECT_TRUE(fs::exists(out / f)) << "report.md refers to missing " << f;
@@ -85,8 +79,8 @@ TEST(Calibrate, WritesEveryFileAndTheReportRefersOnlyToThem) {
   EXPECT_NE(md.find("packings alone"), std::string::npos);  // the band's two sources
   EXPECT_EQ(r.prediction.band.members, 3);
   EXPECT_TRUE(r.comparison.against_mean.tau_fitted);
-  EXPECT_EQ(slurp(out / "band.csv").substr(0, 18), "x,mean,lo,hi,sd,sd");
-  const auto j = nlohmann::json::parse(slurp(out / "calibrate.json"));
+  EXPECT_EQ(test::read_file(out / "band.csv").substr(0, 18), "x,mean,lo,hi,sd,sd");
+  const auto j = nlohmann::json::parse(test::read_file(out / "calibrate.json"));
   for (const char* k : {"members", "wall_s", "threads"}) EXPECT_TRUE(j.contains(k)) << k;
   for (const char* k : {"rmse", "bias", "max_abs", "inside_band", "n_points", "tau", "tau_se"})
     EXPECT_TRUE(j["compare"].contains(k)) << k;
@@ -107,7 +101,7 @@ TEST(Calibrate, OneMemberIsOneRunWithTheFittedParameters) {
   for (const char* f : {"curve.csv", "summary.json", "curve.png", "residuals.csv", "report.md"})
     EXPECT_TRUE(fs::exists(fs::path(o.out) / f)) << f;
   EXPECT_FALSE(fs::exists(fs::path(o.out) / "band.csv"));
-  for (const auto& f : files_mentioned(slurp(fs::path(o.out) / "report.md")))
+  for (const auto& f : files_mentioned(test::read_file(fs::path(o.out) / "report.md")))
     EXPECT_TRUE(fs::exists(fs::path(o.out) / f)) << "report.md refers to missing " << f;
 }
 
@@ -156,7 +150,7 @@ TEST(Calibrate, ALackOfFitStopsBeforeTheDemUnlessAccepted) {
   CalibrationResult r;
   calibrate_and_write(o, r);
   EXPECT_TRUE(r.fit.lack_of_fit.rejected);
-  const std::string md = slurp(fs::path(o.out) / "report.md");
+  const std::string md = test::read_file(fs::path(o.out) / "report.md");
   EXPECT_NE(md.find("**Lack of fit.** eq. 2 does not describe these data"), std::string::npos) << md;
   EXPECT_NE(md.find("--accept-lack-of-fit was given"), std::string::npos);
   EXPECT_NE(md.find("**β_k**, chosen by the data: "), std::string::npos);  // and how beta_k was chosen
@@ -243,7 +237,7 @@ const std::string kTinyCalibrate =
 // The shipped manifest with every test file named by its path in data/, but the file of test `id`,
 // named `file` (a path relative to wherever the manifest is written).
 std::string shipped_manifest_but(const std::string& id, const std::string& file) {
-  std::istringstream in(slurp(kLabExport + "manifest.csv"));
+  std::istringstream in(test::read_file(kLabExport + "manifest.csv"));
   std::string out, line;
   std::getline(in, line);
   out += line + "\n";  // the names row: test_id,w_percent,diameter_um,file
@@ -277,17 +271,17 @@ std::string loads_doubled(const std::string& text) {
 TEST(CliCalibrate, ReadsTheTestFilesItsManifestNames) {
   const auto dir = test::scratch_dir("cli_calibrate_manifest");
   fs::create_directories(dir / "lab");
-  std::ofstream(dir / "lab" / "w4.05_01.csv") << loads_doubled(slurp(kLabExport + "w4.05_01.csv"));
+  std::ofstream(dir / "lab" / "w4.05_01.csv") << loads_doubled(test::read_file(kLabExport + "w4.05_01.csv"));
   std::ofstream(dir / "manifest.csv") << shipped_manifest_but("w4.05_01", "lab/w4.05_01.csv");
   const auto shipped = test::run_cli("fit --no-plot " + kLabExport + "manifest.csv --out " + (dir / "shipped").string());
   ASSERT_EQ(shipped.status, 0) << shipped.out;
   const auto r = test::run_cli(kTinyCalibrate + " --compression " + (dir / "manifest.csv").string() + " --out " +
                                (dir / "out").string());
   ASSERT_EQ(r.status, 0) << r.out;
-  const auto cal = nlohmann::json::parse(slurp(dir / "out" / "calibrate.json"));
+  const auto cal = nlohmann::json::parse(test::read_file(dir / "out" / "calibrate.json"));
   EXPECT_EQ(cal["inputs"]["compression"]["file"], (dir / "manifest.csv").string());
-  const auto fit = nlohmann::json::parse(slurp(dir / "out" / "fit.json"));
-  const auto ref = nlohmann::json::parse(slurp(dir / "shipped" / "fit.json"));
+  const auto fit = nlohmann::json::parse(test::read_file(dir / "out" / "fit.json"));
+  const auto ref = nlohmann::json::parse(test::read_file(dir / "shipped" / "fit.json"));
   EXPECT_EQ(fit["input"]["columns"]["displacement"], "displacement_mm");  // the test files' "Extension", "(mm)"
   ASSERT_EQ(fit["tests"].size(), 50u);
   ASSERT_EQ(ref["tests"].size(), 50u);
@@ -312,7 +306,7 @@ TEST(CliCalibrate, RecordsEveryTestFileItsManifestNamesWithItsSha256) {
     const auto r = test::run_cli(kTinyCalibrate + " --compression " + (dir / "manifest.csv").string() + " --out " +
                                  (dir / out).string());
     EXPECT_EQ(r.status, 0) << r.out;
-    return nlohmann::json::parse(slurp(dir / out / "calibrate.json"))["inputs"]["compression"];
+    return nlohmann::json::parse(test::read_file(dir / out / "calibrate.json"))["inputs"]["compression"];
   };
   const auto before = calibrate("a");
   EXPECT_EQ(before["sha256"], io::sha256_file(dir / "manifest.csv"));
@@ -320,8 +314,8 @@ TEST(CliCalibrate, RecordsEveryTestFileItsManifestNamesWithItsSha256) {
   ASSERT_EQ(files.size(), 50u);
   EXPECT_EQ(files[0], nlohmann::json({{"test_id", "w4.05_01"}, {"file", own.string()},
                                       {"sha256", io::sha256_file(kLabExport + "w4.05_01.csv")}}));
-  const std::string md = slurp(dir / "a" / "report.md");
-  std::istringstream manifest(slurp(kLabExport + "manifest.csv"));
+  const std::string md = test::read_file(dir / "a" / "report.md");
+  std::istringstream manifest(test::read_file(kLabExport + "manifest.csv"));
   std::string row;
   std::getline(manifest, row);  // names row
   for (std::size_t i = 0; std::getline(manifest, row); ++i) {
@@ -335,9 +329,9 @@ TEST(CliCalibrate, RecordsEveryTestFileItsManifestNamesWithItsSha256) {
               std::string::npos)
         << id;
   }
-  EXPECT_EQ(nlohmann::json::parse(slurp(dir / "a" / "fit.json"))["input"]["test_files"], files);
+  EXPECT_EQ(nlohmann::json::parse(test::read_file(dir / "a" / "fit.json"))["input"]["test_files"], files);
 
-  std::ofstream(own, std::ios::trunc) << loads_doubled(slurp(kLabExport + "w4.05_01.csv"));
+  std::ofstream(own, std::ios::trunc) << loads_doubled(test::read_file(kLabExport + "w4.05_01.csv"));
   const auto after = calibrate("b");
   EXPECT_EQ(after["sha256"], before["sha256"]);
   ASSERT_EQ(after["test_files"].size(), 50u);

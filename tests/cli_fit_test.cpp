@@ -8,10 +8,11 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
+
+#include "support/files.hpp"
 
 #include "swelldem/fit/synthetic.hpp"
 #include "swelldem/io/output.hpp"
@@ -25,13 +26,6 @@ struct CliRun {
   int status = -1;
   std::string out, err;
 };
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 fs::path tmp(const std::string& name) {
   const fs::path d = fs::path(SWELLDEM_TEST_TMP) / "cmd_fit";
@@ -51,7 +45,7 @@ CliRun run(const std::string& args) {
   while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
   const int st = ::pclose(pipe);
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  r.err = slurp(err);
+  r.err = swelldem::test::read_file(err);
   return r;
 }
 
@@ -125,13 +119,13 @@ TEST(CliFit, OutWritesFitJsonResidualsAndPlot) {
   const bool plot = swelldem::report::gnuplot_available();
   const CliRun r = run("fit " + kData + " --json --out " + out.string() + (plot ? "" : " --no-plot"));
   ASSERT_EQ(r.status, 0) << r.err;
-  const auto j = nlohmann::json::parse(slurp(out / "fit.json"));
+  const auto j = nlohmann::json::parse(swelldem::test::read_file(out / "fit.json"));
   EXPECT_EQ(j.at("groups").size(), 5u);
   EXPECT_EQ(j.at("tests").size(), 50u);
   EXPECT_EQ(j.at("input").at("sha256").get<std::string>().size(), 64u);
   EXPECT_EQ(j.at("input").at("test_files"), nlohmann::json::array());  // a long file: its own hash covers every test
   EXPECT_TRUE(j.contains("solver"));
-  const std::string csv = slurp(out / "residuals.csv");
+  const std::string csv = swelldem::test::read_file(out / "residuals.csv");
   EXPECT_EQ(csv.rfind("test_id,w_percent,displacement_um,force_N,in_window,", 0), 0u) << csv.substr(0, 100);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1551);  // header + every point
   if (plot) {
@@ -169,7 +163,7 @@ TEST(CliFit, FitJsonNamesEveryTestFileOfAManifestWithItsSha256) {
   auto fit_json = [&](const std::string& out) {
     const CliRun r = run("fit --no-plot " + (dir / "lab" / "manifest.csv").string() + " --out " + (dir / out).string());
     EXPECT_EQ(r.status, 0) << r.err;
-    return r.status == 0 ? nlohmann::json::parse(slurp(dir / out / "fit.json")) : nlohmann::json{};
+    return r.status == 0 ? nlohmann::json::parse(swelldem::test::read_file(dir / out / "fit.json")) : nlohmann::json{};
   };
   const auto before = fit_json("a");
   const auto sums = sha256sum_of(dir / "lab");
@@ -255,7 +249,7 @@ TEST(CliFit, LackOfFitExitsThreeAfterWritingItsOutputs) {
   const auto j = nlohmann::json::parse(r.out);  // the results are still printed ...
   EXPECT_TRUE(j["lack_of_fit"]["rejected"].get<bool>());
   EXPECT_LT(j["lack_of_fit"]["p_value"].get<double>(), 0.01);
-  const auto saved = nlohmann::json::parse(slurp(out / "fit.json"));  // ... and written
+  const auto saved = nlohmann::json::parse(swelldem::test::read_file(out / "fit.json"));  // ... and written
   EXPECT_TRUE(saved["lack_of_fit"]["rejected"].get<bool>());
   // the text says so first, and where
   const CliRun t = run("fit " + data);
@@ -296,14 +290,14 @@ TEST(CmdSynthCompression, RegeneratesTheWideRangeData) {
   const fs::path f = tmp("synth_wide.csv");
   const CliRun r = run("synth-compression " + kWideRecipe + " --out " + f.string());
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(slurp(f), slurp(kWide));
+  EXPECT_EQ(swelldem::test::read_file(f), swelldem::test::read_file(kWide));
 }
 
 TEST(CmdSynthCompression, RegeneratesTheShippedData) {
   const fs::path f = tmp("synth.csv");
   const CliRun r = run("synth-compression --out " + f.string());
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(slurp(f), slurp(kData));
+  EXPECT_EQ(swelldem::test::read_file(f), swelldem::test::read_file(kData));
   const fs::path g = tmp("synth_mm.csv");
   ASSERT_EQ(run("synth-compression --units mm-mN-fraction --out " + g.string()).status, 0);
   // the same data in other units give the same fit

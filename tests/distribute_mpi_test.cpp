@@ -4,9 +4,7 @@
 // with its index and the rest completes; a rank that dies fails the job and leaves no output.
 // The run facts (ranks, threads, wall times, the date) are the only differences allowed.
 #include <unistd.h>
-#include <sys/wait.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -17,25 +15,12 @@
 #include <nlohmann/json.hpp>
 
 #include "support/cli.hpp"
+#include "support/files.hpp"
 
 namespace fs = std::filesystem;
 
 namespace swelldem {
 namespace {
-
-struct Run {
-  int status;
-  std::string out;  // stdout and stderr
-};
-
-Run shell(const std::string& cmd) {
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
-  const int st = ::pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
-}
 
 // Under `timeout`: a rank left waiting would hang the job, and that must fail the test, not CI.
 std::string mpirun(int np) {
@@ -47,13 +32,6 @@ std::string mpirun(int np) {
 std::string serial_cli() {
   const std::string s = SWELLDEM_SERIAL_CLI;
   return s.empty() ? std::string(SWELLDEM_CLI) : s;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 // A JSON file without the run facts.
@@ -95,7 +73,7 @@ std::size_t expect_same_folder(const fs::path& a, const fs::path& b) {
   std::size_t bytewise = 0;
   for (const auto& n : names_a) {
     if (names_b.count(n) == 0) continue;
-    const std::string x = slurp(a / n), y = slurp(b / n);
+    const std::string x = test::read_file(a / n), y = test::read_file(b / n);
     if (n == "report.md") EXPECT_EQ(without_made_by(x), without_made_by(y)) << n;
     else if (kRunFactFiles.count(n) != 0) EXPECT_EQ(without_run_facts(x), without_run_facts(y)) << n;
     else {
@@ -118,17 +96,17 @@ const std::string kSweep = " sweep --quiet --no-plot --threads 1 --set n_particl
 
 TEST(DistributeMpi, SweepSameBytesOnOneTwoThreeRanksAndWithoutMpi) {
   const auto dir = test::scratch_dir("mpi_sweep");
-  auto r = shell(serial_cli() + kSweep + "--out " + (dir / "serial").string());
+  auto r = test::run_command(serial_cli() + kSweep + "--out " + (dir / "serial").string());
   ASSERT_EQ(r.status, 0) << r.out;
   for (int np : {1, 2, 3}) {
     const auto out = dir / ("np" + std::to_string(np));
-    r = shell(mpirun(np) + SWELLDEM_CLI + kSweep + "--json --out " + out.string());
+    r = test::run_command(mpirun(np) + SWELLDEM_CLI + kSweep + "--json --out " + out.string());
     ASSERT_EQ(r.status, 0) << r.out;
     EXPECT_EQ(expect_same_folder(dir / "serial", out), 6u);  // curve_F*N.csv (4), sweep.csv, .swelldem-files
     const auto j = nlohmann::json::parse(r.out);  // one JSON object: the other ranks print nothing
     EXPECT_EQ(j["ranks"], np);
     EXPECT_EQ(j["threads"], 1);
-    EXPECT_EQ(nlohmann::json::parse(slurp(out / "sweep.json"))["ranks"], np);
+    EXPECT_EQ(nlohmann::json::parse(test::read_file(out / "sweep.json"))["ranks"], np);
   }
   expect_only(dir, {"serial", "np1", "np2", "np3"});
 }
@@ -137,17 +115,17 @@ TEST(DistributeMpi, EnsembleSameBytesOnOneTwoThreeRanksAndWithoutMpi) {
   const auto dir = test::scratch_dir("mpi_ensemble");
   const std::string args = " calibrate --quiet --no-plot --members 5 --threads 2 --force 0.2 --tau-h 5 "
                            "--set n_particles=24 --set width=4e-3 --out ";
-  auto r = shell(serial_cli() + args + (dir / "serial").string());
+  auto r = test::run_command(serial_cli() + args + (dir / "serial").string());
   ASSERT_EQ(r.status, 0) << r.out;
   for (int np : {1, 2, 3}) {
     const auto out = dir / ("np" + std::to_string(np));
-    r = shell(mpirun(np) + SWELLDEM_CLI + args + out.string());
+    r = test::run_command(mpirun(np) + SWELLDEM_CLI + args + out.string());
     ASSERT_EQ(r.status, 0) << r.out;
     EXPECT_NE(r.out.find("ranks: " + std::to_string(np) + ", threads: 2"), std::string::npos) << r.out;
     EXPECT_EQ(r.out.find("swelldem calibrate"), r.out.rfind("swelldem calibrate")) << "printed twice:\n" << r.out;
     // band.csv, members.csv, residuals.csv, fit_residuals.csv, scene.toml, .swelldem-files
     EXPECT_EQ(expect_same_folder(dir / "serial", out), 6u);
-    const auto j = nlohmann::json::parse(slurp(out / "calibrate.json"));
+    const auto j = nlohmann::json::parse(test::read_file(out / "calibrate.json"));
     EXPECT_EQ(j["ranks"], np);
     EXPECT_EQ(j["threads"], 2);
   }
@@ -157,9 +135,9 @@ TEST(DistributeMpi, EnsembleSameBytesOnOneTwoThreeRanksAndWithoutMpi) {
 TEST(DistributeMpi, PackingsSameBytesOnTwoRanks) {
   const auto dir = test::scratch_dir("mpi_prepare");
   const std::string args = " prepare --quiet --count 3 --threads 1 --set n_particles=24 --set width=4e-3 --out ";
-  auto r = shell(serial_cli() + args + (dir / "serial").string());
+  auto r = test::run_command(serial_cli() + args + (dir / "serial").string());
   ASSERT_EQ(r.status, 0) << r.out;
-  r = shell(mpirun(2) + SWELLDEM_CLI + args + (dir / "np2").string());
+  r = test::run_command(mpirun(2) + SWELLDEM_CLI + args + (dir / "np2").string());
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_EQ(expect_same_folder(dir / "serial", dir / "np2"), 4u);  // packing_1..3.json, .swelldem-files
   EXPECT_TRUE(fs::exists(dir / "np2" / "packing_3.json"));  // seeds 1, 2, 3
@@ -170,14 +148,14 @@ TEST(DistributeMpi, GuardStopReportedWithItsIndexAndTheRestCompletes) {
   // Softened to beta_k = 1e-4, the packing cannot carry 5 N: run 1 stops, run 0 (0.05 N) completes.
   const std::string args = " sweep --quiet --no-plot --threads 1 --set n_particles=30 --set steps=2000 "
                            "--set curve_points=4 --set beta_k=1e-4 --forces 0.05 5 --out ";
-  const auto serial = shell(serial_cli() + args + (dir / "serial").string());
-  const auto r = shell(mpirun(2) + SWELLDEM_CLI + args + (dir / "np2").string());
+  const auto serial = test::run_command(serial_cli() + args + (dir / "serial").string());
+  const auto r = test::run_command(mpirun(2) + SWELLDEM_CLI + args + (dir / "np2").string());
   EXPECT_EQ(r.status, 3) << r.out;
   EXPECT_EQ(serial.status, 3) << serial.out;
   EXPECT_NE(r.out.find("run 1 (F = 5 N) stopped: "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("load too high for the softened stiffness"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("run 0 "), std::string::npos) << r.out;
-  const auto j = nlohmann::json::parse(slurp(dir / "np2" / "sweep.json"));
+  const auto j = nlohmann::json::parse(test::read_file(dir / "np2" / "sweep.json"));
   ASSERT_EQ(j["runs"].size(), 2u);
   EXPECT_EQ(j["runs"][0]["complete"], true);
   EXPECT_EQ(j["runs"][1]["complete"], false);
@@ -198,39 +176,38 @@ TEST(DistributeMpi, EnsembleMemberStoppedByAGuardLeftOutAlikeOnTwoRanks) {
   const auto dir = test::scratch_dir("mpi_ensemble_guard");
   const std::string args = " calibrate --quiet --no-plot --members 6 --threads 1 --force 2 --tau-h 5 "
                            "--set n_particles=24 --set width=4e-3 --out ";
-  const auto serial = shell(serial_cli() + args + (dir / "serial").string());
+  const auto serial = test::run_command(serial_cli() + args + (dir / "serial").string());
   ASSERT_EQ(serial.status, 0) << serial.out;
-  const auto r = shell(mpirun(2) + SWELLDEM_CLI + args + (dir / "np2").string());
+  const auto r = test::run_command(mpirun(2) + SWELLDEM_CLI + args + (dir / "np2").string());
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_EQ(count(r.out, "member 0 stopped by a stability guard"), 1u) << r.out;
   EXPECT_EQ(r.out.find("member 1 stopped"), std::string::npos) << r.out;
-  const auto j = nlohmann::json::parse(slurp(dir / "np2" / "calibrate.json"));
+  const auto j = nlohmann::json::parse(test::read_file(dir / "np2" / "calibrate.json"));
   EXPECT_EQ(j["members"], 6);
   EXPECT_EQ(j["members_complete"], 5);
   ASSERT_EQ(j["stopped"].size(), 1u);
   EXPECT_EQ(j["stopped"][0]["index"], 0);
   EXPECT_NE(j["stopped"][0]["stop_message"].get<std::string>().find("overlap"), std::string::npos);
-  EXPECT_EQ(slurp(dir / "np2" / "members.csv").rfind("x,member_1,", 0), 0u);  // member 0 left out
+  EXPECT_EQ(test::read_file(dir / "np2" / "members.csv").rfind("x,member_1,", 0), 0u);  // member 0 left out
   EXPECT_EQ(expect_same_folder(dir / "serial", dir / "np2"), 6u);
 }
-
 
 TEST(DistributeMpi, RefusalOnRankZeroAloneEndsEveryRankWithOneMessage) {
   // Rank 0 alone claims the output folder; the other ranks wait for it and must be let go.
   const auto dir = test::scratch_dir("mpi_refusal");
   fs::create_directories(dir / "theirs");
   std::ofstream(dir / "theirs" / "notes.txt") << "not swelldem's\n";
-  const auto r = shell(mpirun(3) + SWELLDEM_CLI + kSweep + "--out " + (dir / "theirs").string());
+  const auto r = test::run_command(mpirun(3) + SWELLDEM_CLI + kSweep + "--out " + (dir / "theirs").string());
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_EQ(count(r.out, "which no earlier swelldem run wrote there"), 1u) << r.out;
-  EXPECT_EQ(slurp(dir / "theirs" / "notes.txt"), "not swelldem's\n");
+  EXPECT_EQ(test::read_file(dir / "theirs" / "notes.txt"), "not swelldem's\n");
   expect_only(dir, {"theirs"});
   expect_only(dir / "theirs", {"notes.txt"});
 }
 
 TEST(DistributeMpi, InputErrorOnEveryRankPrintedOnce) {
   const auto dir = test::scratch_dir("mpi_input_error");
-  const auto r = shell(mpirun(2) + SWELLDEM_CLI + kSweep + "--set n_particles=-3 --out " + (dir / "out").string());
+  const auto r = test::run_command(mpirun(2) + SWELLDEM_CLI + kSweep + "--set n_particles=-3 --out " + (dir / "out").string());
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_EQ(count(r.out, "n_particles = -3 must be >= 1"), 1u) << r.out;
   EXPECT_FALSE(fs::exists(dir / "out"));
@@ -238,7 +215,7 @@ TEST(DistributeMpi, InputErrorOnEveryRankPrintedOnce) {
 
 TEST(DistributeMpi, CommandWithoutMembersRunsOnRankZeroAlone) {
   const auto dir = test::scratch_dir("mpi_alone");
-  const auto r = shell(mpirun(2) + SWELLDEM_CLI + " model1d --json --x-max 0.4 --out " + (dir / "out").string());
+  const auto r = test::run_command(mpirun(2) + SWELLDEM_CLI + " model1d --json --x-max 0.4 --out " + (dir / "out").string());
   EXPECT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("'model1d' runs on rank 0 alone"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(dir / "out"));
@@ -253,8 +230,8 @@ TEST(DistributeMpi, RankThatDiesFailsTheJobWithNoOutput) {
   const std::string script = "( " + cmd + " ) > " + (dir / "log").string() + " 2>&1 & job=$!; "
                              "for k in $(seq 100); do sleep 0.1; n=$(pgrep -P $job | wc -l); [ $n -ge 2 ] && break; done; "
                              "sleep 1; kill -KILL $(pgrep -P $job | tail -n 1); wait $job";
-  const auto r = shell("timeout 300 bash -c '" + script + "'");
-  const std::string log = slurp(dir / "log");
+  const auto r = test::run_command("timeout 300 bash -c '" + script + "'");
+  const std::string log = test::read_file(dir / "log");
   EXPECT_NE(r.status, 0) << log;
   EXPECT_NE(log.find("signal 9"), std::string::npos) << log;  // mpirun names the rank that died and why
   expect_only(dir, {"log"});                                   // no output folder, no staging folder

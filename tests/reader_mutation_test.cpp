@@ -157,7 +157,7 @@ TEST(ReaderMutation, ThroughTheCommandLine) {
   };
   std::size_t n = 0;
   for (const auto& c : commands) {
-    const std::string seed = read_file_bytes(c.seed);
+    const std::string seed = read_file(c.seed);
     const auto file = (dir / c.name).string();
     for (std::size_t i = 0; i < c.cases; ++i, ++n) {
       write_bytes(file, mutated(seed, kSeed + 1, i));

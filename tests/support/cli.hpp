@@ -30,16 +30,6 @@ struct CliResult {
   std::string out;  // stdout and stderr together
 };
 
-inline CliResult run_cli(const std::string& args) {
-  const std::string cmd = cli_path() + " " + args + " 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
-  const int st = ::pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
-}
-
 // Runs any shell command, stdout and stderr together.
 inline CliResult run_command(const std::string& command) {
   FILE* p = ::popen((command + " 2>&1").c_str(), "r");
@@ -49,6 +39,9 @@ inline CliResult run_command(const std::string& command) {
   const int st = ::pclose(p);
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
 }
+
+// Runs the program with `args` (a shell command line's arguments).
+inline CliResult run_cli(const std::string& args) { return run_command(cli_path() + " " + args); }
 
 // A fresh, empty scratch folder for one test.
 inline std::filesystem::path scratch_dir(const std::string& name) {

@@ -23,6 +23,8 @@
 #include <string>
 #include <vector>
 
+#include "files.hpp"
+
 #include "swelldem/error.hpp"
 
 namespace swelldem::test {
@@ -80,15 +82,10 @@ struct Tally {
   std::vector<std::string> failures;  // "case 17: ..."
 };
 
-inline std::string read_file_bytes(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 // Runs r.cases mutated copies of r.seed through r.read. Failing inputs are
 // written to `keep` as <name>_<index>.bin.
 inline Tally run_mutations(const ReaderCase& r, std::uint64_t run_seed, const std::filesystem::path& keep) {
-  const std::string seed = read_file_bytes(r.seed);
+  const std::string seed = read_file(r.seed);
   const std::string file = r.file.empty() ? r.seed.string() : r.file;
   Tally t;
   for (std::size_t i = 0; i < r.cases; ++i) {
