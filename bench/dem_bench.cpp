@@ -36,6 +36,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,7 @@
 #include "swelldem/dem/guards.hpp"
 #include "swelldem/dem/preparation.hpp"
 #include "swelldem/dem/simulation.hpp"
+#include "swelldem/fit/compression.hpp"
 #include "swelldem/fit/stiffness_fit.hpp"
 #include "swelldem/io/table.hpp"
 #include "swelldem/material.hpp"
@@ -456,9 +458,12 @@ struct Prepared {
   long deposition_steps = 0, loading_steps = 0;
   std::vector<double> h0, curve_mean, final_value;
 };
-// One seed's packing prepared under `s` and swelled, added to `out`; false (nothing added but the
-// CPU time) when a guard stopped the swelling.
-bool prepare_seed(Scene s, int seed, Prepared& out) {
+struct PackingScalars {
+  double h0, curve_mean, final_value;
+};
+// One seed's packing prepared under `s` (its CPU time and steps added to `out`) and swelled: its
+// scalars, or none when a guard stopped the swelling.
+std::optional<PackingScalars> prepare_seed(Scene s, int seed, Prepared& out) {
   s.seed = static_cast<std::uint64_t>(seed);
   const double c0 = cpu_seconds();
   const Packing p = prepare(s);
@@ -468,21 +473,16 @@ bool prepare_seed(Scene s, int seed, Prepared& out) {
   const RunResult r = swell(p, s, RunOptions{});
   if (!r.complete) {
     std::printf("  seed %d stopped: %s\n", seed, r.stop_message.c_str());
-    return false;
+    return std::nullopt;
   }
   double sum = 0;
   for (std::size_t i = 1; i < r.curve.size(); ++i) sum += r.curve[i].dh_h0;
-  out.h0.push_back(p.h0 / (0.5 * (s.d_min + s.d_max)));
-  out.curve_mean.push_back(sum / double(r.curve.size() - 1));
-  out.final_value.push_back(r.curve.back().dh_h0);
-  return true;
+  return PackingScalars{p.h0 / (0.5 * (s.d_min + s.d_max)), sum / double(r.curve.size() - 1), r.curve.back().dh_h0};
 }
-void mean_sd(const std::vector<double>& v, double& mean, double& sd) {
-  mean = 0;
-  for (double a : v) mean += a / double(v.size());
-  double ss = 0;
-  for (double a : v) ss += (a - mean) * (a - mean);
-  sd = std::sqrt(ss / double(v.size() - 1));
+void add(Prepared& P, const PackingScalars& v) {
+  P.h0.push_back(v.h0);
+  P.curve_mean.push_back(v.curve_mean);
+  P.final_value.push_back(v.final_value);
 }
 void prepare_ab(int seeds, double force, const std::vector<std::string>& overrides) {
   Scene a = ensemble_driver(Scene{});
@@ -493,22 +493,15 @@ void prepare_ab(int seeds, double force, const std::vector<std::string>& overrid
   for (const auto& kv : overrides) std::printf(" %s", kv.c_str());
   std::printf("; F = %g N, seeds 1-%d each, one thread, CPU time\n", force, seeds);
   Prepared A, B;
-  int used = 0;
   for (int k = 1; k <= seeds; ++k) {  // interleaved: the machine's slow phases fall on both
-    const std::size_t na = A.h0.size(), nb = B.h0.size();
-    const bool ok_a = prepare_seed(a, k, A), ok_b = prepare_seed(b, k, B);
-    if (ok_a && ok_b) {
-      ++used;
-      continue;
-    }
-    for (Prepared* P : {&A, &B}) {  // a seed a guard stopped in either is left out of both
-      const std::size_t keep = P == &A ? na : nb;
-      P->h0.resize(keep);
-      P->curve_mean.resize(keep);
-      P->final_value.resize(keep);
+    const auto va = prepare_seed(a, k, A), vb = prepare_seed(b, k, B);
+    if (va && vb) {  // a seed a guard stopped in either is left out of both
+      add(A, *va);
+      add(B, *vb);
     }
   }
-  std::printf("  %d of %d seeds swelled to the end in both\n", used, seeds);
+  const auto used = static_cast<double>(A.h0.size());
+  std::printf("  %zu of %d seeds swelled to the end in both\n", A.h0.size(), seeds);
   for (const auto& [name, P] : {std::pair{"A", &A}, {"B", &B}})
     std::printf("  %s: %.3f s CPU per packing, %.0f deposition + %.0f loading steps\n", name, P->cpu / seeds,
                 double(P->deposition_steps) / seeds, double(P->loading_steps) / seeds);
@@ -516,11 +509,10 @@ void prepare_ab(int seeds, double force, const std::vector<std::string>& overrid
   for (const auto& [name, va, vb] : {std::tuple{"h0 / d_mean", &A.h0, &B.h0},
                                      {"dh/h0, mean over the curve", &A.curve_mean, &B.curve_mean},
                                      {"dh/h0 at the last point", &A.final_value, &B.final_value}}) {
-    double ma, sa, mb, sb;
-    mean_sd(*va, ma, sa);
-    mean_sd(*vb, mb, sb);
-    const double se = std::sqrt((sa * sa + sb * sb) / used);
-    std::printf("  %-26s %12.6g %12.6g %+12.4g %10.3g %6.2f\n", name, ma, mb, mb - ma, se, (mb - ma) / se);
+    const auto sa = swelldem::fit::group_statistics(*va), sb = swelldem::fit::group_statistics(*vb);
+    const double se = std::sqrt((sa.sd * sa.sd + sb.sd * sb.sd) / used);
+    std::printf("  %-26s %12.6g %12.6g %+12.4g %10.3g %6.2f\n", name, sa.mean, sb.mean, sb.mean - sa.mean, se,
+                (sb.mean - sa.mean) / se);
   }
 }
 
