@@ -23,6 +23,8 @@ RunResult sample() {
   r.h0 = 0.1 + 0.2;
   r.complete = true;
   r.stop_message = "step 12: particle 3 \"overlap\" é";
+  r.stop_guard = Guard::thrown_apart;
+  r.stop_cause = Cause::swelling_rate;
   r.steps = 123456789012L;
   r.swelling_steps = 2;
   r.deposition_steps = 3;
@@ -56,6 +58,8 @@ void expect_same_bits(const RunResult& a, const RunResult& b) {
   EXPECT_EQ(a.complete, b.complete);
   EXPECT_EQ(a.packing_reloaded, b.packing_reloaded);
   EXPECT_EQ(a.stop_message, b.stop_message);
+  EXPECT_EQ(a.stop_guard, b.stop_guard);
+  EXPECT_EQ(a.stop_cause, b.stop_cause);
   ASSERT_EQ(a.curve.size(), b.curve.size());
   for (std::size_t k = 0; k < a.curve.size(); ++k) {
     EXPECT_EQ(a.curve[k].step, b.curve[k].step);

@@ -1,5 +1,5 @@
-// The DEM engine: force loop (contact laws, friction, damping), velocity-Verlet
-// integrator, Verlet neighbour list. See include/swelldem/dem/engine.hpp.
+// The DEM engine: velocity-Verlet integrator, the force loop (each contact's kinematics handed to
+// the law) and the time step. See include/swelldem/dem/engine.hpp.
 #include "swelldem/dem/engine.hpp"
 
 #include <algorithm>
@@ -11,75 +11,20 @@
 
 #include <fmt/format.h>
 
+#include "swelldem/dem/widest_simd.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/material.hpp"
 #include "swelldem/parallel.hpp"
 
 namespace swelldem::dem {
 
-void Particles::add(double x_, double y_, double r_, double rho, double k_) {
-  const double mass = sphere_mass(rho, r_);
-  x.push_back(x_);
-  y.push_back(y_);
-  vx.push_back(0.0);
-  vy.push_back(0.0);
-  omega.push_back(0.0);
-  fx.push_back(0.0);
-  fy.push_back(0.0);
-  torque.push_back(0.0);
-  r.push_back(r_);
-  m.push_back(mass);
-  inv_m.push_back(1.0 / mass);
-  inv_I.push_back(1.0 / sphere_inertia(mass, r_));
-  k.push_back(k_);
-}
-
 namespace {
-inline double harmonic(double a, double b) { return 2.0 * a * b / (a + b); }  // k_c = 2 k_i k_j / (k_i + k_j)
 inline double sgn(double v) { return (v > 0.0 ? 1.0 : 0.0) - (v < 0.0 ? 1.0 : 0.0); }  // branch-free
 // Part t of T of [0, n): contiguous, in order, sizes differing by at most one.
 inline std::pair<std::size_t, std::size_t> part(std::size_t n, int t, int T) {
   return {n * static_cast<std::size_t>(t) / static_cast<std::size_t>(T),
           n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(T)};
 }
-// Blocks of the contact statistics: pairs and particles are summed per fixed block, the blocks in
-// order, so no sum depends on how the blocks are shared out among threads.
-constexpr std::size_t kPairBlock = 512, kParticleBlock = 512;
-// The force loop's chunks of particles: pass 1 on a chunk's pairs (i, j), then pass 2 on its
-// particles, while pass 1's results are still in cache (a multiple of kParticleBlock).
-constexpr std::size_t kChunk = 4 * kParticleBlock;
-inline std::size_t blocks_of(std::size_t n, std::size_t block) { return (n + block - 1) / block; }
-
-// The hot loops are compiled three times, for AVX-512, AVX2 and baseline x86-64, and run with the
-// widest the CPU has: a contact's cost is mostly square roots and divisions, and the divider takes
-// 8, 4 or 2 of them at once. Every clone does the same IEEE operations in the same order (no
-// contraction into FMA: -ffp-contract=off), so every clone gives the same bits. `loop` is a lambda
-// marked SWELLDEM_INLINE, inlined into (and so compiled for) each clone.
-#define SWELLDEM_INLINE __attribute__((always_inline))
-#if defined(__x86_64__)
-template <class F>
-__attribute__((target("avx512f"))) void on_avx512(const F& loop) { loop(); }
-template <class F>
-__attribute__((target("avx2"))) void on_avx2(const F& loop) { loop(); }
-enum class Simd { baseline, avx2, avx512 };
-inline Simd widest_simd() {
-  static const Simd level = __builtin_cpu_supports("avx512f") ? Simd::avx512
-                            : __builtin_cpu_supports("avx2")  ? Simd::avx2
-                                                              : Simd::baseline;
-  return level;
-}
-template <class F>
-void with_widest_simd(const F& loop) {
-  switch (widest_simd()) {
-    case Simd::avx512: on_avx512(loop); break;
-    case Simd::avx2: on_avx2(loop); break;
-    case Simd::baseline: loop(); break;
-  }
-}
-#else
-template <class F>
-void with_widest_simd(const F& loop) { loop(); }
-#endif
 }  // namespace
 
 // Thread t of T: its chunks [k0, k1), the same in the force loop and in every particle-wise loop.
@@ -135,9 +80,9 @@ Engine::Engine(const EngineParams& params, EngineState st) : Engine(params, std:
   plate_ = st.plate;
   time_ = st.time;
   steps_ = st.steps;
-  pi_ = std::move(st.pair_i);
-  pj_ = std::move(st.pair_j);
-  ft_ = std::move(st.pair_ft);
+  list_.pi = std::move(st.pair_i);
+  list_.pj = std::move(st.pair_j);
+  list_.ft = std::move(st.pair_ft);
   for (std::size_t w = 0; w < ftw_.size(); ++w) ftw_[w] = std::move(st.wall_ft[w]);
 }
 
@@ -168,11 +113,11 @@ EngineState Engine::state() const {
   s.plate = plate_;
   s.time = time_;
   s.steps = steps_;
-  for (std::size_t c = 0; c < ft_.size(); ++c)
-    if (ft_[c] != 0.0) {
-      s.pair_i.push_back(pi_[c]);
-      s.pair_j.push_back(pj_[c]);
-      s.pair_ft.push_back(ft_[c]);
+  for (std::size_t c = 0; c < list_.ft.size(); ++c)
+    if (list_.ft[c] != 0.0) {
+      s.pair_i.push_back(list_.pi[c]);
+      s.pair_j.push_back(list_.pj[c]);
+      s.pair_ft.push_back(list_.ft[c]);
     }
   for (std::size_t w = 0; w < ftw_.size(); ++w) s.wall_ft[w] = ftw_[w];
   return s;
@@ -196,7 +141,7 @@ void Engine::materials_changed() {
   struct Extremes {
     double m_min = std::numeric_limits<double>::infinity(), k_max = 0, r_min = m_min, r_max = 0, growth = 0;
   };
-  const bool have_build = rb_.size() == n;
+  const bool have_build = list_.rb.size() == n;
   std::vector<Extremes> parts(static_cast<std::size_t>(team_.size()));
   auto scan = [&](int t, int T) {  // minima and maxima: the same whatever the parts
     const auto [i0, i1] = particle_range(t, T);
@@ -208,7 +153,7 @@ void Engine::materials_changed() {
       e.r_max = std::max(e.r_max, p_.r[i]);
     }
     if (have_build)
-      for (std::size_t i = i0; i < i1; ++i) e.growth = std::max(e.growth, p_.r[i] - rb_[i]);
+      for (std::size_t i = i0; i < i1; ++i) e.growth = std::max(e.growth, p_.r[i] - list_.rb[i]);
     parts[static_cast<std::size_t>(t)] = e;
   };
   team_.run(scan);
@@ -222,9 +167,9 @@ void Engine::materials_changed() {
     growth = std::max(growth, e.growth);
   }
   m_min_ = m_min;
-  max_growth_ = growth;
+  list_.max_growth = growth;
   // Floor of k_n,max: the stiffest possible wall contact (largest radius, stiffest particle, wall) at a small overlap.
-  const double kc = harmonic(k_max, std::max(k_max, params_.walls.k));
+  const double kc = contact_stiffness(k_max, std::max(k_max, params_.walls.k));
   const double delta = params_.dt_floor_overlap * r_min;
   kn_floor_ = with_contact_law(params_.law, [&](auto law) { return law.normal(kc, r_max, delta).stiffness; });
 }
@@ -273,7 +218,7 @@ void Engine::estimate_dt() {
 // predictor the scheme stays second order.
 void Engine::evaluate_forces() {
   if (forces_valid_) return;
-  if (need_build_) build_neighbours();
+  if (list_.need_build) list_.build(p_, params_.walls, skin_, params_.all_pairs_max);
   dt_ = 0.0;  // first evaluation: no tangential increment
   (this->*forces_)();
   estimate_dt();
@@ -285,7 +230,7 @@ void Engine::step() {
   const double h = dt_;
   (this->*kick_first_)(0.5 * h);
   drift(h);
-  if (need_build_) build_neighbours();
+  if (list_.need_build) list_.build(p_, params_.walls, skin_, params_.all_pairs_max);
   (this->*forces_)();
   (this->*kick_second_)(0.5 * h);
   time_ += h;
@@ -376,7 +321,7 @@ SWELLDEM_INLINE inline bool drift_particles(std::size_t n, double* __restrict x,
 
 void Engine::drift(double h) {
   if (plate_.active) plate_.y += plate_.v * h;
-  if (all_pairs_) {  // a few particles: every pair is in the list, no displacement tracking, no search ever
+  if (list_.all_pairs) {  // a few particles: every pair is in the list, no displacement tracking, no search ever
     for (std::size_t i = 0; i < p_.size(); ++i) {
       p_.x[i] += p_.vx[i] * h;
       p_.y[i] += p_.vy[i] * h;
@@ -384,27 +329,29 @@ void Engine::drift(double h) {
     return;
   }
   // Verlet list valid while every particle moved + grew less than skin/2 since the build.
-  const double reach = 0.5 * skin_ - max_growth_;
+  const double reach = 0.5 * skin_ - list_.max_growth;
   std::atomic<bool> far{!(reach > 0.0)};
   auto particles = [&](int t, int T) {
     const auto [i0, i1] = particle_range(t, T);
     if (drift_particles(i1 - i0, p_.x.data() + i0, p_.y.data() + i0, p_.vx.data() + i0, p_.vy.data() + i0,
-                        xb_.data() + i0, yb_.data() + i0, reach, h))
+                        list_.xb.data() + i0, list_.yb.data() + i0, reach, h))
       far.store(true, std::memory_order_relaxed);
   };
   team_.run(particles);
-  if (far.load(std::memory_order_relaxed)) need_build_ = true;
+  if (far.load(std::memory_order_relaxed)) list_.need_build = true;
 }
 
 // ---------------------------------------------------------------------------------------------
-// Force loop. For every pair of the Verlet list and every wall: overlap, normal law, damping,
-// tangential spring with Coulomb cap. Forces on i from j: -F_n n + F_t t, n from i to j,
-// t = (-n_y, n_x). Tangential history ft = force along t, incremented by k_t v_t dt.
+// Force loop. For every pair of the Verlet list and every wall: the contact's kinematics (overlap,
+// normal, approach and slip rates), and the law's interaction (Law::interact: normal force, damping,
+// tangential spring with Coulomb cap). Forces on i from j: -F_n n + F_t t, n from i to j,
+// t = (-n_y, n_x). Tangential history ft = force along t.
 //   pass 1, per block of pairs: pair_forces, each pair on its own and branch-free (a pair not
 //     touching computes and discards), writing only its own results; then pair_statistics,
 //     the block's sums in 8 fixed lanes. Both vectorise; blocks go to threads at will.
-//   pass 2, per block of particles: particle_forces, each particle sums the forces its pairs
-//     exert on it in pair order (the order a scatter in pair order would add them), then its walls.
+//   pass 2, per block of particles: pair_sums, each particle sums the forces its pairs exert on
+//     it in pair order (the order a scatter in pair order would add them), then wall_forces, its
+//     walls and the plate.
 // Both passes go chunk by chunk of kChunk particles: pass 1 on the chunk's pairs (i, j), then
 // pass 2 on its particles (their pairs (h, i) have h < i: this chunk or an earlier one).
 namespace {
@@ -422,12 +369,10 @@ struct PairArrays {
 };
 constexpr std::size_t kPairOutputs = 4;  // doubles per pair in pair_out_: fx, fy and two torques
 constexpr std::size_t kBlockOutputs = 5;  // doubles per pair of a block for its statistics
-struct PairCoefficients {
-  double eta, kappa, mu, dt;
-};
-
+// Pass 1: the kinematics of each pair (i, j) -- overlap, normal n from i to j, approach and slip
+// rates -- handed to the law (Law::interact: normal force, damping, tangential spring and cap).
 template <class Law, bool Friction>
-SWELLDEM_INLINE inline void pair_forces(std::size_t c0, std::size_t c1, const PairArrays a, const PairCoefficients q) {
+SWELLDEM_INLINE inline void pair_forces(std::size_t c0, std::size_t c1, const PairArrays a, const ContactCoefficients q) {
 #if defined(__clang__)  // the same promise in each compiler's words: no pair writes what another reads
 #pragma clang loop vectorize(assume_safety)
 #else
@@ -447,31 +392,28 @@ SWELLDEM_INLINE inline void pair_forces(std::size_t c0, std::size_t c1, const Pa
     const double mstar = sk * rs * s;
     const double d = std::sqrt(d2), inv_d = 1.0 / d;
     const double nx = dx * inv_d, ny = dy * inv_d, delta = touch ? rs - d : 0.0;
-    const NormalResponse e = Law::normal(kc, rstar, delta);
     // -d(delta)/dt at the end of the step (predicted), for the damping
     const double vn = (a.vx[j] - a.vx[i] + a.dvx[j] - a.dvx[i]) * nx + (a.vy[j] - a.vy[i] + a.dvy[j] - a.dvy[i]) * ny;
-    double fn = e.force - q.eta * std::sqrt(mstar * e.stiffness) * vn;
-    fn = touch && fn > 0.0 ? fn : 0.0;  // no attraction
-    double fxi = -fn * nx, fyi = -fn * ny;
+    const double ai = a.r[i] - 0.5 * delta, aj = a.r[j] - 0.5 * delta;  // lever arms to the contact plane
+    const double tx = -ny, ty = nx;
+    double vt = 0.0;
+    if constexpr (Friction) vt = (a.vx[j] - a.vx[i]) * tx + (a.vy[j] - a.vy[i]) * ty - (a.w[i] * ai + a.w[j] * aj);
+    const ContactForce f =
+        Law::template interact<Friction>({touch, kc, rstar, mstar, delta, vn, vt}, q, Friction ? a.ft[c] : 0.0);
+    double fxi = -f.normal * nx, fyi = -f.normal * ny;
     if constexpr (Friction) {
-      const double ai = a.r[i] - 0.5 * delta, aj = a.r[j] - 0.5 * delta;  // lever arms to the contact plane
-      const double tx = -ny, ty = nx;
-      const double vt = (a.vx[j] - a.vx[i]) * tx + (a.vy[j] - a.vy[i]) * ty - (a.w[i] * ai + a.w[j] * aj);
-      double f = a.ft[c] + q.kappa * e.stiffness * vt * q.dt;  // incremental spring, k_t = kappa k_n
-      const double cap = q.mu * fn;                             // Coulomb
-      f = f > cap ? cap : (f < -cap ? -cap : f);
-      fxi += f * tx;
-      fyi += f * ty;
-      a.ft[c] = touch ? f : 0.0;
-      a.t[2 * c] = touch ? ai * f : 0.0;
-      a.t[2 * c + 1] = touch ? aj * f : 0.0;
+      fxi += f.tangential * tx;
+      fyi += f.tangential * ty;
+      a.ft[c] = touch ? f.tangential : 0.0;
+      a.t[2 * c] = touch ? ai * f.tangential : 0.0;
+      a.t[2 * c + 1] = touch ? aj * f.tangential : 0.0;
     }
     a.fx[c] = touch ? fxi : 0.0;
     a.fy[c] = touch ? fyi : 0.0;
     const std::size_t b = c - c0;
-    a.fn[b] = fn;
+    a.fn[b] = f.normal;
     a.delta[b] = delta;
-    a.kn[b] = touch ? e.stiffness : 0.0;
+    a.kn[b] = touch ? f.stiffness : 0.0;
     a.half_rs[b] = touch ? 0.5 * rs : 0.0;
     a.ratio[b] = delta / std::min(a.r[i], a.r[j]);  // overlap / smaller radius
   }
@@ -522,54 +464,41 @@ SWELLDEM_INLINE inline ContactStats pair_statistics(std::size_t c0, std::size_t 
   return s;
 }
 
-// Adds block b's statistics to the total of the blocks before it.
-void add_block(ContactStats& total, const ContactStats& b) {
-  if (b.max_overlap_ratio > total.max_overlap_ratio) {
-    total.max_overlap_ratio = b.max_overlap_ratio;
-    total.max_overlap_particle = b.max_overlap_particle;
-  }
-  total.kn_max = std::max(total.kn_max, b.kn_max);
-  total.sum_normal_force += b.sum_normal_force;
-  total.sum_overlap += b.sum_overlap;
-  total.sum_radius += b.sum_radius;
-  total.pair_contacts += b.pair_contacts;
-  total.wall_contacts += b.wall_contacts;
-}
-
 }  // namespace
 
 template <class Law, bool Friction>
 void Engine::forces() {
-  const std::size_t n = p_.size(), np = pi_.size();
+  const std::size_t n = p_.size(), np = list_.pi.size();
   if (pair_out_.size() != kPairOutputs * np) pair_out_.resize(kPairOutputs * np);
   double* out = pair_out_.data();
-  const PairArrays arrays{pi_.data(), pj_.data(), p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(),
+  const PairArrays arrays{list_.pi.data(), list_.pj.data(), p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(),
                           p_.omega.data(), p_.r.data(), p_.k.data(), p_.inv_m.data(), dvx_.data(), dvy_.data(),
-                          ft_.data(), out, out + np, out + 2 * np, nullptr, nullptr, nullptr, nullptr, nullptr};
+                          list_.ft.data(), out, out + np, out + 2 * np, nullptr, nullptr, nullptr, nullptr, nullptr};
   const std::size_t scratch = kBlockOutputs * kPairBlock;  // each thread's block statistics scratch
   if (block_scratch_.size() != scratch * static_cast<std::size_t>(team_.size()))
     block_scratch_.assign(scratch * static_cast<std::size_t>(team_.size()), 0.0);
-  const PairCoefficients coefficients{eta_, kappa_, params_.mu, dt_};
+  const ContactCoefficients coefficients{eta_, kappa_, params_.mu, dt_};
   // Chunk k holds particles [k kChunk, (k+1) kChunk) and their pairs (i, j): pairs
-  // [chunk_pairs_[k], chunk_pairs_[k+1]), in blocks of kPairBlock from the chunk's first pair.
+  // [list_.chunk_pairs[k], list_.chunk_pairs[k+1]), in blocks of kPairBlock from the chunk's first pair.
   const std::size_t particle_blocks = blocks_of(n, kParticleBlock);
-  pair_stats_.assign(chunk_blocks_.back(), ContactStats{});
+  pair_stats_.assign(list_.chunk_blocks.back(), ContactStats{});
   wall_stats_.assign(particle_blocks, ContactStats{});
   block_plate_.assign(particle_blocks, 0.0);
   // Thread t takes the chunks [K t/T, K (t+1)/T) (its particles, the ones its kicks and drift
   // move): pass 1 and pass 2 chunk by chunk. A particle block with a pair in an earlier thread's
-  // chunk (block_low_chunk_) waits for the second round, after every thread's pass 1. Two hand-overs
+  // chunk (list_.block_low_chunk) waits for the second round, after every thread's pass 1. Two hand-overs
   // per evaluation, and each particle's data stays on one core.
   auto pair_block = [&](PairArrays& a, std::size_t k, std::size_t b) {
-    const std::size_t from = chunk_pairs_[k] + b * kPairBlock, to = std::min(chunk_pairs_[k + 1], from + kPairBlock);
+    const std::size_t from = list_.chunk_pairs[k] + b * kPairBlock, to = std::min(list_.chunk_pairs[k + 1], from + kPairBlock);
     with_widest_simd([&]() SWELLDEM_INLINE {
       pair_forces<Law, Friction>(from, to, a, coefficients);
-      pair_stats_[chunk_blocks_[k] + b] = pair_statistics(from, to, a);
+      pair_stats_[list_.chunk_blocks[k] + b] = pair_statistics(from, to, a);
     });
   };
   auto particle_block = [&](std::size_t b) {
-    particle_forces<Law, Friction>(b * kParticleBlock, std::min(n, (b + 1) * kParticleBlock), wall_stats_[b],
-                                   block_plate_[b]);
+    const std::size_t i0 = b * kParticleBlock, i1 = std::min(n, (b + 1) * kParticleBlock);
+    pair_sums<Friction>(i0, i1);
+    wall_forces<Law, Friction>(i0, i1, wall_stats_[b], block_plate_[b]);
   };
   // The particle blocks of chunks [k0, k1).
   auto blocks_of_chunks = [&](std::size_t k0, std::size_t k1) {
@@ -585,10 +514,10 @@ void Engine::forces() {
     a.half_rs = mine + 3 * kPairBlock;
     a.ratio = mine + 4 * kPairBlock;
     for (std::size_t k = k0; k < k1; ++k) {
-      for (std::size_t b = 0; b < chunk_blocks_[k + 1] - chunk_blocks_[k]; ++b) pair_block(a, k, b);
+      for (std::size_t b = 0; b < list_.chunk_blocks[k + 1] - list_.chunk_blocks[k]; ++b) pair_block(a, k, b);
       const auto [b0, b1] = blocks_of_chunks(k, k + 1);
       for (std::size_t b = b0; b < b1; ++b)
-        if (block_low_chunk_[b] >= k0) particle_block(b);
+        if (list_.block_low_chunk[b] >= k0) particle_block(b);
     }
   };
   team_.run(own_chunks);
@@ -597,7 +526,7 @@ void Engine::forces() {
       const auto [k0, k1] = thread_chunks(t, T);
       const auto [b0, b1] = blocks_of_chunks(k0, k1);
       for (std::size_t b = b0; b < b1; ++b)
-        if (block_low_chunk_[b] < k0) particle_block(b);
+        if (list_.block_low_chunk[b] < k0) particle_block(b);
     };
     team_.run(waiting_blocks);
   }
@@ -613,27 +542,16 @@ void Engine::forces() {
   plate_.contact_force = plate_force;
 }
 
-// Pass 2 for particles [i0, i1): the sums of their pairs' forces and torques, then their walls,
-// with the walls' statistics and the plate's force.
-template <class Law, bool Friction>
-void Engine::particle_forces(std::size_t i0, std::size_t i1, ContactStats& s, double& plate_force) {
-  const std::size_t np = pi_.size();
+// Pass 2 for particles [i0, i1), first part: the sums of their pairs' forces and torques.
+template <bool Friction>
+void Engine::pair_sums(std::size_t i0, std::size_t i1) {
+  const std::size_t np = list_.pi.size();
   const double* __restrict on_x = pair_out_.data();  // pass 1's force on pi of each pair
   const double* __restrict on_y = on_x + np;
   const double* __restrict on_t = on_y + np;  // the torques on pi and pj of each pair
-  const std::int32_t* __restrict incidence = incidence_.data();
-  const std::int32_t* __restrict start = incidence_start_.data();
+  const std::int32_t* __restrict incidence = list_.incidence.data();
+  const std::int32_t* __restrict start = list_.incidence_start.data();
   static constexpr double kSide[2] = {1.0, -1.0};  // a load, not a branch on the side
-  const double* __restrict x = p_.x.data();
-  const double* __restrict y = p_.y.data();
-  const double* __restrict vx = p_.vx.data();
-  const double* __restrict vy = p_.vy.data();
-  const double* __restrict w = p_.omega.data();
-  const double* __restrict r = p_.r.data();
-  const double* __restrict m = p_.m.data();
-  const double* __restrict k = p_.k.data();
-  const double* __restrict dvx_p = dvx_.data();
-  const double* __restrict dvy_p = dvy_.data();
   double* __restrict fx = p_.fx.data();
   double* __restrict fy = p_.fy.data();
   double* __restrict tq = p_.torque.data();
@@ -650,36 +568,51 @@ void Engine::particle_forces(std::size_t i0, std::size_t i1, ContactStats& s, do
     fy[i] = sy;
     if constexpr (Friction) tq[i] = st;
   }
+}
 
+// Pass 2, second part: the walls and the plate of particles [i0, i1), with their statistics and
+// the plate's force.
+template <class Law, bool Friction>
+void Engine::wall_forces(std::size_t i0, std::size_t i1, ContactStats& s, double& plate_force) {
+  const double* __restrict x = p_.x.data();
+  const double* __restrict y = p_.y.data();
+  const double* __restrict vx = p_.vx.data();
+  const double* __restrict vy = p_.vy.data();
+  const double* __restrict w = p_.omega.data();
+  const double* __restrict r = p_.r.data();
+  const double* __restrict m = p_.m.data();
+  const double* __restrict k = p_.k.data();
+  const double* __restrict dvx_p = dvx_.data();
+  const double* __restrict dvy_p = dvy_.data();
+  double* __restrict fx = p_.fx.data();
+  double* __restrict fy = p_.fy.data();
+  double* __restrict tq = p_.torque.data();
   // Walls: n from the particle to the wall, the wall as body j (rigid, not rotating, R* = r_i, m* = m_i).
   const Walls& W = params_.walls;
-  const double eta = eta_, kappa = kappa_, dt = dt_, kw = W.k, mu_w = params_.mu_wall, pdv = plate_dv_;
+  const ContactCoefficients q{eta_, kappa_, params_.mu_wall, dt_};
+  const double kw = W.k, pdv = plate_dv_;
   auto wall = [&](std::size_t i, double delta, double nx, double ny, double wvy, double wdvy, double& hist) {
-    const double kc = W.k > 0 ? harmonic(k[i], kw) : k[i];
-    const NormalResponse e = Law::normal(kc, r[i], delta);
+    const double kc = W.k > 0 ? contact_stiffness(k[i], kw) : k[i];
     const double dvx = -vx[i], dvy = wvy - vy[i];
     const double vn = (dvx - dvx_p[i]) * nx + (dvy + wdvy - dvy_p[i]) * ny;  // predicted, as for pairs
-    double fn = e.force - eta * std::sqrt(m[i] * e.stiffness) * vn;
-    fn = fn > 0.0 ? fn : 0.0;
-    double fxi = -fn * nx, fyi = -fn * ny;
+    const double a = r[i] - delta;  // lever arm to the wall plane
+    const double tx = -ny, ty = nx;
+    double vt = 0.0;
+    if constexpr (Friction) vt = dvx * tx + dvy * ty - w[i] * a;
+    const ContactForce f = Law::template interact<Friction>({true, kc, r[i], m[i], delta, vn, vt}, q, hist);
+    double fxi = -f.normal * nx, fyi = -f.normal * ny;
     if constexpr (Friction) {
-      const double a = r[i] - delta;  // lever arm to the wall plane
-      const double tx = -ny, ty = nx;
-      const double vt = dvx * tx + dvy * ty - w[i] * a;
-      double f = hist + kappa * e.stiffness * vt * dt;
-      const double cap = mu_w * fn;
-      f = f > cap ? cap : (f < -cap ? -cap : f);
-      hist = f;
-      fxi += f * tx;
-      fyi += f * ty;
-      tq[i] += a * f;
+      hist = f.tangential;
+      fxi += f.tangential * tx;
+      fyi += f.tangential * ty;
+      tq[i] += a * f.tangential;
     } else {
-      (void)hist, (void)kappa, (void)dt, (void)mu_w, (void)w;
+      (void)w;
     }
     fx[i] += fxi;
     fy[i] += fyi;
-    s.kn_max = std::max(s.kn_max, e.stiffness);
-    s.sum_normal_force += fn;
+    s.kn_max = std::max(s.kn_max, f.stiffness);
+    s.sum_normal_force += f.normal;
     ++s.wall_contacts;
     s.sum_overlap += delta;
     s.sum_radius += r[i];
@@ -687,13 +620,13 @@ void Engine::particle_forces(std::size_t i0, std::size_t i1, ContactStats& s, do
       s.max_overlap_ratio = delta / r[i];
       s.max_overlap_particle = static_cast<long>(i);
     }
-    return fn;
+    return f.normal;
   };
   // The left, right and bottom walls, in this order: only the particles near each at the last
   // build (index_walls); a particle's wall forces add in the order left, right, bottom, plate.
   const double width = W.width, py = plate_.y, pv = plate_.v;
   for (std::size_t side = 0; side < 3; ++side) {
-    const std::vector<std::int32_t>& near = wall_near_[side];
+    const std::vector<std::int32_t>& near = list_.wall_near[side];
     double* hist = ftw_[side].data();
     const double nx = side == 0 ? -1.0 : (side == 1 ? 1.0 : 0.0), ny = side == 2 ? -1.0 : 0.0;
     for (auto q = std::lower_bound(near.begin(), near.end(), static_cast<std::int32_t>(i0));
@@ -715,225 +648,16 @@ void Engine::particle_forces(std::size_t i0, std::size_t i1, ContactStats& s, do
   }
 }
 // ---------------------------------------------------------------------------------------------
-// Neighbour search: cell list (cell = largest diameter + skin) -> Verlet list of pairs i < j
-// closer than r_i + r_j + skin, sorted by (i, j). The tangential history of pairs present in
-// both the old and the new list is carried over (merge of two sorted lists: deterministic).
-void Engine::build_neighbours() {
-  const std::size_t n = p_.size();
-  need_build_ = false;
-  if (n <= params_.all_pairs_max) {  // e.g. the two-particle column: all pairs, built once, never searched again
-    all_pairs_ = true;
-    std::vector<std::int32_t> all_i, all_j;
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t j = i + 1; j < n; ++j) {
-        all_i.push_back(static_cast<std::int32_t>(i));
-        all_j.push_back(static_cast<std::int32_t>(j));
-      }
-    adopt_pairs(std::move(all_i), std::move(all_j));
-    return;
-  }
-  if (first_non_finite() >= 0) {  // the guards report it; keep the old list
-    if (chunk_pairs_.empty()) index_pairs();
-    return;
-  }
-  double xmin = p_.x[0], xmax = xmin, ymin = p_.y[0], ymax = ymin, r_max = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    xmin = std::min(xmin, p_.x[i]);
-    xmax = std::max(xmax, p_.x[i]);
-    ymin = std::min(ymin, p_.y[i]);
-    ymax = std::max(ymax, p_.y[i]);
-    r_max = std::max(r_max, p_.r[i]);
-  }
-  double cell = 2.0 * r_max + skin_;
-  // A particle thrown far away must not make the grid huge: at most ~4 cells per particle.
-  while (((xmax - xmin) / cell + 1) * ((ymax - ymin) / cell + 1) > 4.0 * static_cast<double>(n) + 16.0) cell *= 2.0;
-  const long ncx = static_cast<long>((xmax - xmin) / cell) + 1, ncy = static_cast<long>((ymax - ymin) / cell) + 1;
-  std::vector<std::int32_t> cell_of(n);
-  cell_start_.assign(static_cast<std::size_t>(ncx * ncy + 1), 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const long cx = std::min(ncx - 1, static_cast<long>((p_.x[i] - xmin) / cell));
-    const long cy = std::min(ncy - 1, static_cast<long>((p_.y[i] - ymin) / cell));
-    cell_of[i] = static_cast<std::int32_t>(cy * ncx + cx);
-    ++cell_start_[static_cast<std::size_t>(cell_of[i]) + 1];
-  }
-  for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
-  cell_items_.assign(n, 0);
-  {
-    std::vector<std::int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) cell_items_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of[i])]++)] =
-        static_cast<std::int32_t>(i);
-  }
-  std::vector<std::int32_t> new_i, new_j, cand;
-  new_i.reserve(pi_.size() + n);
-  new_j.reserve(pj_.size() + n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const long c = cell_of[i], cx = c % ncx, cy = c / ncx;
-    cand.clear();
-    for (long yy = std::max(0L, cy - 1); yy <= std::min(ncy - 1, cy + 1); ++yy)
-      for (long xx = std::max(0L, cx - 1); xx <= std::min(ncx - 1, cx + 1); ++xx) {
-        const std::size_t cc = static_cast<std::size_t>(yy * ncx + xx);
-        for (std::int32_t q = cell_start_[cc]; q < cell_start_[cc + 1]; ++q) {
-          const std::int32_t j = cell_items_[static_cast<std::size_t>(q)];
-          if (j <= static_cast<std::int32_t>(i)) continue;
-          const double dx = p_.x[static_cast<std::size_t>(j)] - p_.x[i], dy = p_.y[static_cast<std::size_t>(j)] - p_.y[i];
-          const double cut = p_.r[i] + p_.r[static_cast<std::size_t>(j)] + skin_;
-          if (dx * dx + dy * dy < cut * cut) cand.push_back(j);
-        }
-      }
-    std::sort(cand.begin(), cand.end());
-    for (const std::int32_t j : cand) {
-      new_i.push_back(static_cast<std::int32_t>(i));
-      new_j.push_back(j);
-    }
-  }
-  adopt_pairs(std::move(new_i), std::move(new_j));
-}
-
-// The new list replaces the old; the tangential history of pairs present in both is carried over
-// (merge of two sorted lists: deterministic).
-void Engine::adopt_pairs(std::vector<std::int32_t> new_i, std::vector<std::int32_t> new_j) {
-  std::vector<double> new_ft(new_i.size(), 0.0);
-  for (std::size_t a = 0, b = 0; a < new_i.size() && b < pi_.size();) {
-    if (pi_[b] < new_i[a] || (pi_[b] == new_i[a] && pj_[b] < new_j[a])) {
-      ++b;
-    } else if (pi_[b] == new_i[a] && pj_[b] == new_j[a]) {
-      new_ft[a++] = ft_[b++];
-    } else {
-      ++a;
-    }
-  }
-  pi_ = std::move(new_i);
-  pj_ = std::move(new_j);
-  ft_ = std::move(new_ft);
-  index_pairs();
-  index_walls();
-  xb_ = p_.x;
-  yb_ = p_.y;
-  rb_ = p_.r;
-  max_growth_ = 0.0;
-  ++builds_;
-}
-
-// The list by particle: where pass 2 finds each particle's side of its pairs. Particle i's entries
-// are incidence_[incidence_start_[i] .. incidence_start_[i+1]): 2 c for a pair (i, j), 2 c + 1 for
-// a pair (h, i), in increasing c (the pairs (h, i), h < i, come before the pairs (i, j)).
-void Engine::index_pairs() {
-  const std::size_t n = p_.size(), np = pi_.size();
-  incidence_start_.assign(n + 1, 0);
-  for (std::size_t c = 0; c < np; ++c) {
-    ++incidence_start_[static_cast<std::size_t>(pi_[c]) + 1];
-    ++incidence_start_[static_cast<std::size_t>(pj_[c]) + 1];
-  }
-  for (std::size_t i = 0; i < n; ++i) incidence_start_[i + 1] += incidence_start_[i];
-  incidence_.resize(2 * np);
-  chunk_pairs_.assign(blocks_of(n, kChunk) + 1, 0);
-  for (std::size_t c = 0; c < np; ++c) ++chunk_pairs_[static_cast<std::size_t>(pi_[c]) / kChunk + 1];
-  for (std::size_t k = 1; k < chunk_pairs_.size(); ++k) chunk_pairs_[k] += chunk_pairs_[k - 1];
-  chunk_blocks_.assign(chunk_pairs_.size(), 0);
-  for (std::size_t k = 1; k < chunk_blocks_.size(); ++k)
-    chunk_blocks_[k] = chunk_blocks_[k - 1] + blocks_of(chunk_pairs_[k] - chunk_pairs_[k - 1], kPairBlock);
-  std::vector<std::int32_t> fill(incidence_start_.begin(), incidence_start_.end() - 1);
-  for (std::size_t c = 0; c < np; ++c) {  // c increasing: each particle's entries in pair order
-    incidence_[static_cast<std::size_t>(fill[static_cast<std::size_t>(pi_[c])]++)] = static_cast<std::int32_t>(2 * c);
-    incidence_[static_cast<std::size_t>(fill[static_cast<std::size_t>(pj_[c])]++)] = static_cast<std::int32_t>(2 * c + 1);
-  }
-  // The earliest chunk whose pass 1 a particle block's pass 2 reads: that of the smallest pi among
-  // its particles' pairs (pairs are sorted by pi, so the first entry of each particle is its smallest).
-  block_low_chunk_.assign(blocks_of(n, kParticleBlock), 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::size_t low = i / kChunk;
-    if (incidence_start_[i] < incidence_start_[i + 1])
-      low = std::min(low, static_cast<std::size_t>(pi_[static_cast<std::size_t>(incidence_[static_cast<std::size_t>(incidence_start_[i])] >> 1)]) / kChunk);
-    std::size_t& b = block_low_chunk_[i / kParticleBlock];
-    b = i % kParticleBlock == 0 ? low : std::min(b, low);
-  }
-}
-
-// The particles that may touch the left, right and bottom walls before the next build: those
-// within a skin of them now (until then every particle moves and grows by less than skin/2). With
-// every pair listed (a few particles, never searched again), every particle.
-void Engine::index_walls() {
-  const Walls& W = params_.walls;
-  const double reach = all_pairs_ ? std::numeric_limits<double>::infinity() : skin_;
-  for (auto& near : wall_near_) near.clear();
-  for (std::size_t i = 0; i < p_.size(); ++i) {
-    const double x = p_.x[i], y = p_.y[i], r = p_.r[i];
-    const auto id = static_cast<std::int32_t>(i);
-    if (W.left && x - r < reach) wall_near_[0].push_back(id);
-    if (W.right && W.width - x - r < reach) wall_near_[1].push_back(id);
-    if (W.bottom && y - r < reach) wall_near_[2].push_back(id);
-  }
-}
-
-// ---------------------------------------------------------------------------------------------
-Measures Engine::measure() const {
-  const std::size_t n = p_.size();
-  double ke = 0.0, net = 0.0, top = -std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < n; ++i) {
-    ke += 0.5 * p_.m[i] * (p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i]);
-    if (p_.inv_I[i] > 0) ke += 0.5 * p_.omega[i] * p_.omega[i] / p_.inv_I[i];
-    const double Fx = p_.fx[i] + p_.m[i] * params_.gx, Fy = p_.fy[i] + p_.m[i] * params_.gy;
-    net += std::sqrt(Fx * Fx + Fy * Fy);
-    top = std::max(top, p_.y[i] + p_.r[i]);
-  }
-  Measures out{};
-  const long contacts = stats_.pair_contacts + stats_.wall_contacts;
-  double ub = contacts > 0 && stats_.sum_normal_force > 0
-                  ? (net / static_cast<double>(n)) / (stats_.sum_normal_force / static_cast<double>(contacts))
-                  : std::numeric_limits<double>::infinity();
-  if (plate_.active) {
-    ke += 0.5 * plate_.mass * plate_.v * plate_.v;
-    if (plate_.load > 0) ub = std::max(ub, std::abs(plate_.contact_force - plate_.load) / plate_.load);
-  }
-  out.kinetic_energy = ke;
-  out.unbalanced_force = ub;
-  out.max_overlap_ratio = stats_.max_overlap_ratio;
-  out.coordination = 2.0 * static_cast<double>(stats_.pair_contacts) / static_cast<double>(n);
-  out.plate_gap = plate_.active ? plate_.y - top : 0.0;
-  return out;
-}
+// The measures of the state (measures.hpp) and the particle queries (bodies.hpp).
+Measures Engine::measure() const { return dem::measure(p_, plate_, stats_, params_.gx, params_.gy); }
 
 double Engine::normal_elastic_energy() const {
-  auto energy = [&](double kc, double rstar, double delta) {
-    return with_contact_law(params_.law, [&](auto law) { return law.energy(kc, rstar, delta); });
-  };
-  double e = 0.0;
-  for (std::size_t c = 0; c < pi_.size(); ++c) {
-    const auto i = static_cast<std::size_t>(pi_[c]), j = static_cast<std::size_t>(pj_[c]);
-    const double d = std::hypot(p_.x[j] - p_.x[i], p_.y[j] - p_.y[i]), rs = p_.r[i] + p_.r[j];
-    if (d < rs) e += energy(harmonic(p_.k[i], p_.k[j]), p_.r[i] * p_.r[j] / rs, rs - d);
-  }
-  const Walls& W = params_.walls;
-  for (std::size_t i = 0; i < p_.size(); ++i) {
-    const double kc = W.k > 0 ? harmonic(p_.k[i], W.k) : p_.k[i];
-    const double ov[4] = {W.left ? p_.r[i] - p_.x[i] : 0.0, W.right ? p_.r[i] - (W.width - p_.x[i]) : 0.0,
-                          W.bottom ? p_.r[i] - p_.y[i] : 0.0, plate_.active ? p_.r[i] - (plate_.y - p_.y[i]) : 0.0};
-    for (double delta : ov)
-      if (delta > 0) e += energy(kc, p_.r[i], delta);
-  }
-  return e;
+  return dem::normal_elastic_energy(params_.law, p_, list_, params_.walls, plate_);
 }
 
-long Engine::first_non_finite() const {
-  for (std::size_t i = 0; i < p_.size(); ++i)
-    if (!std::isfinite(p_.x[i]) || !std::isfinite(p_.y[i]) || !std::isfinite(p_.vx[i]) || !std::isfinite(p_.vy[i]) ||
-        !std::isfinite(p_.omega[i]))
-      return static_cast<long>(i);
-  return -1;
-}
+long Engine::first_non_finite() const { return dem::first_non_finite(p_); }
 
-long Engine::fastest_particle() const {
-  long best = -1;
-  double v2 = -1;
-  for (std::size_t i = 0; i < p_.size(); ++i) {
-    const double s = p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i];
-    if (s > v2) {
-      v2 = s;
-      best = static_cast<long>(i);
-    }
-  }
-  return best;
-}
+long Engine::fastest_particle() const { return dem::fastest_particle(p_); }
 
 // ---------------------------------------------------------------------------------------------
 // The loops for the features the scene uses. Frictionless: no tangential code in the force loop

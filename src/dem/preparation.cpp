@@ -58,7 +58,7 @@ long deposit(Oedometer& o, const Progress& progress) {
   o.engine.set_gravity(0.0, -o.scene.gravity * o.scene.deposition_gravity);
   const RelaxResult r = settle(o, o.scene.deposition_tolerance, 200, progress);
   if (!r.converged)
-    throw GuardStop(fmt::format(
+    throw GuardStop(Guard::not_settled, Cause::settling, fmt::format(
         "step {} (deposition phase): the packing did not settle within settle_max_steps = {} steps (unbalanced-force "
         "ratio {:.3g} > deposition_tolerance = {}). Likely cause: too little damping (restitution = {}, "
         "local_damping = {}) or too small a limit; raise settle_max_steps.",
@@ -106,7 +106,7 @@ long load_plate(Oedometer& o, const Progress& progress) {
   }
   const RelaxResult r = settle(o, o.scene.settle_tolerance, 100, progress);
   if (!r.converged)
-    throw GuardStop(fmt::format(
+    throw GuardStop(Guard::not_settled, Cause::settling, fmt::format(
         "step {} (loading phase): no equilibrium under F = {} N within settle_max_steps = {} steps (unbalanced-force "
         "ratio {:.3g} > settle_tolerance = {}), so h0 is undefined. Likely cause: too little damping or too tight "
         "a tolerance; raise settle_max_steps or settle_tolerance.",

@@ -2,6 +2,7 @@
 #include "swelldem/dem/run_result_json.hpp"
 
 #include <array>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -13,8 +14,9 @@ namespace {
 // Every field is listed below; a new one changes these sizes (LP64, libstdc++) and must be added.
 #if defined(__GLIBCXX__) && defined(__LP64__)
 static_assert(sizeof(CurvePoint) == 72, "CurvePoint changed: update run_result_json (1 long, 8 doubles)");
-static_assert(sizeof(RunResult) == 208,
-              "RunResult changed: update run_result_json (11 doubles, 6 longs, 2 bools, the curve, the message)");
+static_assert(sizeof(RunResult) == 216,
+              "RunResult changed: update run_result_json (11 doubles, 6 longs, 2 bools, the curve, the message, "
+              "the guard and the cause)");
 #endif
 
 template <class T>
@@ -26,6 +28,16 @@ void read(const nlohmann::json& j, const char* key, T& value) {
   } catch (const nlohmann::json::exception&) {
     throw InputError(fmt::format("run result: '{}' has the wrong type", key));
   }
+}
+
+// The guard and the cause by name (guards.hpp), read back through the same names.
+template <class E>
+E enum_from_name(const nlohmann::json& j, const char* key, E last) {
+  std::string name;
+  read(j, key, name);
+  for (int v = 0; v <= static_cast<int>(last); ++v)
+    if (to_string(static_cast<E>(v)) == name) return static_cast<E>(v);
+  throw InputError(fmt::format("run result: '{}' has the unknown value '{}'", key, name));
 }
 
 // The curve's double fields, each stored as the array under its key; `step`,
@@ -79,6 +91,8 @@ nlohmann::json run_result_to_json(const RunResult& r) {
           {"curve", curve_to_json(r.curve)},
           {"complete", r.complete},
           {"stop_message", r.stop_message},
+          {"stop_guard", to_string(r.stop_guard)},
+          {"stop_cause", to_string(r.stop_cause)},
           {"steps", r.steps},
           {"swelling_steps", r.swelling_steps},
           {"deposition_steps", r.deposition_steps},
@@ -107,6 +121,8 @@ RunResult run_result_from_json(const nlohmann::json& j) {
   r.curve = curve_from_json(*curve);
   read(j, "complete", r.complete);
   read(j, "stop_message", r.stop_message);
+  r.stop_guard = enum_from_name(j, "stop_guard", Guard::not_settled);
+  r.stop_cause = enum_from_name(j, "stop_cause", Cause::settling);
   read(j, "steps", r.steps);
   read(j, "swelling_steps", r.swelling_steps);
   read(j, "deposition_steps", r.deposition_steps);

@@ -61,6 +61,8 @@ void swelling_phase(const Packing& p, const Scene& scene, const RunOptions& opti
     result.complete = true;
   } catch (const GuardStop& stop) {
     result.stop_message = stop.what();
+    result.stop_guard = stop.guard();
+    result.stop_cause = stop.cause();
   }
   result.swelling_steps = o.engine.step_count() - before;
   result.neighbour_builds = o.engine.neighbour_builds() - builds;
@@ -81,6 +83,8 @@ RunResult swell(const Packing& packing, const Scene& scene, const RunOptions& op
     swelling_phase(p, scene, options, result);
   } catch (const GuardStop& stop) {  // the loading under the scene's keys failed
     result.stop_message = stop.what();
+    result.stop_guard = stop.guard();
+    result.stop_cause = stop.cause();
   }
   result.steps = result.deposition_steps + result.loading_steps + result.swelling_steps;
   summarise(result);
@@ -98,6 +102,8 @@ RunResult run_oedometer(const Scene& scene, const RunOptions& options) {
     result = swell(prepare(scene, options.progress), scene, options);
   } catch (const GuardStop& stop) {  // the preparation failed
     result.stop_message = stop.what();
+    result.stop_guard = stop.guard();
+    result.stop_cause = stop.cause();
   }
   result.wall_s = seconds_since(start);
   result.particle_steps_per_s =

@@ -1,26 +1,23 @@
-// dem/contact_hertz_mindlin.hpp — the default DEM contact law.
+// dem/contact_hertz_mindlin.hpp — the default DEM contact law, the whole interaction.
 //
 // Hertz normal force between two elastic spheres, written with the paper's
 // particle stiffness k (N/m², eq. 2) in place of the elastic modulus:
 //   F_n = (4/3) k_c sqrt(R*) delta^(3/2),   k_n = dF_n/d delta = 2 k_c sqrt(R* delta),
 // R* = r_i r_j / (r_i + r_j) (wall: R* = r_i), k_c the harmonic mean of the two
-// bodies' stiffness. The tangential part (Mindlin) is the incremental spring
-// k_t = kappa k_n with kappa = 2(1 - nu)/(2 - nu) and a Coulomb cap; it is
-// shared by every law and lives in the engine (it only needs k_n).
-// The law is a stateless value type with one inline function so the engine's
-// force loop, templated on the law, inlines it: no virtual call, one sqrt.
+// bodies' stiffness; normal viscous damping eta sqrt(m* k_n) d(delta)/dt (eta from
+// the restitution coefficient, contact_laws.hpp), the total never attractive. The
+// tangential part (Mindlin) is the incremental spring k_t = kappa k_n with
+// kappa = 2(1 - nu)/(2 - nu) and a Coulomb cap mu F_n (contact.hpp).
+// The law is a stateless value type whose interact() is inline, so the engine's
+// force loop, templated on the law, inlines it: no virtual call, one sqrt for F_n.
 #pragma once
 
 #include <cmath>
 #include <string_view>
 
-namespace swelldem::dem {
+#include "swelldem/dem/contact.hpp"
 
-// What a contact law returns for one overlap: force and tangent stiffness.
-struct NormalResponse {
-  double force;      // N, repulsive, >= 0
-  double stiffness;  // N/m, dF/d delta at this overlap (time step, damping, k_t)
-};
+namespace swelldem::dem {
 
 struct HertzMindlin {
   static constexpr std::string_view name = "hertz_mindlin";
@@ -33,6 +30,17 @@ struct HertzMindlin {
   static NormalResponse normal(double kc, double rstar, double delta) {
     const double a = (4.0 / 3.0) * kc * std::sqrt(rstar * delta);  // (4/3) k_c sqrt(R* delta)
     return {a * delta, 1.5 * a};                                     // F_n; k_n = 2 k_c sqrt(R* delta)
+  }
+  // One contact: Hertz with viscous damping, and with Friction the Mindlin spring from the
+  // tangential history (N) and its Coulomb cap.
+  template <bool Friction>
+  static ContactForce interact(const ContactKinematics& c, const ContactCoefficients& q, double history) {
+    const NormalResponse e = normal(c.kc, c.rstar, c.delta);
+    const double fn = damped_normal_force(e, c, q.eta);
+    double ft = 0.0;
+    if constexpr (Friction) ft = capped_tangential_force(history, q.kappa, e.stiffness, c.vt, q.dt, q.mu * fn);
+    else (void)history;
+    return {fn, ft, e.stiffness};
   }
   // Elastic energy stored in the normal spring, integral of F_n: (8/15) k_c sqrt(R*) delta^(5/2).
   static double energy(double kc, double rstar, double delta);

@@ -3,13 +3,17 @@
 // Every law is a stateless struct in its own file pair (contact_hertz_mindlin,
 // contact_linear) with a name, a one-line summary, the exponent n of
 // F_n = K delta^n, normal() (force and tangent stiffness at an overlap),
-// energy() and overlap() (the inverse of the force). ContactLawTypes below is
-// the one registry: scene files name a law by its `name`, `--help` lists the
-// summaries, and the engine instantiates its force loop for the law's type
-// through with_contact_law(), so the hot loop never branches on the law.
-// Adding a law = its file pair, one enum value and one entry in the list.
+// interact<Friction>() (the whole interaction of one contact from its
+// kinematics: normal force, damping, tangential spring and its cap;
+// contact.hpp), energy() and overlap() (the inverse of the force).
+// ContactLawTypes below is the one registry: scene files name a law by its
+// `name`, `--help` lists the summaries, and the engine instantiates its force
+// loop for the law's type through with_contact_law(), so the hot loop never
+// branches on the law. Adding a law = its file pair and its registration here
+// (one enum value and, at the same index, its type in ContactLawTypes).
 // Shared here:
 //  * kappa(nu): Mindlin's ratio of tangential to normal stiffness, 2(1-nu)/(2-nu);
+//  * contact_stiffness(k_i, k_j): the harmonic mean every contact uses;
 //  * the normal viscous damping set by a restitution coefficient e. The
 //    damping force is eta * sqrt(m* k_n(delta)) * d(delta)/dt, with k_n the
 //    law's tangent stiffness. For F_n = K delta^n this makes the collision
@@ -61,6 +65,10 @@ ContactLaw contact_law_from_name(std::string_view name);
 std::string_view to_string(ContactLaw law);
 std::vector<std::string> contact_law_names();
 double exponent(ContactLaw law);  // n in F_n = K delta^n
+
+// The contact stiffness of two bodies of stiffness k_i and k_j: their harmonic mean
+// k_c = 2 k_i k_j / (k_i + k_j).
+inline double contact_stiffness(double ki, double kj) { return 2.0 * ki * kj / (ki + kj); }
 
 // Mindlin: k_t / k_n = 2(1 - nu)/(2 - nu). Throws InputError unless 0 <= nu < 0.5.
 double kappa(double nu);

@@ -1,15 +1,17 @@
-// dem/contact_linear.hpp — the linear contact law F_n = k_c delta.
+// dem/contact_linear.hpp — the linear contact law F_n = k_c delta, the whole interaction.
 //
 // Used by the verification against the paper's 1D model (eqs. 4-6), whose
 // single contact is linear: K(x) u = 2 r0 p. With this law the particle
 // stiffness k is a spring constant in N/m (not N/m² as for Hertz), so the
-// scene's k0 must be given in N/m when contact_law = "linear". The tangential
-// spring (k_t = kappa k_n) and damping are the engine's, as for every law.
+// scene's k0 must be given in N/m when contact_law = "linear". Damping and the
+// tangential part are those of the Hertz-Mindlin law (contact.hpp): normal viscous
+// damping eta sqrt(m* k_c) d(delta)/dt, an incremental tangential spring
+// k_t = kappa k_c with a Coulomb cap mu F_n.
 #pragma once
 
 #include <string_view>
 
-#include "swelldem/dem/contact_hertz_mindlin.hpp"  // NormalResponse
+#include "swelldem/dem/contact.hpp"
 
 namespace swelldem::dem {
 
@@ -21,6 +23,17 @@ struct LinearSpring {
 
   // kc: contact stiffness (N/m), rstar unused (the law is size-independent), delta > 0 (m).
   static NormalResponse normal(double kc, double /*rstar*/, double delta) { return {kc * delta, kc}; }
+  // One contact: the spring with viscous damping, and with Friction the tangential spring from
+  // the tangential history (N) and its Coulomb cap.
+  template <bool Friction>
+  static ContactForce interact(const ContactKinematics& c, const ContactCoefficients& q, double history) {
+    const NormalResponse e = normal(c.kc, c.rstar, c.delta);
+    const double fn = damped_normal_force(e, c, q.eta);
+    double ft = 0.0;
+    if constexpr (Friction) ft = capped_tangential_force(history, q.kappa, e.stiffness, c.vt, q.dt, q.mu * fn);
+    else (void)history;
+    return {fn, ft, e.stiffness};
+  }
   // (1/2) k_c delta^2
   static double energy(double kc, double rstar, double delta);
   // F / k_c

@@ -1,27 +1,34 @@
-// dem/engine.hpp — the DEM engine: particle state, neighbour search, contact forces, integrator, guards.
+// dem/engine.hpp — the DEM engine: the step (velocity Verlet), the force loop and the time step.
 //
 // Where to look (a newcomer's map):
-//   contact laws ......... dem/contact_hertz_mindlin.hpp, dem/contact_linear.hpp (one inline function each)
-//   force loop ........... src/dem/engine.cpp, Engine::forces<Law, Friction>: pair_forces (pass 1, the
-//                          contact law, damping, tangential spring) and particle_forces (pass 2, sums, walls)
+//   bodies ............... dem/bodies.hpp (particles as a structure of arrays, walls, plate)
+//   contact laws ......... dem/contact_laws.hpp (the registry), dem/contact_hertz_mindlin.hpp,
+//                          dem/contact_linear.hpp: each law's whole interaction (normal force, damping,
+//                          tangential spring, Coulomb cap) in one inline interact(); dem/contact.hpp: what
+//                          a law is given and returns, and the parts the laws share
+//   neighbour list ....... dem/neighbour_list.hpp (Verlet list from a cell list, its indexes by particle
+//                          and by chunk, the particles near each wall, the pairs' tangential history)
+//   force loop ........... src/dem/engine.cpp, Engine::forces<Law, Friction>: pair_forces (pass 1, each
+//                          pair's kinematics handed to Law::interact), then pair_sums and wall_forces
+//                          (pass 2, each particle's sum, its walls and the plate through the same law)
 //   integrator ........... src/dem/engine.cpp, Engine::step (velocity Verlet), Engine::kick<Gravity, LocalDamping, Rotation>
+//   measures ............. dem/measures.hpp (contact statistics, kinetic energy, unbalanced force, gaps)
 //   growth / softening ... dem/growth.hpp (the hook the drivers call after each step)
 //   preparation .......... dem/preparation.hpp (cloud, deposition, loading: a Packing)
 //   drivers .............. dem/drivers.hpp (the registry), src/dem/driver_rate.cpp, src/dem/driver_quasi_static.cpp
 //   guards ............... dem/guards.hpp (NaN, runaway energy, overlaps, the plate leaving the packing)
 //
 // Model: centres move in the (x, y) plane, rotation about z only, but the
-// bodies are 3D spheres for mass (rho 4/3 pi r³), inertia (2/5 m r²) and
-// contacts. Bodies: particles (structure of arrays, for the force loop's
-// cache), optional left/right/bottom rigid walls and a top plate that moves
-// vertically under a prescribed load. Contacts: the chosen normal law, the
-// harmonic-mean contact stiffness, an incremental tangential spring
-// k_t = kappa k_n with Coulomb cap (history per contact, kept across steps;
-// stored as the force along the in-plane tangent, so it turns with the
-// normal), normal viscous damping set by a restitution coefficient and
-// optional Cundall local damping. Neighbours: Verlet list built from a cell
-// list, valid while every particle moved + grew less than skin/2 (up to 8 particles, e.g.
-// the two-particle column: every pair, no neighbour search at all).
+// bodies are 3D spheres (bodies.hpp): particles, optional left/right/bottom
+// rigid walls and a top plate that moves vertically under a prescribed load.
+// Contacts: the chosen law (normal force, the harmonic-mean contact stiffness,
+// normal viscous damping set by a restitution coefficient, an incremental
+// tangential spring k_t = kappa k_n with Coulomb cap; history per contact, kept
+// across steps, stored as the force along the in-plane tangent, so it turns with
+// the normal) and optional Cundall local damping. Neighbours: the Verlet list
+// (neighbour_list.hpp), valid while every particle moved + grew less than skin/2
+// (up to 8 particles, e.g. the two-particle column: every pair, no neighbour
+// search at all).
 // Time step: dt = dt_safety sqrt(m_min / k_n,max), re-estimated every step
 // from the stiffest contact of the last force evaluation (floored), so it
 // grows as particles soften and gain mass.
@@ -29,7 +36,7 @@
 // The force loop is a template on the law and on the features a scene uses
 // (friction, gravity, local damping): a frictionless scene has no tangential
 // code in its force loop and no rotation in its kick. It runs in two passes:
-// every pair of the list on its own (contact law, damping, tangential spring:
+// every pair of the list on its own (its kinematics and the law's interaction:
 // no branch and no write to a particle, so the compiler vectorises it), then
 // every particle sums the forces of its pairs in pair order and adds its walls.
 // Both passes go chunk by chunk of 2048 particles (pass 1 on a chunk's pairs,
@@ -54,42 +61,13 @@
 #include <utility>
 #include <vector>
 
+#include "swelldem/dem/bodies.hpp"
 #include "swelldem/dem/contact_laws.hpp"
+#include "swelldem/dem/measures.hpp"
+#include "swelldem/dem/neighbour_list.hpp"
 #include "swelldem/dem/worker_team.hpp"
 
 namespace swelldem::dem {
-
-// Structure of arrays: index i is one sphere.
-struct Particles {
-  std::vector<double> x, y;        // m, centre
-  std::vector<double> vx, vy;      // m/s
-  std::vector<double> omega;       // rad/s, spin about z
-  std::vector<double> fx, fy;      // N, contact force of the last evaluation (no gravity, no damping)
-  std::vector<double> torque;      // N m
-  std::vector<double> r;           // m, current radius
-  std::vector<double> m, inv_m;    // kg, 1/kg
-  std::vector<double> inv_I;       // 1/(kg m²); 0 locks the rotation
-  std::vector<double> k;           // current particle stiffness (N/m² Hertz, N/m linear)
-
-  std::size_t size() const { return x.size(); }
-  // Appends a sphere at rest with mass rho 4/3 pi r³ and inertia 2/5 m r².
-  void add(double x, double y, double r, double rho, double k);
-};
-
-struct Walls {
-  bool left = false, right = false, bottom = false;  // x = 0, x = width, y = 0
-  double width = 0.0;                                // m
-  double k = 0.0;                                    // wall stiffness (same unit as the particles' k)
-};
-
-struct Plate {
-  bool active = false;
-  double y = 0.0;       // m, height of the plate's lower face
-  double v = 0.0;       // m/s, vertical velocity
-  double mass = 0.0;    // kg
-  double load = 0.0;    // N, downward force applied to the plate
-  double contact_force = 0.0;  // N, upward force of the particles (last evaluation)
-};
 
 // An engine's state between two steps. Particles' fx, fy and torque are not part of it (the
 // next force evaluation recomputes them).
@@ -132,24 +110,6 @@ inline constexpr std::size_t kAutoThreadsMinParticles = 3000;
 // The threads an engine of n particles uses for a requested count (0 = automatic, see EngineParams).
 int engine_threads(int requested, std::size_t n);
 
-// What the force loop measures as it goes (no extra pass).
-struct ContactStats {
-  double max_overlap_ratio = 0.0;  // max over contacts of delta / smaller radius
-  long max_overlap_particle = -1;  // a particle of that contact
-  double kn_max = 0.0;             // N/m, stiffest contact
-  double sum_normal_force = 0.0;   // N, over all contacts (walls and plate included)
-  double sum_overlap = 0.0, sum_radius = 0.0;  // m, sums of delta and of the mean radius of each contact (wall: r_i)
-  long pair_contacts = 0, wall_contacts = 0;
-};
-
-struct Measures {
-  double kinetic_energy;     // J, translation + rotation of the particles + plate
-  double unbalanced_force;   // max(mean |net force on a particle| / mean |contact normal force|, |plate net|/load)
-  double max_overlap_ratio;  // delta / smaller radius
-  double coordination;       // 2 * particle-particle contacts / particles
-  double plate_gap;          // m, plate face minus highest particle top (> 0: plate not touching)
-};
-
 class Engine {
  public:
   Engine(const EngineParams& params, Particles particles);
@@ -184,8 +144,8 @@ class Engine {
   double time() const { return time_; }
   double dt() const { return dt_; }
   long step_count() const { return steps_; }
-  long neighbour_builds() const { return builds_; }
-  std::size_t pair_count() const { return pi_.size(); }
+  long neighbour_builds() const { return list_.builds; }
+  std::size_t pair_count() const { return list_.size(); }
   const ContactStats& stats() const { return stats_; }
   // The particles thread t of T works on in every loop of a step: whole chunks of the force loop
   // (engine.cpp), so that each particle's data stays with one thread; [first, last).
@@ -225,8 +185,10 @@ class Engine {
   // The hot loops, instantiated for the features the scene uses (chosen once, at construction).
   template <class Law, bool Friction>
   void forces();
+  template <bool Friction>
+  void pair_sums(std::size_t i0, std::size_t i1);
   template <class Law, bool Friction>
-  void particle_forces(std::size_t i0, std::size_t i1, ContactStats& s, double& plate_force);
+  void wall_forces(std::size_t i0, std::size_t i1, ContactStats& s, double& plate_force);
   template <bool Gravity, bool LocalDamping, bool Rotation, bool First>
   void kick(double h);
   template <bool Gravity, bool LocalDamping, bool Rotation>
@@ -237,10 +199,6 @@ class Engine {
   void select_force_loop();
   std::pair<std::size_t, std::size_t> thread_chunks(int t, int T) const;
   void check_particles() const;
-  void build_neighbours();
-  void adopt_pairs(std::vector<std::int32_t> new_i, std::vector<std::int32_t> new_j);
-  void index_pairs();
-  void index_walls();
 
   EngineParams params_;
   Particles p_;
@@ -252,21 +210,15 @@ class Engine {
   double eta_ = 0.0;    // normal damping coefficient from the restitution
   double kappa_ = 0.0;  // k_t / k_n
   double time_ = 0.0, dt_ = 0.0;
-  long steps_ = 0, builds_ = 0;
+  long steps_ = 0;
   double skin_ = 0.0;
   double m_min_ = 0.0, kn_floor_ = 0.0;
   bool forces_valid_ = false;
   ContactStats stats_;
   WorkerTeam team_;
 
-  // Verlet list: pairs (pi_, pj_) with pi_ < pj_, sorted; ft_ = tangential force history of each pair.
-  std::vector<std::int32_t> pi_, pj_;
-  std::vector<double> ft_;
-  // The list by particle (index_pairs): the entries of pass 1's results that act on each particle.
-  std::vector<std::int32_t> incidence_start_, incidence_;
-  std::vector<std::size_t> chunk_pairs_;  // the first pair of each chunk of particles (engine.cpp), and np
-  std::vector<std::size_t> chunk_blocks_;  // the first pair block of each chunk, and the number of pair blocks
-  std::vector<std::size_t> block_low_chunk_;  // per particle block: the earliest chunk holding one of its pairs
+  // The Verlet list, its indexes and the tangential history of its pairs.
+  NeighbourList list_;
   // Pass 1's results, pair_count() values each (see engine.cpp).
   std::vector<double> pair_out_;
   // Statistics per fixed block of pairs and of particles (walls), and the plate's force per block of
@@ -276,15 +228,6 @@ class Engine {
   std::vector<double> block_plate_;
   // Tangential history of the wall contacts: left, right, bottom, plate.
   std::array<std::vector<double>, 4> ftw_;
-  // The particles near the left, right and bottom walls at the last build, in index order.
-  std::array<std::vector<std::int32_t>, 3> wall_near_;
-  // State at the last build: positions and radii; displacement and growth since then.
-  std::vector<double> xb_, yb_, rb_;
-  double max_growth_ = 0.0;
-  bool need_build_ = true;
-  bool all_pairs_ = false;                  // few particles (<= params_.all_pairs_max): the list holds every pair
-  // Scratch for the cell list.
-  std::vector<std::int32_t> cell_start_, cell_items_;
 };
 
 }  // namespace swelldem::dem

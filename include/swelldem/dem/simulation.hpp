@@ -9,7 +9,7 @@
 // time. A guard stop (NaN, runaway kinetic energy, overlap beyond the guard,
 // plate leaving the packing) is not an exception: the result says
 // complete = false with a message naming the step, the particle and the
-// likely cause, and keeps the curve so far. Invalid scenes (F <= 0, ...)
+// likely cause (and the guard and cause as values), and keeps the curve so far. Invalid scenes (F <= 0, ...)
 // and packings that do not fit the scene throw InputError. No globals: runs on
 // different threads are independent. Writing results is the report layer's
 // (report/run_report.hpp).
@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "swelldem/dem/guards.hpp"
 #include "swelldem/dem/oedometer.hpp"
 #include "swelldem/dem/preparation.hpp"
 #include "swelldem/dem/scene.hpp"
@@ -53,6 +54,8 @@ struct RunResult {
   std::vector<CurvePoint> curve;      // recorded points, x increasing
   bool complete = false;              // false if a guard stopped the run
   std::string stop_message;           // names step, particle, likely cause
+  Guard stop_guard = Guard::none;     // the guard that stopped the run, and the cause it names
+  Cause stop_cause = Cause::none;
   long steps = 0;                     // all time steps (deposition, loading, swelling)
   long swelling_steps = 0;
   long deposition_steps = 0, loading_steps = 0;

@@ -1,0 +1,69 @@
+// dem/neighbour_list.hpp — the Verlet list of particle pairs, and its indexes for the force loop.
+//
+// The engine's force loop looks at the pairs of this list only. It is built from a cell list
+// (cell = largest diameter + skin): every pair i < j closer than r_i + r_j + skin, sorted by
+// (i, j). It stays valid while every particle moved + grew less than skin/2 since the build (the
+// engine's drift checks the displacement against the positions stored here, the growth hook the
+// radii). Up to a few particles (EngineParams::all_pairs_max, e.g. the two-particle column) it holds
+// every pair, built once and never searched again.
+//
+// Designed for the force loop's two passes (engine.cpp): a build also indexes the list by particle
+// (which pair results act on each particle, in pair order), by chunk of kChunk particles (the pairs
+// (i, j) of each chunk, in blocks of kPairBlock) and lists the particles near each fixed wall. The
+// tangential history of the pairs present in both the old and the new list is carried over (a merge
+// of two sorted lists: deterministic). A plain aggregate: the engine reads its arrays in the hot loop.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "swelldem/dem/bodies.hpp"
+
+namespace swelldem::dem {
+
+// Blocks of the contact statistics: pairs and particles are summed per fixed block, the blocks in
+// order, so no sum depends on how the blocks are shared out among threads.
+inline constexpr std::size_t kPairBlock = 512, kParticleBlock = 512;
+// The force loop's chunks of particles: pass 1 on a chunk's pairs (i, j), then pass 2 on its
+// particles, while pass 1's results are still in cache (a multiple of kParticleBlock).
+inline constexpr std::size_t kChunk = 4 * kParticleBlock;
+inline std::size_t blocks_of(std::size_t n, std::size_t block) { return (n + block - 1) / block; }
+
+struct NeighbourList {
+  // Pairs (pi, pj) with pi < pj, sorted; ft = tangential force history of each pair (N).
+  std::vector<std::int32_t> pi, pj;
+  std::vector<double> ft;
+  // By particle: particle i's entries are incidence[incidence_start[i] .. incidence_start[i+1]):
+  // 2 c for a pair (i, j), 2 c + 1 for a pair (h, i), in increasing c.
+  std::vector<std::int32_t> incidence_start, incidence;
+  std::vector<std::size_t> chunk_pairs;      // the first pair of each chunk of particles, and np
+  std::vector<std::size_t> chunk_blocks;     // the first pair block of each chunk, and the number of pair blocks
+  std::vector<std::size_t> block_low_chunk;  // per particle block: the earliest chunk holding one of its pairs
+  // The particles near the left, right and bottom walls at the last build, in index order.
+  std::array<std::vector<std::int32_t>, 3> wall_near;
+  // State at the last build: positions and radii; the largest radius growth since then.
+  std::vector<double> xb, yb, rb;
+  double max_growth = 0.0;
+  bool need_build = true;  // set by the drift when a particle moved too far
+  bool all_pairs = false;  // few particles (<= all_pairs_max): the list holds every pair
+  long builds = 0;
+
+  std::size_t size() const { return pi.size(); }
+  // Rebuilds the list for particles p (kept as it is while a particle is not finite: the guards
+  // report that). skin in m.
+  void build(const Particles& p, const Walls& walls, double skin, std::size_t all_pairs_max);
+
+ private:
+  std::pair<std::vector<std::int32_t>, std::vector<std::int32_t>> search(const Particles& p, double skin);
+  void adopt(const Particles& p, const Walls& walls, double skin, std::vector<std::int32_t> new_i,
+             std::vector<std::int32_t> new_j);
+  void index_pairs(std::size_t n);
+  void index_walls(const Particles& p, const Walls& walls, double skin);
+  // Scratch for the cell list.
+  std::vector<std::int32_t> cell_start_, cell_items_;
+};
+
+}  // namespace swelldem::dem

@@ -1,0 +1,48 @@
+// The bodies of a DEM scene (see bodies.hpp).
+#include "swelldem/dem/bodies.hpp"
+
+#include <cmath>
+
+#include "swelldem/material.hpp"
+
+namespace swelldem::dem {
+
+void Particles::add(double x_, double y_, double r_, double rho, double k_) {
+  const double mass = sphere_mass(rho, r_);
+  x.push_back(x_);
+  y.push_back(y_);
+  vx.push_back(0.0);
+  vy.push_back(0.0);
+  omega.push_back(0.0);
+  fx.push_back(0.0);
+  fy.push_back(0.0);
+  torque.push_back(0.0);
+  r.push_back(r_);
+  m.push_back(mass);
+  inv_m.push_back(1.0 / mass);
+  inv_I.push_back(1.0 / sphere_inertia(mass, r_));
+  k.push_back(k_);
+}
+
+long first_non_finite(const Particles& p) {
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!std::isfinite(p.x[i]) || !std::isfinite(p.y[i]) || !std::isfinite(p.vx[i]) || !std::isfinite(p.vy[i]) ||
+        !std::isfinite(p.omega[i]))
+      return static_cast<long>(i);
+  return -1;
+}
+
+long fastest_particle(const Particles& p) {
+  long best = -1;
+  double v2 = -1;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double s = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i];
+    if (s > v2) {
+      v2 = s;
+      best = static_cast<long>(i);
+    }
+  }
+  return best;
+}
+
+}  // namespace swelldem::dem

@@ -1,0 +1,165 @@
+// The Verlet list and its indexes (see neighbour_list.hpp).
+#include "swelldem/dem/neighbour_list.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <utility>
+
+namespace swelldem::dem {
+
+void NeighbourList::build(const Particles& p, const Walls& walls, double skin, std::size_t all_pairs_max) {
+  const std::size_t n = p.size();
+  need_build = false;
+  if (n <= all_pairs_max) {  // e.g. the two-particle column: all pairs, built once, never searched again
+    all_pairs = true;
+    std::vector<std::int32_t> all_i, all_j;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j) {
+        all_i.push_back(static_cast<std::int32_t>(i));
+        all_j.push_back(static_cast<std::int32_t>(j));
+      }
+    adopt(p, walls, skin, std::move(all_i), std::move(all_j));
+    return;
+  }
+  if (first_non_finite(p) >= 0) {  // the guards report it; keep the old list
+    if (chunk_pairs.empty()) index_pairs(n);
+    return;
+  }
+  auto [new_i, new_j] = search(p, skin);
+  adopt(p, walls, skin, std::move(new_i), std::move(new_j));
+}
+
+// Cell list (cell = largest diameter + skin) -> the pairs i < j closer than r_i + r_j + skin,
+// sorted by (i, j).
+std::pair<std::vector<std::int32_t>, std::vector<std::int32_t>> NeighbourList::search(const Particles& p,
+                                                                                       double skin) {
+  const std::size_t n = p.size();
+  double xmin = p.x[0], xmax = xmin, ymin = p.y[0], ymax = ymin, r_max = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    xmin = std::min(xmin, p.x[i]);
+    xmax = std::max(xmax, p.x[i]);
+    ymin = std::min(ymin, p.y[i]);
+    ymax = std::max(ymax, p.y[i]);
+    r_max = std::max(r_max, p.r[i]);
+  }
+  double cell = 2.0 * r_max + skin;
+  // A particle thrown far away must not make the grid huge: at most ~4 cells per particle.
+  while (((xmax - xmin) / cell + 1) * ((ymax - ymin) / cell + 1) > 4.0 * static_cast<double>(n) + 16.0) cell *= 2.0;
+  const long ncx = static_cast<long>((xmax - xmin) / cell) + 1, ncy = static_cast<long>((ymax - ymin) / cell) + 1;
+  std::vector<std::int32_t> cell_of(n);
+  cell_start_.assign(static_cast<std::size_t>(ncx * ncy + 1), 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const long cx = std::min(ncx - 1, static_cast<long>((p.x[i] - xmin) / cell));
+    const long cy = std::min(ncy - 1, static_cast<long>((p.y[i] - ymin) / cell));
+    cell_of[i] = static_cast<std::int32_t>(cy * ncx + cx);
+    ++cell_start_[static_cast<std::size_t>(cell_of[i]) + 1];
+  }
+  for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
+  cell_items_.assign(n, 0);
+  {
+    std::vector<std::int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) cell_items_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of[i])]++)] =
+        static_cast<std::int32_t>(i);
+  }
+  std::vector<std::int32_t> new_i, new_j, cand;
+  new_i.reserve(pi.size() + n);
+  new_j.reserve(pj.size() + n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const long c = cell_of[i], cx = c % ncx, cy = c / ncx;
+    cand.clear();
+    for (long yy = std::max(0L, cy - 1); yy <= std::min(ncy - 1, cy + 1); ++yy)
+      for (long xx = std::max(0L, cx - 1); xx <= std::min(ncx - 1, cx + 1); ++xx) {
+        const std::size_t cc = static_cast<std::size_t>(yy * ncx + xx);
+        for (std::int32_t q = cell_start_[cc]; q < cell_start_[cc + 1]; ++q) {
+          const std::int32_t j = cell_items_[static_cast<std::size_t>(q)];
+          if (j <= static_cast<std::int32_t>(i)) continue;
+          const double dx = p.x[static_cast<std::size_t>(j)] - p.x[i], dy = p.y[static_cast<std::size_t>(j)] - p.y[i];
+          const double cut = p.r[i] + p.r[static_cast<std::size_t>(j)] + skin;
+          if (dx * dx + dy * dy < cut * cut) cand.push_back(j);
+        }
+      }
+    std::sort(cand.begin(), cand.end());
+    for (const std::int32_t j : cand) {
+      new_i.push_back(static_cast<std::int32_t>(i));
+      new_j.push_back(j);
+    }
+  }
+  return {std::move(new_i), std::move(new_j)};
+}
+
+// The new list replaces the old; the tangential history of pairs present in both is carried over
+// (merge of two sorted lists: deterministic).
+void NeighbourList::adopt(const Particles& p, const Walls& walls, double skin, std::vector<std::int32_t> new_i,
+                          std::vector<std::int32_t> new_j) {
+  std::vector<double> new_ft(new_i.size(), 0.0);
+  for (std::size_t a = 0, b = 0; a < new_i.size() && b < pi.size();) {
+    if (pi[b] < new_i[a] || (pi[b] == new_i[a] && pj[b] < new_j[a])) {
+      ++b;
+    } else if (pi[b] == new_i[a] && pj[b] == new_j[a]) {
+      new_ft[a++] = ft[b++];
+    } else {
+      ++a;
+    }
+  }
+  pi = std::move(new_i);
+  pj = std::move(new_j);
+  ft = std::move(new_ft);
+  index_pairs(p.size());
+  index_walls(p, walls, skin);
+  xb = p.x;
+  yb = p.y;
+  rb = p.r;
+  max_growth = 0.0;
+  ++builds;
+}
+
+// The list by particle: where pass 2 finds each particle's side of its pairs (the pairs (h, i),
+// h < i, come before the pairs (i, j)); and by chunk.
+void NeighbourList::index_pairs(std::size_t n) {
+  const std::size_t np = pi.size();
+  incidence_start.assign(n + 1, 0);
+  for (std::size_t c = 0; c < np; ++c) {
+    ++incidence_start[static_cast<std::size_t>(pi[c]) + 1];
+    ++incidence_start[static_cast<std::size_t>(pj[c]) + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) incidence_start[i + 1] += incidence_start[i];
+  incidence.resize(2 * np);
+  chunk_pairs.assign(blocks_of(n, kChunk) + 1, 0);
+  for (std::size_t c = 0; c < np; ++c) ++chunk_pairs[static_cast<std::size_t>(pi[c]) / kChunk + 1];
+  for (std::size_t k = 1; k < chunk_pairs.size(); ++k) chunk_pairs[k] += chunk_pairs[k - 1];
+  chunk_blocks.assign(chunk_pairs.size(), 0);
+  for (std::size_t k = 1; k < chunk_blocks.size(); ++k)
+    chunk_blocks[k] = chunk_blocks[k - 1] + blocks_of(chunk_pairs[k] - chunk_pairs[k - 1], kPairBlock);
+  std::vector<std::int32_t> fill(incidence_start.begin(), incidence_start.end() - 1);
+  for (std::size_t c = 0; c < np; ++c) {  // c increasing: each particle's entries in pair order
+    incidence[static_cast<std::size_t>(fill[static_cast<std::size_t>(pi[c])]++)] = static_cast<std::int32_t>(2 * c);
+    incidence[static_cast<std::size_t>(fill[static_cast<std::size_t>(pj[c])]++)] = static_cast<std::int32_t>(2 * c + 1);
+  }
+  // The earliest chunk whose pass 1 a particle block's pass 2 reads: that of the smallest pi among
+  // its particles' pairs (pairs are sorted by pi, so the first entry of each particle is its smallest).
+  block_low_chunk.assign(blocks_of(n, kParticleBlock), 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t low = i / kChunk;
+    if (incidence_start[i] < incidence_start[i + 1])
+      low = std::min(low, static_cast<std::size_t>(pi[static_cast<std::size_t>(incidence[static_cast<std::size_t>(incidence_start[i])] >> 1)]) / kChunk);
+    std::size_t& b = block_low_chunk[i / kParticleBlock];
+    b = i % kParticleBlock == 0 ? low : std::min(b, low);
+  }
+}
+
+// The particles that may touch the left, right and bottom walls before the next build: those
+// within a skin of them now (until then every particle moves and grows by less than skin/2). With
+// every pair listed (a few particles, never searched again), every particle.
+void NeighbourList::index_walls(const Particles& p, const Walls& W, double skin) {
+  const double reach = all_pairs ? std::numeric_limits<double>::infinity() : skin;
+  for (auto& near : wall_near) near.clear();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double x = p.x[i], y = p.y[i], r = p.r[i];
+    const auto id = static_cast<std::int32_t>(i);
+    if (W.left && x - r < reach) wall_near[0].push_back(id);
+    if (W.right && W.width - x - r < reach) wall_near[1].push_back(id);
+    if (W.bottom && y - r < reach) wall_near[2].push_back(id);
+  }
+}
+
+}  // namespace swelldem::dem
