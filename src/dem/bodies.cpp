@@ -24,6 +24,11 @@ void Particles::add(double x_, double y_, double r_, double rho, double k_) {
   k.push_back(k_);
 }
 
+std::array<Plane, 4> planes(const Walls& W, const Plate& plate) {
+  return {Plane{W.left, 0, -1.0, 0.0, 0.0, 0.0}, Plane{W.right, 0, 1.0, W.width, 0.0, 0.0},
+          Plane{W.bottom, 1, -1.0, 0.0, 0.0, 0.0}, Plane{plate.active, 1, 1.0, plate.y, plate.v, 0.0}};
+}
+
 long first_non_finite(const Particles& p) {
   for (std::size_t i = 0; i < p.size(); ++i)
     if (!std::isfinite(p.x[i]) || !std::isfinite(p.y[i]) || !std::isfinite(p.vx[i]) || !std::isfinite(p.vy[i]) ||

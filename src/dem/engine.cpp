@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <type_traits>
 #include <utility>
 
 #include <fmt/format.h>
@@ -587,7 +588,7 @@ void Engine::wall_forces(std::size_t i0, std::size_t i1, ContactStats& s, double
   double* __restrict fx = p_.fx.data();
   double* __restrict fy = p_.fy.data();
   double* __restrict tq = p_.torque.data();
-  // Walls: n from the particle to the wall, the wall as body j (rigid, not rotating, R* = r_i, m* = m_i).
+  // Walls and plate: n from the particle to the plane, the plane as body j (R* = r_i, m* = m_i).
   const Walls& W = params_.walls;
   const ContactCoefficients q{eta_, kappa_, params_.mu_wall, dt_};
   const double kw = W.k, pdv = plate_dv_;
@@ -622,31 +623,42 @@ void Engine::wall_forces(std::size_t i0, std::size_t i1, ContactStats& s, double
     }
     return f.normal;
   };
-  // The left, right and bottom walls, in this order: only the particles near each at the last
-  // build (index_walls); a particle's wall forces add in the order left, right, bottom, plate.
-  const double width = W.width, py = plate_.y, pv = plate_.v;
-  for (std::size_t side = 0; side < 3; ++side) {
-    const std::vector<std::int32_t>& near = list_.wall_near[side];
-    double* hist = ftw_[side].data();
-    const double nx = side == 0 ? -1.0 : (side == 1 ? 1.0 : 0.0), ny = side == 2 ? -1.0 : 0.0;
-    for (auto q = std::lower_bound(near.begin(), near.end(), static_cast<std::int32_t>(i0));
-         q != near.end() && static_cast<std::size_t>(*q) < i1; ++q) {
-      const auto i = static_cast<std::size_t>(*q);
-      const double delta = side == 0 ? r[i] - x[i] : (side == 1 ? r[i] - (width - x[i]) : r[i] - y[i]);
-      if (delta > 0.0) wall(i, delta, nx, ny, 0.0, 0.0, hist[i]);
-      else hist[i] = 0.0;
-    }
-  }
-  double* hp = ftw_[3].data();  // the plate moves: every particle is looked at
-  const bool plate = plate_.active;
-  for (std::size_t i = i0; i < i1; ++i) {
-    if (plate) {
-      const double delta = r[i] - (py - y[i]);
-      if (delta > 0.0) plate_force += wall(i, delta, 0.0, 1.0, pv, pdv, hp[i]);
-      else hp[i] = 0.0;
-    }
+  // The planes in order (left, right, bottom, plate: the order a particle's wall forces add in).
+  // The neighbour list indexes the particles near each fixed one at its build (wall_near); the
+  // plate moves: every particle is looked at.
+  std::array<Plane, 4> bodies = planes(W, plate_);
+  bodies[3].dvy = pdv;
+  for (std::size_t w = 0; w < bodies.size(); ++w) {
+    const Plane& pl = bodies[w];
+    if (!pl.present) continue;
+    // The particles to look at, and the plane's side as a type: the gap offset - sign c is offset - c
+    // or offset + c, with no multiplication in the loop. The plane's values are copied in: the loop
+    // then keeps them in registers (the stores to the particles' forces cannot alias them).
+    auto on_particles = [&, offset = pl.offset, nx = pl.nx(), ny = pl.ny(), vy = pl.vy, dvy = pl.dvy,
+                         c = pl.axis == 0 ? x : y, hist = ftw_[w].data()](auto positive) {
+      auto contact = [&](std::size_t i) {
+        const double delta = r[i] - (decltype(positive)::value ? offset - c[i] : offset + c[i]);
+        if (delta > 0.0) {
+          const double fn = wall(i, delta, nx, ny, vy, dvy, hist[i]);
+          if (w == 3) plate_force += fn;  // the plate's force (the walls are fixed)
+        } else {
+          hist[i] = 0.0;
+        }
+      };
+      if (w < list_.wall_near.size()) {
+        const std::vector<std::int32_t>& near = list_.wall_near[w];
+        for (auto q = std::lower_bound(near.begin(), near.end(), static_cast<std::int32_t>(i0));
+             q != near.end() && static_cast<std::size_t>(*q) < i1; ++q)
+          contact(static_cast<std::size_t>(*q));
+      } else {
+        for (std::size_t i = i0; i < i1; ++i) contact(i);
+      }
+    };
+    if (pl.sign > 0) on_particles(std::true_type{});
+    else on_particles(std::false_type{});
   }
 }
+
 // ---------------------------------------------------------------------------------------------
 // The measures of the state (measures.hpp) and the particle queries (bodies.hpp).
 Measures Engine::measure() const { return dem::measure(p_, plate_, stats_, params_.gx, params_.gy); }

@@ -58,12 +58,13 @@ double normal_elastic_energy(ContactLaw law, const Particles& p, const Neighbour
     const double d = std::hypot(p.x[j] - p.x[i], p.y[j] - p.y[i]), rs = p.r[i] + p.r[j];
     if (d < rs) e += energy(contact_stiffness(p.k[i], p.k[j]), p.r[i] * p.r[j] / rs, rs - d);
   }
+  const std::array<Plane, 4> bodies = planes(W, plate);
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double kc = W.k > 0 ? contact_stiffness(p.k[i], W.k) : p.k[i];
-    const double ov[4] = {W.left ? p.r[i] - p.x[i] : 0.0, W.right ? p.r[i] - (W.width - p.x[i]) : 0.0,
-                          W.bottom ? p.r[i] - p.y[i] : 0.0, plate.active ? p.r[i] - (plate.y - p.y[i]) : 0.0};
-    for (double delta : ov)
+    for (const Plane& pl : bodies) {
+      const double delta = pl.present ? p.r[i] - (pl.offset - pl.sign * (pl.axis == 0 ? p.x[i] : p.y[i])) : 0.0;
       if (delta > 0) e += energy(kc, p.r[i], delta);
+    }
   }
   return e;
 }

@@ -152,13 +152,22 @@ void NeighbourList::index_pairs(std::size_t n) {
 // every pair listed (a few particles, never searched again), every particle.
 void NeighbourList::index_walls(const Particles& p, const Walls& W, double skin) {
   const double reach = all_pairs ? std::numeric_limits<double>::infinity() : skin;
-  for (auto& near : wall_near) near.clear();
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double x = p.x[i], y = p.y[i], r = p.r[i];
-    const auto id = static_cast<std::int32_t>(i);
-    if (W.left && x - r < reach) wall_near[0].push_back(id);
-    if (W.right && W.width - x - r < reach) wall_near[1].push_back(id);
-    if (W.bottom && y - r < reach) wall_near[2].push_back(id);
+  const std::array<Plane, 4> fixed = planes(W, Plate{});
+  for (std::size_t w = 0; w < wall_near.size(); ++w) {
+    const Plane& pl = fixed[w];
+    const double* c = pl.axis == 0 ? p.x.data() : p.y.data();
+    const double offset = pl.offset;
+    std::vector<std::int32_t>& near = wall_near[w];
+    near.clear();
+    if (!pl.present) continue;
+    // gap = distance to the plane (offset - sign c) - r
+    if (pl.sign > 0) {
+      for (std::size_t i = 0; i < p.size(); ++i)
+        if ((offset - c[i]) - p.r[i] < reach) near.push_back(static_cast<std::int32_t>(i));
+    } else {
+      for (std::size_t i = 0; i < p.size(); ++i)
+        if ((offset + c[i]) - p.r[i] < reach) near.push_back(static_cast<std::int32_t>(i));
+    }
   }
 }
 

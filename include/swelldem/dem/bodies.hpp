@@ -9,6 +9,7 @@
 // m* = m_i).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -50,5 +51,23 @@ struct Plate {
   double load = 0.0;    // N, downward force applied to the plate
   double contact_force = 0.0;  // N, upward force of the particles (last evaluation)
 };
+
+// A wall or the plate as the force loop sees it: an axis-aligned rigid plane that particles touch
+// from one side. Particle i's overlap with it is r_i - (offset - sign c_i), c_i its centre's
+// coordinate along the plane's axis (x or y); the normal from the particle to the plane is sign
+// along that axis. Rigid and not rotating; it may move vertically (the plate).
+struct Plane {
+  bool present = false;
+  int axis = 0;         // 0: x (a side wall), 1: y (the floor, the plate)
+  double sign = 1.0;    // +1 or -1: the normal from the particle to the plane along the axis
+  double offset = 0.0;  // m, sign times the plane's coordinate
+  double vy = 0.0;      // m/s, vertical velocity
+  double dvy = 0.0;     // m/s, its predicted change to the end of the step (the damping's predictor)
+  double nx() const { return axis == 0 ? sign : 0.0; }
+  double ny() const { return axis == 1 ? sign : 0.0; }
+};
+// The bodies a particle can touch besides particles, in the order of their tangential histories
+// (EngineState::wall_ft) and of the forces on a particle: left wall, right wall, floor, plate.
+std::array<Plane, 4> planes(const Walls& walls, const Plate& plate);
 
 }  // namespace swelldem::dem

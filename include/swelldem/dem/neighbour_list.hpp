@@ -42,7 +42,8 @@ struct NeighbourList {
   std::vector<std::size_t> chunk_pairs;      // the first pair of each chunk of particles, and np
   std::vector<std::size_t> chunk_blocks;     // the first pair block of each chunk, and the number of pair blocks
   std::vector<std::size_t> block_low_chunk;  // per particle block: the earliest chunk holding one of its pairs
-  // The particles near the left, right and bottom walls at the last build, in index order.
+  // The particles near the fixed planes (left, right and bottom walls, bodies.hpp) at the last
+  // build, in index order.
   std::array<std::vector<std::int32_t>, 3> wall_near;
   // State at the last build: positions and radii; the largest radius growth since then.
   std::vector<double> xb, yb, rb;
