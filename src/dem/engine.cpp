@@ -575,19 +575,11 @@ void Engine::pair_sums(std::size_t i0, std::size_t i1) {
 // the plate's force.
 template <class Law, bool Friction>
 void Engine::wall_forces(std::size_t i0, std::size_t i1, ContactStats& s, double& plate_force) {
-  const double* __restrict x = p_.x.data();
-  const double* __restrict y = p_.y.data();
-  const double* __restrict vx = p_.vx.data();
-  const double* __restrict vy = p_.vy.data();
-  const double* __restrict w = p_.omega.data();
-  const double* __restrict r = p_.r.data();
-  const double* __restrict m = p_.m.data();
-  const double* __restrict k = p_.k.data();
-  const double* __restrict dvx_p = dvx_.data();
-  const double* __restrict dvy_p = dvy_.data();
-  double* __restrict fx = p_.fx.data();
-  double* __restrict fy = p_.fy.data();
-  double* __restrict tq = p_.torque.data();
+  const double *__restrict x = p_.x.data(), *__restrict y = p_.y.data(), *__restrict r = p_.r.data();
+  const double *__restrict vx = p_.vx.data(), *__restrict vy = p_.vy.data(), *__restrict w = p_.omega.data();
+  const double *__restrict m = p_.m.data(), *__restrict k = p_.k.data();
+  const double *__restrict dvx_p = dvx_.data(), *__restrict dvy_p = dvy_.data();
+  double *__restrict fx = p_.fx.data(), *__restrict fy = p_.fy.data(), *__restrict tq = p_.torque.data();
   // Walls and plate: n from the particle to the plane, the plane as body j (R* = r_i, m* = m_i).
   const Walls& W = params_.walls;
   const ContactCoefficients q{eta_, kappa_, params_.mu_wall, dt_};
