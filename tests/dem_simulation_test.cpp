@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -98,6 +99,8 @@ TEST(DemSimulation, ImpossibleLoadStopsWithTheOverlapGuard) {
   EXPECT_TRUE(contains(r.stop_message, "step ")) << r.stop_message;
   EXPECT_TRUE(contains(r.stop_message, "particle ")) << r.stop_message;
   EXPECT_TRUE(contains(r.stop_message, "load too high for the softened stiffness")) << r.stop_message;
+  EXPECT_EQ(r.stop_guard, Guard::overlap);
+  EXPECT_EQ(r.stop_cause, Cause::load);
   for (const auto& p : r.curve) EXPECT_TRUE(std::isfinite(p.dh_h0));
 }
 
@@ -110,6 +113,8 @@ TEST(DemSimulation, SofteningTooFarStopsDuringSwelling) {
   ASSERT_FALSE(r.complete);
   EXPECT_TRUE(contains(r.stop_message, "swelling phase")) << r.stop_message;
   EXPECT_TRUE(contains(r.stop_message, "load too high for the softened stiffness")) << r.stop_message;
+  EXPECT_EQ(r.stop_guard, Guard::overlap);
+  EXPECT_EQ(r.stop_cause, Cause::load);
   ASSERT_GE(r.curve.size(), 2u);  // the curve up to the stop is kept
   EXPECT_GT(r.h0, 0.0);
 }
@@ -122,6 +127,7 @@ TEST(DemSimulation, TooLargeTimeStepIsNamedAsTheCause) {
   ASSERT_FALSE(r.complete);
   EXPECT_TRUE(contains(r.stop_message, "time step too large")) << r.stop_message;
   EXPECT_TRUE(contains(r.stop_message, "particle ")) << r.stop_message;
+  EXPECT_EQ(r.stop_cause, Cause::time_step);
 }
 
 // Swelling far too fast for an almost free packing (F = 1e-4 N, x to 0.5 in 4000 steps): the
@@ -136,6 +142,7 @@ TEST(DemSimulation, SwellingTooFastIsNamedAsTheCause) {
   EXPECT_TRUE(contains(r.stop_message, "swelling phase")) << r.stop_message;
   EXPECT_TRUE(contains(r.stop_message, "swelling too fast for the load")) << r.stop_message;
   EXPECT_FALSE(contains(r.stop_message, "time step too large")) << r.stop_message;
+  EXPECT_EQ(r.stop_cause, Cause::swelling_rate);
   s.steps = 200000;
   const RunResult slow = run_oedometer(s, RunOptions{});
   EXPECT_TRUE(slow.complete) << slow.stop_message;
@@ -212,23 +219,57 @@ TEST(DemSimulation, QuasiStaticRelaxationDampingLeavesThePreparationAlone) {
   for (std::size_t i = 1; i < heavier.curve.size(); ++i) EXPECT_LT(heavier.curve[i].unbalanced_force, 1e-3);
 }
 
+// Deviation of each point's dh/h0 from the straight line through the two points before it
+// (the quantity the adaptive driver keeps near qs_curve_tolerance, docs/model.md), from the 3rd
+// point on; and its median.
+std::vector<double> line_deviations(const RunResult& r) {
+  std::vector<double> d;
+  for (std::size_t i = 2; i < r.curve.size(); ++i) {
+    const CurvePoint &a = r.curve[i - 2], &b = r.curve[i - 1], &c = r.curve[i];
+    d.push_back(std::abs(c.dh_h0 - (b.dh_h0 + (b.dh_h0 - a.dh_h0) / (b.x - a.x) * (c.x - b.x))));
+  }
+  return d;
+}
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// The promise of qs_curve_tolerance > 0: the deviation from the straight-line extrapolation is
+// kept near the tolerance (with fixed increments on this curve it is 20 times larger), by small
+// increments near the peak of dh/h0 (where the curve bends) and large ones where it is straight,
+// always between dx0/16 and 4 dx0 (dx0 = x_end / curve_points).
 TEST(DemSimulation, AdaptiveQuasiStaticIncrementsFollowTheCurvature) {
+  const double tol = 2e-4;
   Scene s = small_quasi_static(5.0, 1e-3);
-  s.qs_curve_tolerance = 2e-4;
+  const RunResult fixed = run_oedometer(s, RunOptions{});
+  s.qs_curve_tolerance = tol;
   const RunResult r = run_oedometer(s, RunOptions{});
-  ASSERT_TRUE(r.complete) << r.stop_message;
+  ASSERT_TRUE(r.complete && fixed.complete) << r.stop_message << fixed.stop_message;
   const double dx0 = 0.99 * 0.5 / 10;
-  double smallest = 1, largest = 0;
+  double smallest = 1, largest = 0, x_smallest = 0;
   for (std::size_t i = 1; i < r.curve.size(); ++i) {
     const double dx = r.curve[i].x - r.curve[i - 1].x;
     EXPECT_LE(dx, 4 * dx0 * (1 + 1e-9));
     if (i + 1 == r.curve.size()) break;  // the last increment is cut at x_end
+    EXPECT_GE(dx, dx0 / 16 * (1 - 1e-9));
+    if (dx < smallest) x_smallest = r.curve[i].x;
     smallest = std::min(smallest, dx);
     largest = std::max(largest, dx);
-    EXPECT_GE(dx, dx0 / 16 * (1 - 1e-9));
   }
-  EXPECT_LT(smallest, 0.99 * largest);  // the increments did adapt
   EXPECT_NEAR(r.curve.back().x, 0.99 * 0.5, 1e-12);
+  // Near the tolerance (the median point within a factor 3), where fixed increments miss it by far.
+  const double adaptive_dev = median(line_deviations(r)), fixed_dev = median(line_deviations(fixed));
+  EXPECT_GT(adaptive_dev, tol / 3);
+  EXPECT_LT(adaptive_dev, 3 * tol);
+  EXPECT_GT(fixed_dev, 10 * tol);
+  // The curve bends at its peak (x ~ 0.1, a dilation then a compaction): the increments shrink
+  // there to a quarter of dx0 or less, within 0.1 of x after it, and more than twice as many points.
+  EXPECT_LE(smallest, dx0 / 4);
+  EXPECT_GE(largest, 2 * smallest);
+  EXPECT_GT(x_smallest, r.peak_x);
+  EXPECT_LT(x_smallest, r.peak_x + 0.1);
+  EXPECT_GT(r.curve.size(), 2 * fixed.curve.size());
 }
 
 }  // namespace

@@ -1,13 +1,17 @@
-// tests/support/stress_check.hpp — what every stability stress case must end with:
-// a finite, physically bounded curve, or the documented guard stop (a message naming the step,
-// the particle and the likely cause) — never a hang, a crash or a silent garbage curve.
-// Bound: -1 < dh/h0 < 2 [(1 + alpha_r x)^(2/3)] - 1 (a height can neither vanish nor grow
-// more than twice as fast as the particles' cross-section). Shared by the `stress` set (CI) and
-// the `stress_full` set (default particle count and 5000 particles, run by hand).
+// tests/support/stress_check.hpp — what a stability stress case must end with: the outcome
+// documented for it. Either the run completes with a bounded curve whose case-specific properties
+// hold (the case's own check), or it stops with the guard and the cause documented for it (the
+// values a GuardStop carries, guards.hpp) and keeps a bounded curve up to the stop — never a
+// hang, a crash, another guard or a silent garbage curve.
+// Bound of every recorded point: -1 < dh/h0 < 2 [(1 + alpha_r x)^(2/3)] - 1 (a height can neither
+// vanish nor grow more than twice as fast as the particles' cross-section), and overlaps at most
+// overlap_guard. Shared by the `stress` set (CI) and the `stress_full` set (default particle count
+// and 5000 particles, run by hand).
 #pragma once
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -18,24 +22,45 @@
 
 namespace swelldem::test {
 
-// Also prints the outcome (ctest -V shows it): the final dh/h0 or the stop message.
-inline void expect_bounded_or_documented_stop(const dem::Scene& s, const dem::RunResult& r) {
-  if (r.complete)
-    std::cout << "outcome: complete, " << r.curve.size() << " points, final dh/h0 = " << r.curve.back().dh_h0
-              << " at x = " << r.curve.back().x << "\n";
-  else
-    std::cout << "outcome: stopped after " << r.curve.size() << " points: " << r.stop_message << "\n";
-  if (!r.complete) {
-    EXPECT_NE(r.stop_message.find("step "), std::string::npos) << r.stop_message;
-    EXPECT_NE(r.stop_message.find("Likely cause"), std::string::npos) << r.stop_message;
-  } else {
-    EXPECT_EQ(r.curve.size(), static_cast<std::size_t>(s.curve_points) + 1);
-  }
+// The outcome documented for a stress case: complete (then `check` asserts the curve's
+// properties), or a stop by `guard` naming `cause`.
+struct Outcome {
+  dem::Guard guard = dem::Guard::none;
+  dem::Cause cause = dem::Cause::none;
+  std::function<void(const dem::Scene&, const dem::RunResult&)> check;  // complete runs only
+};
+inline Outcome completes(std::function<void(const dem::Scene&, const dem::RunResult&)> check) {
+  return {dem::Guard::none, dem::Cause::none, std::move(check)};
+}
+inline Outcome stops(dem::Guard guard, dem::Cause cause) { return {guard, cause, {}}; }
+
+// Every recorded point finite and within the bound above.
+inline void expect_bounded(const dem::Scene& s, const dem::RunResult& r) {
   for (const auto& p : r.curve) {
     ASSERT_TRUE(std::isfinite(p.dh_h0) && std::isfinite(p.h) && std::isfinite(p.kinetic_energy));
     EXPECT_GT(p.dh_h0, -1.0);
     EXPECT_LT(p.dh_h0, 2.0 * std::pow(1.0 + s.alpha_r * p.x, 2.0 / 3.0) - 1.0) << "x = " << p.x;
     EXPECT_LE(p.max_overlap_ratio, s.overlap_guard);
+  }
+}
+
+// Also prints the outcome (ctest -V shows it): the final dh/h0 or the stop message.
+inline void expect_outcome(const dem::Scene& s, const dem::RunResult& r, const Outcome& expected) {
+  if (r.complete)
+    std::cout << "outcome: complete, " << r.curve.size() << " points, final dh/h0 = " << r.curve.back().dh_h0
+              << " at x = " << r.curve.back().x << "\n";
+  else
+    std::cout << "outcome: stopped after " << r.curve.size() << " points (" << dem::to_string(r.stop_guard) << ", "
+              << dem::to_string(r.stop_cause) << "): " << r.stop_message << "\n";
+  EXPECT_EQ(dem::to_string(r.stop_guard), dem::to_string(expected.guard)) << r.stop_message;
+  EXPECT_EQ(dem::to_string(r.stop_cause), dem::to_string(expected.cause)) << r.stop_message;
+  EXPECT_EQ(r.complete, expected.guard == dem::Guard::none);
+  expect_bounded(s, r);
+  if (r.complete) {
+    EXPECT_EQ(r.curve.size(), static_cast<std::size_t>(s.curve_points) + 1);
+    if (expected.check) expected.check(s, r);
+  } else {
+    EXPECT_NE(r.stop_message.find("step "), std::string::npos) << r.stop_message;
   }
 }
 
