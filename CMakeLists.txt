@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(swelldem VERSION 0.1.0 LANGUAGES CXX)
+project(swelldem VERSION 0.3.0 LANGUAGES CXX)
 
 # swelldem: fit the stiffness law of swelling-softening particles (eq. 2) and
 # predict oedometer curves with an embedded 2D DEM. All logic lives in the
@@ -62,8 +62,6 @@ target_include_directories(swelldem SYSTEM PRIVATE ${FCCP_INCLUDE_DIR})
 target_link_libraries(swelldem
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
   PRIVATE Ceres::ceres tomlplusplus::tomlplusplus OpenSSL::Crypto Boost::headers swelldem_warnings)
-target_compile_definitions(swelldem PUBLIC
-  SWELLDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(SWELLDEM_MPI)
   # The C interface only: the deprecated C++ bindings are left out (they also warn).
   target_link_libraries(swelldem PRIVATE MPI::MPI_CXX)
@@ -89,6 +87,26 @@ file(GLOB SWELLDEM_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cp
 add_executable(swelldem_cli ${SWELLDEM_APP_SOURCES})
 set_target_properties(swelldem_cli PROPERTIES OUTPUT_NAME swelldem)
 target_link_libraries(swelldem_cli PRIVATE swelldem CLI11::CLI11 swelldem_warnings)
+# The data the program ships (the defaults of its commands): the source tree's data/.
+target_compile_definitions(swelldem_cli PRIVATE SWELLDEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  SWELLDEM_VERSION="${PROJECT_VERSION}")
+
+# cmake --install build --prefix P: P/bin/swelldem, its shipped data and docs under P/share/swelldem
+# (the program finds them from its own path); cpack -G DEB makes a Debian package of the same.
+include(GNUInstallDirs)
+install(TARGETS swelldem_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/swelldem/data)
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/swelldem/docs)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/swelldem)
+set(CPACK_PACKAGE_NAME swelldem)
+set(CPACK_PACKAGE_CONTACT "swelldem developers")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+  "Calibration and DEM prediction for granular materials whose particles swell and soften")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)  # the Debian packages of the libraries it links (dpkg-shlibdeps)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "gnuplot-nox")  # the figures
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+include(CPack)
 
 if(SWELLDEM_BUILD_TESTS)
   enable_testing()

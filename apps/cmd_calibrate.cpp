@@ -10,26 +10,124 @@
 #include "commands.hpp"
 #include "fit_cli.hpp"
 #include "input_cli.hpp"
-#include "swelldem/calibrate.hpp"
-#include "swelldem/distribute.hpp"
+#include "swelldem/workflow/calibrate.hpp"
+#include "swelldem/distribute/distribute.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/io/output.hpp"
-#include "swelldem/parallel.hpp"
+#include "swelldem/distribute/parallel.hpp"
 #include "swelldem/report/calibrate_report.hpp"
+#include "swelldem/report/progress.hpp"
+#include "option_groups.hpp"
 #include "options.hpp"
+#include "shipped_data.hpp"
 
 namespace swelldem::cli {
 
+namespace {
+
+struct CalibrateArgs {
+  CalibrateOptions c = default_calibrate_options(shipped_data(""));
+  SceneArgs scene{c.scene, {}};
+  double force = -1.0, stress_kpa = -1.0, tau_h = -1.0, window_um = 25.0;
+  std::string driver = "quasi_static";
+  FitCli fit;
+  OutputArgs output{c.out};
+  InputArgs compression_input, measured_input;
+};
+
+// The library's options from the command line's.
+CalibrateOptions calibrate_options(const CalibrateArgs& o) {
+  CalibrateOptions opt = o.c;
+  opt.scene = o.scene.config;
+  opt.overrides = o.scene.sets;
+  opt.out = o.output.out;
+  if (o.force != -1.0) opt.force = o.force;
+  if (o.stress_kpa != -1.0) opt.stress_kpa = o.stress_kpa;
+  if (o.tau_h != -1.0) opt.tau = o.tau_h * 3600.0;
+  opt.compression_options.window = o.window_um * 1e-6;
+  opt.fit = fit_options(o.fit);
+  opt.compression_options.input = read_options(o.compression_input);
+  opt.measured_input = read_options(o.measured_input);
+  opt.driver = dem::driver_from_name(o.driver);
+  opt.plots = !o.output.no_plot;
+  return opt;
+}
+
+void run_calibrate_command(const CalibrateArgs& o) {
+  CalibrateOptions opt = calibrate_options(o);
+  // The folder is claimed before the long computation (a second run into it is refused now, not at
+  // the end) by rank 0, which writes the outputs.
+  std::optional<io::OutputClaim> claim;
+  if (distribute::is_root())
+    claim.emplace(opt.out, io::TargetKind::folder,
+                  std::vector<std::filesystem::path>{opt.compression, opt.measured, opt.scene, opt.packings});
+  report::Progress bar(fmt::format("ensemble ({} members)", opt.members), o.output.quiet || o.output.json);
+  opt.progress = bar.counter();
+  CalibrationResult r;
+  const auto files = report::calibrate_and_write(opt, r);
+  bar.finish();
+  for (int i : r.prediction.stopped)
+    std::fprintf(stderr, "member %d stopped by a stability guard and left out of the band: %s\n", i,
+                 r.prediction.members[static_cast<std::size_t>(i)].stop_message().c_str());
+  if (o.output.json) {
+    auto j = report::calibration_json(r);
+    j["out"] = opt.out;
+    j["files"] = files;
+    std::printf("%s\n", j.dump(2).c_str());
+    return;
+  }
+  std::printf("%s", report::calibration_text(r, opt.out).c_str());
+}
+
+// The inputs: compression tests, measured curve, scene, and how to read them.
+void add_calibrate_inputs(CLI::App& c, CalibrateArgs& o) {
+  c.add_option("--compression", o.c.compression, "compression-test CSV or manifest")
+      ->capture_default_str()
+      ->check(input_file());
+  c.add_option("--measured", o.c.measured, "measured oedometer CSV (x or time_s/time_min/time_h; dh_h0 or dh_h0_percent)")
+      ->capture_default_str()
+      ->check(input_file());
+  add_input_options(c, o.compression_input, fit::compression_column_roles(), "compression-test CSV or its test files");
+  add_input_options(c, o.measured_input, measured_column_roles(), "measured curve", "measured-");
+  add_scene_options(c, o.scene, "scene file (TOML)", "override a scene key, key=value (repeatable; after the driver settings)");
+  c.add_option("--force", o.force, "plate force F in N [default: the scene's]")->check(positive());
+  c.add_option("--stress-kpa", o.stress_kpa, "vertical stress in kPa, applied as F = p * W * d_mean")
+      ->check(positive());
+  c.add_option("--tau-h", o.tau_h, "tau of eq. 3 in hours for a measured time axis [default: fitted]")
+      ->check(positive());
+  c.add_option("--window-um", o.window_um, "displacement window of the compression fit, um")
+      ->capture_default_str()
+      ->check(positive());
+  add_fit_options(c, o.fit);
+}
+
+// The ensemble: members, driver, stored packings, draws, the measurement's noise.
+void add_calibrate_ensemble(CLI::App& c, CalibrateArgs& o) {
+  c.add_option("--members", o.c.members,
+               "ensemble members, each a new packing and a parameter draw (1: one run with the fitted parameters, "
+               "no band)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  c.add_option("--driver", o.driver,
+               "swelling driver: quasi_static (qs_tolerance 1e-2, 25 curve points unless --set) or rate (the "
+               "scene's steps)")
+      ->capture_default_str()
+      ->check(CLI::IsMember(dem::driver_names()));
+  c.add_option("--packings", o.c.packings,
+               "folder of stored packings (swelldem prepare --out), one per member, used instead of preparing them")
+      ->check(CLI::ExistingDirectory);
+  c.add_option("--seed", o.c.draw_seed, "seed of the parameter draws")->capture_default_str();
+  c.add_option("--noise-sd", o.c.noise_sd,
+               "standard deviation of the measurement's own noise, in dh/h0: the band becomes the interval for one "
+               "measured point, t sqrt(sd^2 (1 + 1/N) + noise^2) [default: 0, the DEM's band alone]")
+      ->capture_default_str()
+      ->check(non_negative());
+}
+
+}  // namespace
+
 void add_calibrate(CLI::App& root) {
-  struct Options {
-    CalibrateOptions c = default_calibrate_options();
-    double force = -1.0, stress_kpa = -1.0, tau_h = -1.0, window_um = 25.0;
-    std::string driver = "quasi_static";
-    FitCli fit;
-    bool json = false, quiet = false, no_plot = false;
-    InputArgs compression_input, measured_input;
-  };
-  auto o = std::make_shared<Options>();
+  auto o = std::make_shared<CalibrateArgs>();
   o->c.threads = default_threads();
   auto* c = root.add_subcommand(
       "calibrate",
@@ -38,83 +136,15 @@ void add_calibrate(CLI::App& root) {
       "compares the measured dh/h0 curve with the ensemble mean and its 95 % predictive band, and writes fit.json, "
       "fit.png, band.csv, members.csv, residuals.csv, compare.png, calibrate.json and report.md into --out. With no "
       "arguments it runs on the shipped data (data/compression, data/oedometer, data/scenes).");
-  c->add_option("--compression", o->c.compression, "compression-test CSV or manifest")
-      ->capture_default_str()
-      ->check(input_file());
-  c->add_option("--measured", o->c.measured, "measured oedometer CSV (x or time_s/time_min/time_h; dh_h0 or dh_h0_percent)")
-      ->capture_default_str()
-      ->check(input_file());
-  add_input_options(*c, o->compression_input, fit::compression_column_roles(), "compression-test CSV or its test files");
-  add_input_options(*c, o->measured_input, measured_column_roles(), "measured curve", "measured-");
-  c->add_option("--config", o->c.scene, "scene file (TOML)")->capture_default_str()->check(input_file());
-  c->add_option("--set", o->c.overrides, "override a scene key, key=value (repeatable; after the driver settings)");
-  c->add_option("--force", o->force, "plate force F in N [default: the scene's]")->check(positive());
-  c->add_option("--stress-kpa", o->stress_kpa, "vertical stress in kPa, applied as F = p * W * d_mean")
-      ->check(positive());
-  c->add_option("--tau-h", o->tau_h, "tau of eq. 3 in hours for a measured time axis [default: fitted]")
-      ->check(positive());
-  c->add_option("--window-um", o->window_um, "displacement window of the compression fit, um")
-      ->capture_default_str()
-      ->check(positive());
-  add_fit_options(*c, o->fit);
-  c->add_option("--members", o->c.members,
-                "ensemble members, each a new packing and a parameter draw (1: one run with the fitted parameters, "
-                "no band)")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 100000));
-  c->add_option("--driver", o->driver,
-                "swelling driver: quasi_static (qs_tolerance 1e-2, 25 curve points unless --set) or rate (the "
-                "scene's steps)")
-      ->capture_default_str()
-      ->check(CLI::IsMember(dem::driver_names()));
-  c->add_option("--packings", o->c.packings,
-                "folder of stored packings (swelldem prepare --out), one per member, used instead of preparing them")
-      ->check(CLI::ExistingDirectory);
-  c->add_option("--seed", o->c.draw_seed, "seed of the parameter draws")->capture_default_str();
-  c->add_option("--noise-sd", o->c.noise_sd,
-                "standard deviation of the measurement's own noise, in dh/h0: the band becomes the interval for one "
-                "measured point, t sqrt(sd^2 (1 + 1/N) + noise^2) [default: 0, the DEM's band alone]")
-      ->capture_default_str()
-      ->check(non_negative());
-  c->add_option("--threads", o->c.threads,
-                "members run in parallel, per MPI rank under mpirun [default: the cores this process may use]")
-      ->check(CLI::Range(1, 1024));
-  c->add_option("--out", o->c.out, "output folder")->capture_default_str();
-  c->add_flag("--no-plot", o->no_plot, "no PNG figures");
-  c->add_flag("--json", o->json, "print the summary (calibrate.json) as one JSON object on stdout");
-  c->add_flag("--quiet", o->quiet, "no progress line");
-  c->callback([o] {
-    CalibrateOptions opt = o->c;
-    // The folder is claimed before the long computation (a second run into it is refused now, not at
-    // the end) by rank 0, which writes the outputs.
-    std::optional<io::OutputClaim> claim;
-    if (distribute::is_root())
-      claim.emplace(opt.out, io::TargetKind::folder,
-                    std::vector<std::filesystem::path>{opt.compression, opt.measured, opt.scene, opt.packings});
-    if (o->force != -1.0) opt.force = o->force;
-    if (o->stress_kpa != -1.0) opt.stress_kpa = o->stress_kpa;
-    if (o->tau_h != -1.0) opt.tau = o->tau_h * 3600.0;
-    opt.compression_options.window = o->window_um * 1e-6;
-    opt.fit = fit_options(o->fit);
-    opt.compression_options.input = read_options(o->compression_input);
-    opt.measured_input = read_options(o->measured_input);
-    opt.driver = dem::driver_from_name(o->driver);
-    opt.quiet = o->quiet || o->json;
-    opt.plots = !o->no_plot;
-    CalibrationResult r;
-    const auto files = calibrate_and_write(opt, r);
-    for (int i : r.prediction.stopped)
-      std::fprintf(stderr, "member %d stopped by a stability guard and left out of the band: %s\n", i,
-                   r.prediction.members[static_cast<std::size_t>(i)].stop_message().c_str());
-    if (o->json) {
-      auto j = report::calibration_json(r);
-      j["out"] = opt.out;
-      j["files"] = files;
-      std::printf("%s\n", j.dump(2).c_str());
-      return;
-    }
-    std::printf("%s", report::calibration_text(r, opt.out).c_str());
-  });
+  add_calibrate_inputs(*c, *o);
+  add_calibrate_ensemble(*c, *o);
+  add_threads_option(*c, o->c.threads,
+                     "members run in parallel, per MPI rank under mpirun [default: the cores this process may use]");
+  add_output_options(*c, o->output,
+                     {"output folder", "print the summary (calibrate.json) as one JSON object on stdout",
+                      "no progress line", "no PNG figures"})
+      ->capture_default_str();
+  c->callback([o] { run_calibrate_command(*o); });
 }
 
 }  // namespace swelldem::cli

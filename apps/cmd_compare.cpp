@@ -4,7 +4,7 @@
 
 #include "commands.hpp"
 #include "input_cli.hpp"
-#include "swelldem/compare.hpp"
+#include "swelldem/compare/compare.hpp"
 #include "swelldem/io/output.hpp"
 #include "swelldem/report/compare_report.hpp"
 #include "options.hpp"

@@ -1,6 +1,8 @@
 // swelldem simulate — one DEM oedometer run: curve.csv, summary.json, curve.png, VTK snapshots.
 #include <cstdio>
+#include <filesystem>
 #include <memory>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -11,98 +13,116 @@
 #include "swelldem/error.hpp"
 #include "swelldem/io/output.hpp"
 #include "swelldem/report/run_report.hpp"
+#include "option_groups.hpp"
 #include "options.hpp"
+#include "shipped_data.hpp"
 
 namespace swelldem::cli {
 
-void add_simulate(CLI::App& root) {
-  struct Options {
-    std::string config = std::string(SWELLDEM_SOURCE_DIR) + "/data/scenes/oedometer.toml";
-    std::string packing;
-    double force = 0.0;
-    std::vector<std::string> sets;
-    std::string out = "simulate_out";
-    int vtk_every = 0;
-    int threads = 0;
-    bool json = false, quiet = false, no_plot = false;
+namespace {
+
+struct SimulateArgs {
+  SceneArgs scene{shipped_data("scenes/oedometer.toml"), {}};
+  std::string packing;
+  double force = 0.0;
+  int vtk_every = 0;
+  int threads = 0;
+  OutputArgs output{"simulate_out"};
+  const CLI::Option* config = nullptr;  // given or not
+  const CLI::Option* force_option = nullptr;
+};
+
+// The scene of the run: a stored packing's own (with --set) unless --config is given, else the
+// file's with --set; then --force. Validated, with each key's source for the refusals.
+dem::Scene simulation_scene(const SimulateArgs& o, const std::optional<dem::Packing>& packing) {
+  dem::SceneSources sources;  // file:line of each key, for validate's refusals
+  dem::Scene scene;
+  if (packing && o.config->count() == 0) {
+    scene = packing->scene;
+    for (const auto& kv : o.scene.sets) dem::set_override(scene, kv);
+  } else {
+    scene = dem::load_scene(o.scene.config, o.scene.sets, &sources);
+  }
+  if (o.force_option->count() > 0) {
+    scene.force = o.force;
+    sources["force"] = dem::option_source("--force");
+  }
+  dem::validate(scene, sources);  // explains a refused force (why F must be > 0)
+  return scene;
+}
+
+// The run's VTK snapshots into OUT/vtk, every `every` swelling steps.
+void add_snapshots(dem::RunOptions& run, const io::OutputDir& out, int every) {
+  run.snapshot_every = every;
+  if (every <= 0) return;
+  std::filesystem::create_directories(out.path("vtk"));
+  run.snapshot = [&out](const dem::Engine& e, long step, double x) {
+    out.write(fmt::format("vtk/particles_{:09d}.vtk", step),
+              report::particles_vtk(e, fmt::format("swelldem x={:.6g} step={} plate_y={:.9g}", x, step, e.plate().y)));
   };
-  auto o = std::make_shared<Options>();
+}
+
+void run_simulate_command(const SimulateArgs& o) {
+  std::optional<dem::Packing> packing;
+  if (!o.packing.empty()) packing = dem::read_packing(o.packing);
+  const dem::Scene scene = simulation_scene(o, packing);
+  io::OutputDir out(o.output.out, {o.scene.config, o.packing});
+  report::Progress bar("simulate", o.output.quiet || o.output.json);
+  dem::RunOptions run;
+  run.progress = report::run_progress(bar);
+  run.threads = o.threads;
+  add_snapshots(run, out, o.vtk_every);
+  const dem::RunResult r = packing ? dem::swell(*packing, scene, run) : dem::run_oedometer(scene, run);
+  bar.finish();
+  const auto summary = report::summary_json(scene, r);
+  out.write("curve.csv", report::curve_csv(r));
+  out.write("summary.json", summary.dump(2) + "\n");
+  out.write("scene.toml", dem::to_toml(scene));
+  if (!r.complete) out.write("INCOMPLETE", r.stop_message + "\n");
+  if (!o.output.no_plot) report::plot_curve(out.path("curve.png"), r);
+  out.commit();
+  if (o.output.json) std::printf("%s\n", summary.dump().c_str());
+  if (!r.complete)
+    throw NumericalError(fmt::format("the run stopped early; {} keeps curve.csv up to the stop (marked by the file "
+                                     "INCOMPLETE and \"complete\": false in summary.json): {}",
+                                     o.output.out, r.stop_message));
+  if (!o.output.json && !o.output.quiet)
+    std::fprintf(stderr, "h0 = %.6g m, peak dh/h0 = %.5g at x = %.4g, final dh/h0 = %.5g; %ld steps in %.1f s\n", r.h0,
+                 r.peak_dh_h0, r.peak_x, r.final_dh_h0, r.steps, r.wall_s);
+}
+
+}  // namespace
+
+void add_simulate(CLI::App& root) {
+  auto o = std::make_shared<SimulateArgs>();
   auto* c = root.add_subcommand(
       "simulate",
       "DEM oedometer: spheres swelling (eq. 1) and softening (eq. 2) under a constant top force, x driven by eq. 3. "
       "Writes curve.csv, summary.json, curve.png (and VTK snapshots) into --out. A run stopped by a stability guard "
       "keeps curve.csv up to the stop, marks the folder with INCOMPLETE and summary.json \"complete\": false, and "
       "exits with status 3.\n" + registry_help());
-  auto* config = c->add_option("--config", o->config, "scene file (TOML, every key with its unit)")
-                     ->capture_default_str()
-                     ->check(input_file());
+  o->config = add_scene_options(*c, o->scene, "scene file (TOML, every key with its unit)",
+                                "override a scene key: --set key=value (repeatable), e.g. --set n_particles=100");
   c->add_option("--packing", o->packing,
                 "a prepared packing (swelldem prepare): the run swells it instead of preparing one. The scene is the "
                 "packing's own unless --config is given; deposition keys that differ from the packing's are refused, "
                 "loading keys that differ (k0, force, friction, ...) are applied by loading the packing again")
       ->check(input_file());
-  auto* force = c->add_option("--force", o->force,
-                               "N, constant downward force on the top plate (> 0) [default: the scene's force]");
-  c->add_option("--set", o->sets, "override a scene key: --set key=value (repeatable), e.g. --set n_particles=100");
-  c->add_option("--out", o->out, "results folder")->capture_default_str();
+  o->force_option = c->add_option("--force", o->force,
+                                  "N, constant downward force on the top plate (> 0) [default: the scene's force]");
   c->add_option("--vtk-every", o->vtk_every, "swelling steps between VTK snapshots in OUT/vtk (0 = none)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  c->add_option("--threads", o->threads,
-                fmt::format("threads of the DEM engine in the swelling phase; the curve is the same bits for any "
-                            "count [default: 0 = automatic, all cores from {} particles on, one below]",
-                            dem::kAutoThreadsMinParticles))
-      ->check(CLI::Range(0, 1024));
-  c->add_flag("--json", o->json, "print one JSON summary object on stdout");
-  c->add_flag("--quiet", o->quiet, "no progress bar");
-  c->add_flag("--no-plot", o->no_plot, "do not draw curve.png (no gnuplot needed)");
-  c->callback([o, config, force] {
-    std::optional<dem::Packing> packing;
-    if (!o->packing.empty()) packing = dem::read_packing(o->packing);
-    dem::SceneSources sources;  // file:line of each key, for validate's refusals
-    dem::Scene scene;
-    if (packing && config->count() == 0) {
-      scene = packing->scene;
-      for (const auto& kv : o->sets) dem::set_override(scene, kv);
-    } else {
-      scene = dem::load_scene(o->config, o->sets, &sources);
-    }
-    if (force->count() > 0) {
-      scene.force = o->force;
-      sources["force"] = Location{"--force", 0, 0, ""};
-    }
-    dem::validate(scene, sources);  // explains a refused force (why F must be > 0)
-    io::OutputDir out(o->out, {o->config, o->packing});
-    report::Progress bar("simulate", o->quiet || o->json);
-    dem::RunOptions run;
-    run.progress = report::run_progress(bar);
-    run.snapshot_every = o->vtk_every;
-    run.threads = o->threads;
-    if (o->vtk_every > 0) {
-      std::filesystem::create_directories(out.path("vtk"));
-      run.snapshot = [&out](const dem::Engine& e, long step, double x) {
-        out.write(fmt::format("vtk/particles_{:09d}.vtk", step),
-                  report::particles_vtk(e, fmt::format("swelldem x={:.6g} step={} plate_y={:.9g}", x, step, e.plate().y)));
-      };
-    }
-    const dem::RunResult r = packing ? dem::swell(*packing, scene, run) : dem::run_oedometer(scene, run);
-    bar.finish();
-    const auto summary = report::summary_json(scene, r);
-    out.write("curve.csv", report::curve_csv(r));
-    out.write("summary.json", summary.dump(2) + "\n");
-    out.write("scene.toml", dem::to_toml(scene));
-    if (!r.complete) out.write("INCOMPLETE", r.stop_message + "\n");
-    if (!o->no_plot) report::plot_curve(out.path("curve.png"), r);
-    out.commit();
-    if (o->json) std::printf("%s\n", summary.dump().c_str());
-    if (!r.complete)
-      throw NumericalError(fmt::format("the run stopped early; {} keeps curve.csv up to the stop (marked by the file "
-                                       "INCOMPLETE and \"complete\": false in summary.json): {}",
-                                       o->out, r.stop_message));
-    if (!o->json && !o->quiet)
-      std::fprintf(stderr, "h0 = %.6g m, peak dh/h0 = %.5g at x = %.4g, final dh/h0 = %.5g; %ld steps in %.1f s\n", r.h0,
-                   r.peak_dh_h0, r.peak_x, r.final_dh_h0, r.steps, r.wall_s);
-  });
+  add_threads_option(*c, o->threads,
+                     fmt::format("threads of the DEM engine in the swelling phase; the curve is the same bits for any "
+                                 "count [default: 0 = automatic, all cores from {} particles on, one below]",
+                                 dem::kAutoThreadsMinParticles),
+                     0);
+  add_output_options(*c, o->output,
+                     {"results folder", "print one JSON summary object on stdout", "no progress bar",
+                      "do not draw curve.png (no gnuplot needed)"})
+      ->capture_default_str();
+  c->callback([o] { run_simulate_command(*o); });
 }
 
 }  // namespace swelldem::cli

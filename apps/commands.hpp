@@ -1,9 +1,11 @@
 // apps/commands.hpp — the subcommands of the `swelldem` program.
 //
-// Each subcommand lives in its own apps/cmd_<name>.cpp and only parses options
-// and calls the library; everything it computes or writes is library code.
-// A subcommand's callback throws on error; main() prints the message and
-// returns a non-zero exit code.
+// Each subcommand lives in its own apps/cmd_<name>.cpp: add_<name>() declares its options (the
+// ones every command shares through option_groups.hpp) and hands them to a run function that
+// turns them into the library's options, calls the workflow and the report writer, and prints
+// what the user reads. Everything computed or written is library code; a progress line is the
+// app's (report::Progress), given to the workflow as a callback. A subcommand's callback throws on
+// error; main() prints the message and returns a non-zero exit code.
 #pragma once
 
 #include <string>

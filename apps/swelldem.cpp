@@ -13,7 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
-#include "swelldem/distribute.hpp"
+#include "swelldem/distribute/distribute.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/io/interrupt.hpp"
 
@@ -66,7 +66,7 @@ Ending run(int argc, char** argv) {
       "with an embedded 2D DEM (Vego et al., 'A simple discrete approach to explore the response of swelling "
       "and softening particles'). Exit codes: 0 success, 1 usage error, 2 bad input, 3 numerical failure."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "swelldem 0.1.0");
+  app.set_version_flag("--version", "swelldem " SWELLDEM_VERSION);
   swelldem::cli::add_model1d(app);
   swelldem::cli::add_regime_map(app);
   swelldem::cli::add_prepare(app);

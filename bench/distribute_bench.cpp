@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "swelldem/dem/run_result_json.hpp"
-#include "swelldem/distribute.hpp"
+#include "swelldem/distribute/distribute.hpp"
 
 using namespace swelldem;
 

@@ -31,9 +31,9 @@
 #include <fmt/format.h>
 
 #include "seed_mean_reference.hpp"
-#include "swelldem/calibrate.hpp"
+#include "swelldem/workflow/calibrate.hpp"
 #include "swelldem/dem/simulation.hpp"
-#include "swelldem/parallel.hpp"
+#include "swelldem/distribute/parallel.hpp"
 #include "swelldem/random.hpp"
 
 using namespace swelldem;
@@ -57,11 +57,11 @@ dem::Scene ensemble_scene(const CalibrateOptions& defaults, double force) {
 }
 
 void coverage(double force, int curves, int members) {
-  const CalibrateOptions defaults = default_calibrate_options();
+  const CalibrateOptions defaults = default_calibrate_options(SWELLDEM_SOURCE_DIR "/data");
   const dem::Scene scene = ensemble_scene(defaults, force);
   const auto data = fit::read_compression_csv(defaults.compression, defaults.compression_options);
   const fit::FitResult fr = fit::fit_stiffness(data, defaults.fit);
-  const Eigen::Vector3d fitted(fr.k0(), fr.beta_k(), fr.gamma_k());
+  const SofteningLaw fitted = fr.law();
   EnsembleOptions eo;
   eo.members = members;
   eo.threads = default_threads();
@@ -125,13 +125,13 @@ PredictiveBand band_of_first(const EnsemblePrediction& e, std::size_t n, const s
 }
 
 void members_study(double force, int max_members) {
-  const dem::Scene scene = ensemble_scene(default_calibrate_options(), force);
+  const dem::Scene scene = ensemble_scene(default_calibrate_options(SWELLDEM_SOURCE_DIR "/data"), force);
   const bench::SeedMean ref = bench::read_seed_mean(force);
   EnsembleOptions eo;
   eo.members = max_members;
   eo.threads = default_threads();
   eo.split_sources = false;
-  const Eigen::Vector3d truth(scene.k0, scene.beta_k, scene.gamma_k);
+  const SofteningLaw truth(scene.k0, scene.beta_k, scene.gamma_k);
   const double c0 = cpu_seconds();
   const auto w0 = std::chrono::steady_clock::now();
   const EnsemblePrediction e = predict_ensemble(scene, truth, Eigen::Matrix3d::Zero(), eo);

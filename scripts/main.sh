@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Quick start, command 1: set-up, build, then the main job on the shipped data.
+# Quick start, command 1: set-up, build the program alone (tests and benchmarks are built by
+# scripts/test.sh), then the main job on the shipped data.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-bash scripts/build.sh
+SWELLDEM_TARGETS=swelldem_cli bash scripts/build.sh
 exec ./build/swelldem calibrate "$@"

@@ -19,6 +19,8 @@ foreach(src ${SWELLDEM_TEST_SOURCES})
   target_link_libraries(${name} PRIVATE swelldem GTest::gtest GTest::gtest_main swelldem_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
+    SWELLDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SWELLDEM_BUILD_DIR="${PROJECT_BINARY_DIR}"
     SWELLDEM_CLI="$<TARGET_FILE:swelldem_cli>"
     SWELLDEM_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
   add_dependencies(${name} swelldem_cli)

@@ -1,7 +1,8 @@
-// End-to-end test of include/swelldem/calibrate.hpp on a tiny scene: every
+// End-to-end test of include/swelldem/workflow/calibrate.hpp on a tiny scene: every
 // promised file is written, the report refers only to files that exist, and
 // a failure half-way leaves no output folder behind.
-#include "swelldem/calibrate.hpp"
+#include "swelldem/workflow/calibrate.hpp"
+#include "swelldem/report/calibrate_report.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -36,7 +37,7 @@ CalibrateOptions tiny_options(const fs::path& dir) {
   m << "time_h,dh_h0_percent\n";
   for (int i = 1; i <= 20; ++i) m << 0.5 * i << "," << 2.0 * std::sin(0.15 * i) << "\n";
   m.close();
-  CalibrateOptions o = default_calibrate_options();  // the shipped compression tests
+  CalibrateOptions o = default_calibrate_options(SWELLDEM_SOURCE_DIR "/data");  // the shipped compression tests
   o.scene = (dir / "tiny.toml").string();
   o.measured = (dir / "measured.csv").string();
   o.out = (dir / "out").string();
@@ -64,7 +65,7 @@ TEST(Calibrate, WritesEveryFileAndTheReportRefersOnlyToThem) {
   o.members = 3;
   o.threads = 2;
   CalibrationResult r;
-  const auto files = calibrate_and_write(o, r);
+  const auto files = report::calibrate_and_write(o, r);
   const fs::path out = o.out;
   for (const char* f : {"fit.json", "fit.png", "band.csv", "members.csv", "residuals.csv", "compare.png", "report.md",
                         "calibrate.json", "scene.toml", "fit_residuals.csv"})
@@ -92,11 +93,11 @@ TEST(Calibrate, OneMemberIsOneRunWithTheFittedParameters) {
   CalibrateOptions o = tiny_options(dir);
   o.members = 1;
   CalibrationResult r;
-  calibrate_and_write(o, r);
+  report::calibrate_and_write(o, r);
   ASSERT_EQ(r.prediction.members.size(), 1u);
   const auto& m = r.prediction.members.front();
-  EXPECT_EQ(m.parameters[0], r.fit.k0());
-  EXPECT_EQ(m.parameters[2], r.fit.gamma_k());
+  EXPECT_EQ(m.parameters.k0, r.fit.k0());
+  EXPECT_EQ(m.parameters.gamma_k, r.fit.gamma_k());
   EXPECT_EQ(r.prediction.band.factor, 0.0);  // no band
   for (const char* f : {"curve.csv", "summary.json", "curve.png", "residuals.csv", "report.md"})
     EXPECT_TRUE(fs::exists(fs::path(o.out) / f)) << f;
@@ -111,14 +112,14 @@ TEST(Calibrate, AFailureHalfWayLeavesNoOutputFolder) {
   o.force = 1e4;  // far beyond what the softened particles can carry: the DEM guards stop every member
   o.members = 2;
   CalibrationResult r;
-  EXPECT_THROW(calibrate_and_write(o, r), NumericalError);
+  EXPECT_THROW(report::calibrate_and_write(o, r), NumericalError);
   EXPECT_FALSE(fs::exists(o.out));
   EXPECT_FALSE(has_partial_sibling(dir));
   // A bad measured file is refused before anything runs, again with no folder.
   std::ofstream(dir / "measured.csv") << "time_h,dh_h0_percent\n1,2\n2,oops\n";
   o.force.reset();
   try {
-    calibrate_and_write(o, r);
+    report::calibrate_and_write(o, r);
     ADD_FAILURE() << "accepted a bad measured file";
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("measured.csv:3:2"), std::string::npos) << e.what();
@@ -148,7 +149,7 @@ TEST(Calibrate, ALackOfFitStopsBeforeTheDemUnlessAccepted) {
   EXPECT_FALSE(fs::exists(o.out));
   o.fit.accept_lack_of_fit = true;
   CalibrationResult r;
-  calibrate_and_write(o, r);
+  report::calibrate_and_write(o, r);
   EXPECT_TRUE(r.fit.lack_of_fit.rejected);
   const std::string md = test::read_file(fs::path(o.out) / "report.md");
   EXPECT_NE(md.find("**Lack of fit.** eq. 2 does not describe these data"), std::string::npos) << md;
@@ -164,7 +165,7 @@ TEST(Calibrate, SceneRefusalsNameTheFileLineAndKey) {
   auto refusal = [&o]() -> InputError {
     CalibrationResult r;
     try {
-      calibrate_and_write(o, r);
+      report::calibrate_and_write(o, r);
     } catch (const InputError& e) {
       return e;
     }

@@ -69,7 +69,7 @@ TEST(CliExitCodes, Program) {
       {"frobnicate", 1, "simulate, compare, calibrate, sweep, synth-oedometer, fit, synth-compression"},
       {"--frobnicate", 1, "unknown option '--frobnicate'"},
       {"--help", 0, "Exit codes: 0 success, 1 usage error, 2 bad input, 3 numerical failure"},
-      {"--version", 0, "swelldem 0.1.0"},
+      {"--version", 0, "swelldem 0.3.0"},
   });
 }
 

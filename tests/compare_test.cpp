@@ -1,6 +1,6 @@
-// Tests for include/swelldem/compare.hpp: residual metrics, the time axis
+// Tests for include/swelldem/compare/compare.hpp: residual metrics, the time axis
 // mapped with eq. 3 (τ given and fitted), no extrapolation, strict files.
-#include "swelldem/compare.hpp"
+#include "swelldem/compare/compare.hpp"
 
 #include <cmath>
 #include <fstream>

@@ -13,7 +13,7 @@
 #include "swelldem/dem/preparation.hpp"
 #include "swelldem/dem/engine.hpp"
 #include "swelldem/error.hpp"
-#include "swelldem/parallel.hpp"
+#include "swelldem/distribute/parallel.hpp"
 
 namespace {
 using namespace swelldem::dem;

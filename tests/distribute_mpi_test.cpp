@@ -1,4 +1,4 @@
-// Tests for include/swelldem/distribute.hpp under mpirun (MPI build only): a sweep, an ensemble
+// Tests for include/swelldem/distribute/distribute.hpp under mpirun (MPI build only): a sweep, an ensemble
 // (calibrate) and a set of packings give the same bytes on 1, 2 and 3 ranks as without mpirun and
 // as the build without MPI (SWELLDEM_SERIAL_CLI, when set); a guard stop under MPI is reported
 // with its index and the rest completes; a rank that dies fails the job and leaves no output.

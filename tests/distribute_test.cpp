@@ -1,8 +1,8 @@
-// Tests for include/swelldem/distribute.hpp in one process (one rank, with or without MPI): every
+// Tests for include/swelldem/distribute/distribute.hpp in one process (one rank, with or without MPI): every
 // index's result in index order for any thread count, progress counted once per member, the
 // lowest index's error rethrown with its kind, rank 0's inputs shared. Runs over several ranks
 // are tested under mpirun by distribute_mpi_test (MPI build).
-#include "swelldem/distribute.hpp"
+#include "swelldem/distribute/distribute.hpp"
 
 #include <atomic>
 #include <set>

@@ -17,7 +17,7 @@
 
 #include "support/cli.hpp"
 #include "support/mutation.hpp"
-#include "swelldem/compare.hpp"
+#include "swelldem/compare/compare.hpp"
 #include "swelldem/dem/packing_file.hpp"
 #include "swelldem/dem/preparation.hpp"
 #include "swelldem/dem/scene.hpp"

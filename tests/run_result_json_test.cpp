@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "swelldem/distribute.hpp"
+#include "swelldem/distribute/distribute.hpp"
 #include "swelldem/error.hpp"
 
 namespace swelldem::dem {

@@ -1,6 +1,6 @@
-// Tests for include/swelldem/sweep.hpp: force axis, curve regimes, the 1D
+// Tests for include/swelldem/workflow/sweep.hpp: force axis, curve regimes, the 1D
 // equivalent load, and thread-count independence of a sweep.
-#include "swelldem/sweep.hpp"
+#include "swelldem/workflow/sweep.hpp"
 
 #include <cmath>
 

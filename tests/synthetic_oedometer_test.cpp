@@ -1,7 +1,7 @@
-// Tests for include/swelldem/synthetic_oedometer.hpp: the options are refused before the DEM runs
+// Tests for include/swelldem/workflow/synthetic_oedometer.hpp: the options are refused before the DEM runs
 // when the last sample time maps beyond the run's x range (eq. 3), or a time or the noise is out
 // of range.
-#include "swelldem/synthetic_oedometer.hpp"
+#include "swelldem/workflow/synthetic_oedometer.hpp"
 
 #include <cmath>
 #include <string>

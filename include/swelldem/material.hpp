@@ -30,6 +30,7 @@ struct SofteningLaw {
   double stiffness(double x) const;            // eq. 2
   double ratio(double x) const;                // k(x)/k0
   double dstiffness_dx(double x) const;        // derivative of eq. 2
+  bool operator==(const SofteningLaw&) const = default;
 };
 
 // eq. 3: x(t) = x_max (1 - exp(-t/tau)).

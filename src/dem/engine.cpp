@@ -13,7 +13,7 @@
 
 #include "swelldem/error.hpp"
 #include "swelldem/material.hpp"
-#include "swelldem/parallel.hpp"
+#include "swelldem/distribute/parallel.hpp"
 
 namespace swelldem::dem {
 

@@ -175,7 +175,7 @@ Location place_of_overflow(const std::string& text, const std::string& message, 
 void validate_stored_scene(const Scene& scene, const std::string& name) {
   SceneSources sources;
   const json keys = to_json(scene);
-  for (auto it = keys.begin(); it != keys.end(); ++it) sources[it.key()] = Location{name, 0, 0, "scene." + it.key()};
+  for (auto it = keys.begin(); it != keys.end(); ++it) sources[it.key()] = {KeyOrigin::packing_file, Location{name, 0, 0, "scene." + it.key()}};
   try {
     validate(scene, sources);
   } catch (const InputError& e) {

@@ -189,7 +189,7 @@ Scene from_table(const toml::table& root, const std::string& file, SceneSources*
       throw InputError(location_of(file, key.source(), k),
                        fmt::format("unknown scene key '{}'; known keys: {}", k, known_keys()));
     assign(s, *f, node, file);
-    if (sources != nullptr) (*sources)[k] = location_of(file, key.source(), k);
+    if (sources != nullptr) (*sources)[k] = {KeyOrigin::scene_file, location_of(file, key.source(), k)};
   }
   return s;
 }
@@ -213,10 +213,10 @@ const Location* source_named_in(const std::string& message, const SceneSources& 
   };
   const Location* best = nullptr;
   std::size_t best_at = std::string::npos;
-  for (const auto& [key, where] : sources)
+  for (const auto& [key, source] : sources)
     for (auto i = message.find(key); i != std::string::npos && i < best_at; i = message.find(key, i + 1))
       if (word_at(i, key.size())) {
-        best = &where;
+        best = &source.where;
         best_at = i;
         break;
       }
@@ -242,7 +242,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     set_override(scene, kv);
     std::string key = kv.substr(0, kv.find('='));
     key.erase(std::remove_if(key.begin(), key.end(), [](unsigned char c) { return std::isspace(c); }), key.end());
-    if (sources != nullptr) (*sources)[key] = Location{"--set " + kv, 0, 0, ""};
+    if (sources != nullptr) (*sources)[key] = {KeyOrigin::set_option, Location{"--set " + kv, 0, 0, ""}};
   }
   return scene;
 }
@@ -406,6 +406,15 @@ void validate(const Scene& s, const SceneSources& sources) {
     if (where == nullptr) throw;
     throw InputError(*where, e.what());
   }
+}
+
+KeySource option_source(const std::string& option) { return {KeyOrigin::command_option, Location{option, 0, 0, ""}}; }
+
+Scene with_softening(Scene scene, const SofteningLaw& law) {
+  scene.k0 = law.k0;
+  scene.beta_k = law.beta_k;
+  scene.gamma_k = law.gamma_k;
+  return scene;
 }
 
 }  // namespace swelldem::dem

@@ -2,6 +2,7 @@
 #include "swelldem/report/calibrate_report.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -363,6 +364,16 @@ std::string calibration_text(const CalibrationResult& r, const std::string& out)
   s += fmt::format("  report:        {}/report.md ({:.1f} s in all; ranks: {}, threads: {})\n", out, r.wall_s, r.ranks,
                    r.threads);
   return s;
+}
+
+std::vector<std::string> calibrate_and_write(const CalibrateOptions& o, CalibrationResult& r) {
+  const auto start = std::chrono::steady_clock::now();
+  r = calibrate(o);
+  io::OutputDir out(o.out);
+  std::vector<std::string> files = write_calibration(out, r, o.plots);
+  out.commit();
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();  // with the writing
+  return files;
 }
 
 }  // namespace swelldem::report

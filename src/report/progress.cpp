@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "swelldem/distribute.hpp"
+#include "swelldem/distribute/distribute.hpp"
 
 namespace swelldem::report {
 
@@ -35,6 +35,13 @@ void Progress::finish() {
   finished_ = true;
   std::fprintf(stderr, "\r\033[K");
   std::fflush(stderr);
+}
+
+std::function<void(std::size_t, std::size_t)> Progress::counter(std::string unit) {
+  return [this, unit = std::move(unit)](std::size_t done, std::size_t total) {
+    update(static_cast<double>(done) / static_cast<double>(total),
+           unit.empty() ? fmt::format("{}/{}", done, total) : fmt::format("{}/{} {}", done, total, unit));
+  };
 }
 
 }  // namespace swelldem::report

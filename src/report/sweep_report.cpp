@@ -3,7 +3,9 @@
 
 #include <fmt/format.h>
 
+#include "swelldem/dem/scene.hpp"
 #include "swelldem/report/plot.hpp"
+#include "swelldem/report/run_report.hpp"
 
 namespace swelldem::report {
 
@@ -62,6 +64,20 @@ void plot_sweep(const std::filesystem::path& out, const std::vector<SweepRun>& r
   body += plots("2:3");
   body += "unset multiplot\n";
   render(out, body, 1300, 550);
+}
+
+nlohmann::json write_sweep(const io::OutputDir& out, const dem::Scene& scene, const std::vector<SweepRun>& runs,
+                           int ranks, int threads, bool plot) {
+  for (const auto& r : runs) out.write(fmt::format("curve_F{:.4g}N.csv", r.force), curve_csv(r.result));
+  out.write("sweep.csv", sweep_csv(runs));
+  nlohmann::json j = sweep_json(runs);
+  j["ranks"] = ranks;
+  j["threads"] = threads;
+  nlohmann::json file = j;
+  file["scene"] = dem::to_json(scene);
+  out.write("sweep.json", file.dump(2) + "\n");
+  if (plot) plot_sweep(out.path("sweep.png"), runs);
+  return j;
 }
 
 }  // namespace swelldem::report

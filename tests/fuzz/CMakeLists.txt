@@ -4,6 +4,7 @@
 foreach(name compression_csv measured_csv scene_toml packing_json)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_link_libraries(fuzz_${name} PRIVATE swelldem)
+  target_compile_definitions(fuzz_${name} PRIVATE SWELLDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer ${SWELLDEM_SANITIZE} -g)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
 endforeach()

@@ -121,7 +121,7 @@ struct EngineParams {
   Walls walls;
   // Threads for one engine's step (results do not depend on it): k >= 1 = k threads; 0 = automatic:
   // every core from kAutoThreadsMinParticles particles on, one thread below (threads do not pay)
-  // and inside parallel runs (parallel.hpp: the cores are busy with runs already).
+  // and inside parallel runs (distribute/parallel.hpp: the cores are busy with runs already).
   int threads = 0;
 };
 

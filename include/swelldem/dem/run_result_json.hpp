@@ -1,6 +1,6 @@
 // dem/run_result_json.hpp — a run's result as a JSON value and back, every field exactly.
 //
-// Results made on another MPI rank reach rank 0 as bytes (distribute.hpp). This is their JSON
+// Results made on another MPI rank reach rank 0 as bytes (distribute/distribute.hpp). This is their JSON
 // form: every field of RunResult and of each CurvePoint, under its own name, numbers as numbers.
 // Encoded with MessagePack (distribute::to_bytes), which stores each double's bits, a result read
 // back equals the one written bit for bit, NaN and infinities included. (JSON text would not:

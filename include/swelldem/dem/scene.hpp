@@ -22,6 +22,7 @@
 #include "swelldem/dem/contact_laws.hpp"
 #include "swelldem/dem/drivers.hpp"
 #include "swelldem/error.hpp"
+#include "swelldem/material.hpp"
 
 namespace swelldem::dem {
 
@@ -93,8 +94,20 @@ std::vector<KeyDifference> differing_keys(const Scene& a, const Scene& b, KeySta
 // The stiffness every body has during the deposition: deposition_stiffness, or k0 when it is 0.
 double deposition_stiffness(const Scene& scene);
 
-// Where each key's value came from: its line in the scene file, or "--set key=value".
-using SceneSources = std::map<std::string, Location>;
+// The scene with the stiffness law's parameters k0, beta_k, gamma_k (eq. 2) replaced by `law`'s:
+// how fitted or drawn parameters enter a scene.
+Scene with_softening(Scene scene, const SofteningLaw& law);
+
+// Where a key's value came from: its place in a scene or packing file, a --set override, or an
+// option of the command (--force, --driver, ...), whose name is the Location's file.
+enum class KeyOrigin { scene_file, packing_file, set_option, command_option };
+struct KeySource {
+  KeyOrigin origin = KeyOrigin::scene_file;
+  Location where;  // file:line:column and key, or "--set key=value", or the option
+};
+// The source of a value a command option set: {command_option, Location{option}}.
+KeySource option_source(const std::string& option);
+using SceneSources = std::map<std::string, KeySource>;
 
 Scene load_scene(const std::string& path);                         // TOML; unknown key => InputError with line
 // The file, then each "key=value" override in order (what every command does with --set). With

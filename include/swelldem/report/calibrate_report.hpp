@@ -14,11 +14,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "swelldem/calibrate.hpp"
+#include "swelldem/workflow/calibrate.hpp"
 #include "swelldem/io/output.hpp"
 
 namespace swelldem::report {
 
+// calibrate(), then every file into options.out, committed once all are written. Returns the files.
+std::vector<std::string> calibrate_and_write(const CalibrateOptions& options, CalibrationResult& result);
 // Writes the files into `out` (not committed); returns their names.
 std::vector<std::string> write_calibration(const io::OutputDir& out, const CalibrationResult& r, bool plots);
 // The summary written as calibrate.json and printed by `calibrate --json`.

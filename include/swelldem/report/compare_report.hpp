@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "swelldem/compare.hpp"
+#include "swelldem/compare/compare.hpp"
 
 namespace swelldem::report {
 

@@ -6,6 +6,8 @@
 #pragma once
 
 #include <chrono>
+#include <cstddef>
+#include <functional>
 #include <string>
 
 namespace swelldem::report {
@@ -17,6 +19,9 @@ class Progress {
   // fraction in [0, 1]; `detail` is appended to the line.
   void update(double fraction, const std::string& detail = "");
   void finish();
+  // A callback for a workflow's progress (done of total): updates this line with "done/total UNIT".
+  // The callback refers to this object, which must outlive the run.
+  std::function<void(std::size_t done, std::size_t total)> counter(std::string unit = "");
   bool enabled() const { return enabled_; }
 
  private:

@@ -8,7 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "swelldem/sweep.hpp"
+#include "swelldem/io/output.hpp"
+#include "swelldem/workflow/sweep.hpp"
 
 namespace swelldem::report {
 
@@ -17,5 +18,10 @@ std::string sweep_csv(const std::vector<SweepRun>& runs);
 nlohmann::json sweep_json(const std::vector<SweepRun>& runs);
 // Two panels like the paper's Fig. 2: Δh/h0 against normalised step, and against x.
 void plot_sweep(const std::filesystem::path& out, const std::vector<SweepRun>& runs);
+// Every file of a sweep into `out` (not committed): curve_F<force>N.csv per force, sweep.csv,
+// sweep.json (the summary with the scene) and, with `plot`, sweep.png. Returns the summary as
+// `sweep --json` prints it (without the scene).
+nlohmann::json write_sweep(const io::OutputDir& out, const dem::Scene& scene, const std::vector<SweepRun>& runs,
+                           int ranks, int threads, bool plot);
 
 }  // namespace swelldem::report

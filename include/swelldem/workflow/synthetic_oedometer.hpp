@@ -1,4 +1,4 @@
-// synthetic_oedometer.hpp — an example "measured" oedometer curve with known truth.
+// workflow/synthetic_oedometer.hpp — an example "measured" oedometer curve with known truth.
 //
 // swelldem ships no lab oedometer data, so the example measured curve is made
 // from a DEM prediction (another packing seed than the default scene), put on

@@ -1,4 +1,4 @@
-// distribute.hpp — independent members spread over MPI ranks and their threads, gathered on rank 0.
+// distribute/distribute.hpp — independent members spread over MPI ranks and their threads, gathered on rank 0.
 //
 // An ensemble, a force sweep and a set of packings are lists of independent runs. run_members()
 // has the shape of parallel_for: it calls task(i) for the indices this rank owns, each rank on its
@@ -33,7 +33,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "swelldem/parallel.hpp"
+#include "swelldem/distribute/parallel.hpp"
 
 namespace swelldem::distribute {
 

@@ -1,11 +1,10 @@
-// ensemble.hpp — the statistics of an ensemble prediction: parameter draws, the predictive band,
-// and where a measured curve falls in it.
+// workflow/predictive_band.hpp — the statistics of an ensemble prediction: the predictive band of
+// its member curves, and where a measured curve falls in it.
 //
 // A lab sample is one packing with parameters known only to their uncertainty, so the prediction
 // for it is a distribution: members that each draw a new packing and a parameter vector from the
-// fit's covariance (sample_parameters: fixed parameters stay fixed, draws outside the physical
-// bounds are redrawn, normal deviates from swelldem::Rng so a seeded ensemble is the same on every
-// machine). predictive_band() summarises N member curves at each x by their mean and standard
+// fit's covariance (ensemble_run.hpp runs them, parameter_draws.hpp draws the parameters).
+// predictive_band() summarises N member curves at each x by their mean and standard
 // deviation s and gives the 95 % prediction interval for one more member,
 //   mean ± t(N−1, 0.975) · s · sqrt(1 + 1/N)
 // (the band for a new draw from a normal population whose mean and sd are estimated from N
@@ -19,20 +18,11 @@
 // max of the measurement against the mean.
 #pragma once
 
-#include <cstdint>
 #include <vector>
 
-#include <Eigen/Core>
-
-#include "swelldem/compare.hpp"
+#include "swelldem/compare/compare.hpp"
 
 namespace swelldem {
-
-// n parameter vectors (k0, beta_k, gamma_k) ~ N(mean, cov), within bounds.
-// Throws NumericalError if the covariance is not positive semi-definite or if
-// draws keep falling outside the bounds (the interval is then meaningless).
-std::vector<Eigen::Vector3d> sample_parameters(const Eigen::Vector3d& mean, const Eigen::Matrix3d& cov, int n,
-                                               std::uint64_t seed);
 
 struct PredictiveBand {
   std::vector<double> x, mean, sd, lo, hi;  // sd: of the members; lo/hi: mean ∓ factor · sd

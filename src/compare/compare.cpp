@@ -1,4 +1,4 @@
-#include "swelldem/compare.hpp"
+#include "swelldem/compare/compare.hpp"
 
 #include <algorithm>
 #include <cmath>

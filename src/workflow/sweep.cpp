@@ -1,4 +1,4 @@
-#include "swelldem/sweep.hpp"
+#include "swelldem/workflow/sweep.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,9 +8,8 @@
 
 #include "swelldem/dem/guards.hpp"
 #include "swelldem/dem/run_result_json.hpp"
-#include "swelldem/distribute.hpp"
+#include "swelldem/distribute/distribute.hpp"
 #include "swelldem/error.hpp"
-#include "swelldem/report/progress.hpp"
 
 namespace swelldem {
 
@@ -65,7 +64,6 @@ SweepRun classified(const dem::Scene& scene, double force, dem::RunResult result
 
 std::vector<SweepRun> run_sweep(const dem::Scene& scene, const SweepOptions& o) {
   if (o.forces.empty()) throw InputError("a sweep needs at least one force");
-  report::Progress progress(fmt::format("sweep ({} forces)", o.forces.size()), o.quiet);
   // One deposition for every force: each run loads the deposited packing under its own force.
   dem::Scene first = scene;
   first.force = o.forces.front();
@@ -87,9 +85,7 @@ std::vector<SweepRun> run_sweep(const dem::Scene& scene, const SweepOptions& o) 
         else r.stop_message = stop;
         return distribute::to_bytes(dem::run_result_to_json(r));
       },
-      [&](std::size_t done, std::size_t total) {
-        progress.update(static_cast<double>(done) / static_cast<double>(total), fmt::format("{}/{} forces", done, total));
-      });
+      o.progress);
   std::vector<SweepRun> runs;
   for (std::size_t i = 0; i < o.forces.size(); ++i) {
     dem::Scene s = scene;

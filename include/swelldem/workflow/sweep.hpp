@@ -1,7 +1,7 @@
-// sweep.hpp — the paper's force sensitivity study (Fig. 2), run in parallel.
+// workflow/sweep.hpp — the paper's force sensitivity study (Fig. 2), run in parallel.
 //
 // One DEM run per force on the same packing (same scene, same seed), spread
-// over MPI ranks and threads (distribute.hpp): each run is independent and
+// over MPI ranks and threads (distribute/distribute.hpp): each run is independent and
 // deterministic, so the curves do not depend on the rank or thread count.
 // Under mpirun, run_sweep returns on rank 0 only (distribute::RankFinished). Each DEM curve is
 // classified into the regimes of the 1D model, and the 1D model's own regime
@@ -19,6 +19,7 @@
 
 #include "swelldem/dem/scene.hpp"
 #include "swelldem/dem/simulation.hpp"
+#include "swelldem/distribute/distribute.hpp"
 #include "swelldem/model1d.hpp"
 
 namespace swelldem {
@@ -45,7 +46,7 @@ struct SweepRun {
 struct SweepOptions {
   std::vector<double> forces;  // N
   int threads = 1;             // per rank
-  bool quiet = true;           // progress on a terminal when false
+  distribute::Done progress;   // on rank 0, after each force (done of total), one call at a time
   double regime_tolerance = 2e-3;
 };
 

@@ -1,4 +1,4 @@
-// The distribution layer over MPI (see distribute.hpp), the only file that calls MPI.
+// The distribution layer over MPI (distribute/distribute.hpp), the only file that calls MPI.
 //
 // Each rank runs its members on a pool of `threads` worker threads; the rank's main thread alone
 // talks to the other ranks (MPI_THREAD_FUNNELED). Dynamic assignment: every worker slot asks rank
@@ -24,9 +24,9 @@
 
 #include <fmt/format.h>
 
-#include "swelldem/distribute.hpp"
+#include "swelldem/distribute/distribute.hpp"
 #include "swelldem/error.hpp"
-#include "swelldem/parallel.hpp"
+#include "swelldem/distribute/parallel.hpp"
 
 namespace swelldem::distribute {
 namespace {

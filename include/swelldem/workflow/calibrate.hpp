@@ -1,11 +1,11 @@
-// calibrate.hpp — the main job: compression tests → fit of eq. 2 → ensemble DEM prediction →
+// workflow/calibrate.hpp — the main job: compression tests → fit of eq. 2 → ensemble DEM prediction →
 // comparison with a measured oedometer curve → report.
 //
 // This unit only joins the others (fit/, prediction, ensemble, compare); it holds no physics of
 // its own and writes nothing itself: calibrate() returns a CalibrationResult and
 // report/calibrate_report.hpp writes every file of it into one io::OutputDir, committed at the
 // very end, so a failure anywhere (bad file, fit not identifiable, every member stopped) leaves no
-// half-written folder. The answer is an ensemble (prediction.hpp): by default 32 members, each a
+// half-written folder. The answer is an ensemble (ensemble_run.hpp): by default 32 members, each a
 // new packing and a draw of (k0, beta_k, gamma_k) from the fit's covariance, swelled by the
 // quasi-static driver at qs_tolerance = 1e-2 with 25 curve points (the cheapest setting shown
 // accurate on seed means; docs/benchmarks.md), unless the scene overrides say otherwise. One
@@ -19,13 +19,14 @@
 #include <string>
 #include <vector>
 
-#include "swelldem/compare.hpp"
+#include "swelldem/compare/compare.hpp"
 #include "swelldem/dem/drivers.hpp"
 #include "swelldem/dem/scene.hpp"
-#include "swelldem/ensemble.hpp"
+#include "swelldem/distribute/distribute.hpp"
+#include "swelldem/workflow/predictive_band.hpp"
 #include "swelldem/fit/compression.hpp"
 #include "swelldem/fit/stiffness_fit.hpp"
-#include "swelldem/prediction.hpp"
+#include "swelldem/workflow/ensemble_run.hpp"
 
 namespace swelldem {
 
@@ -46,14 +47,15 @@ struct CalibrateOptions {
   double noise_sd = 0;                  // sd of the measurement's own noise in Δh/h0: the band holds it too (0 = none)
   std::string packings;                 // folder of stored packings (swelldem prepare); "" = prepare them
   int threads = 1;
-  bool quiet = true;
+  distribute::Done progress;            // after each ensemble member (done of total), on rank 0; none: silent
   bool plots = true;
   std::string out = "calibration";
 };
 
-// The shipped inputs (absolute paths in the source tree): data/compression,
-// data/oedometer and data/scenes.
-CalibrateOptions default_calibrate_options();
+// The shipped inputs in the folder `data_dir` where the program keeps its data (the source tree's
+// data/ for a build): compression/synthetic_couscous.csv, oedometer/measured_F0.5N.csv and
+// scenes/oedometer.toml.
+CalibrateOptions default_calibrate_options(const std::string& data_dir);
 
 // F = p W d̄ for a stress p (Pa) on the 2D layer of the scene.
 double force_from_stress(const dem::Scene& scene, double stress_pa);
@@ -80,9 +82,7 @@ struct CalibrationResult {
   std::string packings;                 // the stored packings used ("" = prepared)
 };
 
-// Runs the pipeline; writes nothing.
+// Runs the pipeline; writes nothing (report::calibrate_and_write writes its files).
 CalibrationResult calibrate(const CalibrateOptions& options);
-// calibrate(), then every file into options.out (report/calibrate_report.hpp). Returns the files.
-std::vector<std::string> calibrate_and_write(const CalibrateOptions& options, CalibrationResult& result);
 
 }  // namespace swelldem

@@ -2,7 +2,7 @@
 // parameters (fixed ones fixed), a band that holds its mean and collapses when every member is
 // the same, and a band that covers a measurement drawn from the model's own predictive
 // distribution while it misses one shifted by a few band widths.
-#include "swelldem/prediction.hpp"
+#include "swelldem/workflow/ensemble_run.hpp"
 
 #include <cmath>
 #include <set>
@@ -33,7 +33,7 @@ Eigen::Matrix3d covariance() {
   c(0, 2) = c(2, 0) = 0.5 * std::sqrt(c(0, 0) * c(2, 2));
   return c;
 }
-const Eigen::Vector3d kFitted(4.29e8, 0.01, 12.0);
+const SofteningLaw kFitted(4.29e8, 0.01, 12.0);
 
 TEST(PredictEnsemble, SameBitsForAnyThreadCountAndMembersDiffer) {
   EnsembleOptions o;
@@ -53,9 +53,9 @@ TEST(PredictEnsemble, SameBitsForAnyThreadCountAndMembersDiffer) {
     EXPECT_EQ(report::curve_csv(a.run), report::curve_csv(b.run));
     EXPECT_EQ(report::curve_csv(*a.at_fit), report::curve_csv(*b.at_fit));
     EXPECT_EQ(a.parameters, b.parameters);
-    EXPECT_EQ(a.parameters[1], 0.01);  // fixed stays fixed
+    EXPECT_EQ(a.parameters.beta_k, 0.01);  // fixed stays fixed
     seeds.insert(a.packing_seed);
-    k0s.insert(a.parameters[0]);
+    k0s.insert(a.parameters.k0);
   }
   EXPECT_EQ(seeds.size(), 4u);  // a new packing per member
   EXPECT_EQ(k0s.size(), 4u);    // a new draw per member
@@ -143,11 +143,11 @@ TEST(PredictEnsemble, CoversAMemberOfItsOwnPredictiveDistribution) {
   o.split_sources = false;
   const auto e = predict_ensemble(s, kFitted, covariance(), o);
   ASSERT_TRUE(e.stopped.empty());
-  const Eigen::Vector3d truth = sample_parameters(kFitted, covariance(), 1, 99)[0];
+  const SofteningLaw truth = sample_parameters(kFitted, covariance(), 1, 99)[0];
   dem::Scene t = s;
   t.seed = 1000;
-  t.k0 = truth[0];
-  t.gamma_k = truth[2];
+  t.k0 = truth.k0;
+  t.gamma_k = truth.gamma_k;
   const dem::RunResult run = dem::run_oedometer(t, dem::RunOptions{});
   ASSERT_TRUE(run.complete) << run.stop_message;
   MeasuredCurve m;

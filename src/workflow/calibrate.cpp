@@ -1,4 +1,4 @@
-#include "swelldem/calibrate.hpp"
+#include "swelldem/workflow/calibrate.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -9,12 +9,10 @@
 #include <fmt/format.h>
 
 #include "swelldem/dem/packing_file.hpp"
-#include "swelldem/distribute.hpp"
+#include "swelldem/distribute/distribute.hpp"
 #include "swelldem/error.hpp"
-#include "swelldem/report/fit_report.hpp"
 #include "swelldem/io/output.hpp"
-#include "swelldem/report/calibrate_report.hpp"
-#include "swelldem/report/progress.hpp"
+#include "swelldem/report/fit_report.hpp"  // refuse_lack_of_fit, until it moves to fit/
 
 namespace fs = std::filesystem;
 
@@ -37,12 +35,12 @@ dem::Scene prediction_scene(const CalibrateOptions& o, CalibrationResult& r) {
   dem::Scene scene = dem::load_scene(o.scene, o.overrides, &sources);
   auto set_by_user = [&sources](const std::string& key) {
     const auto it = sources.find(key);
-    return it != sources.end() && it->second.file.rfind("--set ", 0) == 0;
+    return it != sources.end() && it->second.origin == dem::KeyOrigin::set_option;
   };
   auto driver_sets = [&](const std::string& key, auto& field, auto value) {
     if (set_by_user(key)) return;
     field = value;
-    sources[key] = Location{"--driver " + std::string(dem::to_string(o.driver)), 0, 0, ""};
+    sources[key] = dem::option_source("--driver " + std::string(dem::to_string(o.driver)));
   };
   driver_sets("driver", scene.driver, o.driver);
   if (o.driver == dem::Driver::quasi_static) {
@@ -53,11 +51,11 @@ dem::Scene prediction_scene(const CalibrateOptions& o, CalibrationResult& r) {
   r.force_how = "from the scene file";
   if (o.force) {
     scene.force = *o.force;
-    sources["force"] = Location{"--force", 0, 0, ""};
+    sources["force"] = dem::option_source("--force");
     r.force_how = "given with --force";
   } else if (o.stress_kpa) {
     scene.force = force_from_stress(scene, *o.stress_kpa * 1e3);
-    sources["force"] = Location{"--stress-kpa", 0, 0, ""};
+    sources["force"] = dem::option_source("--stress-kpa");
     r.force_how = fmt::format(
         "from the stress p = {:.6g} kPa as F = p · W · d̄ with W = {:.6g} mm and d̄ = {:.6g} µm (the 2D layer is one "
         "mean diameter thick)",
@@ -85,12 +83,11 @@ std::vector<dem::Packing> read_packings(const std::string& dir) {
 
 }  // namespace
 
-CalibrateOptions default_calibrate_options() {
+CalibrateOptions default_calibrate_options(const std::string& data_dir) {
   CalibrateOptions o;
-  const std::string root = SWELLDEM_SOURCE_DIR;
-  o.compression = root + "/data/compression/synthetic_couscous.csv";
-  o.measured = root + "/data/oedometer/measured_F0.5N.csv";
-  o.scene = root + "/data/scenes/oedometer.toml";
+  o.compression = data_dir + "/compression/synthetic_couscous.csv";
+  o.measured = data_dir + "/oedometer/measured_F0.5N.csv";
+  o.scene = data_dir + "/scenes/oedometer.toml";
   return o;
 }
 
@@ -129,24 +126,19 @@ CalibrationResult calibrate(const CalibrateOptions& o) {
   // 1. Fit eq. 2.
   r.fit = fit::fit_stiffness(r.data, o.fit);
   report::refuse_lack_of_fit(r.data, r.fit);  // before the DEM, unless --accept-lack-of-fit
-  const Eigen::Vector3d fitted(r.fit.k0(), r.fit.beta_k(), r.fit.gamma_k());
+  const SofteningLaw fitted = r.fit.law();
 
   // 2. The ensemble prediction.
-  report::Progress bar(fmt::format("ensemble ({} members)", o.members), o.quiet);
   EnsembleOptions eo;
   eo.members = o.members;
   eo.draw_seed = o.draw_seed;
   eo.threads = o.threads;
   eo.packings = stored.empty() ? nullptr : &stored;
-  eo.progress = [&bar](int done, int total) { bar.update(static_cast<double>(done) / total, fmt::format("{}/{}", done, total)); };
+  eo.progress = o.progress;
   r.prediction = predict_ensemble(scene, fitted, r.fit.covariance, eo);
   r.prediction.band = with_measurement_noise(r.prediction.band, o.noise_sd);
   r.draw_seed = o.draw_seed;
-  bar.finish();
-  r.scene = scene;
-  r.scene.k0 = fitted[0];
-  r.scene.beta_k = fitted[1];
-  r.scene.gamma_k = fitted[2];
+  r.scene = dem::with_softening(scene, fitted);
 
   // 3. Compare with the measurement.
   CompareOptions co;
@@ -155,16 +147,6 @@ CalibrationResult calibrate(const CalibrateOptions& o) {
   r.comparison = compare_with_band(measured, r.prediction.band, co);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
-}
-
-std::vector<std::string> calibrate_and_write(const CalibrateOptions& o, CalibrationResult& r) {
-  const auto start = std::chrono::steady_clock::now();
-  r = calibrate(o);
-  io::OutputDir out(o.out);
-  std::vector<std::string> files = report::write_calibration(out, r, o.plots);
-  out.commit();
-  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();  // with the writing
-  return files;
 }
 
 }  // namespace swelldem

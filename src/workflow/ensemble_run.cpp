@@ -1,5 +1,5 @@
-// The ensemble prediction (see prediction.hpp): members in parallel, then the band statistics.
-#include "swelldem/prediction.hpp"
+// The ensemble prediction (workflow/ensemble_run.hpp): members in parallel, then the band statistics.
+#include "swelldem/workflow/ensemble_run.hpp"
 
 #include <cmath>
 
@@ -7,25 +7,18 @@
 
 #include "swelldem/dem/guards.hpp"
 #include "swelldem/dem/run_result_json.hpp"
-#include "swelldem/distribute.hpp"
+#include "swelldem/distribute/distribute.hpp"
 #include "swelldem/error.hpp"
 
 namespace swelldem {
 namespace {
 
-dem::Scene with_parameters(dem::Scene s, const Eigen::Vector3d& p) {
-  s.k0 = p[0];
-  s.beta_k = p[1];
-  s.gamma_k = p[2];
-  return s;
-}
-
 // One member: its packing (prepared, or the stored one), swelled with its own parameters and, when
 // asked, with the fitted ones. A guard stop in the preparation stops both.
-void run_member(EnsembleMember& m, const dem::Scene& base, const Eigen::Vector3d& fitted, const EnsembleOptions& o) {
-  dem::Scene at_fit = with_parameters(base, fitted);
+void run_member(EnsembleMember& m, const dem::Scene& base, const SofteningLaw& fitted, const EnsembleOptions& o) {
+  dem::Scene at_fit = dem::with_softening(base, fitted);
   at_fit.seed = m.packing_seed;
-  const dem::Scene own = with_parameters(at_fit, m.parameters);
+  const dem::Scene own = dem::with_softening(at_fit, m.parameters);
   std::optional<dem::Packing> packing;
   try {
     packing = o.packings ? dem::packing_for((*o.packings)[static_cast<std::size_t>(m.index)], at_fit)
@@ -41,19 +34,19 @@ void run_member(EnsembleMember& m, const dem::Scene& base, const Eigen::Vector3d
 
 // The fitted parameters and the draws as rank 0 has them, on every rank: member i runs with the
 // same inputs whichever rank runs it.
-void share_inputs(Eigen::Vector3d& fitted, std::vector<Eigen::Vector3d>& draws) {
-  auto row = [](const Eigen::Vector3d& p) { return nlohmann::json::array({p[0], p[1], p[2]}); };
+void share_inputs(SofteningLaw& fitted, std::vector<SofteningLaw>& draws) {
+  auto row = [](const SofteningLaw& p) { return nlohmann::json::array({p.k0, p.beta_k, p.gamma_k}); };
   nlohmann::json j = {{"fitted", row(fitted)}, {"draws", nlohmann::json::array()}};
   for (const auto& d : draws) j["draws"].push_back(row(d));
   const nlohmann::json shared = distribute::from_bytes(distribute::from_root(distribute::to_bytes(j)));
-  auto vec = [](const nlohmann::json& a) { return Eigen::Vector3d(a[0].get<double>(), a[1].get<double>(), a[2].get<double>()); };
+  auto vec = [](const nlohmann::json& a) { return SofteningLaw(a[0].get<double>(), a[1].get<double>(), a[2].get<double>()); };
   fitted = vec(shared["fitted"]);
   draws.clear();
   for (const auto& d : shared["draws"]) draws.push_back(vec(d));
 }
 
 // Member i's identity (index, packing seed, parameters): known on every rank before any run.
-EnsembleMember member_of(std::size_t i, const dem::Scene& scene, const std::vector<Eigen::Vector3d>& draws,
+EnsembleMember member_of(std::size_t i, const dem::Scene& scene, const std::vector<SofteningLaw>& draws,
                          const EnsembleOptions& o) {
   EnsembleMember m;
   m.index = static_cast<int>(i);
@@ -63,8 +56,8 @@ EnsembleMember member_of(std::size_t i, const dem::Scene& scene, const std::vect
 }
 
 // Runs every member over the ranks and threads; rank 0 gets them all, in index order.
-std::vector<EnsembleMember> run_members(const dem::Scene& scene, const dem::Scene& base, const Eigen::Vector3d& fitted,
-                                        const std::vector<Eigen::Vector3d>& draws, const EnsembleOptions& o) {
+std::vector<EnsembleMember> run_members(const dem::Scene& scene, const dem::Scene& base, const SofteningLaw& fitted,
+                                        const std::vector<SofteningLaw>& draws, const EnsembleOptions& o) {
   const auto n = static_cast<std::size_t>(o.members);
   const auto bytes = distribute::run_members(
       n, o.threads,
@@ -75,9 +68,7 @@ std::vector<EnsembleMember> run_members(const dem::Scene& scene, const dem::Scen
         if (m.at_fit) j["at_fit"] = dem::run_result_to_json(*m.at_fit);
         return distribute::to_bytes(j);
       },
-      [&](std::size_t done, std::size_t total) {
-        if (o.progress) o.progress(static_cast<int>(done), static_cast<int>(total));
-      });
+      o.progress);
   std::vector<EnsembleMember> members;
   for (std::size_t i = 0; i < n; ++i) {
     EnsembleMember m = member_of(i, scene, draws, o);
@@ -98,7 +89,7 @@ std::vector<double> uniform_grid(const dem::Scene& s) {
 
 }  // namespace
 
-EnsemblePrediction predict_ensemble(const dem::Scene& scene, const Eigen::Vector3d& fitted,
+EnsemblePrediction predict_ensemble(const dem::Scene& scene, const SofteningLaw& fitted,
                                     const Eigen::Matrix3d& covariance, const EnsembleOptions& o) {
   if (o.members < 1) throw InputError(fmt::format("an ensemble needs at least 1 member, got {}", o.members));
   if (o.packings && o.packings->size() < static_cast<std::size_t>(o.members))
@@ -106,10 +97,10 @@ EnsemblePrediction predict_ensemble(const dem::Scene& scene, const Eigen::Vector
                                  o.packings->size(), o.members));
   dem::Scene base = scene;
   base.deposition_stiffness = dem::deposition_stiffness(scene);  // one deposit per packing, whatever the draw
-  Eigen::Vector3d fit = fitted;
-  dem::validate(with_parameters(base, fit));
+  SofteningLaw fit = fitted;
+  dem::validate(dem::with_softening(base, fit));
   const bool single = o.members == 1;
-  auto draws = single ? std::vector<Eigen::Vector3d>{fit} : sample_parameters(fit, covariance, o.members, o.draw_seed);
+  auto draws = single ? std::vector<SofteningLaw>{fit} : sample_parameters(fit, covariance, o.members, o.draw_seed);
   share_inputs(fit, draws);
   EnsembleOptions opt = o;
   opt.split_sources = o.split_sources && !single;

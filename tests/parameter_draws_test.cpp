@@ -1,24 +1,25 @@
-// Tests for include/swelldem/ensemble.hpp and include/swelldem/parallel.hpp.
-#include "swelldem/ensemble.hpp"
+// Tests for include/swelldem/workflow/parameter_draws.hpp.
+#include "swelldem/workflow/parameter_draws.hpp"
 
 #include <cmath>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
-
-#include "swelldem/parallel.hpp"
 
 namespace swelldem {
 namespace {
 
 TEST(SampleParameters, ReproducesMeanAndCovariance) {
-  const Eigen::Vector3d mean(4.29e8, 0.5, 12.0);
+  const SofteningLaw fitted(4.29e8, 0.5, 12.0);
+  const Eigen::Vector3d mean = as_vector(fitted);
   Eigen::Matrix3d cov;
   cov << 4e14, 0, 2e6,  //
       0, 1e-4, 0,      //
       2e6, 0, 0.25;
   const int n = 20000;
-  const auto draws = sample_parameters(mean, cov, n, 42);
+  std::vector<Eigen::Vector3d> draws;
+  for (const SofteningLaw& law : sample_parameters(fitted, cov, n, 42)) draws.push_back(as_vector(law));
   ASSERT_EQ(draws.size(), static_cast<std::size_t>(n));
   Eigen::Vector3d m = Eigen::Vector3d::Zero();
   for (const auto& d : draws) m += d;
@@ -36,7 +37,7 @@ TEST(SampleParameters, ReproducesMeanAndCovariance) {
 }
 
 TEST(SampleParameters, SameSeedSameDrawsAndFixedStaysFixed) {
-  const Eigen::Vector3d mean(1e8, 0.01, 12.0);
+  const SofteningLaw mean(1e8, 0.01, 12.0);
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   cov(0, 0) = 1e14;
   cov(2, 2) = 1.0;
@@ -44,32 +45,20 @@ TEST(SampleParameters, SameSeedSameDrawsAndFixedStaysFixed) {
   const auto b = sample_parameters(mean, cov, 50, 7);
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a[i], b[i]);
-    EXPECT_EQ(a[i][1], 0.01);
+    EXPECT_EQ(a[i].beta_k, 0.01);
   }
   EXPECT_NE(sample_parameters(mean, cov, 1, 8)[0], a[0]);
 }
 
 TEST(SampleParameters, DrawsStayWithinBounds) {
-  const Eigen::Vector3d mean(1.0, 0.98, 0.1);
+  const SofteningLaw mean(1.0, 0.98, 0.1);
   const Eigen::Matrix3d cov = Eigen::Vector3d(0.04, 0.0004, 0.01).asDiagonal();
   for (const auto& d : sample_parameters(mean, cov, 2000, 3)) {
-    EXPECT_GT(d[0], 0.0);
-    EXPECT_GT(d[1], 0.0);
-    EXPECT_LE(d[1], 1.0);
-    EXPECT_GE(d[2], 0.0);
+    EXPECT_GT(d.k0, 0.0);
+    EXPECT_GT(d.beta_k, 0.0);
+    EXPECT_LE(d.beta_k, 1.0);
+    EXPECT_GE(d.gamma_k, 0.0);
   }
-}
-
-TEST(ParallelFor, SameResultsForAnyThreadCountAndRethrows) {
-  auto run = [](int threads) {
-    std::vector<double> out(97);
-    parallel_for(out.size(), threads, [&](std::size_t i) { out[i] = std::sin(static_cast<double>(i)); });
-    return out;
-  };
-  EXPECT_EQ(run(1), run(2));
-  EXPECT_EQ(run(1), run(8));
-  EXPECT_THROW(parallel_for(10, 2, [](std::size_t i) { if (i == 3) throw std::runtime_error("x"); }),
-               std::runtime_error);
 }
 
 }  // namespace

@@ -1,10 +1,10 @@
-#include "swelldem/synthetic_oedometer.hpp"
+#include "swelldem/workflow/synthetic_oedometer.hpp"
 
 #include <cmath>
 
 #include <fmt/format.h>
 
-#include "swelldem/compare.hpp"
+#include "swelldem/compare/compare.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/material.hpp"
 #include "swelldem/random.hpp"

@@ -1,4 +1,4 @@
-// compare.hpp — measured against predicted Δh/h0 curves.
+// compare/compare.hpp — measured against predicted Δh/h0 curves.
 //
 // A measured oedometer curve comes on an x axis or on a time axis; a time axis
 // is mapped to x with eq. 3, with τ either given or fitted by Ceres so that

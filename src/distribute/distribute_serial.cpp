@@ -1,7 +1,7 @@
-// The distribution layer of the build without MPI (see distribute.hpp): one rank, run_members_here.
+// The distribution layer of the build without MPI (distribute/distribute.hpp): one rank, run_members_here.
 #include <cstdlib>
 
-#include "swelldem/distribute.hpp"
+#include "swelldem/distribute/distribute.hpp"
 
 namespace swelldem::distribute {
 

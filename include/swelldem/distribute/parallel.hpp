@@ -1,4 +1,4 @@
-// parallel.hpp — independent runs spread over threads, deterministically.
+// distribute/parallel.hpp — independent runs spread over threads, deterministically.
 //
 // Force sweeps and uncertainty ensembles are sets of independent DEM runs.
 // parallel_for runs task(i) for every i on a few std::threads; each task

@@ -1,0 +1,26 @@
+#include "option_groups.hpp"
+
+#include "options.hpp"
+
+namespace swelldem::cli {
+
+CLI::Option* add_scene_options(CLI::App& command, SceneArgs& scene, const std::string& config_help,
+                               const std::string& set_help) {
+  CLI::Option* config = command.add_option("--config", scene.config, config_help)->capture_default_str()->check(input_file());
+  command.add_option("--set", scene.sets, set_help);
+  return config;
+}
+
+CLI::Option* add_threads_option(CLI::App& command, int& threads, const std::string& help, int min) {
+  return command.add_option("--threads", threads, help)->check(CLI::Range(min, 1024));
+}
+
+CLI::Option* add_output_options(CLI::App& command, OutputArgs& output, const OutputHelp& help) {
+  CLI::Option* out = help.out.empty() ? nullptr : command.add_option("--out", output.out, help.out);
+  if (!help.no_plot.empty()) command.add_flag("--no-plot", output.no_plot, help.no_plot);
+  if (!help.json.empty()) command.add_flag("--json", output.json, help.json);
+  if (!help.quiet.empty()) command.add_flag("--quiet", output.quiet, help.quiet);
+  return out;
+}
+
+}  // namespace swelldem::cli
