@@ -357,14 +357,11 @@ TEST(StiffnessFit, CovarianceIsSymmetricAndConsistentWithTheStandardErrors) {
     o.mode = mode;
     const auto r = fit_stiffness(data, o);
     EXPECT_NEAR(r.covariance(0, 2), r.covariance(2, 0), 1e-12 * std::abs(r.covariance(0, 2)));
-    EXPECT_NEAR(std::sqrt(r.covariance(0, 0)), r.parameters[0].se, 1e-12 * r.parameters[0].se);
-    EXPECT_NEAR(std::sqrt(r.covariance(2, 2)), r.parameters[2].se, 1e-12 * r.parameters[2].se);
+    // standard errors and intervals against closed forms: covariance_test.cpp
     EXPECT_GT(r.correlation(0, 2), 0.5);  // k0 and gamma_k trade off: both raise the dry end
     EXPECT_LE(std::abs(r.correlation(0, 2)), 1.0);
-    // intervals are value ± t(G − p)·se, G − p = 5 − 2
-    EXPECT_NEAR(r.parameters[0].critical, student_t95(3.0), 1e-12);
-    EXPECT_NEAR(r.parameters[0].ci_high - r.parameters[0].value, r.parameters[0].critical * r.parameters[0].se,
-                1e-6 * r.parameters[0].se);
+    // intervals use t(G − p), G − p = 5 − 2 (Student t from Boost, not from the fit's own table)
+    EXPECT_NEAR(r.parameters[0].critical, boost::math::quantile(boost::math::students_t(3.0), 0.975), 1e-12);
     // the curve's standard error at a group reproduces the delta method by hand
     const double x = data.groups[2].x, e = std::exp(-r.gamma_k() * x);
     const double g0 = r.beta_k() + (1 - r.beta_k()) * e, g2 = -r.k0() * (1 - r.beta_k()) * x * e;
