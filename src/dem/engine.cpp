@@ -15,7 +15,7 @@
 #include "swelldem/dem/widest_simd.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/material.hpp"
-#include "swelldem/parallel.hpp"
+#include "swelldem/distribute/parallel.hpp"
 
 namespace swelldem::dem {
 
