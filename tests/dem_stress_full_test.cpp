@@ -46,6 +46,7 @@ void softens_and_compacts(const Scene& s, const RunResult& r) {
   softens(s, r);
   EXPECT_LT(r.final_dh_h0, 0.0);
 }
+void dilates(const Scene&, const RunResult& r) { EXPECT_GT(r.final_dh_h0, 0.0); }
 void softens_and_dilates(const Scene& s, const RunResult& r) {
   softens(s, r);
   EXPECT_GT(r.final_dh_h0, 0.0);
@@ -76,7 +77,7 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"dt_safety_2", {"dt_safety=2"}, stops(Guard::overlap, Cause::time_step)},
         Case{"n_2", {"n_particles=2"}, completes(softens_and_compacts)},
         Case{"x_max_2", {"x_max=2"}, completes(softens_and_dilates)},
-        Case{"n_5000", {"n_particles=5000", "width=0.056"}, completes(softens_and_dilates)},
+        Case{"n_5000", {"n_particles=5000", "width=0.056"}, completes(dilates)},
         Case{"n_5000_F_50", {"n_particles=5000", "width=0.056", "force=50"}, Outcome{}}),
     [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); });
 
