@@ -78,7 +78,7 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"n_2", {"n_particles=2"}, completes(softens_and_compacts)},
         Case{"x_max_2", {"x_max=2"}, completes(softens_and_dilates)},
         Case{"n_5000", {"n_particles=5000", "width=0.056"}, completes(dilates)},
-        Case{"n_5000_F_50", {"n_particles=5000", "width=0.056", "force=50"}, Outcome{}}),
+        Case{"n_5000_F_50", {"n_particles=5000", "width=0.056", "force=50"}, stops(Guard::overlap, Cause::load)}),
     [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); });
 
 // Halving the time step (same simulated time) on the default scene at F = 5 N, where packings are
