@@ -3,6 +3,9 @@
 // clears a killed run's leftovers; single files follow the same rules.
 #include "swelldem/io/output.hpp"
 
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -12,6 +15,7 @@
 #include <sstream>
 #include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "support/cli.hpp"
@@ -199,6 +203,7 @@ TEST(OutputDir, AKilledRunsLeftoversAreRemovedByTheNextRun) {
   const auto dir = scratch_dir("output_leftovers");
   fs::create_directories(dir / ".run.swelldem-partial-999999-0" / "vtk");
   put(dir / ".run.swelldem-partial-999999-0" / "curve.csv", "half");
+  put(dir / ".run.swelldem-partial-999999-0" / ".swelldem-staging", "swelldem's temporary folder");
   put(dir / ".run.swelldem-lock", "999999\n");  // no process holds its flock any more
   put(dir / ".other.swelldem-partial-1-0", "another target's: kept");
   {
@@ -207,6 +212,105 @@ TEST(OutputDir, AKilledRunsLeftoversAreRemovedByTheNextRun) {
     out.commit();
   }
   EXPECT_EQ(tree(dir), (std::set<std::string>{".other.swelldem-partial-1-0", "run", "run/.swelldem-files", "run/a"}));
+}
+
+// Only names swelldem makes (the target's prefix, PID-N, a real folder holding its marker) are
+// removed as leftovers: a folder of the user's that merely begins like one stays, and so does a
+// symbolic link at such a name and what it points to.
+TEST(OutputDir, RemovesOnlyTheTemporaryFoldersItMade) {
+  const auto dir = scratch_dir("output_leftovers_foreign");
+  for (const char* name : {".run.swelldem-partial-mine", ".run.swelldem-partial-backup", ".run.swelldem-partial-7-1",
+                           ".run.swelldem-old-mine"}) {
+    fs::create_directories(dir / name);
+    put(dir / name / "keep.txt", "the user's");
+  }
+  fs::create_directories(dir / "elsewhere");
+  put(dir / "elsewhere" / ".swelldem-staging", "planted");
+  put(dir / "elsewhere" / "keep.txt", "the user's");
+  fs::create_directory_symlink(dir / "elsewhere", dir / ".run.swelldem-partial-8-0");
+  {
+    OutputDir out(dir / "run");
+    out.write("a", "a");
+    out.commit();
+  }
+  for (const char* name : {".run.swelldem-partial-mine", ".run.swelldem-partial-backup", ".run.swelldem-partial-7-1",
+                           ".run.swelldem-old-mine", "elsewhere"})
+    EXPECT_EQ(read(dir / name / "keep.txt"), "the user's") << name;
+  EXPECT_TRUE(fs::is_symlink(dir / ".run.swelldem-partial-8-0"));
+  // Inside a results folder, such a folder is the user's: the folder is refused, not emptied.
+  fs::create_directories(dir / "run" / ".swelldem-partial-mine");
+  put(dir / "run" / ".swelldem-partial-mine" / "keep.txt", "the user's");
+  EXPECT_NE(refusal([&] { OutputDir again(dir / "run"); }).find(".swelldem-partial-mine"), std::string::npos);
+  EXPECT_EQ(read(dir / "run" / ".swelldem-partial-mine" / "keep.txt"), "the user's");
+}
+
+// A link planted at the lock's name (beside the target, or inside it when staging there) is never
+// written through: the run is refused and the file it points to keeps its bytes. A hard link or a
+// file of other content at that name is refused alike.
+TEST(OutputDir, NeverWritesThroughALinkAtTheLocksName) {
+  const auto dir = scratch_dir("output_lock_links");
+  put(dir / "victim.txt", "precious");
+  fs::create_symlink(dir / "victim.txt", dir / ".run.swelldem-lock");
+  EXPECT_NE(refusal([&] { OutputDir out(dir / "run"); }).find("not a lock file"), std::string::npos);
+  fs::remove(dir / ".run.swelldem-lock");
+  fs::create_hard_link(dir / "victim.txt", dir / ".run.swelldem-lock");
+  EXPECT_NE(refusal([&] { OutputDir out(dir / "run"); }).find("not a lock file"), std::string::npos);
+  fs::remove(dir / ".run.swelldem-lock");
+  put(dir / ".run.swelldem-lock", "notes of mine\n");
+  EXPECT_NE(refusal([&] { OutputFile out(dir / "run"); }).find("not a lock file"), std::string::npos);
+  EXPECT_EQ(read(dir / ".run.swelldem-lock"), "notes of mine\n");
+  fs::remove(dir / ".run.swelldem-lock");
+  fs::create_directories(dir / "here");
+  fs::create_symlink(dir / "victim.txt", dir / "here" / ".swelldem-lock");
+  const fs::path before = fs::current_path();
+  fs::current_path(dir / "here");
+  const auto why = refusal([&] { OutputDir out("."); });
+  fs::current_path(before);
+  EXPECT_NE(why.find("not a lock file"), std::string::npos) << why;
+  EXPECT_EQ(read(dir / "victim.txt"), "precious");
+}
+
+// The one writer creates its temporary file new: a link planted at a temporary name it would use
+// is skipped, never written through.
+TEST(WriteFileAtomic, NeverWritesThroughALinkAtATemporaryName) {
+  const auto dir = scratch_dir("output_writer_links");
+  put(dir / "victim.txt", "precious");
+  for (int n = 0; n < 500; ++n)
+    fs::create_symlink(dir / "victim.txt", dir / fmt::format(".f.tmp-{}-{}", static_cast<long>(::getpid()), n));
+  write_file_atomic(dir / "f", "mine");
+  EXPECT_EQ(read(dir / "f"), "mine");
+  EXPECT_EQ(read(dir / "victim.txt"), "precious");
+}
+
+// A write cut short (here by a file size limit, as a full disk would) throws WriteError naming the
+// file and leaves neither it nor a temporary file.
+TEST(WriteFileAtomic, AShortWriteIsAnErrorAndLeavesNothing) {
+  const auto dir = scratch_dir("output_writer_short");
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);
+    const struct rlimit limit{100, 100};
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+    bool refused = false;
+    try {
+      write_file_atomic(dir / "big.csv", std::string(1000, 'x'));
+    } catch (const WriteError& e) {
+      refused = std::string(e.what()).find("big.csv") != std::string::npos;
+    }
+    ::_exit(refused ? 0 : 1);
+  }
+  int status = -1;
+  ::waitpid(pid, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  EXPECT_TRUE(tree(dir).empty());
+}
+
+TEST(OutputDir, RefusesANameTooLongForItsTemporaryNames) {
+  const auto dir = scratch_dir("output_long_name");
+  const auto why = refusal([&] { OutputDir out(dir / std::string(300, 'r')); });
+  EXPECT_NE(why.find("300 bytes long"), std::string::npos) << why;
+  EXPECT_NE(refusal([&] { OutputDir out(dir / std::string(300, 'd') / "run"); }).find("300 bytes long"), std::string::npos);
+  EXPECT_TRUE(tree(dir).empty());
 }
 
 TEST(OutputClaim, AnOutputDirJoinsItsClaimOnce) {

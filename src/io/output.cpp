@@ -33,6 +33,14 @@ namespace {
 constexpr const char* kManifestTag = "# swelldem results folder: the files of one run (the next run replaces them whole)";
 constexpr const char* kLockName = ".swelldem-lock";
 constexpr const char* kPartialInside = ".swelldem-partial-";
+// The file inside every temporary folder swelldem makes: a folder is removed as a leftover only if
+// its name is one swelldem makes (the target's prefix, then PID-N) and it holds this file.
+constexpr const char* kStagingMarker = ".swelldem-staging";
+
+// A refused name at which swelldem would create its bookkeeping (make_claim names the target).
+struct LockRefused {
+  std::string why;
+};
 
 std::string unique_suffix() {
   static std::atomic<unsigned> counter{0};
@@ -55,9 +63,34 @@ bool is_below(const fs::path& inner, const fs::path& outer) {
 
 bool starts_with(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
 
-// The names swelldem's own bookkeeping uses inside a results folder.
-bool is_bookkeeping(const std::string& top_name) {
-  return top_name == kManifestName || top_name == kLockName || starts_with(top_name, kPartialInside);
+bool is_regular_file_here(const fs::path& p) {
+  std::error_code ec;
+  return fs::symlink_status(p, ec).type() == fs::file_type::regular;
+}
+
+// True when `name` is `prefix` then the PID-N of unique_suffix(), optionally renamed "-interrupted"
+// by the interrupt cleanup: the only names of temporary folders swelldem makes.
+bool is_made_name(const std::string& name, const std::string& prefix) {
+  if (!starts_with(name, prefix)) return false;
+  std::string rest = name.substr(prefix.size());
+  const std::string interrupted = "-interrupted";
+  if (rest.size() > interrupted.size() && rest.compare(rest.size() - interrupted.size(), interrupted.size(), interrupted) == 0)
+    rest.resize(rest.size() - interrupted.size());
+  const auto dash = rest.find('-');
+  auto digits = [](const std::string& t) { return !t.empty() && t.find_first_not_of("0123456789") == std::string::npos; };
+  return dash != std::string::npos && digits(rest.substr(0, dash)) && digits(rest.substr(dash + 1));
+}
+
+// A temporary folder of swelldem's: a real folder (not a link) of a name it makes, holding its marker.
+bool is_made_staging(const fs::path& p, const std::string& prefix) {
+  std::error_code ec;
+  return is_made_name(p.filename().string(), prefix) && fs::symlink_status(p, ec).type() == fs::file_type::directory &&
+         is_regular_file_here(p / kStagingMarker);
+}
+
+// The entries swelldem's own bookkeeping makes inside a results folder `dir`.
+bool is_bookkeeping(const fs::path& dir, const std::string& top_name) {
+  return top_name == kManifestName || top_name == kLockName || is_made_staging(dir / top_name, kPartialInside);
 }
 
 [[noreturn]] void refuse(const fs::path& given, TargetKind kind, const std::string& why) {
@@ -68,6 +101,7 @@ bool is_bookkeeping(const std::string& top_name) {
 
 std::set<std::string> read_manifest(const fs::path& dir) {
   std::set<std::string> names;
+  if (!is_regular_file_here(dir / kManifestName)) return names;
   std::ifstream in(dir / kManifestName);
   std::string line;
   if (!in || !std::getline(in, line) || line != kManifestTag) return names;
@@ -81,7 +115,7 @@ std::vector<std::string> list_entries(const fs::path& dir) {
   std::vector<std::string> out;
   for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator(); ++it) {
     const fs::path rel = it->path().lexically_relative(dir);
-    if (it.depth() == 0 && is_bookkeeping(rel.string())) {
+    if (it.depth() == 0 && is_bookkeeping(dir, rel.string())) {
       it.disable_recursion_pending();
       continue;
     }
@@ -108,12 +142,40 @@ std::optional<std::string> first_foreign_entry(const fs::path& dir) {
 
 // ----- the lock --------------------------------------------------------------------------------
 
+// Opens the lock file without following a link: created new (O_EXCL), or an earlier run's left by a
+// SIGKILL, which must be a regular file of one link holding at most a pid. Anything else at that
+// name (a symbolic link, a hard link to another file, a FIFO, a file of other content) is refused:
+// swelldem writes its pid only into a file it made.
+int open_lock_file(const fs::path& path) {
+  constexpr int kFlags = O_RDWR | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC;
+  int fd = ::open(path.c_str(), kFlags | O_CREAT | O_EXCL, 0644);
+  if (fd >= 0 || errno != EEXIST) {
+    if (fd < 0) throw std::system_error(errno, std::generic_category(), "cannot create the lock file");
+    return fd;
+  }
+  fd = ::open(path.c_str(), kFlags);
+  struct stat st {};
+  const bool opened = fd >= 0 && ::fstat(fd, &st) == 0;
+  std::array<char, 33> buf{};
+  const ssize_t n = opened && S_ISREG(st.st_mode) && st.st_nlink == 1 && st.st_size < 32
+                        ? ::pread(fd, buf.data(), buf.size() - 1, 0)
+                        : -1;
+  const std::string text(buf.data(), n > 0 ? static_cast<std::size_t>(n) : 0);
+  const bool a_pid = n >= 0 && text.find_first_not_of("0123456789\n") == std::string::npos;
+  if (!a_pid) {
+    if (fd >= 0) ::close(fd);
+    throw LockRefused{fmt::format("'{}' is not a lock file of swelldem's (a symbolic link, a link to another file or "
+                                  "a file of other content); swelldem does not write through it: remove it",
+                                  path.string())};
+  }
+  return fd;
+}
+
 // Takes the lock file's flock without waiting; the holder unlinks it at the end. Returns the
 // descriptor, or -1 with the holder's pid (0 if unknown) in `holder` when another process has it.
 int take_lock(const fs::path& path, long& holder) {
   for (int attempt = 0; attempt < 100; ++attempt) {
-    const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd < 0) throw std::system_error(errno, std::generic_category(), "cannot create " + path.string());
+    const int fd = open_lock_file(path);
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
       std::array<char, 32> buf{};
       const ssize_t n = ::pread(fd, buf.data(), buf.size() - 1, 0);
@@ -123,7 +185,7 @@ int take_lock(const fs::path& path, long& holder) {
     }
     // The holder before us may have unlinked the file between our open and our flock: retry.
     struct stat by_fd {}, by_path {};
-    if (::fstat(fd, &by_fd) == 0 && ::stat(path.c_str(), &by_path) == 0 && by_fd.st_ino == by_path.st_ino &&
+    if (::fstat(fd, &by_fd) == 0 && ::lstat(path.c_str(), &by_path) == 0 && by_fd.st_ino == by_path.st_ino &&
         by_fd.st_dev == by_path.st_dev) {
       const std::string pid = fmt::format("{}\n", static_cast<long>(::getpid()));
       if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) < 0) { /* the pid is only for messages */ }
@@ -201,6 +263,7 @@ void OutputClaim::State::check_inputs() const {
 
 void OutputClaim::State::check_target() {
   if (target == target.root_path()) refuse(given, kind, "the root folder cannot be a results folder");
+
   const fs::path cwd = fs::current_path();
   const auto st = fs::status(target);
   if (kind == TargetKind::file) {
@@ -242,19 +305,23 @@ void OutputClaim::State::remove_leftovers() const {
       return r == q || is_below(r, q);
     });
   };
-  auto remove_matching = [&](const fs::path& dir, const std::vector<std::string>& prefixes) {
-    if (!fs::is_directory(dir)) return;
+  // A temporary folder, or an earlier run set aside (holding its list) by a commit that was cut short.
+  auto made_by_swelldem = [&](const fs::path& p, const std::string& partial, const std::string& old) {
+    std::error_code ec;
+    return is_made_staging(p, partial) ||
+           (!old.empty() && is_made_name(p.filename().string(), old) &&
+            fs::symlink_status(p, ec).type() == fs::file_type::directory && !read_manifest(p).empty());
+  };
+  auto remove_matching = [&](const fs::path& dir, const std::string& partial, const std::string& old) {
+    if (!fs::is_directory(fs::symlink_status(dir))) return;
     std::vector<fs::path> doomed;
-    for (const auto& e : fs::directory_iterator(dir)) {
-      const std::string n = e.path().filename().string();
-      if (std::any_of(prefixes.begin(), prefixes.end(), [&](const auto& p) { return starts_with(n, p); }) &&
-          !holds_an_input(e.path()))
+    for (const auto& e : fs::directory_iterator(dir))
+      if (made_by_swelldem(e.path(), partial, old) && !holds_an_input(e.path()))
         doomed.push_back(e.path());
-    }
     for (const auto& p : doomed) fs::remove_all(p);
   };
-  remove_matching(parent, {"." + name + ".swelldem-partial-", "." + name + ".swelldem-old-"});
-  if (kind == TargetKind::folder) remove_matching(target, {kPartialInside});
+  remove_matching(parent, "." + name + ".swelldem-partial-", "." + name + ".swelldem-old-");
+  if (kind == TargetKind::folder) remove_matching(target, kPartialInside, "");
 }
 
 void OutputClaim::State::check_replaceable() const {
@@ -267,6 +334,20 @@ void OutputClaim::State::check_replaceable() const {
 }
 
 namespace {
+// A file system allows 255 bytes in a name; swelldem makes names up to 64 bytes longer than the
+// target's beside it (".NAME.swelldem-partial-PID-N-interrupted").
+void check_name_lengths(const fs::path& given, TargetKind kind) {
+  for (const auto& part : given) {
+    const std::size_t n = part.string().size();
+    const bool last = part == given.filename() || given.filename().empty();
+    if (n > 255 || (last && n > 191))
+      refuse(given, kind,
+             fmt::format("a name in it is {} bytes long; a file system allows 255 bytes in a name, and swelldem makes "
+                         "its temporary names beside the output from its name, which may thus have at most 191",
+                         n));
+  }
+}
+
 std::mutex claims_mutex;
 std::map<fs::path, std::weak_ptr<OutputClaim::State>>& claims() {
   static auto* m = new std::map<fs::path, std::weak_ptr<OutputClaim::State>>;
@@ -276,7 +357,13 @@ std::map<fs::path, std::weak_ptr<OutputClaim::State>>& claims() {
 std::shared_ptr<OutputClaim::State> make_claim(const fs::path& given, TargetKind kind,
                                                const std::vector<fs::path>& inputs) {
   if (given.empty()) refuse(given, kind, "no path given");
-  const fs::path target = resolve(given);
+  check_name_lengths(given, kind);
+  fs::path target;
+  try {
+    target = resolve(given);
+  } catch (const fs::filesystem_error& e) {
+    refuse(given, kind, e.code().message());
+  }
   const std::lock_guard<std::mutex> lock(claims_mutex);
   if (auto existing = claims()[target].lock()) {
     if (existing->kind != kind || existing->staged) refuse(given, kind, "this run writes it already (twice the same output?)");
@@ -296,6 +383,8 @@ std::shared_ptr<OutputClaim::State> make_claim(const fs::path& given, TargetKind
     s->lock();
     s->remove_leftovers();
     s->check_replaceable();
+  } catch (const LockRefused& e) {
+    refuse(given, kind, e.why);
   } catch (const fs::filesystem_error& e) {
     refuse(given, kind, e.code().message() + (e.path1().empty() ? "" : " ('" + e.path1().string() + "')"));
   } catch (const std::system_error& e) {
@@ -317,6 +406,15 @@ fs::path make_staging(OutputClaim::State& claim) {
     refuse(claim.given, claim.kind, fmt::format("cannot create the temporary folder '{}': {}", staging.string(),
                                                 ec ? ec.message() : "it exists"));
   }
+  try {
+    write_file_atomic(staging / kStagingMarker,
+                      fmt::format("swelldem's temporary folder for '{}' (pid {}); the next run into it removes it\n",
+                                  claim.target.string(), static_cast<long>(::getpid())));
+  } catch (const WriteError& e) {
+    fs::remove_all(staging, ec);
+    guard.drop(staging);
+    refuse(claim.given, claim.kind, fmt::format("cannot write into its folder: {}", e.code().message()));
+  }
   return staging;
 }
 
@@ -335,21 +433,55 @@ const fs::path& OutputClaim::target() const { return state_->target; }
 
 // ----- plain files -------------------------------------------------------------------------------
 
-void write_file_atomic(const fs::path& path, std::string_view content) {
+WriteError::WriteError(const fs::path& path, std::error_code code, const std::string& reason)
+    : InputError(fmt::format("cannot write '{}': {}", path.string(), reason.empty() ? code.message() : reason)),
+      code_(code) {}
+
+namespace {
+// Creates a new file under a temporary name beside `path` (never through a link: O_EXCL and
+// O_NOFOLLOW; a name taken is skipped for the next one) and returns its descriptor and name.
+std::pair<int, fs::path> create_temporary_beside(const fs::path& path) {
   const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
-  const fs::path tmp = dir / fmt::format(".{}.tmp-{}", path.filename().string(), unique_suffix());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(Location{path.string(), 0, 0, ""}, "cannot open for writing");
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw InputError(Location{path.string(), 0, 0, ""}, "write failed (disk full?)");
-    }
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    const fs::path tmp = dir / fmt::format(".{}.tmp-{}", path.filename().string(), unique_suffix());
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd >= 0) return {fd, tmp};
+    if (errno != EEXIST) throw std::system_error(errno, std::generic_category(), "cannot create the file");
   }
-  fs::rename(tmp, path);
+  throw std::system_error(EEXIST, std::generic_category(), "cannot create the file");
+}
+
+// Every byte written, then the file closed: a short write, a full disk or a failed close is an error.
+void write_all_and_close(int fd, std::string_view content) {
+  std::size_t done = 0;
+  int error = 0;
+  while (done < content.size() && error == 0) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n > 0)
+      done += static_cast<std::size_t>(n);
+    else if (n < 0 && errno != EINTR)
+      error = errno;
+    else if (n == 0)
+      error = EIO;
+  }
+  if (::close(fd) != 0 && error == 0) error = errno;
+  if (error != 0) throw std::system_error(error, std::generic_category(), "cannot write the file");
+}
+}  // namespace
+
+void write_file_atomic(const fs::path& path, std::string_view content) {
+  try {
+    const auto [fd, tmp] = create_temporary_beside(path);
+    try {
+      write_all_and_close(fd, content);
+    } catch (...) {
+      ::unlink(tmp.c_str());
+      throw;
+    }
+    fs::rename(tmp, path);
+  } catch (const std::system_error& e) {
+    throw WriteError(path, e.code());
+  }
 }
 
 namespace {
@@ -402,7 +534,11 @@ OutputDir::~OutputDir() {
 fs::path OutputDir::path(const std::string& name) const { return staging_ / name; }
 
 void OutputDir::write(const std::string& name, std::string_view content) const {
-  write_file_atomic(staging_ / name, content);
+  try {
+    write_file_atomic(staging_ / name, content);
+  } catch (const WriteError& e) {
+    throw WriteError(claim_->given / name, e.code());  // the user's name, not the temporary one
+  }
 }
 
 const fs::path& OutputDir::destination() const { return claim_->target; }
@@ -442,9 +578,9 @@ void commit_inside(const OutputClaim::State& c, const fs::path& staging, const s
   write_file_atomic(c.target / kManifestName, manifest_text({both.begin(), both.end()}));
   std::vector<fs::path> old_entries, new_entries;
   for (const auto& e : fs::directory_iterator(c.target))
-    if (!is_bookkeeping(e.path().filename().string())) old_entries.push_back(e.path());
+    if (!is_bookkeeping(c.target, e.path().filename().string())) old_entries.push_back(e.path());
   for (const auto& e : fs::directory_iterator(staging))
-    if (e.path().filename() != kManifestName) new_entries.push_back(e.path());
+    if (e.path().filename() != kManifestName && e.path().filename() != kStagingMarker) new_entries.push_back(e.path());
   for (const auto& p : old_entries) fs::remove_all(p);
   for (const auto& p : new_entries) fs::rename(p, c.target / p.filename());
   fs::rename(staging / kManifestName, c.target / kManifestName);
@@ -457,13 +593,15 @@ void OutputDir::commit() {
   const OutputClaim::State& c = *claim_;
   try {
     c.check_replaceable();  // again: someone may have put a file there since the claim
-    const std::vector<std::string> entries = list_entries(staging_);
+    std::vector<std::string> entries = list_entries(staging_);
+    entries.erase(std::remove(entries.begin(), entries.end(), std::string(kStagingMarker)), entries.end());
     write_file_atomic(staging_ / kManifestName, manifest_text(entries));
     if (c.inside) {
       commit_inside(c, staging_, entries);
       fs::remove_all(staging_);
       guard.drop(staging_);
     } else {
+      fs::remove(staging_ / kStagingMarker);
       commit_beside(c, staging_, guard);
     }
   } catch (const fs::filesystem_error& e) {
@@ -471,6 +609,11 @@ void OutputDir::commit() {
   }
   committed_ = true;
   claim_->committed = true;
+}
+
+bool OutputDir::target_holds_complete_run() const {
+  const auto listed = read_manifest(claim_->target);
+  return !listed.empty() && listed.count(kIncompleteName) == 0;
 }
 
 // ----- one result file ---------------------------------------------------------------------------
@@ -484,7 +627,13 @@ OutputFile::~OutputFile() {
 
 fs::path OutputFile::path() const { return staging_ / claim_->target.filename(); }
 
-void OutputFile::write(std::string_view content) const { write_file_atomic(path(), content); }
+void OutputFile::write(std::string_view content) const {
+  try {
+    write_file_atomic(path(), content);
+  } catch (const WriteError& e) {
+    throw WriteError(claim_->given, e.code());
+  }
+}
 
 const fs::path& OutputFile::destination() const { return claim_->target; }
 

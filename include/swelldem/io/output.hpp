@@ -33,13 +33,29 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <system_error>
 #include <vector>
+
+#include "swelldem/error.hpp"
 
 namespace swelldem::io {
 
-// Writes a file whole: a temporary sibling renamed into place (atomic on
-// POSIX). The folder must exist. Output of commands goes through OutputDir or
-// OutputFile, which add the rules above.
+// A file that could not be written whole (a full disk, a name too long, no permission): bad input
+// (exit 2) naming the file and the system's reason.
+class WriteError : public InputError {
+ public:
+  WriteError(const std::filesystem::path& path, std::error_code code, const std::string& reason = "");
+  const std::error_code& code() const { return code_; }
+
+ private:
+  std::error_code code_;
+};
+
+// Writes a file whole: a temporary sibling, created new (never through a
+// symbolic link), written, closed and renamed into place (atomic on POSIX).
+// Every write and the close are checked: a short write or a full disk throws
+// WriteError and leaves nothing. The folder must exist. The one writer of
+// every output: OutputDir and OutputFile write through it and add the rules above.
 void write_file_atomic(const std::filesystem::path& path, std::string_view content);
 
 // Hex SHA-256 of a regular file's bytes (OpenSSL), to record which input made
@@ -51,6 +67,8 @@ std::string sha256_bytes(std::string_view bytes);
 
 // The name of the list of a results folder's files, written last by commit().
 inline constexpr const char* kManifestName = ".swelldem-files";
+// The file that marks a results folder as incomplete (a run stopped by a stability guard).
+inline constexpr const char* kIncompleteName = "INCOMPLETE";
 
 enum class TargetKind { folder, file };
 
@@ -85,6 +103,9 @@ class OutputDir {
   void write(const std::string& name, std::string_view content) const;
   // Moves the staged folder into place whole (see above).
   void commit();
+  // True when the target holds an earlier complete run: a results folder whose list names no
+  // kIncompleteName. An incomplete run never replaces one (the caller then does not commit).
+  bool target_holds_complete_run() const;
   const std::filesystem::path& destination() const;
 
  private:
