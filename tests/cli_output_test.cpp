@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "support/cli.hpp"
+#include "swelldem/report/plot.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -176,3 +177,39 @@ TEST(CliOutput, TwoRunsIntoOneFolderOneWinsWhole) {
 }
 
 }  // namespace
+
+// No shell sees a path: output names and a working folder holding `$`, backticks, quotes, spaces
+// and a newline are written as named (fit.png drawn whole), and nothing they spell is run.
+TEST(CliOutput, NoShellEverSeesAPath) {
+  if (!swelldem::report::gnuplot_available()) GTEST_SKIP() << "gnuplot is not installed";
+  const auto dir = scratch_dir("cli_output_no_shell");
+  const fs::path work = dir / "proj$1 `touch PWNED_CWD` $(touch PWNED_CWD2) 'q\"\nnl";
+  fs::create_directories(work);
+  const fs::path before = fs::current_path();
+  fs::current_path(work);
+  const std::vector<std::string> names{"r$(touch PWNED)", "r`touch PWNED2`", "r'a\" b", "r\nnl$HOME"};
+  for (const auto& name : names) {
+    const pid_t pid = swelldem::test::spawn_cli({"fit", kCompression, "--out", name}, dir / "log.txt");
+    const auto ended = swelldem::test::wait_cli(pid);
+    EXPECT_EQ(ended.code, 0) << name << "\n" << read(dir / "log.txt");
+    EXPECT_GT(fs::file_size(work / name / "fit.png"), 1000u) << name;
+    EXPECT_TRUE(fs::exists(work / name / "fit.json")) << name;
+  }
+  fs::current_path(before);
+  const std::set<std::string> spelled{"PWNED", "PWNED2", "PWNED_CWD", "PWNED_CWD2"};
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    EXPECT_EQ(spelled.count(e.path().filename().string()), 0u) << e.path();
+}
+
+// A drawing cut short (a file size limit here, as a full disk does) is an error before the folder is
+// moved into place: nothing is committed. The limit applies to swelldem and to gnuplot, its child.
+TEST(CliOutput, AnImageCutShortIsNeverCommitted) {
+  if (!swelldem::report::gnuplot_available()) GTEST_SKIP() << "gnuplot is not installed";
+  const auto dir = scratch_dir("cli_output_cut_short");
+  const auto r = swelldem::test::run_command("bash -c \"trap '' XFSZ; ulimit -f 20; exec " + swelldem::test::cli_path() +
+                                             " simulate" + kSmall + "--out " + (dir / "sim").string() + "\"");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("cannot write 'curve.png': gnuplot's image is incomplete"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir / "sim"));
+  EXPECT_EQ(top(dir), std::set<std::string>{});
+}
