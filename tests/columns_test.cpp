@@ -103,6 +103,23 @@ TEST(Columns, RefusesMappingsThatDoNotFit) {
   expect_refusal([] { check_mapping_roles({{"force", "A", ""}, {"force", "B", ""}}, {kForce}); }, {"mapped twice"});
 }
 
+// A mapped column's unit written name_unit is the header's unit like "Name (unit)": the file's own
+// header maps as it is, and a mapping's unit that differs from it is refused, never preferred.
+TEST(Columns, AMappedNameUnitHeaderKeepsItsUnit) {
+  const Role kTime{"time", "time", {"time"}, kTimeUnits, std::nullopt, true, false};
+  const Role kFraction{"dh_h0", "dh/h0", {"dh_h0"}, kPercentUnits, 1.0, true, false};
+  const auto own = resolve("force_N\n1\n", {kForce}, {{"force", "force_N", ""}});
+  EXPECT_EQ(own[0].unit, "N");
+  EXPECT_DOUBLE_EQ(own[0].to_si, 1.0);
+  EXPECT_DOUBLE_EQ(resolve("Kraft_mN\n1\n", {kForce}, {{"force", "Kraft_mN", ""}})[0].to_si, 1e-3);
+  EXPECT_DOUBLE_EQ(resolve("time_h\n1\n", {kTime}, {{"time", "time_h", ""}})[0].to_si, 3600.0);
+  EXPECT_DOUBLE_EQ(resolve("dh_h0_percent\n1\n", {kFraction}, {{"dh_h0", "dh_h0_percent", ""}})[0].to_si, 0.01);
+  EXPECT_DOUBLE_EQ(resolve("dh_h0\n1\n", {kFraction}, {{"dh_h0", "dh_h0", ""}})[0].to_si, 1.0);  // h0 is no unit
+  expect_refusal([&] { resolve("force_N\n1\n", {kForce}, {{"force", "force_N", "mN"}}); },
+                 {"c.csv:1:1", "gives the unit 'mN' but the header says 'N'"});
+  expect_refusal([&] { resolve("time_h\n1\n", {kTime}, {{"time", "time_h", "s"}}); }, {"header says 'h'"});
+}
+
 TEST(Columns, SettlesTheDecimalMarkOverNumericColumnsOnly) {
   Table t = parse_csv("sample;force_N\nw4.05_01;1,5\nw4.05_02;2\n", "d.csv");
   resolve_columns(t, {kId, kForce}, {});

@@ -150,11 +150,23 @@ int find_mapped(const Table& t, const ColumnMapping& m) {
   return found.front();
 }
 
-// The mapped column c of role r, with its unit from the mapping, the header or the units row.
+// The unit a header cell writes itself: "Load (N)", "Load [N]", or "force_N" (the part after the last
+// '_' when it is a unit swelldem knows: "dh_h0" carries none, "time_h" hours).
+std::string header_unit(std::string_view cell) {
+  const Header h = split_header(cell);
+  if (h.bracketed) return h.unit;
+  const std::string c = trim(cell);
+  const auto us = c.rfind('_');
+  if (us == std::string::npos) return "";
+  const std::string suffix = c.substr(us + 1);
+  return is_known_unit(suffix) ? suffix : "";
+}
+
+// The mapped column c of role r, with its unit from the mapping, the header or the units row; a
+// mapping's unit that differs from the header's is refused, never preferred.
 ResolvedColumn resolve_mapped(const Table& t, const Role& r, const ColumnMapping& m, int c) {
   const Location at{t.file, t.header_line, c + 1L, t.header[static_cast<std::size_t>(c)]};
-  const Header h = split_header(t.header[static_cast<std::size_t>(c)]);
-  UnitText unit{h.bracketed ? h.unit : "", at};
+  UnitText unit{header_unit(t.header[static_cast<std::size_t>(c)]), at};
   if (!m.unit.empty()) {
     if (!unit.text.empty() && !same_unit(r, m.unit, unit.text))
       throw InputError(at, fmt::format("--column {}={}:{} gives the unit '{}' but the header says '{}'", m.role,
