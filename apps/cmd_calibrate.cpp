@@ -78,7 +78,7 @@ void add_calibrate(CLI::App& root) {
       ->check(non_negative());
   c->add_option("--threads", o->c.threads,
                 "members run in parallel, per MPI rank under mpirun [default: the cores this process may use]")
-      ->check(CLI::Range(1, 1024));
+      ->check(thread_count(1));
   c->add_option("--out", o->c.out, "output folder")->capture_default_str();
   c->add_flag("--no-plot", o->no_plot, "no PNG figures");
   c->add_flag("--json", o->json, "print the summary (calibrate.json) as one JSON object on stdout");

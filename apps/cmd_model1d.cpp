@@ -1,9 +1,13 @@
 // swelldem model1d — the analytical two-particle model (eqs. 4–9).
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <optional>
 
+#include <fmt/format.h>
+
 #include "commands.hpp"
+#include "swelldem/error.hpp"
 #include "swelldem/io/output.hpp"
 #include "swelldem/model1d.hpp"
 #include "swelldem/report/model1d_report.hpp"
@@ -44,8 +48,22 @@ void add_model1d(CLI::App& root) {
     if (!o->out.empty()) csv.emplace(o->out);
     if (!o->plot.empty()) plot.emplace(o->plot);
     Model1dParams q = o->q;
-    q.p = o->p >= 0.0 ? o->p : Model1d::p_hat(q.K0, q.beta_K, q.gamma_K, q.alpha_r) / 10.0;
-    const Model1d model(q);
+    const bool default_p = o->p < 0.0;
+    q.p = default_p ? Model1d::p_hat(q.K0, q.beta_K, q.gamma_K, q.alpha_r) / 10.0 : o->p;
+    if (default_p && !(std::isfinite(q.p) && q.p > 0.0))
+      refuse_option("--p", fmt::format("the default p = p_hat/10 (eq. 9) is {} for gamma_K = {} and alpha_r = {}; "
+                                       "give --p",
+                                       q.p, q.gamma_K, q.alpha_r));
+    const Model1d model = [&] {
+      try {
+        return Model1d(q);
+      } catch (const InputError& e) {
+        if (!default_p) throw;
+        throw InputError(fmt::format("{} (p is by default p_hat/10 of eq. 9 with gamma_K = {:.6g} and alpha_r = {:.6g}; "
+                                     "give --p)",
+                                     e.what(), q.gamma_K, q.alpha_r));
+      }
+    }();
     const Model1dSummary s = model.analyse(o->x_max);
     if (!o->out.empty() || !o->plot.empty()) {
       const auto curve = model.curve(o->x_max, o->points);

@@ -46,7 +46,7 @@ void add_prepare(CLI::App& root) {
       ->check(CLI::Range(1, 100000));
   c->add_option("--threads", o->threads,
                 "packings prepared in parallel, per MPI rank under mpirun [default: the cores this process may use]")
-      ->check(CLI::Range(1, 1024));
+      ->check(thread_count(1));
   c->add_option("--out", o->out, "output folder")->required();
   c->add_flag("--json", o->json, "print the summary (prepare.json) on stdout");
   c->add_flag("--quiet", o->quiet, "no progress line");

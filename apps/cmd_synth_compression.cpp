@@ -67,7 +67,7 @@ void add_synth_compression(CLI::App& root) {
       ->check(non_negative());
   c->add_option("--breaks", o->s.breaks, "number of brittle tests (among the two driest groups)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   c->add_option("--break-min-um", o->break_min_um, "earliest break (um)")->capture_default_str()->check(positive());
   c->add_option("--break-max-um", o->break_max_um, "latest break (um)")->capture_default_str()->check(positive());
   c->callback([o] {

@@ -1,6 +1,7 @@
 #include "fit_cli.hpp"
 
 #include <algorithm>
+#include <array>
 
 #include <fmt/format.h>
 
@@ -75,7 +76,7 @@ void add_fit_options(CLI::App& c, FitCli& o) {
       ->group(group);
   c.add_option("--max-iterations", o.max_iterations,
                "Ceres iterations allowed per solve; a start that needs more counts as not converged")
-      ->check(CLI::PositiveNumber)
+      ->check(positive())
       ->capture_default_str()
       ->group(group);
 }
@@ -116,11 +117,17 @@ fit::FitOptions fit_options(const FitCli& o) {
   f.lack_of_fit_level = o.lack_of_fit_level;
   f.accept_lack_of_fit = o.accept_lack_of_fit;
   bool fix_beta = false;
+  std::array<bool, 3> given{};  // a parameter fixed twice is refused, not the last value kept
   for (const auto& s : o.fix) {
     const auto [i, v] = fit::parse_fix(s);
     if (std::find(o.free.begin(), o.free.end(), fit::kParameterNames[static_cast<std::size_t>(i)]) != o.free.end())
       refuse_option("--fix", fmt::format("--fix {} and --free {} contradict each other", s,
                                          fit::kParameterNames[static_cast<std::size_t>(i)]));
+    if (given[static_cast<std::size_t>(i)])
+      refuse_option("--fix", fmt::format("{} is fixed twice (at {} and at {}); give it once",
+                                         fit::kParameterNames[static_cast<std::size_t>(i)],
+                                         *f.fixed[static_cast<std::size_t>(i)], v));
+    given[static_cast<std::size_t>(i)] = true;
     f.fixed[static_cast<std::size_t>(i)] = v;
     fix_beta = fix_beta || i == 1;
   }

@@ -22,6 +22,19 @@ CLI::Validator unit_interval();  // in (0, 1]
 // A regular file that this process can read (not a folder, a device or a pipe).
 CLI::Validator input_file();
 
+// The one conversion of every numeric option (io/number.hpp), added to each option of `app` and of
+// its subcommands whose type is a number (CLI11's FLOAT, INT, UINT): text that is a number but
+// overflows, underflows, exceeds the magnitude bound, is not finite, or is negative for an unsigned
+// option (a seed that would wrap) is refused naming the option (exit 2). The text that passes is
+// rewritten in its canonical form, so CLI11 converts exactly what was checked ("010" is ten, not
+// an octal eight). Call after every option is declared.
+void check_every_number(CLI::App& app);
+
+// The bound of every --threads: at most the cores of this machine or 4, whichever is larger
+// (threads beyond the cores only wait for each other; a run of 1000 threads never ends).
+int max_threads();
+CLI::Validator thread_count(int least);  // in [least, max_threads()]
+
 // Throws InputError "OPTION: WHY".
 [[noreturn]] void refuse_option(std::string_view option, const std::string& why);
 

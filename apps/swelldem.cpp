@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "swelldem/distribute.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/io/interrupt.hpp"
@@ -77,6 +78,7 @@ Ending run(int argc, char** argv) {
   swelldem::cli::add_synth_oedometer(app);
   swelldem::cli::add_fit(app);
   swelldem::cli::add_synth_compression(app);
+  swelldem::cli::check_every_number(app);  // last: every numeric option is declared
   if (distribute::is_root() && unknown_command(app, argc, argv)) return {1, {}};
   try {
     app.parse(argc, argv);

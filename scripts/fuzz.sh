@@ -3,7 +3,7 @@
 # UndefinedBehaviorSanitizer) and runs each for SECONDS (default 60) on a
 # corpus seeded with the shipped files. Not part of CI.
 #   bash scripts/fuzz.sh [SECONDS] [TARGET...]
-#   TARGET: compression_csv measured_csv scene_toml packing_json
+#   TARGET: compression_csv measured_csv scene_toml packing_json number
 # A finding is written to build-fuzz/crash-<target>-*; rerun it with
 #   build-fuzz/tests/fuzz/fuzz_<target> FILE
 set -euo pipefail
@@ -11,7 +11,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 shift || true
 targets=("$@")
-((${#targets[@]})) || targets=(compression_csv measured_csv scene_toml packing_json)
+((${#targets[@]})) || targets=(compression_csv measured_csv scene_toml packing_json number)
 SWELLDEM_FUZZ=1 bash scripts/setup.sh
 
 cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release -DSWELLDEM_FUZZ=ON \
@@ -39,6 +39,12 @@ seed scene_toml data/scenes/oedometer.toml
 build-fuzz/tests/fuzz/packing_seed build-fuzz/packing_6.json 6
 build-fuzz/tests/fuzz/packing_seed build-fuzz/packing_40.json 40
 seed packing_json build-fuzz/packing_6.json build-fuzz/packing_40.json
+# Numbers as users write them, and the texts that overflow, underflow or wrap.
+mkdir -p build-fuzz/corpus/number
+i=0
+for n in 0.5 1e30 1e308 1e-400 -1 010 0x10 9223372036854775808 18446744073709551616 +5 nan inf 1.5e; do
+  printf '%s' "$n" >"build-fuzz/corpus/number/n$((i++))"
+done
 
 status=0
 for t in "${targets[@]}"; do

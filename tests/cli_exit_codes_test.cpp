@@ -78,7 +78,7 @@ TEST(CliExitCodes, Simulate) {
       {"simulate --bogus --out {d}/out", 1, "--bogus"},
       {"simulate --force abc --out {d}/out", 1, "--force"},
       {"simulate --force -1 --out {d}/out", 2, "--force: invalid scene: force = -1 N: the top plate needs"},
-      {"simulate --force nan --out {d}/out", 2, "--force: invalid scene: force = nan N"},
+      {"simulate --force nan --out {d}/out", 2, "--force: expected a finite number, got NaN"},
       {"simulate --vtk-every -1 --out {d}/out", 2, "--vtk-every"},
       {"simulate --config {d}/afolder --out {d}/out", 2, "--config: '{d}/afolder': it is a directory, not a file"},
       {"simulate --config {d}/nothere.toml --out {d}/out", 2, "--config: '{d}/nothere.toml': the file does not exist"},
@@ -86,6 +86,14 @@ TEST(CliExitCodes, Simulate) {
       {"simulate --set n_particles=2147483648 --out {d}/out", 2, "2147483648 is out of range for n_particles"},
       {"simulate --packing {d}/afolder --out {d}/out", 2, "--packing: '{d}/afolder': it is a directory, not a file"},
       {"simulate" + kSmall + "--out {d}/out2", 0, ""},
+      // Every count and every thread count has a bound, checked before any work.
+      {"simulate --set steps=9223372036854775807 --out {d}/out", 2,
+       "--set steps=9223372036854775807: invalid scene: steps = 9223372036854775807: with 407 particles"},
+      {"simulate --threads 1000 --out {d}/out", 2, "--threads: must be a whole number from 0 to"},
+      {"simulate --set mu=1e308 --out {d}/out", 2, "--set mu=1e308: '1e308' is not a valid value for mu: expected a "
+                                                   "number of magnitude at most 1e+30"},
+      {"simulate --set seed=-1 --out {d}/out", 2, "--set seed=-1"},
+      {"simulate --out {d}/" + std::string(300, 'x'), 2, "is 300 bytes long"},
   });
 }
 
@@ -101,10 +109,10 @@ TEST(CliExitCodes, Prepare) {
 TEST(CliExitCodes, Compare) {
   check({
       {"compare --predicted {d}/pred.csv --out {d}/out", 1, "--measured is required"},
-      {"compare --measured {d}/rising.csv --predicted {d}/pred.csv --tau 0 --out {d}/out", 2,
-       "--tau: must be a finite number > 0, got 0"},
-      {"compare --measured {d}/rising.csv --predicted {d}/pred.csv --tau -5 --out {d}/out", 2, "--tau"},
-      {"compare --measured {d}/rising.csv --predicted {d}/pred.csv --tau nan --out {d}/out", 2, "--tau"},
+      {"compare --measured {d}/rising.csv --predicted {d}/pred.csv --tau-h 0 --out {d}/out", 2,
+       "--tau-h: must be a finite number > 0, got 0"},
+      {"compare --measured {d}/rising.csv --predicted {d}/pred.csv --tau-h -5 --out {d}/out", 2, "--tau-h"},
+      {"compare --measured {d}/rising.csv --predicted {d}/pred.csv --tau-h nan --out {d}/out", 2, "--tau-h"},
       {"compare --measured {d}/rising.csv --predicted {d}/pred.csv --x-max 0 --out {d}/out", 2, "--x-max"},
       {"compare --measured {d}/rising.csv --predicted {d}/pred.csv --x-max nan --out {d}/out", 2, "--x-max"},
       {"compare --measured {d}/rising.csv --predicted {d}/pred.csv --x-max inf --out {d}/out", 2, "--x-max"},
@@ -123,6 +131,8 @@ TEST(CliExitCodes, Calibrate) {
       {"calibrate --stress-kpa inf --out {d}/out", 2, "--stress-kpa"},
       {"calibrate --window-um nan --out {d}/out", 2, "--window-um"},
       {"calibrate --noise-sd -1e-3 --out {d}/out", 2, "--noise-sd"},
+      {"calibrate --noise-sd 1e308 --out {d}/out", 2, "--noise-sd: expected a number of magnitude at most 1e+30"},
+      {"calibrate --tau-h 1e308 --out {d}/out", 2, "--tau-h: expected a number of magnitude at most 1e+30"},
       {"calibrate --config {d}/afolder --out {d}/out", 2, "--config: '{d}/afolder': it is a directory, not a file"},
       {"calibrate --measured {d}/afolder --out {d}/out", 2, "--measured"},
       {"calibrate --packings {d}/nothere --out {d}/out", 2, "--packings"},
@@ -137,6 +147,8 @@ TEST(CliExitCodes, Fit) {
       {"fit " + kCompression + " --starts 0", 2, "--starts"},
       {"fit " + kCompression + " --loss-scale nan", 2, "--loss-scale"},
       {"fit " + kCompression + " --window-um 0", 2, "--window-um"},
+      {"fit " + kCompression + " --fix beta_k=0.1 --fix beta_k=0.2", 2, "--fix: beta_k is fixed twice"},
+      {"fit " + kCompression + " --fix gamma_k=1e308", 2, "--fix 'gamma_k=1e308'"},
       {"fit " + kCompression + " --min-r2 nan", 2, "--min-r2"},
       {"fit " + kCompression + " --mode fastest", 2, "--mode"},
   });
@@ -150,6 +162,8 @@ TEST(CliExitCodes, Sweep) {
       {"sweep --n 0 --out {d}/out", 2, "--n"},
       {"sweep --config {d}/afolder --out {d}/out", 2, "is a directory"},
       {"sweep --set d_min=-1 --out {d}/out", 2, "--set d_min=-1: invalid scene"},
+      {"sweep --forces 0.5 0.5 --out {d}/out", 2, "the sweep's forces hold 0.5 N twice (entries 1 and 2)"},
+      {"sweep --threads 100000 --out {d}/out", 2, "--threads"},
   });
 }
 
@@ -159,6 +173,8 @@ TEST(CliExitCodes, Model1dAndRegimeMap) {
       {"model1d --beta 0", 2, "--beta: must be in (0, 1], got 0"},
       {"model1d --x-max 0", 2, "--x-max"},
       {"model1d --gamma nan", 2, "--gamma"},
+      {"model1d --gamma 1e308", 2, "--gamma: expected a number of magnitude at most 1e+30, got 1e+308"},
+      {"model1d --gamma 1e-400", 2, "--gamma: expected a number of magnitude at most 1e+30, got one beyond"},
       {"model1d --points 1", 2, "--points"},
       {"model1d --out {d}/afolder", 2, "is a folder"},
       {"model1d --json", 0, "regime"},

@@ -11,9 +11,14 @@
 // process start-ups. ctest runs the two as separate tests.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+
+#include <nlohmann/json.hpp>
 
 #include "support/cli.hpp"
 #include "support/mutation.hpp"
@@ -21,6 +26,7 @@
 #include "swelldem/dem/packing_file.hpp"
 #include "swelldem/dem/preparation.hpp"
 #include "swelldem/dem/scene.hpp"
+#include "swelldem/error.hpp"
 #include "swelldem/fit/compression.hpp"
 
 namespace swelldem::test {
@@ -165,6 +171,80 @@ TEST(ReaderMutation, ThroughTheCommandLine) {
     }
   }
   EXPECT_EQ(n, 250u);
+}
+
+// The command line's numeric options fed hostile texts (overflow, underflow, beyond the magnitude
+// bound, not finite, another base, a sign on a count, trailing text): each run ends in a result
+// without a non-finite figure (exit 0), a usage error (exit 1), or a refusal naming the option
+// (exit 2); never a crash, a raw exception or a NaN printed as a result.
+TEST(ReaderMutation, NumericOptionsEndInAResultOrARefusalNamingTheOption) {
+  const std::vector<std::string> texts{"1e308", "-1e308", "1e999", "1e-400", "nan", "inf", "-inf", "0x10", "010",
+                                       "9223372036854775808", "-1", "1e30", "1e-30", "-0", "+5", "1.5e", "1e31"};
+  struct Option {
+    std::string command, option, named;  // a refusal names the option, or the parameter it sets
+  };
+  const std::vector<Option> options{
+      {"model1d", "--K0", "K0"},          {"model1d", "--beta", "beta"},
+      {"model1d", "--gamma", "gamma"},    {"model1d", "--alpha-r", "alpha"},
+      {"model1d", "--p", "p"},            {"model1d", "--x-max", "x-max"},
+      {"model1d", "--points", "points"},  {"regime-map --out '' --plot '' --np 3 --ngamma 3", "--p-min", "p/K0"},
+      {"regime-map --out '' --plot '' --np 3 --ngamma 3", "--gamma-max", "gamma"},
+      {"regime-map --out '' --plot '' --np 3", "--ngamma", "ngamma"}};
+  std::size_t results = 0, refusals = 0;
+  for (const auto& [command, option, named] : options)
+    for (const auto& text : texts) {
+      const std::string what = command + " " + option + " " + text;
+      const CliResult r = run_cli(command + " " + option + "=" + text);
+      if (r.status == 0) {
+        ++results;
+        for (const char* bad : {"nan", "inf"})
+          EXPECT_EQ(r.out.find(bad), std::string::npos) << what << "\n" << r.out;
+      } else if (r.status == 2) {
+        ++refusals;
+        EXPECT_TRUE(r.out.find(option) != std::string::npos || r.out.find(named) != std::string::npos)
+            << what << "\n" << r.out;
+        std::size_t run = 0, longest = 0;  // no 310-digit limit of a double printed
+        for (char ch : r.out) longest = std::max(longest, run = std::isdigit(static_cast<unsigned char>(ch)) ? run + 1 : 0);
+        EXPECT_LT(longest, 30u) << what << "\n" << r.out;
+      } else {
+        EXPECT_EQ(r.status, 1) << what << "\n" << r.out;
+      }
+    }
+  EXPECT_GT(results, 0u);
+  EXPECT_GT(refusals, options.size() * 4);
+}
+
+// Packings edited by hand into states the box cannot hold are refused naming the JSON path of the
+// value, never run (a run would end in a stability guard's advice instead).
+TEST(ReaderMutation, ImpossiblePackingsAreRefusedNamingTheirPath) {
+  const auto scratch = scratch_dir("reader_mutation_packing");
+  const std::string text = read_file(small_packing(scratch));
+  const auto j = nlohmann::json::parse(text);
+  const double width = j["scene"]["width"].get<double>(), plate = j["loaded"]["plate"]["y"].get<double>();
+  struct Edit {
+    std::string path;  // the JSON path the refusal names
+    std::function<void(nlohmann::json&)> edit;
+  };
+  const std::vector<Edit> edits{
+      {"loaded.particles.x[2]", [](nlohmann::json& p) { p["loaded"]["particles"]["x"][2] = -1e-3; }},
+      {"loaded.particles.x[0]", [&](nlohmann::json& p) { p["loaded"]["particles"]["x"][0] = width * 1.5; }},
+      {"loaded.particles.y[1]", [&](nlohmann::json& p) { p["loaded"]["particles"]["y"][1] = plate * 2; }},
+      {"deposited.particles.y[3]", [](nlohmann::json& p) { p["deposited"]["particles"]["y"][3] = -0.5; }},
+      {"loaded.plate.y", [](nlohmann::json& p) { p["loaded"]["plate"]["y"] = -1.0; }},
+      {"loaded.particles.vx[4]", [](nlohmann::json& p) { p["loaded"]["particles"]["vx"][4] = 1e300; }},
+  };
+  for (const auto& e : edits) {
+    nlohmann::json p = j;
+    e.edit(p);
+    try {
+      dem::parse_packing(p.dump(), "hand.json");
+      ADD_FAILURE() << e.path << ": accepted";
+    } catch (const InputError& err) {
+      EXPECT_EQ(err.where().column_name, e.path) << err.what();
+      EXPECT_EQ(err.where().file, "hand.json");
+    }
+  }
+  EXPECT_NO_THROW(dem::parse_packing(text, "as_prepared.json"));
 }
 
 }  // namespace

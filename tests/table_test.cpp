@@ -58,6 +58,17 @@ TEST(Table, NumberRefusesNonNumericNanInfAndEmpty) {
   expect_refusal([&] { t.number(5, 1); }, {"n.csv:7:2", "out of the range"});
 }
 
+// Finite but huge cells are refused where they are written, by the one
+// conversion every number passes (io/number.hpp), before a solver sees them.
+TEST(Table, NumberRefusesHugeAndTinyFiniteValuesWithTheirCell) {
+  const Table t = parse_csv("a,force_N\n1,1e308\n2,-2e31\n3,1e-300\n4,0\n5,1e30\n", "h.csv");
+  expect_refusal([&] { t.number(0, 1); }, {"h.csv:2:2", "force_N", "magnitude at most 1e+30"});
+  expect_refusal([&] { t.number(1, 1); }, {"h.csv:3:2", "magnitude at most"});
+  EXPECT_EQ(t.number(2, 1), 1e-300);
+  EXPECT_EQ(t.number(3, 1), 0.0);
+  EXPECT_EQ(t.number(4, 1), 1e30);
+}
+
 TEST(Table, MissingFileAndDirectoryAreRefused) {
   expect_refusal([] { read_csv("/nonexistent/dir/file.csv"); }, {"/nonexistent/dir/file.csv", "cannot open", "does not exist"});
   expect_refusal([] { read_csv(SWELLDEM_SOURCE_DIR "/data", {}, "compression-test CSV"); },

@@ -8,6 +8,7 @@
 
 #include "swelldem/error.hpp"
 #include "swelldem/io/input_file.hpp"
+#include "swelldem/io/number.hpp"
 
 namespace swelldem::dem {
 namespace {
@@ -54,7 +55,8 @@ class Reader {
   }
   double number(const json& obj, const std::string& path, const char* key) const {
     const json& v = member(obj, path, key);
-    if (!v.is_number() || !std::isfinite(v.get<double>())) fail(path + "." + key, "must be a finite number");
+    if (!v.is_number()) fail(path + "." + key, "must be a finite number");
+    if (const auto why = io::real_problem(v.get<double>())) fail(path + "." + key, *why);
     return v.get<double>();
   }
   long count(const json& obj, const std::string& path, const char* key) const {
@@ -69,7 +71,8 @@ class Reader {
     std::vector<double> out;
     out.reserve(n);
     for (std::size_t i = 0; i < n; ++i) {
-      if (!v[i].is_number() || !std::isfinite(v[i].get<double>())) fail(fmt::format("{}[{}]", here, i), "must be a finite number");
+      if (!v[i].is_number()) fail(fmt::format("{}[{}]", here, i), "must be a finite number");
+      if (const auto why = io::real_problem(v[i].get<double>())) fail(fmt::format("{}[{}]", here, i), *why);
       out.push_back(v[i].get<double>());
     }
     return out;
@@ -115,6 +118,7 @@ class Reader {
     s.plate.mass = number(plate, path + ".plate", "mass");
     s.plate.load = number(plate, path + ".plate", "load");
     if (s.plate.active && !(s.plate.mass > 0)) fail(path + ".plate.mass", "an active plate needs a mass > 0");
+    inside_the_box(s, path, scene);
     pairs(member(j, path, "pairs"), path + ".pairs", n, s);
     const json& walls = member(j, path, "walls");
     for (std::size_t w = 0; w < 4; ++w) {
@@ -129,6 +133,24 @@ class Reader {
       }
     }
     return s;
+  }
+
+  // A state the box can hold: every centre strictly between the side walls, above the bottom and,
+  // with the plate on, below the plate (a centre beyond a wall is an overlap larger than the
+  // radius, which no run makes and the contact laws do not describe).
+  void inside_the_box(const EngineState& s, const std::string& path, const Scene& scene) const {
+    const Particles& p = s.particles;
+    if (s.plate.active && !(s.plate.y > 0)) fail(path + ".plate.y", "an active plate must be above the bottom (y > 0)");
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const bool inside_x = p.x[i] > 0 && p.x[i] < scene.width;
+      if (!inside_x)
+        fail(fmt::format("{}.particles.x[{}]", path, i),
+             fmt::format("particle {} at x = {} m lies outside the box (0 < x < width = {} m)", i, p.x[i], scene.width));
+      if (!(p.y[i] > 0) || (s.plate.active && !(p.y[i] < s.plate.y)))
+        fail(fmt::format("{}.particles.y[{}]", path, i),
+             fmt::format("particle {} at y = {} m lies outside the box (0 < y{})", i, p.y[i],
+                         s.plate.active ? fmt::format(" < plate y = {} m)", s.plate.y) : ")"));
+    }
   }
 
   void pairs(const json& j, const std::string& path, std::size_t n, EngineState& s) const {

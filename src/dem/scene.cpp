@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <variant>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "swelldem/dem/resources.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/io/input_file.hpp"
+#include "swelldem/io/number.hpp"
 
 namespace swelldem::dem {
 namespace {
@@ -139,6 +141,7 @@ void assign(Scene& s, const Field& f, const toml::node& node, const std::string&
         } else if constexpr (std::is_same_v<T, double>) {
           if (!node.is_number()) throw InputError(where, fmt::format("'{}' must be a number", f.key));
           s.*m = *node.value<double>();
+          if (const auto why = io::real_problem(s.*m)) throw InputError(where, fmt::format("'{}': {}", f.key, *why));
         } else {
           if (!node.is_integer()) throw InputError(where, fmt::format("'{}' must be an integer", f.key));
           const std::int64_t v = *node.value<std::int64_t>();
@@ -150,18 +153,23 @@ void assign(Scene& s, const Field& f, const toml::node& node, const std::string&
       f.member);
 }
 
+// A --set value through the one conversion of every number (io/number.hpp), in the range of its key's type.
 template <class T>
 T parse_number(std::string_view text, const std::string& key) {
-  T v{};
-  const auto* end = text.data() + text.size();
-  const auto res = std::from_chars(text.data(), end, v);
-  if (res.ec == std::errc::result_out_of_range && res.ptr == end)
-    throw InputError(fmt::format("--set {}={}: {} is out of range for {} (from {} to {})", key, text, text, key,
-                                 std::numeric_limits<T>::lowest(), std::numeric_limits<T>::max()));
-  if (res.ec != std::errc() || res.ptr != end)
-    throw InputError(fmt::format("--set {}={}: '{}' is not a valid {}", key, text, text,
-                                 std::is_floating_point_v<T> ? "number" : "non-negative integer"));
-  return v;
+  std::string why;
+  std::optional<T> v;
+  if constexpr (std::is_floating_point_v<T>) {
+    v = io::to_real(text, &why);
+  } else if constexpr (std::is_unsigned_v<T>) {
+    if (const auto u = io::to_unsigned(text, std::numeric_limits<T>::max(), &why)) v = static_cast<T>(*u);
+  } else {
+    if (const auto i = io::to_integer(text, std::numeric_limits<T>::lowest(), std::numeric_limits<T>::max(), &why))
+      v = static_cast<T>(*i);
+  }
+  if (v) return *v;
+  if (!std::is_floating_point_v<T> && why.find(" from ") != std::string::npos)
+    throw InputError(fmt::format("--set {}={}: {} is out of range for {} ({})", key, text, text, key, why));
+  throw InputError(fmt::format("--set {}={}: '{}' is not a valid value for {}: {}", key, text, text, key, why));
 }
 
 std::string format_value(const Scene& s, const Field& f) {
@@ -344,6 +352,23 @@ double deposition_stiffness(const Scene& s) {
   return s.deposition_stiffness > 0 ? s.deposition_stiffness : s.k0;
 }
 
+// Every step count is bounded before work starts, as the memory is (check_memory): one phase of a
+// run may take at most kMaxParticleSteps particle-steps (n_particles times its steps), far more than
+// any run of the paper (407 particles, 800 000 steps: 3.3e8) and still a run that ends.
+constexpr double kMaxParticleSteps = 1e12;
+
+static void check_work(const Scene& s) {
+  const double n = std::max(1, s.n_particles);
+  for (const auto& [key, count] : {std::pair<const char*, long>{"steps", s.steps}, {"qs_max_steps", s.qs_max_steps},
+                                   {"settle_max_steps", s.settle_max_steps}, {"load_steps", s.load_steps},
+                                   {"qs_check_every", s.qs_check_every}})
+    if (n * static_cast<double>(count) > kMaxParticleSteps)
+      throw InputError(fmt::format("invalid scene: {} = {}: with {} particles one phase of the run would take {:.3g} "
+                                   "particle-steps, more than the {:g} a run may take; use fewer {} (at most {:.0f})",
+                                   key, count, s.n_particles, n * static_cast<double>(count), kMaxParticleSteps, key,
+                                   std::floor(kMaxParticleSteps / n)));
+}
+
 static void check_values(const Scene& s) {
   auto need = [](bool ok, const std::string& why) {
     if (!ok) throw InputError("invalid scene: " + why);
@@ -395,7 +420,8 @@ static void check_values(const Scene& s) {
        fmt::format("deposition_stiffness = {} must be >= 0 (0 = k0)", s.deposition_stiffness));
   need(s.deposition_tolerance > 0 && s.settle_tolerance > 0, "deposition_tolerance and settle_tolerance must be > 0");
   need(s.settle_max_steps >= 1 && s.load_steps >= 1, "settle_max_steps and load_steps must be >= 1");
-  check_memory(s);  // last: needs valid diameters
+  check_memory(s);  // needs valid diameters
+  check_work(s);
 }
 
 void validate(const Scene& s, const SceneSources& sources) {

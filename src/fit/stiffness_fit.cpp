@@ -21,6 +21,7 @@
 #include <glog/logging.h>
 
 #include "swelldem/error.hpp"
+#include "swelldem/io/number.hpp"
 
 namespace swelldem::fit {
 namespace {
@@ -1314,16 +1315,10 @@ std::pair<int, double> parse_fix(const std::string& s) {
   if (eq == std::string::npos || i < 0)
     throw InputError(fmt::format("--fix '{}': expected NAME=VALUE with NAME one of k0, beta_k, gamma_k", s));
   const std::string v = s.substr(eq + 1);
-  std::size_t used = 0;
-  double value = 0;
-  try {
-    value = std::stod(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != v.size() || !std::isfinite(value))
-    throw InputError(fmt::format("--fix '{}': '{}' is not a number", s, v));
-  return {i, value};
+  std::string why;
+  const auto value = io::to_real(v, &why);  // the one conversion of every number (io/number.hpp)
+  if (!value) throw InputError(fmt::format("--fix '{}': '{}' is not a number: {}", s, v, why));
+  return {i, *value};
 }
 
 FitResult fit_stiffness(const CompressionData& data, const FitOptions& options) {

@@ -18,6 +18,7 @@
 #endif
 
 #include "swelldem/io/input_file.hpp"
+#include "swelldem/io/number.hpp"
 #include "swelldem/io/units.hpp"
 
 namespace swelldem::io {
@@ -427,6 +428,7 @@ double Table::number(std::size_t row, int col) const {
   if (ec == std::errc::result_out_of_range)
     throw InputError(at(row, col), fmt::format("'{}' is out of the range of a double", s));
   if (!std::isfinite(v)) throw InputError(at(row, col), fmt::format("'{}' is not a finite number (NaN/inf)", s));
+  if (const auto why = real_problem(v)) throw InputError(at(row, col), fmt::format("'{}': {}", s, *why));
   return v;
 }
 

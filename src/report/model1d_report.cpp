@@ -13,7 +13,7 @@ nlohmann::json to_json(const Model1dParams& q, const Model1dSummary& s, double x
   j["inputs"] = {{"K0", q.K0}, {"beta_K", q.beta_K}, {"gamma_K", q.gamma_K},
                  {"alpha_r", q.alpha_r}, {"p", q.p}, {"x_max", x_max}};
   j["p_hat"] = s.p_hat;
-  j["p_over_p_hat"] = q.p / s.p_hat;
+  j["p_over_p_hat"] = s.p_hat > 0 ? nlohmann::json(q.p / s.p_hat) : nlohmann::json(nullptr);
   j["deps_dx0"] = s.deps_dx0;
   j["regime"] = to_string(s.regime);
   j["peak_x"] = s.peak_x;
@@ -28,7 +28,8 @@ std::string model1d_text(const Model1dParams& q, const Model1dSummary& s, double
   t += fmt::format("1D two-particle model (paper eqs. 4-9)\n");
   t += fmt::format("  K0 = {:.6g}  beta_K = {:.6g}  gamma_K = {:.6g}  alpha_r = {:.6g}  x_max = {:.6g}\n", q.K0,
                    q.beta_K, q.gamma_K, q.alpha_r, x_max);
-  t += fmt::format("  p            = {:.6g}  (p/p_hat = {:.4g})\n", q.p, q.p / s.p_hat);
+  t += s.p_hat > 0 ? fmt::format("  p            = {:.6g}  (p/p_hat = {:.4g})\n", q.p, q.p / s.p_hat)
+                   : fmt::format("  p            = {:.6g}  (p_hat = 0: no load lets these particles dilate)\n", q.p);
   t += fmt::format("  p_hat (eq.9) = {:.6g}\n", s.p_hat);
   t += fmt::format("  deps/dx(0)   = {:.6g}  (eq. 8)\n", s.deps_dx0);
   t += fmt::format("  regime       = {}\n", to_string(s.regime));

@@ -1,7 +1,8 @@
-# libFuzzer targets, one per reader of user files (SWELLDEM_FUZZ=ON, clang only).
+# libFuzzer targets, one per reader of user files and one for the conversion of every number
+# (SWELLDEM_FUZZ=ON, clang only).
 # The library itself is instrumented by the top-level CMakeLists.txt; these
 # link libFuzzer's main. Run them with scripts/fuzz.sh.
-foreach(name compression_csv measured_csv scene_toml packing_json)
+foreach(name compression_csv measured_csv scene_toml packing_json number)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_link_libraries(fuzz_${name} PRIVATE swelldem)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer ${SWELLDEM_SANITIZE} -g)
