@@ -31,8 +31,9 @@ void add_simulate(CLI::App& root) {
       "simulate",
       "DEM oedometer: spheres swelling (eq. 1) and softening (eq. 2) under a constant top force, x driven by eq. 3. "
       "Writes curve.csv, summary.json, curve.png (and VTK snapshots) into --out. A run stopped by a stability guard "
-      "keeps curve.csv up to the stop, marks the folder with INCOMPLETE and summary.json \"complete\": false, and "
-      "exits with status 3.\n" + registry_help());
+      "exits with status 3 and keeps curve.csv up to the stop, marking the folder with INCOMPLETE and summary.json "
+      "\"complete\": false, unless --out holds an earlier complete run: that is kept untouched and the incomplete "
+      "curve is not written.\n" + registry_help());
   auto* config = c->add_option("--config", o->config, "scene file (TOML, every key with its unit)")
                      ->capture_default_str()
                      ->check(input_file());
@@ -47,12 +48,12 @@ void add_simulate(CLI::App& root) {
   c->add_option("--out", o->out, "results folder")->capture_default_str();
   c->add_option("--vtk-every", o->vtk_every, "swelling steps between VTK snapshots in OUT/vtk (0 = none)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   c->add_option("--threads", o->threads,
                 fmt::format("threads of the DEM engine in the swelling phase; the curve is the same bits for any "
                             "count [default: 0 = automatic, all cores from {} particles on, one below]",
                             dem::kAutoThreadsMinParticles))
-      ->check(CLI::Range(0, 1024));
+      ->check(thread_count(0));
   c->add_flag("--json", o->json, "print one JSON summary object on stdout");
   c->add_flag("--quiet", o->quiet, "no progress bar");
   c->add_flag("--no-plot", o->no_plot, "do not draw curve.png (no gnuplot needed)");
@@ -63,7 +64,13 @@ void add_simulate(CLI::App& root) {
     dem::Scene scene;
     if (packing && config->count() == 0) {
       scene = packing->scene;
-      for (const auto& kv : o->sets) dem::set_override(scene, kv);
+      for (const auto& kv : o->sets) {
+        dem::set_override(scene, kv);
+        std::string key = kv.substr(0, kv.find('='));
+        key.erase(0, key.find_first_not_of(" \t"));
+        key.erase(key.find_last_not_of(" \t") + 1);
+        sources[key] = Location{"--set " + kv, 0, 0, ""};  // a refusal names the --set
+      }
     } else {
       scene = dem::load_scene(o->config, o->sets, &sources);
     }
@@ -91,8 +98,13 @@ void add_simulate(CLI::App& root) {
     out.write("curve.csv", report::curve_csv(r));
     out.write("summary.json", summary.dump(2) + "\n");
     out.write("scene.toml", dem::to_toml(scene));
-    if (!r.complete) out.write("INCOMPLETE", r.stop_message + "\n");
+    if (!r.complete) out.write(io::kIncompleteName, r.stop_message + "\n");
     if (!o->no_plot) report::plot_curve(out.path("curve.png"), r);
+    if (!r.complete && out.target_holds_complete_run())
+      throw NumericalError(fmt::format("the run stopped early: {}; {} holds an earlier complete run, which is kept "
+                                       "untouched (an incomplete run never replaces a complete one; give another "
+                                       "--out to keep the incomplete curve)",
+                                       r.stop_message, o->out));
     out.commit();
     if (o->json) std::printf("%s\n", summary.dump().c_str());
     if (!r.complete)

@@ -50,7 +50,7 @@ SweepRun classified(const dem::Scene& scene, double force, dem::RunResult result
   run.result = std::move(result);
   std::vector<double> dh;
   for (const auto& p : run.result.curve) dh.push_back(p.dh_h0);
-  run.dem_regime = classify_curve(dh, tolerance);
+  if (!dh.empty()) run.dem_regime = classify_curve(dh, tolerance);
   run.p_over_K0 = equivalent_p_over_K0(scene, force);
   if (run.p_over_K0 < 0.5) {
     const Model1d m({1.0, scene.beta_k, scene.gamma_k, scene.alpha_r, run.p_over_K0});
@@ -63,8 +63,18 @@ SweepRun classified(const dem::Scene& scene, double force, dem::RunResult result
 
 }  // namespace
 
+void check_sweep_forces(const std::vector<double>& forces) {
+  if (forces.empty()) throw InputError("a sweep needs at least one force");
+  for (std::size_t i = 0; i < forces.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (forces[i] == forces[j])
+        throw InputError(fmt::format("the sweep's forces hold {} N twice (entries {} and {}); each force is one run, "
+                                     "so give each once",
+                                     forces[i], j + 1, i + 1));
+}
+
 std::vector<SweepRun> run_sweep(const dem::Scene& scene, const SweepOptions& o) {
-  if (o.forces.empty()) throw InputError("a sweep needs at least one force");
+  check_sweep_forces(o.forces);
   report::Progress progress(fmt::format("sweep ({} forces)", o.forces.size()), o.quiet);
   // One deposition for every force: each run loads the deposited packing under its own force.
   dem::Scene first = scene;

@@ -80,6 +80,29 @@ TEST(CliSimulate, GuardStopKeepsTheCurveMarkedIncomplete) {
   EXPECT_NE(j["stop_message"].get<std::string>().find("particle"), std::string::npos);
 }
 
+// One rule: an incomplete run never replaces a complete one. Into a folder holding an earlier
+// complete run, a guard-stopped run exits 3 and leaves that run untouched; over an earlier
+// incomplete run (or into a new folder) it writes its curve marked INCOMPLETE.
+TEST(CliSimulate, AGuardStopNeverReplacesAnEarlierCompleteRun) {
+  const auto dir = scratch_dir("dem_cli_guard_keep") / "run";
+  ASSERT_EQ(run_cli("simulate" + kSmall + "--no-plot --force 0.2 --out " + dir.string()).status, 0);
+  const std::string complete = read(dir / "curve.csv");
+  const std::string stopping = "simulate" + kSmall + "--no-plot --set beta_k=1e-4 --force 5 --out " + dir.string();
+  auto r = run_cli(stopping);
+  EXPECT_EQ(r.status, 3) << r.out;
+  EXPECT_NE(r.out.find("earlier complete run, which is kept untouched"), std::string::npos) << r.out;
+  EXPECT_EQ(read(dir / "curve.csv"), complete);
+  EXPECT_FALSE(fs::exists(dir / "INCOMPLETE"));
+  fs::remove_all(dir);
+  ASSERT_EQ(run_cli(stopping).status, 3);
+  ASSERT_TRUE(fs::exists(dir / "INCOMPLETE"));
+  fs::remove(dir / "curve.csv");
+  r = run_cli(stopping);  // over an earlier incomplete run: replaced
+  EXPECT_EQ(r.status, 3) << r.out;
+  EXPECT_TRUE(fs::exists(dir / "curve.csv"));
+  EXPECT_TRUE(fs::exists(dir / "INCOMPLETE"));
+}
+
 TEST(CliSimulate, RefusesBadInput) {
   const auto dir = scratch_dir("dem_cli_bad");
   auto r = run_cli("simulate --quiet --force 0 --out " + (dir / "a").string());

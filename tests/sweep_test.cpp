@@ -74,5 +74,39 @@ TEST(RunSweep, SameCurvesWithOneAndTwoThreads) {
   for (const char* k : {"force", "peak_dh_h0", "peak_x", "final_dh_h0", "regime"}) EXPECT_TRUE(j["runs"][0].contains(k)) << k;
 }
 
+// Each force is one run: a force given twice is refused, and forces that share their first 4
+// significant digits still get a curve file each.
+TEST(RunSweep, EveryForceKeepsItsCurve) {
+  EXPECT_THROW(check_sweep_forces({0.5, 0.2, 0.5}), InputError);
+  EXPECT_THROW(check_sweep_forces({}), InputError);
+  EXPECT_NO_THROW(check_sweep_forces({0.1, 0.1000000001}));
+  std::vector<SweepRun> runs(3);
+  runs[0].force = 0.1;
+  runs[1].force = 0.1000000001;
+  runs[2].force = 0.01995262315;
+  EXPECT_EQ(report::sweep_curve_names(runs),
+            (std::vector<std::string>{"curve_F0.1N.csv", "curve_F0.1000000001N.csv", "curve_F0.01995N.csv"}));
+}
+
+// A force stopped by a stability guard (here before any curve point: beta_k so small that the
+// load crushes the softened particles) is reported with its cause and regime "none"; the other
+// forces' runs are kept.
+TEST(RunSweep, AGuardStoppedForceKeepsTheOthers) {
+  dem::Scene s = tiny_scene();
+  s.beta_k = 1e-4;
+  SweepOptions o;
+  o.forces = {0.01, 5.0};
+  o.threads = 1;
+  const auto runs = run_sweep(s, o);
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_TRUE(runs[0].result.complete) << runs[0].result.stop_message;
+  EXPECT_TRUE(runs[0].dem_regime.has_value());
+  EXPECT_FALSE(runs[1].result.complete);
+  EXPECT_FALSE(runs[1].result.stop_message.empty());
+  if (runs[1].result.curve.empty()) {
+    EXPECT_EQ(report::dem_regime_name(runs[1]), "none");
+  }
+}
+
 }  // namespace
 }  // namespace swelldem

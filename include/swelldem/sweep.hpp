@@ -14,6 +14,7 @@
 // paper assumes.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,13 +32,17 @@ std::vector<double> log_spaced_forces(double lo, double hi, int n);
 // peak, `dilation-compaction` otherwise. The tolerance absorbs DEM noise.
 Regime classify_curve(const std::vector<double>& dh_h0, double tolerance);
 
+// The forces of a sweep, each a run of its own: two equal forces are refused (InputError naming
+// both entries), as is an empty list.
+void check_sweep_forces(const std::vector<double>& forces);
+
 // p/K0 of the 1D model equivalent to the DEM scene under `force` (see above).
 double equivalent_p_over_K0(const dem::Scene& scene, double force);
 
 struct SweepRun {
   double force = 0;
   dem::RunResult result;
-  Regime dem_regime = Regime::dilation;
+  std::optional<Regime> dem_regime;  // none when a guard stopped the run before its curve's first point
   Regime model1d_regime = Regime::dilation;
   double p_over_K0 = 0;  // the 1D model's equivalent load
 };

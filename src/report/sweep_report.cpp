@@ -7,11 +7,25 @@
 
 namespace swelldem::report {
 
+std::string dem_regime_name(const SweepRun& run) { return run.dem_regime ? to_string(*run.dem_regime) : "none"; }
+
+std::vector<std::string> sweep_curve_names(const std::vector<SweepRun>& runs) {
+  auto name = [](double f, bool exact) { return exact ? fmt::format("curve_F{}N.csv", f) : fmt::format("curve_F{:.4g}N.csv", f); };
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    bool shared = false;
+    for (std::size_t j = 0; j < runs.size(); ++j)
+      shared = shared || (j != i && name(runs[j].force, false) == name(runs[i].force, false));
+    names.push_back(name(runs[i].force, shared));
+  }
+  return names;
+}
+
 std::string sweep_csv(const std::vector<SweepRun>& runs) {
   std::string s = "force_N,peak_dh_h0,peak_x,final_dh_h0,regime,model1d_regime,p_over_K0,h0_m,complete\n";
   for (const auto& r : runs)
     s += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g},{},{},{:.6g},{:.10g},{}\n", r.force, r.result.peak_dh_h0,
-                     r.result.peak_x, r.result.final_dh_h0, to_string(r.dem_regime), to_string(r.model1d_regime),
+                     r.result.peak_x, r.result.final_dh_h0, dem_regime_name(r), to_string(r.model1d_regime),
                      r.p_over_K0, r.result.h0, r.result.complete ? "true" : "false");
   return s;
 }
@@ -23,7 +37,7 @@ nlohmann::json sweep_json(const std::vector<SweepRun>& runs) {
                     {"peak_dh_h0", r.result.peak_dh_h0},
                     {"peak_x", r.result.peak_x},
                     {"final_dh_h0", r.result.final_dh_h0},
-                    {"regime", to_string(r.dem_regime)},
+                    {"regime", dem_regime_name(r)},
                     {"model1d_regime", to_string(r.model1d_regime)},
                     {"model1d_p_over_K0", r.p_over_K0},
                     {"h0", r.result.h0},

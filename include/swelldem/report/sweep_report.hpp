@@ -14,6 +14,11 @@ namespace swelldem::report {
 
 // Columns: force_N, peak_dh_h0, peak_x, final_dh_h0, regime, model1d_regime, p_over_K0, h0_m, complete
 std::string sweep_csv(const std::vector<SweepRun>& runs);
+// The DEM regime of a run's curve, "none" when a guard stopped it before its first point.
+std::string dem_regime_name(const SweepRun& run);
+// The curve file of each run: curve_F<force>N.csv with the force to 4 significant digits, or to
+// as many as tell it apart when two forces share those 4 (0.1 and 0.1000000001): never one file for two runs.
+std::vector<std::string> sweep_curve_names(const std::vector<SweepRun>& runs);
 nlohmann::json sweep_json(const std::vector<SweepRun>& runs);
 // Two panels like the paper's Fig. 2: Δh/h0 against normalised step, and against x.
 void plot_sweep(const std::filesystem::path& out, const std::vector<SweepRun>& runs);
