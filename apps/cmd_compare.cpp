@@ -14,7 +14,7 @@ namespace swelldem::cli {
 void add_compare(CLI::App& root) {
   struct Options {
     std::string measured, predicted, out = "compare_out";
-    double tau = -1.0;
+    double tau_h = -1.0;
     double x_max = 0.5;
     bool json = false, no_plot = false;
     InputArgs input;
@@ -33,7 +33,8 @@ void add_compare(CLI::App& root) {
       ->required()
       ->check(input_file());
   add_input_options(*c, o->input, measured_column_roles(), "measured curve");
-  c->add_option("--tau", o->tau, "tau of eq. 3 in seconds for a time axis [default: fitted with Ceres]")
+  c->add_option("--tau-h", o->tau_h, "tau of eq. 3 in hours for a time axis, as in calibrate and synth-oedometer "
+                                     "[default: fitted with Ceres]")
       ->check(positive());
   c->add_option("--x-max", o->x_max, "x_max of eq. 3 for a time axis (fraction)")
       ->capture_default_str()
@@ -47,7 +48,7 @@ void add_compare(CLI::App& root) {
     const PredictedCurve predicted = read_predicted_curve(o->predicted);
     CompareOptions options;
     options.x_max = o->x_max;
-    if (o->tau != -1.0) options.tau = o->tau;
+    if (o->tau_h != -1.0) options.tau = o->tau_h * 3600.0;  // hours on the command line, seconds inside
     const CompareResult result = compare(measured, predicted, options);
     auto j = report::to_json(result);
     j["measured"] = {{"file", o->measured}, {"sha256", io::sha256_file(o->measured)}};

@@ -79,12 +79,12 @@ void check_tau_identified(const MeasuredCurve& m, double tau, double se) {
   if (m.time.size() < 2) return;  // one point: no standard error, reported as such
   if (!std::isfinite(se))
     throw NumericalError(fmt::format("τ cannot be identified from {}: its covariance is rank-deficient at τ = {:.4g} s "
-                                     "(the objective is flat there); give τ with --tau",
+                                     "(the objective is flat there); give τ with --tau-h (hours)",
                                      m.file, tau));
   if (1.96 * se >= tau)
     throw NumericalError(fmt::format("τ cannot be identified from {}: τ = {:.4g} s with standard error {:.3g} s, so "
                                      "its 95 % interval reaches 0; the measured curve does not follow the "
-                                     "prediction's shape; check the files or give τ with --tau",
+                                     "prediction's shape; check the files or give τ with --tau-h (hours)",
                                      m.file, tau, se));
 }
 
@@ -131,7 +131,7 @@ std::pair<double, double> fit_tau(const MeasuredCurve& m, const PredictedCurve& 
     throw NumericalError(fmt::format(
         "τ cannot be identified from {}: the best fit is the longest τ searched ({:.3g} s, 1000 times the last "
         "measured time), which maps every measured time to x ≈ 0. The measured curve does not follow the "
-        "prediction's shape (e.g. it falls where the prediction rises); check the files or give τ with --tau.",
+        "prediction's shape (e.g. it falls where the prediction rises); check the files or give τ with --tau-h (hours).",
         m.file, tau_max));
   double se = std::numeric_limits<double>::quiet_NaN();
   ceres::Covariance::Options cov_options;
@@ -303,9 +303,14 @@ CompareResult compare(const MeasuredCurve& m, const PredictedCurve& p, const Com
     mean_measured += q.measured;
   }
   mean_measured /= n;
-  double ss_tot = 0.0;
-  for (const auto& q : res.points) ss_tot += (q.measured - mean_measured) * (q.measured - mean_measured);
-  res.r2 = ss_tot > 0.0 ? 1.0 - res.rmse / ss_tot : std::numeric_limits<double>::quiet_NaN();
+  double ss_tot = 0.0, ss_measured = 0.0;
+  for (const auto& q : res.points) {
+    ss_tot += (q.measured - mean_measured) * (q.measured - mean_measured);
+    ss_measured += q.measured * q.measured;
+  }
+  // A curve flat to rounding (its spread below 1e-24 of its square) has no spread to explain: R2 undefined.
+  const bool flat = !(ss_tot > 1e-24 * ss_measured);
+  res.r2 = flat ? std::numeric_limits<double>::quiet_NaN() : 1.0 - res.rmse / ss_tot;
   res.bias /= n;
   res.mae /= n;
   res.rmse = std::sqrt(res.rmse / n);

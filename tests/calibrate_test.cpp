@@ -105,6 +105,21 @@ TEST(Calibrate, OneMemberIsOneRunWithTheFittedParameters) {
     EXPECT_TRUE(fs::exists(fs::path(o.out) / f)) << "report.md refers to missing " << f;
 }
 
+// With --noise-sd the report says throughout that the band holds the measurement's noise, and its z
+// has σ in the denominator as residuals.csv computes it; without, it says the band does not.
+TEST(Calibrate, TheReportAgreesWithItselfAboutTheNoise) {
+  const auto dir = test::scratch_dir("calibrate_noise");
+  CalibrateOptions o = tiny_options(dir);
+  o.members = 2;
+  o.noise_sd = 0.01;
+  CalibrationResult r;
+  calibrate_and_write(o, r);
+  const std::string md = test::read_file(fs::path(o.out) / "report.md");
+  EXPECT_NE(md.find("also contains the measurement's own noise as given, sd 0.01"), std::string::npos) << md;
+  EXPECT_EQ(md.find("does not contain the measurement's own noise"), std::string::npos) << md;
+  EXPECT_NE(md.find("z = (measured − mean) / √(sd² (1 + 1/N) + σ²)"), std::string::npos) << md;
+}
+
 TEST(Calibrate, AFailureHalfWayLeavesNoOutputFolder) {
   const auto dir = test::scratch_dir("calibrate_fail");
   CalibrateOptions o = tiny_options(dir);

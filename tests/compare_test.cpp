@@ -15,6 +15,7 @@
 #include "support/refusal.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/material.hpp"
+#include "swelldem/report/compare_report.hpp"
 
 namespace swelldem {
 namespace {
@@ -50,6 +51,24 @@ TEST(Compare, IdenticalCurvesGiveZeroResiduals) {
   EXPECT_EQ(r.max_abs, 0.0);
   EXPECT_EQ(r.bias, 0.0);
   EXPECT_DOUBLE_EQ(r.r2, 1.0);
+}
+
+// A flat measured curve has no spread: R2 is undefined, said in words, never printed as nan.
+TEST(Compare, AFlatMeasuredCurveHasNoR2) {
+  const auto p = reference_prediction();
+  MeasuredCurve m;
+  m.file = "flat.csv";
+  for (int i = 0; i <= 10; ++i) {
+    m.x.push_back(0.04 * i + 0.001);
+    m.dh_h0.push_back(0.02);
+    m.line.push_back(i + 2);
+  }
+  const auto r = compare(m, p, {});
+  EXPECT_FALSE(std::isfinite(r.r2));
+  const std::string text = report::compare_text(r);
+  EXPECT_NE(text.find("R2     undefined (the measured curve is flat)"), std::string::npos) << text;
+  EXPECT_EQ(text.find("nan"), std::string::npos) << text;
+  EXPECT_TRUE(report::to_json(r)["r2"].is_null());
 }
 
 TEST(Compare, KnownOffsetGivesThatBias) {
@@ -168,6 +187,7 @@ TEST(Compare, UnidentifiableTauIsANumericalFailure) {
     FAIL() << "an unidentifiable tau was reported";
   } catch (const NumericalError& e) {
     EXPECT_NE(std::string(e.what()).find("τ cannot be identified from falling.csv"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--tau-h"), std::string::npos) << e.what();  // an option compare has
   }
   // With τ given there is nothing to identify.
   CompareOptions given;

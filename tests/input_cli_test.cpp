@@ -99,7 +99,7 @@ TEST(InputCli, CompareReadsTheSemicolonSampleLikeTheShippedCurve) {
   // The same through a mapping of the lab's own names.
   std::ofstream(dir / "zeit.csv") << "Zeit (h);Hoehe [%]\n0,5;1,3\n1;3,2\n2;5,2\n";
   const auto r = run_cli("compare --no-plot --column time=Zeit --column dh_h0=Hoehe --measured " +
-                         (dir / "zeit.csv").string() + " --predicted " + (dir / "curve.csv").string() + " --tau 20000" +
+                         (dir / "zeit.csv").string() + " --predicted " + (dir / "curve.csv").string() + " --tau-h 5.5" +
                          " --out " + (dir / "c").string());
   EXPECT_EQ(r.status, 0) << r.out;
 }

@@ -188,8 +188,10 @@ std::string comparison_section(const CalibrationResult& r, bool has_png) {
       "| bias (mean − measured) | {:+.5f} |\n| max abs | {:.5f} |\n| R² | {:.4f} |\n\n",
       cr.points.size(), cr.excluded.size(), 100.0 * c.inside_fraction, cr.rmse, cr.bias, cr.max_abs, cr.r2);
   if (has_png) md += "![band, members, mean and measurement; residuals below](compare.png)\n\n";
-  md += "Per point (mean, band, residual = mean − measured, z = (measured − mean) / (sd √(1 + 1/N)), inside): "
-        "`residuals.csv`.\n\n";
+  md += fmt::format("Per point (mean, band, residual = mean − measured, z = (measured − mean) / {}, inside): "
+                    "`residuals.csv`.\n\n",
+                    r.prediction.band.noise_sd > 0 ? "√(sd² (1 + 1/N) + σ²), σ the measurement's noise (--noise-sd)"
+                                                   : "(sd √(1 + 1/N))");
   return md;
 }
 
@@ -247,9 +249,14 @@ std::string report_markdown(const CalibrationResult& r, const std::vector<std::s
         "The band is what this model predicts for one sample: a 2D layer of the scene's particles (407 by default), "
         "one new packing and one parameter set from the fit's uncertainty per member. Such a thin layer of a few "
         "hundred grains scatters far more from packing to packing than a lab sample of thousands of grains: a "
-        "larger `n_particles` (and `width`) narrows the packing part of the band. The band does not contain the "
-        "measurement's own noise, nor any error of the model itself (2D, the contact law, eq. 2 outside the range "
-        "of the compression data).\n\n";
+        "larger `n_particles` (and `width`) narrows the packing part of the band. ";
+  md += r.prediction.band.noise_sd > 0
+            ? fmt::format("The band also contains the measurement's own noise as given, sd {:.3g} (--noise-sd), but "
+                          "no error of the model itself (2D, the contact law, eq. 2 outside the range of the "
+                          "compression data).\n\n",
+                          r.prediction.band.noise_sd)
+            : "The band does not contain the measurement's own noise, nor any error of the "
+              "model itself (2D, the contact law, eq. 2 outside the range of the compression data).\n\n";
   md += "## Files\n\n";
   for (const auto& f : files) md += fmt::format("- `{}`\n", f);
   return md;

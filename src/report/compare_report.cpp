@@ -32,6 +32,13 @@ nlohmann::json to_json(const CompareResult& r) {
   return j;
 }
 
+namespace {
+// R2 compares with the measured curve's spread; a flat measured curve has none, and R2 is undefined.
+std::string r2_text(double r2, const char* format) {
+  return std::isfinite(r2) ? fmt::format(fmt::runtime(format), r2) : "undefined (the measured curve is flat)";
+}
+}  // namespace
+
 std::string compare_text(const CompareResult& r) {
   std::string s = "measured vs predicted dh/h0 (residual = predicted - measured)\n";
   if (r.has_time)
@@ -39,8 +46,8 @@ std::string compare_text(const CompareResult& r) {
                      r.tau_fitted ? fmt::format(" (fitted, se {:.3g} s)", r.tau_se) : " (given)");
   s += fmt::format("  points {:6d}   excluded {:d} (outside the predicted x range)\n", r.points.size(),
                    r.excluded.size());
-  s += fmt::format("  RMSE   {:10.4g}\n  MAE    {:10.4g}\n  max    {:10.4g}\n  bias   {:10.4g}\n  R2     {:10.4g}\n",
-                   r.rmse, r.mae, r.max_abs, r.bias, r.r2);
+  s += fmt::format("  RMSE   {:10.4g}\n  MAE    {:10.4g}\n  max    {:10.4g}\n  bias   {:10.4g}\n  R2     {}\n",
+                   r.rmse, r.mae, r.max_abs, r.bias, r2_text(r.r2, "{:10.4g}"));
   return s;
 }
 
@@ -67,7 +74,7 @@ void plot_compare(const std::filesystem::path& out, const CompareResult& r, cons
   std::string body = datablock("meas", meas) + datablock("pred", pred) + datablock("res", res);
   if (band) body += datablock("band", bnd);
   const std::string head =
-      title.empty() ? fmt::format("RMSE = {:.3g}, bias = {:.3g}, R^2 = {:.3g}, n = {}", r.rmse, r.bias, r.r2,
+      title.empty() ? fmt::format("RMSE = {:.3g}, bias = {:.3g}, R^2 = {}, n = {}", r.rmse, r.bias, r2_text(r.r2, "{:.3g}"),
                                   r.points.size())
                     : title;
   body += "set multiplot layout 2,1 margins 0.1,0.97,0.1,0.92 spacing 0,0.08\n";
