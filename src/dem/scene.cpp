@@ -197,7 +197,7 @@ Scene from_table(const toml::table& root, const std::string& file, SceneSources*
       throw InputError(location_of(file, key.source(), k),
                        fmt::format("unknown scene key '{}'; known keys: {}", k, known_keys()));
     assign(s, *f, node, file);
-    if (sources != nullptr) (*sources)[k] = location_of(file, key.source(), k);
+    if (sources != nullptr) (*sources)[k] = {KeyOrigin::scene_file, location_of(file, key.source(), k)};
   }
   return s;
 }
@@ -221,10 +221,10 @@ const Location* source_named_in(const std::string& message, const SceneSources& 
   };
   const Location* best = nullptr;
   std::size_t best_at = std::string::npos;
-  for (const auto& [key, where] : sources)
+  for (const auto& [key, source] : sources)
     for (auto i = message.find(key); i != std::string::npos && i < best_at; i = message.find(key, i + 1))
       if (word_at(i, key.size())) {
-        best = &where;
+        best = &source.where;
         best_at = i;
         break;
       }
@@ -250,7 +250,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     set_override(scene, kv);
     std::string key = kv.substr(0, kv.find('='));
     key.erase(std::remove_if(key.begin(), key.end(), [](unsigned char c) { return std::isspace(c); }), key.end());
-    if (sources != nullptr) (*sources)[key] = Location{"--set " + kv, 0, 0, ""};
+    if (sources != nullptr) (*sources)[key] = {KeyOrigin::set_option, Location{"--set " + kv, 0, 0, ""}};
   }
   return scene;
 }
@@ -354,8 +354,10 @@ double deposition_stiffness(const Scene& s) {
 
 // Every step count is bounded before work starts, as the memory is (check_memory): one phase of a
 // run may take at most kMaxParticleSteps particle-steps (n_particles times its steps), far more than
-// any run of the paper (407 particles, 800 000 steps: 3.3e8) and still a run that ends.
-constexpr double kMaxParticleSteps = 1e12;
+// any run of the paper (407 particles, 800 000 steps: 3.3e8), above every scene the memory bound
+// allows with the default step counts (2.3 million particles, 2e6 settling steps), and still a run
+// that ends.
+constexpr double kMaxParticleSteps = 1e13;
 
 static void check_work(const Scene& s) {
   const double n = std::max(1, s.n_particles);
@@ -432,6 +434,15 @@ void validate(const Scene& s, const SceneSources& sources) {
     if (where == nullptr) throw;
     throw InputError(*where, e.what());
   }
+}
+
+KeySource option_source(const std::string& option) { return {KeyOrigin::command_option, Location{option, 0, 0, ""}}; }
+
+Scene with_softening(Scene scene, const SofteningLaw& law) {
+  scene.k0 = law.k0;
+  scene.beta_k = law.beta_k;
+  scene.gamma_k = law.gamma_k;
+  return scene;
 }
 
 }  // namespace swelldem::dem

@@ -3,7 +3,9 @@
 
 #include <fmt/format.h>
 
+#include "swelldem/dem/scene.hpp"
 #include "swelldem/report/plot.hpp"
+#include "swelldem/report/run_report.hpp"
 
 namespace swelldem::report {
 
@@ -19,6 +21,14 @@ std::vector<std::string> sweep_curve_names(const std::vector<SweepRun>& runs) {
     names.push_back(name(runs[i].force, shared));
   }
   return names;
+}
+
+std::string stopped_runs(const std::vector<SweepRun>& runs) {
+  std::string s;
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    if (!runs[i].result.complete)
+      s += fmt::format("run {} (F = {} N) stopped: {}\n", i, runs[i].force, runs[i].result.stop_message);
+  return s;
 }
 
 std::string sweep_csv(const std::vector<SweepRun>& runs) {
@@ -76,6 +86,22 @@ void plot_sweep(const std::filesystem::path& out, const std::vector<SweepRun>& r
   body += plots("2:3");
   body += "unset multiplot\n";
   render(out, body, 1300, 550);
+}
+
+nlohmann::json write_sweep(const io::OutputDir& out, const dem::Scene& scene, const std::vector<SweepRun>& runs,
+                           int ranks, int threads, bool plot) {
+  const auto curve_names = sweep_curve_names(runs);
+  for (std::size_t i = 0; i < runs.size(); ++i) out.write(curve_names[i], curve_csv(runs[i].result));
+  if (const std::string stopped = stopped_runs(runs); !stopped.empty()) out.write(io::kIncompleteName, stopped);
+  out.write("sweep.csv", sweep_csv(runs));
+  nlohmann::json j = sweep_json(runs);
+  j["ranks"] = ranks;
+  j["threads"] = threads;
+  nlohmann::json file = j;
+  file["scene"] = dem::to_json(scene);
+  out.write("sweep.json", file.dump(2) + "\n");
+  if (plot) plot_sweep(out.path("sweep.png"), runs);
+  return j;
 }
 
 }  // namespace swelldem::report
