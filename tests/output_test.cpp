@@ -228,6 +228,7 @@ TEST(OutputDir, RemovesOnlyTheTemporaryFoldersItMade) {
   put(dir / "elsewhere" / ".swelldem-staging", "planted");
   put(dir / "elsewhere" / "keep.txt", "the user's");
   fs::create_directory_symlink(dir / "elsewhere", dir / ".run.swelldem-partial-8-0");
+  fs::create_directory_symlink(dir / "elsewhere", dir / ".run.swelldem-old-8-0");
   {
     OutputDir out(dir / "run");
     out.write("a", "a");
@@ -237,6 +238,19 @@ TEST(OutputDir, RemovesOnlyTheTemporaryFoldersItMade) {
                            ".run.swelldem-old-mine", "elsewhere"})
     EXPECT_EQ(read(dir / name / "keep.txt"), "the user's") << name;
   EXPECT_TRUE(fs::is_symlink(dir / ".run.swelldem-partial-8-0"));
+  EXPECT_TRUE(fs::is_symlink(dir / ".run.swelldem-old-8-0"));
+  // A link inside the results folder at a temporary folder's name is an entry no run listed.
+  fs::create_directory_symlink(dir / "elsewhere", dir / "run" / ".swelldem-partial-8-0");
+  EXPECT_NE(refusal([&] { OutputDir again(dir / "run"); }).find(".swelldem-partial-8-0"), std::string::npos);
+  EXPECT_TRUE(fs::is_symlink(dir / "run" / ".swelldem-partial-8-0"));
+  fs::remove(dir / "run" / ".swelldem-partial-8-0");
+  // A link at the list's name does not make a folder swelldem's: it is refused as holding foreign entries.
+  fs::create_directories(dir / "mine");
+  put(dir / "mine" / "keep.txt", "the user's");
+  put(dir / "fake-list", "# swelldem results folder: the files of one run (the next run replaces them whole)\nkeep.txt\n");
+  fs::create_symlink(dir / "fake-list", dir / "mine" / ".swelldem-files");
+  EXPECT_NE(refusal([&] { OutputDir over(dir / "mine"); }).find("keep.txt"), std::string::npos);
+  EXPECT_EQ(read(dir / "mine" / "keep.txt"), "the user's");
   // Inside a results folder, such a folder is the user's: the folder is refused, not emptied.
   fs::create_directories(dir / "run" / ".swelldem-partial-mine");
   put(dir / "run" / ".swelldem-partial-mine" / "keep.txt", "the user's");
