@@ -1,4 +1,5 @@
 // swelldem sweep — the paper's force sensitivity study (Fig. 2), in parallel.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -39,7 +40,7 @@ void print_sweep_table(const std::vector<SweepRun>& runs, const std::string& out
               "1D model regime");
   for (const auto& r : runs)
     std::printf("%10.4g %12.5f %8.4f %12.5f  %-20s %-20s%s\n", r.force, r.result.peak_dh_h0, r.result.peak_x,
-                r.result.final_dh_h0, to_string(r.dem_regime).c_str(), to_string(r.model1d_regime).c_str(),
+                r.result.final_dh_h0, report::dem_regime_name(r).c_str(), to_string(r.model1d_regime).c_str(),
                 r.result.complete ? "" : "  (stopped early)");
   std::printf("written to %s/ (ranks: %d, threads: %d)\n", out.c_str(), distribute::ranks(), threads);
 }
@@ -51,6 +52,7 @@ void run_sweep_command(const SweepArgs& o) {
     refuse_option("--f-min", fmt::format("{} N is above --f-max {} N", o.f_min, o.f_max));
   SweepOptions so;
   so.forces = o.forces.empty() ? log_spaced_forces(o.f_min, o.f_max, o.n) : o.forces;
+  check_sweep_forces(so.forces);
   dem::Scene first = scene;
   first.force = so.forces.front();
   dem::validate(first, sources);  // the scene's refusals before any run starts
@@ -63,16 +65,19 @@ void run_sweep_command(const SweepArgs& o) {
   const auto runs = run_sweep(scene, so);
   bar.finish();
   const nlohmann::json j = report::write_sweep(*out, scene, runs, distribute::ranks(), o.threads, !o.output.no_plot);
+  const std::string stopped = report::stopped_runs(runs);
+  if (!stopped.empty() && out->target_holds_complete_run())
+    throw NumericalError(fmt::format("{}{} holds an earlier complete sweep, which is kept untouched (an incomplete "
+                                     "run never replaces a complete one; give another --out to keep this one)",
+                                     stopped, o.output.out));
   out->commit();
   if (o.output.json) std::printf("%s\n", j.dump(2).c_str());
   else print_sweep_table(runs, o.output.out, o.threads);
-  bool all_complete = true;
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    if (runs[i].result.complete) continue;
-    all_complete = false;
-    std::fprintf(stderr, "run %zu (F = %g N) stopped: %s\n", i, runs[i].force, runs[i].result.stop_message.c_str());
-  }
-  if (!all_complete) throw NumericalError("at least one run of the sweep was stopped by a stability guard");
+  if (!stopped.empty())
+    throw NumericalError(fmt::format("{}a stability guard stopped {} of the sweep; the other forces' results are kept "
+                                     "in {} (marked by INCOMPLETE)",
+                                     stopped, std::count(stopped.begin(), stopped.end(), '\n') == 1 ? "one run" : "runs",
+                                     o.output.out));
 }
 
 }  // namespace
@@ -84,7 +89,9 @@ void add_sweep(CLI::App& root) {
       "Force sensitivity study (paper Fig. 2): one DEM run per plate force on the same packing (deposited once, "
       "loaded under each force), in parallel "
       "(identical results for any thread count). Writes curve_F<force>N.csv per force, sweep.csv and sweep.png, and "
-      "prints the DEM regime beside the 1D model's regime at the equivalent load.");
+      "prints the DEM regime beside the 1D model's regime at the equivalent load. A force stopped by a stability guard "
+      "is reported (exit 3) and the other forces' results are kept, the folder marked with INCOMPLETE, unless --out "
+      "holds an earlier complete run: that is kept untouched. Each force is given once.");
   add_scene_options(*c, o->scene, "scene file (TOML)", "override a scene key, key=value (repeatable)");
   c->add_option("--forces", o->forces, "explicit list of forces in N (overrides --f-min/--f-max/--n)")
       ->check(positive());
