@@ -119,9 +119,9 @@ void add_calibrate_ensemble(CLI::App& c, CalibrateArgs& o) {
   c.add_option("--seed", o.c.draw_seed, "seed of the parameter draws")->capture_default_str();
   c.add_option("--noise-sd", o.c.noise_sd,
                "standard deviation of the measurement's own noise, in dh/h0: the band becomes the interval for one "
-               "measured point, t sqrt(sd^2 (1 + 1/N) + noise^2) [default: 0, the DEM's band alone]")
+               "measured point, t sqrt(sd^2 (1 + 1/N) + noise^2), below 1 [default: 0, the DEM's band alone]")
       ->capture_default_str()
-      ->check(non_negative());
+      ->check(fraction());
 }
 
 }  // namespace

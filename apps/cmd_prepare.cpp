@@ -49,6 +49,7 @@ void run_prepare_command(const PrepareArgs& o) {
   dem::SceneSources sources;  // file:line of each key, for validate's refusals
   const dem::Scene scene = dem::load_scene(o.scene.config, o.scene.sets, &sources);
   dem::validate(scene, sources);
+  dem::check_seed_span(scene, static_cast<std::uint64_t>(o.count), "--count");
   // Claimed before the preparation (a second run into it is refused now) by rank 0, which writes the outputs.
   std::optional<io::OutputDir> out;
   if (distribute::is_root()) out.emplace(o.output.out, std::vector<std::filesystem::path>{o.scene.config});

@@ -101,6 +101,10 @@ CLI::Validator unit_interval() {
   return number_check("in (0, 1]", "in (0, 1]", [](double v) { return v > 0.0 && v <= 1.0; });
 }
 
+CLI::Validator fraction() {
+  return number_check("in [0, 1)", "in [0, 1) (a fraction of dh/h0)", [](double v) { return v >= 0.0 && v < 1.0; });
+}
+
 CLI::Validator input_file() {
   return CLI::Validator(
       [](std::string& path) -> std::string {

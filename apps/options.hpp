@@ -19,6 +19,7 @@ CLI::Validator positive();       // finite and > 0
 CLI::Validator non_negative();   // finite and >= 0
 CLI::Validator finite();         // any finite number
 CLI::Validator unit_interval();  // in (0, 1]
+CLI::Validator fraction();       // in [0, 1): a standard deviation of dh/h0, say
 // A regular file that this process can read (not a folder, a device or a pipe).
 CLI::Validator input_file();
 

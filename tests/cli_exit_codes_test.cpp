@@ -93,6 +93,8 @@ TEST(CliExitCodes, Simulate) {
       {"simulate --set mu=1e308 --out {d}/out", 2, "--set mu=1e308: '1e308' is not a valid value for mu: expected a "
                                                    "number of magnitude at most 1e+30"},
       {"simulate --set seed=-1 --out {d}/out", 2, "--set seed=-1"},
+      {"prepare --set seed=18446744073709551615 --count 2 --out {d}/out", 2,
+       "--count: 2 seeds from seed = 18446744073709551615 pass the largest seed"},
       {"simulate --out {d}/" + std::string(300, 'x'), 2, "is 300 bytes long"},
   });
 }
@@ -133,6 +135,9 @@ TEST(CliExitCodes, Calibrate) {
       {"calibrate --noise-sd -1e-3 --out {d}/out", 2, "--noise-sd"},
       {"calibrate --noise-sd 1e308 --out {d}/out", 2, "--noise-sd: expected a number of magnitude at most 1e+30"},
       {"calibrate --tau-h 1e308 --out {d}/out", 2, "--tau-h: expected a number of magnitude at most 1e+30"},
+      {"calibrate --noise-sd 1e30 --out {d}/out", 2, "--noise-sd: must be in [0, 1) (a fraction of dh/h0), got 1e30"},
+      {"calibrate --seed 1 --set seed=18446744073709551600 --members 32 --out {d}/out", 2,
+       "the ensemble's members: 32 seeds from seed = 18446744073709551600 pass the largest seed"},
       {"calibrate --config {d}/afolder --out {d}/out", 2, "--config: '{d}/afolder': it is a directory, not a file"},
       {"calibrate --measured {d}/afolder --out {d}/out", 2, "--measured"},
       {"calibrate --packings {d}/nothere --out {d}/out", 2, "--packings"},

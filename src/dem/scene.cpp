@@ -436,6 +436,13 @@ void validate(const Scene& s, const SceneSources& sources) {
   }
 }
 
+void check_seed_span(const Scene& scene, std::uint64_t count, const std::string& what) {
+  constexpr std::uint64_t largest = std::numeric_limits<std::uint64_t>::max();
+  if (count > 1 && scene.seed > largest - (count - 1))
+    throw InputError(fmt::format("{}: {} seeds from seed = {} pass the largest seed {}; give a smaller seed", what,
+                                 count, scene.seed, largest));
+}
+
 KeySource option_source(const std::string& option) { return {KeyOrigin::command_option, Location{option, 0, 0, ""}}; }
 
 Scene with_softening(Scene scene, const SofteningLaw& law) {

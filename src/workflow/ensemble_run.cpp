@@ -95,6 +95,7 @@ EnsemblePrediction predict_ensemble(const dem::Scene& scene, const SofteningLaw&
   if (o.packings && o.packings->size() < static_cast<std::size_t>(o.members))
     throw InputError(fmt::format("{} stored packings for {} members: prepare at least as many packings as members",
                                  o.packings->size(), o.members));
+  if (!o.packings) dem::check_seed_span(scene, static_cast<std::uint64_t>(o.members), "the ensemble's members");
   dem::Scene base = scene;
   base.deposition_stiffness = dem::deposition_stiffness(scene);  // one deposit per packing, whatever the draw
   SofteningLaw fit = fitted;

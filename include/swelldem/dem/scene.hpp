@@ -98,6 +98,11 @@ double deposition_stiffness(const Scene& scene);
 // how fitted or drawn parameters enter a scene.
 Scene with_softening(Scene scene, const SofteningLaw& law);
 
+// Refuses `count` packings of `scene` whose seeds scene.seed, ..., scene.seed + count - 1 would
+// pass the largest seed (and wrap around to reuse seed 0): InputError naming `what` (the option
+// or the run that asks for them).
+void check_seed_span(const Scene& scene, std::uint64_t count, const std::string& what);
+
 // Where a key's value came from: its place in a scene or packing file, a --set override, or an
 // option of the command (--force, --driver, ...), whose name is the Location's file.
 enum class KeyOrigin { scene_file, packing_file, set_option, command_option };
