@@ -13,6 +13,7 @@
 #include "swelldem/error.hpp"
 #include "swelldem/io/output.hpp"
 #include "swelldem/report/run_report.hpp"
+#include "swelldem/workflow/simulation_scene.hpp"
 #include "option_groups.hpp"
 #include "options.hpp"
 #include "shipped_data.hpp"
@@ -33,22 +34,11 @@ struct SimulateArgs {
 };
 
 // The scene of the run: a stored packing's own (with --set) unless --config is given, else the
-// file's with --set; then --force. Validated, with each key's source for the refusals.
+// file's with --set; then --force.
 dem::Scene simulation_scene(const SimulateArgs& o, const std::optional<dem::Packing>& packing) {
-  dem::SceneSources sources;  // file:line of each key, for validate's refusals
-  dem::Scene scene;
-  if (packing && o.config->count() == 0) {
-    scene = packing->scene;
-    for (const auto& kv : o.scene.sets) dem::set_override(scene, kv);
-  } else {
-    scene = dem::load_scene(o.scene.config, o.scene.sets, &sources);
-  }
-  if (o.force_option->count() > 0) {
-    scene.force = o.force;
-    sources["force"] = dem::option_source("--force");
-  }
-  dem::validate(scene, sources);  // explains a refused force (why F must be > 0)
-  return scene;
+  SimulationSceneRequest request{o.scene.config, o.config->count() > 0, o.scene.sets, std::nullopt, "--force"};
+  if (o.force_option->count() > 0) request.force = o.force;
+  return swelldem::simulation_scene(request, packing);
 }
 
 // The run's VTK snapshots into OUT/vtk, every `every` swelling steps.

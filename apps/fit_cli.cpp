@@ -1,10 +1,7 @@
 #include "fit_cli.hpp"
 
-#include <algorithm>
-
-#include <fmt/format.h>
-
 #include "options.hpp"
+#include "swelldem/workflow/option_words.hpp"
 
 namespace swelldem::cli {
 
@@ -80,55 +77,24 @@ void add_fit_options(CLI::App& c, FitCli& o) {
       ->group(group);
 }
 
-namespace {
-
-// beta_k from --beta, --fix beta_k=V and --free beta_k; contradictions are usage errors.
-void choose_beta(const FitCli& o, bool fix_beta, bool free_beta, fit::FitOptions& f) {
-  const bool given = o.beta_option != nullptr && o.beta_option->count() > 0;
-  auto conflict = [](const std::string& what) { refuse_option("--beta", what + " contradict each other"); };
-  if (o.beta == "free") {
-    if (fix_beta) conflict("--beta free and --fix beta_k");
-    f.fixed[1].reset();
-  } else if (o.beta == "fixed") {
-    if (free_beta) conflict("--beta fixed and --free beta_k");
-    f.choose_beta = false;
-  } else if (free_beta) {
-    if (given) conflict("--beta auto and --free beta_k");
-    f.fixed[1].reset();
-  } else {
-    f.choose_beta = given || !fix_beta;  // --fix beta_k=V alone fixes beta_k; with --beta auto V is the fallback
-  }
-}
-
-}  // namespace
-
 fit::FitOptions fit_options(const FitCli& o) {
-  fit::FitOptions f;
-  f.mode = fit::parse_mode(o.mode);
-  f.weights = fit::parse_weights(o.weights);
-  f.loss = fit::parse_loss(o.loss);
-  f.loss_scale = o.loss_scale;
-  f.brittle = fit::parse_brittle(o.brittle);
-  f.starts = o.starts;
-  f.max_iterations = o.max_iterations;
-  f.min_r2 = o.min_r2;
-  f.flag_z = o.flag_z;
-  f.lack_of_fit_level = o.lack_of_fit_level;
-  f.accept_lack_of_fit = o.accept_lack_of_fit;
-  bool fix_beta = false;
-  for (const auto& s : o.fix) {
-    const auto [i, v] = fit::parse_fix(s);
-    if (std::find(o.free.begin(), o.free.end(), fit::kParameterNames[static_cast<std::size_t>(i)]) != o.free.end())
-      refuse_option("--fix", fmt::format("--fix {} and --free {} contradict each other", s,
-                                         fit::kParameterNames[static_cast<std::size_t>(i)]));
-    f.fixed[static_cast<std::size_t>(i)] = v;
-    fix_beta = fix_beta || i == 1;
-  }
-  const bool free_beta = std::find(o.free.begin(), o.free.end(), "beta_k") != o.free.end();
-  for (const auto& name : o.free)
-    if (name != "beta_k") f.fixed[static_cast<std::size_t>(fit::parameter_index(name))].reset();
-  choose_beta(o, fix_beta, free_beta, f);
-  return f;
+  FitWords w;
+  w.mode = o.mode;
+  w.weights = o.weights;
+  w.loss = o.loss;
+  w.loss_scale = o.loss_scale;
+  w.beta = o.beta;
+  w.beta_given = o.beta_option != nullptr && o.beta_option->count() > 0;
+  w.fix = o.fix;
+  w.free = o.free;
+  w.brittle = o.brittle;
+  w.starts = o.starts;
+  w.max_iterations = o.max_iterations;
+  w.min_r2 = o.min_r2;
+  w.flag_z = o.flag_z;
+  w.lack_of_fit_level = o.lack_of_fit_level;
+  w.accept_lack_of_fit = o.accept_lack_of_fit;
+  return swelldem::fit_options(w);
 }
 
 }  // namespace swelldem::cli

@@ -3,16 +3,10 @@
 #include <algorithm>
 
 #include "swelldem/error.hpp"
+#include "swelldem/workflow/option_words.hpp"
 
 namespace swelldem::cli {
 namespace {
-
-char separator_of(const std::string& s) {
-  if (s == "," || s == "comma") return ',';
-  if (s == ";" || s == "semicolon") return ';';
-  if (s == "tab" || s == "\\t" || s == "\t") return '\t';
-  return 0;
-}
 
 std::string join(const std::vector<std::string>& v) {
   std::string s;
@@ -58,12 +52,7 @@ void add_input_options(CLI::App& cmd, InputArgs& args, const std::vector<std::st
 }
 
 io::ReadOptions read_options(const InputArgs& args) {
-  io::ReadOptions o;
-  for (const auto& spec : args.columns) o.columns.push_back(io::parse_column_mapping(spec));
-  o.header_row = args.header_row;
-  o.delimiter = args.delimiter.empty() ? 0 : separator_of(args.delimiter);
-  o.decimal = args.decimal.empty() ? 0 : args.decimal.front();
-  return o;
+  return swelldem::read_options(ReadWords{args.columns, args.header_row, args.delimiter, args.decimal});
 }
 
 }  // namespace swelldem::cli
