@@ -23,6 +23,8 @@ option(SWELLDEM_MPI "Distribute independent runs over MPI ranks" OFF)
 # The whole library is then built with AddressSanitizer and UndefinedBehavior-
 # Sanitizer and libFuzzer coverage; scripts/fuzz.sh builds and runs the targets.
 option(SWELLDEM_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
+# The Python module (python/, pybind11), built when pybind11 is found; -DSWELLDEM_PYTHON=OFF leaves it out.
+option(SWELLDEM_PYTHON "Build the Python module when pybind11 is found" ON)
 
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -36,6 +38,22 @@ find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Math (Student t quantile
 find_path(FCCP_INCLUDE_DIR libfccp/csv.h REQUIRED)
 if(SWELLDEM_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
+set(SWELLDEM_BUILD_PYTHON OFF)
+if(SWELLDEM_PYTHON)
+  # Debian's python3 (the one python3-pybind11 and python3-numpy are for), not a python3 earlier on PATH.
+  if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3.9 COMPONENTS Interpreter Development.Module)
+  if(Python_FOUND)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  if(pybind11_FOUND)
+    set(SWELLDEM_BUILD_PYTHON ON)
+  else()
+    message(STATUS "pybind11 not found: the Python module is not built (scripts/setup.sh installs it)")
+  endif()
 endif()
 
 add_library(swelldem_warnings INTERFACE)
@@ -51,6 +69,8 @@ else()
   list(FILTER SWELLDEM_SOURCES EXCLUDE REGEX "/distribute_mpi\\.cpp$")
 endif()
 add_library(swelldem STATIC ${SWELLDEM_SOURCES})
+# The Python module is a shared object that links the library in.
+set_target_properties(swelldem PROPERTIES POSITION_INDEPENDENT_CODE ${SWELLDEM_BUILD_PYTHON})
 # The DEM engine's hot loops vectorise only if sqrt need not set errno and a select may evaluate
 # both sides (no FP trap is enabled anyway): neither option changes a computed value. They are
 # compiled for several instruction sets (engine.cpp); no contraction into FMA keeps the bits the
@@ -98,6 +118,9 @@ install(TARGETS swelldem_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/swelldem/data)
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/swelldem/docs)
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/swelldem)
+# Where Debian's python3 looks for packages of the prefix /usr (for another prefix P, add
+# P/lib/python3/dist-packages to PYTHONPATH).
+set(SWELLDEM_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING "Python package folder, relative to the prefix")
 set(CPACK_PACKAGE_NAME swelldem)
 set(CPACK_PACKAGE_CONTACT "swelldem developers")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
@@ -111,6 +134,9 @@ include(CPack)
 if(SWELLDEM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SWELLDEM_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 if(SWELLDEM_BUILD_BENCH)
   add_subdirectory(bench)

@@ -12,6 +12,8 @@ packages=(
   libcli11-dev nlohmann-json3-dev libfmt-dev libtomlplusplus-dev libfccp-dev
   libgtest-dev libgmock-dev libssl-dev libboost-dev
   gnuplot-nox
+  # The Python module (python/, for Debian's /usr/bin/python3), its tests and the plotting example.
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 )
 if [[ $mpi == ON ]]; then packages+=(libopenmpi-dev openmpi-bin); fi
 # Only for fuzzing (scripts/fuzz.sh, not CI): clang with libFuzzer.

@@ -135,6 +135,7 @@ CalibrationResult calibrate(const CalibrateOptions& o) {
   eo.threads = o.threads;
   eo.packings = stored.empty() ? nullptr : &stored;
   eo.progress = o.progress;
+  eo.run_progress = o.run_progress;
   r.prediction = predict_ensemble(scene, fitted, r.fit.covariance, eo);
   r.prediction.band = with_measurement_noise(r.prediction.band, o.noise_sd);
   r.draw_seed = o.draw_seed;

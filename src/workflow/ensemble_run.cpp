@@ -21,15 +21,17 @@ void run_member(EnsembleMember& m, const dem::Scene& base, const SofteningLaw& f
   const dem::Scene own = dem::with_softening(at_fit, m.parameters);
   std::optional<dem::Packing> packing;
   try {
-    packing = o.packings ? dem::packing_for((*o.packings)[static_cast<std::size_t>(m.index)], at_fit)
-                         : dem::prepare(at_fit);
+    packing = o.packings ? dem::packing_for((*o.packings)[static_cast<std::size_t>(m.index)], at_fit, o.run_progress)
+                         : dem::prepare(at_fit, o.run_progress);
   } catch (const dem::GuardStop& stop) {
     m.run.stop_message = stop.what();
     if (o.split_sources) m.at_fit = m.run;
     return;
   }
-  m.run = dem::swell(*packing, own, dem::RunOptions{});
-  if (o.split_sources) m.at_fit = dem::swell(*packing, at_fit, dem::RunOptions{});
+  dem::RunOptions run;
+  run.progress = o.run_progress;
+  m.run = dem::swell(*packing, own, run);
+  if (o.split_sources) m.at_fit = dem::swell(*packing, at_fit, run);
 }
 
 // The fitted parameters and the draws as rank 0 has them, on every rank: member i runs with the

@@ -8,9 +8,9 @@ namespace swelldem {
 namespace {
 
 // One packing as it crosses between ranks: its file's text and figures, or the guard's message.
-std::string prepare_one(dem::Scene s) {
+std::string prepare_one(const dem::Scene& s, const dem::Progress& run_progress) {
   try {
-    const dem::Packing p = dem::prepare(s);
+    const dem::Packing p = dem::prepare(s, run_progress);
     return distribute::to_bytes({{"text", dem::packing_json(p)},
                                  {"h0", p.h0},
                                  {"deposition_steps", p.deposition_steps},
@@ -23,13 +23,13 @@ std::string prepare_one(dem::Scene s) {
 }  // namespace
 
 std::vector<PreparedPacking> prepare_packings(const dem::Scene& scene, std::size_t count, int threads,
-                                              const distribute::Done& progress) {
+                                              const distribute::Done& progress, const dem::Progress& run_progress) {
   const auto bytes = distribute::run_members(
       count, threads,
       [&](std::size_t i) {
         dem::Scene s = scene;
         s.seed = scene.seed + i;
-        return prepare_one(s);
+        return prepare_one(s, run_progress);
       },
       progress);
   std::vector<PreparedPacking> out(count);

@@ -48,6 +48,7 @@ struct CalibrateOptions {
   std::string packings;                 // folder of stored packings (swelldem prepare); "" = prepare them
   int threads = 1;
   distribute::Done progress;            // after each ensemble member (done of total), on rank 0; none: silent
+  dem::Progress run_progress;           // inside each member's runs (ensemble_run.hpp): a caller stops by throwing
   bool plots = true;
   std::string out = "calibration";
 };

@@ -37,6 +37,9 @@ struct EnsembleOptions {
   int threads = 1;                  // per rank
   const std::vector<dem::Packing>* packings = nullptr;  // stored packings, one per member (none: prepared)
   distribute::Done progress;        // on rank 0, after each member (done of total), one call at a time
+  // Inside each member's preparation and runs, now and then, on the thread running it; a caller
+  // abandons the ensemble by throwing from it (the exception leaves predict_ensemble).
+  dem::Progress run_progress;
 };
 
 struct EnsembleMember {

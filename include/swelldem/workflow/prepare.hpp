@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "swelldem/dem/oedometer.hpp"
 #include "swelldem/dem/scene.hpp"
 #include "swelldem/distribute/distribute.hpp"
 
@@ -30,8 +31,11 @@ struct PreparedPacking {
 };
 
 // count packings of `scene` (seeds scene.seed, ..., scene.seed + count - 1), `threads` at a time
-// on each rank, in seed order. `scene` must have passed dem::validate.
+// on each rank, in seed order. `scene` must have passed dem::validate. `run_progress` is called
+// now and then inside each preparation, on the thread running it; a caller abandons the set by
+// throwing from it.
 std::vector<PreparedPacking> prepare_packings(const dem::Scene& scene, std::size_t count, int threads,
-                                              const distribute::Done& progress = {});
+                                              const distribute::Done& progress = {},
+                                              const dem::Progress& run_progress = {});
 
 }  // namespace swelldem

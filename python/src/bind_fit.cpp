@@ -1,0 +1,128 @@
+// python/src/bind_fit.cpp — swelldem.fit and swelldem.model1d: the fit of eq. 2 and the
+// two-particle model, as `swelldem fit --json` and `swelldem model1d --json` give them.
+#include <optional>
+#include <string>
+
+#include <pybind11/stl.h>
+
+#include "core.hpp"
+#include "swelldem/fit/compression.hpp"
+#include "swelldem/fit/stiffness_fit.hpp"
+#include "swelldem/model1d.hpp"
+#include "swelldem/report/fit_report.hpp"
+#include "swelldem/report/model1d_report.hpp"
+#include "swelldem/workflow/option_words.hpp"
+
+namespace swelldem::python {
+namespace {
+
+// The compression tests' options as `swelldem fit` takes them (window and diameter in µm).
+fit::CompressionOptions compression_options(const py::dict& o) {
+  const double window_um = option(o, "window_um", 25.0), diameter_um = option(o, "diameter_um", 0.0);
+  if (!(window_um > 0.0 && std::isfinite(window_um)))
+    throw InputError("--window-um: must be a finite number > 0, got " + std::to_string(window_um));
+  if (!(diameter_um >= 0.0 && std::isfinite(diameter_um)))
+    throw InputError("--diameter-um: must be a finite number > 0, got " + std::to_string(diameter_um));
+  fit::CompressionOptions c;
+  c.window = window_um * 1e-6;
+  c.diameter = diameter_um * 1e-6;
+  c.input = read_options(read_words(o, ""));
+  return c;
+}
+
+// The fit of a file (`text` empty) or of a CSV text in memory named `name`: the JSON that
+// `swelldem fit --json` prints, and the lack-of-fit refusal's message ("" when none).
+py::tuple fit(const std::string& path, const std::string& text, const py::dict& o) {
+  const fit::CompressionOptions copt = compression_options(o);
+  const fit::FitOptions fopt = fit_options(fit_words(o));
+  LibraryCall call;
+  auto [json, refusal] = call([&] {
+    const fit::CompressionData data =
+        text.empty() ? fit::read_compression_csv(path, copt) : fit::parse_compression_csv(text, path, copt);
+    const fit::FitResult result = fit::fit_stiffness(data, fopt);
+    std::string message;
+    try {
+      report::refuse_lack_of_fit(data, result);
+    } catch (const NumericalError& e) {
+      message = e.what();
+    }
+    return std::pair{report::to_json(result), message};
+  });
+  return py::make_tuple(to_python(json), refusal);
+}
+
+// `swelldem model1d --json` and its curve (--out's columns) as arrays.
+py::dict model1d(const py::dict& o) {
+  Model1dParams q;
+  q.K0 = option(o, "K0", q.K0);
+  q.beta_K = option(o, "beta", q.beta_K);
+  q.gamma_K = option(o, "gamma", q.gamma_K);
+  q.alpha_r = option(o, "alpha_r", q.alpha_r);
+  const double x_max = option(o, "x_max", 0.5);
+  const int points = option(o, "points", 201);
+  if (!(q.K0 > 0 && std::isfinite(q.K0))) throw InputError("--K0: must be a finite number > 0");
+  if (!(q.beta_K > 0 && q.beta_K <= 1)) throw InputError("--beta: must be in (0, 1]");
+  if (!(q.gamma_K >= 0 && std::isfinite(q.gamma_K))) throw InputError("--gamma: must be a finite number >= 0");
+  if (!(q.alpha_r >= 0 && std::isfinite(q.alpha_r))) throw InputError("--alpha-r: must be a finite number >= 0");
+  if (!(x_max > 0 && std::isfinite(x_max))) throw InputError("--x-max: must be a finite number > 0");
+  if (points < 2 || points > 10000000) throw InputError("--points: must be in [2, 10000000]");
+  const auto p = optional_option<double>(o, "p");
+  if (p && !(*p >= 0 && std::isfinite(*p))) throw InputError("--p: must be a finite number >= 0");
+  q.p = p ? *p : Model1d::p_hat(q.K0, q.beta_K, q.gamma_K, q.alpha_r) / 10.0;
+  const Model1d model(q);
+  const Model1dSummary s = model.analyse(x_max);
+  std::vector<double> x, eps_n, eps_swelling, eps_softening, deps_dx;
+  for (const auto& point : model.curve(x_max, points)) {
+    x.push_back(point.x);
+    eps_n.push_back(point.eps_n);
+    eps_swelling.push_back(point.eps_swelling);
+    eps_softening.push_back(point.eps_softening);
+    deps_dx.push_back(point.deps_dx);
+  }
+  py::dict curve;
+  curve["x"] = to_array(x);
+  curve["eps_n"] = to_array(eps_n);
+  curve["eps_swelling"] = to_array(eps_swelling);
+  curve["eps_softening"] = to_array(eps_softening);
+  curve["deps_dx"] = to_array(deps_dx);
+  py::dict out;
+  out["summary"] = to_python(report::to_json(q, s, x_max));
+  out["curve"] = curve;
+  return out;
+}
+
+}  // namespace
+
+FitWords fit_words(const py::dict& o) {
+  FitWords w;
+  w.mode = option(o, "mode", w.mode);
+  w.weights = option(o, "weights", w.weights);
+  w.loss = option(o, "loss", w.loss);
+  w.loss_scale = option(o, "loss_scale", w.loss_scale);
+  w.beta_given = o.contains("beta");
+  w.beta = option(o, "beta", w.beta);
+  w.fix = option(o, "fix", w.fix);
+  w.free = option(o, "free", w.free);
+  w.brittle = option(o, "brittle", w.brittle);
+  w.starts = option(o, "starts", w.starts);
+  w.max_iterations = option(o, "max_iterations", w.max_iterations);
+  w.min_r2 = option(o, "min_r2", w.min_r2);
+  w.flag_z = option(o, "flag_z", w.flag_z);
+  w.lack_of_fit_level = option(o, "lack_of_fit_level", w.lack_of_fit_level);
+  w.accept_lack_of_fit = option(o, "accept_lack_of_fit", w.accept_lack_of_fit);
+  return w;
+}
+
+ReadWords read_words(const py::dict& o, const std::string& prefix) {
+  auto key = [&](const char* name) { return prefix + name; };
+  return ReadWords{option(o, key("column").c_str(), std::vector<std::string>{}),
+                   option(o, key("header_row").c_str(), 0L), option(o, key("delimiter").c_str(), std::string()),
+                   option(o, key("decimal").c_str(), std::string())};
+}
+
+void bind_fit(py::module_& m) {
+  m.def("fit", &fit, py::arg("path"), py::arg("text"), py::arg("options"));
+  m.def("model1d", &model1d, py::arg("options"));
+}
+
+}  // namespace swelldem::python

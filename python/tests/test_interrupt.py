@@ -1,0 +1,47 @@
+"""Ctrl-C and failing progress callbacks stop a run cleanly."""
+import os
+import signal
+import threading
+
+import pytest
+
+import swelldem
+from conftest import SMALL_SCENE
+
+# A run that takes far longer than the interrupt's delay.
+LONG_SCENE = dict(SMALL_SCENE, steps=50_000_000)
+
+
+def test_sigint_raises_keyboard_interrupt():
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            swelldem.simulate(set=LONG_SCENE)
+    finally:
+        timer.cancel()
+    # the module still works afterwards
+    assert swelldem.simulate(set=SMALL_SCENE)["summary"]["complete"]
+
+
+def test_sigint_during_prepare_leaves_no_folder(tmp_path):
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            swelldem.prepare(set=dict(LONG_SCENE, settle_tolerance=1e-30, settle_max_steps=50_000_000),
+                             count=1, threads=1, out=tmp_path / "p")
+    finally:
+        timer.cancel()
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_an_exception_in_progress_stops_the_run():
+    class Stop(Exception):
+        pass
+
+    def progress(phase, fraction):
+        raise Stop(phase)
+
+    with pytest.raises(Stop):
+        swelldem.simulate(set=LONG_SCENE, progress=progress)
