@@ -129,6 +129,11 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)  # the Debian packages of the libraries it links (dpkg-shlibdeps)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "gnuplot-nox")  # the figures
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
+if(SWELLDEM_BUILD_PYTHON)  # the module is for this python3's ABI and returns numpy arrays
+  math(EXPR SWELLDEM_PYTHON_NEXT_MINOR "${Python_VERSION_MINOR} + 1")
+  string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", python3-numpy, python3 (>= ${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}), "
+         "python3 (<< ${Python_VERSION_MAJOR}.${SWELLDEM_PYTHON_NEXT_MINOR})")
+endif()
 include(CPack)
 
 if(SWELLDEM_BUILD_TESTS)

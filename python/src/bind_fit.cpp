@@ -1,8 +1,10 @@
 // python/src/bind_fit.cpp — swelldem.fit and swelldem.model1d: the fit of eq. 2 and the
 // two-particle model, as `swelldem fit --json` and `swelldem model1d --json` give them.
+#include <cmath>
 #include <optional>
 #include <string>
 
+#include <fmt/format.h>
 #include <pybind11/stl.h>
 
 #include "core.hpp"
@@ -20,9 +22,9 @@ namespace {
 fit::CompressionOptions compression_options(const py::dict& o) {
   const double window_um = option(o, "window_um", 25.0), diameter_um = option(o, "diameter_um", 0.0);
   if (!(window_um > 0.0 && std::isfinite(window_um)))
-    throw InputError("--window-um: must be a finite number > 0, got " + std::to_string(window_um));
-  if (!(diameter_um >= 0.0 && std::isfinite(diameter_um)))
-    throw InputError("--diameter-um: must be a finite number > 0, got " + std::to_string(diameter_um));
+    throw InputError(fmt::format("--window-um: must be a finite number > 0, got {}", window_um));
+  if (o.contains("diameter_um") && !(diameter_um > 0.0 && std::isfinite(diameter_um)))
+    throw InputError(fmt::format("--diameter-um: must be a finite number > 0, got {}", diameter_um));
   fit::CompressionOptions c;
   c.window = window_um * 1e-6;
   c.diameter = diameter_um * 1e-6;

@@ -45,3 +45,18 @@ def test_an_exception_in_progress_stops_the_run():
 
     with pytest.raises(Stop):
         swelldem.simulate(set=LONG_SCENE, progress=progress)
+
+
+def test_sigint_during_calibrate_leaves_no_folder(tmp_path):
+    # Members whose preparation would run for minutes: the equilibrium under F is never reached.
+    # (The quasi-static driver reports once per increment, so a stop asked for during one of its
+    # relaxations waits for that relaxation's end, at most qs_max_steps steps.)
+    scene = {"n_particles": 24, "width": 4e-3, "settle_tolerance": 1e-30, "settle_max_steps": 50_000_000}
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            swelldem.calibrate(set=scene, members=2, threads=2, force=0.2, tau_h=5, out=tmp_path / "c")
+    finally:
+        timer.cancel()
+    assert list(tmp_path.iterdir()) == []
