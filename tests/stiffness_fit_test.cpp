@@ -13,6 +13,7 @@
 #include <string>
 
 #include "swelldem/error.hpp"
+#include "swelldem/fit/lack_of_fit.hpp"
 #include "swelldem/fit/synthetic.hpp"
 
 namespace {
@@ -521,6 +522,10 @@ TEST(StiffnessFitLackOfFit, SigmoidalLawIsRejected) {
     const FitResult r = fit_stiffness(data, o);  // a result: the rejection is information, not an error
     EXPECT_TRUE(r.lack_of_fit.tested);
     EXPECT_TRUE(r.lack_of_fit.rejected) << to_string(mode) << " p = " << r.lack_of_fit.p_value;
+    EXPECT_TRUE(lack_of_fit_refused(r));  // callers stop ...
+    FitResult accepted = r;
+    accepted.options.accept_lack_of_fit = true;
+    EXPECT_FALSE(lack_of_fit_refused(accepted));  // ... unless told to go on
     EXPECT_LT(r.lack_of_fit.p_value, 1e-6);
     EXPECT_EQ(r.lack_of_fit.level, 0.01);
     ASSERT_EQ(r.lack_of_fit.worst_groups.size(), 3u);
@@ -535,6 +540,7 @@ TEST(StiffnessFitLackOfFit, BetaFixedOnWideRangeDataIsRejectedAndFreeIsNot) {
   const auto data = make_compression_data(synthesize_compression(s), {});
   EXPECT_TRUE(fit_stiffness(data, beta_fixed()).lack_of_fit.rejected);
   EXPECT_FALSE(fit_stiffness(data, FitOptions{}).lack_of_fit.rejected);
+  EXPECT_FALSE(lack_of_fit_refused(fit_stiffness(data, FitOptions{})));
 }
 
 TEST(StiffnessFitLackOfFit, StatisticIsTheSumOfNormalScoresOfTheGroupT) {

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "swelldem/error.hpp"
+#include "swelldem/fit/lack_of_fit.hpp"
 #include "swelldem/report/plot.hpp"
 
 namespace swelldem::report {
@@ -72,7 +73,7 @@ std::string lack_of_fit_message(const CompressionData& d, const FitResult& r) {
 }
 
 void refuse_lack_of_fit(const CompressionData& d, const FitResult& r) {
-  if (!r.lack_of_fit.rejected || r.options.accept_lack_of_fit) return;
+  if (!fit::lack_of_fit_refused(r)) return;
   throw NumericalError(lack_of_fit_message(d, r) +
                        "; the fitted parameters do not calibrate eq. 2 (give --accept-lack-of-fit to go on with "
                        "them anyway)");

@@ -19,9 +19,13 @@
 // Bounds k0 > 0, 0 < β_k ≤ 1, γ_k ≥ 0; any parameter can be fixed. Initial
 // values: a log-linear fit and a profile scan over γ_k (eq. 2 is linear in
 // k0·β_k and k0·(1 − β_k) for fixed γ_k); the best converged start wins.
-// Uncertainty from ceres::Covariance; weights are absolute (1/SE², σ, τ) so the
-// covariance is not rescaled, except with uniform weights, where it is scaled
-// by the reduced χ² and intervals use Student's t. A fit that does not
+// Uncertainty from ceres::Covariance, scaled by a reduced χ²: with weights
+// 1/SE² (or τ_g and σ) by the group-level q = Σ_g (mean_g − k(x_g))² /
+// var(mean_g) / (G − p), intervals from Student t with G − p degrees of
+// freedom (Knapp–Hartung; weights estimated from ~10 tests per group alone
+// give intervals too short); with uniform weights by the fit's own reduced χ²
+// on residuals − p degrees of freedom; with G = p unscaled, normal intervals
+// (FitResult::covariance_scaled says which). A fit that does not
 // converge, ends on a bound, or whose parameters cannot all be identified is a
 // NumericalError that says which parameters and what to do; too few water
 // contents for the free parameters is an InputError pointing at the column.
@@ -38,12 +42,20 @@
 //    With uniform weights (one variance for all tests) it is the classical
 //    F test of lack of fit against pure error instead.
 //    Rejected below lack_of_fit_level (0.01). The fit is still returned;
-//    report::refuse_lack_of_fit() (report/fit_report.hpp) is where callers stop.
+//    fit::lack_of_fit_refused() (fit/lack_of_fit.hpp) says whether a caller
+//    stops, report::refuse_lack_of_fit() stops with the message.
 //  * flags: a test is an outlier against the other tests of its group (robust
 //    z from the group's median and Qn scatter), not against the curve; a test
 //    whose window R² is below min_r2 is flagged brittle, and with
 //    Brittle::exclude it is left out of the group means and the fit.
-// Ceres stays inside src/fit/stiffness_fit.cpp.
+//
+// The stages, one unit each, in the order fit_stiffness runs them: the data
+// the fit uses and its scales (fit/fit_state.hpp), starting points
+// (fit/starts.hpp), the Ceres solves (fit/residuals.hpp, fit/solve.hpp),
+// bounds, covariance and identifiability (fit/covariance.hpp), group results
+// and lack of fit (fit/lack_of_fit.hpp), per-test results and flags
+// (fit/test_flags.hpp), the choice of β_k (fit/beta_choice.hpp); the options
+// in fit/fit_options.hpp. Ceres stays inside the .cpp files of src/fit/.
 //
 // Usage:
 //   auto data = swelldem::fit::read_compression_csv(path, {});
@@ -63,40 +75,10 @@
 #include <Eigen/Core>
 
 #include "swelldem/fit/compression.hpp"
+#include "swelldem/fit/fit_options.hpp"
 #include "swelldem/material.hpp"
 
 namespace swelldem::fit {
-
-enum class FitMode { two_stage, global };
-enum class Weights { standard_error, uniform };  // two-stage: 1/SE² of the group means, or all equal
-enum class Loss { none, huber, cauchy };
-enum class Brittle { include, exclude };  // tests with window R² < min_r2: in the group means, or left out
-
-// Parameter order everywhere: 0 = k0 (N/m²), 1 = beta_k, 2 = gamma_k.
-inline constexpr std::array<const char*, 3> kParameterNames = {"k0", "beta_k", "gamma_k"};
-int parameter_index(const std::string& name);  // -1 when unknown
-
-struct FitOptions {
-  FitMode mode = FitMode::two_stage;
-  Weights weights = Weights::standard_error;
-  Loss loss = Loss::none;
-  double loss_scale = 0.0;  // in standard deviations; 0 = 1.345 (Huber) or 2.385 (Cauchy), 95 % efficiency
-  // Fixed parameters (value) or free (nullopt). Default: β_k = 0.01 as in the
-  // paper's Table 1, because data up to x ≈ 0.18 barely identify it.
-  std::array<std::optional<double>, 3> fixed = {std::nullopt, 0.01, std::nullopt};
-  // With β_k fixed above: fit it free first and keep it free when the data
-  // identify it (see the top of this file); false: β_k stays fixed.
-  bool choose_beta = true;
-  double beta_level = 0.01;  // ... freed when the F test rejects the fixed value below this p-value
-  Brittle brittle = Brittle::include;
-  double lack_of_fit_level = 0.01;  // the lack-of-fit test rejects eq. 2 below this p-value
-  bool accept_lack_of_fit = false;  // read by refuse_lack_of_fit(): go on although rejected
-  int starts = 3;           // at most this many starting points
-  double min_r2 = 0.95;     // a test with a lower R² is flagged
-  double flag_z = 3.5;      // a test whose robust z against its group exceeds this is flagged (Iglewicz–Hoaglin's 3.5)
-  bool covariance = true;   // false: skip ceres::Covariance (SEs reported as NaN)
-  int max_iterations = 200; // Ceres iterations allowed per solve; a solve that needs more did not converge
-};
 
 struct ParameterEstimate {
   double value = 0.0;
@@ -208,17 +190,6 @@ struct FitResult {
 // Fits eq. 2. Throws InputError for options or data that cannot define the
 // problem, NumericalError when the problem cannot be solved or identified.
 FitResult fit_stiffness(const CompressionData& data, const FitOptions& options);
-
-std::string to_string(FitMode m);
-std::string to_string(Weights w);
-std::string to_string(Loss l);
-std::string to_string(Brittle b);
-FitMode parse_mode(const std::string& s);    // "two-stage" | "global"
-Weights parse_weights(const std::string& s); // "se" | "uniform"
-Loss parse_loss(const std::string& s);       // "none" | "huber" | "cauchy"
-Brittle parse_brittle(const std::string& s); // "include" | "exclude"
-// "beta_k=0.01" → index and value; throws InputError naming the accepted names.
-std::pair<int, double> parse_fix(const std::string& s);
 
 // Two-sided 95 % quantile of Student's t with `dof` degrees of freedom (dof ≥ 1).
 double student_t95(double dof);

@@ -1,0 +1,84 @@
+#include "swelldem/fit/fit_options.hpp"
+
+#include <cmath>
+#include <exception>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "swelldem/error.hpp"
+
+namespace swelldem::fit {
+
+int parameter_index(const std::string& name) {
+  for (std::size_t i = 0; i < kParameterNames.size(); ++i)
+    if (name == kParameterNames[i]) return static_cast<int>(i);
+  return -1;
+}
+
+void check_options(const CompressionData& data, const FitOptions& options) {
+  if (data.groups.empty() || data.tests.empty()) throw InputError("no compression tests to fit");
+  if (options.starts < 1) throw InputError("--starts must be >= 1");
+  if (options.max_iterations < 1) throw InputError("--max-iterations must be >= 1");
+  if (options.loss_scale < 0 || !std::isfinite(options.loss_scale)) throw InputError("--loss-scale must be > 0");
+  if (!(options.lack_of_fit_level > 0 && options.lack_of_fit_level < 1))
+    throw InputError(fmt::format("--lack-of-fit-level must be in (0, 1), got {}", options.lack_of_fit_level));
+  if (!(options.beta_level > 0 && options.beta_level < 1))
+    throw InputError(fmt::format("the level of the beta_k test must be in (0, 1), got {}", options.beta_level));
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (!options.fixed[i]) continue;
+    const double v = *options.fixed[i];
+    const bool ok = i == 0 ? v > 0 : i == 1 ? (v > 0 && v <= 1) : v >= 0;
+    if (!ok)
+      throw InputError(fmt::format("--fix {}={}: outside its range ({})", kParameterNames[i], v,
+                                   i == 0 ? "k0 > 0" : i == 1 ? "0 < beta_k <= 1" : "gamma_k >= 0"));
+  }
+}
+
+std::string to_string(FitMode m) { return m == FitMode::two_stage ? "two-stage" : "global"; }
+std::string to_string(Weights w) { return w == Weights::standard_error ? "se" : "uniform"; }
+std::string to_string(Loss l) { return l == Loss::none ? "none" : l == Loss::huber ? "huber" : "cauchy"; }
+std::string to_string(Brittle b) { return b == Brittle::include ? "include" : "exclude"; }
+
+FitMode parse_mode(const std::string& s) {
+  if (s == "two-stage") return FitMode::two_stage;
+  if (s == "global") return FitMode::global;
+  throw InputError(fmt::format("unknown fit mode '{}': expected two-stage or global", s));
+}
+Weights parse_weights(const std::string& s) {
+  if (s == "se") return Weights::standard_error;
+  if (s == "uniform") return Weights::uniform;
+  throw InputError(fmt::format("unknown weights '{}': expected se or uniform", s));
+}
+Loss parse_loss(const std::string& s) {
+  if (s == "none") return Loss::none;
+  if (s == "huber") return Loss::huber;
+  if (s == "cauchy") return Loss::cauchy;
+  throw InputError(fmt::format("unknown loss '{}': expected none, huber or cauchy", s));
+}
+Brittle parse_brittle(const std::string& s) {
+  if (s == "include") return Brittle::include;
+  if (s == "exclude") return Brittle::exclude;
+  throw InputError(fmt::format("unknown brittle handling '{}': expected include or exclude", s));
+}
+
+std::pair<int, double> parse_fix(const std::string& s) {
+  const auto eq = s.find('=');
+  const std::string name = s.substr(0, eq);
+  const int i = parameter_index(name);
+  if (eq == std::string::npos || i < 0)
+    throw InputError(fmt::format("--fix '{}': expected NAME=VALUE with NAME one of k0, beta_k, gamma_k", s));
+  const std::string v = s.substr(eq + 1);
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != v.size() || !std::isfinite(value))
+    throw InputError(fmt::format("--fix '{}': '{}' is not a number", s, v));
+  return {i, value};
+}
+
+}  // namespace swelldem::fit
