@@ -26,6 +26,7 @@ void add_calibrate(CLI::App& root) {
     double force = -1.0, stress_kpa = -1.0, tau_h = -1.0, window_um = 25.0;
     std::string driver = "quasi_static";
     FitCli fit;
+    RecordCli record;
     bool json = false, quiet = false, no_plot = false;
     InputArgs compression_input, measured_input;
   };
@@ -56,6 +57,7 @@ void add_calibrate(CLI::App& root) {
   c->add_option("--window-um", o->window_um, "displacement window of the compression fit, um")
       ->capture_default_str()
       ->check(positive());
+  add_record_options(*c, o->record);
   add_fit_options(*c, o->fit);
   c->add_option("--members", o->c.members,
                 "ensemble members, each a new packing and a parameter draw (1: one run with the fitted parameters, "
@@ -95,6 +97,7 @@ void add_calibrate(CLI::App& root) {
     if (o->stress_kpa != -1.0) opt.stress_kpa = o->stress_kpa;
     if (o->tau_h != -1.0) opt.tau = o->tau_h * 3600.0;
     opt.compression_options.window = o->window_um * 1e-6;
+    apply_record_options(o->record, opt.compression_options);
     opt.fit = fit_options(o->fit);
     opt.compression_options.input = read_options(o->compression_input);
     opt.measured_input = read_options(o->measured_input);

@@ -22,6 +22,7 @@ void add_fit(CLI::App& root) {
     double window_um = 25.0;
     double diameter_um = 0.0;
     FitCli fit;
+    RecordCli record;
     InputArgs input;
   };
   auto o = std::make_shared<Options>();
@@ -29,7 +30,10 @@ void add_fit(CLI::App& root) {
       "fit",
       "Fit eq. 2, k(x) = k0 [beta_k + (1 - beta_k) exp(-gamma_k x)], to single-particle compression tests "
       "(long-format CSV: test_id; w_percent or x; displacement_um|_mm|_m; force_N|_mN; optional "
-      "diameter_um|_mm|_m). Per test: apparent stiffness k~ = sum(F d)/sum(d^2) over 0 < d <= window, k = k~/(2r). "
+      "diameter_um|_mm|_m; or a manifest of per-test machine files). Per test: the contact, tare and noise from the "
+      "readings (--contact), the first loading branch re-zeroed there and ended at a brittle break, then the apparent "
+      "stiffness k~ = sum(F d)/sum(d^2) over 0 < d <= window, k = k~/(2r); cyclic tests also get per-cycle loading "
+      "and unloading stiffness and the relaxation of each hold. "
       "beta_k is fitted when the data identify it and fixed at 0.01 (the paper's Table 1) otherwise (--beta). "
       "Uncertainty: ceres::Covariance scaled by the reduced chi2 of the group means, 95 % intervals with Student t "
       "(water contents - free parameters dof). A lack-of-fit test checks eq. 2 against the group means: when it "
@@ -39,7 +43,7 @@ void add_fit(CLI::App& root) {
       ->required()
       ->check(input_file());
   add_input_options(*c, o->input, fit::compression_column_roles(), "compression-test CSV (with a manifest: its test files)");
-  c->add_option("--out", o->out, "results folder: fit.json, residuals.csv, fit.png (written atomically)");
+  c->add_option("--out", o->out, "results folder: fit.json, residuals.csv, fit.png, curves.png (every test's force-displacement curve with its contact and window), cycles.png for cyclic tests (written atomically)");
   c->add_flag("--json", o->json, "print one JSON object on stdout instead of a table");
   c->add_flag("--no-plot", o->no_plot, "with --out: do not draw fit.png");
   c->add_option("--window-um", o->window_um, "displacement window for the apparent stiffness (um)")
@@ -48,10 +52,12 @@ void add_fit(CLI::App& root) {
   c->add_option("--diameter-um", o->diameter_um,
                 "diameter (um) for tests without one [default: the mean of the file's diameters]")
       ->check(positive());
+  add_record_options(*c, o->record);
   add_fit_options(*c, o->fit);
   c->callback([o] {
     fit::CompressionOptions copt;
     copt.window = o->window_um * 1e-6;
+    apply_record_options(o->record, copt);
     copt.diameter = o->diameter_um * 1e-6;
     copt.input = read_options(o->input);
     const fit::FitOptions fopt = fit_options(o->fit);

@@ -80,6 +80,59 @@ void add_fit_options(CLI::App& c, FitCli& o) {
       ->group(group);
 }
 
+void add_record_options(CLI::App& c, RecordCli& o) {
+  const std::string group = "Compression records";
+  c.add_option("--contact", o.contact,
+               "how the contact is found in each test's readings. toe: the tare (median) and noise (robust sd) of the "
+               "readings before contact, the onset where the force rises --contact-sd noise sd above the tare, and "
+               "the contact where the initial linear loading branch (onset to onset + window) extended meets zero "
+               "force; onset: the last reading in the noise; off: the file's displacement zero, forces as read. A "
+               "file with fewer than --baseline-readings readings in the noise before the force rises starts at "
+               "contact and is read as written")
+      ->check(CLI::IsMember({"toe", "onset", "off"}))
+      ->capture_default_str()
+      ->group(group);
+  c.add_option("--contact-sd", o.contact_sd,
+               "onset threshold, in noise sd above the tare (3 readings in a row); also the band below the tare "
+               "within which negative forces are noise (beyond it the test is refused)")
+      ->check(positive())
+      ->capture_default_str()
+      ->group(group);
+  c.add_option("--baseline-readings", o.baseline_readings,
+               "readings in the noise before contact needed to measure tare and noise")
+      ->check(CLI::Range(std::size_t{2}, std::size_t{100000}))
+      ->capture_default_str()
+      ->group(group);
+  c.add_option("--at-break", o.at_break,
+               "a brittle break (the force drops below 90 % of its maximum by more than 10 noise sd): end: the "
+               "window ends at the reading before the drop; keep: the window runs on past it (the break still "
+               "flags the test)")
+      ->check(CLI::IsMember({"end", "keep"}))
+      ->capture_default_str()
+      ->group(group);
+  c.add_option("--cyclic", o.cyclic,
+               "stiffness k of a cyclic test for eq. 2: first: its first loading branch (the virgin curve, like a "
+               "test that loads once); mean: the mean loading stiffness of its cycles")
+      ->check(CLI::IsMember({"first", "mean"}))
+      ->capture_default_str()
+      ->group(group);
+  c.add_option("--cycle-tolerance", o.cycle_tolerance,
+               "relative change of the mean loading (unloading) stiffness from the first cycle within which it "
+               "counts as constant through the cycles; also the unloading/loading difference reported")
+      ->check(CLI::Range(1e-6, 0.99))
+      ->capture_default_str()
+      ->group(group);
+}
+
+void apply_record_options(const RecordCli& o, fit::CompressionOptions& c) {
+  c.contact.rule = fit::parse_contact_rule(o.contact);
+  c.contact.threshold = o.contact_sd;
+  c.contact.min_baseline = o.baseline_readings;
+  c.contact.end_at_break = o.at_break == "end";
+  c.cyclic = fit::parse_cyclic_stiffness(o.cyclic);
+  c.cycle_tolerance = o.cycle_tolerance;
+}
+
 namespace {
 
 // beta_k from --beta, --fix beta_k=V and --free beta_k; contradictions are usage errors.

@@ -11,11 +11,13 @@
 //   fit::FitOptions opt = fit_options(*fit);  // in the callback; a contradiction is an InputError naming the options
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "swelldem/fit/compression.hpp"
 #include "swelldem/fit/stiffness_fit.hpp"
 
 namespace swelldem::cli {
@@ -35,5 +37,20 @@ struct FitCli {
 
 void add_fit_options(CLI::App& command, FitCli& o);
 fit::FitOptions fit_options(const FitCli& o);
+
+// How a compression record becomes the points of its stiffness: contact,
+// breaks, cycles (fit/test_curve.hpp). Shared by `fit` and `calibrate`.
+struct RecordCli {
+  std::string contact = "toe";
+  double contact_sd = 5.0;
+  std::size_t baseline_readings = 5;
+  std::string at_break = "keep";
+  std::string cyclic = "first";
+  double cycle_tolerance = 0.05;
+};
+
+void add_record_options(CLI::App& command, RecordCli& o);
+// Sets the contact, break and cycle fields of `c` from what was parsed.
+void apply_record_options(const RecordCli& o, fit::CompressionOptions& c);
 
 }  // namespace swelldem::cli

@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "swelldem/fit/test_curve.hpp"
 #include "swelldem/io/columns.hpp"
 #include "swelldem/io/input_file.hpp"
 #include "swelldem/io/output.hpp"
@@ -104,8 +105,7 @@ void add_point(const io::Table& t, std::size_t r, const ResolvedColumn& d, const
   if (d_raw < 0.0)
     throw InputError(t.at(r, d.index),
                      fmt::format("displacement {} is negative: displacements are measured from first contact", d_raw));
-  const double f_raw = t.number(r, f.index);
-  if (f_raw < 0.0) throw InputError(t.at(r, f.index), fmt::format("force {} is negative", f_raw));
+  const double f_raw = t.number(r, f.index);  // below zero: judged against the noise (fit/test_curve.hpp)
   test.displacement.push_back(d_raw * d.to_si);
   test.force.push_back(f_raw * f.to_si);
   test.line.push_back(t.row_line[r]);
@@ -276,6 +276,14 @@ std::optional<io::Table> as_manifest(const std::string& text, const std::string&
 
 }  // namespace
 
+std::string to_string(CyclicStiffness c) { return c == CyclicStiffness::first_loading ? "first" : "mean"; }
+
+CyclicStiffness parse_cyclic_stiffness(const std::string& s) {
+  if (s == "first") return CyclicStiffness::first_loading;
+  if (s == "mean") return CyclicStiffness::mean_loading;
+  throw InputError(fmt::format("unknown cyclic stiffness '{}': expected first or mean", s));
+}
+
 std::vector<std::string> compression_column_roles() {
   std::vector<std::string> keys;
   for (const auto& r : all_roles()) keys.push_back(r.key);
@@ -318,6 +326,12 @@ void check_options(const CompressionOptions& options) {
     throw InputError(fmt::format("the displacement window must be positive (got {} m)", options.window));
   if (options.diameter < 0.0 || !std::isfinite(options.diameter))
     throw InputError(fmt::format("the diameter must be positive (got {} m)", options.diameter));
+  if (!(options.contact.threshold > 0.0) || !std::isfinite(options.contact.threshold))
+    throw InputError(fmt::format("the contact threshold must be positive (got {} noise sd)", options.contact.threshold));
+  if (options.contact.min_baseline < 2)
+    throw InputError("at least 2 readings before contact are needed to estimate the noise");
+  if (!(options.cycle_tolerance > 0.0 && options.cycle_tolerance < 1.0))
+    throw InputError(fmt::format("the cycle tolerance must be in (0, 1), got {}", options.cycle_tolerance));
 }
 
 // Diameter of tests that do not give one: the value passed by the user, else
@@ -414,15 +428,34 @@ void make_groups(CompressionData& data) {
   }
 }
 
+// --cyclic mean: k is the mean loading stiffness of the test's cycles.
+void mean_loading(CompressionTest& t) {
+  double s = 0, n = 0;
+  for (const Cycle& c : t.cycles)
+    if (std::isfinite(c.loading)) s += c.loading, n += 1;
+  if (n > 0) t.stiffness = s / n;
+}
+
 CompressionData compute(std::vector<CompressionTest> tests, const CompressionOptions& options,
                         const std::vector<TestPlace>& places) {
   check_options(options);
   if (tests.empty()) throw InputError("no compression tests");
-  fill_diameters(tests, options, places);
   for (std::size_t i = 0; i < tests.size(); ++i)
-    test_stiffness(tests[i], options.window, places.empty() ? nullptr : &places[i]);
+    prepare_test_curve(tests[i], options, places.empty() ? Location{} : places[i].force);
+  fill_diameters(tests, options, places);
+  std::vector<std::vector<Cycle>> cycles;
+  for (std::size_t i = 0; i < tests.size(); ++i) {
+    const TestPlace* place = places.empty() ? nullptr : &places[i];
+    measure_cycles(tests[i], options);
+    test_stiffness(tests[i], options.window, place);
+    if (options.cyclic == CyclicStiffness::mean_loading && tests[i].cycles.size() > 1) mean_loading(tests[i]);
+    cycles.push_back(tests[i].cycles);
+  }
   CompressionData data;
   data.window = options.window;
+  data.contact = options.contact;
+  data.cyclic = options.cyclic;
+  data.cycles = summarise_cycles(cycles, options.cycle_tolerance);
   data.tests = std::move(tests);
   make_groups(data);
   return data;

@@ -23,13 +23,13 @@ FitState::~FitState() = default;
 void select_tests(FitState& f, FitResult& res) {
   const auto& data = f.data;
   f.group_of.assign(data.tests.size(), kLeftOut);
-  for (const auto& t : data.tests) res.n_brittle += t.r2 < f.options.min_r2 ? 1 : 0;
+  for (const auto& t : data.tests) res.n_brittle += brittle(t, f.options.min_r2) ? 1 : 0;
   const bool exclude = f.options.brittle == Brittle::exclude && res.n_brittle > 0;
   for (std::size_t g = 0; g < data.groups.size(); ++g) {
     const auto& G = data.groups[g];
     std::vector<std::size_t> kept;
     for (std::size_t i : G.tests)
-      if (!exclude || !(data.tests[i].r2 < f.options.min_r2)) kept.push_back(i);
+      if (!exclude || !brittle(data.tests[i], f.options.min_r2)) kept.push_back(i);
     res.n_excluded += G.tests.size() - kept.size();
     if (kept.empty()) continue;
     for (std::size_t i : kept) f.group_of[i] = f.groups.size();

@@ -26,6 +26,10 @@ void check(const SyntheticOptions& o) {
   if (o.cv_dry < 0.0 || o.cv_wet < 0.0 || o.noise < 0.0)
     throw InputError("synthetic data: scatter and noise must be >= 0");
   if (o.breaks < 0) throw InputError("synthetic data: the number of brittle tests must be >= 0");
+  if (o.seating_min < 0.0 || o.seating_max < o.seating_min || o.tare_max < 0.0)
+    throw InputError("synthetic data: need 0 <= seating min <= seating max and tare >= 0");
+  if (o.cycles < 0 || (o.cycles > 0 && (!(o.cycle_step > 0.0) || o.hold_points < 1 || !(o.unloading_ratio > 0.0))))
+    throw InputError("synthetic data: cycles need a positive cycle step, hold points and unloading ratio");
   if (o.break_drop_min <= 0.0 || o.break_drop_max > 1.0 || o.break_drop_max < o.break_drop_min)
     throw InputError("synthetic data: need 0 < break drop min <= break drop max <= 1");
 }
@@ -50,6 +54,60 @@ std::vector<int> broken_indices(const SyntheticOptions& o, Rng& rng) {
     candidates.erase(candidates.begin() + static_cast<std::ptrdiff_t>(j));
   }
   return chosen;
+}
+
+bool machine_record(const SyntheticOptions& o) { return o.seating_max > 0.0 || o.tare_max > 0.0 || o.cycles > 0; }
+
+// The true net force along a cyclic (or single) loading path, as readings.
+struct Path {
+  std::vector<double> delta, force;  // m from contact, N
+};
+
+void add_reading(Path& p, double delta, double force) {
+  p.delta.push_back(delta);
+  p.force.push_back(force);
+}
+
+// From contact: one loading to displacement_max, or `cycles` cycles of
+// loading (slope k̃ from where the force last reached 0), hold with
+// relaxation, and unloading (slope unloading_ratio · k̃) to the contact.
+Path loading_path(const SyntheticOptions& o, double slope) {
+  Path p;
+  const double step = o.displacement_step;
+  if (o.cycles == 0) {
+    for (double d = 0.0; d <= o.displacement_max + 1e-12; d += step) add_reading(p, d, slope * d);
+    return p;
+  }
+  double zero_at = 0.0;  // where the force reached 0 on the last unloading
+  for (int n = 1; n <= o.cycles; ++n) {
+    const double top = n * o.cycle_step;
+    const auto up = static_cast<int>(std::round(top / step));
+    for (int j = 0; j <= up; ++j) add_reading(p, j * step, std::max(0.0, slope * (j * step - zero_at)));
+    const double f_top = p.force.back();
+    for (int h = 1; h <= o.hold_points; ++h)
+      add_reading(p, top, f_top * (1.0 - o.relaxation * (1.0 - std::exp(-3.0 * h / o.hold_points)) /
+                                           (1.0 - std::exp(-3.0))));
+    const double f_hold = p.force.back(), slope_u = o.unloading_ratio * slope;
+    zero_at = top - f_hold / slope_u;
+    for (int j = up - 1; j >= 0; --j) add_reading(p, j * step, std::max(0.0, f_hold - slope_u * (top - j * step)));
+  }
+  return p;
+}
+
+// A record as a machine writes it: readings in air over the seating travel,
+// then the path, every reading plus the tare and noise (not clipped).
+void machine_readings(const SyntheticOptions& o, double slope, Rng& rng, CompressionTest& t) {
+  const double seating = o.seating_min + (o.seating_max - o.seating_min) * rng.uniform();
+  const double tare = o.tare_max * (2.0 * rng.uniform() - 1.0);
+  const Path p = loading_path(o, slope);
+  auto reading = [&](double d, double f_true) {
+    const double f = f_true + tare + (o.noise > 0.0 ? o.noise * rng.normal() : 0.0);
+    t.displacement.push_back(d);
+    t.force.push_back(o.quantize ? std::round(f * 1e5) / 1e5 : f);
+    t.line.push_back(0);
+  };
+  for (double d = 0.0; d < seating; d += o.displacement_step) reading(d, 0.0);
+  for (std::size_t j = 0; j < p.delta.size(); ++j) reading(seating + p.delta[j], p.force[j]);
 }
 
 }  // namespace
@@ -89,6 +147,11 @@ std::vector<CompressionTest> synthesize_compression(const SyntheticOptions& o) {
       if (is_broken) {
         at = o.break_min + (o.break_max - o.break_min) * rng.uniform();
         drop = o.break_drop_min + (o.break_drop_max - o.break_drop_min) * rng.uniform();
+      }
+      if (machine_record(o)) {
+        machine_readings(o, slope, rng, t);
+        tests.push_back(std::move(t));
+        continue;
       }
       for (int j = 0; j <= n_steps; ++j) {
         const double d = j * o.displacement_step;

@@ -31,9 +31,24 @@ void point_results(const FitState& f, const FitResult& res, std::size_t i, TestF
 // A test is flagged for a low R² in the window (a brittle break) or for a
 // robust z beyond flag_z against the other tests of its water content.
 void flag_test(const FitOptions& options, const CompressionTest& t, TestFit& o) {
+  if (t.brittle_break.found) {
+    o.flagged = true;
+    o.reason = fmt::format("broke at {:.3g} um from contact (force {:.4g} N dropped to {:.4g} N): {}{}",
+                           t.brittle_break.displacement * 1e6, t.brittle_break.force, t.brittle_break.after,
+                           t.brittle_break.ends_window ? "the window ends there"
+                                                       : "the window runs on past it (--at-break end ends it)",
+                           o.excluded ? "; left out of the fit" : "");
+  }
+  if (t.contact.toe_flag) {
+    o.flagged = true;
+    o.reason += fmt::format("{}toe: the initial loading branch extended to zero force meets it outside the "
+                            "readings before the onset; contact taken at the last reading in the noise",
+                            o.reason.empty() ? "" : "; ");
+  }
   if (t.r2 < options.min_r2) {
     o.flagged = true;
-    o.reason = fmt::format("R2 = {:.3f} < {:g}: brittle break or non-linear curve in the window{}", t.r2,
+    o.reason += fmt::format("{}R2 = {:.3f} < {:g}: brittle break or non-linear curve in the window{}",
+                            o.reason.empty() ? "" : "; ", t.r2,
                            options.min_r2, o.excluded ? "; left out of the fit" : "");
   }
   if (std::abs(o.z) > options.flag_z) {

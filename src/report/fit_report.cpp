@@ -195,12 +195,47 @@ nlohmann::json groups_json(const CompressionData& d, const FitResult& r) {
   return groups;
 }
 
+// Why a test is flagged, as words a script can test for.
+nlohmann::json flags_json(const CompressionTest& t, const TestFit& o, const FitOptions& opt) {
+  nlohmann::json f = nlohmann::json::array();
+  if (t.brittle_break.found) f.push_back("break");
+  if (t.contact.toe_flag) f.push_back("toe");
+  if (t.r2 < opt.min_r2) f.push_back("low_r2");
+  if (std::abs(o.z) > opt.flag_z) f.push_back("outlier");
+  if (o.excluded) f.push_back("excluded");
+  return f;
+}
+
+nlohmann::json cycles_json(const CompressionTest& t) {
+  nlohmann::json c = nlohmann::json::array();
+  for (const Cycle& y : t.cycles)
+    c.push_back({{"loading", number(y.loading)},
+                 {"unloading", number(y.unloading)},
+                 {"relaxation", number(y.relaxation)},
+                 {"relaxation_fraction", number(y.relaxation_fraction)},
+                 {"peak_displacement_um", y.peak_displacement * 1e6},
+                 {"peak_force_N", y.peak_force}});
+  return c;
+}
+
 nlohmann::json tests_json(const CompressionData& d, const FitResult& r) {
   nlohmann::json tests = nlohmann::json::array();
   for (std::size_t i = 0; i < d.tests.size(); ++i) {
     const auto& t = d.tests[i];
     const auto& o = r.tests[i];
     tests.push_back({{"id", t.id},
+                     {"w_percent", t.x * 100.0},
+                     {"stiffness", t.stiffness},
+                     {"contact_um", t.contact.displacement * 1e6},
+                     {"contact_found", t.contact.found},
+                     {"tare_N", t.contact.tare},
+                     {"noise_N", number(t.contact.noise)},
+                     {"window_r2", t.r2},
+                     {"break_um", t.brittle_break.found ? nlohmann::json(t.brittle_break.displacement * 1e6)
+                                                        : nlohmann::json(nullptr)},
+                     {"flags", flags_json(t, o, r.options)},
+                     {"cycles", cycles_json(t)},
+                     {"n_readings", t.raw_displacement.size()},
                      {"x", t.x},
                      {"diameter_m", t.diameter},
                      {"diameter_given", t.diameter_given},
@@ -225,6 +260,43 @@ nlohmann::json tests_json(const CompressionData& d, const FitResult& r) {
 
 }  // namespace
 
+namespace {
+
+nlohmann::json cycle_summary_json(const CycleSummary& c) {
+  nlohmann::json lr = nlohmann::json::array(), ur = nlohmann::json::array();
+  for (double v : c.loading_ratio) lr.push_back(number(v));
+  for (double v : c.unloading_ratio) ur.push_back(number(v));
+  return {{"cyclic_tests", c.tests},
+          {"cycles", c.cycles},
+          {"loading_ratio", lr},
+          {"unloading_ratio", ur},
+          {"unloading_to_loading", number(c.unloading_to_loading)},
+          {"tolerance", c.tolerance},
+          {"loading_constant", c.loading_constant},
+          {"unloading_constant", c.unloading_constant},
+          {"unloading_differs", c.unloading_differs}};
+}
+
+std::string cycles_text(const CycleSummary& c) {
+  if (c.tests == 0) return "";
+  const auto ratios = [](const std::vector<double>& v) {
+    std::string s;
+    for (double x : v) s += fmt::format("{}{:.3f}", s.empty() ? "" : " ", x);
+    return s;
+  };
+  std::string s = fmt::format("  cyclic tests: {} with up to {} cycles\n", c.tests, c.cycles);
+  s += fmt::format("    loading stiffness / first cycle's, per cycle: {} -> {} through the cycles (within {:g} %)\n",
+                   ratios(c.loading_ratio), c.loading_constant ? "constant" : "NOT constant", 100.0 * c.tolerance);
+  s += fmt::format("    unloading stiffness / first cycle's, per cycle: {} -> {}\n", ratios(c.unloading_ratio),
+                   c.unloading_constant ? "constant" : "NOT constant");
+  s += fmt::format("    unloading / loading stiffness: {:.3f} -> {}\n", c.unloading_to_loading,
+                   c.unloading_differs ? "the unloading stiffness differs from the loading one"
+                                       : "the same within the tolerance");
+  return s;
+}
+
+}  // namespace
+
 nlohmann::json test_files_json(const CompressionData& d) {
   nlohmann::json files = nlohmann::json::array();
   if (!d.manifest) return files;
@@ -242,7 +314,14 @@ nlohmann::json fit_json(const CompressionData& d, const FitResult& r) {
                   {"displacement", d.units.displacement},
                   {"force", d.units.force},
                   {"diameter", d.units.diameter.empty() ? nlohmann::json(nullptr) : nlohmann::json(d.units.diameter)}}},
-                {"window_m", d.window}};
+                {"window_m", d.window},
+                {"contact",
+                 {{"rule", to_string(d.contact.rule)},
+                  {"threshold_sd", d.contact.threshold},
+                  {"baseline_readings", d.contact.min_baseline},
+                  {"at_break", d.contact.end_at_break ? "end" : "keep"}}},
+                {"cyclic_stiffness", to_string(d.cyclic)}};
+  j["cycles"] = cycle_summary_json(d.cycles);
   j["options"] = {{"mode", to_string(r.options.mode)},
                   {"weights", to_string(r.options.weights)},
                   {"loss", to_string(r.options.loss)},
@@ -270,6 +349,28 @@ nlohmann::json fit_json(const CompressionData& d, const FitResult& r) {
                  {"seconds", r.solver.seconds}};
   return j;
 }
+
+namespace {
+
+// How the contacts were found: how many tests had readings before contact, the range of contacts and noise.
+std::string contact_text(const CompressionData& d) {
+  std::size_t found = 0;
+  double c_lo = 1e300, c_hi = -1e300, n_lo = 1e300, n_hi = -1e300;
+  for (const auto& t : d.tests) {
+    if (!t.contact.found) continue;
+    ++found;
+    c_lo = std::min(c_lo, t.contact.displacement), c_hi = std::max(c_hi, t.contact.displacement);
+    n_lo = std::min(n_lo, t.contact.noise), n_hi = std::max(n_hi, t.contact.noise);
+  }
+  if (found == 0)
+    return d.contact.rule == ContactRule::off ? "  contact: the files' displacement zero (--contact off)\n"
+                                              : "  contact: every test starts at contact (no readings before it)\n";
+  return fmt::format("  contact ({}): found in {} of {} tests at {:.3g} .. {:.3g} um of the readings; noise sd "
+                     "{:.3g} .. {:.3g} mN; displacements re-zeroed there\n",
+                     to_string(d.contact.rule), found, d.tests.size(), c_lo * 1e6, c_hi * 1e6, n_lo * 1e3, n_hi * 1e3);
+}
+
+}  // namespace
 
 std::string fit_text(const CompressionData& d, const FitResult& r) {
   std::string s;
@@ -339,6 +440,8 @@ std::string fit_text(const CompressionData& d, const FitResult& r) {
                                            r.tests[i].point_weight)
                              : fmt::format(" [robust weight {:.2f}]", r.tests[i].weight));
   }
+  s += contact_text(d);
+  s += cycles_text(d.cycles);
   for (const auto& w : r.warnings) s += fmt::format("  warning: {}\n", w);
   s += fmt::format("  {} ({}, {} iterations, {} of {} starts converged)\n",
                    r.solver.converged ? "converged" : "NOT converged", r.solver.termination, r.solver.iterations,

@@ -35,14 +35,26 @@
 #include <vector>
 
 #include "swelldem/error.hpp"
+#include "swelldem/fit/contact.hpp"
+#include "swelldem/fit/cycles.hpp"
 #include "swelldem/io/table.hpp"
 
 namespace swelldem::fit {
 
+// Which readings of a cyclic test give its stiffness k for eq. 2: the first
+// loading branch (the virgin curve, as for a test that only loads), or the
+// mean of the loading stiffness of its cycles.
+enum class CyclicStiffness { first_loading, mean_loading };
+std::string to_string(CyclicStiffness c);
+CyclicStiffness parse_cyclic_stiffness(const std::string& s);  // "first" | "mean"
+
 struct CompressionOptions {
-  double window = 25e-6;   // m: points with 0 < δ ≤ window enter the stiffness
+  double window = 25e-6;   // m: points with 0 < δ ≤ window enter the stiffness (δ from contact)
   double diameter = 0.0;   // m: diameter for tests without one (0 = none given)
   io::ReadOptions input;   // separator, decimal mark, header row, --column mappings
+  ContactOptions contact;  // contact, tare and noise from the readings (fit/contact.hpp)
+  CyclicStiffness cyclic = CyclicStiffness::first_loading;
+  double cycle_tolerance = 0.05;  // relative: stiffness "constant through the cycles" within this
 };
 
 // Canonical column names (swelldem's spelling, whatever the file wrote), so
@@ -63,7 +75,11 @@ struct CompressionTest {
   double x = 0.0;                    // water content, fraction
   double diameter = 0.0;             // m (2 r̄)
   bool diameter_given = true;        // false: taken from options or the file mean
-  std::vector<double> displacement;  // m, every point of the test, file order
+  // As read: every reading, file order. After make_compression_data(): the
+  // points the stiffness is measured on (fit/test_curve.hpp): the first
+  // loading branch up to a break, displacement from contact, force net of the
+  // tare; the readings as read are then in raw_*.
+  std::vector<double> displacement;  // m
   std::vector<double> force;         // N
   std::vector<long> line;            // file line of each point (0: not from a file)
   std::string file;                  // file holding the points ("" when built in memory)
@@ -73,6 +89,12 @@ struct CompressionTest {
                                      // or its manifest row (0: not from a file)
 
   // Filled by make_compression_data():
+  std::vector<double> raw_displacement, raw_force;  // every reading as read (SI, file order)
+  std::vector<long> raw_line;
+  std::vector<Branch> branches;      // of the raw readings; one loading branch for a test that only loads
+  Contact contact;                   // tare, noise and the reading at contact
+  Break brittle_break;               // a force drop on the first loading branch (the points end before it)
+  std::vector<Cycle> cycles;         // per cycle, when the displacement turns back (empty otherwise)
   std::size_t n_window = 0;          // points with 0 < δ ≤ window
   double sum_dd = 0.0;               // Σ δ² over the window (m²)
   double sum_fd = 0.0;               // Σ F δ over the window (N m)
@@ -122,6 +144,9 @@ struct CompressionData {
   double window = 25e-6;
   std::vector<CompressionTest> tests;   // order of first appearance in the file
   std::vector<CompressionGroup> groups; // sorted by x
+  ContactOptions contact;               // as used
+  CyclicStiffness cyclic = CyclicStiffness::first_loading;
+  CycleSummary cycles;                  // loading and unloading stiffness through the cycles
 
   std::size_t n_points_window() const;
 };

@@ -88,8 +88,13 @@ struct FitState {
   double x_max() const { return groups.back().x; }
 };
 
+// A brittle test: a force drop on its loading branch (fit/contact.hpp), or a
+// window R² below min_r2 (a break the drop rule did not see, or a curve that
+// is not linear in the window).
+inline bool brittle(const CompressionTest& t, double min_r2) { return t.brittle_break.found || t.r2 < min_r2; }
+
 // The tests the fit uses. Brittle::include: all of them, in the groups as
-// read. Brittle::exclude: a test whose window R² is below min_r2 is left out
+// read. Brittle::exclude: a brittle test is left out
 // and its group's statistics are those of the others.
 void select_tests(FitState& f, FitResult& res);
 // The stiffness scale and the fixed values in scaled units.

@@ -9,7 +9,9 @@
 // noise e ~ N(0, σ²), and optional brittle breaks: at a displacement inside
 // the window the force drops to a fraction of its value and the slope after
 // the break is reduced by the same fraction. Another law k(x) can stand in for
-// eq. 2 (SyntheticOptions::stiffness).
+// eq. 2 (SyntheticOptions::stiffness). Optionally the record is shaped as a
+// machine writes it (travel in air before contact, a tare, negative noise)
+// and the test is cyclic (loading, hold with relaxation, unloading).
 //
 // Reproducible everywhere: the only random source is swelldem::Rng
 // (random.hpp: std::mt19937_64 with 53-bit uniforms and Box–Muller normals,
@@ -52,6 +54,24 @@ struct SyntheticOptions {
   double break_drop_min = 0.35, break_drop_max = 0.6;  // force after the break / before
   bool quantize = true;    // round diameters to 0.01 µm and forces to 0.01 mN, as a file holds them
   std::uint64_t seed = 20240611;
+  // A record as a testing machine writes it (all 0: a file cleaned by hand,
+  // starting at contact, forces clipped at 0): the piston travels in air for a
+  // seating distance uniform in [seating_min, seating_max] before it touches
+  // the particle, and the load cell reads a tare uniform in ±tare_max plus the
+  // noise throughout, negative readings included.
+  double seating_min = 0.0, seating_max = 0.0;  // m
+  double tare_max = 0.0;                         // N
+  // Cyclic tests (0: load once): from contact, cycle n loads to n · cycle_step,
+  // holds for hold_points readings while the force relaxes by `relaxation`
+  // (fraction of the force at the hold's start, exponential in the readings),
+  // and unloads to the contact position with the unloading stiffness
+  // unloading_ratio · the loading one (the force stays at 0 once it gets
+  // there; the next loading starts where it reached 0).
+  int cycles = 0;
+  double cycle_step = 10e-6;  // m
+  int hold_points = 30;
+  double relaxation = 0.05;
+  double unloading_ratio = 1.0;
 };
 
 // One synthetic test before analysis (SI units, the fields that a file holds).
