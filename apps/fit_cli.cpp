@@ -93,8 +93,8 @@ void add_record_options(CLI::App& c, RecordCli& o) {
       ->capture_default_str()
       ->group(group);
   c.add_option("--contact-sd", o.contact_sd,
-               "onset threshold, in noise sd above the tare (3 readings in a row); also the band below the tare "
-               "within which negative forces are noise (beyond it the test is refused)")
+               "onset threshold, in noise sd above the tare (3 readings in a row). Forces below zero are data "
+               "down to 10 noise sd below the tare; a test with a reading beyond that is refused")
       ->check(positive())
       ->capture_default_str()
       ->group(group);

@@ -12,12 +12,13 @@ BranchKind kind_of(double step, double tol) {
   return step > tol ? BranchKind::loading : step < -tol ? BranchKind::unloading : BranchKind::hold;
 }
 
-// Least-squares slope of f on d over the readings of [b, e] with f > level; NaN with fewer than 2.
+// Least-squares slope of f on d over the readings of [b, e] in contact (after
+// the contact, d > 0, and f > level); NaN with fewer than 2.
 double slope_in_contact(const std::vector<double>& d, const std::vector<double>& f, std::size_t b, std::size_t e,
                         double level) {
   double n = 0, sd = 0, sf = 0, sdd = 0, sdf = 0;
   for (std::size_t j = b; j <= e; ++j) {
-    if (!(f[j] > level)) continue;
+    if (!(d[j] > 0.0 && f[j] > level)) continue;
     n += 1, sd += d[j], sf += f[j], sdd += d[j] * d[j], sdf += d[j] * f[j];
   }
   const double sxx = sdd - sd * sd / n;

@@ -7,6 +7,11 @@
 namespace swelldem::fit {
 namespace {
 
+// Below the tare by more than this many noise sd is no noise: the noise sd
+// comes from few readings (±30 % with 10) and a cyclic test has hundreds of
+// readings at zero force, so the band is wider than the contact threshold.
+constexpr double kNegativeBand = 10.0;
+
 Location at_reading(Location where, const CompressionTest& t, std::size_t j) {
   where.line = j < t.raw_line.size() ? t.raw_line[j] : 0;
   return where;
@@ -24,7 +29,7 @@ void check_negative(const CompressionTest& t, const CompressionOptions& o, const
                                    "to measure the load cell's tare and noise by (at least {} readings in the noise "
                                    "are needed; --contact {})",
                                    f, t.id, o.contact.min_baseline, to_string(o.contact.rule)));
-    if (c.found && f - c.tare < -o.contact.threshold * c.noise)
+    if (c.found && f - c.tare < -kNegativeBand * c.noise)
       throw InputError(at_reading(force_column, t, j),
                        fmt::format("force {:g} N of test '{}' is below the tare {:g} N by {:.1f} noise sd (noise {:.3g} "
                                    "N from the readings before contact): a force curve negative beyond the noise "

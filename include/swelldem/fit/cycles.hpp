@@ -8,8 +8,8 @@
 // hold (unchanged within a tolerance of 1e-4 of the travel) and unloading
 // (decreasing); a cycle is a loading branch and the hold and unloading that
 // follow it. Per branch the stiffness is the least-squares slope of net force
-// on displacement over its readings in contact (net force above the contact
-// threshold), divided by the diameter (N/m², as eq. 2 uses); per hold the
+// on displacement over its readings in contact (after the contact, net force
+// above the contact threshold), divided by the diameter (N/m², as eq. 2 uses); per hold the
 // force lost. The eq. 2 fit itself uses the first loading branch (see
 // docs/fit.md for why).
 #pragma once

@@ -4,7 +4,7 @@
 // The one place where a raw force–displacement record becomes eq. 2's input:
 // the branches (fit/cycles.hpp), the contact, tare and noise of the first
 // loading branch (fit/contact.hpp), the readings refused (a force below the
-// tare by more than the contact threshold in noise sd, or, without readings
+// tare by more than 10 noise sd, or, without readings
 // before contact, any negative force; a curve that never leaves the noise),
 // the brittle break, and then the first loading branch re-zeroed at contact,
 // net of the tare and ended at the break: the points the window counts from.
