@@ -16,6 +16,7 @@ void add_compare(CLI::App& root) {
     std::string measured, predicted, out = "compare_out";
     double tau = -1.0;
     double x_max = 0.5;
+    double t0_h = 0.0, h0_mm = 0.0;
     bool json = false, no_plot = false;
     InputArgs input;
   };
@@ -26,13 +27,16 @@ void add_compare(CLI::App& root) {
       "A time axis is mapped to x with eq. 3 (tau given or fitted). The prediction is interpolated linearly in x; "
       "measured points outside its x range are reported and left out. Residual = predicted - measured.");
   c->add_option("--measured", o->measured,
-                "measured curve CSV: x (fraction) or time_s/time_min/time_h, and dh_h0 (fraction) or dh_h0_percent")
+                "measured curve CSV: x (fraction) or time_s/time_min/time_h, and dh_h0 (fraction) or dh_h0_percent; or a "
+                "logger file: time and a height ('Height (mm)', any length unit), settlement/dial (positive when the "
+                "sample gets shorter) or swell reading")
       ->required()
       ->check(input_file());
   c->add_option("--predicted", o->predicted, "predicted curve CSV with columns x and dh_h0 (swelldem simulate's curve.csv)")
       ->required()
       ->check(input_file());
   add_input_options(*c, o->input, measured_column_roles(), "measured curve");
+  add_logger_options(*c, o->t0_h, o->h0_mm);
   c->add_option("--tau", o->tau, "tau of eq. 3 in seconds for a time axis [default: fitted with Ceres]")
       ->check(positive());
   c->add_option("--x-max", o->x_max, "x_max of eq. 3 for a time axis (fraction)")
@@ -43,7 +47,8 @@ void add_compare(CLI::App& root) {
   c->add_flag("--json", o->json, "print one JSON object on stdout instead of a table");
   c->callback([o] {
     io::OutputDir out(o->out, {o->measured, o->predicted});
-    const MeasuredCurve measured = read_measured_curve(o->measured, read_options(o->input));
+    const MeasuredCurve measured =
+        read_measured_curve(o->measured, read_options(o->input), logger_options(o->t0_h, o->h0_mm));
     const PredictedCurve predicted = read_predicted_curve(o->predicted);
     CompareOptions options;
     options.x_max = o->x_max;

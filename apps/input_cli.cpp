@@ -66,4 +66,19 @@ io::ReadOptions read_options(const InputArgs& args) {
   return o;
 }
 
+void add_logger_options(CLI::App& cmd, double& t0_h, double& h0_mm) {
+  cmd.add_option("--t0-h", t0_h,
+                 "swelling start on the measured file's time axis, in hours: readings before it are left out of the "
+                 "comparison (shown in the figure), time is counted from it, and a height or settlement reading "
+                 "there is h0's")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd.add_option("--h0-mm", h0_mm,
+                 "sample height at the swelling start, mm: needed with a settlement/dial or swell column [default: "
+                 "none]")
+      ->check(CLI::PositiveNumber);
+}
+
+LoggerOptions logger_options(double t0_h, double h0_mm) { return {t0_h * 3600.0, h0_mm * 1e-3}; }
+
 }  // namespace swelldem::cli

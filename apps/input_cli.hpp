@@ -14,6 +14,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "swelldem/compare/compare.hpp"
 #include "swelldem/io/table.hpp"
 
 namespace swelldem::cli {
@@ -32,5 +33,11 @@ void add_input_options(CLI::App& cmd, InputArgs& args, const std::vector<std::st
 
 // The reading options the arguments ask for.
 io::ReadOptions read_options(const InputArgs& args);
+
+// --t0-h (the swelling start on a logger file's time axis, h) and --h0-mm
+// (the sample height at it, for a settlement or swell reading), shared by
+// compare and calibrate; logger_options() converts them to SI.
+void add_logger_options(CLI::App& cmd, double& t0_h, double& h0_mm);
+LoggerOptions logger_options(double t0_h, double h0_mm);
 
 }  // namespace swelldem::cli

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "support/cli.hpp"
@@ -303,6 +304,69 @@ TEST(CliCompare, JsonKeysAndFiles) {
   EXPECT_NE(bad.status, 0);
   EXPECT_NE(bad.out.find("the file does not exist"), std::string::npos) << bad.out;
   EXPECT_FALSE(std::filesystem::exists(dir / "out2"));
+}
+
+}  // namespace
+}  // namespace swelldem
+
+namespace swelldem {
+namespace {
+
+// The shipped measured curve's shape, as Δh/h0 in % against hours, and the
+// same readings as an oedometer logger writes them: elapsed minutes, the
+// sample height in mm (h0 = 20 mm at the swelling start), 90 min of readings
+// under load before the humidity is switched on, ';' and decimal commas.
+struct TwoFiles {
+  std::string dh, logger;
+};
+
+TwoFiles same_curve_twice() {
+  TwoFiles f;
+  f.dh = "time_h,dh_h0_percent\n";
+  f.logger = "Oedometer logger;cell 3\nZeit (min);Height (mm)\n";
+  const double t0_min = 90.0, h0_mm = 20.0;
+  for (int i = 0; i < 6; ++i)  // under load before the swelling start: settles a little
+    f.logger += fmt::format("{};{}\n", 15 * i, fmt::format("{:.6f}", h0_mm + 0.002 * (6 - i)));
+  for (int i = 0; i <= 40; ++i) {
+    const double t_h = 0.25 * i;
+    const double shape = 2.0 * (1.0 - std::exp(-t_h / 3.0)) - 0.3 * t_h / 10.0;  // %
+    const double dh = std::round(shape * 1e6) / 1e6;  // as the Δh/h0 file holds it
+    f.dh += fmt::format("{},{:.6f}\n", t_h, dh);
+    f.logger += fmt::format("{};{:.8f}\n", t0_min + 60.0 * t_h, h0_mm * (1.0 + dh / 100.0));
+  }
+  for (char& c : f.logger)
+    if (c == '.') c = ',';
+  f.logger.replace(f.logger.find("Zeit (min)"), 10, "Time (min)");
+  return f;
+}
+
+TEST(CompareLogger, AHeightLoggerFileComparesAsItsDhH0Curve) {
+  const TwoFiles f = same_curve_twice();
+  const MeasuredCurve a = parse_measured_curve(f.dh, "dh.csv");
+  const MeasuredCurve b = parse_measured_curve(f.logger, "logger.csv", {}, LoggerOptions{90.0 * 60.0, 0.0});
+  ASSERT_EQ(a.dh_h0.size(), b.dh_h0.size());
+  EXPECT_EQ(b.before_time.size(), 6u);  // the readings under load before t0, kept apart
+  for (std::size_t i = 0; i < a.dh_h0.size(); ++i) {
+    EXPECT_NEAR(a.time[i], b.time[i], 1e-9);
+    EXPECT_NEAR(a.dh_h0[i], b.dh_h0[i], 1e-9);
+  }
+  const PredictedCurve p = reference_prediction();
+  CompareOptions o;
+  const CompareResult ra = compare(a, p, o), rb = compare(b, p, o);
+  EXPECT_NEAR(ra.tau, rb.tau, 1e-6 * ra.tau);
+  EXPECT_NEAR(ra.rmse, rb.rmse, 1e-9);
+  EXPECT_NEAR(ra.bias, rb.bias, 1e-9);
+  EXPECT_NEAR(ra.max_abs, rb.max_abs, 1e-9);
+  EXPECT_EQ(ra.points.size(), rb.points.size());
+  EXPECT_EQ(ra.excluded.size(), rb.excluded.size());
+}
+
+TEST(CompareLogger, SettlementNeedsH0AndCountsShorteningAsNegative) {
+  const std::string s = "time_min,settlement_mm\n0,0\n60,-0.1\n120,-0.2\n";
+  EXPECT_THROW(parse_measured_curve(s, "s.csv"), InputError);  // no h0
+  const MeasuredCurve m = parse_measured_curve(s, "s.csv", {}, LoggerOptions{0.0, 20e-3});
+  EXPECT_NEAR(m.dh_h0[2], 0.2 / 20.0, 1e-15);  // a negative settlement is swelling
+  EXPECT_NEAR(m.time[1], 3600.0, 1e-12);
 }
 
 }  // namespace

@@ -25,10 +25,18 @@ constexpr io::Unit kDhUnits[] = {{"-", 1.0, ""},
 const io::Role kMeasuredX{"x", "water content x (fraction)", {"x"}, io::kFractionUnits, 1.0, false, true};
 const io::Role kTime{"time", "time", {"time", "elapsed time"}, io::kTimeUnits, std::nullopt, false, false};
 const io::Role kDhH0{"dh_h0", "relative height change dh/h0", {"dh_h0", "dh/h0", "\xCE\x94h/h0", "\xCE\xB4h/h0"},
-                     kDhUnits, 1.0, true, false};
+                     kDhUnits, 1.0, false, false};
+const io::Role kHeight{"height", "sample height", {"height", "h", "sample height"}, io::kLengthUnits, std::nullopt,
+                       false, true};
+const io::Role kSettlement{"settlement", "settlement (positive when the sample gets shorter)",
+                           {"settlement", "dial", "dial reading", "lvdt", "compression"}, io::kLengthUnits,
+                           std::nullopt, false, false};
+const io::Role kSwell{"swell", "swell (positive when the sample grows)", {"swell", "heave", "expansion"},
+                      io::kLengthUnits, std::nullopt, false, false};
 const char* kExpectedMeasured =
     "expected a names row with an x axis (x, a fraction) or a time axis (time_s, 'Time (h)', ...) and dh_h0 "
-    "(a fraction) or dh_h0_percent ('\xCE\x94h/h0 [%]', ...)";
+    "(a fraction) or dh_h0_percent ('\xCE\x94h/h0 [%]', ...), or a height ('Height (mm)'), settlement or swell "
+    "reading";
 
 double scalar(double v) { return v; }
 template <class J>
@@ -164,9 +172,56 @@ void check_increasing(const io::Table& t, std::size_t r, const io::ResolvedColum
                                cell(r - 1), t.row_line[r - 1], c.header));
 }
 
-MeasuredCurve measured_from(io::Table& t, const io::ReadOptions& input) {
-  const auto cols = io::resolve_columns(t, {kMeasuredX, kTime, kDhH0}, input.columns);
-  const io::ResolvedColumn &cx = cols[0], &ct = cols[1], &cd = cols[2];
+// The height column: Δh/h0 itself, or a height, settlement or swell reading; exactly one.
+struct HeightColumn {
+  io::ResolvedColumn column;
+  const io::Role* role = nullptr;
+};
+
+HeightColumn height_column(const io::Table& t, const std::vector<io::ResolvedColumn>& cols) {
+  const io::Role* roles[] = {&kDhH0, &kHeight, &kSettlement, &kSwell};
+  HeightColumn h;
+  for (std::size_t i = 0; i < 4; ++i) {
+    if (!cols[2 + i].present()) continue;
+    if (h.role != nullptr)
+      throw InputError(Location{t.file, t.header_line, cols[2 + i].index + 1L, cols[2 + i].header},
+                       fmt::format("both '{}' and '{}' give the sample's height change: keep one", h.column.header,
+                                   cols[2 + i].header));
+    h = {cols[2 + i], roles[i]};
+  }
+  if (h.role == nullptr) {  // the io layer's refusal of a missing column, naming the names row found
+    io::Role required = kDhH0;
+    required.required = true;
+    io::Table copy = t;
+    io::resolve_columns(copy, {required}, {});
+    throw InputError(Location{t.file, t.header_line, 0, ""}, "no column for the relative height change dh/h0");
+  }
+  return h;
+}
+
+// Δh/h0 of every reading from a height, settlement or swell column: h0 (or
+// the reading's origin) is the reading at the swelling start, row `start`.
+std::vector<double> dh_h0_of(const io::Table& t, const HeightColumn& h, std::size_t start, const LoggerOptions& lo) {
+  std::vector<double> v;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) v.push_back(t.number(r, h.column.index) * h.column.to_si);
+  if (h.role == &kDhH0) return v;
+  const double origin = v[start];
+  const double h0 = h.role == &kHeight ? origin : lo.h0;
+  const Location where{t.file, t.header_line, h.column.index + 1L, h.column.header};
+  if (!(h0 > 0.0))
+    throw InputError(where, h.role == &kHeight
+                                ? fmt::format("the height at the swelling start is {} m: it must be positive", h0)
+                                : fmt::format("a {} reading needs the sample height h0 at the swelling start "
+                                              "(--h0-mm)", h.column.header));
+  const double sign = h.role == &kSettlement ? -1.0 : 1.0;
+  for (double& x : v) x = sign * (x - origin) / h0;
+  return v;
+}
+
+MeasuredCurve measured_from(io::Table& t, const io::ReadOptions& input, const LoggerOptions& lo) {
+  const auto cols = io::resolve_columns(t, {kMeasuredX, kTime, kDhH0, kHeight, kSettlement, kSwell}, input.columns);
+  const io::ResolvedColumn &cx = cols[0], &ct = cols[1];
+  const HeightColumn hc = height_column(t, cols);
   if (cx.present() == ct.present())
     throw InputError(Location{t.file, t.header_line, 0, ""},
                      cx.present() ? fmt::format("both an x column ('{}') and a time column ('{}') are given: keep one",
@@ -176,8 +231,12 @@ MeasuredCurve measured_from(io::Table& t, const io::ReadOptions& input) {
   MeasuredCurve m;
   m.file = t.file;
   m.has_time = ct.present();
+  if (!m.has_time && lo.t0 != 0.0)
+    throw InputError(Location{t.file, t.header_line, cx.index + 1L, cx.header},
+                     "a swelling start t0 (--t0-h) needs a time axis, not x");
   const auto& c = m.has_time ? ct : cx;
-  auto& axis = m.has_time ? m.time : m.x;
+  std::vector<double> axis;
+  std::size_t start = t.rows.size();
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     const double v = t.number(r, c.index) * c.to_si;
     if (v < 0.0)
@@ -185,7 +244,20 @@ MeasuredCurve measured_from(io::Table& t, const io::ReadOptions& input) {
                        fmt::format("{} must be >= 0, got {}", c.header, t.rows[r][static_cast<std::size_t>(c.index)]));
     axis.push_back(v);
     check_increasing(t, r, c, axis);
-    m.dh_h0.push_back(t.number(r, cd.index) * cd.to_si);
+    if (start == t.rows.size() && (!m.has_time || v >= lo.t0 * (1.0 - 1e-12))) start = r;
+  }
+  if (start == t.rows.size())
+    throw InputError(Location{t.file, t.row_line.back(), c.index + 1L, c.header},
+                     fmt::format("every reading is before the swelling start t0 = {:g} h", lo.t0 / 3600.0));
+  const std::vector<double> dh = dh_h0_of(t, hc, start, lo);
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    const double a = m.has_time && lo.t0 != 0.0 ? axis[r] - lo.t0 : axis[r];
+    if (r < start) {
+      m.before_time.push_back(a), m.before_dh_h0.push_back(dh[r]), m.before_line.push_back(t.row_line[r]);
+      continue;
+    }
+    (m.has_time ? m.time : m.x).push_back(r == start && m.has_time ? std::max(0.0, a) : a);
+    m.dh_h0.push_back(dh[r]);
     m.line.push_back(t.row_line[r]);
   }
   if (m.dh_h0.size() < 2)
@@ -195,16 +267,21 @@ MeasuredCurve measured_from(io::Table& t, const io::ReadOptions& input) {
 
 }  // namespace
 
-std::vector<std::string> measured_column_roles() { return {kMeasuredX.key, kTime.key, kDhH0.key}; }
-
-MeasuredCurve parse_measured_curve(std::string_view text, const std::string& name, const io::ReadOptions& input) {
-  io::check_mapping_roles(input.columns, {kMeasuredX, kTime, kDhH0});
-  io::Table t = io::parse_csv(text, name, input, kExpectedMeasured);
-  return measured_from(t, input);
+std::vector<std::string> measured_column_roles() {
+  return {kMeasuredX.key, kTime.key, kDhH0.key, kHeight.key, kSettlement.key, kSwell.key};
 }
 
-MeasuredCurve read_measured_curve(const std::string& path, const io::ReadOptions& input) {
-  return parse_measured_curve(io::read_input_file(path, "measured curve CSV"), path, input);
+MeasuredCurve parse_measured_curve(std::string_view text, const std::string& name, const io::ReadOptions& input,
+                                   const LoggerOptions& logger) {
+  io::check_mapping_roles(input.columns, {kMeasuredX, kTime, kDhH0, kHeight, kSettlement, kSwell});
+  if (!(logger.t0 >= 0.0) || !std::isfinite(logger.t0) || !(logger.h0 >= 0.0) || !std::isfinite(logger.h0))
+    throw InputError(fmt::format("t0 = {} s and h0 = {} m must be finite and >= 0", logger.t0, logger.h0));
+  io::Table t = io::parse_csv(text, name, input, kExpectedMeasured);
+  return measured_from(t, input, logger);
+}
+
+MeasuredCurve read_measured_curve(const std::string& path, const io::ReadOptions& input, const LoggerOptions& logger) {
+  return parse_measured_curve(io::read_input_file(path, "measured curve CSV"), path, input, logger);
 }
 
 PredictedCurve make_predicted_curve(std::vector<double> x, std::vector<double> dh_h0, std::string name) {

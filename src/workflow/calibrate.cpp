@@ -113,7 +113,7 @@ CalibrationResult calibrate(const CalibrateOptions& o) {
     const auto files = fit::input_files(r.data);
     claim.emplace(o.out, io::TargetKind::folder, std::vector<fs::path>(files.begin(), files.end()));
   }
-  const MeasuredCurve measured = read_measured_curve(o.measured, o.measured_input);
+  const MeasuredCurve measured = read_measured_curve(o.measured, o.measured_input, o.measured_logger);
   r.compression = {o.compression, r.data.sha256};
   r.measured = {o.measured, io::sha256_file(o.measured)};
   r.scene_file = {o.scene, io::sha256_file(o.scene)};

@@ -25,10 +25,20 @@ namespace swelldem {
 struct MeasuredCurve {
   std::string file;
   bool has_time = false;          // true: `time` holds seconds and x must be mapped
-  std::vector<double> time;       // s (when has_time)
+  std::vector<double> time;       // s since the swelling start (when has_time)
   std::vector<double> x;          // fraction (when !has_time)
   std::vector<double> dh_h0;      // fraction
   std::vector<long> line;         // file line of each point
+  // A logger file's readings before the swelling start t0 (time < 0 here, s),
+  // for figures; they take no part in a comparison.
+  std::vector<double> before_time, before_dh_h0;
+  std::vector<long> before_line;
+};
+
+// How a logger file's readings become Δh/h0 against the time since swelling.
+struct LoggerOptions {
+  double t0 = 0.0;                // s on the file's time axis: the swelling start (readings before it are set aside)
+  double h0 = 0.0;                // m: sample height at t0, needed for a settlement or swell reading (0: none given)
 };
 
 // Roles (io/columns.hpp; the --column ROLE in brackets), read with the header
@@ -37,11 +47,22 @@ struct MeasuredCurve {
 //   [x]      x, a fraction (no unit)                     } exactly one axis
 //   [time]   time, elapsed time; s, min or h             }
 //   [dh_h0]  dh_h0, dh/h0, Δh/h0: a fraction (no unit) or in % (dh_h0_percent)
+// or, as a logger writes it, instead of dh_h0 (exactly one of the four):
+//   [height]     height, h, sample height; any length unit: Δh/h0 = (h − h0)/h0
+//                with h0 the reading at the swelling start t0
+//   [settlement] settlement, dial, dial reading, lvdt, compression; any length
+//                unit, positive when the sample gets shorter: Δh/h0 = −(s − s0)/h0
+//   [swell]      swell, heave, expansion; positive when the sample grows: (w − w0)/h0
+//                (settlement and swell need h0, LoggerOptions::h0 / --h0-mm)
+// With a time axis, readings before logger.t0 are kept apart (before_*) and
+// the time is counted from t0.
 // Other columns are ignored. The axis must increase strictly from row to row:
 // a repeated or out-of-order point is refused with its line, never sorted.
-MeasuredCurve read_measured_curve(const std::string& path, const io::ReadOptions& input = {});
+MeasuredCurve read_measured_curve(const std::string& path, const io::ReadOptions& input = {},
+                                  const LoggerOptions& logger = {});
 // The same for text in memory; `name` is used in messages.
-MeasuredCurve parse_measured_curve(std::string_view text, const std::string& name, const io::ReadOptions& input = {});
+MeasuredCurve parse_measured_curve(std::string_view text, const std::string& name, const io::ReadOptions& input = {},
+                                   const LoggerOptions& logger = {});
 
 // The ROLE words of --column for a measured curve.
 std::vector<std::string> measured_column_roles();

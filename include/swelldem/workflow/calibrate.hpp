@@ -34,6 +34,7 @@ struct CalibrateOptions {
   std::string compression;              // compression-test CSV
   std::string measured;                 // measured oedometer CSV
   io::ReadOptions measured_input;       // how to read it (the compression file's: compression_options.input)
+  LoggerOptions measured_logger;        // a logger file's swelling start t0 and h0
   std::string scene;                    // scene TOML
   std::vector<std::string> overrides;   // key=value, applied after the file and the prediction's driver settings
   std::optional<double> force;          // N
