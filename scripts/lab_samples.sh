@@ -61,3 +61,48 @@ awk -F, '
   }
   { gsub(/\./, ",", $1); gsub(/\./, ",", $2); print $1 ";" $2 }
 ' "$measured" > "$out/oedometer/measured_F0.5N_de.csv"
+
+# Raw machine records: the lab_export tests as a machine writes them when the
+# piston starts above the particle. Per test, 5-20 readings of travel in air
+# (1 um apart) before the shipped readings, a tare of -2..+2 mN on every
+# reading, and load-cell noise of up to +-1.7 mN (sd 1 mN) on the readings in
+# air, negative readings kept. The draws come from a Park-Miller generator
+# written out here (the same numbers with any awk). Columns as lab_export.
+mkdir -p "$out/compression/machine_raw"
+rm -f "$out"/compression/machine_raw/*.csv
+awk -F, -v dir="$out/compression/machine_raw" '
+  function draw() { seed = (seed * 16807) % 2147483647; return seed / 2147483647 }
+  BEGIN { seed = 20240611 }
+  NR == 1 { print "test_id,w_percent,diameter_um,file" > (dir "/manifest.csv"); next }
+  $1 != id {
+    if (file != "") close(file)
+    id = $1; file = dir "/" id ".csv"
+    print id "," $2 "," $3 "," id ".csv" >> (dir "/manifest.csv")
+    print "\"Specimen\",\"" id "\"" > file
+    print "\"Method\",\"single-particle compression, raw record (synthetic, from data/compression/synthetic_couscous.csv)\"" >> file
+    print "\"Crosshead speed\",\"10 um/s\"" >> file
+    print "" >> file
+    print "\"Time\",\"Extension\",\"Load\"" >> file
+    print "\"(s)\",\"(mm)\",\"(N)\"" >> file
+    n_air = 5 + int(draw() * 16); tare = (draw() - 0.5) * 0.004
+    for (j = 0; j < n_air; ++j) {
+      noise = (draw() + draw() + draw() - 1.5) * 0.002
+      printf "%.1f,%.3f,%.5f\n", j / 10, j / 1000, tare + noise >> file
+    }
+  }
+  { printf "%.1f,%.3f,%.5f\n", (n_air + $4) / 10, (n_air + $4) / 1000, $5 + tare >> file }
+' "$long"
+
+# The measured curve as an oedometer logger writes it: elapsed minutes, the
+# sample height in mm (h0 = 20 mm, the last reading before the swelling
+# start), 90 minutes under load before the humidity is switched on (the sample
+# settling 0.01 mm), ';' and decimal commas. Compare it with --t0-h 1.5.
+awk -F, '
+  NR == 1 {
+    print "Logger;Oedometer cell 1, F = 0,5 N (synthetic, from measured_F0.5N.csv)"
+    print "Time (min);Height (mm)"
+    for (i = 0; i < 6; ++i) { s = sprintf("%d;%.4f", 15 * i, 20.01 - 0.002 * i); gsub(/\./, ",", s); print s }
+    next
+  }
+  { s = sprintf("%.1f;%.6f", 90 + 60 * $1, 20 * (1 + $2 / 100)); gsub(/\./, ",", s); print s }
+' "$measured" > "$out/oedometer/logger_F0.5N.csv"

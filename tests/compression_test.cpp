@@ -313,7 +313,33 @@ TEST(CompressionLab, ShippedSamplesAreWhatTheScriptMakesFromTheShippedData) {
     EXPECT_EQ(read_bytes(e.path()), read_bytes(std::filesystem::path(SWELLDEM_SOURCE_DIR "/data") / rel)) << rel;
     ++n;
   }
-  EXPECT_EQ(n, 53u);  // manifest, 50 test files, the German long file, the German measured curve
+  // manifest and 50 test files, twice (lab_export, machine_raw), the German long file, the German
+  // measured curve, the logger file
+  EXPECT_EQ(n, 105u);
+}
+
+TEST(CompressionLab, RawMachineRecordsGiveTheContactsTheScriptDrew) {
+  const auto raw = read_compression_csv(kData + "machine_raw/manifest.csv", {});
+  const auto clean = read_compression_csv(kData + "lab_export/manifest.csv", {});
+  ASSERT_EQ(raw.tests.size(), clean.tests.size());
+  std::size_t toe = 0;
+  for (std::size_t i = 0; i < raw.tests.size(); ++i) {
+    const auto& t = raw.tests[i];
+    EXPECT_TRUE(t.contact.found) << t.id;
+    // the shipped readings start where the readings in air end: 5-20 um, on the 1 um grid
+    const double seating = t.raw_displacement[t.raw_displacement.size() - clean.tests[i].displacement.size()];
+    // the shipped readings carry 10 mN of noise clipped at zero, ten times the air's: where that
+    // noise puts the extended line's zero after the onset, the test is flagged for its toe and
+    // its contact is the last reading in the noise, a reading before
+    toe += t.contact.toe_flag ? 1 : 0;
+    EXPECT_NEAR(t.contact.displacement, seating, t.contact.toe_flag ? 1e-6 + 1e-12 : 0.5e-6) << t.id;
+  }
+  EXPECT_LE(toe, 10u);
+  const FitResult r = fit_stiffness(raw, FitOptions{}), c = fit_stiffness(clean, FitOptions{});
+  for (std::size_t p : {0u, 2u}) {  // inside the clean file's 95 % intervals
+    EXPECT_GT(r.parameters[p].value, c.parameters[p].ci_low);
+    EXPECT_LT(r.parameters[p].value, c.parameters[p].ci_high);
+  }
 }
 
 TEST(CompressionLab, LongFileWithMetadataUnitsRowAndSynonyms) {

@@ -200,7 +200,7 @@ HeightColumn height_column(const io::Table& t, const std::vector<io::ResolvedCol
 }
 
 // Δh/h0 of every reading from a height, settlement or swell column: h0 (or
-// the reading's origin) is the reading at the swelling start, row `start`.
+// the reading's origin) is the reading of row `start`, the swelling start's.
 std::vector<double> dh_h0_of(const io::Table& t, const HeightColumn& h, std::size_t start, const LoggerOptions& lo) {
   std::vector<double> v;
   for (std::size_t r = 0; r < t.rows.size(); ++r) v.push_back(t.number(r, h.column.index) * h.column.to_si);
@@ -249,7 +249,9 @@ MeasuredCurve measured_from(io::Table& t, const io::ReadOptions& input, const Lo
   if (start == t.rows.size())
     throw InputError(Location{t.file, t.row_line.back(), c.index + 1L, c.header},
                      fmt::format("every reading is before the swelling start t0 = {:g} h", lo.t0 / 3600.0));
-  const std::vector<double> dh = dh_h0_of(t, hc, start, lo);
+  // h0 is the reading at t0; without one there, the last reading before it.
+  const bool at_t0 = !m.has_time || std::abs(axis[start] - lo.t0) <= 1e-12 * std::max(1.0, lo.t0);
+  const std::vector<double> dh = dh_h0_of(t, hc, at_t0 || start == 0 ? start : start - 1, lo);
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     const double a = m.has_time && lo.t0 != 0.0 ? axis[r] - lo.t0 : axis[r];
     if (r < start) {

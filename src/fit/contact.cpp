@@ -53,13 +53,16 @@ std::size_t onset_of(const std::vector<double>& f, std::size_t n, const Contact&
 }
 
 // Toe compensation: where the least-squares line of net force on
-// displacement over the initial loading branch [onset, onset + window],
-// extended, meets zero force; NaN when the branch does not rise.
+// displacement over the initial loading branch [onset, onset + window] (up to
+// a break, as find_break() sees one), extended, meets zero force; NaN
+// when the branch does not rise.
 double toe_intercept(const std::vector<double>& d, const std::vector<double>& f, std::size_t n, double window,
                      const Contact& c) {
-  double sd = 0, sf = 0, sdd = 0, sdf = 0, k = 0;
+  double sd = 0, sf = 0, sdd = 0, sdf = 0, k = 0, top = 0;
   for (std::size_t j = c.onset; j < n && d[j] <= d[c.onset] + window; ++j) {
     const double fj = f[j] - c.tare;
+    if (fj < 0.9 * top && top - fj > 10.0 * c.noise) break;  // the branch ends at a break
+    top = std::max(top, fj);
     sd += d[j], sf += fj, sdd += d[j] * d[j], sdf += d[j] * fj, k += 1;
   }
   const double sxx = sdd - sd * sd / k, sxy = sdf - sd * sf / k;
@@ -85,7 +88,7 @@ bool never_rises(const std::vector<double>& d, const std::vector<double>& f, std
   return slope * std::sqrt(sxx * 12.0 / k) <= threshold * residual_sd;  // the line's rise over the travel
 }
 
-// Evidence for the contact: over the readings up to the window's end, the
+// Evidence for the contact: over the readings up to the window's end (or a break), the
 // model "tare, then a line from the contact" must fit significantly better
 // than the file read as written, a line through its zero (extra-sum-of-squares
 // F test of 2 extra parameters at p < 0.001). A file that starts at contact
@@ -93,8 +96,12 @@ bool never_rises(const std::vector<double>& d, const std::vector<double>& f, std
 // read as written.
 bool contact_is_evidenced(const std::vector<double>& d, const std::vector<double>& f, std::size_t n, double window,
                           const Contact& c) {
-  double sdd0 = 0, sfd0 = 0, sff0 = 0, sdd = 0, sfd = 0, sff = 0, k = 0;
+  double sdd0 = 0, sfd0 = 0, sff0 = 0, sdd = 0, sfd = 0, sff = 0, k = 0, top = 0;
   for (std::size_t j = 0; j < n && d[j] - c.displacement <= window; ++j) {
+    if (d[j] > c.displacement) {  // after the contact: up to a break
+      if (f[j] - c.tare < 0.9 * top && top - (f[j] - c.tare) > 10.0 * c.noise) break;
+      top = std::max(top, f[j] - c.tare);
+    }
     const double x = d[j], y = f[j];
     sdd0 += x * x, sfd0 += x * y, sff0 += y * y;
     const double dx = std::max(0.0, d[j] - c.displacement), dy = f[j] - c.tare;

@@ -49,7 +49,8 @@ struct LoggerOptions {
 //   [dh_h0]  dh_h0, dh/h0, Δh/h0: a fraction (no unit) or in % (dh_h0_percent)
 // or, as a logger writes it, instead of dh_h0 (exactly one of the four):
 //   [height]     height, h, sample height; any length unit: Δh/h0 = (h − h0)/h0
-//                with h0 the reading at the swelling start t0
+//                with h0 the reading at the swelling start t0 (without a
+//                reading at t0: the last one before it)
 //   [settlement] settlement, dial, dial reading, lvdt, compression; any length
 //                unit, positive when the sample gets shorter: Δh/h0 = −(s − s0)/h0
 //   [swell]      swell, heave, expansion; positive when the sample grows: (w − w0)/h0
