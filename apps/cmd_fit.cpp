@@ -31,7 +31,7 @@ void add_fit(CLI::App& root) {
       "Fit eq. 2, k(x) = k0 [beta_k + (1 - beta_k) exp(-gamma_k x)], to single-particle compression tests "
       "(long-format CSV: test_id; w_percent or x; displacement_um|_mm|_m; force_N|_mN; optional "
       "diameter_um|_mm|_m; or a manifest of per-test machine files). Per test: the contact, tare and noise from the "
-      "readings (--contact), the first loading branch re-zeroed there and ended at a brittle break, then the apparent "
+      "readings (--contact), the first loading branch re-zeroed there (and ended at a brittle break with --at-break end), then the apparent "
       "stiffness k~ = sum(F d)/sum(d^2) over 0 < d <= window, k = k~/(2r); cyclic tests also get per-cycle loading "
       "and unloading stiffness and the relaxation of each hold. "
       "beta_k is fitted when the data identify it and fixed at 0.01 (the paper's Table 1) otherwise (--beta). "
