@@ -31,6 +31,8 @@ struct CalibrateArgs {
   double force = -1.0, stress_kpa = -1.0, tau_h = -1.0, window_um = 25.0;
   std::string driver = "quasi_static";
   FitCli fit;
+  RecordCli record;
+  double t0_h = 0.0, h0_mm = 0.0;
   OutputArgs output{c.out};
   InputArgs compression_input, measured_input;
 };
@@ -45,9 +47,11 @@ CalibrateOptions calibrate_options(const CalibrateArgs& o) {
   if (o.stress_kpa != -1.0) opt.stress_kpa = o.stress_kpa;
   if (o.tau_h != -1.0) opt.tau = o.tau_h * 3600.0;
   opt.compression_options.window = o.window_um * 1e-6;
+  apply_record_options(o.record, opt.compression_options);
   opt.fit = fit_options(o.fit);
   opt.compression_options.input = read_options(o.compression_input);
   opt.measured_input = read_options(o.measured_input);
+  opt.measured_logger = logger_options(o.t0_h, o.h0_mm);
   opt.driver = dem::driver_from_name(o.driver);
   opt.plots = !o.output.no_plot;
   return opt;
@@ -89,6 +93,7 @@ void add_calibrate_inputs(CLI::App& c, CalibrateArgs& o) {
       ->check(input_file());
   add_input_options(c, o.compression_input, fit::compression_column_roles(), "compression-test CSV or its test files");
   add_input_options(c, o.measured_input, measured_column_roles(), "measured curve", "measured-");
+  add_logger_options(c, o.t0_h, o.h0_mm);
   add_scene_options(c, o.scene, "scene file (TOML)", "override a scene key, key=value (repeatable; after the driver settings)");
   c.add_option("--force", o.force, "plate force F in N [default: the scene's]")->check(positive());
   c.add_option("--stress-kpa", o.stress_kpa, "vertical stress in kPa, applied as F = p * W * d_mean")
@@ -98,6 +103,7 @@ void add_calibrate_inputs(CLI::App& c, CalibrateArgs& o) {
   c.add_option("--window-um", o.window_um, "displacement window of the compression fit, um")
       ->capture_default_str()
       ->check(positive());
+  add_record_options(c, o.record);
   add_fit_options(c, o.fit);
 }
 
