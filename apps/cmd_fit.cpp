@@ -8,6 +8,7 @@
 #include "input_cli.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/fit/compression.hpp"
+#include "swelldem/fit/lack_of_fit.hpp"
 #include "swelldem/report/fit_report.hpp"
 #include "swelldem/fit/stiffness_fit.hpp"
 #include "swelldem/io/output.hpp"
@@ -80,7 +81,7 @@ void add_fit(CLI::App& root) {
     else
       std::printf("%s", report::fit_text(data, result).c_str());
     std::fflush(stdout);
-    report::refuse_lack_of_fit(data, result);  // after the outputs: they are information
+    fit::refuse_lack_of_fit(data, result);  // after the outputs: they are information
   });
 }
 

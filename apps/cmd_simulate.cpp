@@ -68,8 +68,13 @@ void run_simulate_command(const SimulateArgs& o) {
   out.write("curve.csv", report::curve_csv(r));
   out.write("summary.json", summary.dump(2) + "\n");
   out.write("scene.toml", dem::to_toml(scene));
-  if (!r.complete) out.write("INCOMPLETE", r.stop_message + "\n");
+  if (!r.complete) out.write(io::kIncompleteName, r.stop_message + "\n");
   if (!o.output.no_plot) report::plot_curve(out.path("curve.png"), r);
+  if (!r.complete && out.target_holds_complete_run())
+    throw NumericalError(fmt::format("the run stopped early: {}; {} holds an earlier complete run, which is kept "
+                                     "untouched (an incomplete run never replaces a complete one; give another "
+                                     "--out to keep the incomplete curve)",
+                                     r.stop_message, o.output.out));
   out.commit();
   if (o.output.json) std::printf("%s\n", summary.dump().c_str());
   if (!r.complete)
@@ -89,8 +94,9 @@ void add_simulate(CLI::App& root) {
       "simulate",
       "DEM oedometer: spheres swelling (eq. 1) and softening (eq. 2) under a constant top force, x driven by eq. 3. "
       "Writes curve.csv, summary.json, curve.png (and VTK snapshots) into --out. A run stopped by a stability guard "
-      "keeps curve.csv up to the stop, marks the folder with INCOMPLETE and summary.json \"complete\": false, and "
-      "exits with status 3.\n" + registry_help());
+      "exits with status 3 and keeps curve.csv up to the stop, marking the folder with INCOMPLETE and summary.json "
+      "\"complete\": false, unless --out holds an earlier complete run: that is kept untouched and the incomplete "
+      "curve is not written.\n" + registry_help());
   o->config = add_scene_options(*c, o->scene, "scene file (TOML, every key with its unit)",
                                 "override a scene key: --set key=value (repeatable), e.g. --set n_particles=100");
   c->add_option("--packing", o->packing,
@@ -102,7 +108,7 @@ void add_simulate(CLI::App& root) {
                                   "N, constant downward force on the top plate (> 0) [default: the scene's force]");
   c->add_option("--vtk-every", o->vtk_every, "swelling steps between VTK snapshots in OUT/vtk (0 = none)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   add_threads_option(*c, o->threads,
                      fmt::format("threads of the DEM engine in the swelling phase; the curve is the same bits for any "
                                  "count [default: 0 = automatic, all cores from {} particles on, one below]",

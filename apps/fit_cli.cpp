@@ -72,7 +72,7 @@ void add_fit_options(CLI::App& c, FitCli& o) {
       ->group(group);
   c.add_option("--max-iterations", o.max_iterations,
                "Ceres iterations allowed per solve; a start that needs more counts as not converged")
-      ->check(CLI::PositiveNumber)
+      ->check(positive())
       ->capture_default_str()
       ->group(group);
 }

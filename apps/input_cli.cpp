@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "options.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/workflow/option_words.hpp"
 
@@ -61,11 +62,11 @@ void add_logger_options(CLI::App& cmd, double& t0_h, double& h0_mm) {
                  "comparison (shown in the figure), time is counted from it, and a height or settlement reading "
                  "there is h0's")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   cmd.add_option("--h0-mm", h0_mm,
                  "sample height at the swelling start, mm: needed with a settlement/dial or swell column [default: "
                  "none]")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
 }
 
 LoggerOptions logger_options(double t0_h, double h0_mm) { return {t0_h * 3600.0, h0_mm * 1e-3}; }

@@ -133,7 +133,7 @@ TEST(CliExitCodes, Calibrate) {
       {"calibrate --stress-kpa inf --out {d}/out", 2, "--stress-kpa"},
       {"calibrate --window-um nan --out {d}/out", 2, "--window-um"},
       {"calibrate --noise-sd -1e-3 --out {d}/out", 2, "--noise-sd"},
-      {"calibrate --noise-sd 1e308 --out {d}/out", 2, "--noise-sd: expected a number of magnitude at most 1e+30"},
+      {"calibrate --noise-sd 1e308 --out {d}/out", 2, "--noise-sd: must be in [0, 1) (a fraction of dh/h0), got 1e308"},
       {"calibrate --tau-h 1e308 --out {d}/out", 2, "--tau-h: expected a number of magnitude at most 1e+30"},
       {"calibrate --noise-sd 1e30 --out {d}/out", 2, "--noise-sd: must be in [0, 1) (a fraction of dh/h0), got 1e30"},
       {"calibrate --seed 1 --set seed=18446744073709551600 --members 32 --out {d}/out", 2,

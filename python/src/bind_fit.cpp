@@ -9,6 +9,7 @@
 
 #include "core.hpp"
 #include "swelldem/fit/compression.hpp"
+#include "swelldem/fit/lack_of_fit.hpp"
 #include "swelldem/fit/stiffness_fit.hpp"
 #include "swelldem/model1d.hpp"
 #include "swelldem/report/fit_report.hpp"
@@ -44,7 +45,7 @@ py::tuple fit(const std::string& path, const std::string& text, const py::dict& 
     const fit::FitResult result = fit::fit_stiffness(data, fopt);
     std::string message;
     try {
-      report::refuse_lack_of_fit(data, result);
+      fit::refuse_lack_of_fit(data, result);
     } catch (const NumericalError& e) {
       message = e.what();
     }

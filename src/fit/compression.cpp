@@ -500,4 +500,9 @@ CompressionGroup summarise_group(const std::vector<CompressionTest>& tests, doub
   return g;
 }
 
+std::string water_content_text(const CompressionData& d, double x) {
+  const bool percent = d.units.water == "w_percent";
+  return fmt::format("{} = {:g}{}", percent ? "w" : "x", percent ? x * 100.0 : x, percent ? " %" : "");
+}
+
 }  // namespace swelldem::fit

@@ -6,10 +6,14 @@
 #include <utility>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/fisher_f.hpp>
 #include <boost/math/distributions/normal.hpp>
 #include <boost/math/distributions/students_t.hpp>
+
+#include "swelldem/error.hpp"
 
 namespace swelldem::fit::detail {
 namespace {
@@ -122,5 +126,24 @@ void lack_of_fit(const FitState& f, FitResult& res) {
 namespace swelldem::fit {
 
 bool lack_of_fit_refused(const FitResult& r) { return r.lack_of_fit.rejected && !r.options.accept_lack_of_fit; }
+
+std::string lack_of_fit_message(const CompressionData& d, const FitResult& r) {
+  const LackOfFit& l = r.lack_of_fit;
+  if (!l.rejected) return "";
+  std::string where;
+  for (std::size_t g : l.worst_groups)
+    where += fmt::format("{}{} (z = {:.1f})", where.empty() ? "" : ", ", water_content_text(d, r.groups[g].x),
+                         r.groups[g].z);
+  return fmt::format("eq. 2 does not describe these data: the lack-of-fit test rejects it (p = {:.2g} < {:g}); "
+                     "the group means furthest from the fitted curve are at {}",
+                     l.p_value, l.level, where);
+}
+
+void refuse_lack_of_fit(const CompressionData& d, const FitResult& r) {
+  if (!lack_of_fit_refused(r)) return;
+  throw NumericalError(lack_of_fit_message(d, r) +
+                       "; the fitted parameters do not calibrate eq. 2 (give --accept-lack-of-fit to go on with "
+                       "them anyway)");
+}
 
 }  // namespace swelldem::fit

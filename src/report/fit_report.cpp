@@ -34,10 +34,6 @@ std::string unit_of(const std::string& column) {
 
 const char* unit_name(int i) { return i == 0 ? "N/m^2" : "1"; }
 
-// "w = 4.05 %" or "x = 0.0405"
-std::string water_at(const CompressionData& d, double x) {
-  return fmt::format("{} = {:g}{}", percent(d) ? "w" : "x", water_out(d, x), percent(d) ? " %" : "");
-}
 
 nlohmann::json lack_of_fit_json(const FitResult& r) {
   const LackOfFit& l = r.lack_of_fit;
@@ -60,24 +56,6 @@ nlohmann::json lack_of_fit_json(const FitResult& r) {
 }
 
 }  // namespace
-
-std::string lack_of_fit_message(const CompressionData& d, const FitResult& r) {
-  const LackOfFit& l = r.lack_of_fit;
-  if (!l.rejected) return "";
-  std::string where;
-  for (std::size_t g : l.worst_groups)
-    where += fmt::format("{}{} (z = {:.1f})", where.empty() ? "" : ", ", water_at(d, r.groups[g].x), r.groups[g].z);
-  return fmt::format("eq. 2 does not describe these data: the lack-of-fit test rejects it (p = {:.2g} < {:g}); "
-                     "the group means furthest from the fitted curve are at {}",
-                     l.p_value, l.level, where);
-}
-
-void refuse_lack_of_fit(const CompressionData& d, const FitResult& r) {
-  if (!fit::lack_of_fit_refused(r)) return;
-  throw NumericalError(lack_of_fit_message(d, r) +
-                       "; the fitted parameters do not calibrate eq. 2 (give --accept-lack-of-fit to go on with "
-                       "them anyway)");
-}
 
 std::string fit_decisions_markdown(const CompressionData& d, const FitResult& r) {
   std::string md =

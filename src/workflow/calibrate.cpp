@@ -12,7 +12,7 @@
 #include "swelldem/distribute/distribute.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/io/output.hpp"
-#include "swelldem/report/fit_report.hpp"  // refuse_lack_of_fit, until it moves to fit/
+#include "swelldem/fit/lack_of_fit.hpp"
 
 namespace fs = std::filesystem;
 
@@ -125,7 +125,7 @@ CalibrationResult calibrate(const CalibrateOptions& o) {
 
   // 1. Fit eq. 2.
   r.fit = fit::fit_stiffness(r.data, o.fit);
-  report::refuse_lack_of_fit(r.data, r.fit);  // before the DEM, unless --accept-lack-of-fit
+  fit::refuse_lack_of_fit(r.data, r.fit);  // before the DEM, unless --accept-lack-of-fit
   const SofteningLaw fitted = r.fit.law();
 
   // 2. The ensemble prediction.

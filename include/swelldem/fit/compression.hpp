@@ -187,4 +187,8 @@ std::vector<std::string> compression_column_roles();
 // diameter when neither options.diameter nor another test's diameter exists.
 CompressionData make_compression_data(std::vector<CompressionTest> tests, const CompressionOptions& options);
 
+// A water content x (fraction) in the words of the file it came from: "w = 4.05 %" for a file
+// with w_percent, "x = 0.0405" for one with x.
+std::string water_content_text(const CompressionData& data, double x);
+
 }  // namespace swelldem::fit

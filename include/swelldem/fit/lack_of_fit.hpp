@@ -4,9 +4,11 @@
 // the test of lack of fit built from them (see fit/stiffness_fit.hpp for the
 // statistic). The decision whether a caller goes on with a rejected fit is
 // made here, once, from the result and its options (accept_lack_of_fit), so
-// `fit`, `calibrate` and any other caller stop on the same rule; the message
-// is the report's (report::refuse_lack_of_fit).
+// `fit`, `calibrate` and any other caller stop on the same rule, with the same
+// message (refuse_lack_of_fit).
 #pragma once
+
+#include <string>
 
 #include "swelldem/fit/fit_state.hpp"
 #include "swelldem/fit/stiffness_fit.hpp"
@@ -15,6 +17,13 @@ namespace swelldem::fit {
 
 // True when the lack-of-fit test rejected eq. 2 and the options do not accept it.
 bool lack_of_fit_refused(const FitResult& result);
+// "eq. 2 does not describe these data: ... p = ..., the group means furthest
+// from the curve are at ..." when the lack-of-fit test rejects eq. 2, else "".
+std::string lack_of_fit_message(const CompressionData& data, const FitResult& result);
+// Throws NumericalError with that message (and how to go on) when lack_of_fit_refused(): where a
+// caller stops before using the parameters (fit exits 3 after writing its outputs; calibrate
+// stops before the DEM).
+void refuse_lack_of_fit(const CompressionData& data, const FitResult& result);
 
 }  // namespace swelldem::fit
 

@@ -43,7 +43,7 @@
 //    F test of lack of fit against pure error instead.
 //    Rejected below lack_of_fit_level (0.01). The fit is still returned;
 //    fit::lack_of_fit_refused() (fit/lack_of_fit.hpp) says whether a caller
-//    stops, report::refuse_lack_of_fit() stops with the message.
+//    stops, fit::refuse_lack_of_fit() (fit/lack_of_fit.hpp) stops with the message.
 //  * flags: a test is an outlier against the other tests of its group (robust
 //    z from the group's median and Qn scatter), not against the curve; a test
 //    whose window R² is below min_r2 is flagged brittle, and with

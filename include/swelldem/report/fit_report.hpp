@@ -44,14 +44,6 @@ nlohmann::json fit_json(const fit::CompressionData& data, const fit::FitResult& 
 nlohmann::json test_files_json(const fit::CompressionData& data);
 // A table for the terminal; a rejected lack-of-fit test is said first.
 std::string fit_text(const fit::CompressionData& data, const fit::FitResult& result);
-// "eq. 2 does not describe these data: ... p = ..., the group means furthest
-// from the curve are at ..." when the lack-of-fit test rejects eq. 2, else "".
-std::string lack_of_fit_message(const fit::CompressionData& data, const fit::FitResult& result);
-// Throws NumericalError with that message (and how to go on) when eq. 2 is
-// rejected and options.accept_lack_of_fit is false: where a caller stops
-// before using the parameters (fit exits 3 after writing its outputs;
-// calibrate stops before the DEM).
-void refuse_lack_of_fit(const fit::CompressionData& data, const fit::FitResult& result);
 // Markdown paragraphs for a report: how beta_k was chosen and why, the
 // lack-of-fit test, the brittle tests.
 std::string fit_decisions_markdown(const fit::CompressionData& data, const fit::FitResult& result);
