@@ -24,6 +24,7 @@ void add_synth_oedometer(CLI::App& root);
 void add_fit(CLI::App& root);
 void add_synth_compression(CLI::App& root);
 void add_prepare(CLI::App& root);
+void add_infer(CLI::App& root);
 
 // The registered contact laws and swelling drivers with their summaries, for --help.
 std::string registry_help();

@@ -73,6 +73,7 @@ Ending run(int argc, char** argv) {
   swelldem::cli::add_simulate(app);
   swelldem::cli::add_compare(app);
   swelldem::cli::add_calibrate(app);
+  swelldem::cli::add_infer(app);
   swelldem::cli::add_sweep(app);
   swelldem::cli::add_synth_oedometer(app);
   swelldem::cli::add_fit(app);

@@ -1,0 +1,129 @@
+// swelldem infer — a posterior of k0, beta_k, gamma_k and tau from compression tests and measured curves.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "fit_cli.hpp"
+#include "input_cli.hpp"
+#include "option_groups.hpp"
+#include "options.hpp"
+#include "shipped_data.hpp"
+#include "swelldem/distribute/parallel.hpp"
+#include "swelldem/io/output.hpp"
+#include "swelldem/report/infer_report.hpp"
+#include "swelldem/report/progress.hpp"
+#include "swelldem/workflow/infer.hpp"
+
+namespace swelldem::cli {
+
+namespace {
+
+struct InferArgs {
+  InferOptions c = default_infer_options(shipped_data(""));
+  SceneArgs scene{c.scene, {}};
+  double tau_h = -1.0, window_um = 25.0;
+  FitCli fit;
+  OutputArgs output{c.out};
+  InputArgs compression_input, measured_input;
+};
+
+InferOptions infer_options(const InferArgs& o) {
+  InferOptions opt = o.c;
+  opt.scene = o.scene.config;
+  opt.overrides = o.scene.sets;
+  opt.out = o.output.out;
+  if (o.tau_h != -1.0) opt.tau = o.tau_h * 3600.0;
+  opt.compression_options.window = o.window_um * 1e-6;
+  opt.fit = fit_options(o.fit);
+  opt.compression_options.input = read_options(o.compression_input);
+  opt.measured_input = read_options(o.measured_input);
+  return opt;
+}
+
+void run_infer_command(const InferArgs& o) {
+  InferOptions opt = infer_options(o);
+  std::vector<std::filesystem::path> inputs = {opt.compression, opt.scene};
+  for (const auto& m : opt.measured) inputs.emplace_back(m);
+  const io::OutputClaim claim(opt.out, io::TargetKind::folder, inputs);  // refused now, not after the DEM
+  const bool quiet = o.output.quiet || o.output.json;
+  report::Progress bar("DEM runs", quiet);
+  opt.progress = bar.counter();
+  if (!quiet) opt.stage = [](const std::string& s) { std::fprintf(stderr, "infer: %s\n", s.c_str()); };
+  InferResult r;
+  const auto files = report::infer_and_write(opt, !o.output.no_plot, r);
+  bar.finish();
+  if (o.output.json) {
+    auto j = report::inference_json(r);
+    j["out"] = opt.out;
+    j["files"] = files;
+    std::printf("%s\n", j.dump(2).c_str());
+    return;
+  }
+  std::printf("%s", report::inference_text(r, opt.out).c_str());
+}
+
+void add_infer_inputs(CLI::App& c, InferArgs& o) {
+  c.add_option("--compression", o.c.compression, "compression-test CSV or manifest (the same fit options as calibrate)")
+      ->capture_default_str()
+      ->check(input_file());
+  c.add_option("--measured", o.c.measured,
+               "measured oedometer CSV (x or time_s/time_min/time_h; dh_h0 or dh_h0_percent); repeatable, one per curve, "
+               "each with its --force")
+      ->required()
+      ->check(input_file());
+  c.add_option("--force", o.c.forces, "plate force in N of the --measured curve in the same position; repeatable")
+      ->required()
+      ->check(positive());
+  add_input_options(c, o.compression_input, fit::compression_column_roles(), "compression-test CSV or its test files");
+  add_input_options(c, o.measured_input, measured_column_roles(), "measured curves", "measured-");
+  add_scene_options(c, o.scene, "scene file (TOML)", "override a scene key, key=value (repeatable)");
+  c.add_option("--window-um", o.window_um, "displacement window of the compression fit, um")
+      ->capture_default_str()
+      ->check(positive());
+  add_fit_options(c, o.fit);
+}
+
+void add_infer_posterior(CLI::App& c, InferArgs& o) {
+  c.add_option("--params", o.c.params,
+               "parameters to infer, from k0, beta_k, gamma_k, tau (the others stay at the compression fit's values)")
+      ->capture_default_str();
+  c.add_option("--tau-h", o.tau_h, "fixes tau of eq. 3, in hours (otherwise inferred for a time axis)")->check(positive());
+  c.add_option("--noise-sd", o.c.noise_sd,
+               "standard deviation of a measured point's own noise, in dh/h0 (besides the packing scatter)")
+      ->capture_default_str()
+      ->check(non_negative());
+  c.add_option("--budget", o.c.budget, "DEM member runs allowed over all curves")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  c.add_option("--seed", o.c.seed, "seed of the sampler")->capture_default_str();
+}
+
+}  // namespace
+
+void add_infer(CLI::App& root) {
+  auto o = std::make_shared<InferArgs>();
+  o->c.threads = default_threads();
+  auto* c = root.add_subcommand(
+      "infer",
+      "A posterior of k0, beta_k, gamma_k and tau from compression tests and measured oedometer curves. The tests "
+      "enter as their likelihood over all three parameters of eq. 2; each measured curve as one lab sample around "
+      "the DEM's ensemble mean, with the packing scatter and the measurement noise as its spread. A Gaussian-process "
+      "emulator built on at most --budget DEM runs (a Halton design, then a round where the posterior lies) is "
+      "sampled by adaptive Metropolis. Writes posterior.csv, compression_posterior.csv, predictive.csv, design.csv, "
+      "scene.toml, corner.png, band_<k>.png, infer.json and report.md into --out (docs/inference.md).");
+  add_infer_inputs(*c, *o);
+  add_infer_posterior(*c, *o);
+  add_threads_option(*c, o->c.threads, "DEM runs in parallel [default: the cores this process may use]");
+  add_output_options(*c, o->output,
+                     {"output folder", "print the summary (infer.json) as one JSON object on stdout",
+                      "no progress lines", "no PNG figures"})
+      ->capture_default_str();
+  c->callback([o] { run_infer_command(*o); });
+}
+
+}  // namespace swelldem::cli
