@@ -246,6 +246,15 @@ int minimum_budget(int stiffness_free, int curves, const InferenceOptions& o) {
   return points * o.members * curves;
 }
 
+void check_budget(int d, int curves, const InferenceOptions& o) {
+  if (o.budget < minimum_budget(d, curves, o))
+    throw InputError(Location{o.budget_option, 0, 0, ""},
+                     fmt::format("a budget of {} model runs is below what the design needs: {} for {} free stiffness "
+                                 "parameter(s), {} curve(s) and {} packings per point ({} points per parameter in the "
+                                 "first round)",
+                                 o.budget, minimum_budget(d, curves, o), d, curves, o.members, kPointsPerParameter));
+}
+
 InferenceResult run_inference(const ParameterSet& parameters, const std::optional<CompressionLikelihood>& compression,
                               const std::vector<CurveInput>& curves, const InferenceOptions& o) {
   InferenceResult r;
@@ -254,12 +263,7 @@ InferenceResult run_inference(const ParameterSet& parameters, const std::optiona
   r.stiffness_index = stiffness_indices(parameters);
   const int d = static_cast<int>(r.stiffness_index.size());
   if (curves.empty()) throw InputError("no measured curve to infer from (--measured FILE --force F)");
-  if (o.budget < minimum_budget(d, static_cast<int>(curves.size()), o))
-    throw InputError(Location{o.budget_option, 0, 0, ""},
-                     fmt::format("a budget of {} model runs is below what the design needs: {} for {} free stiffness "
-                                 "parameter(s), {} curve(s) and {} packings per point ({} points per parameter in the first round)",
-                                 o.budget, minimum_budget(d, static_cast<int>(curves.size()), o), d, curves.size(),
-                                 o.members, kPointsPerParameter));
+  check_budget(d, static_cast<int>(curves.size()), o);
   if (compression && d > 0) {
     tell(o, "compression-only posterior");
     Posterior p{parameters, compression, {}};

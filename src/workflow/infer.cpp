@@ -188,12 +188,7 @@ InferResult infer_posterior(const InferOptions& o) {
   io.stage = o.stage;
   int stiffness_free = 0;
   for (const auto& p : parameters.free) stiffness_free += p.name != "tau" ? 1 : 0;
-  if (o.budget < infer::minimum_budget(stiffness_free, static_cast<int>(o.measured.size()), io))
-    throw InputError(Location{"--budget", 0, 0, ""},
-                     fmt::format("{} DEM runs is below what the design needs: at least {} for {} free stiffness "
-                                 "parameter(s) and {} curve(s)",
-                                 o.budget, infer::minimum_budget(stiffness_free, static_cast<int>(o.measured.size()), io),
-                                 stiffness_free, o.measured.size()));
+  infer::check_budget(stiffness_free, static_cast<int>(o.measured.size()), io);  // before any DEM run
   if (o.stage) o.stage(fmt::format("preparing {} packings", o.members));
   const std::vector<dem::Packing> packings = prepare_packings(scene, o.members, o.threads);
   std::vector<DemForwardModel> models;

@@ -88,6 +88,8 @@ struct InferenceResult {
 
 // The minimum budget for `stiffness_free` free stiffness parameters and `curves` curves.
 int minimum_budget(int stiffness_free, int curves, const InferenceOptions& options);
+// Refuses (InputError naming options.budget_option) a budget below minimum_budget().
+void check_budget(int stiffness_free, int curves, const InferenceOptions& options);
 
 InferenceResult run_inference(const ParameterSet& parameters, const std::optional<CompressionLikelihood>& compression,
                               const std::vector<CurveInput>& curves, const InferenceOptions& options);
