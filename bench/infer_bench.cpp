@@ -1,7 +1,7 @@
 // infer_bench — simulation-based calibration of `swelldem infer`'s algorithm: over synthetic cases
 // drawn from the prior, how often the 95 % credible intervals hold the truth.
 //
-// Usage: infer_bench [--cases N] [--budget B]     (defaults 30 cases, 160 model runs each)
+// Usage: infer_bench [--cases N] [--budget B] [--exact 1]   (defaults 30 cases, 160 model runs each)
 //   The model is the two-particle stand-in (eq. 6 with a synthetic packing scatter of sd 0.004,
 //   infer/forward_model.hpp), which makes the whole algorithm — compression-only posterior,
 //   design box, Halton round, emulator, refinement round, MCMC — affordable in minutes for many
@@ -10,7 +10,9 @@
 //   gamma_k uniform on [2, 30]), makes compression groups at x = 0.04 … 0.16 (10 tests, 5 % sd per
 //   test) and one curve of a packing the design never uses plus noise 0.002, and runs
 //   run_inference(). It prints the coverage of each parameter with its binomial standard error
-//   (target 0.88–0.99), the mean held-out error and the runs per case.
+//   (target 0.88–0.99), the mean held-out error and the runs per case. With --exact 1 the same
+//   cases are sampled with the exact model (eq. 6 and its known scatter, no emulator, no design
+//   box): what the likelihood and the sampler do alone.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -64,11 +66,12 @@ Case make_case(const ParameterSet& p, TwoParticleModel& model, int index) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int cases = 30, budget = 160;
+  int cases = 30, budget = 160, exact = 0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     if (a == "--cases") cases = std::atoi(argv[i + 1]);
     if (a == "--budget") budget = std::atoi(argv[i + 1]);
+    if (a == "--exact") exact = std::atoi(argv[i + 1]);
   }
   ParameterSet p;
   p.free = {make_prior("k0", Scale::log_uniform, 0.5, 2.0), make_prior("beta_k", Scale::log_uniform, 1e-3, 1.0),
@@ -89,7 +92,24 @@ int main(int argc, char** argv) {
     o.sampler.seed = 7 + static_cast<std::uint64_t>(k);
     CurveInput in{c.measured, &model, 0.5, "stand-in"};
     try {
-      const InferenceResult r = run_inference(p, c.compression, {in}, o);
+      InferenceResult r;
+      if (exact != 0) {
+        Posterior post{p, c.compression, {}};
+        const Eigen::MatrixXd scatter = model.scatter_covariance();
+        post.curves.push_back({CurveLikelihood(c.measured, model.grid(), 0.5, o.noise_sd),
+                               [&model, scatter](const SofteningLaw& law) {
+                                 return CurvePrediction{model.mean_curve(law), scatter};
+                               }});
+        const Eigen::Vector3d start(0.0, std::log(0.03), 12.0);
+        r.joint = sample_posterior([&](const Eigen::VectorXd& z) { return post.log_density(z); }, start,
+                                   0.05 * (p.z_hi() - p.z_lo()), o.sampler);
+        r.parameters = p;
+        r.curves.resize(1);
+        r.curves[0].rounds.resize(1);
+        r.curves[0].rounds[0].held_out_rms = 0;
+      } else {
+        r = run_inference(p, c.compression, {in}, o);
+      }
       const auto s = summarise(r.joint, r.parameters);
       const double truth[3] = {c.truth.k0, c.truth.beta_k, c.truth.gamma_k};
       std::string line = fmt::format("case {:2d}:", k);
