@@ -73,11 +73,11 @@ Ending run(int argc, char** argv) {
   swelldem::cli::add_simulate(app);
   swelldem::cli::add_compare(app);
   swelldem::cli::add_calibrate(app);
-  swelldem::cli::add_infer(app);
   swelldem::cli::add_sweep(app);
   swelldem::cli::add_synth_oedometer(app);
   swelldem::cli::add_fit(app);
   swelldem::cli::add_synth_compression(app);
+  swelldem::cli::add_infer(app);
   if (distribute::is_root() && unknown_command(app, argc, argv)) return {1, {}};
   try {
     app.parse(argc, argv);
