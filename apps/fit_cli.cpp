@@ -1,10 +1,7 @@
 #include "fit_cli.hpp"
 
-#include <algorithm>
-
-#include <fmt/format.h>
-
 #include "options.hpp"
+#include "swelldem/workflow/option_words.hpp"
 
 namespace swelldem::cli {
 
@@ -80,55 +77,77 @@ void add_fit_options(CLI::App& c, FitCli& o) {
       ->group(group);
 }
 
-namespace {
-
-// beta_k from --beta, --fix beta_k=V and --free beta_k; contradictions are usage errors.
-void choose_beta(const FitCli& o, bool fix_beta, bool free_beta, fit::FitOptions& f) {
-  const bool given = o.beta_option != nullptr && o.beta_option->count() > 0;
-  auto conflict = [](const std::string& what) { refuse_option("--beta", what + " contradict each other"); };
-  if (o.beta == "free") {
-    if (fix_beta) conflict("--beta free and --fix beta_k");
-    f.fixed[1].reset();
-  } else if (o.beta == "fixed") {
-    if (free_beta) conflict("--beta fixed and --free beta_k");
-    f.choose_beta = false;
-  } else if (free_beta) {
-    if (given) conflict("--beta auto and --free beta_k");
-    f.fixed[1].reset();
-  } else {
-    f.choose_beta = given || !fix_beta;  // --fix beta_k=V alone fixes beta_k; with --beta auto V is the fallback
-  }
+void add_record_options(CLI::App& c, RecordCli& o) {
+  const std::string group = "Compression records";
+  c.add_option("--contact", o.contact,
+               "how the contact is found in each test's readings. toe: the tare (median) and noise (robust sd) of the "
+               "readings before contact, the onset where the force rises --contact-sd noise sd above the tare, and "
+               "the contact where the initial linear loading branch (onset to onset + window) extended meets zero "
+               "force; onset: the last reading in the noise; off: the file's displacement zero, forces as read. A "
+               "file with fewer than --baseline-readings readings in the noise before the force rises starts at "
+               "contact and is read as written")
+      ->check(CLI::IsMember({"toe", "onset", "off"}))
+      ->capture_default_str()
+      ->group(group);
+  c.add_option("--contact-sd", o.contact_sd,
+               "onset threshold, in noise sd above the tare (3 readings in a row). Forces below zero are data "
+               "down to 10 noise sd below the tare; a test with a reading beyond that is refused")
+      ->check(positive())
+      ->capture_default_str()
+      ->group(group);
+  c.add_option("--baseline-readings", o.baseline_readings,
+               "readings in the noise before contact needed to measure tare and noise")
+      ->check(CLI::Range(std::size_t{2}, std::size_t{100000}))
+      ->capture_default_str()
+      ->group(group);
+  c.add_option("--at-break", o.at_break,
+               "a brittle break (the force drops below 90 % of its maximum by more than 10 noise sd): end: the "
+               "window ends at the reading before the drop; keep: the window runs on past it (the break still "
+               "flags the test)")
+      ->check(CLI::IsMember({"end", "keep"}))
+      ->capture_default_str()
+      ->group(group);
+  c.add_option("--cyclic", o.cyclic,
+               "stiffness k of a cyclic test for eq. 2: first: its first loading branch (the virgin curve, like a "
+               "test that loads once); mean: the mean loading stiffness of its cycles")
+      ->check(CLI::IsMember({"first", "mean"}))
+      ->capture_default_str()
+      ->group(group);
+  c.add_option("--cycle-tolerance", o.cycle_tolerance,
+               "relative change of the mean loading (unloading) stiffness from the first cycle within which it "
+               "counts as constant through the cycles; also the unloading/loading difference reported")
+      ->check(CLI::Range(1e-6, 0.99))
+      ->capture_default_str()
+      ->group(group);
 }
 
-}  // namespace
+void apply_record_options(const RecordCli& o, fit::CompressionOptions& c) {
+  c.contact.rule = fit::parse_contact_rule(o.contact);
+  c.contact.threshold = o.contact_sd;
+  c.contact.min_baseline = o.baseline_readings;
+  c.contact.end_at_break = o.at_break == "end";
+  c.cyclic = fit::parse_cyclic_stiffness(o.cyclic);
+  c.cycle_tolerance = o.cycle_tolerance;
+}
 
 fit::FitOptions fit_options(const FitCli& o) {
-  fit::FitOptions f;
-  f.mode = fit::parse_mode(o.mode);
-  f.weights = fit::parse_weights(o.weights);
-  f.loss = fit::parse_loss(o.loss);
-  f.loss_scale = o.loss_scale;
-  f.brittle = fit::parse_brittle(o.brittle);
-  f.starts = o.starts;
-  f.max_iterations = o.max_iterations;
-  f.min_r2 = o.min_r2;
-  f.flag_z = o.flag_z;
-  f.lack_of_fit_level = o.lack_of_fit_level;
-  f.accept_lack_of_fit = o.accept_lack_of_fit;
-  bool fix_beta = false;
-  for (const auto& s : o.fix) {
-    const auto [i, v] = fit::parse_fix(s);
-    if (std::find(o.free.begin(), o.free.end(), fit::kParameterNames[static_cast<std::size_t>(i)]) != o.free.end())
-      refuse_option("--fix", fmt::format("--fix {} and --free {} contradict each other", s,
-                                         fit::kParameterNames[static_cast<std::size_t>(i)]));
-    f.fixed[static_cast<std::size_t>(i)] = v;
-    fix_beta = fix_beta || i == 1;
-  }
-  const bool free_beta = std::find(o.free.begin(), o.free.end(), "beta_k") != o.free.end();
-  for (const auto& name : o.free)
-    if (name != "beta_k") f.fixed[static_cast<std::size_t>(fit::parameter_index(name))].reset();
-  choose_beta(o, fix_beta, free_beta, f);
-  return f;
+  FitWords w;
+  w.mode = o.mode;
+  w.weights = o.weights;
+  w.loss = o.loss;
+  w.loss_scale = o.loss_scale;
+  w.beta = o.beta;
+  w.beta_given = o.beta_option != nullptr && o.beta_option->count() > 0;
+  w.fix = o.fix;
+  w.free = o.free;
+  w.brittle = o.brittle;
+  w.starts = o.starts;
+  w.max_iterations = o.max_iterations;
+  w.min_r2 = o.min_r2;
+  w.flag_z = o.flag_z;
+  w.lack_of_fit_level = o.lack_of_fit_level;
+  w.accept_lack_of_fit = o.accept_lack_of_fit;
+  return swelldem::fit_options(w);
 }
 
 }  // namespace swelldem::cli

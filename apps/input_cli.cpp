@@ -3,16 +3,10 @@
 #include <algorithm>
 
 #include "swelldem/error.hpp"
+#include "swelldem/workflow/option_words.hpp"
 
 namespace swelldem::cli {
 namespace {
-
-char separator_of(const std::string& s) {
-  if (s == "," || s == "comma") return ',';
-  if (s == ";" || s == "semicolon") return ';';
-  if (s == "tab" || s == "\\t" || s == "\t") return '\t';
-  return 0;
-}
 
 std::string join(const std::vector<std::string>& v) {
   std::string s;
@@ -58,12 +52,22 @@ void add_input_options(CLI::App& cmd, InputArgs& args, const std::vector<std::st
 }
 
 io::ReadOptions read_options(const InputArgs& args) {
-  io::ReadOptions o;
-  for (const auto& spec : args.columns) o.columns.push_back(io::parse_column_mapping(spec));
-  o.header_row = args.header_row;
-  o.delimiter = args.delimiter.empty() ? 0 : separator_of(args.delimiter);
-  o.decimal = args.decimal.empty() ? 0 : args.decimal.front();
-  return o;
+  return swelldem::read_options(ReadWords{args.columns, args.header_row, args.delimiter, args.decimal});
 }
+
+void add_logger_options(CLI::App& cmd, double& t0_h, double& h0_mm) {
+  cmd.add_option("--t0-h", t0_h,
+                 "swelling start on the measured file's time axis, in hours: readings before it are left out of the "
+                 "comparison (shown in the figure), time is counted from it, and a height or settlement reading "
+                 "there is h0's")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd.add_option("--h0-mm", h0_mm,
+                 "sample height at the swelling start, mm: needed with a settlement/dial or swell column [default: "
+                 "none]")
+      ->check(CLI::PositiveNumber);
+}
+
+LoggerOptions logger_options(double t0_h, double h0_mm) { return {t0_h * 3600.0, h0_mm * 1e-3}; }
 
 }  // namespace swelldem::cli

@@ -12,7 +12,7 @@ CLI::Option* add_scene_options(CLI::App& command, SceneArgs& scene, const std::s
 }
 
 CLI::Option* add_threads_option(CLI::App& command, int& threads, const std::string& help, int min) {
-  return command.add_option("--threads", threads, help)->check(CLI::Range(min, 1024));
+  return command.add_option("--threads", threads, help)->check(thread_count(min));
 }
 
 CLI::Option* add_output_options(CLI::App& command, OutputArgs& output, const OutputHelp& help) {

@@ -113,7 +113,7 @@ CalibrationResult calibrate(const CalibrateOptions& o) {
     const auto files = fit::input_files(r.data);
     claim.emplace(o.out, io::TargetKind::folder, std::vector<fs::path>(files.begin(), files.end()));
   }
-  const MeasuredCurve measured = read_measured_curve(o.measured, o.measured_input);
+  const MeasuredCurve measured = read_measured_curve(o.measured, o.measured_input, o.measured_logger);
   r.compression = {o.compression, r.data.sha256};
   r.measured = {o.measured, io::sha256_file(o.measured)};
   r.scene_file = {o.scene, io::sha256_file(o.scene)};
@@ -135,6 +135,7 @@ CalibrationResult calibrate(const CalibrateOptions& o) {
   eo.threads = o.threads;
   eo.packings = stored.empty() ? nullptr : &stored;
   eo.progress = o.progress;
+  eo.run_progress = o.run_progress;
   r.prediction = predict_ensemble(scene, fitted, r.fit.covariance, eo);
   r.prediction.band = with_measurement_noise(r.prediction.band, o.noise_sd);
   r.draw_seed = o.draw_seed;

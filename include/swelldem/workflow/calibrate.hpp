@@ -34,6 +34,7 @@ struct CalibrateOptions {
   std::string compression;              // compression-test CSV
   std::string measured;                 // measured oedometer CSV
   io::ReadOptions measured_input;       // how to read it (the compression file's: compression_options.input)
+  LoggerOptions measured_logger;        // a logger file's swelling start t0 and h0
   std::string scene;                    // scene TOML
   std::vector<std::string> overrides;   // key=value, applied after the file and the prediction's driver settings
   std::optional<double> force;          // N
@@ -48,6 +49,7 @@ struct CalibrateOptions {
   std::string packings;                 // folder of stored packings (swelldem prepare); "" = prepare them
   int threads = 1;
   distribute::Done progress;            // after each ensemble member (done of total), on rank 0; none: silent
+  dem::Progress run_progress;           // inside each member's runs (ensemble_run.hpp): a caller stops by throwing
   bool plots = true;
   std::string out = "calibration";
 };
