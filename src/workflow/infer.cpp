@@ -172,7 +172,7 @@ InferResult infer_posterior(const InferOptions& o) {
   r.compression = {o.compression, data.sha256};
   r.scene_file = {o.scene, io::sha256_file(o.scene)};
   for (const auto& m : o.measured) {
-    r.curves.push_back(read_measured_curve(m, o.measured_input));
+    r.curves.push_back(read_measured_curve(m, o.measured_input, o.measured_logger));
     r.measured.push_back({m, io::sha256_file(m)});
   }
   r.fit = fit::fit_stiffness(data, o.fit);

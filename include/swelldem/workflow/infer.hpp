@@ -41,6 +41,7 @@ struct InferOptions {
   std::vector<std::string> measured;       // one file per curve
   std::vector<double> forces;              // N, one per curve, in the same order
   io::ReadOptions measured_input;
+  LoggerOptions measured_logger;           // a logger file's swelling start t0 and h0
   std::string scene;                       // scene TOML
   std::vector<std::string> overrides;      // key=value
   std::string params = "k0,beta_k,gamma_k,tau";
