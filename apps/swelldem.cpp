@@ -78,6 +78,7 @@ Ending run(int argc, char** argv) {
   swelldem::cli::add_synth_oedometer(app);
   swelldem::cli::add_fit(app);
   swelldem::cli::add_synth_compression(app);
+  swelldem::cli::add_infer(app);
   swelldem::cli::check_every_number(app);  // last: every numeric option is declared
   if (distribute::is_root() && unknown_command(app, argc, argv)) return {1, {}};
   try {
