@@ -11,6 +11,7 @@
 #include "swelldem/dem/packing_file.hpp"
 #include "swelldem/distribute/distribute.hpp"
 #include "swelldem/error.hpp"
+#include "swelldem/io/clock.hpp"
 #include "swelldem/io/output.hpp"
 #include "swelldem/fit/lack_of_fit.hpp"
 
@@ -18,15 +19,6 @@ namespace fs = std::filesystem;
 
 namespace swelldem {
 namespace {
-
-std::string now_utc() {
-  const auto t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S UTC", &tm);
-  return buf;
-}
 
 // The scene file and the user's overrides (each key's place kept for validate's refusals), the
 // prediction's driver settings where no --set gave the key, then the force.
@@ -98,7 +90,7 @@ double force_from_stress(const dem::Scene& scene, double stress_pa) {
 CalibrationResult calibrate(const CalibrateOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   CalibrationResult r;
-  r.date = now_utc();
+  r.date = io::utc_now();
   r.threads = o.threads;
   r.ranks = distribute::ranks();
   // Inputs first: every refusal happens before any long computation.

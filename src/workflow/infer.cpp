@@ -9,20 +9,12 @@
 
 #include "swelldem/distribute/parallel.hpp"
 #include "swelldem/error.hpp"
+#include "swelldem/io/clock.hpp"
 #include "swelldem/infer/compression_likelihood.hpp"
 #include "swelldem/io/output.hpp"
 
 namespace swelldem {
 namespace {
-
-std::string now_utc() {
-  const auto t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S UTC", &tm);
-  return buf;
-}
 
 // The scene file and overrides, the quasi-static driver's settings where no --set gave the key.
 dem::Scene infer_scene(const InferOptions& o) {
@@ -159,7 +151,7 @@ std::vector<std::optional<Eigen::VectorXd>> DemForwardModel::curves(const std::v
 InferResult infer_posterior(const InferOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   InferResult r;
-  r.date = now_utc();
+  r.date = io::utc_now();
   r.threads = o.threads;
   r.noise_sd = o.noise_sd;
   r.budget = o.budget;
