@@ -13,17 +13,50 @@
 namespace swelldem::cli {
 namespace {
 constexpr double kMaxSyntheticRows = 1e7;
+
+struct SynthCompressionArgs {
+  fit::SyntheticOptions s;
+  std::vector<double> w_percent = {4.05, 7.89, 9.80, 11.55, 18.1};
+  double d_min_um = 625, d_max_um = 800, disp_max_um = 30, disp_step_um = 1;
+  double break_min_um = 10, break_max_um = 22;
+  std::string out, units = "um-N-percent";
+};
+
+void run_synth_compression(const SynthCompressionArgs& o) {
+  // Rows = water contents x tests x displacement points: refused above a bound before any allocation.
+  const double planned_rows = static_cast<double>(o.w_percent.size()) * o.s.tests_per_group *
+                              (std::floor(o.disp_max_um / o.disp_step_um) + 1.0);
+  if (planned_rows > kMaxSyntheticRows)
+    refuse_option("--displacement-step-um",
+                  fmt::format("the file would hold {:.3g} rows (water contents x --tests x displacement points), "
+                              "more than {:.0e}; use a larger step or fewer tests",
+                              planned_rows, kMaxSyntheticRows));
+  fit::SyntheticOptions s = o.s;
+  s.x.clear();
+  for (double w : o.w_percent) s.x.push_back(w / 100.0);
+  s.diameter_min = o.d_min_um * 1e-6;
+  s.diameter_max = o.d_max_um * 1e-6;
+  s.displacement_max = o.disp_max_um * 1e-6;
+  s.displacement_step = o.disp_step_um * 1e-6;
+  s.break_min = o.break_min_um * 1e-6;
+  s.break_max = o.break_max_um * 1e-6;
+  const auto tests = fit::synthesize_compression(s);
+  const auto units = o.units == "um-N-percent" ? fit::CsvUnits::um_N_percent : fit::CsvUnits::mm_mN_fraction;
+  io::OutputFile out(o.out);
+  out.write(fit::compression_csv(tests, units));
+  out.commit();
+  std::size_t rows = 0;
+  for (const auto& t : tests) rows += t.displacement.size();
+  std::string broken;
+  for (const auto& id : fit::synthetic_broken_ids(s)) broken += (broken.empty() ? "" : ", ") + id;
+  std::printf("wrote %s: %zu tests, %zu rows; brittle tests: %s\n", o.out.c_str(), tests.size(), rows,
+              broken.empty() ? "none" : broken.c_str());
+}
+
 }  // namespace
 
 void add_synth_compression(CLI::App& root) {
-  struct Options {
-    fit::SyntheticOptions s;
-    std::vector<double> w_percent = {4.05, 7.89, 9.80, 11.55, 18.1};
-    double d_min_um = 625, d_max_um = 800, disp_max_um = 30, disp_step_um = 1;
-    double break_min_um = 10, break_max_um = 22;
-    std::string out, units = "um-N-percent";
-  };
-  auto o = std::make_shared<Options>();
+  auto o = std::make_shared<SynthCompressionArgs>();
   auto* c = root.add_subcommand(
       "synth-compression",
       "Write synthetic compression tests (long-format CSV) shaped like the paper's appendix: F = k(x) 2r d m_i + e "
@@ -70,36 +103,7 @@ void add_synth_compression(CLI::App& root) {
       ->check(non_negative());
   c->add_option("--break-min-um", o->break_min_um, "earliest break (um)")->capture_default_str()->check(positive());
   c->add_option("--break-max-um", o->break_max_um, "latest break (um)")->capture_default_str()->check(positive());
-  c->callback([o] {
-    // Rows = water contents x tests x displacement points: refused above a bound before any allocation.
-    const double planned_rows = static_cast<double>(o->w_percent.size()) * o->s.tests_per_group *
-                        (std::floor(o->disp_max_um / o->disp_step_um) + 1.0);
-    if (planned_rows > kMaxSyntheticRows)
-      refuse_option("--displacement-step-um",
-                    fmt::format("the file would hold {:.3g} rows (water contents x --tests x displacement points), "
-                                "more than {:.0e}; use a larger step or fewer tests",
-                                planned_rows, kMaxSyntheticRows));
-    fit::SyntheticOptions s = o->s;
-    s.x.clear();
-    for (double w : o->w_percent) s.x.push_back(w / 100.0);
-    s.diameter_min = o->d_min_um * 1e-6;
-    s.diameter_max = o->d_max_um * 1e-6;
-    s.displacement_max = o->disp_max_um * 1e-6;
-    s.displacement_step = o->disp_step_um * 1e-6;
-    s.break_min = o->break_min_um * 1e-6;
-    s.break_max = o->break_max_um * 1e-6;
-    const auto tests = fit::synthesize_compression(s);
-    const auto units = o->units == "um-N-percent" ? fit::CsvUnits::um_N_percent : fit::CsvUnits::mm_mN_fraction;
-    io::OutputFile out(o->out);
-    out.write(fit::compression_csv(tests, units));
-    out.commit();
-    std::size_t rows = 0;
-    for (const auto& t : tests) rows += t.displacement.size();
-    std::string broken;
-    for (const auto& id : fit::synthetic_broken_ids(s)) broken += (broken.empty() ? "" : ", ") + id;
-    std::printf("wrote %s: %zu tests, %zu rows; brittle tests: %s\n", o->out.c_str(), tests.size(), rows,
-                broken.empty() ? "none" : broken.c_str());
-  });
+  c->callback([o] { run_synth_compression(*o); });
 }
 
 }  // namespace swelldem::cli
