@@ -86,6 +86,23 @@ TEST(Calibrate, WritesEveryFileAndTheReportRefersOnlyToThem) {
   for (const char* k : {"rmse", "bias", "max_abs", "inside_band", "n_points", "tau", "tau_se"})
     EXPECT_TRUE(j["compare"].contains(k)) << k;
   EXPECT_FALSE(has_partial_sibling(dir));
+  // The shipped tests do not identify beta_k: the report says that the intervals and the band are
+  // conditional on its fixed value, and points to infer when the measurement falls outside the band.
+  ASSERT_TRUE(r.fit.beta_choice.by_data && !r.fit.beta_choice.free);
+  EXPECT_NE(md.find("conditional on that value"), std::string::npos);
+  EXPECT_EQ(md.find("turns the measured curve into a posterior") != std::string::npos,
+            r.comparison.inside_fraction < 0.9);
+}
+
+TEST(Calibrate, ABetaFixedByTheUserIsNotCalledUninformed) {
+  const auto dir = test::scratch_dir("calibrate_beta_fixed");
+  CalibrateOptions o = tiny_options(dir);
+  o.members = 2;
+  o.plots = false;
+  o.fit.choose_beta = false;  // --beta fixed: the user's choice, not the data's
+  CalibrationResult r;
+  report::calibrate_and_write(o, r);
+  EXPECT_EQ(test::read_file(fs::path(o.out) / "report.md").find("conditional on that value"), std::string::npos);
 }
 
 TEST(Calibrate, OneMemberIsOneRunWithTheFittedParameters) {

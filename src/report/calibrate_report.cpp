@@ -196,6 +196,28 @@ std::string comparison_section(const CalibrationResult& r, bool has_png) {
   return md;
 }
 
+// What the numbers do not say by themselves: a beta_k fixed for want of information makes the
+// intervals and the band conditional on that value, and a measurement that falls outside the
+// band (below 90 % of its points inside a 95 % band) is a disagreement that `infer` can turn into
+// knowledge of the parameters. One paragraph per case, none when neither holds.
+std::vector<std::string> caveats(const CalibrationResult& r) {
+  std::vector<std::string> out;
+  const auto& beta = r.fit.beta_choice;
+  if (beta.by_data && !beta.free)
+    out.push_back(fmt::format(
+        "beta_k was fixed at {:g} because these compression tests do not identify it: the intervals of k0 and "
+        "gamma_k, and the band, are conditional on that value. `swelldem infer` lets the measured curve inform it "
+        "(docs/inference.md).",
+        r.fit.beta_k()));
+  if (r.prediction.band.members > 1 && r.comparison.inside_fraction < 0.9)
+    out.push_back(fmt::format(
+        "Only {:.0f} % of the measured points lie inside the 95 % band: the model with these parameters and the "
+        "measurement disagree. `swelldem infer` turns the measured curve into a posterior of the parameters "
+        "(docs/inference.md).",
+        100.0 * r.comparison.inside_fraction));
+  return out;
+}
+
 // The inputs table: each input file with its sha256; below a manifest, every test file it named.
 std::string inputs_table(const CalibrationResult& r) {
   std::string md = "| input | file | sha256 |\n|---|---|---|\n";
@@ -258,6 +280,7 @@ std::string report_markdown(const CalibrationResult& r, const std::vector<std::s
                           r.prediction.band.noise_sd)
             : "The band does not contain the measurement's own noise, nor any error of the "
               "model itself (2D, the contact law, eq. 2 outside the range of the compression data).\n\n";
+  for (const auto& c : caveats(r)) md += c + "\n\n";
   md += "## Files\n\n";
   for (const auto& f : files) md += fmt::format("- `{}`\n", f);
   return md;
@@ -370,6 +393,7 @@ std::string calibration_text(const CalibrationResult& r, const std::string& out)
                    100.0 * r.comparison.inside_fraction, cr.points.size(), cr.rmse, cr.bias, cr.max_abs);
   s += fmt::format("  report:        {}/report.md ({:.1f} s in all; ranks: {}, threads: {})\n", out, r.wall_s, r.ranks,
                    r.threads);
+  for (const auto& c : caveats(r)) s += "  note:          " + c + "\n";
   return s;
 }
 
