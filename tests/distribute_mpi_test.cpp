@@ -159,7 +159,9 @@ TEST(DistributeMpi, GuardStopReportedWithItsIndexAndTheRestCompletes) {
   ASSERT_EQ(j["runs"].size(), 2u);
   EXPECT_EQ(j["runs"][0]["complete"], true);
   EXPECT_EQ(j["runs"][1]["complete"], false);
-  EXPECT_EQ(expect_same_folder(dir / "serial", dir / "np2"), 4u);  // curve_F*N.csv (2), sweep.csv, .swelldem-files
+  // curve_F*N.csv (2), sweep.csv, INCOMPLETE (naming the stopped force), .swelldem-files
+  EXPECT_EQ(expect_same_folder(dir / "serial", dir / "np2"), 5u);
+  EXPECT_TRUE(fs::exists(dir / "np2" / "INCOMPLETE"));
 }
 
 // How often `needle` occurs in `text`.
