@@ -87,11 +87,11 @@ SyntheticOptions wide_design(std::uint64_t seed) {
 struct Tally {
   int n = 0, refused = 0, reject01 = 0, reject05 = 0, freed = 0;
   long tests = 0, outliers = 0;  // tests, and tests flagged as outliers against their group
-  int cover[3] = {0, 0, 0}, free_n[3] = {0, 0, 0};
-  double err[3] = {0, 0, 0};  // sum of relative errors (bias)
-  double err2[3] = {0, 0, 0};
+  PerParameter<int> cover{}, free_n{};
+  PerParameter<double> err{};  // sum of relative errors (bias)
+  PerParameter<double> err2{};
   void add(const FitResult& r, const SyntheticOptions& s) {
-    const double truth[3] = {s.k0, s.beta_k, s.gamma_k};
+    const PerParameter<double> truth = {.k0 = s.k0, .beta_k = s.beta_k, .gamma_k = s.gamma_k};
     ++n;
     reject01 += r.lack_of_fit.rejected;
     reject05 += r.lack_of_fit.tested && r.lack_of_fit.p_value < 0.05;
@@ -100,18 +100,18 @@ struct Tally {
       ++tests;
       outliers += std::abs(t.z) > r.options.flag_z;
     }
-    for (std::size_t i = 0; i < 3; ++i) {
-      const auto& e = r.parameters[i];
-      const double d = e.value / truth[i] - 1.0;
-      err[i] += d;
-      err2[i] += d * d;
+    for (Parameter p : kParameters) {
+      const auto& e = r.parameters[p];
+      const double d = e.value / truth[p] - 1.0;
+      err[p] += d;
+      err2[p] += d * d;
       if (e.fixed) continue;
-      ++free_n[i];
-      cover[i] += e.ci_low <= truth[i] && truth[i] <= e.ci_high;
+      ++free_n[p];
+      cover[p] += e.ci_low <= truth[p] && truth[p] <= e.ci_high;
     }
   }
-  std::string coverage(std::size_t i) const {
-    return free_n[i] == 0 ? std::string("     -") : fmt::format("{:5.1f}%", 100.0 * cover[i] / free_n[i]);
+  std::string coverage(Parameter p) const {
+    return free_n[p] == 0 ? std::string("     -") : fmt::format("{:5.1f}%", 100.0 * cover[p] / free_n[p]);
   }
 };
 
@@ -136,7 +136,8 @@ void print_rates(const char* label, const Tally& t) {
   const double p = double(t.reject01) / t.n;
   std::printf("  %-38s %5d %7d  %6.2f%% +- %4.2f  %6.2f%%  %6.1f%%   %s %s %s  %6.2f%%\n", label, t.n, t.refused,
               100 * p, 100 * std::sqrt(p * (1 - p) / t.n), 100.0 * t.reject05 / t.n, 100.0 * t.freed / t.n,
-              t.coverage(0).c_str(), t.coverage(1).c_str(), t.coverage(2).c_str(), 100.0 * t.outliers / t.tests);
+              t.coverage(Parameter::k0).c_str(), t.coverage(Parameter::beta_k).c_str(),
+              t.coverage(Parameter::gamma_k).c_str(), 100.0 * t.outliers / t.tests);
 }
 
 void bench_decisions(int replicates) {
@@ -188,9 +189,9 @@ void bench_decisions(int replicates) {
       o.brittle = b;
       const Tally t = run_design(narrow_design, 600000, replicates, o, breaks);
       std::printf("  %-30s %5d %7d  %8.2f%% %8.2f%%  %8.2f%% %8.2f%%  %7.1f%% %7.1f%%  %7.2f%%\n",
-                  fmt::format("{} of 50, {}", breaks, to_string(b)).c_str(), t.n, t.refused, 100 * t.err[0] / t.n,
-                  100 * std::sqrt(t.err2[0] / t.n), 100 * t.err[2] / t.n, 100 * std::sqrt(t.err2[2] / t.n),
-                  100.0 * t.cover[0] / t.n, 100.0 * t.cover[2] / t.n, 100.0 * t.reject01 / t.n);
+                  fmt::format("{} of 50, {}", breaks, to_string(b)).c_str(), t.n, t.refused, 100 * t.err.k0 / t.n,
+                  100 * std::sqrt(t.err2.k0 / t.n), 100 * t.err.gamma_k / t.n, 100 * std::sqrt(t.err2.gamma_k / t.n),
+                  100.0 * t.cover.k0 / t.n, 100.0 * t.cover.gamma_k / t.n, 100.0 * t.reject01 / t.n);
     }
 }
 
@@ -264,10 +265,10 @@ void bench_noise(int replicates) {
         const double d0 = (r.k0() - so.k0) / so.k0, d2 = (r.gamma_k() - so.gamma_k) / so.gamma_k;
         e0 += d0 * d0;
         e2 += d2 * d2;
-        se0 += r.parameters[0].se / so.k0;
-        se2 += r.parameters[2].se / so.gamma_k;
-        c0 += r.parameters[0].ci_low <= so.k0 && so.k0 <= r.parameters[0].ci_high;
-        c2 += r.parameters[2].ci_low <= so.gamma_k && so.gamma_k <= r.parameters[2].ci_high;
+        se0 += r.parameters.k0.se / so.k0;
+        se2 += r.parameters.gamma_k.se / so.gamma_k;
+        c0 += r.parameters.k0.ci_low <= so.k0 && so.k0 <= r.parameters.k0.ci_high;
+        c2 += r.parameters.gamma_k.ci_low <= so.gamma_k && so.gamma_k <= r.parameters.gamma_k.ci_high;
         ++n;
       }
       std::printf("  %-9s %5.2f  %11.3f%% %11.3f%%  %11.3f%% %11.3f%%  %8.1f%% %8.1f%%  %9.1f %7d\n",

@@ -254,10 +254,10 @@ void expect_same_fit(const CompressionData& a, const CompressionData& b) {
     EXPECT_NEAR(a.tests[i].stiffness, b.tests[i].stiffness, 1e-12 * b.tests[i].stiffness) << a.tests[i].id;
   }
   const FitResult fa = fit_stiffness(a, {}), fb = fit_stiffness(b, {});
-  for (std::size_t k = 0; k < 3; ++k) {
+  for (Parameter k : kParameters) {
     const auto &pa = fa.parameters[k], &pb = fb.parameters[k];
-    EXPECT_NEAR(pa.value, pb.value, 1e-9 * std::abs(pb.value)) << k;
-    EXPECT_NEAR(pa.se, pb.se, 1e-9 * std::abs(pb.se)) << k;
+    EXPECT_NEAR(pa.value, pb.value, 1e-9 * std::abs(pb.value)) << parameter_name(k);
+    EXPECT_NEAR(pa.se, pb.se, 1e-9 * std::abs(pb.se)) << parameter_name(k);
   }
   EXPECT_EQ(a.units.water, b.units.water);
 }
@@ -336,7 +336,7 @@ TEST(CompressionLab, RawMachineRecordsGiveTheContactsTheScriptDrew) {
   }
   EXPECT_LE(toe, 10u);
   const FitResult r = fit_stiffness(raw, FitOptions{}), c = fit_stiffness(clean, FitOptions{});
-  for (std::size_t p : {0u, 2u}) {  // inside the clean file's 95 % intervals
+  for (Parameter p : {Parameter::k0, Parameter::gamma_k}) {  // inside the clean file's 95 % intervals
     EXPECT_GT(r.parameters[p].value, c.parameters[p].ci_low);
     EXPECT_LT(r.parameters[p].value, c.parameters[p].ci_high);
   }

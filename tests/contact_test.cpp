@@ -41,10 +41,10 @@ TEST(Contact, MachineRecordsGiveTheTruthWithinTheIntervals) {
   EXPECT_GT(negative, 0u);  // the records hold negative readings: they are data
   const CompressionData data = make_compression_data(tests, {});
   const FitResult r = fit_stiffness(data, FitOptions{});
-  EXPECT_LE(r.parameters[0].ci_low, o.k0);
-  EXPECT_GE(r.parameters[0].ci_high, o.k0);
-  EXPECT_LE(r.parameters[2].ci_low, o.gamma_k);
-  EXPECT_GE(r.parameters[2].ci_high, o.gamma_k);
+  EXPECT_LE(r.parameters.k0.ci_low, o.k0);
+  EXPECT_GE(r.parameters.k0.ci_high, o.k0);
+  EXPECT_LE(r.parameters.gamma_k.ci_low, o.gamma_k);
+  EXPECT_GE(r.parameters.gamma_k.ci_high, o.gamma_k);
   EXPECT_FALSE(r.lack_of_fit.rejected);
   std::vector<double> noise;
   for (std::size_t i = 0; i < data.tests.size(); ++i) {

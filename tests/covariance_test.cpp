@@ -41,7 +41,7 @@ ByHand linear_fit(const CompressionData& d, double beta, double gamma, bool unif
 
 FitOptions linear_options(double beta, double gamma, Weights weights) {
   FitOptions o;
-  o.fixed = {std::nullopt, beta, gamma};
+  o.fixed = {.k0 = std::nullopt, .beta_k = beta, .gamma_k = gamma};
   o.choose_beta = false;
   o.weights = weights;
   return o;
@@ -59,12 +59,12 @@ TEST(Covariance, LinearCaseIsWeightedLeastSquaresInClosedForm) {
       const FitResult r = fit_stiffness(data, linear_options(0.01, 12.0, weights));
       const ByHand h = linear_fit(data, 0.01, 12.0, uniform);
       EXPECT_NEAR(r.k0(), h.k0, 1e-9 * h.k0) << uniform;
-      EXPECT_NEAR(r.parameters[0].se, h.sd, 1e-6 * h.sd) << uniform;
+      EXPECT_NEAR(r.parameters.k0.se, h.sd, 1e-6 * h.sd) << uniform;
       const double dof = static_cast<double>(data.groups.size()) - 1.0;
       const double t = boost::math::quantile(boost::math::students_t(dof), 0.975);
-      EXPECT_NEAR(r.parameters[0].ci_low, h.k0 - t * h.sd, 1e-6 * h.sd) << uniform;
-      EXPECT_NEAR(r.parameters[0].ci_high, h.k0 + t * h.sd, 1e-6 * h.sd) << uniform;
-      EXPECT_EQ(r.parameters[2].se, 0.0);  // fixed
+      EXPECT_NEAR(r.parameters.k0.ci_low, h.k0 - t * h.sd, 1e-6 * h.sd) << uniform;
+      EXPECT_NEAR(r.parameters.k0.ci_high, h.k0 + t * h.sd, 1e-6 * h.sd) << uniform;
+      EXPECT_EQ(r.parameters.gamma_k.se, 0.0);  // fixed
     }
   }
 }

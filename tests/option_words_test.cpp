@@ -14,20 +14,20 @@ TEST(OptionWords, DefaultsAreTheFitDefaults) {
   EXPECT_EQ(f.choose_beta, d.choose_beta);
   EXPECT_EQ(f.starts, d.starts);
   EXPECT_EQ(f.max_iterations, d.max_iterations);
-  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(f.fixed[i], d.fixed[i]) << i;
+  EXPECT_EQ(f.fixed, d.fixed);
 }
 
 TEST(OptionWords, HowBetaIsChosen) {
   FitWords w;
   w.beta = "free";
-  EXPECT_FALSE(fit_options(w).fixed[1].has_value());
+  EXPECT_FALSE(fit_options(w).fixed.beta_k.has_value());
   w.beta = "fixed";
   EXPECT_FALSE(fit_options(w).choose_beta);
   FitWords fix_alone;
   fix_alone.fix = {"beta_k=0.2"};
   const auto f = fit_options(fix_alone);
   EXPECT_FALSE(f.choose_beta);  // --fix beta_k=V alone means --beta fixed
-  EXPECT_EQ(f.fixed[1], 0.2);
+  EXPECT_EQ(f.fixed.beta_k, 0.2);
   fix_alone.beta_given = true;  // --beta auto given: V is the fallback of the choice
   EXPECT_TRUE(fit_options(fix_alone).choose_beta);
 }

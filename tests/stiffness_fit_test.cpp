@@ -22,7 +22,7 @@ using namespace swelldem::fit;
 using swelldem::InputError;
 using swelldem::NumericalError;
 
-constexpr double kTrue[3] = {4.29e8, 0.01, 12.0};
+constexpr PerParameter<double> kTrue = {.k0 = 4.29e8, .beta_k = 0.01, .gamma_k = 12.0};
 
 SyntheticOptions noise_free() {
   SyntheticOptions s;
@@ -36,7 +36,7 @@ SyntheticOptions noise_free() {
 FitOptions all_free(FitMode mode) {
   FitOptions o;
   o.mode = mode;
-  o.fixed = {std::nullopt, std::nullopt, std::nullopt};
+  o.fixed = {.k0 = std::nullopt, .beta_k = std::nullopt, .gamma_k = std::nullopt};
   o.choose_beta = false;  // a parameter fixed later stays fixed
   return o;
 }
@@ -65,12 +65,12 @@ TEST(StiffnessFit, NoiseFreeDataEveryModeRecoversTheTruth) {
           FitOptions o = all_free(mode);
           o.weights = w;
           o.loss = loss;
-          if (fixed_beta) o.fixed[1] = kTrue[1];
+          if (fixed_beta) o.fixed.beta_k = kTrue.beta_k;
           const FitResult r = fit_stiffness(data, o);
           ASSERT_TRUE(r.solver.converged) << what(o);
-          for (int i = 0; i < 3; ++i)
-            EXPECT_NEAR(r.parameters[i].value, kTrue[i], 1e-6 * kTrue[i])
-                << kParameterNames[i] << " " << what(o) << " beta fixed " << fixed_beta;
+          for (Parameter p : kParameters)
+            EXPECT_NEAR(r.parameters[p].value, kTrue[p], 1e-6 * kTrue[p])
+                << parameter_name(p) << " " << what(o) << " beta fixed " << fixed_beta;
           EXPECT_TRUE(r.flagged_tests.empty());
         }
       }
@@ -78,17 +78,18 @@ TEST(StiffnessFit, NoiseFreeDataEveryModeRecoversTheTruth) {
 
 TEST(StiffnessFit, NoiseFreeWithOtherParametersFixed) {
   const auto data = make_compression_data(synthesize_compression(noise_free()), {});
-  for (int fix = 0; fix < 3; ++fix) {
+  for (Parameter fix : kParameters) {
     FitOptions o = all_free(FitMode::two_stage);
-    o.fixed[static_cast<std::size_t>(fix)] = kTrue[fix];
+    o.fixed[fix] = kTrue[fix];
     const FitResult r = fit_stiffness(data, o);
-    for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.parameters[i].value, kTrue[i], 1e-6 * kTrue[i]) << fix;
+    for (Parameter p : kParameters)
+      EXPECT_NEAR(r.parameters[p].value, kTrue[p], 1e-6 * kTrue[p]) << parameter_name(fix);
     // a fixed parameter has no uncertainty and no covariance
-    EXPECT_TRUE(r.parameters[static_cast<std::size_t>(fix)].fixed);
-    EXPECT_EQ(r.parameters[static_cast<std::size_t>(fix)].se, 0.0);
-    for (int j = 0; j < 3; ++j) {
-      EXPECT_EQ(r.covariance(fix, j), 0.0);
-      EXPECT_EQ(r.covariance(j, fix), 0.0);
+    EXPECT_TRUE(r.parameters[fix].fixed);
+    EXPECT_EQ(r.parameters[fix].se, 0.0);
+    for (Parameter p : kParameters) {
+      EXPECT_EQ(r.covariance(index(fix), index(p)), 0.0);
+      EXPECT_EQ(r.covariance(index(p), index(fix)), 0.0);
     }
   }
 }
@@ -102,7 +103,7 @@ TEST(StiffnessFit, NoiseFreeWithOtherParametersFixed) {
 
 struct Coverage {
   int n = 0;
-  int hit[3] = {0, 0, 0};
+  PerParameter<int> hit{};
 };
 
 Coverage coverage(FitMode mode, bool beta_free, int replicates) {
@@ -114,21 +115,21 @@ Coverage coverage(FitMode mode, bool beta_free, int replicates) {
     if (beta_free) s.x = {0.0, 0.1, 0.2, 0.3, 0.4, 0.5};  // water contents that identify beta_k
     const auto data = make_compression_data(synthesize_compression(s), {});
     FitOptions o = beta_fixed(mode);
-    if (beta_free) o.fixed[1].reset();
+    if (beta_free) o.fixed.beta_k.reset();
     const FitResult r = fit_stiffness(data, o);
     ++c.n;
-    for (int i = 0; i < 3; ++i)
-      if (r.parameters[i].ci_low <= kTrue[i] && kTrue[i] <= r.parameters[i].ci_high) ++c.hit[i];
+    for (Parameter p : kParameters)
+      if (r.parameters[p].ci_low <= kTrue[p] && kTrue[p] <= r.parameters[p].ci_high) ++c.hit[p];
   }
   return c;
 }
 
 void expect_coverage(const Coverage& c, bool beta_free, const std::string& label) {
-  for (int i = 0; i < 3; ++i) {
-    if (i == 1 && !beta_free) continue;  // fixed at the truth: no interval
-    const double f = static_cast<double>(c.hit[i]) / c.n;
-    EXPECT_GE(f, 0.90) << label << " " << kParameterNames[i];
-    EXPECT_LE(f, 0.99) << label << " " << kParameterNames[i];
+  for (Parameter p : kParameters) {
+    if (p == Parameter::beta_k && !beta_free) continue;  // fixed at the truth: no interval
+    const double f = static_cast<double>(c.hit[p]) / c.n;
+    EXPECT_GE(f, 0.90) << label << " " << parameter_name(p);
+    EXPECT_LE(f, 0.99) << label << " " << parameter_name(p);
   }
 }
 
@@ -157,9 +158,8 @@ CompressionData with_two_outliers() {
   return make_compression_data(tests, {});
 }
 
-bool within_2se(const FitResult& r, int i) {
-  return std::abs(r.parameters[static_cast<std::size_t>(i)].value - kTrue[i]) <=
-         2.0 * r.parameters[static_cast<std::size_t>(i)].se;
+bool within_2se(const FitResult& r, Parameter p) {
+  return std::abs(r.parameters[p].value - kTrue[p]) <= 2.0 * r.parameters[p].se;
 }
 
 TEST(StiffnessFitRobust, RobustLossRecoversTheTruthAndFlagsTheOutliers) {
@@ -171,8 +171,8 @@ TEST(StiffnessFitRobust, RobustLossRecoversTheTruthAndFlagsTheOutliers) {
       o.mode = mode;
       o.loss = loss;
       const FitResult r = fit_stiffness(data, o);
-      EXPECT_TRUE(within_2se(r, 0)) << what(o) << " k0 = " << r.k0() << " ± " << r.parameters[0].se;
-      EXPECT_TRUE(within_2se(r, 2)) << what(o) << " gamma_k = " << r.gamma_k() << " ± " << r.parameters[2].se;
+      EXPECT_TRUE(within_2se(r, Parameter::k0)) << what(o) << " k0 = " << r.k0() << " ± " << r.parameters.k0.se;
+      EXPECT_TRUE(within_2se(r, Parameter::gamma_k)) << what(o) << " gamma_k = " << r.gamma_k() << " ± " << r.parameters.gamma_k.se;
       // both outliers are flagged (a lognormal tail test may be flagged as well)
       for (const char* id : {"w4.05_03", "w9.8_04"})
         EXPECT_NE(std::find(r.flagged_tests.begin(), r.flagged_tests.end(), id), r.flagged_tests.end())
@@ -186,16 +186,16 @@ TEST(StiffnessFitRobust, RobustLossRecoversTheTruthAndFlagsTheOutliers) {
     FitOptions plain;
     plain.mode = mode;
     const FitResult r = fit_stiffness(data, plain);
-    EXPECT_FALSE(within_2se(r, 0) && within_2se(r, 2))
-        << to_string(mode) << " plain: k0 = " << r.k0() << " ± " << r.parameters[0].se << ", gamma_k = "
-        << r.gamma_k() << " ± " << r.parameters[2].se;
+    EXPECT_FALSE(within_2se(r, Parameter::k0) && within_2se(r, Parameter::gamma_k))
+        << to_string(mode) << " plain: k0 = " << r.k0() << " ± " << r.parameters.k0.se << ", gamma_k = "
+        << r.gamma_k() << " ± " << r.parameters.gamma_k.se;
     // ... and both are off by more than 2 SE of the fit to the same data without the outliers
     SyntheticOptions s;
     s.breaks = 0;
     s.seed = 4242;
     const FitResult clean = fit_stiffness(make_compression_data(synthesize_compression(s), {}), plain);
-    EXPECT_GT(std::abs(r.k0() - kTrue[0]), 2.0 * clean.parameters[0].se) << to_string(mode);
-    EXPECT_GT(std::abs(r.gamma_k() - kTrue[2]), 2.0 * clean.parameters[2].se) << to_string(mode);
+    EXPECT_GT(std::abs(r.k0() - kTrue.k0), 2.0 * clean.parameters.k0.se) << to_string(mode);
+    EXPECT_GT(std::abs(r.gamma_k() - kTrue.gamma_k), 2.0 * clean.parameters.gamma_k.se) << to_string(mode);
   }
 }
 
@@ -207,8 +207,8 @@ TEST(StiffnessFitRobust, CleanDataRobustAndPlainAgreeWithinTheirErrors) {
   FitOptions plain, huber;
   huber.loss = Loss::huber;
   const auto a = fit_stiffness(data, plain), b = fit_stiffness(data, huber);
-  EXPECT_NEAR(a.k0(), b.k0(), a.parameters[0].se);
-  EXPECT_NEAR(a.gamma_k(), b.gamma_k(), a.parameters[2].se);
+  EXPECT_NEAR(a.k0(), b.k0(), a.parameters.k0.se);
+  EXPECT_NEAR(a.gamma_k(), b.gamma_k(), a.parameters.gamma_k.se);
 }
 
 // ---- units: µm/N/percent and mm/mN/fraction give the same fit -------------
@@ -225,9 +225,9 @@ TEST(StiffnessFit, SameDataInOtherUnitsGiveTheSameFit) {
     o.mode = mode;
     const auto ra = fit_stiffness(a, o), rb = fit_stiffness(b, o);
     // the same decimal numbers, converted by different powers of ten: equal to rounding
-    for (int i = 0; i < 3; ++i) {
-      EXPECT_NEAR(ra.parameters[i].value, rb.parameters[i].value, 1e-9 * std::abs(ra.parameters[i].value));
-      EXPECT_NEAR(ra.parameters[i].se, rb.parameters[i].se, 1e-7 * std::abs(ra.parameters[i].se) + 1e-300);
+    for (Parameter p : kParameters) {
+      EXPECT_NEAR(ra.parameters[p].value, rb.parameters[p].value, 1e-9 * std::abs(ra.parameters[p].value));
+      EXPECT_NEAR(ra.parameters[p].se, rb.parameters[p].se, 1e-7 * std::abs(ra.parameters[p].se) + 1e-300);
     }
     EXPECT_EQ(ra.flagged_tests, rb.flagged_tests);
   }
@@ -325,16 +325,16 @@ TEST(StiffnessFitRefuses, UniformWeightsWithoutDegreesOfFreedom) {
 TEST(StiffnessFitRefuses, FixedValuesOutsideTheBounds) {
   const auto data = make_compression_data(synthesize_compression(SyntheticOptions{}), {});
   FitOptions o;
-  o.fixed[1] = 1.5;
+  o.fixed.beta_k = 1.5;
   EXPECT_THROW(fit_stiffness(data, o), InputError);
-  o.fixed[1] = 0.01;
-  o.fixed[2] = -1;
+  o.fixed.beta_k = 0.01;
+  o.fixed.gamma_k = -1;
   EXPECT_THROW(fit_stiffness(data, o), InputError);
   o = beta_fixed();
-  o.fixed = {1e8, 0.01, 12.0};
+  o.fixed = {.k0 = 1e8, .beta_k = 0.01, .gamma_k = 12.0};
   EXPECT_THROW(fit_stiffness(data, o), InputError);  // nothing left to fit
   o = FitOptions{};  // beta_k chosen by the data: an out-of-range fallback is refused before any fit
-  o.fixed[1] = 0.0;
+  o.fixed.beta_k = 0.0;
   EXPECT_THROW(fit_stiffness(data, o), InputError);
 }
 
@@ -357,16 +357,18 @@ TEST(StiffnessFit, CovarianceIsSymmetricAndConsistentWithTheStandardErrors) {
     FitOptions o;
     o.mode = mode;
     const auto r = fit_stiffness(data, o);
-    EXPECT_NEAR(r.covariance(0, 2), r.covariance(2, 0), 1e-12 * std::abs(r.covariance(0, 2)));
+    const int k0 = index(Parameter::k0), gamma_k = index(Parameter::gamma_k);
+    EXPECT_NEAR(r.covariance(k0, gamma_k), r.covariance(gamma_k, k0), 1e-12 * std::abs(r.covariance(k0, gamma_k)));
     // standard errors and intervals against closed forms: covariance_test.cpp
-    EXPECT_GT(r.correlation(0, 2), 0.5);  // k0 and gamma_k trade off: both raise the dry end
-    EXPECT_LE(std::abs(r.correlation(0, 2)), 1.0);
+    EXPECT_GT(r.correlation(k0, gamma_k), 0.5);  // k0 and gamma_k trade off: both raise the dry end
+    EXPECT_LE(std::abs(r.correlation(k0, gamma_k)), 1.0);
     // intervals use t(G − p), G − p = 5 − 2 (Student t from Boost, not from the fit's own table)
-    EXPECT_NEAR(r.parameters[0].critical, boost::math::quantile(boost::math::students_t(3.0), 0.975), 1e-12);
+    EXPECT_NEAR(r.parameters.k0.critical, boost::math::quantile(boost::math::students_t(3.0), 0.975), 1e-12);
     // the curve's standard error at a group reproduces the delta method by hand
     const double x = data.groups[2].x, e = std::exp(-r.gamma_k() * x);
     const double g0 = r.beta_k() + (1 - r.beta_k()) * e, g2 = -r.k0() * (1 - r.beta_k()) * x * e;
-    const double var = g0 * g0 * r.covariance(0, 0) + 2 * g0 * g2 * r.covariance(0, 2) + g2 * g2 * r.covariance(2, 2);
+    const double var = g0 * g0 * r.covariance(k0, k0) + 2 * g0 * g2 * r.covariance(k0, gamma_k) +
+                       g2 * g2 * r.covariance(gamma_k, gamma_k);
     EXPECT_NEAR(r.stiffness_se(x), std::sqrt(var), 1e-9 * std::sqrt(var));
     // the brittle tests of the shipped data are flagged by their R²
     for (const auto& id : synthetic_broken_ids(SyntheticOptions{}))
@@ -383,8 +385,8 @@ TEST(StiffnessFit, TwoStageAndGlobalAgreeOnTheShippedDesign) {
   FitOptions a, b;
   b.mode = FitMode::global;
   const auto ra = fit_stiffness(data, a), rb = fit_stiffness(data, b);
-  EXPECT_NEAR(ra.k0(), rb.k0(), 0.05 * ra.parameters[0].se);
-  EXPECT_NEAR(ra.gamma_k(), rb.gamma_k(), 0.05 * ra.parameters[2].se);
+  EXPECT_NEAR(ra.k0(), rb.k0(), 0.05 * ra.parameters.k0.se);
+  EXPECT_NEAR(ra.gamma_k(), rb.gamma_k(), 0.05 * ra.parameters.gamma_k.se);
   EXPECT_NEAR(rb.sigma_noise, s.noise, 0.2 * s.noise);
 }
 
@@ -401,8 +403,8 @@ TEST(StiffnessFit, StudentQuantiles) {
 }
 
 TEST(StiffnessFit, ParsesOptions) {
-  EXPECT_EQ(parse_fix("beta_k=0.01"), std::make_pair(1, 0.01));
-  EXPECT_EQ(parse_fix("k0=4.29e8"), std::make_pair(0, 4.29e8));
+  EXPECT_EQ(parse_fix("beta_k=0.01"), std::make_pair(Parameter::beta_k, 0.01));
+  EXPECT_EQ(parse_fix("k0=4.29e8"), std::make_pair(Parameter::k0, 4.29e8));
   EXPECT_THROW(parse_fix("beta=0.01"), InputError);
   EXPECT_THROW(parse_fix("gamma_k=twelve"), InputError);
   EXPECT_THROW(parse_fix("gamma_k"), InputError);
@@ -435,15 +437,15 @@ TEST(StiffnessFitModelChoice, WideRangeFreesBetaAndRecoversAllThree) {
     const FitResult r = fit_stiffness(data, o);
     EXPECT_TRUE(r.beta_choice.by_data);
     EXPECT_TRUE(r.beta_choice.free) << r.beta_choice.reason;
-    EXPECT_FALSE(r.parameters[1].fixed);
+    EXPECT_FALSE(r.parameters.beta_k.fixed);
     EXPECT_NE(r.beta_choice.reason.find("identify"), std::string::npos) << r.beta_choice.reason;
-    EXPECT_TRUE(holds(r.parameters[0], s.k0)) << to_string(mode) << " k0 " << r.k0();
-    EXPECT_TRUE(holds(r.parameters[1], s.beta_k)) << to_string(mode) << " beta_k " << r.beta_k();
-    EXPECT_TRUE(holds(r.parameters[2], s.gamma_k)) << to_string(mode) << " gamma_k " << r.gamma_k();
+    EXPECT_TRUE(holds(r.parameters.k0, s.k0)) << to_string(mode) << " k0 " << r.k0();
+    EXPECT_TRUE(holds(r.parameters.beta_k, s.beta_k)) << to_string(mode) << " beta_k " << r.beta_k();
+    EXPECT_TRUE(holds(r.parameters.gamma_k, s.gamma_k)) << to_string(mode) << " gamma_k " << r.gamma_k();
     EXPECT_FALSE(r.lack_of_fit.rejected) << r.lack_of_fit.p_value;
     // the same as asking for beta_k free
     FitOptions f = o;
-    f.fixed[1].reset();
+    f.fixed.beta_k.reset();
     EXPECT_EQ(fit_stiffness(data, f).beta_k(), r.beta_k());
   }
 }
@@ -453,7 +455,7 @@ TEST(StiffnessFitModelChoice, NarrowRangeKeepsBetaFixedWithTheReasonAndTheSameAn
   const FitResult chosen = fit_stiffness(data, FitOptions{});
   EXPECT_TRUE(chosen.beta_choice.by_data);
   EXPECT_FALSE(chosen.beta_choice.free);
-  EXPECT_TRUE(chosen.parameters[1].fixed);
+  EXPECT_TRUE(chosen.parameters.beta_k.fixed);
   EXPECT_EQ(chosen.beta_k(), 0.01);
   const std::string& why = chosen.beta_choice.reason;
   EXPECT_NE(why.find("fixed at 0.01 (the paper's Table 1)"), std::string::npos) << why;
@@ -461,9 +463,9 @@ TEST(StiffnessFitModelChoice, NarrowRangeKeepsBetaFixedWithTheReasonAndTheSameAn
   // exactly the fit with beta_k fixed as asked
   const FitResult fixed = fit_stiffness(data, beta_fixed());
   EXPECT_FALSE(fixed.beta_choice.by_data);
-  for (int i = 0; i < 3; ++i) {
-    EXPECT_EQ(chosen.parameters[i].value, fixed.parameters[i].value) << i;
-    EXPECT_EQ(chosen.parameters[i].se, fixed.parameters[i].se) << i;
+  for (Parameter p : kParameters) {
+    EXPECT_EQ(chosen.parameters[p].value, fixed.parameters[p].value) << parameter_name(p);
+    EXPECT_EQ(chosen.parameters[p].se, fixed.parameters[p].se) << parameter_name(p);
   }
 }
 
@@ -624,7 +626,7 @@ TEST(StiffnessFitFlags, ScaleIsQnOfTheGroup) {
     }
   const auto data = make_compression_data(tests, {});
   FitOptions o = beta_fixed();
-  o.fixed[2] = 5.0;  // only k0 free: these groups do not follow eq. 2
+  o.fixed.gamma_k = 5.0;  // only k0 free: these groups do not follow eq. 2
   o.accept_lack_of_fit = true;
   const FitResult r = fit_stiffness(data, o);
   const double qn = 10.0 / 13.8 * 2.2219 * 2e8;
@@ -654,9 +656,9 @@ TEST(StiffnessFitBrittle, ExcludedTestsStayFlaggedAndTheFitIsThatOfTheOthers) {
   }
   EXPECT_EQ(r.groups[1].count, 7u);  // w = 7.89 % lost its three brittle tests
   const FitResult others = fit_stiffness(make_compression_data(kept, {}), beta_fixed());
-  for (int i = 0; i < 3; ++i)
-    EXPECT_NEAR(r.parameters[i].value, others.parameters[i].value, 1e-12 * std::abs(others.parameters[i].value));
-  EXPECT_NEAR(r.parameters[0].se, others.parameters[0].se, 1e-9 * others.parameters[0].se);
+  for (Parameter p : kParameters)
+    EXPECT_NEAR(r.parameters[p].value, others.parameters[p].value, 1e-12 * std::abs(others.parameters[p].value));
+  EXPECT_NEAR(r.parameters.k0.se, others.parameters.k0.se, 1e-9 * others.parameters.k0.se);
   EXPECT_EQ(r.n_points, others.n_points);
   // kept in (the default): the brittle tests pull k0 down, and the fit says so
   const FitResult in = fit_stiffness(data, beta_fixed());

@@ -20,7 +20,7 @@ namespace {
 // does not depend on beta_k comes again from the fixed one.
 std::optional<FitResult> fit_beta_free(const CompressionData& data, const FitOptions& options, std::string& why_not) {
   FitOptions free_beta = options;
-  free_beta.fixed[1].reset();
+  free_beta.fixed.beta_k.reset();
   try {
     FitResult r = fit_model(data, free_beta);
     if (r.lack_of_fit.tested && r.covariance_scaled) return r;
@@ -53,10 +53,10 @@ double nested_p_value(const FitResult& fixed, const FitResult& free) {
 FitResult fit_as_given(const CompressionData& data, const FitOptions& options) {
   FitResult r = fit_model(data, options);
   r.beta_choice.by_data = false;
-  r.beta_choice.free = !options.fixed[1].has_value();
+  r.beta_choice.free = !options.fixed.beta_k.has_value();
   r.beta_choice.reason = r.beta_choice.free ? "free, as asked"
-                                            : fmt::format("fixed at {:g}, as asked{}", *options.fixed[1],
-                                                          *options.fixed[1] == 0.01 ? " (the paper's Table 1)" : "");
+                                            : fmt::format("fixed at {:g}, as asked{}", *options.fixed.beta_k,
+                                                          *options.fixed.beta_k == 0.01 ? " (the paper's Table 1)" : "");
   return r;
 }
 
@@ -66,7 +66,7 @@ FitResult fit_as_given(const CompressionData& data, const FitOptions& options) {
 // value, not by the width of its interval, keeps beta_k fixed on narrow data
 // where a tight-looking interval would be a chance event.
 FitResult fit_choosing_beta(const CompressionData& data, const FitOptions& options) {
-  const double v = *options.fixed[1];
+  const double v = *options.fixed.beta_k;
   const std::string fixed_at = fmt::format("fixed at {:g}{}", v, v == 0.01 ? " (the paper's Table 1)" : "");
   std::string why_not;
   std::optional<FitResult> free = fit_beta_free(data, options, why_not);
@@ -75,7 +75,7 @@ FitResult fit_choosing_beta(const CompressionData& data, const FitOptions& optio
     r.beta_choice = {true, false, fixed_at + ": the data do not identify it (" + why_not + ")"};
     return r;
   }
-  const ParameterEstimate& b = free->parameters[1];
+  const ParameterEstimate& b = free->parameters.beta_k;
   FitResult fixed;
   try {
     fixed = fit_model(data, options);

@@ -16,11 +16,14 @@
 namespace swelldem::fit::detail {
 namespace {
 
+// The parameter at position i of the solver's vectors.
+Parameter parameter_at(int i) { return kParameters[static_cast<std::size_t>(i)]; }
+
 std::string join_names(const std::vector<int>& idx) {
   std::string s;
   for (std::size_t i = 0; i < idx.size(); ++i) {
     if (i > 0) s += i + 1 == idx.size() ? " and " : ", ";
-    s += kParameterNames[static_cast<std::size_t>(idx[i])];
+    s += parameter_name(parameter_at(idx[i]));
   }
   return s;
 }
@@ -122,7 +125,7 @@ std::string rank_deficiency_reason(FitState& f) {
   if (weak == std::vector<int>{1} && !f.s.free[2] && f.s.fixed_value[2] == 0.0)
     return "with gamma_k = 0 the stiffness does not depend on beta_k: also fix beta_k=1 to fit a constant k0";
   if (weak.size() == 1)
-    return fmt::format("the fit does not change with {}; fix it", kParameterNames[static_cast<std::size_t>(weak[0])]);
+    return fmt::format("the fit does not change with {}; fix it", parameter_name(parameter_at(weak[0])));
   return fmt::format("{} cannot be identified together: {}", join_names(weak), fix_advice(f.x_max()));
 }
 
@@ -142,7 +145,7 @@ void check_bounds(const FitState& f) {
   for (int i : at) {
     if (!what.empty()) what += "; ";
     const double v = i == 0 ? p[0] * f.k_scale() : p[static_cast<std::size_t>(i)];
-    what += fmt::format("{} = {:.6g}", kParameterNames[static_cast<std::size_t>(i)], v);
+    what += fmt::format("{} = {:.6g}", parameter_name(parameter_at(i)), v);
   }
   throw Refusal(fmt::format("the fit ended on the bound of {} ({})", join_names(at), what), bound_reason(f));
 }
@@ -219,12 +222,13 @@ void fill_estimates(const FitState& f, FitResult& res, const Eigen::Matrix3d& co
       res.correlation(i, j) = i == j ? 1.0 : (d > 0 ? cov(i, j) / d : 0.0);
     }
   const double critical = res.covariance_scaled ? student_t95(res.dof) : kZ95;
-  for (std::size_t i = 0; i < 3; ++i) {
-    auto& e = res.parameters[i];
-    e.value = i == 0 ? f.p[0] * f.k_scale() : f.p[i];
-    e.fixed = !f.s.free[i];
+  for (Parameter p : kParameters) {
+    const int i = index(p);
+    auto& e = res.parameters[p];
+    e.value = p == Parameter::k0 ? f.p[0] * f.k_scale() : f.p[static_cast<std::size_t>(i)];
+    e.fixed = !f.s.free[static_cast<std::size_t>(i)];
     e.se = e.fixed ? 0.0
-                   : (f.options.covariance ? std::sqrt(std::max(0.0, cov(static_cast<int>(i), static_cast<int>(i))))
+                   : (f.options.covariance ? std::sqrt(std::max(0.0, cov(i, i)))
                                            : std::numeric_limits<double>::quiet_NaN());
     e.dof = e.fixed || !res.covariance_scaled ? std::numeric_limits<double>::infinity() : res.dof;
     e.critical = e.fixed ? 0.0 : critical;
@@ -241,12 +245,14 @@ void check_identifiability(const FitState& f, FitResult& res) {
   if (!f.options.covariance) return;
   std::vector<int> bad;
   bool k0_out = false;
-  for (std::size_t i = 0; i < 3; ++i) {
-    const auto& e = res.parameters[i];
+  for (Parameter p : kParameters) {
+    const auto& e = res.parameters[p];
     if (e.fixed) continue;
-    const bool out = i == 0 ? e.ci_low <= 0 : i == 1 ? (e.ci_low <= 0 || e.ci_high > 1) : e.ci_low < 0;
-    if (out && i == 0) k0_out = true;
-    if (out && i > 0) bad.push_back(static_cast<int>(i));
+    const bool out = p == Parameter::k0       ? e.ci_low <= 0
+                     : p == Parameter::beta_k ? (e.ci_low <= 0 || e.ci_high > 1)
+                                              : e.ci_low < 0;
+    if (out && p == Parameter::k0) k0_out = true;
+    if (out && p != Parameter::k0) bad.push_back(index(p));
   }
   for (int i = 0; i < 3; ++i)
     for (int j = i + 1; j < 3; ++j)
@@ -259,9 +265,9 @@ void check_identifiability(const FitState& f, FitResult& res) {
   if (!bad.empty()) {
     std::string detail;
     for (int i : bad) {
-      const auto& e = res.parameters[static_cast<std::size_t>(i)];
+      const auto& e = res.parameters[parameter_at(i)];
       detail += fmt::format("{}{} = {:.4g}, 95 % interval [{:.4g}, {:.4g}]", detail.empty() ? "" : "; ",
-                            kParameterNames[static_cast<std::size_t>(i)], e.value, e.ci_low, e.ci_high);
+                            parameter_name(parameter_at(i)), e.value, e.ci_low, e.ci_high);
     }
     const std::string advice =
         f.s.free[1] ? fix_advice(f.x_max())
@@ -273,7 +279,7 @@ void check_identifiability(const FitState& f, FitResult& res) {
   }
   if (k0_out)
     res.warnings.push_back(fmt::format("k0 is poorly determined: its 95 % interval [{:.4g}, {:.4g}] reaches 0",
-                                       res.parameters[0].ci_low, res.parameters[0].ci_high));
+                                       res.parameters.k0.ci_low, res.parameters.k0.ci_high));
 }
 
 }  // namespace swelldem::fit::detail

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <exception>
+#include <optional>
 #include <string>
 
 #include <fmt/format.h>
@@ -10,12 +11,6 @@
 #include "swelldem/io/number.hpp"
 
 namespace swelldem::fit {
-
-int parameter_index(const std::string& name) {
-  for (std::size_t i = 0; i < kParameterNames.size(); ++i)
-    if (name == kParameterNames[i]) return static_cast<int>(i);
-  return -1;
-}
 
 void check_options(const CompressionData& data, const FitOptions& options) {
   if (data.groups.empty() || data.tests.empty()) throw InputError("no compression tests to fit");
@@ -26,13 +21,10 @@ void check_options(const CompressionData& data, const FitOptions& options) {
     throw InputError(fmt::format("--lack-of-fit-level must be in (0, 1), got {}", options.lack_of_fit_level));
   if (!(options.beta_level > 0 && options.beta_level < 1))
     throw InputError(fmt::format("the level of the beta_k test must be in (0, 1), got {}", options.beta_level));
-  for (std::size_t i = 0; i < 3; ++i) {
-    if (!options.fixed[i]) continue;
-    const double v = *options.fixed[i];
-    const bool ok = i == 0 ? v > 0 : i == 1 ? (v > 0 && v <= 1) : v >= 0;
-    if (!ok)
-      throw InputError(fmt::format("--fix {}={}: outside its range ({})", kParameterNames[i], v,
-                                   i == 0 ? "k0 > 0" : i == 1 ? "0 < beta_k <= 1" : "gamma_k >= 0"));
+  for (Parameter p : kParameters) {
+    const std::optional<double>& v = options.fixed[p];
+    if (v && !within_bounds(p, *v))
+      throw InputError(fmt::format("--fix {}={}: outside its range ({})", parameter_name(p), *v, bounds_text(p)));
   }
 }
 
@@ -63,17 +55,16 @@ Brittle parse_brittle(const std::string& s) {
   throw InputError(fmt::format("unknown brittle handling '{}': expected include or exclude", s));
 }
 
-std::pair<int, double> parse_fix(const std::string& s) {
+std::pair<Parameter, double> parse_fix(const std::string& s) {
   const auto eq = s.find('=');
-  const std::string name = s.substr(0, eq);
-  const int i = parameter_index(name);
-  if (eq == std::string::npos || i < 0)
+  const std::optional<Parameter> p = parameter_named(s.substr(0, eq));
+  if (eq == std::string::npos || !p)
     throw InputError(fmt::format("--fix '{}': expected NAME=VALUE with NAME one of k0, beta_k, gamma_k", s));
   const std::string v = s.substr(eq + 1);
   std::string why;
   const auto value = io::to_real(v, &why);  // the one conversion of every number (io/number.hpp)
   if (!value) throw InputError(fmt::format("--fix '{}': '{}' is not a number: {}", s, v, why));
-  return {i, *value};
+  return {*p, *value};
 }
 
 }  // namespace swelldem::fit

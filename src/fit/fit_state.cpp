@@ -48,12 +48,13 @@ Setup make_setup(const std::vector<CompressionGroup>& groups, const FitOptions& 
   Setup s;
   double k_scale = 0;
   for (const auto& g : groups) k_scale = std::max(k_scale, g.mean);
-  if (options.fixed[0]) k_scale = *options.fixed[0];
+  if (options.fixed.k0) k_scale = *options.fixed.k0;
   if (!(k_scale > 0)) throw InputError("all apparent stiffnesses are zero: nothing to fit");
   s.k_scale = k_scale;
-  for (std::size_t i = 0; i < 3; ++i) {
-    s.free[i] = !options.fixed[i].has_value();
-    if (!s.free[i]) s.fixed_value[i] = i == 0 ? *options.fixed[i] / k_scale : *options.fixed[i];
+  for (Parameter p : kParameters) {
+    const auto i = static_cast<std::size_t>(index(p));
+    s.free[i] = !options.fixed[p].has_value();
+    if (!s.free[i]) s.fixed_value[i] = p == Parameter::k0 ? *options.fixed[p] / k_scale : *options.fixed[p];
   }
   return s;
 }

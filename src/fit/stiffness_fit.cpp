@@ -93,7 +93,7 @@ FitResult fit_stiffness(const CompressionData& data, const FitOptions& options) 
   quiet_ceres();
   check_options(data, options);
   FitResult res =
-      options.choose_beta && options.fixed[1] ? detail::fit_choosing_beta(data, options)
+      options.choose_beta && options.fixed.beta_k ? detail::fit_choosing_beta(data, options)
                                               : detail::fit_as_given(data, options);
   res.solver.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return res;

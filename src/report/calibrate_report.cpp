@@ -250,9 +250,9 @@ std::string report_markdown(const CalibrationResult& r, const std::vector<std::s
                     fit::to_string(fr.options.mode), fit::to_string(fr.options.loss), fr.n_tests, fr.n_groups,
                     fr.solver.converged ? "yes" : "no");
   md += "| parameter | value |\n|---|---|\n";
-  md += fmt::format("| k0 | {} |\n", fmt_param(fr.parameters[0], "N/m²"));
-  md += fmt::format("| β_k | {} |\n", fmt_param(fr.parameters[1], ""));
-  md += fmt::format("| γ_k | {} |\n\n", fmt_param(fr.parameters[2], ""));
+  md += fmt::format("| k0 | {} |\n", fmt_param(fr.parameters.k0, "N/m²"));
+  md += fmt::format("| β_k | {} |\n", fmt_param(fr.parameters.beta_k, ""));
+  md += fmt::format("| γ_k | {} |\n\n", fmt_param(fr.parameters.gamma_k, ""));
   md += report::fit_decisions_markdown(r.data, fr);
   md += fmt::format("RMSE of the group means {:.4g} N/m², R² = {:.4f}, reduced χ² = {:.3g}.", fr.rmse, fr.r2,
                     fr.reduced_chi2);

@@ -32,7 +32,7 @@ std::string unit_of(const std::string& column) {
   return u == std::string::npos ? column : column.substr(u + 1);
 }
 
-const char* unit_name(int i) { return i == 0 ? "N/m^2" : "1"; }
+const char* unit_name(Parameter p) { return p == Parameter::k0 ? "N/m^2" : "1"; }
 
 
 nlohmann::json lack_of_fit_json(const FitResult& r) {
@@ -102,20 +102,21 @@ std::string decisions_text(const CompressionData& d, const FitResult& r) {
 nlohmann::json to_json(const FitResult& r) {
   nlohmann::json j;
   nlohmann::json params = nlohmann::json::object();
-  for (std::size_t i = 0; i < 3; ++i) {
-    const auto& e = r.parameters[i];
-    params[kParameterNames[i]] = {{"value", e.value},
+  for (Parameter p : kParameters) {
+    const auto& e = r.parameters[p];
+    params[parameter_name(p)] = {{"value", e.value},
                                   {"se", number(e.se)},
                                   {"ci95", {number(e.ci_low), number(e.ci_high)}},
                                   {"fixed", e.fixed},
                                   {"dof", number(e.dof)},
-                                  {"unit", unit_name(static_cast<int>(i))}};
+                                  {"unit", unit_name(p)}};
   }
   params["beta_k"]["chosen_by"] = r.beta_choice.by_data ? "data" : "options";
   params["beta_k"]["why"] = r.beta_choice.reason;
   params["beta_k"]["choice_p_value"] = number(r.beta_choice.p_value);  // F test of free against fixed (null if none)
   j["parameters"] = params;
-  j["parameter_order"] = {kParameterNames[0], kParameterNames[1], kParameterNames[2]};
+  j["parameter_order"] = nlohmann::json::array();
+  for (Parameter p : kParameters) j["parameter_order"].push_back(parameter_name(p));
   j["covariance"] = matrix(r.covariance);
   j["correlation"] = matrix(r.correlation);
   j["rmse"] = r.rmse;
@@ -307,8 +308,8 @@ nlohmann::json fit_json(const CompressionData& d, const FitResult& r) {
                   {"starts", r.options.starts},
                   {"min_r2", r.options.min_r2},
                   {"flag_z", r.options.flag_z},
-                  {"beta", r.options.choose_beta && r.options.fixed[1] ? "auto"
-                           : r.options.fixed[1]                       ? "fixed"
+                  {"beta", r.options.choose_beta && r.options.fixed.beta_k ? "auto"
+                           : r.options.fixed.beta_k                       ? "fixed"
                                                                       : "free"},
                   {"brittle", to_string(r.options.brittle)},
                   {"lack_of_fit_level", r.options.lack_of_fit_level},
@@ -363,21 +364,21 @@ std::string fit_text(const CompressionData& d, const FitResult& r) {
   s += fmt::format("  mode {} ({}), loss {}\n", to_string(r.options.mode), weights, to_string(r.options.loss));
   s += decisions_text(d, r);
   s += fmt::format("  {:<14} {:>12} {:>11}   {}\n", "parameter", "value", "SE", "95 % interval");
-  for (std::size_t i = 0; i < 3; ++i) {
-    const auto& e = r.parameters[i];
-    const std::string name = i == 0 ? "k0 [N/m^2]" : kParameterNames[i];
+  for (Parameter p : kParameters) {
+    const auto& e = r.parameters[p];
+    const std::string name = p == Parameter::k0 ? "k0 [N/m^2]" : parameter_name(p);
     if (e.fixed)
       s += fmt::format("  {:<14} {:>12.6g} {:>11}\n", name, e.value, "fixed");
     else
       s += fmt::format("  {:<14} {:>12.6g} {:>11.3g}   [{:.4g}, {:.4g}]\n", name, e.value, e.se, e.ci_low, e.ci_high);
   }
-  std::vector<std::size_t> free;
-  for (std::size_t i = 0; i < 3; ++i)
-    if (!r.parameters[i].fixed) free.push_back(i);
+  std::vector<Parameter> free;
+  for (Parameter p : kParameters)
+    if (!r.parameters[p].fixed) free.push_back(p);
   for (std::size_t a = 0; a < free.size(); ++a)
     for (std::size_t b = a + 1; b < free.size(); ++b)
-      s += fmt::format("  correlation {}-{}: {:.3f}\n", kParameterNames[free[a]], kParameterNames[free[b]],
-                       r.correlation(static_cast<int>(free[a]), static_cast<int>(free[b])));
+      s += fmt::format("  correlation {}-{}: {:.3f}\n", parameter_name(free[a]), parameter_name(free[b]),
+                       r.correlation(index(free[a]), index(free[b])));
   if (r.covariance_scaled) {
     if (r.options.weights == Weights::uniform && r.options.mode == FitMode::two_stage)
       s += fmt::format("  residual sd {:.4g} N/m^2 ({} dof); covariance scaled by it, Student t intervals\n",
@@ -455,8 +456,8 @@ void plot_fit(const std::filesystem::path& out, const CompressionData& d, const 
   for (const auto& o : r.groups)  // the means the fit used (without the brittle tests when they are left out)
     if (o.count > 0) groups.push_back({water_out(d, o.x), o.mean, o.sd});
   double crit = 0;
-  for (const auto& e : r.parameters)
-    if (!e.fixed) crit = e.critical;
+  for (Parameter p : kParameters)
+    if (!r.parameters[p].fixed) crit = r.parameters[p].critical;
   const double x_hi = d.groups.back().x * 1.15;
   for (int i = 0; i <= 200; ++i) {
     const double x = x_hi * i / 200.0;
@@ -468,7 +469,7 @@ void plot_fit(const std::filesystem::path& out, const CompressionData& d, const 
   if (!flagged.empty()) body += report::datablock("flagged", flagged);
   const std::string title = fmt::format(
       "eq. 2 ({}): k_0 = {:.4g} N/m^2, {{/Symbol b}}_k = {:.4g}{}, {{/Symbol g}}_k = {:.4g}{}", to_string(r.options.mode),
-      r.k0(), r.beta_k(), r.parameters[1].fixed ? " (fixed)" : "", r.gamma_k(), r.parameters[2].fixed ? " (fixed)" : "");
+      r.k0(), r.beta_k(), r.parameters.beta_k.fixed ? " (fixed)" : "", r.gamma_k(), r.parameters.gamma_k.fixed ? " (fixed)" : "");
   body += fmt::format(
       "set title {}\nset xlabel {}\nset ylabel 'k = apparent stiffness / (2r)  [N/m^2]'\nset grid\nset key top right\n"
       "set format y '%.1t{{/Symbol \\264}}10^{{%T}}'\nset xrange [0:{:.10g}]\nset yrange [0:*]\n"

@@ -248,7 +248,7 @@ std::string report_markdown(const InferResult& r, const std::vector<std::string>
   s += fmt::format("The fit of eq. 2 alone (`swelldem fit`) gives k0 = {:.4g} N/m², beta_k = {:.4g}{}, gamma_k = {:.4g}; "
                    "its intervals are conditional on its beta_k when that is fixed. Here the compression tests enter as "
                    "their likelihood over all three parameters.\n\n",
-                   r.fit.k0(), r.fit.beta_k(), r.fit.parameters[1].fixed ? " (fixed)" : "", r.fit.gamma_k());
+                   r.fit.k0(), r.fit.beta_k(), r.fit.parameters.beta_k.fixed ? " (fixed)" : "", r.fit.gamma_k());
   for (const auto& n : r.notes) s += fmt::format("- {}\n", n);
   if (plots) {
     s += "\n## Figures\n\n![corner plot: compression tests alone (grey) and with the curves (blue)](corner.png)\n\n";

@@ -1,7 +1,6 @@
 #include "swelldem/workflow/option_words.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -46,13 +45,13 @@ void choose_beta(const FitWords& w, bool fix_beta, bool free_beta, fit::FitOptio
   auto conflict = [](const std::string& what) { refuse("--beta", what + " contradict each other"); };
   if (w.beta == "free") {
     if (fix_beta) conflict("--beta free and --fix beta_k");
-    f.fixed[1].reset();
+    f.fixed.beta_k.reset();
   } else if (w.beta == "fixed") {
     if (free_beta) conflict("--beta fixed and --free beta_k");
     f.choose_beta = false;
   } else if (free_beta) {
     if (w.beta_given) conflict("--beta auto and --free beta_k");
-    f.fixed[1].reset();
+    f.fixed.beta_k.reset();
   } else {
     f.choose_beta = w.beta_given || !fix_beta;  // --fix beta_k=V alone fixes beta_k; with --beta auto V is the fallback
   }
@@ -75,22 +74,21 @@ fit::FitOptions fit_options(const FitWords& w) {
   f.lack_of_fit_level = w.lack_of_fit_level;
   f.accept_lack_of_fit = w.accept_lack_of_fit;
   bool fix_beta = false;
-  std::array<bool, 3> given{};  // a parameter fixed twice is refused, not the last value kept
+  fit::PerParameter<bool> given{};  // a parameter fixed twice is refused, not the last value kept
   for (const auto& s : w.fix) {
-    const auto [i, v] = fit::parse_fix(s);
-    const char* name = fit::kParameterNames[static_cast<std::size_t>(i)];
+    const auto [p, v] = fit::parse_fix(s);
+    const char* name = fit::parameter_name(p);
     if (std::find(w.free.begin(), w.free.end(), name) != w.free.end())
       refuse("--fix", fmt::format("--fix {} and --free {} contradict each other", s, name));
-    if (given[static_cast<std::size_t>(i)])
-      refuse("--fix", fmt::format("{} is fixed twice (at {} and at {}); give it once", name,
-                                  *f.fixed[static_cast<std::size_t>(i)], v));
-    given[static_cast<std::size_t>(i)] = true;
-    f.fixed[static_cast<std::size_t>(i)] = v;
-    fix_beta = fix_beta || i == 1;
+    if (given[p])
+      refuse("--fix", fmt::format("{} is fixed twice (at {} and at {}); give it once", name, *f.fixed[p], v));
+    given[p] = true;
+    f.fixed[p] = v;
+    fix_beta = fix_beta || p == fit::Parameter::beta_k;
   }
   const bool free_beta = std::find(w.free.begin(), w.free.end(), "beta_k") != w.free.end();
   for (const auto& name : w.free)
-    if (name != "beta_k") f.fixed[static_cast<std::size_t>(fit::parameter_index(name))].reset();
+    if (name != "beta_k") f.fixed[*fit::parameter_named(name)].reset();
   choose_beta(w, fix_beta, free_beta, f);
   return f;
 }

@@ -16,7 +16,7 @@ namespace swelldem::fit::detail {
 
 // The fit with β_k free or fixed as the options say.
 FitResult fit_as_given(const CompressionData& data, const FitOptions& options);
-// The fit with β_k chosen by the data (options.fixed[1] holds the fixed value to test).
+// The fit with β_k chosen by the data (options.fixed.beta_k holds the fixed value to test).
 FitResult fit_choosing_beta(const CompressionData& data, const FitOptions& options);
 
 }  // namespace swelldem::fit::detail

@@ -7,12 +7,12 @@
 // neither Ceres nor the fit's stages to parse or print an option.
 #pragma once
 
-#include <array>
 #include <optional>
 #include <string>
 #include <utility>
 
 #include "swelldem/fit/compression.hpp"
+#include "swelldem/fit/parameter.hpp"
 
 namespace swelldem::fit {
 
@@ -21,10 +21,6 @@ enum class Weights { standard_error, uniform };  // two-stage: 1/SE² of the gro
 enum class Loss { none, huber, cauchy };
 enum class Brittle { include, exclude };  // tests with window R² < min_r2: in the group means, or left out
 
-// Parameter order everywhere: 0 = k0 (N/m²), 1 = beta_k, 2 = gamma_k.
-inline constexpr std::array<const char*, 3> kParameterNames = {"k0", "beta_k", "gamma_k"};
-int parameter_index(const std::string& name);  // -1 when unknown
-
 struct FitOptions {
   FitMode mode = FitMode::two_stage;
   Weights weights = Weights::standard_error;
@@ -32,7 +28,7 @@ struct FitOptions {
   double loss_scale = 0.0;  // in standard deviations; 0 = 1.345 (Huber) or 2.385 (Cauchy), 95 % efficiency
   // Fixed parameters (value) or free (nullopt). Default: β_k = 0.01 as in the
   // paper's Table 1, because data up to x ≈ 0.18 barely identify it.
-  std::array<std::optional<double>, 3> fixed = {std::nullopt, 0.01, std::nullopt};
+  PerParameter<std::optional<double>> fixed = {.k0 = std::nullopt, .beta_k = 0.01, .gamma_k = std::nullopt};
   // With β_k fixed above: fit it free first and keep it free when the data
   // identify it (see fit/stiffness_fit.hpp); false: β_k stays fixed.
   bool choose_beta = true;
@@ -55,8 +51,8 @@ FitMode parse_mode(const std::string& s);    // "two-stage" | "global"
 Weights parse_weights(const std::string& s); // "se" | "uniform"
 Loss parse_loss(const std::string& s);       // "none" | "huber" | "cauchy"
 Brittle parse_brittle(const std::string& s); // "include" | "exclude"
-// "beta_k=0.01" → index and value; throws InputError naming the accepted names.
-std::pair<int, double> parse_fix(const std::string& s);
+// "beta_k=0.01" → the parameter and its value; throws InputError naming the accepted names.
+std::pair<Parameter, double> parse_fix(const std::string& s);
 
 // Throws InputError for options outside their ranges or data with no test.
 void check_options(const CompressionData& data, const FitOptions& options);

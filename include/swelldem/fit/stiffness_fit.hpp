@@ -61,11 +61,11 @@
 //   auto data = swelldem::fit::read_compression_csv(path, {});
 //   swelldem::fit::FitOptions opt;                  // two-stage, beta_k chosen by the data
 //   swelldem::fit::FitResult fit = swelldem::fit::fit_stiffness(data, opt);
-//   fit.k0(), fit.beta_k(), fit.gamma_k(), fit.covariance (3×3, zeros for fixed)
+//   fit.k0(), fit.parameters.k0.se, fit.parameters[Parameter::beta_k].fixed
+//   fit.covariance (3×3 of k0, beta_k, gamma_k, zeros for fixed; index(Parameter) gives a row)
 //   fit.beta_choice.reason, fit.lack_of_fit.p_value, fit.lack_of_fit.rejected
 #pragma once
 
-#include <array>
 #include <cstddef>
 #include <limits>
 #include <optional>
@@ -76,6 +76,7 @@
 
 #include "swelldem/fit/compression.hpp"
 #include "swelldem/fit/fit_options.hpp"
+#include "swelldem/fit/parameter.hpp"
 #include "swelldem/material.hpp"
 
 namespace swelldem::fit {
@@ -146,8 +147,8 @@ struct LackOfFit {
 
 struct FitResult {
   FitOptions options;
-  std::array<ParameterEstimate, 3> parameters;
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();   // of (k0, beta_k, gamma_k); zero rows for fixed
+  PerParameter<ParameterEstimate> parameters;
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();   // of (k0, beta_k, gamma_k), rows index(p); zero for fixed
   Eigen::Matrix3d correlation = Eigen::Matrix3d::Zero();  // identity entries for fixed
   // Intervals: value ± t(dof)·se. The weights (1/SE², or τ_g and σ) are
   // estimated from ~10 tests per group; intervals from them alone are too
@@ -178,9 +179,9 @@ struct FitResult {
   std::vector<std::string> warnings;  // e.g. a k0 interval reaching 0
   SolverReport solver;
 
-  double k0() const { return parameters[0].value; }
-  double beta_k() const { return parameters[1].value; }
-  double gamma_k() const { return parameters[2].value; }
+  double k0() const { return parameters.k0.value; }
+  double beta_k() const { return parameters.beta_k.value; }
+  double gamma_k() const { return parameters.gamma_k.value; }
   SofteningLaw law() const { return SofteningLaw(k0(), beta_k(), gamma_k()); }
   // eq. 2 at x, and its standard error from the covariance (delta method).
   double stiffness(double x) const;
