@@ -28,13 +28,13 @@ namespace {
 struct CalibrateArgs {
   CalibrateOptions c = default_calibrate_options(shipped_data(""));
   SceneArgs scene{c.scene, {}};
-  double force = -1.0, stress_kpa = -1.0, tau_h = -1.0, window_um = 25.0;
+  CompressionArgs compression = compression_args(c);
+  double force = -1.0, stress_kpa = -1.0, tau_h = -1.0;
   std::string driver = "quasi_static";
-  FitCli fit;
   RecordCli record;
   double t0_h = 0.0, h0_mm = 0.0;
   OutputArgs output{c.out};
-  InputArgs compression_input, measured_input;
+  ReadWords measured_input;
 };
 
 // The library's options from the command line's.
@@ -46,10 +46,8 @@ CalibrateOptions calibrate_options(const CalibrateArgs& o) {
   if (o.force != -1.0) opt.force = o.force;
   if (o.stress_kpa != -1.0) opt.stress_kpa = o.stress_kpa;
   if (o.tau_h != -1.0) opt.tau = o.tau_h * 3600.0;
-  opt.compression_options.window = o.window_um * 1e-6;
+  apply_compression_options(o.compression, opt);
   apply_record_options(o.record, opt.compression_options);
-  opt.fit = fit_options(o.fit);
-  opt.compression_options.input = read_options(o.compression_input);
   opt.measured_input = read_options(o.measured_input);
   opt.measured_logger = logger_options(o.t0_h, o.h0_mm);
   opt.driver = dem::driver_from_name(o.driver);
@@ -85,13 +83,16 @@ void run_calibrate_command(const CalibrateArgs& o) {
 
 // The inputs: compression tests, measured curve, scene, and how to read them.
 void add_calibrate_inputs(CLI::App& c, CalibrateArgs& o) {
-  c.add_option("--compression", o.c.compression, "compression-test CSV or manifest")
-      ->capture_default_str()
-      ->check(input_file());
+  add_record_options(c, o.record);  // first, so that --help lists its group before the fit's, as `fit --help` does
+  add_compression_options(
+      c, o.compression,
+      {"compression-test CSV or manifest",
+       "standard deviation of the measurement's own noise, in dh/h0: the band becomes the interval for one "
+       "measured point, t sqrt(sd^2 (1 + 1/N) + noise^2), below 1 [default: 0, the DEM's band alone]",
+       fraction()});
   c.add_option("--measured", o.c.measured, "measured oedometer CSV (x or time_s/time_min/time_h; dh_h0 or dh_h0_percent)")
       ->capture_default_str()
       ->check(input_file());
-  add_input_options(c, o.compression_input, fit::compression_column_roles(), "compression-test CSV or its test files");
   add_input_options(c, o.measured_input, measured_column_roles(), "measured curve", "measured-");
   add_logger_options(c, o.t0_h, o.h0_mm);
   add_scene_options(c, o.scene, "scene file (TOML)", "override a scene key, key=value (repeatable; after the driver settings)");
@@ -100,14 +101,9 @@ void add_calibrate_inputs(CLI::App& c, CalibrateArgs& o) {
       ->check(positive());
   c.add_option("--tau-h", o.tau_h, "tau of eq. 3 in hours for a measured time axis [default: fitted]")
       ->check(positive());
-  c.add_option("--window-um", o.window_um, "displacement window of the compression fit, um")
-      ->capture_default_str()
-      ->check(positive());
-  add_record_options(c, o.record);
-  add_fit_options(c, o.fit);
 }
 
-// The ensemble: members, driver, stored packings, draws, the measurement's noise.
+// The ensemble: members, driver, stored packings, draws.
 void add_calibrate_ensemble(CLI::App& c, CalibrateArgs& o) {
   c.add_option("--members", o.c.members,
                "ensemble members, each a new packing and a parameter draw (1: one run with the fitted parameters, "
@@ -123,11 +119,6 @@ void add_calibrate_ensemble(CLI::App& c, CalibrateArgs& o) {
                "folder of stored packings (swelldem prepare --out), one per member, used instead of preparing them")
       ->check(CLI::ExistingDirectory);
   c.add_option("--seed", o.c.draw_seed, "seed of the parameter draws")->capture_default_str();
-  c.add_option("--noise-sd", o.c.noise_sd,
-               "standard deviation of the measurement's own noise, in dh/h0: the band becomes the interval for one "
-               "measured point, t sqrt(sd^2 (1 + 1/N) + noise^2), below 1 [default: 0, the DEM's band alone]")
-      ->capture_default_str()
-      ->check(fraction());
 }
 
 }  // namespace

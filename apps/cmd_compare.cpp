@@ -18,7 +18,7 @@ void add_compare(CLI::App& root) {
     double x_max = 0.5;
     double t0_h = 0.0, h0_mm = 0.0;
     bool json = false, no_plot = false;
-    InputArgs input;
+    ReadWords input;
   };
   auto o = std::make_shared<Options>();
   auto* c = root.add_subcommand(

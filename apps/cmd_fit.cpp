@@ -22,9 +22,9 @@ void add_fit(CLI::App& root) {
     bool json = false, no_plot = false;
     double window_um = 25.0;
     double diameter_um = 0.0;
-    FitCli fit;
+    FitWords fit;
     RecordCli record;
-    InputArgs input;
+    ReadWords input;
   };
   auto o = std::make_shared<Options>();
   auto* c = root.add_subcommand(

@@ -8,7 +8,6 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
-#include "fit_cli.hpp"
 #include "input_cli.hpp"
 #include "option_groups.hpp"
 #include "options.hpp"
@@ -26,10 +25,10 @@ namespace {
 struct InferArgs {
   InferOptions c = default_infer_options(shipped_data(""));
   SceneArgs scene{c.scene, {}};
-  double tau_h = -1.0, window_um = 25.0, t0_h = 0.0, h0_mm = 0.0;
-  FitCli fit;
+  CompressionArgs compression = compression_args(c);
+  double tau_h = -1.0, t0_h = 0.0, h0_mm = 0.0;
   OutputArgs output{c.out};
-  InputArgs compression_input, measured_input;
+  ReadWords measured_input;
 };
 
 InferOptions infer_options(const InferArgs& o) {
@@ -38,9 +37,7 @@ InferOptions infer_options(const InferArgs& o) {
   opt.overrides = o.scene.sets;
   opt.out = o.output.out;
   if (o.tau_h != -1.0) opt.tau = o.tau_h * 3600.0;
-  opt.compression_options.window = o.window_um * 1e-6;
-  opt.fit = fit_options(o.fit);
-  opt.compression_options.input = read_options(o.compression_input);
+  apply_compression_options(o.compression, opt);
   opt.measured_input = read_options(o.measured_input);
   opt.measured_logger = logger_options(o.t0_h, o.h0_mm);
   return opt;
@@ -69,9 +66,10 @@ void run_infer_command(const InferArgs& o) {
 }
 
 void add_infer_inputs(CLI::App& c, InferArgs& o) {
-  c.add_option("--compression", o.c.compression, "compression-test CSV or manifest (the same fit options as calibrate)")
-      ->capture_default_str()
-      ->check(input_file());
+  add_compression_options(c, o.compression,
+                          {"compression-test CSV or manifest (the same fit options as calibrate)",
+                           "standard deviation of a measured point's own noise, in dh/h0 (besides the packing scatter)",
+                           non_negative()});
   c.add_option("--measured", o.c.measured,
                "measured oedometer CSV (x or time_s/time_min/time_h; dh_h0 or dh_h0_percent); repeatable, one per curve, "
                "each with its --force")
@@ -80,14 +78,9 @@ void add_infer_inputs(CLI::App& c, InferArgs& o) {
   c.add_option("--force", o.c.forces, "plate force in N of the --measured curve in the same position; repeatable")
       ->required()
       ->check(positive());
-  add_input_options(c, o.compression_input, fit::compression_column_roles(), "compression-test CSV or its test files");
   add_input_options(c, o.measured_input, measured_column_roles(), "measured curves", "measured-");
   add_logger_options(c, o.t0_h, o.h0_mm);
   add_scene_options(c, o.scene, "scene file (TOML)", "override a scene key, key=value (repeatable)");
-  c.add_option("--window-um", o.window_um, "displacement window of the compression fit, um")
-      ->capture_default_str()
-      ->check(positive());
-  add_fit_options(c, o.fit);
 }
 
 void add_infer_posterior(CLI::App& c, InferArgs& o) {
@@ -95,10 +88,6 @@ void add_infer_posterior(CLI::App& c, InferArgs& o) {
                "parameters to infer, from k0, beta_k, gamma_k, tau (the others stay at the compression fit's values)")
       ->capture_default_str();
   c.add_option("--tau-h", o.tau_h, "fixes tau of eq. 3, in hours (otherwise inferred for a time axis)")->check(positive());
-  c.add_option("--noise-sd", o.c.noise_sd,
-               "standard deviation of a measured point's own noise, in dh/h0 (besides the packing scatter)")
-      ->capture_default_str()
-      ->check(non_negative());
   c.add_option("--budget", o.c.budget, "DEM member runs allowed over all curves")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));

@@ -5,7 +5,7 @@
 
 namespace swelldem::cli {
 
-void add_fit_options(CLI::App& c, FitCli& o) {
+void add_fit_options(CLI::App& c, FitWords& o) {
   const std::string group = "Fit of eq. 2";
   c.add_option("--mode", o.mode,
                "two-stage: eq. 2 against the group means (the paper); global: all raw points in the window, "
@@ -27,16 +27,16 @@ void add_fit_options(CLI::App& c, FitCli& o) {
                "robust loss scale in standard deviations [default: 1.345 huber, 2.385 cauchy]")
       ->check(positive())
       ->group(group);
-  o.beta_option =
-      c.add_option("--beta", o.beta,
-                   "how beta_k is chosen. auto: fitted when the data identify and need it (the fit with beta_k free "
-                   "passes every check, leaves a degree of freedom, and an F test of the group means rejects the "
-                   "fixed value at p < 0.01), otherwise fixed at 0.01 (the paper's Table 1) or at the --fix beta_k "
-                   "value; free: always fitted (refused when not identified); fixed: fixed at 0.01 or the --fix "
-                   "value. --fix beta_k=V alone means --beta fixed")
-          ->check(CLI::IsMember({"auto", "free", "fixed"}))
-          ->capture_default_str()
-          ->group(group);
+  c.add_option("--beta", o.beta,
+               "how beta_k is chosen. auto: fitted when the data identify and need it (the fit with beta_k free "
+               "passes every check, leaves a degree of freedom, and an F test of the group means rejects the "
+               "fixed value at p < 0.01), otherwise fixed at 0.01 (the paper's Table 1) or at the --fix beta_k "
+               "value; free: always fitted (refused when not identified); fixed: fixed at 0.01 or the --fix "
+               "value. --fix beta_k=V alone means --beta fixed")
+      ->check(CLI::IsMember({"auto", "free", "fixed"}))
+      ->each([&o](const std::string&) { o.beta_given = true; })
+      ->capture_default_str()
+      ->group(group);
   c.add_option("--fix", o.fix, "fix a parameter, NAME=VALUE (k0 in N/m^2, beta_k, gamma_k); repeatable")
       ->group(group);
   c.add_option("--free", o.free, "fit a parameter (beta_k: the same as --beta free); repeatable")
@@ -128,26 +128,6 @@ void apply_record_options(const RecordCli& o, fit::CompressionOptions& c) {
   c.contact.end_at_break = o.at_break == "end";
   c.cyclic = fit::parse_cyclic_stiffness(o.cyclic);
   c.cycle_tolerance = o.cycle_tolerance;
-}
-
-fit::FitOptions fit_options(const FitCli& o) {
-  FitWords w;
-  w.mode = o.mode;
-  w.weights = o.weights;
-  w.loss = o.loss;
-  w.loss_scale = o.loss_scale;
-  w.beta = o.beta;
-  w.beta_given = o.beta_option != nullptr && o.beta_option->count() > 0;
-  w.fix = o.fix;
-  w.free = o.free;
-  w.brittle = o.brittle;
-  w.starts = o.starts;
-  w.max_iterations = o.max_iterations;
-  w.min_r2 = o.min_r2;
-  w.flag_z = o.flag_z;
-  w.lack_of_fit_level = o.lack_of_fit_level;
-  w.accept_lack_of_fit = o.accept_lack_of_fit;
-  return swelldem::fit_options(w);
 }
 
 }  // namespace swelldem::cli

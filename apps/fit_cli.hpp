@@ -1,42 +1,30 @@
 // apps/fit_cli.hpp — the options of the stiffness fit, shared by `fit` and `calibrate`.
 //
 // Both commands fit eq. 2 the same way, so they take the same options with the
-// same names, help and defaults: this file adds them to a subcommand and turns
-// what was parsed into fit::FitOptions. Options of the input file (window,
-// diameter, columns) belong to each command.
+// same names, help and defaults: this file adds them to a subcommand, bound
+// straight into the FitWords that the Python module fills too
+// (workflow/option_words.hpp), so there is one struct of the fit's words and one
+// place that turns them into fit::FitOptions. Options of the input file
+// (window, diameter, columns) belong to each command.
 //
 // Usage:
-//   auto fit = std::make_shared<FitCli>();
-//   add_fit_options(*cmd, *fit);              // before parsing; `fit` must outlive it
-//   fit::FitOptions opt = fit_options(*fit);  // in the callback; a contradiction is an InputError naming the options
+//   auto words = std::make_shared<FitWords>();
+//   add_fit_options(*cmd, *words);                        // before parsing; `words` must outlive it
+//   fit::FitOptions opt = swelldem::fit_options(*words);  // in the callback; a contradiction is an InputError
 #pragma once
 
 #include <cstddef>
 #include <string>
-#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "swelldem/fit/compression.hpp"
-#include "swelldem/fit/stiffness_fit.hpp"
+#include "swelldem/workflow/option_words.hpp"
 
 namespace swelldem::cli {
 
-struct FitCli {
-  std::string mode = "two-stage", weights = "se", loss = "none";
-  double loss_scale = 0.0;
-  std::string beta = "auto";
-  std::vector<std::string> fix, free;
-  std::string brittle = "include";
-  int starts = 3, max_iterations = 200;
-  double min_r2 = 0.95, flag_z = 3.5;
-  double lack_of_fit_level = 0.01;
-  bool accept_lack_of_fit = false;
-  CLI::Option* beta_option = nullptr;  // to tell a given --beta from its default
-};
-
-void add_fit_options(CLI::App& command, FitCli& o);
-fit::FitOptions fit_options(const FitCli& o);
+// Adds the group "Fit of eq. 2"; a given --beta sets words.beta_given.
+void add_fit_options(CLI::App& command, FitWords& words);
 
 // How a compression record becomes the points of its stiffness: contact,
 // breaks, cycles (fit/test_curve.hpp). Shared by `fit` and `calibrate`.

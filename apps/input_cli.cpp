@@ -17,7 +17,7 @@ std::string join(const std::vector<std::string>& v) {
 
 }  // namespace
 
-void add_input_options(CLI::App& cmd, InputArgs& args, const std::vector<std::string>& roles, const std::string& file,
+void add_input_options(CLI::App& cmd, ReadWords& args, const std::vector<std::string>& roles, const std::string& file,
                        const std::string& prefix) {
   const auto check_column = [roles](const std::string& spec) -> std::string {
     try {
@@ -50,10 +50,6 @@ void add_input_options(CLI::App& cmd, InputArgs& args, const std::vector<std::st
                  "with ';' or tab]")
       ->check(CLI::Validator([](const std::string& s) { return s == "." || s == "," ? "" : "expected '.' or ','"; },
                              "MARK"));
-}
-
-io::ReadOptions read_options(const InputArgs& args) {
-  return swelldem::read_options(ReadWords{args.columns, args.header_row, args.delimiter, args.decimal});
 }
 
 void add_logger_options(CLI::App& cmd, double& t0_h, double& h0_mm) {

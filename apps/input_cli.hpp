@@ -2,7 +2,9 @@
 // every command that reads one (fit, compare, calibrate).
 //
 // --column ROLE=HEADER[:unit] (repeatable), --header-row N, --delimiter and
-// --decimal fill an io::ReadOptions; detection does the rest. Syntax errors
+// --decimal fill the ReadWords that the Python module fills too
+// (workflow/option_words.hpp), which read_options() turns into an
+// io::ReadOptions; detection does the rest. Syntax errors
 // are usage errors found by CLI11 while parsing, before any file is read;
 // a header or unit that the file does not have is an input error of the file.
 // A command that reads two lab files adds the options twice, the second time
@@ -16,23 +18,15 @@
 
 #include "swelldem/compare/compare.hpp"
 #include "swelldem/io/table.hpp"
+#include "swelldem/workflow/option_words.hpp"
 
 namespace swelldem::cli {
-
-struct InputArgs {
-  std::vector<std::string> columns;
-  long header_row = 0;
-  std::string delimiter, decimal;
-};
 
 // Adds --<prefix>column, --<prefix>header-row, --<prefix>delimiter and
 // --<prefix>decimal to `cmd`. `roles` are the ROLE words --column accepts;
 // `file` names the file they apply to in the help text.
-void add_input_options(CLI::App& cmd, InputArgs& args, const std::vector<std::string>& roles, const std::string& file,
+void add_input_options(CLI::App& cmd, ReadWords& args, const std::vector<std::string>& roles, const std::string& file,
                        const std::string& prefix = "");
-
-// The reading options the arguments ask for.
-io::ReadOptions read_options(const InputArgs& args);
 
 // --t0-h (the swelling start on a logger file's time axis, h) and --h0-mm
 // (the sample height at it, for a settlement or swell reading), shared by

@@ -1,6 +1,9 @@
 #include "option_groups.hpp"
 
+#include "fit_cli.hpp"
+#include "input_cli.hpp"
 #include "options.hpp"
+#include "swelldem/fit/compression.hpp"
 
 namespace swelldem::cli {
 
@@ -21,6 +24,16 @@ CLI::Option* add_output_options(CLI::App& command, OutputArgs& output, const Out
   if (!help.json.empty()) command.add_flag("--json", output.json, help.json);
   if (!help.quiet.empty()) command.add_flag("--quiet", output.quiet, help.quiet);
   return out;
+}
+
+void add_compression_options(CLI::App& command, CompressionArgs& args, const CompressionHelp& help) {
+  command.add_option("--compression", args.compression, help.compression)->capture_default_str()->check(input_file());
+  add_input_options(command, args.input, fit::compression_column_roles(), "compression-test CSV or its test files");
+  command.add_option("--window-um", args.window_um, "displacement window of the compression fit, um")
+      ->capture_default_str()
+      ->check(positive());
+  add_fit_options(command, args.fit);
+  command.add_option("--noise-sd", args.noise_sd, help.noise_sd)->capture_default_str()->check(help.noise_sd_check);
 }
 
 }  // namespace swelldem::cli

@@ -3,12 +3,16 @@
 // A scene (--config, --set), a run's threads (--threads) and how results leave (--out, --json,
 // --quiet, --no-plot) mean the same in every command, with the same checks; only the help text
 // says what they mean for the command at hand, so each group takes its words as arguments.
+// The compression tests and how to read and fit them are one group too, for the commands that
+// start from a fit of eq. 2 and go on to measured curves (calibrate, infer).
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+
+#include "swelldem/workflow/option_words.hpp"
 
 namespace swelldem::cli {
 
@@ -34,5 +38,42 @@ struct OutputHelp {
 };
 // Returns the --out option (for ->required() or a default shown).
 CLI::Option* add_output_options(CLI::App& command, OutputArgs& output, const OutputHelp& help);
+
+// --compression FILE (default shown), its reading options (--column, --header-row, --delimiter,
+// --decimal), --window-um, the fit of eq. 2 (the group "Fit of eq. 2") and --noise-sd, the
+// measured curve's own noise in dh/h0, whose meaning and range the command gives.
+struct CompressionArgs {
+  std::string compression;
+  ReadWords input;
+  double window_um = 25.0;
+  FitWords fit;
+  double noise_sd = 0.0;
+};
+struct CompressionHelp {
+  std::string compression, noise_sd;
+  CLI::Validator noise_sd_check;
+};
+void add_compression_options(CLI::App& command, CompressionArgs& args, const CompressionHelp& help);
+
+// The arguments before parsing: the compression file and the noise of a workflow's default
+// options (CalibrateOptions, InferOptions), the rest as `swelldem fit` has it.
+template <class WorkflowOptions>
+CompressionArgs compression_args(const WorkflowOptions& defaults) {
+  CompressionArgs args;
+  args.compression = defaults.compression;
+  args.noise_sd = defaults.noise_sd;
+  return args;
+}
+
+// Sets the compression file, its reading options and window, the fit and the noise of a
+// workflow's options from the arguments.
+template <class WorkflowOptions>
+void apply_compression_options(const CompressionArgs& args, WorkflowOptions& options) {
+  options.compression = args.compression;
+  options.compression_options.input = read_options(args.input);
+  options.compression_options.window = args.window_um * 1e-6;
+  options.fit = fit_options(args.fit);
+  options.noise_sd = args.noise_sd;
+}
 
 }  // namespace swelldem::cli
