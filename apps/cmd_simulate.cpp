@@ -1,4 +1,5 @@
-// swelldem simulate — one DEM oedometer run: curve.csv, summary.json, curve.png, VTK snapshots.
+// swelldem simulate — one DEM oedometer run: curve.csv, summary.json, curve.png, a VTK time series.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -13,6 +14,7 @@
 #include "swelldem/error.hpp"
 #include "swelldem/io/output.hpp"
 #include "swelldem/report/run_report.hpp"
+#include "swelldem/report/vtk_series.hpp"
 #include "swelldem/workflow/simulation_scene.hpp"
 #include "option_groups.hpp"
 #include "options.hpp"
@@ -41,14 +43,15 @@ dem::Scene simulation_scene(const SimulateArgs& o, const std::optional<dem::Pack
   return swelldem::simulation_scene(request, packing);
 }
 
-// The run's VTK snapshots into OUT/vtk, every `every` swelling steps.
-void add_snapshots(dem::RunOptions& run, const io::OutputDir& out, int every) {
+// The run's VTK time series (report/vtk_series.hpp): a frame every `every` swelling steps. The side
+// walls are drawn 1.5 times the first frame's plate height high (higher if the plate rises above),
+// so that the cell keeps its size over the series.
+void add_snapshots(dem::RunOptions& run, report::VtkSeries& series, int every) {
   run.snapshot_every = every;
-  if (every <= 0) return;
-  std::filesystem::create_directories(out.path("vtk"));
-  run.snapshot = [&out](const dem::Engine& e, long step, double x) {
-    out.write(fmt::format("vtk/particles_{:09d}.vtk", step),
-              report::particles_vtk(e, fmt::format("swelldem x={:.6g} step={} plate_y={:.9g}", x, step, e.plate().y)));
+  run.snapshot = [&series, walls = 0.0](const dem::Engine& e, long step, double x) mutable {
+    if (walls == 0.0) walls = 1.5 * e.plate().y;
+    const report::VtkFrame f = report::vtk_frame(e, step, x, std::max(walls, e.plate().y));
+    series.add_frame(step, f.particles, f.cell);
   };
 }
 
@@ -61,7 +64,8 @@ void run_simulate_command(const SimulateArgs& o) {
   dem::RunOptions run;
   run.progress = report::run_progress(bar);
   run.threads = o.threads;
-  add_snapshots(run, out, o.vtk_every);
+  std::optional<report::VtkSeries> series;
+  if (o.vtk_every > 0) add_snapshots(run, series.emplace(out), o.vtk_every);
   const dem::RunResult r = packing ? dem::swell(*packing, scene, run) : dem::run_oedometer(scene, run);
   bar.finish();
   const auto summary = report::summary_json(scene, r);
@@ -69,6 +73,7 @@ void run_simulate_command(const SimulateArgs& o) {
   out.write("summary.json", summary.dump(2) + "\n");
   out.write("scene.toml", dem::to_toml(scene));
   if (!r.complete) out.write(io::kIncompleteName, r.stop_message + "\n");
+  if (series) series->write_collection();
   if (!o.output.no_plot) report::plot_curve(out.path("curve.png"), r);
   if (!r.complete && out.target_holds_complete_run())
     throw NumericalError(fmt::format("the run stopped early: {}; {} holds an earlier complete run, which is kept "
@@ -93,7 +98,8 @@ void add_simulate(CLI::App& root) {
   auto* c = root.add_subcommand(
       "simulate",
       "DEM oedometer: spheres swelling (eq. 1) and softening (eq. 2) under a constant top force, x driven by eq. 3. "
-      "Writes curve.csv, summary.json, curve.png (and VTK snapshots) into --out. A run stopped by a stability guard "
+      "Writes curve.csv, summary.json, scene.toml, curve.png (and with --vtk-every a VTK time series: run.pvd and "
+      "vtk/*.vtp) into --out. A run stopped by a stability guard "
       "exits with status 3 and keeps curve.csv up to the stop, marking the folder with INCOMPLETE and summary.json "
       "\"complete\": false, unless --out holds an earlier complete run: that is kept untouched and the incomplete "
       "curve is not written.\n" + registry_help());
@@ -106,7 +112,11 @@ void add_simulate(CLI::App& root) {
       ->check(input_file());
   o->force_option = c->add_option("--force", o->force,
                                   "N, constant downward force on the top plate (> 0) [default: the scene's force]");
-  c->add_option("--vtk-every", o->vtk_every, "swelling steps between VTK snapshots in OUT/vtk (0 = none)")
+  c->add_option("--vtk-every", o->vtk_every,
+                "swelling steps (a count) between two VTK frames: OUT/run.pvd, the time series ParaView opens (time = "
+                "swelling step), lists OUT/vtk/particles_<step>.vtp (centres; radius, diameter in m, velocity in m/s, "
+                "contact force magnitude in N, x, stiffness, omega in rad/s) and OUT/vtk/cell_<step>.vtp (walls, "
+                "base, plate in m; cell data body: 0 sides, 1 base, 2 plate); 0 = none")
       ->capture_default_str()
       ->check(non_negative());
   add_threads_option(*c, o->threads,

@@ -11,6 +11,7 @@ packages=(
   libceres-dev libeigen3-dev libgoogle-glog-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev libtomlplusplus-dev libfccp-dev
   libgtest-dev libgmock-dev libssl-dev libboost-dev
+  libxml2-dev  # tests only: the VTK files read back by a parser of their own
   gnuplot-nox
   # The Python module (python/, for Debian's /usr/bin/python3), its tests and the plotting example.
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib

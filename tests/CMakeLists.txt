@@ -38,3 +38,9 @@ foreach(src ${SWELLDEM_TEST_SOURCES})
     gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
+
+# The tests of VTK output read the files back with an XML parser of their own (tests/support/vtk_xml.hpp).
+find_package(LibXml2 REQUIRED)
+foreach(name vtk_scene_test cli_simulate_test)
+  target_link_libraries(${name} PRIVATE LibXml2::LibXml2)
+endforeach()

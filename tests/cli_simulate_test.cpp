@@ -1,20 +1,24 @@
 // `swelldem simulate`: the files of a results folder, --json keys, --set and --force, VTK
 // snapshots, a guard stop keeping the curve marked incomplete with exit 3, refused input with exit 2.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "support/cli.hpp"
+#include "support/vtk_xml.hpp"
 
 namespace {
 using swelldem::test::run_cli;
 using swelldem::test::scratch_dir;
 namespace fs = std::filesystem;
+using namespace swelldem::test;
 
 const std::string kSmall = " --set n_particles=30 --set steps=2000 --set curve_points=4 --quiet ";
 
@@ -23,6 +27,50 @@ std::string read(const fs::path& p) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// The VTK series of a 30-particle run of 2000 steps with a frame every 1000: run.pvd lists particles
+// (part 0) and cell (part 1) at steps 0, 1000, 2000; every particle's radius grows from frame 0 by
+// eq. 1, r = r0 (1 + x)^(1/3) (alpha_r = 1, the softening leaves radii alone); the last frame's
+// x and plate height are the curve's last point (the run ends at step 2000) and the cell's plate line.
+void expect_vtk_series(const fs::path& dir, const std::string& curve_csv) {
+  const XmlTree pvd(read(dir / "run.pvd"));
+  const auto sets = elements(element(pvd.root(), "Collection"), "DataSet");
+  ASSERT_EQ(sets.size(), 6u);
+  for (std::size_t k = 0; k < 6; ++k) {
+    EXPECT_EQ(attribute(sets[k], "timestep"), std::to_string(1000 * (k / 2)));
+    EXPECT_EQ(attribute(sets[k], "part"), std::to_string(k % 2));
+    EXPECT_EQ(attribute(sets[k], "file"), fmt::format("vtk/{}_{:09d}.vtp", k % 2 ? "cell" : "particles", 1000 * (k / 2)));
+  }
+  const XmlTree first(read(dir / "vtk/particles_000000000.vtp")), last(read(dir / "vtk/particles_000002000.vtp"));
+  const xmlNodePtr p0 = vtp_piece(first), p1 = vtp_piece(last);
+  EXPECT_EQ(attribute(p1, "NumberOfPoints"), "30");
+  EXPECT_EQ(attribute(p1, "NumberOfVerts"), "30");
+  const auto field = element(element(last.root(), "PolyData"), "FieldData");
+  const double x = data_array(field, "x").at(0), h = data_array(field, "plate_height").at(0);
+  EXPECT_EQ(data_array(field, "step"), std::vector<double>{2000});
+  const auto r0 = data_array(element(p0, "PointData"), "radius"), r1 = data_array(element(p1, "PointData"), "radius");
+  ASSERT_EQ(r0.size(), 30u);
+  ASSERT_EQ(r1.size(), 30u);
+  for (std::size_t i = 0; i < 30; ++i) EXPECT_NEAR(r1[i] / r0[i], std::cbrt(1.0 + x), 1e-7) << i;
+  EXPECT_EQ(data_array(element(p1, "PointData"), "x"), std::vector<double>(30, x));
+  // The curve's last row: step,t,x,h,...
+  const std::string row = curve_csv.substr(curve_csv.rfind('\n', curve_csv.size() - 2) + 1);
+  std::vector<double> cols;
+  std::stringstream in(row);
+  for (std::string c; std::getline(in, c, ',');) cols.push_back(std::stod(c));
+  ASSERT_GE(cols.size(), 4u);
+  EXPECT_EQ(cols[0], 2000);
+  EXPECT_NEAR(x, cols[2], 1e-8 * cols[2]);
+  EXPECT_NEAR(h, cols[3], 1e-8 * cols[3]);
+  const XmlTree cell(read(dir / "vtk/cell_000002000.vtp"));
+  const xmlNodePtr c = vtp_piece(cell);
+  EXPECT_EQ(attribute(c, "NumberOfLines"), "4");
+  const auto pts = numbers(element(element(c, "Points"), "DataArray"));
+  ASSERT_EQ(pts.size(), 24u);
+  EXPECT_NEAR(pts[19], h, 1e-8 * h);  // the plate line, from (0, h, 0) to (width, h, 0)
+  EXPECT_NEAR(pts[22], h, 1e-8 * h);
+  EXPECT_EQ(pts[21], 0.016);
 }
 
 TEST(CliSimulate, WritesTheResultsFolder) {
@@ -39,14 +87,7 @@ TEST(CliSimulate, WritesTheResultsFolder) {
   EXPECT_FALSE(fs::exists(dir / "INCOMPLETE"));
   const std::string csv = read(dir / "curve.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "step,t,x,h,dh_h0,kinetic_energy,unbalanced_force,max_overlap_ratio,coordination");
-  // VTK snapshots at swelling steps 0, 1000, 2000, legacy POLYDATA with radius and velocity.
-  for (const char* f : {"particles_000000000.vtk", "particles_000001000.vtk", "particles_000002000.vtk"})
-    ASSERT_TRUE(fs::exists(dir / "vtk" / f)) << f;
-  const std::string vtk = read(dir / "vtk" / "particles_000001000.vtk");
-  EXPECT_EQ(vtk.rfind("# vtk DataFile Version 3.0", 0), 0u);
-  for (const char* part : {"DATASET POLYDATA", "POINTS 30 double", "VERTICES 30 60", "SCALARS radius double",
-                           "VECTORS velocity double"})
-    EXPECT_NE(vtk.find(part), std::string::npos) << part;
+  expect_vtk_series(dir, csv);
   // The scene written next to the results reproduces the run's parameters.
   EXPECT_NE(read(dir / "scene.toml").find("force = 0.2"), std::string::npos);
 }

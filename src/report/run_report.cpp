@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "swelldem/report/plot.hpp"
+#include "swelldem/report/vtk_scene.hpp"
 
 namespace swelldem::report {
 
@@ -68,22 +69,18 @@ dem::Progress run_progress(Progress& bar) {
   };
 }
 
-std::string particles_vtk(const dem::Engine& e, const std::string& title) {
+VtkFrame vtk_frame(const dem::Engine& e, long step, double x, double wall_height) {
   const dem::Particles& p = e.particles();
-  const std::size_t n = p.size();
-  std::string s = fmt::format("# vtk DataFile Version 3.0\n{}\nASCII\nDATASET POLYDATA\nPOINTS {} double\n", title, n);
-  for (std::size_t i = 0; i < n; ++i) s += fmt::format("{:.9g} {:.9g} 0\n", p.x[i], p.y[i]);
-  s += fmt::format("VERTICES {} {}\n", n, 2 * n);
-  for (std::size_t i = 0; i < n; ++i) s += fmt::format("1 {}\n", i);
-  s += fmt::format("POINT_DATA {}\nSCALARS radius double 1\nLOOKUP_TABLE default\n", n);
-  for (std::size_t i = 0; i < n; ++i) s += fmt::format("{:.9g}\n", p.r[i]);
-  s += "SCALARS stiffness double 1\nLOOKUP_TABLE default\n";
-  for (std::size_t i = 0; i < n; ++i) s += fmt::format("{:.9g}\n", p.k[i]);
-  s += "SCALARS omega double 1\nLOOKUP_TABLE default\n";
-  for (std::size_t i = 0; i < n; ++i) s += fmt::format("{:.9g}\n", p.omega[i]);
-  s += "VECTORS velocity double\n";
-  for (std::size_t i = 0; i < n; ++i) s += fmt::format("{:.9g} {:.9g} 0\n", p.vx[i], p.vy[i]);
-  return s;
+  ParticleArrays a;  // 2D: no z, vz, fz
+  a.x = p.x, a.y = p.y, a.vx = p.vx, a.vy = p.vy, a.fx = p.fx, a.fy = p.fy, a.r = p.r, a.water_content = x;
+  a.scalars = {{"stiffness", p.k}, {"omega", p.omega}};
+  VtkFrame f{particles_polydata(a), {}};
+  f.particles.field_data = {{"step", 1, {static_cast<double>(step)}}, {"x", 1, {x}}, {"plate_height", 1, {e.plate().y}}};
+  const dem::Walls& w = e.params().walls;
+  f.cell = cell_polydata(CellDimensions{.dimension = 2, .width = w.width, .base = 0.0, .plate = e.plate().y,
+                                        .wall_height = wall_height, .sides = w.left || w.right, .bottom = w.bottom,
+                                        .has_plate = e.plate().active});
+  return f;
 }
 
 }  // namespace swelldem::report

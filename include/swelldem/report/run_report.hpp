@@ -1,5 +1,5 @@
 // report/run_report.hpp — how a DEM run leaves the program: curve.csv, summary.json, curve.png,
-// VTK particle snapshots.
+// VTK snapshots (the engine's state as the parts of report/vtk_scene.hpp).
 //
 // The DEM layer returns typed results (dem::RunResult, dem::Engine states);
 // every file a run writes is made here, so dem/ knows nothing of formats.
@@ -14,6 +14,7 @@
 #include "swelldem/dem/scene.hpp"
 #include "swelldem/dem/simulation.hpp"
 #include "swelldem/report/progress.hpp"
+#include "swelldem/report/vtk_polydata.hpp"
 
 namespace swelldem::report {
 
@@ -25,7 +26,12 @@ void plot_curve(const std::filesystem::path& png, const dem::RunResult& r);
 // A run's progress hook that shows the phase, step, time step and x on `bar`.
 dem::Progress run_progress(Progress& bar);
 
-// Legacy VTK (POLYDATA, ASCII) of the particles: points, radius, stiffness, spin, velocity; ParaView opens it.
-std::string particles_vtk(const dem::Engine& engine, const std::string& title);
+// One snapshot of the engine: its particles (point data radius, diameter, velocity, force, x,
+// stiffness, omega; field data step, x, plate_height) and its cell with side walls drawn
+// `wall_height` high (m).
+struct VtkFrame {
+  PolyData particles, cell;
+};
+VtkFrame vtk_frame(const dem::Engine& engine, long step, double x, double wall_height);
 
 }  // namespace swelldem::report
