@@ -5,6 +5,8 @@
 #   bash bench/peers/run3d.sh [steps] [repetitions] [counts...]   (defaults: 20000 steps, 3, 1000 4000)
 #   DATA=FILE bash bench/peers/run3d.sh [steps] [repetitions]     times the particles of FILE instead
 #                                                                   (atom_style sphere data file)
+# DT (s), FORCE (N), K0 (N/m^2), DIAMETER (m) in the environment are passed to both scripts (for a
+# packing of swelldem's: its first swelling time step, its force, stiffness and cylinder).
 # For each count, one untimed run pours the grains in the 16 mm cylinder, places and loads the plate
 # and saves that packing (write_data); then `repetitions` runs of each peer read it back and time
 # `steps` swelling steps each (LAMMPS: the loop time of the last run of the log; YADE: the process
@@ -27,6 +29,13 @@ export OMP_NUM_THREADS=1
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
+# The scene values given in the environment, as LAMMPS -var pairs and YADE key=value words.
+lmp_vars=() yade_keys=()
+for pair in dt:DT force:FORCE k0:K0 diameter:DIAMETER; do
+  key=${pair%%:*} env=${pair##*:}
+  if [[ -n ${!env:-} ]]; then lmp_vars+=(-var "$key" "${!env}"); yade_keys+=("$key=${!env}"); fi
+done
+
 # The last loop of a log: wall seconds, steps, atoms, CPU share (%).
 last_loop() {
   awk '/^Loop time of/ { t = $4; n = $9; a = $12 } /% CPU use/ { c = $1 + 0 } END { print t, n, a, c }' "$1"
@@ -45,18 +54,20 @@ for n in "${counts[@]}"; do
   data=${DATA:-}
   if [[ -z $data ]]; then
     data="$work/packing_$n.data"
-    lmp -in "$here/swell3d.lmp" -log "$work/pour.log" -screen none -var n "$n" -var steps 0 -var save "$data"
+    lmp -in "$here/swell3d.lmp" -log "$work/pour.log" -screen none -var n "$n" -var steps 0 -var save "$data" \
+      "${lmp_vars[@]}"
     grep -h '^poured:' "$work/pour.log" | sed 's/^/  /'
   fi
   for rep in $(seq 1 "$reps"); do
-    lmp -in "$here/swell3d.lmp" -log "$work/log.lammps" -screen none -var data "$data" -var steps "$steps"
+    lmp -in "$here/swell3d.lmp" -log "$work/log.lammps" -screen none -var data "$data" -var steps "$steps" \
+      "${lmp_vars[@]}"
     read -r wall nsteps atoms cpu <<< "$(last_loop "$work/log.lammps")"
     grains=$(grains_of "$work/log.lammps")
     row lammps "$wall" "$nsteps" "$atoms" "$cpu" "$grains" "$rep"
   done
   if command -v yade > /dev/null; then
     for rep in $(seq 1 "$reps"); do
-      line=$(yade -j1 -n -x "$here/swell3d_yade.py" data="$data" steps="$steps" 2>&1 | grep '^timed:') || {
+      line=$(yade -j1 -n -x "$here/swell3d_yade.py" data="$data" steps="$steps" "${yade_keys[@]}" 2>&1 | grep '^timed:') || {
         echo "run3d.sh: yade failed on $data" >&2; exit 1; }
       read -r grains cpu_s wall_s < <(awk '{ print $2, $7, $10 }' <<< "$line")
       row yade "$wall_s" "$steps" "$grains" "$(awk -v c="$cpu_s" -v w="$wall_s" 'BEGIN { print 100 * c / w }')" "$grains" "$rep"
