@@ -13,6 +13,7 @@
 #include "option_groups.hpp"
 #include "options.hpp"
 #include "shipped_data.hpp"
+#include "swelldem/distribute/distribute.hpp"
 #include "swelldem/distribute/parallel.hpp"
 #include "swelldem/io/output.hpp"
 #include "swelldem/report/infer_report.hpp"
@@ -50,11 +51,12 @@ void run_infer_command(const InferArgs& o) {
   InferOptions opt = infer_options(o);
   std::vector<std::filesystem::path> inputs = {opt.compression, opt.scene};
   for (const auto& m : opt.measured) inputs.emplace_back(m);
-  const io::OutputClaim claim(opt.out, io::TargetKind::folder, inputs);  // refused now, not after the DEM
+  std::optional<io::OutputClaim> claim;  // refused now, not after the DEM; under mpirun by rank 0 alone
+  if (distribute::is_root()) claim.emplace(opt.out, io::TargetKind::folder, inputs);
   const bool quiet = o.output.quiet || o.output.json;
   report::Progress bar("DEM runs", quiet);
   opt.progress = bar.counter();
-  if (!quiet) opt.stage = [](const std::string& s) { std::fprintf(stderr, "infer: %s\n", s.c_str()); };
+  if (!quiet && distribute::is_root()) opt.stage = [](const std::string& s) { std::fprintf(stderr, "infer: %s\n", s.c_str()); };
   InferResult r;
   const auto files = report::infer_and_write(opt, !o.output.no_plot, r);
   bar.finish();

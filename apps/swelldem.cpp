@@ -42,7 +42,7 @@ bool unknown_command(const CLI::App& app, int argc, char** argv) {
 
 // The commands whose members spread over MPI ranks; under mpirun any other runs on rank 0 alone.
 bool distributed(const std::string& command) {
-  return command == "calibrate" || command == "sweep" || command == "prepare";
+  return command == "calibrate" || command == "sweep" || command == "prepare" || command == "infer";
 }
 
 // The first word that is not an option: the command.
@@ -130,7 +130,7 @@ int main(int argc, char** argv) {
     if (!distribute::is_root()) return 0;
     distribute::rank0_alone();
     if (!c.empty())
-      std::fprintf(stderr, "swelldem: '%s' runs on rank 0 alone (only calibrate, sweep and prepare spread over ranks)\n",
+      std::fprintf(stderr, "swelldem: '%s' runs on rank 0 alone (only calibrate, sweep, prepare and infer spread over ranks)\n",
                    c.c_str());
   }
   if (!distribute::is_root() && std::freopen("/dev/null", "w", stdout) == nullptr) return 1;

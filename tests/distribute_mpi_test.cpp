@@ -1,16 +1,20 @@
 // Tests for include/swelldem/distribute/distribute.hpp under mpirun (MPI build only): a sweep, an ensemble
-// (calibrate) and a set of packings give the same bytes on 1, 2 and 3 ranks as without mpirun and
-// as the build without MPI (SWELLDEM_SERIAL_CLI, when set); a guard stop under MPI is reported
-// with its index and the rest completes; a rank that dies fails the job and leaves no output.
+// (calibrate), a set of packings and an inference (a series of calls, one per round and curve)
+// give the same bytes on 1, 2 and 3 ranks as without mpirun and as the build without MPI
+// (SWELLDEM_SERIAL_CLI, when set); a guard stop under MPI is reported with its index and the rest
+// completes; an error on rank 0 between two calls of a series ends every rank with its exit code;
+// a rank that dies fails the job and leaves no output.
 // The run facts (ranks, threads, wall times, the date) are the only differences allowed.
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -50,18 +54,21 @@ std::string without_run_facts(const std::string& text) {
   return j.dump(1);
 }
 
-// report.md without its first line of run facts ("Made by ... on DATE (wall time, ranks, threads)").
+// report.md without its run facts: calibrate's first line ("Made by ... on DATE (wall time, ranks,
+// threads)"); infer's date ("YYYY-MM-DD hh:mm:ss UTC") and wall time ("N s in all").
 std::string without_made_by(const std::string& md) {
+  static const std::regex date(R"(\d{4}-\d{2}-\d{2} \d{2}:\d{2}:\d{2} UTC)"), wall(R"([0-9.]+ s in all)");
   std::istringstream in(md);
   std::string line, out;
   while (std::getline(in, line))
-    if (line.rfind("Made by", 0) != 0) out += line + "\n";
+    if (line.rfind("Made by", 0) != 0) out += std::regex_replace(std::regex_replace(line, date, "DATE"), wall, "WALL") + "\n";
   return out;
 }
 
 // The files that state how a run was made (ranks, threads, wall and solver times, the date); every
 // other file carries none.
-const std::set<std::string> kRunFactFiles = {"calibrate.json", "fit.json", "report.md", "sweep.json", "prepare.json"};
+const std::set<std::string> kRunFactFiles = {"calibrate.json", "fit.json", "report.md", "sweep.json", "prepare.json",
+                                             "infer.json"};
 
 // Every file of `a` equals the one of `b` byte for byte, except those of kRunFactFiles, which
 // equal it once their run facts are taken out. Returns how many files were compared byte for byte.
@@ -143,6 +150,56 @@ TEST(DistributeMpi, PackingsSameBytesOnTwoRanks) {
   EXPECT_TRUE(fs::exists(dir / "np2" / "packing_3.json"));  // seeds 1, 2, 3
 }
 
+// How often `needle` occurs in `text`.
+std::size_t count(const std::string& text, const std::string& needle) {
+  std::size_t n = 0;
+  for (auto p = text.find(needle); p != std::string::npos; p = text.find(needle, p + 1)) ++n;
+  return n;
+}
+
+// A small inference on two curves at two forces (each call of the series names its curve), one
+// free parameter: 2 x 9 points x 4 packings = 72 DEM runs in 4 calls (2 rounds per curve).
+std::string infer_args(double second_force) {
+  const std::string measured = std::string(SWELLDEM_SOURCE_DIR) + "/data/oedometer/measured_F5N_beta0.03.csv";
+  return " infer --quiet --no-plot --threads 1 --params gamma_k --tau-h 6 --noise-sd 0.001 --budget 72 "
+         "--set n_particles=24 --set width=4e-3 --measured " + measured + " --force 0.2 --measured " + measured +
+         fmt::format(" --force {} ", second_force);
+}
+
+TEST(DistributeMpi, InferSameBytesOnOneTwoThreeRanksAndWithoutMpi) {
+  const auto dir = test::scratch_dir("mpi_infer");
+  auto r = test::run_command(serial_cli() + infer_args(0.3) + "--out " + (dir / "serial").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (int np : {1, 2, 3}) {
+    const auto out = dir / ("np" + std::to_string(np));
+    r = test::run_command(mpirun(np) + SWELLDEM_CLI + infer_args(0.3) + "--json --out " + out.string());
+    ASSERT_EQ(r.status, 0) << r.out;
+    const auto j = nlohmann::json::parse(r.out);  // one JSON object: the other ranks print nothing
+    EXPECT_EQ(j["ranks"], np);
+    EXPECT_EQ(j["dem_runs"], 72);
+    // posterior.csv, compression_posterior.csv, predictive.csv, design.csv, scene.toml, .swelldem-files
+    EXPECT_EQ(expect_same_folder(dir / "serial", out), 6u);
+    EXPECT_EQ(nlohmann::json::parse(test::read_file(out / "infer.json"))["ranks"], np);
+  }
+  expect_only(dir, {"serial", "np1", "np2", "np3"});
+}
+
+// At 5 N this small layer cannot carry the load: every member of the second curve's first round
+// (the second call) stops, and rank 0 fails on it while the other ranks wait for the third call.
+TEST(DistributeMpi, InferErrorOnRankZeroBetweenCallsEndsEveryRankOnce) {
+  const auto dir = test::scratch_dir("mpi_infer_error");
+  const auto serial = test::run_command(serial_cli() + infer_args(5) + "--out " + (dir / "serial").string());
+  EXPECT_EQ(serial.status, 3) << serial.out;
+  const std::string cause = "no parameter point has two complete member runs";
+  EXPECT_EQ(count(serial.out, cause), 1u) << serial.out;
+  for (int np : {2, 3}) {
+    const auto r = test::run_command(mpirun(np) + SWELLDEM_CLI + infer_args(5) + "--out " + (dir / "np").string());
+    EXPECT_EQ(r.status, 3) << r.out;
+    EXPECT_EQ(count(r.out, cause), 1u) << r.out;
+  }
+  expect_only(dir, {});
+}
+
 TEST(DistributeMpi, GuardStopReportedWithItsIndexAndTheRestCompletes) {
   const auto dir = test::scratch_dir("mpi_guard");
   // Softened to beta_k = 1e-4, the packing cannot carry 5 N: run 1 stops, run 0 (0.05 N) completes.
@@ -162,13 +219,6 @@ TEST(DistributeMpi, GuardStopReportedWithItsIndexAndTheRestCompletes) {
   // curve_F*N.csv (2), sweep.csv, INCOMPLETE (naming the stopped force), .swelldem-files
   EXPECT_EQ(expect_same_folder(dir / "serial", dir / "np2"), 5u);
   EXPECT_TRUE(fs::exists(dir / "np2" / "INCOMPLETE"));
-}
-
-// How often `needle` occurs in `text`.
-std::size_t count(const std::string& text, const std::string& needle) {
-  std::size_t n = 0;
-  for (auto p = text.find(needle); p != std::string::npos; p = text.find(needle, p + 1)) ++n;
-  return n;
 }
 
 // An ensemble member that a guard stops (at 2 N this small layer's member 0 reaches the overlap

@@ -5,7 +5,8 @@
 // 0 for an index, runs it, sends the result and asks again; rank 0's own slots take theirs from
 // the same counter. Static assignment: rank r runs the indices i with i mod P = r. Either way a
 // result goes to rank 0 as soon as it is made. Messages: CONTROL (rank 0 to the others: go on with
-// the bytes shared, or rank 0 failed with an exit code), REQUEST (empty), ASSIGN (an index, or -1
+// the bytes shared, the next call of a series with its inputs, the series' end, or rank 0 failed
+// with an exit code), REQUEST (empty), ASSIGN (an index, or -1
 // when none is left), RESULT (index, kind, bytes), DONE (the rank has sent everything).
 #include <mpi.h>
 
@@ -18,6 +19,7 @@
 #include <deque>
 #include <exception>
 #include <mutex>
+#include <stdexcept>
 #include <string_view>
 #include <thread>
 #include <utility>
@@ -159,8 +161,8 @@ std::string receive_bytes(const MPI_Status& st) {
 // Where this rank stands in the run: rank 0 tells the others to go on, or that it failed, each
 // time they wait for it (CONTROL: a 4-byte exit code, 0 to go on, then the bytes shared).
 struct RunState {
-  bool in_members = false;  // inside run_members (from its first message on)
-  bool released = false;    // rank 0: every other rank has finished its members
+  bool in_members = false;  // inside a call of run_members (from its first message on)
+  bool released = false;    // rank 0: every other rank has finished its members and ended
 };
 RunState& state() {
   static RunState p;
@@ -241,7 +243,8 @@ class Collector {
   const Done& done_;
 };
 
-std::vector<std::string> run_root(std::size_t n, int threads, const Task& task, const Done& done, Schedule how) {
+// `last`: the other ranks end after this call (a single call, not one of a series).
+std::vector<std::string> run_root(std::size_t n, int threads, const Task& task, const Done& done, Schedule how, bool last) {
   Collector c(n, done);
   Pool pool(threads, task);
   int busy = 0, finished_ranks = 0;
@@ -261,7 +264,8 @@ std::vector<std::string> run_root(std::size_t n, int threads, const Task& task, 
     while (c.serve(finished_ranks)) {
     }
   }
-  state().released = true;
+  if (last) state().released = true;
+  state().in_members = false;  // a series: the other ranks wait for the next call again
   return c.results();  // a member's error is thrown here, once every rank is done
 }
 
@@ -352,7 +356,52 @@ std::vector<std::string> run_members(std::size_t n, int threads, const Task& tas
   }
   send_control(0, {});
   state().in_members = true;
-  return run_root(n, threads, task, done, how);
+  return run_root(n, threads, task, done, how, true);
+}
+
+namespace {
+
+// A series' CONTROL bytes: 1 byte, 'c' (a call: then 8 bytes n and the inputs) or 'e' (the end).
+std::string call_message(std::size_t n, const std::string& inputs) {
+  std::string s(9, 'c');
+  const std::uint64_t v = n;
+  std::memcpy(s.data() + 1, &v, 8);
+  return s + inputs;
+}
+
+}  // namespace
+
+std::vector<std::string> run_members(std::size_t n, int threads, const std::string& inputs, const TaskOf& make,
+                                     const Done& done) {
+  const Schedule how = schedule();
+  const Task task = make(inputs);
+  if (ranks() == 1) return run_members_here(n, threads, task, done);
+  if (!is_root()) throw std::logic_error("a call of a series made on a rank other than 0 (it serves them)");
+  send_control(0, call_message(n, inputs));
+  state().in_members = true;
+  return run_root(n, threads, task, done, how, false);
+}
+
+void serve_calls(int threads, const TaskOf& make) {
+  if (ranks() == 1 || is_root()) throw std::logic_error("serve_calls on rank 0: it makes the calls");
+  for (;;) {
+    const std::string m = go_ahead();  // RootFailed when rank 0 failed instead
+    if (m.size() == 1 && m[0] == 'e') throw RankFinished{};
+    if (m.size() < 9 || m[0] != 'c') throw std::logic_error("rank 0 sent a message that is not a call of a series");
+    std::uint64_t n = 0;
+    std::memcpy(&n, m.data() + 1, 8);
+    state().in_members = true;
+    const Task task = make(m.substr(9));
+    run_other(static_cast<std::size_t>(n), threads, task, schedule());
+    state().in_members = false;
+  }
+}
+
+void end_calls() {
+  if (ranks() == 1 || state().released) return;
+  if (!is_root()) throw std::logic_error("end_calls on a rank other than 0 (it serves the calls)");
+  send_control(0, "e");
+  state().released = true;
 }
 
 std::string from_root(const std::string& bytes) {

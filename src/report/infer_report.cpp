@@ -276,6 +276,7 @@ nlohmann::json inference_json(const InferResult& r) {
   j["dem_runs"] = r.inference.model_runs;
   j["budget"] = r.budget;
   j["wall_s"] = r.wall_s;
+  j["ranks"] = r.ranks;
   j["threads"] = r.threads;
   j["noise_sd"] = r.noise_sd;
   j["seed"] = r.seed;
@@ -315,8 +316,8 @@ std::vector<std::string> write_inference(const io::OutputDir& out, const InferRe
 std::string inference_text(const InferResult& r, const std::string& out) {
   std::string s = "swelldem infer\n";
   for (const auto& line : movement_lines(r)) s += fmt::format("  {}\n", line);
-  s += fmt::format("  {} DEM runs (budget {}); report: {}/report.md ({:.1f} s, threads: {})\n", r.inference.model_runs,
-                   r.budget, out, r.wall_s, r.threads);
+  s += fmt::format("  {} DEM runs (budget {}); report: {}/report.md ({:.1f} s, ranks: {}, threads: {})\n",
+                   r.inference.model_runs, r.budget, out, r.wall_s, r.ranks, r.threads);
   return s;
 }
 

@@ -112,28 +112,41 @@ InferOptions default_infer_options(const std::string& data_dir) {
 }
 
 DemForwardModel::DemForwardModel(dem::Scene scene, const std::vector<dem::Packing>* packings, int threads,
-                                 distribute::Done progress)
-    : scene_(std::move(scene)), packings_(packings), threads_(threads), progress_(std::move(progress)) {
+                                 distribute::Done progress, std::size_t curve)
+    : scene_(std::move(scene)), packings_(packings), threads_(threads), progress_(std::move(progress)), curve_(curve) {
   const double x_end = scene_.x_end_fraction * scene_.x_max;
   for (int k = 0; k <= scene_.curve_points; ++k) grid_.push_back(x_end * k / scene_.curve_points);
 }
 
+// A call's inputs, sent to every rank: {"curve": c, "runs": [[k0, beta_k, gamma_k, packing], ...]}.
+std::size_t DemForwardModel::curve_of(const std::string& inputs) {
+  return distribute::from_bytes(inputs).at("curve").get<std::size_t>();
+}
+
+distribute::Task DemForwardModel::members(const std::string& inputs) const {
+  const nlohmann::json j = distribute::from_bytes(inputs);
+  std::vector<infer::ForwardRun> runs;
+  for (const auto& r : j.at("runs"))
+    runs.push_back({SofteningLaw(r[0].get<double>(), r[1].get<double>(), r[2].get<double>()), r[3].get<int>()});
+  return [this, runs](std::size_t i) {
+    const auto& run = runs[i];
+    const dem::Packing& packing = (*packings_)[static_cast<std::size_t>(run.packing)];
+    dem::Scene s = dem::with_softening(scene_, run.law);
+    s.seed = packing.scene.seed;
+    const dem::RunResult r = dem::swell(packing, s, dem::RunOptions{});
+    if (!r.complete) return distribute::to_bytes(nullptr);
+    const PredictedCurve c = predicted_curve_of(r.curve);
+    nlohmann::json values = nlohmann::json::array();
+    for (double x : grid_) values.push_back(interpolate(c, std::min(x, c.x.back())).value_or(c.dh_h0.back()));
+    return distribute::to_bytes(values);
+  };
+}
+
 std::vector<std::optional<Eigen::VectorXd>> DemForwardModel::curves(const std::vector<infer::ForwardRun>& runs) {
+  nlohmann::json inputs = {{"curve", curve_}, {"runs", nlohmann::json::array()}};
+  for (const auto& r : runs) inputs["runs"].push_back({r.law.k0, r.law.beta_k, r.law.gamma_k, r.packing});
   const auto bytes = distribute::run_members(
-      runs.size(), threads_,
-      [&](std::size_t i) {
-        const auto& run = runs[i];
-        const dem::Packing& packing = (*packings_)[static_cast<std::size_t>(run.packing)];
-        dem::Scene s = dem::with_softening(scene_, run.law);
-        s.seed = packing.scene.seed;
-        const dem::RunResult r = dem::swell(packing, s, dem::RunOptions{});
-        if (!r.complete) return distribute::to_bytes(nullptr);
-        const PredictedCurve c = predicted_curve_of(r.curve);
-        nlohmann::json values = nlohmann::json::array();
-        for (double x : grid_) values.push_back(interpolate(c, std::min(x, c.x.back())).value_or(c.dh_h0.back()));
-        return distribute::to_bytes(values);
-      },
-      progress_);
+      runs.size(), threads_, distribute::to_bytes(inputs), [this](const std::string& in) { return members(in); }, progress_);
   std::vector<std::optional<Eigen::VectorXd>> out;
   for (const auto& b : bytes) {
     const nlohmann::json j = distribute::from_bytes(b);
@@ -152,6 +165,7 @@ InferResult infer_posterior(const InferOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   InferResult r;
   r.date = io::utc_now();
+  r.ranks = distribute::ranks();
   r.threads = o.threads;
   r.noise_sd = o.noise_sd;
   r.budget = o.budget;
@@ -189,10 +203,13 @@ InferResult infer_posterior(const InferOptions& o) {
   for (std::size_t c = 0; c < o.measured.size(); ++c) {
     dem::Scene at = scene;
     at.force = o.forces[c];
-    models.emplace_back(at, &packings, o.threads, o.progress);
+    models.emplace_back(at, &packings, o.threads, o.progress, c);
     curves.push_back({r.curves[c], &models.back(), scene.x_max, fmt::format("F = {:g} N", o.forces[c])});
   }
+  if (!distribute::is_root())  // the other ranks of an MPI job run the DEM members of every round, nothing else
+    distribute::serve_calls(o.threads, [&](const std::string& in) { return models[DemForwardModel::curve_of(in)].members(in); });
   r.inference = infer::run_inference(parameters, compression, curves, io);
+  distribute::end_calls();
   r.scene = scene;
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;

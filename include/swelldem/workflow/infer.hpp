@@ -13,7 +13,9 @@
 // docs/inference.md): k0 log-uniform on [k0_fit / 10, 10 k0_fit]; beta_k log-uniform on [1e-3, 1];
 // gamma_k uniform on [0, 60]; tau log-uniform on [t_end / 50, 2 t_end], t_end the last measured time.
 // Members run in parallel on the threads of this process, the same bits for any count (results are
-// keyed by their index); under mpirun the command runs on rank 0 alone.
+// keyed by their index). Under mpirun every rank prepares the packings and the other ranks then
+// serve every round's DEM members (distribute::serve_calls): each call of curves() sends its runs
+// as bytes, so the ranks need none of rank 0's rounds, and the results are those of one process.
 #pragma once
 
 #include <cstdint>
@@ -65,22 +67,31 @@ InferOptions default_infer_options(const std::string& data_dir);
 // x_end · k / curve_points, k = 0 … curve_points.
 class DemForwardModel final : public infer::ForwardModel {
  public:
-  // `packings`: prepared ones shared by every model of a run (not owned, at least m of them).
-  DemForwardModel(dem::Scene scene, const std::vector<dem::Packing>* packings, int threads, distribute::Done progress);
+  // `packings`: prepared ones shared by every model of a run (not owned, at least m of them);
+  // `curve`: this model's place among the measured curves.
+  DemForwardModel(dem::Scene scene, const std::vector<dem::Packing>* packings, int threads, distribute::Done progress,
+                  std::size_t curve = 0);
   const std::vector<double>& grid() const override { return grid_; }
+  // One distributed call (distribute::run_members with inputs) for the runs.
   std::vector<std::optional<Eigen::VectorXd>> curves(const std::vector<infer::ForwardRun>& runs) override;
+  // The task of a call of curves() made from its inputs, the same on every rank: run i's curve on
+  // grid() as bytes (null for a run stopped by a guard). curve_of: the model the inputs are for.
+  distribute::Task members(const std::string& inputs) const;
+  static std::size_t curve_of(const std::string& inputs);
 
  private:
   dem::Scene scene_;
   const std::vector<dem::Packing>* packings_;
   int threads_;
   distribute::Done progress_;
+  std::size_t curve_ = 0;
   std::vector<double> grid_;
 };
 
 struct InferResult {
   std::string date;
   double wall_s = 0;
+  int ranks = 1;  // MPI ranks that ran the DEM members
   int threads = 1;
   InputFile compression, scene_file;
   std::vector<InputFile> measured;
