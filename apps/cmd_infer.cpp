@@ -122,7 +122,7 @@ void add_infer(CLI::App& root) {
       "scene.toml, corner.png, band_<k>.png, infer.json and report.md into --out (docs/inference.md).");
   add_infer_inputs(*c, *o);
   add_infer_posterior(*c, *o);
-  add_threads_option(*c, o->c.threads, "DEM runs in parallel [default: the cores this process may use]");
+  add_threads_option(*c, o->c.threads, "DEM runs in parallel, per MPI rank under mpirun [default: the cores this process may use]");
   add_output_options(*c, o->output,
                      {"output folder", "print the summary (infer.json) as one JSON object on stdout",
                       "no progress lines", "no PNG figures"})
