@@ -159,9 +159,10 @@ std::size_t count(const std::string& text, const std::string& needle) {
 
 // A small inference on two curves at two forces (each call of the series names its curve), one
 // free parameter: 2 x 9 points x 4 packings = 72 DEM runs in 4 calls (2 rounds per curve).
-std::string infer_args(double second_force) {
+std::string infer_args(double second_force, int budget = 72) {
   const std::string measured = std::string(SWELLDEM_SOURCE_DIR) + "/data/oedometer/measured_F5N_beta0.03.csv";
-  return " infer --quiet --no-plot --threads 1 --params gamma_k --tau-h 6 --noise-sd 0.001 --budget 72 "
+  return fmt::format(" infer --quiet --no-plot --threads 1 --params gamma_k --tau-h 6 --noise-sd 0.001 --budget {} ",
+                     budget) +
          "--set n_particles=24 --set width=4e-3 --measured " + measured + " --force 0.2 --measured " + measured +
          fmt::format(" --force {} ", second_force);
 }
@@ -198,6 +199,22 @@ TEST(DistributeMpi, InferErrorOnRankZeroBetweenCallsEndsEveryRankOnce) {
     EXPECT_EQ(count(r.out, cause), 1u) << r.out;
   }
   expect_only(dir, {});
+}
+
+// Refusals before any DEM run: a budget below the design's need, on every rank alike; an output
+// folder refused by rank 0 alone (the other ranks prepare the packings and wait in the series).
+TEST(DistributeMpi, InferRefusalsPrintedOnceAndEveryRankEnds) {
+  const auto dir = test::scratch_dir("mpi_infer_refusal");
+  auto r = test::run_command(mpirun(2) + SWELLDEM_CLI + infer_args(0.3, 40) + "--out " + (dir / "out").string());
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_EQ(count(r.out, "--budget: a budget of 40 "), 1u) << r.out;
+  fs::create_directories(dir / "theirs");
+  std::ofstream(dir / "theirs" / "notes.txt") << "not swelldem's\n";
+  r = test::run_command(mpirun(3) + SWELLDEM_CLI + infer_args(0.3) + "--out " + (dir / "theirs").string());
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_EQ(count(r.out, "which no earlier swelldem run wrote there"), 1u) << r.out;
+  expect_only(dir, {"theirs"});
+  expect_only(dir / "theirs", {"notes.txt"});
 }
 
 TEST(DistributeMpi, GuardStopReportedWithItsIndexAndTheRestCompletes) {

@@ -6,8 +6,8 @@
 // the same counter. Static assignment: rank r runs the indices i with i mod P = r. Either way a
 // result goes to rank 0 as soon as it is made. Messages: CONTROL (rank 0 to the others: go on with
 // the bytes shared, the next call of a series with its inputs, the series' end, or rank 0 failed
-// with an exit code), REQUEST (empty), ASSIGN (an index, or -1
-// when none is left), RESULT (index, kind, bytes), DONE (the rank has sent everything).
+// with an exit code), REQUEST (empty), ASSIGN (an index, or -1 when none is left), RESULT (index,
+// kind, bytes), DONE (the rank has sent everything).
 #include <mpi.h>
 
 #include <chrono>

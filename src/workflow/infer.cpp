@@ -207,7 +207,7 @@ InferResult infer_posterior(const InferOptions& o) {
     curves.push_back({r.curves[c], &models.back(), scene.x_max, fmt::format("F = {:g} N", o.forces[c])});
   }
   if (!distribute::is_root())  // the other ranks of an MPI job run the DEM members of every round, nothing else
-    distribute::serve_calls(o.threads, [&](const std::string& in) { return models[DemForwardModel::curve_of(in)].members(in); });
+    distribute::serve_calls(o.threads, [&](const std::string& in) { return models.at(DemForwardModel::curve_of(in)).members(in); });
   r.inference = infer::run_inference(parameters, compression, curves, io);
   distribute::end_calls();
   r.scene = scene;
