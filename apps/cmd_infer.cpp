@@ -12,6 +12,7 @@
 #include "option_groups.hpp"
 #include "options.hpp"
 #include "shipped_data.hpp"
+#include "swelldem/distribute/distribute.hpp"
 #include "swelldem/distribute/parallel.hpp"
 #include "swelldem/io/output.hpp"
 #include "swelldem/report/infer_report.hpp"
@@ -47,11 +48,12 @@ void run_infer_command(const InferArgs& o) {
   InferOptions opt = infer_options(o);
   std::vector<std::filesystem::path> inputs = {opt.compression, opt.scene};
   for (const auto& m : opt.measured) inputs.emplace_back(m);
-  const io::OutputClaim claim(opt.out, io::TargetKind::folder, inputs);  // refused now, not after the DEM
+  std::optional<io::OutputClaim> claim;  // refused now, not after the DEM; under mpirun by rank 0 alone
+  if (distribute::is_root()) claim.emplace(opt.out, io::TargetKind::folder, inputs);
   const bool quiet = o.output.quiet || o.output.json;
   report::Progress bar("DEM runs", quiet);
   opt.progress = bar.counter();
-  if (!quiet) opt.stage = [](const std::string& s) { std::fprintf(stderr, "infer: %s\n", s.c_str()); };
+  if (!quiet && distribute::is_root()) opt.stage = [](const std::string& s) { std::fprintf(stderr, "infer: %s\n", s.c_str()); };
   InferResult r;
   const auto files = report::infer_and_write(opt, !o.output.no_plot, r);
   bar.finish();
@@ -109,7 +111,7 @@ void add_infer(CLI::App& root) {
       "scene.toml, corner.png, band_<k>.png, infer.json and report.md into --out (docs/inference.md).");
   add_infer_inputs(*c, *o);
   add_infer_posterior(*c, *o);
-  add_threads_option(*c, o->c.threads, "DEM runs in parallel [default: the cores this process may use]");
+  add_threads_option(*c, o->c.threads, "DEM runs in parallel, per MPI rank under mpirun [default: the cores this process may use]");
   add_output_options(*c, o->output,
                      {"output folder", "print the summary (infer.json) as one JSON object on stdout",
                       "no progress lines", "no PNG figures"})
