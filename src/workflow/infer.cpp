@@ -118,7 +118,19 @@ DemForwardModel::DemForwardModel(dem::Scene scene, const std::vector<dem::Packin
   for (int k = 0; k <= scene_.curve_points; ++k) grid_.push_back(x_end * k / scene_.curve_points);
 }
 
-// A call's inputs, sent to every rank: {"curve": c, "runs": [[k0, beta_k, gamma_k, packing], ...]}.
+namespace {
+
+// A run as it crosses between ranks in a call's inputs: [k0, beta_k, gamma_k, packing] (MessagePack
+// keeps every double's bits). Every field of infer::ForwardRun is carried here, and only here.
+nlohmann::json run_to_json(const infer::ForwardRun& r) { return {r.law.k0, r.law.beta_k, r.law.gamma_k, r.packing}; }
+
+infer::ForwardRun run_from_json(const nlohmann::json& j) {
+  return {SofteningLaw(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()), j.at(3).get<int>()};
+}
+
+}  // namespace
+
+// A call's inputs, sent to every rank: {"curve": c, "runs": [run_to_json(run), ...]}.
 std::size_t DemForwardModel::curve_of(const std::string& inputs) {
   return distribute::from_bytes(inputs).at("curve").get<std::size_t>();
 }
@@ -126,8 +138,7 @@ std::size_t DemForwardModel::curve_of(const std::string& inputs) {
 distribute::Task DemForwardModel::members(const std::string& inputs) const {
   const nlohmann::json j = distribute::from_bytes(inputs);
   std::vector<infer::ForwardRun> runs;
-  for (const auto& r : j.at("runs"))
-    runs.push_back({SofteningLaw(r[0].get<double>(), r[1].get<double>(), r[2].get<double>()), r[3].get<int>()});
+  for (const auto& r : j.at("runs")) runs.push_back(run_from_json(r));
   return [this, runs](std::size_t i) {
     const auto& run = runs[i];
     const dem::Packing& packing = (*packings_)[static_cast<std::size_t>(run.packing)];
@@ -144,7 +155,7 @@ distribute::Task DemForwardModel::members(const std::string& inputs) const {
 
 std::vector<std::optional<Eigen::VectorXd>> DemForwardModel::curves(const std::vector<infer::ForwardRun>& runs) {
   nlohmann::json inputs = {{"curve", curve_}, {"runs", nlohmann::json::array()}};
-  for (const auto& r : runs) inputs["runs"].push_back({r.law.k0, r.law.beta_k, r.law.gamma_k, r.packing});
+  for (const auto& r : runs) inputs["runs"].push_back(run_to_json(r));
   const auto bytes = distribute::run_members(
       runs.size(), threads_, distribute::to_bytes(inputs), [this](const std::string& in) { return members(in); }, progress_);
   std::vector<std::optional<Eigen::VectorXd>> out;
