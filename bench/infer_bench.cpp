@@ -12,7 +12,7 @@
 //   run_inference(). It prints the coverage of each parameter with its binomial standard error
 //   (target 0.88–0.99), the mean held-out error and the runs per case. With --exact 1 the same
 //   cases are sampled with the exact model (eq. 6 and its known scatter, no emulator, no design
-//   box): what the likelihood and the sampler do alone.
+//   box) by tempered SMC from the prior (infer/tempered_smc.hpp): what the likelihood does alone.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -100,9 +100,9 @@ int main(int argc, char** argv) {
                                [&model, scatter](const SofteningLaw& law) {
                                  return CurvePrediction{model.mean_curve(law), scatter};
                                }});
-        const Eigen::Vector3d start(0.0, std::log(0.03), 12.0);
-        r.joint = sample_posterior([&](const Eigen::VectorXd& z) { return post.log_density(z); }, start,
-                                   0.05 * (p.z_hi() - p.z_lo()), o.sampler);
+        SmcOptions smc;
+        smc.seed = o.sampler.seed;
+        r.joint = tempered_smc([&](const Eigen::VectorXd& z) { return post.log_density(z); }, p.z_lo(), p.z_hi(), smc);
         r.parameters = p;
         r.curves.resize(1);
         r.curves[0].rounds.resize(1);

@@ -9,6 +9,7 @@
 
 #include "swelldem/error.hpp"
 #include "swelldem/infer/design.hpp"
+#include "swelldem/infer/tempered_smc.hpp"
 
 namespace swelldem::infer {
 namespace {
@@ -267,8 +268,10 @@ InferenceResult run_inference(const ParameterSet& parameters, const std::optiona
   if (compression && d > 0) {
     tell(o, "compression-only posterior");
     Posterior p{parameters, compression, {}};
-    r.compression_only = sample_posterior([&](const Eigen::VectorXd& z) { return p.log_density(z); }, z_of_values(parameters),
-                                          0.05 * (parameters.z_hi() - parameters.z_lo()), o.sampler);
+    SmcOptions smc = o.smc;
+    smc.seed = o.sampler.seed;
+    r.compression_only = tempered_smc([&](const Eigen::VectorXd& z) { return p.log_density(z); }, parameters.z_lo(),
+                                      parameters.z_hi(), smc);
   }
   design_box(r);
   const int points = o.budget / (o.members * static_cast<int>(curves.size()));

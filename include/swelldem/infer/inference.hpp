@@ -1,7 +1,8 @@
 // infer/inference.hpp — the algorithm: few model runs, an emulator, MCMC on the posterior.
 //
-// 1. The compression-only posterior (priors × compression_likelihood.hpp) is sampled: it costs no
-//    model run and says where the tests allow (k0, beta_k, gamma_k) to be — a ridge.
+// 1. The compression-only posterior (priors × compression_likelihood.hpp) is sampled by tempered
+//    SMC from the prior (tempered_smc.hpp): it costs no model run and says where the tests allow
+//    (k0, beta_k, gamma_k) to be — a long, curved ridge, which chains from one start do not cover.
 // 2. The design box: per stiffness parameter, the 0.5–99.5 % range of that posterior widened by
 //    25 % on each side, within the prior (the full prior range without compression tests).
 // 3. Round 1: a Halton design (design.hpp) of D1 points in the box, each run with the same m
@@ -35,6 +36,7 @@
 #include "swelldem/infer/packing_scatter.hpp"
 #include "swelldem/infer/posterior.hpp"
 #include "swelldem/infer/sampler.hpp"
+#include "swelldem/infer/tempered_smc.hpp"
 
 namespace swelldem::infer {
 
@@ -50,7 +52,8 @@ struct InferenceOptions {
   int members = 4;                 // packings per design point
   double first_round = 0.6;        // share of the points in round 1
   double noise_sd = 0.0;           // σ of every measured curve, Δh/h0
-  SamplerOptions sampler;
+  SamplerOptions sampler;          // the joint posterior's chains; its seed seeds the SMC too
+  SmcOptions smc;                  // the compression-only posterior
   std::string budget_option = "--budget";  // named in a refusal
   std::function<void(const std::string&)> stage;  // told of each stage (none: silent)
 };
