@@ -92,7 +92,8 @@ void add_infer_inputs(CLI::App& c, InferArgs& o) {
 
 void add_infer_posterior(CLI::App& c, InferArgs& o) {
   c.add_option("--params", o.c.params,
-               "parameters to infer, from k0, beta_k, gamma_k, tau (the others stay at the compression fit's values)")
+               "parameters to infer, from k0, beta_k, gamma_k, tau, mu (the particles' friction, prior uniform on [0.1, 1]; "
+               "the others stay at the compression fit's values and mu at the scene's)")
       ->capture_default_str();
   c.add_option("--tau-h", o.tau_h, "fixes tau of eq. 3, in hours (otherwise inferred for a time axis)")->check(positive());
   c.add_option("--noise-sd", o.c.noise_sd,

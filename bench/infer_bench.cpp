@@ -40,7 +40,7 @@ Case make_case(const ParameterSet& p, TwoParticleModel& model, int index) {
   Rng rng(1000 + static_cast<std::uint64_t>(index));
   Eigen::VectorXd z(p.dimension());
   for (int i = 0; i < p.dimension(); ++i) z[i] = rng.uniform(p.free[static_cast<std::size_t>(i)].z_lo(), p.free[static_cast<std::size_t>(i)].z_hi());
-  const Eigen::Vector4d v = p.values(z);
+  const ParameterValues v = p.values(z);
   Case c;
   c.truth = SofteningLaw(v[0], v[1], v[2]);
   for (double x : {0.04, 0.08, 0.12, 0.16}) {
@@ -56,7 +56,7 @@ Case make_case(const ParameterSet& p, TwoParticleModel& model, int index) {
     c.compression.se.push_back(sd / std::sqrt(10.0));
     c.compression.count.push_back(10);
   }
-  const Eigen::VectorXd curve = *model.curves({{c.truth, 100000 + index}})[0];
+  const Eigen::VectorXd curve = *model.curves({{c.truth, 100000 + index, std::nullopt}})[0];
   c.measured.x = model.grid();
   for (Eigen::Index k = 0; k < curve.size(); ++k) c.measured.dh_h0.push_back(curve[k] + 0.002 * rng.normal());
   c.measured.line.assign(c.measured.x.size(), 0);
@@ -97,8 +97,8 @@ int main(int argc, char** argv) {
         Posterior post{p, c.compression, {}};
         const Eigen::MatrixXd scatter = model.scatter_covariance();
         post.curves.push_back({CurveLikelihood(c.measured, model.grid(), 0.5, o.noise_sd),
-                               [&model, scatter](const SofteningLaw& law) {
-                                 return CurvePrediction{model.mean_curve(law), scatter};
+                               [&model, scatter](const ParameterValues& v) {
+                                 return CurvePrediction{model.mean_curve(law_of(v)), scatter};
                                }});
         SmcOptions smc;
         smc.seed = o.sampler.seed;

@@ -8,6 +8,7 @@
 #include "swelldem/infer/design.hpp"
 #include "swelldem/infer/emulator.hpp"
 #include "swelldem/infer/inference.hpp"
+#include "swelldem/infer/summary.hpp"
 #include "swelldem/random.hpp"
 
 namespace swelldem::infer {
@@ -78,7 +79,7 @@ struct Case {
       compression.mean.push_back(truth.stiffness(x) * (1.0 + 0.02 * rng.normal()));
       compression.count.push_back(10);
     }
-    const Eigen::VectorXd sample = *model.curves({{truth, 999}})[0];
+    const Eigen::VectorXd sample = *model.curves({{truth, 999, std::nullopt}})[0];
     curve.measured.x = model.grid();
     for (Eigen::Index k = 0; k < sample.size(); ++k) curve.measured.dh_h0.push_back(sample[k] + 0.002 * rng.normal());
     curve.measured.line.assign(curve.measured.x.size(), 0);
@@ -112,6 +113,28 @@ TEST(InferInference, TheStandInsTruthLiesInTheIntervalsWithinTheBudget) {
   // The curve informs beta_k far beyond the compression tests: the joint interval is narrower.
   const auto width = [](const Eigen::VectorXd& col) { return col.maxCoeff() - col.minCoeff(); };
   EXPECT_LT(width(r.joint.z.col(0)), 0.5 * width(r.compression_only->z.col(0)));
+}
+
+TEST(InferInference, AFrictionTheModelIgnoresStaysAtItsPrior) {
+  // eq. 6 has no friction: with mu inferred beside beta_k and gamma_k, the design, the emulator and
+  // the sampler all see mu, and its posterior must be its prior, uniform on [0.1, 1]: mean 0.55,
+  // sd 0.9/√12 = 0.26 (Monte Carlo error of 12 000 correlated draws: about 0.01).
+  Case c;
+  c.parameters.free.push_back(make_prior("mu", Scale::uniform, 0.1, 1.0));
+  c.parameters.mu = 0.5;
+  InferenceOptions o;
+  o.budget = 160;
+  o.noise_sd = 0.002;
+  o.sampler.samples = 3000;
+  const InferenceResult r = run_inference(c.parameters, c.compression, {c.curve}, o);
+  ASSERT_EQ(r.stiffness_index.size(), 3u);  // the model's parameters: beta_k, gamma_k, mu
+  const Eigen::VectorXd mu = r.joint.z.col(2);
+  const double mean = mu.mean(), sd = std::sqrt((mu.array() - mean).square().mean());
+  EXPECT_NEAR(mean, 0.55, 0.05);
+  EXPECT_NEAR(sd, 0.9 / std::sqrt(12.0), 0.03);
+  EXPECT_LT(mu.minCoeff(), 0.15);
+  EXPECT_GT(mu.maxCoeff(), 0.95);
+  EXPECT_FALSE(summarise(r.joint, r.parameters)[2].informed());
 }
 
 TEST(InferInference, RefusesABudgetBelowTheDesign) {

@@ -27,6 +27,7 @@ TEST(InferPrior, CoordinatesAndRefusals) {
   EXPECT_THROW(make_prior("tau", Scale::log_uniform, 0.0, 1.0), InputError);
   EXPECT_THROW(make_prior("gamma_k", Scale::uniform, 2.0, 1.0), InputError);
   EXPECT_EQ(parse_parameter_list("tau,k0", "--params"), (std::vector<std::string>{"k0", "tau"}));
+  EXPECT_EQ(parse_parameter_list("mu,beta_k", "--params"), (std::vector<std::string>{"beta_k", "mu"}));
   try {
     parse_parameter_list("k0,nonsense", "--params");
     FAIL() << "an unknown name was accepted";
@@ -109,7 +110,7 @@ TEST(InferPackingScatter, RecoversTheKnownCovarianceOfTheStandIn) {
   std::vector<int> group;
   for (int g = 0; g < 40; ++g)
     for (int j = 0; j < 6; ++j) {
-      runs.push_back({SofteningLaw(1.0, 0.05, 8.0 + 0.1 * g), g * 6 + j});
+      runs.push_back({SofteningLaw(1.0, 0.05, 8.0 + 0.1 * g), g * 6 + j, std::nullopt});
       group.push_back(g);
     }
   const auto curves = model.curves(runs);
@@ -181,14 +182,14 @@ struct StandIn {
       }
       posterior.compression = c;
     }
-    const Eigen::VectorXd sample = *model.curves({{truth, 999}})[0];
+    const Eigen::VectorXd sample = *model.curves({{truth, 999, std::nullopt}})[0];
     Rng rng(5);
     std::vector<double> d;
     for (Eigen::Index k = 0; k < sample.size(); ++k) d.push_back(sample[k] + noise_sd * rng.normal());
     const Eigen::MatrixXd scatter = model.scatter_covariance();
     posterior.curves.push_back(
         {CurveLikelihood(on_x(model.grid(), d), model.grid(), 0.5, noise_sd),
-         [this, scatter](const SofteningLaw& law) { return CurvePrediction{model.mean_curve(law), scatter}; }});
+         [this, scatter](const ParameterValues& v) { return CurvePrediction{model.mean_curve(law_of(v)), scatter}; }});
   }
 };
 

@@ -10,6 +10,7 @@
 
 #include "support/cli.hpp"
 #include "support/files.hpp"
+#include "swelldem/dem/preparation.hpp"
 #include "swelldem/dem/simulation.hpp"
 #include "swelldem/fit/synthetic.hpp"
 #include "swelldem/io/output.hpp"
@@ -89,6 +90,23 @@ TEST(InferWorkflow, IntervalsHoldTheTruthAndTheBitsDoNotDependOnThreads) {
   EXPECT_TRUE(j.at("diagnostics").at("curves")[0].at("rounds")[1].at("held_out_rms").is_number());
   const std::string md = test::read_file(dir / "one" / "report.md");
   EXPECT_NE(md.find("## What moved"), std::string::npos);
+}
+
+// An inferred mu is the particles' friction of that run (the walls' stays the scene's), and it
+// changes the DEM's curve; a run without mu keeps the scene's.
+TEST(InferWorkflow, ARunsFrictionReachesTheDem) {
+  dem::Scene scene = tiny_scene();
+  scene.driver = dem::Driver::quasi_static;
+  scene.qs_tolerance = 1e-2;
+  scene.curve_points = 10;
+  const std::vector<dem::Packing> packings = {dem::prepare(scene)};
+  DemForwardModel model(scene, &packings, 1, {});
+  EXPECT_DOUBLE_EQ(model.scene_of({kTruth, 0, 0.2}).mu, 0.2);
+  EXPECT_DOUBLE_EQ(model.scene_of({kTruth, 0, 0.2}).mu_wall, scene.mu_wall);
+  EXPECT_DOUBLE_EQ(model.scene_of({kTruth, 0, std::nullopt}).mu, scene.mu);
+  const auto curves = model.curves({{kTruth, 0, 0.05}, {kTruth, 0, 0.9}});
+  ASSERT_TRUE(curves[0] && curves[1]);
+  EXPECT_GT((*curves[0] - *curves[1]).cwiseAbs().maxCoeff(), 1e-4);
 }
 
 // Each refusal exits 2 with the option named, before any DEM run (the folder is not made).

@@ -29,7 +29,8 @@ std::vector<int> stiffness_indices(const ParameterSet& p) {
 
 // The z of the fixed values (the starting point), one per free parameter.
 Eigen::VectorXd z_of_values(const ParameterSet& p) {
-  const Eigen::Vector4d v(p.k0, p.beta_k, p.gamma_k, p.tau);
+  ParameterValues v;
+  v << p.k0, p.beta_k, p.gamma_k, p.tau, p.mu;
   const auto& names = inferable_names();
   Eigen::VectorXd z(p.dimension());
   for (int i = 0; i < p.dimension(); ++i) {
@@ -92,8 +93,10 @@ RoundRuns run_round(const InferenceResult& r, const CurveInput& c, const Eigen::
   const Eigen::VectorXd base = z_of_values(r.parameters);
   std::vector<ForwardRun> runs;
   for (Eigen::Index i = 0; i < design.rows(); ++i)
-    for (int j = 0; j < m; ++j)
-      runs.push_back({law_of(r.parameters.values(with_stiffness(r, base, design.row(i).transpose()))), j});
+    for (int j = 0; j < m; ++j) {
+      const ParameterValues v = r.parameters.values(with_stiffness(r, base, design.row(i).transpose()));
+      runs.push_back({law_of(v), j, r.parameters.index("mu") >= 0 ? std::optional<double>(v[4]) : std::nullopt});
+    }
   const auto curves = c.model->curves(runs);
   RoundRuns out;
   out.runs = static_cast<int>(runs.size());
@@ -162,6 +165,27 @@ void append(RoundRuns& all, const RoundRuns& more) {
   all.curves = stack(all.curves, more.curves);
   all.members.insert(all.members.end(), more.members.begin(), more.members.end());
   all.group.insert(all.group.end(), more.group.begin(), more.group.end());
+  all.runs += more.runs;
+  all.stopped += more.stopped;
+}
+
+// Step 3 for one curve: the Halton sequence in the box, continued past the points whose every run
+// a guard stopped (a region where the model fails leaves no mean to emulate), until `wanted` points
+// have a complete run or the next point would take the round past `max_runs`.
+RoundRuns first_round(const InferenceResult& r, const CurveInput& c, int wanted, int max_runs, int m) {
+  RoundRuns all;
+  long drawn = 0;
+  for (;;) {
+    const int n = std::min(wanted - static_cast<int>(all.design.rows()), (max_runs - all.runs) / m);
+    if (n <= 0) break;
+    const Eigen::MatrixXd design = r.stiffness_index.empty()
+                                       ? Eigen::MatrixXd(1, 0)
+                                       : halton_design(r.box_lo, r.box_hi, n, drawn);
+    append(all, run_round(r, c, design, static_cast<int>(drawn), m));
+    drawn += n;
+    if (r.stiffness_index.empty()) break;
+  }
+  return all;
 }
 
 // The joint posterior with every curve's emulated prediction, restricted to the design box.
@@ -173,10 +197,7 @@ Posterior joint_posterior(const InferenceResult& r, const std::optional<Compress
   for (std::size_t c = 0; c < curves.size(); ++c) {
     CurveLikelihood l(curves[c].measured, r.curves[c].grid, curves[c].x_max, o.noise_sd);
     const InferenceResult* rp = &r;
-    const ParameterSet params = r.parameters;
-    p.curves.push_back({std::move(l), [rp, c, params](const SofteningLaw& law) {
-                          return rp->predict(c, Eigen::Vector4d(law.k0, law.beta_k, law.gamma_k, params.tau));
-                        }});
+    p.curves.push_back({std::move(l), [rp, c](const ParameterValues& v) { return rp->predict(c, v); }});
   }
   return p;
 }
@@ -226,7 +247,7 @@ Eigen::MatrixXd refinement_points(const InferenceResult& r, const PosteriorSampl
 
 }  // namespace
 
-CurvePrediction InferenceResult::predict(std::size_t c, const Eigen::Vector4d& v) const {
+CurvePrediction InferenceResult::predict(std::size_t c, const ParameterValues& v) const {
   const CurveReport& cr = curves[c];
   const Eigen::MatrixXd own = cr.scatter.covariance * (1.0 + 1.0 / members);
   if (!cr.emulator) return {cr.design_means.colwise().mean().transpose(), own};
@@ -256,6 +277,26 @@ void check_budget(int d, int curves, const InferenceOptions& o) {
                                  o.budget, minimum_budget(d, curves, o), d, curves, o.members, kPointsPerParameter));
 }
 
+namespace {
+
+// Step 5 for one curve: `n` points of the joint posterior run, the round-1 emulator's error at them
+// (before they are used), then the curve's scatter and emulator made again from every run.
+void refine_curve(InferenceResult& r, const CurveInput& c, std::size_t k, RoundRuns& all, int n, int m) {
+  const Eigen::MatrixXd design = refinement_points(r, r.joint, n);
+  const RoundRuns more = run_round(r, c, design, 1 + all.group.back(), m);
+  RoundReport rep{n, more.runs, more.stopped};
+  Eigen::MatrixXd predicted(more.design.rows(), more.means.cols());
+  for (Eigen::Index i = 0; i < more.design.rows(); ++i)
+    predicted.row(i) = r.curves[k].emulator->predict(more.design.row(i).transpose()).mean.transpose();
+  if (more.design.rows() > 0) rep.held_out_rms = rms_difference(predicted, more.means);
+  r.curves[k].rounds.push_back(rep);
+  append(all, more);
+  fit_curve_model(r.curves[k], all, r);
+  r.model_runs += more.runs;
+}
+
+}  // namespace
+
 InferenceResult run_inference(const ParameterSet& parameters, const std::optional<CompressionLikelihood>& compression,
                               const std::vector<CurveInput>& curves, const InferenceOptions& o) {
   InferenceResult r;
@@ -274,18 +315,21 @@ InferenceResult run_inference(const ParameterSet& parameters, const std::optiona
                                       parameters.z_hi(), smc);
   }
   design_box(r);
-  const int points = o.budget / (o.members * static_cast<int>(curves.size()));
+  // Each curve's share of the budget; round 1 may spend on replacing stopped points what leaves
+  // at least half of round 2, and round 2 has what round 1 left.
+  const int share = o.budget / static_cast<int>(curves.size());
+  const int points = share / o.members;
   const int round1 = d == 0 ? 1 : static_cast<int>(std::ceil(o.first_round * points));
   const int round2 = d == 0 ? 0 : points - round1;
+  const int round1_cap = o.members * (points - (round2 + 1) / 2);
   std::vector<RoundRuns> all(curves.size());
   for (std::size_t c = 0; c < curves.size(); ++c) {
     tell(o, fmt::format("{}: round 1, {} points x {} packings", curves[c].label, round1, o.members));
-    const Eigen::MatrixXd design = d == 0 ? Eigen::MatrixXd(1, 0) : halton_design(r.box_lo, r.box_hi, round1);
-    all[c] = run_round(r, curves[c], design, 0, o.members);
+    all[c] = first_round(r, curves[c], round1, round1_cap, o.members);
     CurveReport cr;
     cr.label = curves[c].label;
     cr.grid = curves[c].model->grid();
-    cr.rounds.push_back({round1, all[c].runs, all[c].stopped});
+    cr.rounds.push_back({all[c].runs / o.members, all[c].runs, all[c].stopped});
     fit_curve_model(cr, all[c], r);
     r.curves.push_back(std::move(cr));
     r.model_runs += all[c].runs;
@@ -294,19 +338,10 @@ InferenceResult run_inference(const ParameterSet& parameters, const std::optiona
   tell(o, "joint posterior");
   r.joint = sample_joint(r, joint, o);
   if (round2 > 0) {
-    const Eigen::MatrixXd design = refinement_points(r, r.joint, round2);
     for (std::size_t c = 0; c < curves.size(); ++c) {
-      tell(o, fmt::format("{}: round 2, {} points where the posterior lies", curves[c].label, round2));
-      const RoundRuns more = run_round(r, curves[c], design, round1, o.members);
-      RoundReport rep{round2, more.runs, more.stopped};
-      Eigen::MatrixXd predicted(more.design.rows(), more.means.cols());
-      for (Eigen::Index i = 0; i < more.design.rows(); ++i)
-        predicted.row(i) = r.curves[c].emulator->predict(more.design.row(i).transpose()).mean.transpose();
-      if (more.design.rows() > 0) rep.held_out_rms = rms_difference(predicted, more.means);
-      r.curves[c].rounds.push_back(rep);
-      append(all[c], more);
-      fit_curve_model(r.curves[c], all[c], r);
-      r.model_runs += more.runs;
+      const int n = (share - all[c].runs) / o.members;
+      tell(o, fmt::format("{}: round 2, {} points where the posterior lies", curves[c].label, n));
+      if (n > 0) refine_curve(r, curves[c], c, all[c], n, o.members);
     }
     tell(o, "joint posterior, refined");
     r.joint = sample_joint(r, joint, o);

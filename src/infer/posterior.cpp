@@ -5,14 +5,14 @@
 
 namespace swelldem::infer {
 
-SofteningLaw law_of(const Eigen::Vector4d& v) { return SofteningLaw(v[0], v[1], v[2]); }
+SofteningLaw law_of(const ParameterValues& v) { return SofteningLaw(v[0], v[1], v[2]); }
 
 double Posterior::log_density(const Eigen::VectorXd& z) const {
   if (!parameters.inside(z)) return -std::numeric_limits<double>::infinity();
-  const Eigen::Vector4d v = parameters.values(z);
+  const ParameterValues v = parameters.values(z);
   const SofteningLaw law = law_of(v);
   double lp = compression ? compression->log_density(law) : 0.0;
-  for (const auto& c : curves) lp += c.likelihood.log_density(c.predict(law), v[3]);
+  for (const auto& c : curves) lp += c.likelihood.log_density(c.predict(v), v[3]);
   return lp;
 }
 

@@ -27,7 +27,7 @@ Prior make_prior(std::string name, Scale scale, double lo, double hi) {
 }
 
 const std::vector<std::string>& inferable_names() {
-  static const std::vector<std::string> names = {"k0", "beta_k", "gamma_k", "tau"};
+  static const std::vector<std::string> names = {"k0", "beta_k", "gamma_k", "tau", "mu"};
   return names;
 }
 
@@ -37,8 +37,9 @@ int ParameterSet::index(const std::string& name) const {
   return -1;
 }
 
-Eigen::Vector4d ParameterSet::values(const Eigen::VectorXd& z) const {
-  Eigen::Vector4d v(k0, beta_k, gamma_k, tau);
+ParameterValues ParameterSet::values(const Eigen::VectorXd& z) const {
+  ParameterValues v;
+  v << k0, beta_k, gamma_k, tau, mu;
   const auto& names = inferable_names();
   for (std::size_t i = 0; i < free.size(); ++i) {
     const auto at = std::find(names.begin(), names.end(), free[i].name) - names.begin();

@@ -15,11 +15,11 @@ namespace {
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 std::string samples_csv(const infer::PosteriorSamples& s, const infer::ParameterSet& p) {
-  std::string out = "chain,k0_Pa,beta_k,gamma_k,tau_s,log_posterior\n";
+  std::string out = "chain,k0_Pa,beta_k,gamma_k,tau_s,mu,log_posterior\n";
   const Eigen::Index per_chain = s.z.rows() / std::max(1, s.chains);
   for (Eigen::Index k = 0; k < s.z.rows(); ++k) {
-    const Eigen::Vector4d v = p.values(s.z.row(k).transpose());
-    out += fmt::format("{},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n", k / per_chain, v[0], v[1], v[2], v[3],
+    const infer::ParameterValues v = p.values(s.z.row(k).transpose());
+    out += fmt::format("{},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n", k / per_chain, v[0], v[1], v[2], v[3], v[4],
                        s.log_density[static_cast<std::size_t>(k)]);
   }
   return out;

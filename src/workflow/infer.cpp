@@ -55,19 +55,16 @@ double last_time(const std::vector<MeasuredCurve>& curves) {
   return t;
 }
 
+// The prior of the particles' friction when inferred: uniform over the Coulomb coefficients of
+// dry grains and seeds.
+constexpr double kMuLo = 0.1, kMuHi = 1.0;
+
 // The free parameters with their priors, the fixed ones at the fit's values (or --tau-h).
 infer::ParameterSet parameter_set(const InferOptions& o, const fit::FitResult& fit, const std::vector<MeasuredCurve>& curves,
-                                  std::vector<std::string>& notes) {
-  std::vector<std::string> names;
-  try {
-    names = infer::parse_parameter_list(o.params, "--params");
-  } catch (const InputError& e) {
-    if (("," + o.params + ",").find(",mu,") != std::string::npos)
-      throw InputError(Location{"--params", 0, 0, ""},
-                       "mu (the friction) cannot be inferred by this version; the parameters are k0, beta_k, gamma_k, tau");
-    throw;
-  }
+                                  double mu, std::vector<std::string>& notes) {
+  const std::vector<std::string> names = infer::parse_parameter_list(o.params, "--params");
   infer::ParameterSet p;
+  p.mu = mu;
   p.k0 = fit.k0();
   p.beta_k = fit.beta_k();
   p.gamma_k = fit.gamma_k();
@@ -85,6 +82,7 @@ infer::ParameterSet parameter_set(const InferOptions& o, const fit::FitResult& f
     if (n == "gamma_k") p.free.push_back(infer::make_prior("gamma_k", infer::Scale::uniform, 0.0, 60.0));
     if (n == "tau" && has_time && !o.tau)
       p.free.push_back(infer::make_prior("tau", infer::Scale::log_uniform, t_end / 50, 2 * t_end));
+    if (n == "mu") p.free.push_back(infer::make_prior("mu", infer::Scale::uniform, kMuLo, kMuHi));
   }
   return p;
 }
@@ -118,13 +116,19 @@ DemForwardModel::DemForwardModel(dem::Scene scene, const std::vector<dem::Packin
   for (int k = 0; k <= scene_.curve_points; ++k) grid_.push_back(x_end * k / scene_.curve_points);
 }
 
+dem::Scene DemForwardModel::scene_of(const infer::ForwardRun& run) const {
+  dem::Scene s = dem::with_softening(scene_, run.law);
+  if (run.mu) s.mu = *run.mu;  // the particles' friction; the walls' (mu_wall) stays the scene's
+  return s;
+}
+
 std::vector<std::optional<Eigen::VectorXd>> DemForwardModel::curves(const std::vector<infer::ForwardRun>& runs) {
   const auto bytes = distribute::run_members(
       runs.size(), threads_,
       [&](std::size_t i) {
         const auto& run = runs[i];
         const dem::Packing& packing = (*packings_)[static_cast<std::size_t>(run.packing)];
-        dem::Scene s = dem::with_softening(scene_, run.law);
+        dem::Scene s = scene_of(run);
         s.seed = packing.scene.seed;
         const dem::RunResult r = dem::swell(packing, s, dem::RunOptions{});
         if (!r.complete) return distribute::to_bytes(nullptr);
@@ -169,7 +173,7 @@ InferResult infer_posterior(const InferOptions& o) {
   }
   r.fit = fit::fit_stiffness(data, o.fit);
   const infer::CompressionLikelihood compression = infer::compression_likelihood(data);
-  const infer::ParameterSet parameters = parameter_set(o, r.fit, r.curves, r.notes);
+  const infer::ParameterSet parameters = parameter_set(o, r.fit, r.curves, scene.mu, r.notes);
   infer::InferenceOptions io;
   io.budget = o.budget;
   io.members = o.members;

@@ -22,6 +22,7 @@ namespace swelldem::infer {
 struct ForwardRun {
   SofteningLaw law{1.0, 1.0, 0.0};
   int packing = 0;
+  std::optional<double> mu;  // the particles' friction when inferred; none: the model's own
 };
 
 class ForwardModel {
@@ -32,7 +33,7 @@ class ForwardModel {
   virtual std::vector<std::optional<Eigen::VectorXd>> curves(const std::vector<ForwardRun>& runs) = 0;
 };
 
-// eq. 6 with stiffness K0 = k0 · stiffness_scale and stress p, plus packing j's smooth deviation
+// eq. 6 (which has no friction: a run's mu is ignored) with stiffness K0 = k0 · stiffness_scale and stress p, plus packing j's smooth deviation
 // s (a_j1 φ1(x) + a_j2 φ2(x)), φ_m(x) = sin(m π x / x_end), a_jm ~ N(0, 1) from Rng(seed + j):
 // the packings' mean is eq. 6, their covariance over x is s² (φ1 φ1ᵀ + φ2 φ2ᵀ), known exactly.
 class TwoParticleModel final : public ForwardModel {

@@ -86,7 +86,7 @@ struct InferenceResult {
   int model_runs = 0;
   int members = 0;
   // The predicted mean curve and covariance of one sample (Σ + Σ/m + V) for curve c at full values v.
-  CurvePrediction predict(std::size_t c, const Eigen::Vector4d& v) const;
+  CurvePrediction predict(std::size_t c, const ParameterValues& v) const;
 };
 
 // The minimum budget for `stiffness_free` free stiffness parameters and `curves` curves.

@@ -20,7 +20,8 @@
 
 namespace swelldem::infer {
 
-using CurvePredictor = std::function<CurvePrediction(const SofteningLaw& law)>;
+// The model's side at the full values (k0, beta_k, gamma_k, tau, mu); tau is not used.
+using CurvePredictor = std::function<CurvePrediction(const ParameterValues& v)>;
 
 struct CurveTerm {
   CurveLikelihood likelihood;
@@ -36,7 +37,7 @@ struct Posterior {
   double log_density(const Eigen::VectorXd& z) const;
 };
 
-// The stiffness law of the full parameter vector (k0, beta_k, gamma_k, tau).
-SofteningLaw law_of(const Eigen::Vector4d& values);
+// The stiffness law of the full parameter vector (k0, beta_k, gamma_k, tau, mu).
+SofteningLaw law_of(const ParameterValues& values);
 
 }  // namespace swelldem::infer

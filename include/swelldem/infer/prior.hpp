@@ -34,24 +34,29 @@ struct Prior {
 // Validates the bounds (finite, lo < hi, lo > 0 for log-uniform); throws InputError naming the parameter.
 Prior make_prior(std::string name, Scale scale, double lo, double hi);
 
-// The names a posterior can be asked for, in their order: k0, beta_k, gamma_k, tau.
+// The names a posterior can be asked for, in their order: k0, beta_k, gamma_k, tau, mu.
 const std::vector<std::string>& inferable_names();
 
-// The parameters of eq. 2 and eq. 3: those inferred, with their priors, and the values of the others.
+// The full vector of values, in inferable_names() order: (k0, beta_k, gamma_k, tau, mu).
+using ParameterValues = Eigen::Matrix<double, 5, 1>;
+
+// The parameters of eq. 2 and eq. 3 and the particles' friction mu: those inferred, with their
+// priors, and the values of the others.
 struct ParameterSet {
   std::vector<Prior> free;                        // in inferable_names() order
   double k0 = 0, beta_k = 0, gamma_k = 0, tau = 0;  // values of the fixed ones (and starting values)
+  double mu = 0;                                  // (0: the model's own friction, when not inferred)
 
   int index(const std::string& name) const;     // position in `free`, -1 when fixed
   int dimension() const { return static_cast<int>(free.size()); }
-  // The full vector (k0, beta_k, gamma_k, tau) at a point z of the free ones.
-  Eigen::Vector4d values(const Eigen::VectorXd& z) const;
+  // The full vector (k0, beta_k, gamma_k, tau, mu) at a point z of the free ones.
+  ParameterValues values(const Eigen::VectorXd& z) const;
   Eigen::VectorXd z_lo() const;
   Eigen::VectorXd z_hi() const;
   bool inside(const Eigen::VectorXd& z) const;
 };
 
-// "k0,beta_k,gamma_k,tau" → the names, each checked against inferable_names() (InputError naming
+// "k0,beta_k,gamma_k,tau,mu" → the names, each checked against inferable_names() (InputError naming
 // `option` and the accepted names for an unknown or repeated one).
 std::vector<std::string> parse_parameter_list(const std::string& list, const std::string& option);
 

@@ -69,6 +69,8 @@ class DemForwardModel final : public infer::ForwardModel {
   DemForwardModel(dem::Scene scene, const std::vector<dem::Packing>* packings, int threads, distribute::Done progress);
   const std::vector<double>& grid() const override { return grid_; }
   std::vector<std::optional<Eigen::VectorXd>> curves(const std::vector<infer::ForwardRun>& runs) override;
+  // The scene of one run: the run's softening law and, when inferred, its particle friction mu.
+  dem::Scene scene_of(const infer::ForwardRun& run) const;
 
  private:
   dem::Scene scene_;
