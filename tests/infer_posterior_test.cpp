@@ -78,6 +78,22 @@ MeasuredCurve on_x(std::vector<double> x, std::vector<double> d) {
   return m;
 }
 
+TEST(InferCurveLikelihood, BetweenGridPointsIsABrownianBridgeOfTheIncrement) {
+  const std::vector<double> grid = {0.0, 0.1, 0.2};
+  const CurveLikelihood l(on_x({0.1}, {0.0}), grid, 0.5, 0.0);
+  Eigen::Matrix3d cov;
+  cov << 1.0, 0.5, 0.2, 0.5, 2.0, 0.4, 0.2, 0.4, 3.0;
+  const double s0 = 1.0 + 2.0 - 2 * 0.5, s1 = 2.0 + 3.0 - 2 * 0.4;  // increments' variances
+  const Eigen::MatrixXd b = l.between_grid_points({0.025, 0.075, 0.15, 0.1, 0.3}, cov);
+  EXPECT_NEAR(b(0, 0), 0.25 * 0.75 * s0, 1e-12);
+  EXPECT_NEAR(b(1, 1), 0.75 * 0.25 * s0, 1e-12);
+  EXPECT_NEAR(b(0, 1), 0.25 * 0.25 * s0, 1e-12);  // min(a) (1 − max(a)) s²
+  EXPECT_NEAR(b(1, 0), b(0, 1), 1e-15);
+  EXPECT_NEAR(b(2, 2), 0.5 * 0.5 * s1, 1e-12);
+  EXPECT_EQ(b(0, 2), 0.0);                         // another interval: another bridge
+  EXPECT_EQ(b.row(3).norm() + b.row(4).norm(), 0.0);  // on a grid point, beyond the grid
+}
+
 TEST(InferCurveLikelihood, DiagonalCaseIsASumOfNormals) {
   const std::vector<double> grid = {0.0, 0.1, 0.2, 0.3};
   const CurveLikelihood l(on_x({0.1, 0.3}, {0.02, -0.01}), grid, 0.5, 0.003);

@@ -52,9 +52,35 @@ Eigen::MatrixXd CurveLikelihood::interpolation(const std::vector<double>& x) con
   return w;
 }
 
+Eigen::MatrixXd CurveLikelihood::between_grid_points(const std::vector<double>& x, const Eigen::MatrixXd& cov) const {
+  const auto n = static_cast<Eigen::Index>(x.size());
+  std::vector<Eigen::Index> interval(x.size(), -1);  // -1: on a grid point or beyond the grid
+  std::vector<double> a(x.size(), 0.0);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (x[i] <= grid_.front() || x[i] >= grid_.back()) continue;
+    const auto hi = static_cast<std::size_t>(std::upper_bound(grid_.begin(), grid_.end(), x[i]) - grid_.begin());
+    interval[i] = static_cast<Eigen::Index>(hi - 1);
+    a[i] = (x[i] - grid_[hi - 1]) / (grid_[hi] - grid_[hi - 1]);
+  }
+  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(n, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Index k = interval[static_cast<std::size_t>(i)];
+    if (k < 0) continue;
+    const double s2 = std::max(0.0, cov(k, k) + cov(k + 1, k + 1) - 2.0 * cov(k, k + 1));
+    for (Eigen::Index j = 0; j < n; ++j) {
+      if (interval[static_cast<std::size_t>(j)] != k) continue;
+      const double lo = std::min(a[static_cast<std::size_t>(i)], a[static_cast<std::size_t>(j)]);
+      const double hi = std::max(a[static_cast<std::size_t>(i)], a[static_cast<std::size_t>(j)]);
+      b(i, j) = lo * (1.0 - hi) * s2;
+    }
+  }
+  return b;
+}
+
 double CurveLikelihood::log_density(const CurvePrediction& p, double tau) const {
-  const Eigen::MatrixXd w = interpolation(measured_x(tau));
-  Eigen::MatrixXd c = w * p.covariance * w.transpose();
+  const std::vector<double> x = measured_x(tau);
+  const Eigen::MatrixXd w = interpolation(x);
+  Eigen::MatrixXd c = w * p.covariance * w.transpose() + between_grid_points(x, p.covariance);
   c.diagonal().array() += noise_sd_ * noise_sd_ + kNoiseFloor * kNoiseFloor;
   const Eigen::LLT<Eigen::MatrixXd> llt(c);
   if (llt.info() != Eigen::Success) return -std::numeric_limits<double>::infinity();

@@ -6,10 +6,17 @@
 // independent from point to point. With τ mapping each measured time to x by eq. 3,
 // x_i = x_max (1 − e^(−t_i/τ)), and W the matrix of linear interpolation from the model's x grid
 // to the x_i, the measured values d are one draw of
-//   d ~ N(W μ_θ, W (Σ + V_θ) Wᵀ + (σ² + σ_floor²) I),
+//   d ~ N(W μ_θ, W (Σ + V_θ) Wᵀ + B + (σ² + σ_floor²) I),
 // where V_θ is the uncertainty of μ_θ itself (the emulator's, or 0 for an exact model) and
 // σ_floor = 1e-4 in Δh/h0 keeps the matrix positive definite when σ = 0 and several points fall
-// between two grid points. A point beyond the grid's last x takes the last grid value (the grid
+// between two grid points. B is what the grid does not resolve: between two grid points one
+// packing's curve is not the straight line W draws (rearrangements move it in steps), so a point
+// at the fraction a of the interval [x_k, x_k+1] deviates from that line like a Brownian bridge
+// pinned at both ends, whose increment over the interval has the variance the prediction's
+// covariance C gives the increment, s_k² = C_kk + C_k+1,k+1 − 2 C_k,k+1:
+//   B_ij = a_i (1 − a_j) s_k²  for points i, j of the same interval with a_i ≤ a_j, 0 otherwise.
+// Without B, a measured curve's steps between grid points, judged against σ alone, make the
+// likelihood in τ rugged (τ slides them across the grid points), with modes a sampler cannot leave. A point beyond the grid's last x takes the last grid value (the grid
 // ends at x_end_fraction · x_max, so this is the last percent of the swelling). Not modelled:
 // an error in the force or in x_max, a drift of the logger, a τ that differs along the curve.
 #pragma once
@@ -38,7 +45,9 @@ class CurveLikelihood {
   std::vector<double> measured_x(double tau) const;
   // W for those x: rows of linear-interpolation weights on the grid.
   Eigen::MatrixXd interpolation(const std::vector<double>& x) const;
-  // ln N(d; W mean, W cov Wᵀ + (σ² + σ_floor²) I); -inf when that matrix is not positive definite.
+  // B for those x under the prediction's covariance `cov` (the bridge between grid points, above).
+  Eigen::MatrixXd between_grid_points(const std::vector<double>& x, const Eigen::MatrixXd& cov) const;
+  // ln N(d; W mean, W cov Wᵀ + B + (σ² + σ_floor²) I); -inf when that matrix is not positive definite.
   double log_density(const CurvePrediction& at_theta, double tau) const;
   const MeasuredCurve& measured() const { return measured_; }
   const std::vector<double>& grid() const { return grid_; }
