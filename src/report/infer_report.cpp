@@ -248,7 +248,7 @@ std::string report_markdown(const InferResult& r, const std::vector<std::string>
   s += fmt::format("The fit of eq. 2 alone (`swelldem fit`) gives k0 = {:.4g} N/m², beta_k = {:.4g}{}, gamma_k = {:.4g}; "
                    "its intervals are conditional on its beta_k when that is fixed. Here the compression tests enter as "
                    "their likelihood over all three parameters.\n\n",
-                   r.fit.k0(), r.fit.beta_k(), r.fit.parameters[1].fixed ? " (fixed)" : "", r.fit.gamma_k());
+                   r.fit.k0(), r.fit.beta_k(), r.fit.parameters.beta_k.fixed ? " (fixed)" : "", r.fit.gamma_k());
   for (const auto& n : r.notes) s += fmt::format("- {}\n", n);
   if (plots) {
     s += "\n## Figures\n\n![corner plot: compression tests alone (grey) and with the curves (blue)](corner.png)\n\n";
@@ -276,6 +276,7 @@ nlohmann::json inference_json(const InferResult& r) {
   j["dem_runs"] = r.inference.model_runs;
   j["budget"] = r.budget;
   j["wall_s"] = r.wall_s;
+  j["ranks"] = r.ranks;
   j["threads"] = r.threads;
   j["noise_sd"] = r.noise_sd;
   j["seed"] = r.seed;
@@ -315,8 +316,8 @@ std::vector<std::string> write_inference(const io::OutputDir& out, const InferRe
 std::string inference_text(const InferResult& r, const std::string& out) {
   std::string s = "swelldem infer\n";
   for (const auto& line : movement_lines(r)) s += fmt::format("  {}\n", line);
-  s += fmt::format("  {} DEM runs (budget {}); report: {}/report.md ({:.1f} s, threads: {})\n", r.inference.model_runs,
-                   r.budget, out, r.wall_s, r.threads);
+  s += fmt::format("  {} DEM runs (budget {}); report: {}/report.md ({:.1f} s, ranks: {}, threads: {})\n",
+                   r.inference.model_runs, r.budget, out, r.wall_s, r.ranks, r.threads);
   return s;
 }
 
