@@ -12,7 +12,7 @@
 //   run_inference(). It prints the coverage of each parameter with its binomial standard error
 //   (target 0.88–0.99), the mean held-out error and the runs per case. With --exact 1 the same
 //   cases are sampled with the exact model (eq. 6 and its known scatter, no emulator, no design
-//   box): what the likelihood and the sampler do alone.
+//   box) by tempered SMC from the prior (infer/tempered_smc.hpp): what the likelihood does alone.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -40,7 +40,7 @@ Case make_case(const ParameterSet& p, TwoParticleModel& model, int index) {
   Rng rng(1000 + static_cast<std::uint64_t>(index));
   Eigen::VectorXd z(p.dimension());
   for (int i = 0; i < p.dimension(); ++i) z[i] = rng.uniform(p.free[static_cast<std::size_t>(i)].z_lo(), p.free[static_cast<std::size_t>(i)].z_hi());
-  const Eigen::Vector4d v = p.values(z);
+  const ParameterValues v = p.values(z);
   Case c;
   c.truth = SofteningLaw(v[0], v[1], v[2]);
   for (double x : {0.04, 0.08, 0.12, 0.16}) {
@@ -56,7 +56,7 @@ Case make_case(const ParameterSet& p, TwoParticleModel& model, int index) {
     c.compression.se.push_back(sd / std::sqrt(10.0));
     c.compression.count.push_back(10);
   }
-  const Eigen::VectorXd curve = *model.curves({{c.truth, 100000 + index}})[0];
+  const Eigen::VectorXd curve = *model.curves({{c.truth, 100000 + index, std::nullopt}})[0];
   c.measured.x = model.grid();
   for (Eigen::Index k = 0; k < curve.size(); ++k) c.measured.dh_h0.push_back(curve[k] + 0.002 * rng.normal());
   c.measured.line.assign(c.measured.x.size(), 0);
@@ -97,12 +97,12 @@ int main(int argc, char** argv) {
         Posterior post{p, c.compression, {}};
         const Eigen::MatrixXd scatter = model.scatter_covariance();
         post.curves.push_back({CurveLikelihood(c.measured, model.grid(), 0.5, o.noise_sd),
-                               [&model, scatter](const SofteningLaw& law) {
-                                 return CurvePrediction{model.mean_curve(law), scatter};
+                               [&model, scatter](const ParameterValues& v) {
+                                 return CurvePrediction{model.mean_curve(law_of(v)), scatter};
                                }});
-        const Eigen::Vector3d start(0.0, std::log(0.03), 12.0);
-        r.joint = sample_posterior([&](const Eigen::VectorXd& z) { return post.log_density(z); }, start,
-                                   0.05 * (p.z_hi() - p.z_lo()), o.sampler);
+        SmcOptions smc;
+        smc.seed = o.sampler.seed;
+        r.joint = tempered_smc([&](const Eigen::VectorXd& z) { return post.log_density(z); }, p.z_lo(), p.z_hi(), smc);
         r.parameters = p;
         r.curves.resize(1);
         r.curves[0].rounds.resize(1);

@@ -27,6 +27,7 @@ TEST(InferPrior, CoordinatesAndRefusals) {
   EXPECT_THROW(make_prior("tau", Scale::log_uniform, 0.0, 1.0), InputError);
   EXPECT_THROW(make_prior("gamma_k", Scale::uniform, 2.0, 1.0), InputError);
   EXPECT_EQ(parse_parameter_list("tau,k0", "--params"), (std::vector<std::string>{"k0", "tau"}));
+  EXPECT_EQ(parse_parameter_list("mu,beta_k", "--params"), (std::vector<std::string>{"beta_k", "mu"}));
   try {
     parse_parameter_list("k0,nonsense", "--params");
     FAIL() << "an unknown name was accepted";
@@ -77,6 +78,22 @@ MeasuredCurve on_x(std::vector<double> x, std::vector<double> d) {
   return m;
 }
 
+TEST(InferCurveLikelihood, BetweenGridPointsIsABrownianBridgeOfTheIncrement) {
+  const std::vector<double> grid = {0.0, 0.1, 0.2};
+  const CurveLikelihood l(on_x({0.1}, {0.0}), grid, 0.5, 0.0);
+  Eigen::Matrix3d cov;
+  cov << 1.0, 0.5, 0.2, 0.5, 2.0, 0.4, 0.2, 0.4, 3.0;
+  const double s0 = 1.0 + 2.0 - 2 * 0.5, s1 = 2.0 + 3.0 - 2 * 0.4;  // increments' variances
+  const Eigen::MatrixXd b = l.between_grid_points({0.025, 0.075, 0.15, 0.1, 0.3}, cov);
+  EXPECT_NEAR(b(0, 0), 0.25 * 0.75 * s0, 1e-12);
+  EXPECT_NEAR(b(1, 1), 0.75 * 0.25 * s0, 1e-12);
+  EXPECT_NEAR(b(0, 1), 0.25 * 0.25 * s0, 1e-12);  // min(a) (1 − max(a)) s²
+  EXPECT_NEAR(b(1, 0), b(0, 1), 1e-15);
+  EXPECT_NEAR(b(2, 2), 0.5 * 0.5 * s1, 1e-12);
+  EXPECT_EQ(b(0, 2), 0.0);                         // another interval: another bridge
+  EXPECT_EQ(b.row(3).norm() + b.row(4).norm(), 0.0);  // on a grid point, beyond the grid
+}
+
 TEST(InferCurveLikelihood, DiagonalCaseIsASumOfNormals) {
   const std::vector<double> grid = {0.0, 0.1, 0.2, 0.3};
   const CurveLikelihood l(on_x({0.1, 0.3}, {0.02, -0.01}), grid, 0.5, 0.003);
@@ -109,7 +126,7 @@ TEST(InferPackingScatter, RecoversTheKnownCovarianceOfTheStandIn) {
   std::vector<int> group;
   for (int g = 0; g < 40; ++g)
     for (int j = 0; j < 6; ++j) {
-      runs.push_back({SofteningLaw(1.0, 0.05, 8.0 + 0.1 * g), g * 6 + j});
+      runs.push_back({SofteningLaw(1.0, 0.05, 8.0 + 0.1 * g), g * 6 + j, std::nullopt});
       group.push_back(g);
     }
   const auto curves = model.curves(runs);
@@ -181,14 +198,14 @@ struct StandIn {
       }
       posterior.compression = c;
     }
-    const Eigen::VectorXd sample = *model.curves({{truth, 999}})[0];
+    const Eigen::VectorXd sample = *model.curves({{truth, 999, std::nullopt}})[0];
     Rng rng(5);
     std::vector<double> d;
     for (Eigen::Index k = 0; k < sample.size(); ++k) d.push_back(sample[k] + noise_sd * rng.normal());
     const Eigen::MatrixXd scatter = model.scatter_covariance();
     posterior.curves.push_back(
         {CurveLikelihood(on_x(model.grid(), d), model.grid(), 0.5, noise_sd),
-         [this, scatter](const SofteningLaw& law) { return CurvePrediction{model.mean_curve(law), scatter}; }});
+         [this, scatter](const ParameterValues& v) { return CurvePrediction{model.mean_curve(law_of(v)), scatter}; }});
   }
 };
 

@@ -74,6 +74,8 @@ class DemForwardModel final : public infer::ForwardModel {
   const std::vector<double>& grid() const override { return grid_; }
   // One distributed call (distribute::run_members with inputs) for the runs.
   std::vector<std::optional<Eigen::VectorXd>> curves(const std::vector<infer::ForwardRun>& runs) override;
+  // The scene of one run: the run's softening law and, when inferred, its particle friction mu.
+  dem::Scene scene_of(const infer::ForwardRun& run) const;
   // The task of a call of curves() made from its inputs, the same on every rank: run i's curve on
   // grid() as bytes (null for a run stopped by a guard). curve_of: the model the inputs are for.
   distribute::Task members(const std::string& inputs) const;
