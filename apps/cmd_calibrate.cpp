@@ -140,7 +140,8 @@ void add_calibrate(CLI::App& root) {
       "The main job. Fits eq. 2 to single-particle compression tests, predicts the oedometer curve with an ensemble "
       "of DEM runs (each member a new packing and a draw of k0, beta_k, gamma_k from the fit's covariance), "
       "compares the measured dh/h0 curve with the ensemble mean and its 95 % predictive band, and writes fit.json, "
-      "fit.png, band.csv, members.csv, residuals.csv, compare.png, calibrate.json and report.md into --out. With no "
+      "fit.png, curves_w<w>.png (every compression test's record per water content, with its contact and window), "
+      "cycles.png (with cyclic tests), band.csv, members.csv, residuals.csv, compare.png, calibrate.json and report.md into --out. With no "
       "arguments it runs on the shipped data (data/compression, data/oedometer, data/scenes).");
   add_calibrate_inputs(*c, *o);
   add_calibrate_ensemble(*c, *o);

@@ -44,9 +44,11 @@ void add_fit(CLI::App& root) {
       ->required()
       ->check(input_file());
   add_input_options(*c, o->input, fit::compression_column_roles(), "compression-test CSV (with a manifest: its test files)");
-  c->add_option("--out", o->out, "results folder: fit.json (with per-test contact, noise, flags and cycles), residuals.csv, fit.png (written atomically)");
+  c->add_option("--out", o->out, "results folder: fit.json (with per-test contact, noise, flags and cycles), residuals.csv, fit.png, "
+                "curves_w<w>.png (per water content: every test's record as read, its contact and window; "
+                "curves_x<x>.png for a file with x), cycles.png (with cyclic tests) (written atomically)");
   c->add_flag("--json", o->json, "print one JSON object on stdout instead of a table");
-  c->add_flag("--no-plot", o->no_plot, "with --out: do not draw fit.png");
+  c->add_flag("--no-plot", o->no_plot, "with --out: draw no figure (fit.png, curves_*.png, cycles.png)");
   c->add_option("--window-um", o->window_um, "displacement window for the apparent stiffness (um)")
       ->check(positive())
       ->capture_default_str();

@@ -130,6 +130,9 @@ TEST(CliFit, OutWritesFitJsonResidualsAndPlot) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1551);  // header + every point
   if (plot) {
     EXPECT_GT(fs::file_size(out / "fit.png"), 1000u);
+    for (const char* w : {"4.05", "7.89", "9.8", "11.55", "18.1"})  // every test's record, per water content
+      EXPECT_TRUE(swelldem::test::is_whole_png(out / (std::string("curves_w") + w + ".png"))) << w;
+    EXPECT_FALSE(fs::exists(out / "cycles.png"));  // no test is cyclic
   }
   // nothing else left behind (staging folders, scripts)
   for (const auto& e : fs::directory_iterator(out.parent_path()))

@@ -10,6 +10,7 @@
 #include "swelldem/report/fit_report.hpp"
 #include "swelldem/report/compare_report.hpp"
 #include "swelldem/report/plot.hpp"
+#include "swelldem/report/record_figures.hpp"
 #include "swelldem/report/run_report.hpp"
 
 namespace swelldem::report {
@@ -262,6 +263,10 @@ std::string report_markdown(const CalibrationResult& r, const std::vector<std::s
   }
   md += "\n\n";
   if (has("fit.png")) md += "![fit of eq. 2](fit.png)\n\n";
+  std::string records;  // the records as read, per water content, and the cycles
+  for (const auto& f : files)
+    if (f.rfind("curves_", 0) == 0 || f == "cycles.png") records += fmt::format("![{}]({})\n", f.substr(0, f.size() - 4), f);
+  if (!records.empty()) md += records + "\n";
   md += "Per-group and per-test results, the solver summary and the correlation matrix: `fit.json`; residuals per "
         "test: `fit_residuals.csv`.\n\n";
   md += prediction_section(r);
@@ -351,6 +356,7 @@ std::vector<std::string> write_calibration(const io::OutputDir& out, const Calib
   if (plots) {
     report::plot_fit(out.path("fit.png"), r.data, r.fit);
     files.push_back("fit.png");
+    for (auto& name : write_record_figures(out, r.data)) files.push_back(std::move(name));
   }
   write("scene.toml", dem::to_toml(r.scene));
   const auto& p = r.prediction;

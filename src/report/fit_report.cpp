@@ -8,6 +8,7 @@
 #include "swelldem/error.hpp"
 #include "swelldem/fit/lack_of_fit.hpp"
 #include "swelldem/report/plot.hpp"
+#include "swelldem/report/record_figures.hpp"
 
 namespace swelldem::report {
 
@@ -484,7 +485,9 @@ void plot_fit(const std::filesystem::path& out, const CompressionData& d, const 
 void write_fit_outputs(const io::OutputDir& out, const CompressionData& d, const FitResult& r, bool plot) {
   out.write("fit.json", fit_json(d, r).dump(2) + "\n");
   out.write("residuals.csv", residuals_csv(d, r));
-  if (plot) plot_fit(out.path("fit.png"), d, r);
+  if (!plot) return;
+  plot_fit(out.path("fit.png"), d, r);
+  write_record_figures(out, d);
 }
 
 }  // namespace swelldem::report
