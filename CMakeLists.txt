@@ -35,6 +35,7 @@ find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Math (Student t quantile)
+find_package(date REQUIRED)  # header-only: the calendar of clock stamps (libhowardhinnant-date-dev)
 find_path(FCCP_INCLUDE_DIR libfccp/csv.h REQUIRED)
 if(SWELLDEM_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
@@ -81,7 +82,7 @@ target_include_directories(swelldem PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_include_directories(swelldem SYSTEM PRIVATE ${FCCP_INCLUDE_DIR})
 target_link_libraries(swelldem
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
-  PRIVATE Ceres::ceres tomlplusplus::tomlplusplus OpenSSL::Crypto Boost::headers swelldem_warnings)
+  PRIVATE Ceres::ceres tomlplusplus::tomlplusplus OpenSSL::Crypto Boost::headers date::date swelldem_warnings)
 if(SWELLDEM_MPI)
   # The C interface only: the deprecated C++ bindings are left out (they also warn).
   target_link_libraries(swelldem PRIVATE MPI::MPI_CXX)

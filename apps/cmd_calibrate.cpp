@@ -33,6 +33,7 @@ struct CalibrateArgs {
   FitCli fit;
   RecordCli record;
   double t0_h = 0.0, h0_mm = 0.0;
+  std::string t0_at;
   OutputArgs output{c.out};
   InputArgs compression_input, measured_input;
 };
@@ -51,7 +52,7 @@ CalibrateOptions calibrate_options(const CalibrateArgs& o) {
   opt.fit = fit_options(o.fit);
   opt.compression_options.input = read_options(o.compression_input);
   opt.measured_input = read_options(o.measured_input);
-  opt.measured_logger = logger_options(o.t0_h, o.h0_mm);
+  opt.measured_logger = logger_options(o.t0_h, o.h0_mm, o.t0_at);
   opt.driver = dem::driver_from_name(o.driver);
   opt.plots = !o.output.no_plot;
   return opt;
@@ -93,7 +94,7 @@ void add_calibrate_inputs(CLI::App& c, CalibrateArgs& o) {
       ->check(input_file());
   add_input_options(c, o.compression_input, fit::compression_column_roles(), "compression-test CSV or its test files");
   add_input_options(c, o.measured_input, measured_column_roles(), "measured curve", "measured-");
-  add_logger_options(c, o.t0_h, o.h0_mm);
+  add_logger_options(c, o.t0_h, o.h0_mm, o.t0_at);
   add_scene_options(c, o.scene, "scene file (TOML)", "override a scene key, key=value (repeatable; after the driver settings)");
   c.add_option("--force", o.force, "plate force F in N [default: the scene's]")->check(positive());
   c.add_option("--stress-kpa", o.stress_kpa, "vertical stress in kPa, applied as F = p * W * d_mean")

@@ -17,6 +17,7 @@ void add_compare(CLI::App& root) {
     double tau_h = -1.0;
     double x_max = 0.5;
     double t0_h = 0.0, h0_mm = 0.0;
+    std::string t0_at;
     bool json = false, no_plot = false;
     InputArgs input;
   };
@@ -36,7 +37,7 @@ void add_compare(CLI::App& root) {
       ->required()
       ->check(input_file());
   add_input_options(*c, o->input, measured_column_roles(), "measured curve");
-  add_logger_options(*c, o->t0_h, o->h0_mm);
+  add_logger_options(*c, o->t0_h, o->h0_mm, o->t0_at);
   c->add_option("--tau-h", o->tau_h, "tau of eq. 3 in hours for a time axis, as in calibrate and synth-oedometer "
                                      "[default: fitted with Ceres]")
       ->check(positive());
@@ -49,7 +50,7 @@ void add_compare(CLI::App& root) {
   c->callback([o] {
     io::OutputDir out(o->out, {o->measured, o->predicted});
     const MeasuredCurve measured =
-        read_measured_curve(o->measured, read_options(o->input), logger_options(o->t0_h, o->h0_mm));
+        read_measured_curve(o->measured, read_options(o->input), logger_options(o->t0_h, o->h0_mm, o->t0_at));
     const PredictedCurve predicted = read_predicted_curve(o->predicted);
     CompareOptions options;
     options.x_max = o->x_max;

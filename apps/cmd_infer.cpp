@@ -27,6 +27,7 @@ struct InferArgs {
   InferOptions c = default_infer_options(shipped_data(""));
   SceneArgs scene{c.scene, {}};
   double tau_h = -1.0, window_um = 25.0, t0_h = 0.0, h0_mm = 0.0;
+  std::string t0_at;
   FitCli fit;
   OutputArgs output{c.out};
   InputArgs compression_input, measured_input;
@@ -42,7 +43,7 @@ InferOptions infer_options(const InferArgs& o) {
   opt.fit = fit_options(o.fit);
   opt.compression_options.input = read_options(o.compression_input);
   opt.measured_input = read_options(o.measured_input);
-  opt.measured_logger = logger_options(o.t0_h, o.h0_mm);
+  opt.measured_logger = logger_options(o.t0_h, o.h0_mm, o.t0_at);
   return opt;
 }
 
@@ -82,7 +83,7 @@ void add_infer_inputs(CLI::App& c, InferArgs& o) {
       ->check(positive());
   add_input_options(c, o.compression_input, fit::compression_column_roles(), "compression-test CSV or its test files");
   add_input_options(c, o.measured_input, measured_column_roles(), "measured curves", "measured-");
-  add_logger_options(c, o.t0_h, o.h0_mm);
+  add_logger_options(c, o.t0_h, o.h0_mm, o.t0_at);
   add_scene_options(c, o.scene, "scene file (TOML)", "override a scene key, key=value (repeatable)");
   c.add_option("--window-um", o.window_um, "displacement window of the compression fit, um")
       ->capture_default_str()

@@ -56,19 +56,26 @@ io::ReadOptions read_options(const InputArgs& args) {
   return swelldem::read_options(ReadWords{args.columns, args.header_row, args.delimiter, args.decimal});
 }
 
-void add_logger_options(CLI::App& cmd, double& t0_h, double& h0_mm) {
-  cmd.add_option("--t0-h", t0_h,
-                 "swelling start on the measured file's time axis, in hours: readings before it are left out of the "
-                 "comparison (shown in the figure), time is counted from it, and a height or settlement reading "
-                 "there is h0's")
-      ->capture_default_str()
-      ->check(non_negative());
+void add_logger_options(CLI::App& cmd, double& t0_h, double& h0_mm, std::string& t0_at) {
+  auto* t0 = cmd.add_option("--t0-h", t0_h,
+                            "swelling start on the measured file's time axis, in hours (with clock stamps: hours "
+                            "after the first stamp): readings before it are left out of the comparison (shown in the "
+                            "figure), time is counted from it, and a height or settlement reading there is h0's")
+                 ->capture_default_str()
+                 ->check(non_negative());
+  cmd.add_option("--t0-at", t0_at,
+                 "the swelling start as a clock stamp, for a measured file with clock stamps (ISO 8601, "
+                 "2026-03-01T10:15:30; a zone exactly when the file's stamps have one), instead of --t0-h "
+                 "[default: none]")
+      ->excludes(t0);
   cmd.add_option("--h0-mm", h0_mm,
                  "sample height at the swelling start, mm: needed with a settlement/dial or swell column [default: "
                  "none]")
       ->check(positive());
 }
 
-LoggerOptions logger_options(double t0_h, double h0_mm) { return {t0_h * 3600.0, h0_mm * 1e-3}; }
+LoggerOptions logger_options(double t0_h, double h0_mm, const std::string& t0_at) {
+  return {.t0 = t0_h * 3600.0, .h0 = h0_mm * 1e-3, .t0_stamp = t0_at};
+}
 
 }  // namespace swelldem::cli

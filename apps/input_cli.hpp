@@ -37,7 +37,7 @@ io::ReadOptions read_options(const InputArgs& args);
 // --t0-h (the swelling start on a logger file's time axis, h) and --h0-mm
 // (the sample height at it, for a settlement or swell reading), shared by
 // compare and calibrate; logger_options() converts them to SI.
-void add_logger_options(CLI::App& cmd, double& t0_h, double& h0_mm);
-LoggerOptions logger_options(double t0_h, double h0_mm);
+void add_logger_options(CLI::App& cmd, double& t0_h, double& h0_mm, std::string& t0_at);
+LoggerOptions logger_options(double t0_h, double h0_mm, const std::string& t0_at);
 
 }  // namespace swelldem::cli

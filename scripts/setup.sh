@@ -10,7 +10,7 @@ packages=(
   g++ cmake make pkg-config
   libceres-dev libeigen3-dev libgoogle-glog-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev libtomlplusplus-dev libfccp-dev
-  libgtest-dev libgmock-dev libssl-dev libboost-dev
+  libgtest-dev libgmock-dev libssl-dev libboost-dev libhowardhinnant-date-dev
   gnuplot-nox
   # The Python module (python/, for Debian's /usr/bin/python3), its tests and the plotting example.
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -336,6 +337,22 @@ namespace {
 // same readings as an oedometer logger writes them: elapsed minutes, the
 // sample height in mm (h0 = 20 mm at the swelling start), 90 min of readings
 // under load before the humidity is switched on, ';' and decimal commas.
+LoggerOptions logger_t0(double t0_s) {
+  LoggerOptions o;
+  o.t0 = t0_s;
+  return o;
+}
+LoggerOptions logger_h0(double h0_m) {
+  LoggerOptions o;
+  o.h0 = h0_m;
+  return o;
+}
+LoggerOptions logger_at(const std::string& stamp) {
+  LoggerOptions o;
+  o.t0_stamp = stamp;
+  return o;
+}
+
 struct TwoFiles {
   std::string dh, logger;
 };
@@ -363,7 +380,7 @@ TwoFiles same_curve_twice() {
 TEST(CompareLogger, AHeightLoggerFileComparesAsItsDhH0Curve) {
   const TwoFiles f = same_curve_twice();
   const MeasuredCurve a = parse_measured_curve(f.dh, "dh.csv");
-  const MeasuredCurve b = parse_measured_curve(f.logger, "logger.csv", {}, LoggerOptions{90.0 * 60.0, 0.0});
+  const MeasuredCurve b = parse_measured_curve(f.logger, "logger.csv", {}, logger_t0(90.0 * 60.0));
   ASSERT_EQ(a.dh_h0.size(), b.dh_h0.size());
   EXPECT_EQ(b.before_time.size(), 6u);  // the readings under load before t0, kept apart
   for (std::size_t i = 0; i < a.dh_h0.size(); ++i) {
@@ -384,9 +401,93 @@ TEST(CompareLogger, AHeightLoggerFileComparesAsItsDhH0Curve) {
 TEST(CompareLogger, SettlementNeedsH0AndCountsShorteningAsNegative) {
   const std::string s = "time_min,settlement_mm\n0,0\n60,-0.1\n120,-0.2\n";
   EXPECT_THROW(parse_measured_curve(s, "s.csv"), InputError);  // no h0
-  const MeasuredCurve m = parse_measured_curve(s, "s.csv", {}, LoggerOptions{0.0, 20e-3});
+  const MeasuredCurve m = parse_measured_curve(s, "s.csv", {}, logger_h0(20e-3));
   EXPECT_NEAR(m.dh_h0[2], 0.2 / 20.0, 1e-15);  // a negative settlement is swelling
   EXPECT_NEAR(m.time[1], 3600.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace swelldem
+
+namespace swelldem {
+namespace {
+
+// The minutes logger of same_curve_twice() with clock stamps instead of its elapsed minutes: the
+// first reading at `start_h` o'clock on 2026-03-01 (rolling into the next days), `zone` appended,
+// ' ' or 'T' between date and time.
+std::string with_clock_stamps(const std::string& minutes_logger, int start_h, const std::string& zone, char sep) {
+  std::string out, line;
+  std::istringstream in(minutes_logger);
+  int row = 0;
+  while (std::getline(in, line)) {
+    if (++row == 2) {
+      out += "Date/Time;Height (mm)\n";
+      continue;
+    }
+    const auto semi = line.find(';');
+    if (row < 3 || semi == std::string::npos) {
+      out += line + "\n";
+      continue;
+    }
+    const long m = std::stol(line.substr(0, semi)) + 60L * start_h;  // whole minutes in this logger
+    out += fmt::format("2026-03-{:02d}{}{:02d}:{:02d}:00{};{}\n", 1 + m / 1440, sep, m / 60 % 24, m % 60, zone,
+                       line.substr(semi + 1));
+  }
+  return out;
+}
+
+void expect_same_comparison(const MeasuredCurve& a, const MeasuredCurve& b) {
+  EXPECT_EQ(a.time, b.time);
+  EXPECT_EQ(a.dh_h0, b.dh_h0);
+  EXPECT_EQ(a.before_time, b.before_time);
+  EXPECT_EQ(a.before_dh_h0, b.before_dh_h0);
+  const PredictedCurve p = reference_prediction();
+  const CompareResult ra = compare(a, p, {}), rb = compare(b, p, {});
+  EXPECT_EQ(ra.tau, rb.tau);
+  EXPECT_EQ(ra.tau_se, rb.tau_se);
+  EXPECT_EQ(ra.rmse, rb.rmse);
+  EXPECT_EQ(ra.bias, rb.bias);
+  EXPECT_EQ(ra.max_abs, rb.max_abs);
+  EXPECT_EQ(report::residuals_csv(ra), report::residuals_csv(rb));
+}
+
+TEST(CompareLogger, ClockStampsCompareExactlyAsTheSameCurveInMinutes) {
+  const std::string minutes = same_curve_twice().logger;
+  const MeasuredCurve a = parse_measured_curve(minutes, "minutes.csv", {}, logger_t0(90.0 * 60.0));
+  ASSERT_EQ(a.before_time.size(), 6u);
+  // local stamps with a space; the swelling start as hours since the first stamp, or as a stamp
+  const std::string local = with_clock_stamps(minutes, 6, "", ' ');
+  ASSERT_NE(local.find("\n2026-03-01 06:00:00;20,012000\n"), std::string::npos) << local.substr(0, 200);
+  expect_same_comparison(a, parse_measured_curve(local, "local.csv", {}, logger_t0(90.0 * 60.0)));
+  expect_same_comparison(a, parse_measured_curve(local, "local.csv", {}, logger_at("2026-03-01T07:30")));
+  // UTC offsets, through midnight: elapsed time is the same
+  const std::string zoned = with_clock_stamps(minutes, 20, "+01:00", 'T');
+  ASSERT_NE(zoned.find("2026-03-02T07:30:00+01:00"), std::string::npos);
+  expect_same_comparison(a, parse_measured_curve(zoned, "zoned.csv", {}, logger_t0(5400.0)));
+  expect_same_comparison(a, parse_measured_curve(zoned, "zoned.csv", {}, logger_at("2026-03-01T20:30Z")));
+}
+
+TEST(CompareLogger, MixedOrUnreadableClockStampsAreRefusedWithLineAndColumn) {
+  const std::string head = "Logger;cell 1\nTimestamp;Height (mm)\n";
+  expect_refused("mixed.csv", head + "2026-03-01T10:00;20\n2026-03-01T10:15Z;20,1\n2026-03-01T10:30;20,2\n",
+                 {"mixed.csv:4:1", "'2026-03-01T10:15Z' has a zone", "line 3"});
+  expect_refused("bad.csv", head + "2026-03-01T10:00;20\n2026-03-01T10:15:7;20,1\n",
+                 {"bad.csv:4:1", "'2026-03-01T10:15:7' is not a clock stamp", "ISO 8601"});
+  expect_refused("number.csv", head + "2026-03-01T10:00;20\n15;20,1\n", {"number.csv:4:1", "'15' is not a clock stamp"});
+  expect_refused("day.csv", head + "2026-02-29T10:00;20\n2026-03-01T10:15;20,1\n",
+                 {"day.csv:3:1", "'2026-02-29T10:00' is not a clock stamp"});  // 2026 is no leap year
+  expect_refused("back.csv", head + "2026-03-01T10:00;20\n2026-03-01T09:59;20,1\n",
+                 {"back.csv:4:1", "is before", "must increase"});
+  expect_refused("two.csv", "time_min;timestamp;height_mm\n0;2026-03-01T10:00;20\n1;2026-03-01T10:01;20\n",
+                 {"two.csv:1", "more than one axis", "keep one"});
+  const std::string ok = head + "2026-03-01T10:00;20\n2026-03-01T10:15;20,1\n2026-03-01T10:30;20,2\n";
+  test::expect_refusal([&] { parse_measured_curve(ok, "ok.csv", {}, logger_at("2026-03-01T09:00")); },
+                       {"ok.csv:2:1", "before the first reading"});
+  test::expect_refusal([&] { parse_measured_curve(ok, "ok.csv", {}, logger_at("2026-03-01T10:00Z")); },
+                       {"ok.csv:2:1", "has a zone"});
+  test::expect_refusal(
+      [&] { parse_measured_curve("time_min,height_mm\n0,20\n1,20.1\n", "m.csv", {}, logger_at("2026-03-01T10:00")); },
+      {"m.csv:1:1", "needs a clock column"});
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "swelldem/error.hpp"
+#include "swelldem/io/clock_stamp.hpp"
 #include "swelldem/io/columns.hpp"
 #include "swelldem/io/input_file.hpp"
 #include "swelldem/io/table.hpp"
@@ -24,6 +25,10 @@ constexpr io::Unit kDhUnits[] = {{"-", 1.0, ""},
                                  {"percent", 0.01, "percent"}};
 const io::Role kMeasuredX{"x", "water content x (fraction)", {"x"}, io::kFractionUnits, 1.0, false, true};
 const io::Role kTime{"time", "time", {"time", "elapsed time"}, io::kTimeUnits, std::nullopt, false, false};
+const io::Role kClock{"clock", "clock time (ISO 8601 date-time, 2026-03-01T10:15:30)",
+                      {"clock", "clock time", "timestamp", "time stamp", "datetime", "date time", "date/time",
+                       "date_time", "date and time"},
+                      {}, std::nullopt, false, false};
 const io::Role kDhH0{"dh_h0", "relative height change dh/h0", {"dh_h0", "dh/h0", "\xCE\x94h/h0", "\xCE\xB4h/h0"},
                      kDhUnits, 1.0, false, false};
 const io::Role kHeight{"height", "sample height", {"height", "h", "sample height"}, io::kLengthUnits, std::nullopt,
@@ -34,7 +39,8 @@ const io::Role kSettlement{"settlement", "settlement (positive when the sample g
 const io::Role kSwell{"swell", "swell (positive when the sample grows)", {"swell", "heave", "expansion"},
                       io::kLengthUnits, std::nullopt, false, false};
 const char* kExpectedMeasured =
-    "expected a names row with an x axis (x, a fraction) or a time axis (time_s, 'Time (h)', ...) and dh_h0 "
+    "expected a names row with an x axis (x, a fraction) or a time axis (time_s, 'Time (h)', ..., or clock stamps "
+    "under timestamp, clock, 'Date/Time') and dh_h0 "
     "(a fraction) or dh_h0_percent ('\xCE\x94h/h0 [%]', ...), or a height ('Height (mm)'), settlement or swell "
     "reading";
 
@@ -218,42 +224,102 @@ std::vector<double> dh_h0_of(const io::Table& t, const HeightColumn& h, std::siz
   return v;
 }
 
+// Seconds since the first stamp of a clock column, row by row. Every cell must be an ISO 8601
+// date-time, all with a zone or all without.
+std::vector<double> clock_axis(const io::Table& t, const io::ResolvedColumn& c) {
+  std::vector<double> v;
+  std::optional<io::ClockStamp> first;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    const std::string& cell = t.rows[r][static_cast<std::size_t>(c.index)];
+    const auto stamp = io::parse_clock_stamp(cell);
+    if (!stamp)
+      throw InputError(t.at(r, c.index),
+                       fmt::format("'{}' is not a clock stamp: expected an ISO 8601 date-time such as "
+                                   "2026-03-01T10:15:30 (a space for the T; seconds, a fraction, Z or an offset "
+                                   "+02:00 optional)",
+                                   cell));
+    if (first && stamp->zoned != first->zoned)
+      throw InputError(t.at(r, c.index),
+                       fmt::format("clock stamp '{}' {} a zone where the first, '{}' at line {}, {}: stamps with and "
+                                   "without a zone cannot be told apart in time; write all of them one way",
+                                   cell, stamp->zoned ? "has" : "has no", t.rows[0][static_cast<std::size_t>(c.index)],
+                                   t.row_line[0], first->zoned ? "has one" : "has none"));
+    if (!first) first = stamp;
+    v.push_back(io::seconds_between(*first, *stamp));
+  }
+  return v;
+}
+
+// The axis values in SI, row by row: x or elapsed time, each >= 0; or seconds since the first clock stamp.
+std::vector<double> axis_values(const io::Table& t, const io::ResolvedColumn& c, bool clock) {
+  if (clock) return clock_axis(t, c);
+  std::vector<double> v;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    v.push_back(t.number(r, c.index) * c.to_si);
+    if (v.back() < 0.0)
+      throw InputError(t.at(r, c.index),
+                       fmt::format("{} must be >= 0, got {}", c.header, t.rows[r][static_cast<std::size_t>(c.index)]));
+  }
+  return v;
+}
+
+// The swelling start on the axis: t0 (s), or the clock stamp given, as seconds since the first stamp.
+double swelling_start(const io::Table& t, const io::ResolvedColumn& c, bool clock, const LoggerOptions& lo) {
+  if (lo.t0_stamp.empty()) return lo.t0;
+  const Location where{t.file, t.header_line, c.index + 1L, c.header};
+  if (!clock) throw InputError(where, "a swelling start given as a clock stamp needs a clock column, not " + c.header);
+  const auto t0 = io::parse_clock_stamp(lo.t0_stamp);
+  const auto first = io::parse_clock_stamp(t.rows[0][static_cast<std::size_t>(c.index)]);
+  if (!t0) throw InputError(fmt::format("the swelling start '{}' is not an ISO 8601 date-time", lo.t0_stamp));
+  if (t0->zoned != first->zoned)
+    throw InputError(where, fmt::format("the swelling start '{}' {} a zone and the file's stamps {}", lo.t0_stamp,
+                                        t0->zoned ? "has" : "has no", first->zoned ? "have one" : "have none"));
+  const double s = io::seconds_between(*first, *t0);
+  if (s < 0.0)
+    throw InputError(where, fmt::format("the swelling start '{}' is before the first reading ('{}' at line {})",
+                                        lo.t0_stamp, t.rows[0][static_cast<std::size_t>(c.index)], t.row_line[0]));
+  return s;
+}
+
 MeasuredCurve measured_from(io::Table& t, const io::ReadOptions& input, const LoggerOptions& lo) {
-  const auto cols = io::resolve_columns(t, {kMeasuredX, kTime, kDhH0, kHeight, kSettlement, kSwell}, input.columns);
-  const io::ResolvedColumn &cx = cols[0], &ct = cols[1];
+  const auto cols = io::resolve_columns(t, {kMeasuredX, kTime, kDhH0, kHeight, kSettlement, kSwell, kClock},
+                                        input.columns);
+  const io::ResolvedColumn &cx = cols[0], &ct = cols[1], &cc = cols[6];
   const HeightColumn hc = height_column(t, cols);
-  if (cx.present() == ct.present())
+  const int axes = int{cx.present()} + int{ct.present()} + int{cc.present()};
+  if (axes != 1) {
+    std::string given;
+    for (const auto* a : {&cx, &ct, &cc})
+      if (a->present()) given += fmt::format("{}'{}'", given.empty() ? "" : " and ", a->header);
     throw InputError(Location{t.file, t.header_line, 0, ""},
-                     cx.present() ? fmt::format("both an x column ('{}') and a time column ('{}') are given: keep one",
-                                                cx.header, ct.header)
-                                  : "an x axis is required: a column x (fraction) or a time column (" +
-                                        io::describe(kTime) + ")");
+                     axes > 1 ? fmt::format("more than one axis is given ({}): keep one", given)
+                              : "an x axis is required: a column x (fraction), a time column (" + io::describe(kTime) +
+                                    ") or clock stamps (" + io::describe(kClock) + ")");
+  }
   MeasuredCurve m;
   m.file = t.file;
-  m.has_time = ct.present();
-  if (!m.has_time && lo.t0 != 0.0)
+  m.has_time = !cx.present();
+  if (!m.has_time && (lo.t0 != 0.0 || !lo.t0_stamp.empty()))
     throw InputError(Location{t.file, t.header_line, cx.index + 1L, cx.header},
-                     "a swelling start t0 (--t0-h) needs a time axis, not x");
-  const auto& c = m.has_time ? ct : cx;
+                     "a swelling start t0 (--t0-h, --t0-at) needs a time axis, not x");
+  const auto& c = ct.present() ? ct : cc.present() ? cc : cx;
+  const std::vector<double> values = axis_values(t, c, cc.present());
+  const double t0 = swelling_start(t, c, cc.present(), lo);
   std::vector<double> axis;
   std::size_t start = t.rows.size();
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
-    const double v = t.number(r, c.index) * c.to_si;
-    if (v < 0.0)
-      throw InputError(t.at(r, c.index),
-                       fmt::format("{} must be >= 0, got {}", c.header, t.rows[r][static_cast<std::size_t>(c.index)]));
-    axis.push_back(v);
+    axis.push_back(values[r]);
     check_increasing(t, r, c, axis);
-    if (start == t.rows.size() && (!m.has_time || v >= lo.t0 * (1.0 - 1e-12))) start = r;
+    if (start == t.rows.size() && (!m.has_time || values[r] >= t0 * (1.0 - 1e-12))) start = r;
   }
   if (start == t.rows.size())
     throw InputError(Location{t.file, t.row_line.back(), c.index + 1L, c.header},
-                     fmt::format("every reading is before the swelling start t0 = {:g} h", lo.t0 / 3600.0));
+                     fmt::format("every reading is before the swelling start t0 = {:g} h", t0 / 3600.0));
   // h0 is the reading at t0; without one there, the last reading before it.
-  const bool at_t0 = !m.has_time || std::abs(axis[start] - lo.t0) <= 1e-12 * std::max(1.0, lo.t0);
+  const bool at_t0 = !m.has_time || std::abs(axis[start] - t0) <= 1e-12 * std::max(1.0, t0);
   const std::vector<double> dh = dh_h0_of(t, hc, at_t0 || start == 0 ? start : start - 1, lo);
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
-    const double a = m.has_time && lo.t0 != 0.0 ? axis[r] - lo.t0 : axis[r];
+    const double a = m.has_time && t0 != 0.0 ? axis[r] - t0 : axis[r];
     if (r < start) {
       m.before_time.push_back(a), m.before_dh_h0.push_back(dh[r]), m.before_line.push_back(t.row_line[r]);
       continue;
@@ -270,12 +336,12 @@ MeasuredCurve measured_from(io::Table& t, const io::ReadOptions& input, const Lo
 }  // namespace
 
 std::vector<std::string> measured_column_roles() {
-  return {kMeasuredX.key, kTime.key, kDhH0.key, kHeight.key, kSettlement.key, kSwell.key};
+  return {kMeasuredX.key, kTime.key, kDhH0.key, kHeight.key, kSettlement.key, kSwell.key, kClock.key};
 }
 
 MeasuredCurve parse_measured_curve(std::string_view text, const std::string& name, const io::ReadOptions& input,
                                    const LoggerOptions& logger) {
-  io::check_mapping_roles(input.columns, {kMeasuredX, kTime, kDhH0, kHeight, kSettlement, kSwell});
+  io::check_mapping_roles(input.columns, {kMeasuredX, kTime, kDhH0, kHeight, kSettlement, kSwell, kClock});
   if (!(logger.t0 >= 0.0) || !std::isfinite(logger.t0) || !(logger.h0 >= 0.0) || !std::isfinite(logger.h0))
     throw InputError(fmt::format("t0 = {} s and h0 = {} m must be finite and >= 0", logger.t0, logger.h0));
   io::Table t = io::parse_csv(text, name, input, kExpectedMeasured);

@@ -39,6 +39,7 @@ struct MeasuredCurve {
 struct LoggerOptions {
   double t0 = 0.0;                // s on the file's time axis: the swelling start (readings before it are set aside)
   double h0 = 0.0;                // m: sample height at t0, needed for a settlement or swell reading (0: none given)
+  std::string t0_stamp;           // or the swelling start as a clock stamp, for a file with clock stamps ("": t0)
 };
 
 // Roles (io/columns.hpp; the --column ROLE in brackets), read with the header
@@ -46,6 +47,8 @@ struct LoggerOptions {
 // lines, `;` and decimal commas):
 //   [x]      x, a fraction (no unit)                     } exactly one axis
 //   [time]   time, elapsed time; s, min or h             }
+//   [clock]  clock, timestamp, date/time, datetime: ISO  }
+//            8601 date-times (io/clock_stamp.hpp), the time counted from the first stamp
 //   [dh_h0]  dh_h0, dh/h0, Δh/h0: a fraction (no unit) or in % (dh_h0_percent)
 // or, as a logger writes it, instead of dh_h0 (exactly one of the four):
 //   [height]     height, h, sample height; any length unit: Δh/h0 = (h − h0)/h0
@@ -56,7 +59,8 @@ struct LoggerOptions {
 //   [swell]      swell, heave, expansion; positive when the sample grows: (w − w0)/h0
 //                (settlement and swell need h0, LoggerOptions::h0 / --h0-mm)
 // With a time axis, readings before logger.t0 are kept apart (before_*) and
-// the time is counted from t0.
+// the time is counted from t0. With clock stamps t0 is on the elapsed axis
+// (since the first stamp), or given as a stamp (logger.t0_stamp, at or after the first).
 // Other columns are ignored. The axis must increase strictly from row to row:
 // a repeated or out-of-order point is refused with its line, never sorted.
 MeasuredCurve read_measured_curve(const std::string& path, const io::ReadOptions& input = {},
