@@ -313,3 +313,26 @@ TEST(CmdSynthCompression, RegeneratesTheShippedData) {
 }
 
 }  // namespace
+
+// The brittle warning names every brittle test, where it broke and by which rule: the three breaks
+// of the shipped file by their force drop; with a stricter --min-r2, tests by their window R2.
+TEST(CliFit, TheBrittleWarningSaysWhichTestsBrokeWhereAndByWhichRule) {
+  const CliRun r = run("fit " + kData);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto line_of = [](const std::string& text, const std::string& start) {
+    const auto a = text.find(start);
+    return a == std::string::npos ? std::string() : text.substr(a, text.find('\n', a) - a);
+  };
+  const std::string warning = line_of(r.out, "  warning: 3 brittle tests are in the group means: ");
+  ASSERT_FALSE(warning.empty()) << r.out;
+  for (const auto& id : swelldem::fit::synthetic_broken_ids(swelldem::fit::SyntheticOptions{})) {
+    const auto at = warning.find(id + " at ");
+    ASSERT_NE(at, std::string::npos) << id << " not in: " << warning;
+    EXPECT_EQ(warning.compare(warning.find(" um from contact (", at), 18, " um from contact ("), 0) << warning;
+  }
+  EXPECT_EQ(std::count(warning.begin(), warning.end(), '('), 4) << warning;  // 3 drops + the advice's
+  const CliRun strict = run("fit " + kData + " --min-r2 0.99999 --accept-lack-of-fit");
+  const std::string by_r2 = line_of(strict.out, "  warning: ");
+  EXPECT_NE(by_r2.find("(window R2 0.99"), std::string::npos) << by_r2;
+  EXPECT_NE(by_r2.find(" < 0.99999)"), std::string::npos) << by_r2;
+}

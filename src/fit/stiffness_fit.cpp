@@ -67,10 +67,10 @@ FitResult fit_model(const CompressionData& data, const FitOptions& options) {
   lack_of_fit(f, res);
   test_results(f, res);
   if (res.n_brittle > 0 && options.brittle == Brittle::include)
-    res.warnings.push_back(fmt::format("{} brittle test{} (window R2 < {:g}) {} in the group means (a break inside the "
-                                       "window lowers a test's stiffness); --brittle exclude leaves them out",
-                                       res.n_brittle, res.n_brittle == 1 ? "" : "s", options.min_r2,
-                                       res.n_brittle == 1 ? "is" : "are"));
+    res.warnings.push_back(fmt::format("{} brittle test{} {} in the group means: {} (a break inside the window lowers "
+                                       "a test's stiffness); --brittle exclude leaves them out",
+                                       res.n_brittle, res.n_brittle == 1 ? "" : "s", res.n_brittle == 1 ? "is" : "are",
+                                       brittle_tests_text(data, options.min_r2)));
   res.solver.converged = true;
   return res;
 }

@@ -9,6 +9,26 @@
 
 #include "swelldem/fit/solve.hpp"
 
+namespace swelldem::fit {
+
+std::string brittle_tests_text(const CompressionData& data, double min_r2) {
+  std::string s;
+  for (const auto& t : data.tests) {
+    if (!detail::brittle(t, min_r2)) continue;
+    s += s.empty() ? "" : ", ";
+    s += t.id;
+    if (t.brittle_break.found)
+      s += fmt::format(" at {:.3g} um from contact (force drop below 90 % of its peak{})",
+                       t.brittle_break.displacement * 1e6,
+                       t.r2 < min_r2 ? fmt::format("; window R2 {:.3f} < {:g}", t.r2, min_r2) : "");
+    else
+      s += fmt::format(" (window R2 {:.3f} < {:g})", t.r2, min_r2);
+  }
+  return s;
+}
+
+}  // namespace swelldem::fit
+
 namespace swelldem::fit::detail {
 namespace {
 

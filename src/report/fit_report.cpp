@@ -7,6 +7,7 @@
 
 #include "swelldem/error.hpp"
 #include "swelldem/fit/lack_of_fit.hpp"
+#include "swelldem/fit/test_flags.hpp"
 #include "swelldem/report/plot.hpp"
 #include "swelldem/report/record_figures.hpp"
 
@@ -72,8 +73,8 @@ std::string fit_decisions_markdown(const CompressionData& d, const FitResult& r)
     md += fmt::format("**Lack of fit.** {}.{}\n\n", lack_of_fit_message(d, r),
                       r.options.accept_lack_of_fit ? " The run went on because --accept-lack-of-fit was given." : "");
   if (r.n_brittle > 0)
-    md += fmt::format("**Brittle tests.** {} test{} with a window R² below {:g}: {}.\n\n", r.n_brittle,
-                      r.n_brittle == 1 ? "" : "s", r.options.min_r2,
+    md += fmt::format("**Brittle tests.** {} test{}, by a force drop or a window R² below {:g}: {}; {}.\n\n",
+                      r.n_brittle, r.n_brittle == 1 ? "" : "s", r.options.min_r2, brittle_tests_text(d, r.options.min_r2),
                       r.n_excluded > 0 ? "left out of the group means and the fit" : "kept in the group means");
   return md;
 }
@@ -93,8 +94,8 @@ std::string decisions_text(const CompressionData& d, const FitResult& r) {
                      lack_of_fit_message(d, r),
                      r.options.accept_lack_of_fit ? " (accepted with --accept-lack-of-fit)" : "");
   if (r.n_excluded > 0)
-    s += fmt::format("  {} brittle test{} (window R2 < {:g}) left out of the fit\n", r.n_excluded,
-                     r.n_excluded == 1 ? "" : "s", r.options.min_r2);
+    s += fmt::format("  {} brittle test{} left out of the fit: {}\n", r.n_excluded, r.n_excluded == 1 ? "" : "s",
+                     brittle_tests_text(d, r.options.min_r2));
   return s + "\n";
 }
 

@@ -7,7 +7,18 @@
 // random effect and the mean robust weight of its window points.
 #pragma once
 
+#include <string>
+
 #include "swelldem/fit/fit_state.hpp"
+
+namespace swelldem::fit {
+
+// The brittle tests (fit_state.hpp's rule) in words, which broke where and by
+// which rule: "w4.05_03 at 14.2 um from contact (force drop below 90 % of its
+// peak), w7.89_05 (window R2 0.912 < 0.95)"; "" when none is.
+std::string brittle_tests_text(const CompressionData& data, double min_r2);
+
+}  // namespace swelldem::fit
 
 namespace swelldem::fit::detail {
 
