@@ -44,7 +44,7 @@ void add_compare(CLI::App& root) {
   c->add_option("--x-max", o->x_max, "x_max of eq. 3 for a time axis (fraction)")
       ->capture_default_str()
       ->check(positive());
-  c->add_option("--out", o->out, "folder for residuals.csv, compare.png and compare.json")->capture_default_str();
+  c->add_option("--out", o->out, "folder for residuals.csv, compare.png (with a logger file's readings before t0 in a third panel, against time) and compare.json")->capture_default_str();
   c->add_flag("--no-plot", o->no_plot, "do not draw compare.png");
   c->add_flag("--json", o->json, "print one JSON object on stdout instead of a table");
   c->callback([o] {

@@ -20,6 +20,7 @@
 #include "swelldem/fit/synthetic.hpp"
 #include "swelldem/io/output.hpp"
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 namespace fs = std::filesystem;
@@ -388,6 +389,36 @@ TEST(CliCalibrate, RefusesAManifestRowWhoseFileIsMissing) {
   EXPECT_NE(r.out.find("'lab/nothere.csv'"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("does not exist"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+}  // namespace
+}  // namespace swelldem
+
+namespace swelldem {
+namespace {
+
+// A logger file as the measured curve: 4 readings under load before the swelling start, then the
+// swelling, in minutes and mm. They are carried to the band figure, and left out of the comparison.
+TEST(Calibrate, ALoggersReadingsBeforeT0ReachTheBandFigureAndNotTheComparison) {
+  const auto dir = test::scratch_dir("calibrate_logger");
+  CalibrateOptions o = tiny_options(dir);
+  {
+    std::ofstream m(dir / "logger.csv");
+    m << "Logger;cell 2\nTime (min);Height (mm)\n";
+    for (int i = 0; i < 4; ++i) m << 15 * i << ";" << fmt::format("{:.4f}", 20.004 - 0.001 * i) << "\n";
+    for (int i = 0; i <= 20; ++i)
+      m << 60 + 30 * i << ";" << fmt::format("{:.6f}", 20.0 * (1.0 + 0.02 * std::sin(0.15 * i))) << "\n";
+  }
+  o.measured = (dir / "logger.csv").string();
+  o.measured_logger.t0 = 3600.0;
+  o.members = 2;
+  o.threads = 2;
+  CalibrationResult r;
+  report::calibrate_and_write(o, r);
+  EXPECT_EQ(r.comparison.against_mean.before_time.size(), 4u);
+  EXPECT_EQ(r.comparison.points.size(), 21u);  // the readings from t0 on, and only they
+  EXPECT_EQ(r.comparison.against_mean.before_time.front(), -3600.0);
+  EXPECT_TRUE(test::is_whole_png(fs::path(o.out) / "compare.png"));
 }
 
 }  // namespace

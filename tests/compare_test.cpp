@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/cli.hpp"
+#include "support/files.hpp"
 #include "support/refusal.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/material.hpp"
@@ -488,6 +489,50 @@ TEST(CompareLogger, MixedOrUnreadableClockStampsAreRefusedWithLineAndColumn) {
   test::expect_refusal(
       [&] { parse_measured_curve("time_min,height_mm\n0,20\n1,20.1\n", "m.csv", {}, logger_at("2026-03-01T10:00")); },
       {"m.csv:1:1", "needs a clock column"});
+}
+
+}  // namespace
+}  // namespace swelldem
+
+namespace swelldem {
+namespace {
+
+// swelldem compare on one curve written three ways: Δh/h0 against hours, a logger in elapsed minutes
+// with 90 min under load before t0, and that logger in clock stamps.
+TEST(CliCompare, ALoggerFileDrawsItsReadingsBeforeT0AndClockStampsCompareAsMinutes) {
+  const auto dir = test::scratch_dir("cli_compare_logger");
+  const TwoFiles f = same_curve_twice();
+  {
+    std::ofstream(dir / "dh.csv") << f.dh;
+    std::ofstream(dir / "minutes.csv") << f.logger;
+    std::ofstream(dir / "stamps.csv") << with_clock_stamps(f.logger, 6, "Z", 'T');
+    std::ofstream pred(dir / "curve.csv");
+    pred << "x,dh_h0\n";
+    const PredictedCurve p = reference_prediction();
+    for (std::size_t i = 0; i < p.x.size(); ++i) pred << fmt::format("{:.17g},{:.17g}\n", p.x[i], p.dh_h0[i]);
+  }
+  const auto run = [&](const std::string& file, const std::string& t0) {
+    const auto r = test::run_cli("compare --measured " + (dir / file).string() + " --predicted " +
+                                 (dir / "curve.csv").string() + " --tau-h 3 " + t0 + " --out " + (dir / file).string() +
+                                 ".out");
+    EXPECT_EQ(r.status, 0) << file << ": " << r.out;
+    return dir / (file + ".out");
+  };
+  const auto dh = run("dh.csv", ""), minutes = run("minutes.csv", "--t0-h 1.5"),
+             stamps = run("stamps.csv", "--t0-at 2026-03-01T07:30:00Z");
+  for (const auto& out : {dh, minutes, stamps}) EXPECT_TRUE(test::is_whole_png(out / "compare.png")) << out;
+  // the same comparison, point for point (the logger's rows sit on other lines of its file)
+  const auto without_lines = [](const std::string& csv) {
+    std::string s, row;
+    std::istringstream in(csv);
+    while (std::getline(in, row)) s += row.substr(row.find(',')) + "\n";
+    return s;
+  };
+  EXPECT_EQ(without_lines(test::read_file(dh / "residuals.csv")), without_lines(test::read_file(minutes / "residuals.csv")));
+  EXPECT_EQ(test::read_file(minutes / "residuals.csv"), test::read_file(stamps / "residuals.csv"));
+  // the logger's figure adds its readings before t0; in clock stamps it is the same figure
+  EXPECT_NE(test::read_file(dh / "compare.png"), test::read_file(minutes / "compare.png"));
+  EXPECT_EQ(test::read_file(minutes / "compare.png"), test::read_file(stamps / "compare.png"));
 }
 
 }  // namespace

@@ -407,6 +407,8 @@ CompareResult compare(const MeasuredCurve& m, const PredictedCurve& p, const Com
   CompareResult res;
   res.has_time = m.has_time;
   res.x_max = options.x_max;
+  res.before_time = m.before_time;
+  res.before_measured = m.before_dh_h0;
   std::vector<double> xs = m.x;
   if (m.has_time) {
     if (!(options.x_max > 0.0) || !std::isfinite(options.x_max))

@@ -93,7 +93,9 @@ void plot_ensemble(const std::filesystem::path& out, const CalibrationResult& r)
     ++k;
   }
   const bool has_band = p.band.factor > 0;
-  body += "set multiplot layout 2,1 margins 0.1,0.97,0.1,0.92 spacing 0,0.08\n";
+  const bool before = c.against_mean.has_time && !c.against_mean.before_time.empty();  // a logger's readings before t0
+  body += before ? "set multiplot layout 3,1 margins 0.1,0.97,0.07,0.95 spacing 0,0.09\n"
+                 : "set multiplot layout 2,1 margins 0.1,0.97,0.1,0.92 spacing 0,0.08\n";
   body += fmt::format(
       "set title {}\nset ylabel '{{/Symbol D}}h/h_0'\nset grid\nset key top left\nunset xlabel\n",
       quote(fmt::format("{} members: {:.0f} % of the measured points inside the band; RMSE against the mean {:.3g}",
@@ -104,8 +106,10 @@ void plot_ensemble(const std::filesystem::path& out, const CalibrationResult& r)
   body += "$band u 1:2 w l lw 2.5 lc rgb '#1f4e9c' t 'ensemble mean', $meas u 1:2 w p pt 7 ps 0.6 lc rgb '#c0392b' t 'measured'\n";
   body += "set title ''\nset xlabel 'x'\nset ylabel 'measured - mean'\nset key off\nplot ";
   if (has_band) body += "$band u 1:(-$5):5 w filledcurves fc rgb '#c6dbef' fs solid 0.6, ";
-  body += "0 w l lc rgb '#888888' dt 2, $res u 1:2 w p pt 7 ps 0.5 lc rgb '#c0392b'\nunset multiplot\n";
-  render(out, body, 900, 800);
+  body += "0 w l lc rgb '#888888' dt 2, $res u 1:2 w p pt 7 ps 0.5 lc rgb '#c0392b'\n";
+  if (before) body += before_t0_panel(c.against_mean, p.band.x, p.band.mean, "ensemble mean");
+  body += "unset multiplot\n";
+  render(out, body, 900, before ? 1150 : 800);
 }
 
 // The band's standard deviations at a few x, and their means over x: which source dominates.

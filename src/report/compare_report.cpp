@@ -61,6 +61,39 @@ std::string residuals_csv(const CompareResult& r) {
   return s;
 }
 
+namespace {
+
+// Eq. 3 solved for t, t = -tau ln(1 - x / x_max): the curve (x, y) against the time since the
+// swelling start in hours, where it is reached (0 <= x < x_max).
+std::vector<std::vector<double>> in_hours(const CompareResult& r, const std::vector<double>& x,
+                                          const std::vector<double>& y) {
+  std::vector<std::vector<double>> rows;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (x[i] >= 0.0 && x[i] < r.x_max) rows.push_back({-r.tau * std::log(1.0 - x[i] / r.x_max) / 3600.0, y[i]});
+  return rows;
+}
+
+}  // namespace
+
+std::string before_t0_panel(const CompareResult& r, const std::vector<double>& x, const std::vector<double>& y,
+                            const std::string& label) {
+  std::vector<std::vector<double>> before, after;
+  for (std::size_t i = 0; i < r.before_time.size(); ++i) before.push_back({r.before_time[i] / 3600.0, r.before_measured[i]});
+  for (const auto& p : r.points) after.push_back({p.time / 3600.0, p.measured});
+  const auto curve = in_hours(r, x, y);
+  std::string s = datablock("before", before) + datablock("after", after);
+  if (!curve.empty()) s += datablock("intime", curve);
+  const double t_lo = r.before_time.front() / 3600.0, t_hi = r.points.empty() ? 0.0 : r.points.back().time / 3600.0;
+  s += fmt::format("set xrange [{:.10g}:{:.10g}]\n", 1.05 * t_lo, t_hi + 0.1 * (t_hi - t_lo));  // the readings' span
+  s += "set title 'against the time since the swelling start t_0: the readings before t_0 are left out of the "
+       "comparison'\nset xlabel 't - t_0 [h]'\nset ylabel '{/Symbol D}h/h_0'\nset key on top left\n"
+       "set arrow 9 from 0, graph 0 to 0, graph 1 nohead dt 3 lc rgb '#555555'\nplot ";
+  if (!curve.empty()) s += fmt::format("$intime u 1:2 w l lw 2 lc rgb '#1f4e9c' t {}, ", quote(label));
+  s += "$after u 1:2 w p pt 7 ps 0.6 lc rgb '#c0392b' t 'measured (compared)', "
+       "$before u 1:2 w p pt 6 ps 0.8 lc rgb '#7f7f7f' t 'measured before t_0 (left out)'\nunset arrow 9\n";
+  return s;
+}
+
 void plot_compare(const std::filesystem::path& out, const CompareResult& r, const PredictedCurve& predicted,
                   const Band* band, const std::string& title) {
   std::vector<std::vector<double>> meas, pred, res, bnd;
@@ -77,7 +110,9 @@ void plot_compare(const std::filesystem::path& out, const CompareResult& r, cons
       title.empty() ? fmt::format("RMSE = {:.3g}, bias = {:.3g}, R^2 = {}, n = {}", r.rmse, r.bias, r2_text(r.r2, "{:.3g}"),
                                   r.points.size())
                     : title;
-  body += "set multiplot layout 2,1 margins 0.1,0.97,0.1,0.92 spacing 0,0.08\n";
+  const bool before = r.has_time && !r.before_time.empty();  // a logger's readings before t0: a third panel
+  body += before ? "set multiplot layout 3,1 margins 0.1,0.97,0.07,0.95 spacing 0,0.09\n"
+                 : "set multiplot layout 2,1 margins 0.1,0.97,0.1,0.92 spacing 0,0.08\n";
   body += fmt::format("set title {}\nset ylabel '{{/Symbol D}}h/h_0'\nset grid\nset key top left\nunset xlabel\n",
                       quote(head));
   body += "plot ";
@@ -87,9 +122,10 @@ void plot_compare(const std::filesystem::path& out, const CompareResult& r, cons
       "$meas u 1:2 w p pt 7 ps 0.6 lc rgb '#c0392b' t 'measured'\n";
   body +=
       "set title ''\nset xlabel 'x'\nset ylabel 'residual'\nset key off\n"
-      "plot 0 w l lc rgb '#888888' dt 2, $res u 1:2 w p pt 7 ps 0.5 lc rgb '#c0392b'\n"
-      "unset multiplot\n";
-  render(out, body, 900, 800);
+      "plot 0 w l lc rgb '#888888' dt 2, $res u 1:2 w p pt 7 ps 0.5 lc rgb '#c0392b'\n";
+  if (before) body += before_t0_panel(r, predicted.x, predicted.dh_h0, "predicted (DEM)");
+  body += "unset multiplot\n";
+  render(out, body, 900, before ? 1150 : 800);
 }
 
 }  // namespace swelldem::report

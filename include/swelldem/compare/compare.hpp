@@ -123,6 +123,9 @@ struct CompareResult {
   double tau = 0;                 // s, when has_time
   double tau_se = 0;              // s, standard error when fitted
   double x_max = 0;
+  // A logger's readings before the swelling start (time < 0, s; Δh/h0), as the measured curve
+  // holds them: left out of every metric, carried for the figures.
+  std::vector<double> before_time, before_measured;
 };
 
 // Throws InputError when fewer than 2 points fall inside the predicted range
