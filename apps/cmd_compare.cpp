@@ -19,7 +19,7 @@ void add_compare(CLI::App& root) {
     double t0_h = 0.0, h0_mm = 0.0;
     std::string t0_at;
     bool json = false, no_plot = false;
-    InputArgs input;
+    ReadWords input;
   };
   auto o = std::make_shared<Options>();
   auto* c = root.add_subcommand(
