@@ -33,6 +33,7 @@ struct CalibrateArgs {
   std::string driver = "quasi_static";
   RecordCli record;
   double t0_h = 0.0, h0_mm = 0.0;
+  std::string t0_at;
   OutputArgs output{c.out};
   ReadWords measured_input;
 };
@@ -49,7 +50,7 @@ CalibrateOptions calibrate_options(const CalibrateArgs& o) {
   apply_compression_options(o.compression, opt);
   apply_record_options(o.record, opt.compression_options);
   opt.measured_input = read_options(o.measured_input);
-  opt.measured_logger = logger_options(o.t0_h, o.h0_mm);
+  opt.measured_logger = logger_options(o.t0_h, o.h0_mm, o.t0_at);
   opt.driver = dem::driver_from_name(o.driver);
   opt.plots = !o.output.no_plot;
   return opt;
@@ -94,7 +95,7 @@ void add_calibrate_inputs(CLI::App& c, CalibrateArgs& o) {
       ->capture_default_str()
       ->check(input_file());
   add_input_options(c, o.measured_input, measured_column_roles(), "measured curve", "measured-");
-  add_logger_options(c, o.t0_h, o.h0_mm);
+  add_logger_options(c, o.t0_h, o.h0_mm, o.t0_at);
   add_scene_options(c, o.scene, "scene file (TOML)", "override a scene key, key=value (repeatable; after the driver settings)");
   c.add_option("--force", o.force, "plate force F in N [default: the scene's]")->check(positive());
   c.add_option("--stress-kpa", o.stress_kpa, "vertical stress in kPa, applied as F = p * W * d_mean")
@@ -131,7 +132,8 @@ void add_calibrate(CLI::App& root) {
       "The main job. Fits eq. 2 to single-particle compression tests, predicts the oedometer curve with an ensemble "
       "of DEM runs (each member a new packing and a draw of k0, beta_k, gamma_k from the fit's covariance), "
       "compares the measured dh/h0 curve with the ensemble mean and its 95 % predictive band, and writes fit.json, "
-      "fit.png, band.csv, members.csv, residuals.csv, compare.png, calibrate.json and report.md into --out. With no "
+      "fit.png, curves_w<w>.png (every compression test's record per water content, with its contact and window), "
+      "cycles.png (with cyclic tests), band.csv, members.csv, residuals.csv, compare.png, calibrate.json and report.md into --out. With no "
       "arguments it runs on the shipped data (data/compression, data/oedometer, data/scenes).");
   add_calibrate_inputs(*c, *o);
   add_calibrate_ensemble(*c, *o);

@@ -17,6 +17,7 @@ void add_compare(CLI::App& root) {
     double tau_h = -1.0;
     double x_max = 0.5;
     double t0_h = 0.0, h0_mm = 0.0;
+    std::string t0_at;
     bool json = false, no_plot = false;
     ReadWords input;
   };
@@ -36,20 +37,20 @@ void add_compare(CLI::App& root) {
       ->required()
       ->check(input_file());
   add_input_options(*c, o->input, measured_column_roles(), "measured curve");
-  add_logger_options(*c, o->t0_h, o->h0_mm);
+  add_logger_options(*c, o->t0_h, o->h0_mm, o->t0_at);
   c->add_option("--tau-h", o->tau_h, "tau of eq. 3 in hours for a time axis, as in calibrate and synth-oedometer "
                                      "[default: fitted with Ceres]")
       ->check(positive());
   c->add_option("--x-max", o->x_max, "x_max of eq. 3 for a time axis (fraction)")
       ->capture_default_str()
       ->check(positive());
-  c->add_option("--out", o->out, "folder for residuals.csv, compare.png and compare.json")->capture_default_str();
+  c->add_option("--out", o->out, "folder for residuals.csv, compare.png (with a logger file's readings before t0 in a third panel, against time) and compare.json")->capture_default_str();
   c->add_flag("--no-plot", o->no_plot, "do not draw compare.png");
   c->add_flag("--json", o->json, "print one JSON object on stdout instead of a table");
   c->callback([o] {
     io::OutputDir out(o->out, {o->measured, o->predicted});
     const MeasuredCurve measured =
-        read_measured_curve(o->measured, read_options(o->input), logger_options(o->t0_h, o->h0_mm));
+        read_measured_curve(o->measured, read_options(o->input), logger_options(o->t0_h, o->h0_mm, o->t0_at));
     const PredictedCurve predicted = read_predicted_curve(o->predicted);
     CompareOptions options;
     options.x_max = o->x_max;

@@ -28,6 +28,7 @@ struct InferArgs {
   SceneArgs scene{c.scene, {}};
   CompressionArgs compression = compression_args(c);
   double tau_h = -1.0, t0_h = 0.0, h0_mm = 0.0;
+  std::string t0_at;
   OutputArgs output{c.out};
   ReadWords measured_input;
 };
@@ -40,7 +41,7 @@ InferOptions infer_options(const InferArgs& o) {
   if (o.tau_h != -1.0) opt.tau = o.tau_h * 3600.0;
   apply_compression_options(o.compression, opt);
   opt.measured_input = read_options(o.measured_input);
-  opt.measured_logger = logger_options(o.t0_h, o.h0_mm);
+  opt.measured_logger = logger_options(o.t0_h, o.h0_mm, o.t0_at);
   return opt;
 }
 
@@ -81,7 +82,7 @@ void add_infer_inputs(CLI::App& c, InferArgs& o) {
       ->required()
       ->check(positive());
   add_input_options(c, o.measured_input, measured_column_roles(), "measured curves", "measured-");
-  add_logger_options(c, o.t0_h, o.h0_mm);
+  add_logger_options(c, o.t0_h, o.h0_mm, o.t0_at);
   add_scene_options(c, o.scene, "scene file (TOML)", "override a scene key, key=value (repeatable)");
 }
 

@@ -7,7 +7,9 @@
 
 #include "swelldem/error.hpp"
 #include "swelldem/fit/lack_of_fit.hpp"
+#include "swelldem/fit/test_flags.hpp"
 #include "swelldem/report/plot.hpp"
+#include "swelldem/report/record_figures.hpp"
 
 namespace swelldem::report {
 
@@ -71,8 +73,8 @@ std::string fit_decisions_markdown(const CompressionData& d, const FitResult& r)
     md += fmt::format("**Lack of fit.** {}.{}\n\n", lack_of_fit_message(d, r),
                       r.options.accept_lack_of_fit ? " The run went on because --accept-lack-of-fit was given." : "");
   if (r.n_brittle > 0)
-    md += fmt::format("**Brittle tests.** {} test{} with a window R² below {:g}: {}.\n\n", r.n_brittle,
-                      r.n_brittle == 1 ? "" : "s", r.options.min_r2,
+    md += fmt::format("**Brittle tests.** {} test{}, by a force drop or a window R² below {:g}: {}; {}.\n\n",
+                      r.n_brittle, r.n_brittle == 1 ? "" : "s", r.options.min_r2, brittle_tests_text(d, r.options.min_r2),
                       r.n_excluded > 0 ? "left out of the group means and the fit" : "kept in the group means");
   return md;
 }
@@ -92,8 +94,8 @@ std::string decisions_text(const CompressionData& d, const FitResult& r) {
                      lack_of_fit_message(d, r),
                      r.options.accept_lack_of_fit ? " (accepted with --accept-lack-of-fit)" : "");
   if (r.n_excluded > 0)
-    s += fmt::format("  {} brittle test{} (window R2 < {:g}) left out of the fit\n", r.n_excluded,
-                     r.n_excluded == 1 ? "" : "s", r.options.min_r2);
+    s += fmt::format("  {} brittle test{} left out of the fit: {}\n", r.n_excluded, r.n_excluded == 1 ? "" : "s",
+                     brittle_tests_text(d, r.options.min_r2));
   return s + "\n";
 }
 
@@ -485,7 +487,9 @@ void plot_fit(const std::filesystem::path& out, const CompressionData& d, const 
 void write_fit_outputs(const io::OutputDir& out, const CompressionData& d, const FitResult& r, bool plot) {
   out.write("fit.json", fit_json(d, r).dump(2) + "\n");
   out.write("residuals.csv", residuals_csv(d, r));
-  if (plot) plot_fit(out.path("fit.png"), d, r);
+  if (!plot) return;
+  plot_fit(out.path("fit.png"), d, r);
+  write_record_figures(out, d);
 }
 
 }  // namespace swelldem::report
