@@ -1,7 +1,7 @@
 # The Python module `swelldem` (pybind11): build/python/swelldem is the package (PYTHONPATH=build/python),
 # installed under ${SWELLDEM_PYTHON_INSTALL_DIR}. Its C++ is bindings only; see docs/python.md.
 pybind11_add_module(swelldem_python MODULE
-  src/core.cpp src/bind_fit.cpp src/bind_dem.cpp src/bind_workflows.cpp)
+  src/core.cpp src/bind_fit.cpp src/bind_dem.cpp src/bind_workflows.cpp src/bind_infer.cpp)
 set_target_properties(swelldem_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/swelldem)

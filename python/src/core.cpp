@@ -68,6 +68,7 @@ PYBIND11_MODULE(_core, m) {
   bind_fit(m);
   bind_dem(m);
   bind_workflows(m);
+  bind_infer(m);
 }
 
 }  // namespace swelldem::python

@@ -109,5 +109,6 @@ ReadWords read_words(const py::dict& options, const std::string& prefix);
 void bind_fit(py::module_& m);
 void bind_dem(py::module_& m);
 void bind_workflows(py::module_& m);
+void bind_infer(py::module_& m);
 
 }  // namespace swelldem::python

@@ -18,7 +18,7 @@ from pathlib import Path
 from . import _core
 from ._errors import InputError, NumericalError
 
-__all__ = ["InputError", "NumericalError", "Scene", "calibrate", "data_dir", "fit", "model1d",
+__all__ = ["InputError", "NumericalError", "Scene", "calibrate", "data_dir", "fit", "infer", "model1d",
            "prepare", "simulate", "__version__"]
 
 __version__ = _core.VERSION
@@ -297,6 +297,67 @@ def calibrate(*, compression=None, measured=None, config=None, set=None, force=N
                max_iterations=max_iterations, min_r2=min_r2, flag_z=flag_z,
                lack_of_fit_level=lack_of_fit_level, accept_lack_of_fit=accept_lack_of_fit))
     return _core.calibrate(options)
+
+
+def _measured_pairs(measured, force):
+    """(files, forces): `measured` one path or a list of paths with `force` one number or a list
+    of numbers in the same order; or `measured` (path, force) pairs or a dict {path: force}, and
+    no `force`. The counts are compared by the library, as for the command line."""
+    if measured is None:
+        return [], _numbers(force)
+    if hasattr(measured, "items"):
+        measured = list(measured.items())
+    if isinstance(measured, (str, os.PathLike)):
+        return [os.fspath(measured)], _numbers(force)
+    measured = list(measured)
+    pairs = [m for m in measured if isinstance(m, (tuple, list))]
+    if not pairs:
+        return [os.fspath(m) for m in measured], _numbers(force)
+    if len(pairs) != len(measured) or any(len(p) != 2 for p in pairs):
+        raise InputError("measured: expected paths, or (path, force) pairs, not a mixture")
+    if force is not None:
+        raise InputError("force: the measured curves came as (path, force) pairs already")
+    return [os.fspath(p[0]) for p in pairs], [float(p[1]) for p in pairs]
+
+
+def _numbers(value):
+    if value is None:
+        return []
+    if isinstance(value, (int, float)) or type(value).__name__.startswith(("int", "float")):
+        return [float(value)]
+    return [float(v) for v in value]
+
+
+def infer(*, measured=None, force=None, compression=None, config=None, set=None, params=None, tau_h=None,
+          noise_sd=None, budget=None, seed=None, threads=None, out=None, no_plot=None, progress=None,
+          window_um=None, t0_h=None, h0_mm=None, column=None, header_row=None, delimiter=None, decimal=None,
+          measured_column=None, measured_header_row=None, measured_delimiter=None, measured_decimal=None,
+          mode=None, weights=None, loss=None, loss_scale=None, beta=None, fix=None, free=None, brittle=None,
+          starts=None, max_iterations=None, min_r2=None, flag_z=None, lack_of_fit_level=None,
+          accept_lack_of_fit=None):
+    """The inverse calibration, as ``swelldem infer``: a posterior of k0, beta_k, gamma_k and tau.
+
+    ``measured`` is one curve file or a list, each with its plate force in ``force`` (N, same
+    order), or (path, force) pairs. Returns {"summary": infer.json's content, "samples": the joint
+    posterior's samples as arrays (chain, k0, beta_k, gamma_k, tau in SI, log_posterior), the
+    columns of posterior.csv, "compression_samples": the same for the compression tests alone,
+    "predictive": one band per curve (force, x, mean, lo, hi, sd)}, and with ``out`` also "files".
+    ``progress(done, total)`` after each DEM run.
+    """
+    files, forces = _measured_pairs(measured, force)
+    path, overrides, _ = _scene_arguments(config, set)
+    options = _fit_and_read(
+        _given(data_dir=data_dir(), compression=compression and os.fspath(compression), measured=files,
+               force=forces, config=path, set=overrides, params=params, tau_h=tau_h, noise_sd=noise_sd,
+               budget=budget, seed=seed, threads=threads, out=out and os.fspath(out), no_plot=no_plot,
+               progress=progress, window_um=window_um, t0_h=t0_h, h0_mm=h0_mm, header_row=header_row,
+               delimiter=delimiter, decimal=decimal, measured_header_row=measured_header_row,
+               measured_delimiter=measured_delimiter, measured_decimal=measured_decimal),
+        _given(column=column, measured_column=measured_column, mode=mode, weights=weights, loss=loss,
+               loss_scale=loss_scale, beta=beta, fix=fix, free=free, brittle=brittle, starts=starts,
+               max_iterations=max_iterations, min_r2=min_r2, flag_z=flag_z,
+               lack_of_fit_level=lack_of_fit_level, accept_lack_of_fit=accept_lack_of_fit))
+    return _core.infer(options)
 
 
 def model1d(*, K0=None, beta=None, gamma=None, alpha_r=None, p=None, x_max=None, points=None):

@@ -60,3 +60,17 @@ def test_sigint_during_calibrate_leaves_no_folder(tmp_path):
     finally:
         timer.cancel()
     assert list(tmp_path.iterdir()) == []
+
+
+def test_sigint_during_infer_leaves_no_folder(tmp_path, data):
+    # Packings whose preparation would run for minutes (as above): stopped inside it.
+    scene = {"n_particles": 24, "width": 4e-3, "settle_tolerance": 1e-30, "settle_max_steps": 50_000_000}
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            swelldem.infer(set=scene, measured=data / "oedometer" / "measured_F0.5N.csv", force=0.2, params="k0",
+                           tau_h=5, budget=36, threads=2, out=tmp_path / "i")
+    finally:
+        timer.cancel()
+    assert list(tmp_path.iterdir()) == []

@@ -90,12 +90,12 @@ infer::ParameterSet parameter_set(const InferOptions& o, const fit::FitResult& f
 }
 
 // m packings from seeds scene.seed + j, each deposited and loaded once.
-std::vector<dem::Packing> prepare_packings(const dem::Scene& scene, int m, int threads) {
+std::vector<dem::Packing> prepare_packings(const dem::Scene& scene, int m, int threads, const dem::Progress& run_progress) {
   std::vector<std::optional<dem::Packing>> made(static_cast<std::size_t>(m));
   parallel_for(static_cast<std::size_t>(m), threads, [&](std::size_t j) {
     dem::Scene s = scene;
     s.seed = scene.seed + j;
-    made[j] = dem::prepare(s);
+    made[j] = dem::prepare(s, run_progress);
   });
   std::vector<dem::Packing> out;
   for (auto& p : made) out.push_back(std::move(*p));
@@ -112,8 +112,12 @@ InferOptions default_infer_options(const std::string& data_dir) {
 }
 
 DemForwardModel::DemForwardModel(dem::Scene scene, const std::vector<dem::Packing>* packings, int threads,
-                                 distribute::Done progress)
-    : scene_(std::move(scene)), packings_(packings), threads_(threads), progress_(std::move(progress)) {
+                                 distribute::Done progress, dem::Progress run_progress)
+    : scene_(std::move(scene)),
+      packings_(packings),
+      threads_(threads),
+      progress_(std::move(progress)),
+      run_progress_(std::move(run_progress)) {
   const double x_end = scene_.x_end_fraction * scene_.x_max;
   for (int k = 0; k <= scene_.curve_points; ++k) grid_.push_back(x_end * k / scene_.curve_points);
 }
@@ -126,7 +130,9 @@ std::vector<std::optional<Eigen::VectorXd>> DemForwardModel::curves(const std::v
         const dem::Packing& packing = (*packings_)[static_cast<std::size_t>(run.packing)];
         dem::Scene s = dem::with_softening(scene_, run.law);
         s.seed = packing.scene.seed;
-        const dem::RunResult r = dem::swell(packing, s, dem::RunOptions{});
+        dem::RunOptions options;
+        options.progress = run_progress_;
+        const dem::RunResult r = dem::swell(packing, s, options);
         if (!r.complete) return distribute::to_bytes(nullptr);
         const PredictedCurve c = predicted_curve_of(r.curve);
         nlohmann::json values = nlohmann::json::array();
@@ -182,14 +188,14 @@ InferResult infer_posterior(const InferOptions& o) {
   for (const auto& p : parameters.free) stiffness_free += p.name != "tau" ? 1 : 0;
   infer::check_budget(stiffness_free, static_cast<int>(o.measured.size()), io);  // before any DEM run
   if (o.stage) o.stage(fmt::format("preparing {} packings", o.members));
-  const std::vector<dem::Packing> packings = prepare_packings(scene, o.members, o.threads);
+  const std::vector<dem::Packing> packings = prepare_packings(scene, o.members, o.threads, o.run_progress);
   std::vector<DemForwardModel> models;
   models.reserve(o.measured.size());
   std::vector<infer::CurveInput> curves;
   for (std::size_t c = 0; c < o.measured.size(); ++c) {
     dem::Scene at = scene;
     at.force = o.forces[c];
-    models.emplace_back(at, &packings, o.threads, o.progress);
+    models.emplace_back(at, &packings, o.threads, o.progress, o.run_progress);
     curves.push_back({r.curves[c], &models.back(), scene.x_max, fmt::format("F = {:g} N", o.forces[c])});
   }
   r.inference = infer::run_inference(parameters, compression, curves, io);

@@ -53,6 +53,7 @@ struct InferOptions {
   std::uint64_t seed = 2024;               // of the sampler
   int samples = 10000;                     // kept per chain (4 chains, 5000 burn-in steps each)
   distribute::Done progress;               // after each DEM run of a batch (done of total)
+  dem::Progress run_progress;              // inside each DEM run (packings, members): a caller stops by throwing
   std::function<void(const std::string&)> stage;  // each stage of the algorithm
   std::string out = "inference";
 };
@@ -66,7 +67,8 @@ InferOptions default_infer_options(const std::string& data_dir);
 class DemForwardModel final : public infer::ForwardModel {
  public:
   // `packings`: prepared ones shared by every model of a run (not owned, at least m of them).
-  DemForwardModel(dem::Scene scene, const std::vector<dem::Packing>* packings, int threads, distribute::Done progress);
+  DemForwardModel(dem::Scene scene, const std::vector<dem::Packing>* packings, int threads, distribute::Done progress,
+                  dem::Progress run_progress = {});
   const std::vector<double>& grid() const override { return grid_; }
   std::vector<std::optional<Eigen::VectorXd>> curves(const std::vector<infer::ForwardRun>& runs) override;
 
@@ -75,6 +77,7 @@ class DemForwardModel final : public infer::ForwardModel {
   const std::vector<dem::Packing>* packings_;
   int threads_;
   distribute::Done progress_;
+  dem::Progress run_progress_;
   std::vector<double> grid_;
 };
 
