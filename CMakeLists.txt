@@ -107,6 +107,21 @@ file(GLOB SWELLDEM_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cp
 add_executable(swelldem_cli ${SWELLDEM_APP_SOURCES})
 set_target_properties(swelldem_cli PROPERTIES OUTPUT_NAME swelldem)
 target_link_libraries(swelldem_cli PRIVATE swelldem CLI11::CLI11 swelldem_warnings)
+
+# Precompiled headers: the standard and third-party headers nearly every unit includes, parsed once
+# per target instead of once per unit. The objects compiled are the same bytes; only the build's
+# CPU time drops. engine.cpp's own floating-point options (and the fuzzing build's per-file
+# options) would make the precompiled form unusable. Not with a compiler launcher such as ccache,
+# which does not cache a unit compiled with a precompiled header unless configured for it.
+option(SWELLDEM_PCH "Precompile the headers most units include (not with a compiler launcher)" ON)
+if(SWELLDEM_PCH AND NOT SWELLDEM_FUZZ AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(SWELLDEM_COMMON_HEADERS <algorithm> <array> <chrono> <cmath> <cstdint> <filesystem> <functional>
+      <limits> <map> <memory> <optional> <string> <string_view> <utility> <vector>
+      <Eigen/Core> <nlohmann/json.hpp> <fmt/format.h>)
+  target_precompile_headers(swelldem PRIVATE ${SWELLDEM_COMMON_HEADERS})
+  target_precompile_headers(swelldem_cli PRIVATE ${SWELLDEM_COMMON_HEADERS} <CLI/CLI.hpp>)
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/dem/engine.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+endif()
 # The data the program ships (the defaults of its commands): the source tree's data/.
 target_compile_definitions(swelldem_cli PRIVATE SWELLDEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   SWELLDEM_VERSION="${PROJECT_VERSION}")

@@ -2,19 +2,33 @@
 # Installs every Debian package that swelldem's build, tests and plots need.
 # Safe to run twice: packages already present are not touched.
 # SWELLDEM_MPI=ON (or the argument --mpi) adds Open MPI for the MPI build (cmake -DSWELLDEM_MPI=ON).
+# --main installs only what the program and its figures need (scripts/main.sh): no test framework,
+# no Python module; scripts/test.sh installs the rest.
 set -euo pipefail
 mpi=${SWELLDEM_MPI:-OFF}
-if [[ ${1:-} == --mpi ]]; then mpi=ON; fi
+main=OFF
+for arg in "$@"; do
+  case $arg in
+    --mpi) mpi=ON ;;
+    --main) main=ON ;;
+    *) echo "setup: unknown argument $arg (--mpi, --main)" >&2; exit 2 ;;
+  esac
+done
 
 packages=(
   g++ cmake make pkg-config
   libceres-dev libeigen3-dev libgoogle-glog-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev libtomlplusplus-dev libfccp-dev
-  libgtest-dev libgmock-dev libssl-dev libboost-dev
+  libssl-dev libboost-dev
   gnuplot-nox
-  # The Python module (python/, for Debian's /usr/bin/python3), its tests and the plotting example.
-  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 )
+if [[ $main == OFF ]]; then
+  packages+=(
+    libgtest-dev libgmock-dev
+    # The Python module (python/, for Debian's /usr/bin/python3), its tests and the plotting example.
+    pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
+  )
+fi
 if [[ $mpi == ON ]]; then packages+=(libopenmpi-dev openmpi-bin); fi
 # Only for fuzzing (scripts/fuzz.sh, not CI): clang with libFuzzer.
 if [[ "${SWELLDEM_FUZZ:-0}" == 1 ]]; then packages+=(clang); fi

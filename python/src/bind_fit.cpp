@@ -1,8 +1,10 @@
 // python/src/bind_fit.cpp — swelldem.fit and swelldem.model1d: the fit of eq. 2 and the
 // two-particle model, as `swelldem fit --json` and `swelldem model1d --json` give them.
 #include <cmath>
+#include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <pybind11/stl.h>
@@ -11,6 +13,7 @@
 #include "swelldem/fit/compression.hpp"
 #include "swelldem/fit/lack_of_fit.hpp"
 #include "swelldem/fit/stiffness_fit.hpp"
+#include "swelldem/io/output.hpp"
 #include "swelldem/model1d.hpp"
 #include "swelldem/report/fit_report.hpp"
 #include "swelldem/report/model1d_report.hpp"
@@ -28,9 +31,22 @@ fit::CompressionOptions compression_options(const py::dict& o) {
     throw InputError(fmt::format("--diameter-um: must be a finite number > 0, got {}", diameter_um));
   fit::CompressionOptions c;
   c.window = window_um * 1e-6;
+  apply_record_words(record_words(o), c);
   c.diameter = diameter_um * 1e-6;
   c.input = read_options(read_words(o, ""));
   return c;
+}
+
+// `swelldem fit --out`: fit.json, residuals.csv and (unless no_plot) fit.png, refused when the
+// folder holds a manifest's test file (the file itself was checked before the fit).
+void write_fit_folder(const std::string& out_path, const fit::CompressionData& data, const fit::FitResult& result,
+                      bool plot) {
+  const auto files = fit::input_files(data);
+  const io::OutputClaim tests(out_path, io::TargetKind::folder,
+                              std::vector<std::filesystem::path>(files.begin(), files.end()));
+  io::OutputDir out(out_path);
+  report::write_fit_outputs(out, data, result, plot);
+  out.commit();
 }
 
 // The fit of a file (`text` empty) or of a CSV text in memory named `name`: the JSON that
@@ -38,11 +54,17 @@ fit::CompressionOptions compression_options(const py::dict& o) {
 py::tuple fit(const std::string& path, const std::string& text, const py::dict& o) {
   const fit::CompressionOptions copt = compression_options(o);
   const fit::FitOptions fopt = fit_options(fit_words(o));
+  const std::string out_path = option(o, "out", std::string());
+  const bool plot = !option(o, "no_plot", false);
+  if (!out_path.empty() && !text.empty()) throw InputError("out: writes the folder of a file's fit; give a path, not tests=");
+  std::optional<io::OutputClaim> claim;  // refused before any work, as the command's
+  if (!out_path.empty()) claim.emplace(out_path, io::TargetKind::folder, std::vector<std::filesystem::path>{path});
   LibraryCall call;
   auto [json, refusal] = call([&] {
     const fit::CompressionData data =
         text.empty() ? fit::read_compression_csv(path, copt) : fit::parse_compression_csv(text, path, copt);
     const fit::FitResult result = fit::fit_stiffness(data, fopt);
+    if (!out_path.empty()) write_fit_folder(out_path, data, result, plot);
     std::string message;
     try {
       fit::refuse_lack_of_fit(data, result);
@@ -113,6 +135,20 @@ FitWords fit_words(const py::dict& o) {
   w.flag_z = option(o, "flag_z", w.flag_z);
   w.lack_of_fit_level = option(o, "lack_of_fit_level", w.lack_of_fit_level);
   w.accept_lack_of_fit = option(o, "accept_lack_of_fit", w.accept_lack_of_fit);
+  return w;
+}
+
+RecordWords record_words(const py::dict& o) {
+  RecordWords w;
+  w.contact = option(o, "contact", w.contact);
+  w.contact_sd = option(o, "contact_sd", w.contact_sd);
+  const long baseline = option(o, "baseline_readings", static_cast<long>(w.baseline_readings));
+  if (baseline < 2 || baseline > 100000)
+    throw InputError("--baseline-readings: must be in [2, 100000], got " + std::to_string(baseline));
+  w.baseline_readings = static_cast<std::size_t>(baseline);
+  w.at_break = option(o, "at_break", w.at_break);
+  w.cyclic = option(o, "cyclic", w.cyclic);
+  w.cycle_tolerance = option(o, "cycle_tolerance", w.cycle_tolerance);
   return w;
 }
 

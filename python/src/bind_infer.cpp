@@ -27,16 +27,24 @@ void check_non_negative(double v, const char* option) {
   if (!(v >= 0.0 && std::isfinite(v))) throw InputError(fmt::format("{}: must be a finite number >= 0, got {}", option, v));
 }
 
+}  // namespace
+
+LoggerOptions logger_options(const py::dict& o) {
+  const double t0_h = option(o, "t0_h", 0.0);
+  check_non_negative(t0_h, "--t0-h");
+  const auto h0_mm = optional_option<double>(o, "h0_mm");
+  if (h0_mm) check_positive(*h0_mm, "--h0-mm");
+  return LoggerOptions{t0_h * 3600.0, h0_mm ? *h0_mm * 1e-3 : 0.0};
+}
+
+namespace {
+
 // The measured curves, their forces and the logger's t0 and h0 (hours and mm, as the command's).
 void measured_options(const py::dict& o, InferOptions& c) {
   c.measured = option(o, "measured", c.measured);
   c.forces = option(o, "force", c.forces);
   for (double f : c.forces) check_positive(f, "--force");
-  const double t0_h = option(o, "t0_h", 0.0);
-  check_non_negative(t0_h, "--t0-h");
-  const auto h0_mm = optional_option<double>(o, "h0_mm");
-  if (h0_mm) check_positive(*h0_mm, "--h0-mm");
-  c.measured_logger = LoggerOptions{t0_h * 3600.0, h0_mm ? *h0_mm * 1e-3 : 0.0};
+  c.measured_logger = logger_options(o);
   c.measured_input = read_options(read_words(o, "measured_"));
 }
 

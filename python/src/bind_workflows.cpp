@@ -82,8 +82,10 @@ CalibrateOptions calibrate_options(const py::dict& o) {
   c.stress_kpa = optional_option<double>(o, "stress_kpa");
   if (const auto tau_h = optional_option<double>(o, "tau_h")) c.tau = *tau_h * 3600.0;
   c.compression_options.window = option(o, "window_um", 25.0) * 1e-6;
+  apply_record_words(record_words(o), c.compression_options);
   c.compression_options.input = read_options(read_words(o, ""));
   c.measured_input = read_options(read_words(o, "measured_"));
+  c.measured_logger = logger_options(o);
   c.fit = fit_options(fit_words(o));
   c.members = option(o, "members", c.members);
   if (c.members < 1 || c.members > 100000) throw InputError("--members: must be in [1, 100000]");

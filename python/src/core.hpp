@@ -27,6 +27,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include "swelldem/compare/compare.hpp"
 #include "swelldem/workflow/option_words.hpp"
 
 namespace swelldem::python {
@@ -104,7 +105,11 @@ std::optional<T> optional_option(const py::dict& options, const char* key) {
 // The fit's options and a lab file's reading options under their command line names (with `_`;
 // the reading options of a second file prefixed, e.g. "measured_").
 FitWords fit_words(const py::dict& options);
+// The compression records' options (contact, contact_sd, baseline_readings, at_break, cyclic, cycle_tolerance).
+RecordWords record_words(const py::dict& options);
 ReadWords read_words(const py::dict& options, const std::string& prefix);
+// A measured logger file's t0_h (hours) and h0_mm (mm), in SI, checked as the command checks them.
+LoggerOptions logger_options(const py::dict& options);
 
 void bind_fit(py::module_& m);
 void bind_dem(py::module_& m);

@@ -94,6 +94,12 @@ _FIT_OPTIONS = ("mode", "weights", "loss", "loss_scale", "beta", "fix", "free", 
                 "max_iterations", "min_r2", "flag_z", "lack_of_fit_level", "accept_lack_of_fit")
 
 
+def _record(contact, contact_sd, baseline_readings, at_break, cyclic, cycle_tolerance):
+    """The compression records' options (how contact, breaks and cycles are read) that were given."""
+    return _given(contact=contact, contact_sd=contact_sd, baseline_readings=baseline_readings, at_break=at_break,
+                  cyclic=cyclic, cycle_tolerance=cycle_tolerance)
+
+
 def _fit_and_read(options, repeatable):
     """`options` with the repeatable ones (fix, free, column, measured_column) as lists of words."""
     convert = {"fix": _fix_words, "free": lambda v: _words(v, "free"), "column": _column_words,
@@ -133,22 +139,25 @@ def _tests_csv(tests):
     return text.getvalue()
 
 
-def fit(path=None, *, tests=None, window_um=None, diameter_um=None, column=None, header_row=None,
-        delimiter=None, decimal=None, mode=None, weights=None, loss=None, loss_scale=None, beta=None,
-        fix=None, free=None, brittle=None, starts=None, max_iterations=None, min_r2=None, flag_z=None,
-        lack_of_fit_level=None, accept_lack_of_fit=None):
+def fit(path=None, *, tests=None, out=None, no_plot=None, window_um=None, diameter_um=None, column=None,
+        header_row=None, delimiter=None, decimal=None, contact=None, contact_sd=None, baseline_readings=None,
+        at_break=None, cyclic=None, cycle_tolerance=None, mode=None, weights=None, loss=None, loss_scale=None,
+        beta=None, fix=None, free=None, brittle=None, starts=None, max_iterations=None, min_r2=None,
+        flag_z=None, lack_of_fit_level=None, accept_lack_of_fit=None):
     """Fit eq. 2 to single-particle compression tests: the dict ``swelldem fit --json`` prints.
 
     ``path`` is a compression-test CSV or a manifest; or ``tests`` gives the columns in memory
-    (a dict or a DataFrame whose column names are a file's headers, with their units). When the
+    (a dict or a DataFrame whose column names are a file's headers, with their units). With
+    ``out`` (a file's fit) the folder ``swelldem fit --out`` writes is written too. When the
     lack-of-fit test rejects eq. 2 (and ``accept_lack_of_fit`` is not set), NumericalError is
     raised with the result in its ``result`` attribute, as ``swelldem fit`` prints and exits 3.
     """
     if (path is None) == (tests is None):
         raise InputError("fit: give either a file path or tests=columns")
     options = _fit_and_read(
-        _given(window_um=window_um, diameter_um=diameter_um, header_row=header_row, delimiter=delimiter,
-               decimal=decimal),
+        _given(out=out and os.fspath(out), no_plot=no_plot, window_um=window_um, diameter_um=diameter_um,
+               header_row=header_row, delimiter=delimiter, decimal=decimal, **_record(
+                   contact, contact_sd, baseline_readings, at_break, cyclic, cycle_tolerance)),
         _given(column=column, mode=mode, weights=weights, loss=loss, loss_scale=loss_scale, beta=beta, fix=fix,
                free=free, brittle=brittle, starts=starts, max_iterations=max_iterations, min_r2=min_r2,
                flag_z=flag_z, lack_of_fit_level=lack_of_fit_level, accept_lack_of_fit=accept_lack_of_fit))
@@ -272,10 +281,11 @@ def calibrate(*, compression=None, measured=None, config=None, set=None, force=N
               tau_h=None, window_um=None, members=None, driver=None, packings=None, seed=None,
               noise_sd=None, threads=None, out=None, no_plot=None, progress=None, column=None,
               header_row=None, delimiter=None, decimal=None, measured_column=None,
-              measured_header_row=None, measured_delimiter=None, measured_decimal=None, mode=None,
-              weights=None, loss=None, loss_scale=None, beta=None, fix=None, free=None, brittle=None,
-              starts=None, max_iterations=None, min_r2=None, flag_z=None, lack_of_fit_level=None,
-              accept_lack_of_fit=None):
+              measured_header_row=None, measured_delimiter=None, measured_decimal=None, t0_h=None,
+              h0_mm=None, contact=None, contact_sd=None, baseline_readings=None, at_break=None, cyclic=None,
+              cycle_tolerance=None, mode=None, weights=None, loss=None, loss_scale=None, beta=None, fix=None,
+              free=None, brittle=None, starts=None, max_iterations=None, min_r2=None, flag_z=None,
+              lack_of_fit_level=None, accept_lack_of_fit=None):
     """The main job, as ``swelldem calibrate``: fit, ensemble prediction, comparison.
 
     Returns {"summary": calibrate.json's content, "band": {"x", "mean", "sd", "lo", "hi"},
@@ -291,7 +301,9 @@ def calibrate(*, compression=None, measured=None, config=None, set=None, force=N
                packings=packings and os.fspath(packings), seed=seed, noise_sd=noise_sd, threads=threads,
                out=out and os.fspath(out), no_plot=no_plot, progress=progress, header_row=header_row,
                delimiter=delimiter, decimal=decimal, measured_header_row=measured_header_row,
-               measured_delimiter=measured_delimiter, measured_decimal=measured_decimal),
+               measured_delimiter=measured_delimiter, measured_decimal=measured_decimal, t0_h=t0_h,
+               h0_mm=h0_mm, **_record(contact, contact_sd, baseline_readings, at_break, cyclic,
+                                      cycle_tolerance)),
         _given(column=column, measured_column=measured_column, mode=mode, weights=weights, loss=loss,
                loss_scale=loss_scale, beta=beta, fix=fix, free=free, brittle=brittle, starts=starts,
                max_iterations=max_iterations, min_r2=min_r2, flag_z=flag_z,

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "swelldem/error.hpp"
+#include "swelldem/fit/contact.hpp"
 
 namespace swelldem {
 namespace {
@@ -93,6 +94,24 @@ fit::FitOptions fit_options(const FitWords& w) {
     if (name != "beta_k") f.fixed[static_cast<std::size_t>(fit::parameter_index(name))].reset();
   choose_beta(w, fix_beta, free_beta, f);
   return f;
+}
+
+void apply_record_words(const RecordWords& w, fit::CompressionOptions& c) {
+  check_member("--contact", w.contact, {"toe", "onset", "off"});
+  if (!(std::isfinite(w.contact_sd) && w.contact_sd > 0.0))
+    refuse("--contact-sd", fmt::format("must be a finite number > 0, got {}", w.contact_sd));
+  if (w.baseline_readings < 2 || w.baseline_readings > 100000)
+    refuse("--baseline-readings", fmt::format("must be in [2, 100000], got {}", w.baseline_readings));
+  check_member("--at-break", w.at_break, {"end", "keep"});
+  check_member("--cyclic", w.cyclic, {"first", "mean"});
+  if (!(w.cycle_tolerance >= 1e-6 && w.cycle_tolerance <= 0.99))
+    refuse("--cycle-tolerance", fmt::format("must be in [1e-06, 0.99], got {}", w.cycle_tolerance));
+  c.contact.rule = fit::parse_contact_rule(w.contact);
+  c.contact.threshold = w.contact_sd;
+  c.contact.min_baseline = w.baseline_readings;
+  c.contact.end_at_break = w.at_break == "end";
+  c.cyclic = fit::parse_cyclic_stiffness(w.cyclic);
+  c.cycle_tolerance = w.cycle_tolerance;
 }
 
 char separator_of(const std::string& s) {

@@ -9,9 +9,11 @@
 // InputError that names the option ("--starts: must be in [1, 100], got 0").
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
+#include "swelldem/fit/compression.hpp"
 #include "swelldem/fit/stiffness_fit.hpp"
 #include "swelldem/io/table.hpp"
 
@@ -33,6 +35,21 @@ struct FitWords {
 
 // The fit's options; refuses a value out of its range or options that contradict each other.
 fit::FitOptions fit_options(const FitWords& words);
+
+// How a compression record becomes the points of its stiffness (fit/contact.hpp, fit/test_curve.hpp),
+// in the words of `swelldem fit --help`: --contact toe|onset|off, --contact-sd, --baseline-readings,
+// --at-break end|keep, --cyclic first|mean, --cycle-tolerance (defaults as there).
+struct RecordWords {
+  std::string contact = "toe";
+  double contact_sd = 5.0;
+  std::size_t baseline_readings = 5;
+  std::string at_break = "keep";
+  std::string cyclic = "first";
+  double cycle_tolerance = 0.05;
+};
+
+// Sets the contact, break and cycle fields of `c`; refuses a value out of its range.
+void apply_record_words(const RecordWords& words, fit::CompressionOptions& c);
 
 // How to read a lab file: --column ROLE=HEADER[:unit] (repeatable), --header-row N (0: detected),
 // --delimiter ',', ';' or tab (also "comma", "semicolon", "\t"; empty: detected), --decimal '.' or
