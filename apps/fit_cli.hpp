@@ -19,6 +19,7 @@
 
 #include "swelldem/fit/compression.hpp"
 #include "swelldem/fit/stiffness_fit.hpp"
+#include "swelldem/workflow/option_words.hpp"
 
 namespace swelldem::cli {
 
@@ -39,15 +40,9 @@ void add_fit_options(CLI::App& command, FitCli& o);
 fit::FitOptions fit_options(const FitCli& o);
 
 // How a compression record becomes the points of its stiffness: contact,
-// breaks, cycles (fit/test_curve.hpp). Shared by `fit` and `calibrate`.
-struct RecordCli {
-  std::string contact = "toe";
-  double contact_sd = 5.0;
-  std::size_t baseline_readings = 5;
-  std::string at_break = "keep";
-  std::string cyclic = "first";
-  double cycle_tolerance = 0.05;
-};
+// breaks, cycles (fit/test_curve.hpp). Shared by `fit` and `calibrate`; the
+// words are the library's (the Python module takes the same ones).
+using RecordCli = RecordWords;
 
 void add_record_options(CLI::App& command, RecordCli& o);
 // Sets the contact, break and cycle fields of `c` from what was parsed.

@@ -25,6 +25,7 @@ packages=(
 if [[ $main == OFF ]]; then
   packages+=(
     libgtest-dev libgmock-dev
+    libxml2-dev  # tests only: the VTK files read back by a parser of their own
     # The Python module (python/, for Debian's /usr/bin/python3), its tests and the plotting example.
     pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
   )
