@@ -121,13 +121,6 @@ void add_record_options(CLI::App& c, RecordCli& o) {
       ->group(group);
 }
 
-void apply_record_options(const RecordCli& o, fit::CompressionOptions& c) {
-  c.contact.rule = fit::parse_contact_rule(o.contact);
-  c.contact.threshold = o.contact_sd;
-  c.contact.min_baseline = o.baseline_readings;
-  c.contact.end_at_break = o.at_break == "end";
-  c.cyclic = fit::parse_cyclic_stiffness(o.cyclic);
-  c.cycle_tolerance = o.cycle_tolerance;
-}
+void apply_record_options(const RecordCli& o, fit::CompressionOptions& c) { apply_record_words(o, c); }
 
 }  // namespace swelldem::cli

@@ -55,6 +55,7 @@ struct InferOptions {
   std::uint64_t seed = 2024;               // of the sampler
   int samples = 10000;                     // kept per chain (4 chains, 5000 burn-in steps each)
   distribute::Done progress;               // after each DEM run of a batch (done of total)
+  dem::Progress run_progress;              // inside each DEM run (packings, members): a caller stops by throwing
   std::function<void(const std::string&)> stage;  // each stage of the algorithm
   std::string out = "inference";
 };
@@ -68,9 +69,9 @@ InferOptions default_infer_options(const std::string& data_dir);
 class DemForwardModel final : public infer::ForwardModel {
  public:
   // `packings`: prepared ones shared by every model of a run (not owned, at least m of them);
-  // `curve`: this model's place among the measured curves.
+  // `curve`: this model's place among the measured curves; `run_progress`: inside each run.
   DemForwardModel(dem::Scene scene, const std::vector<dem::Packing>* packings, int threads, distribute::Done progress,
-                  std::size_t curve = 0);
+                  std::size_t curve = 0, dem::Progress run_progress = {});
   const std::vector<double>& grid() const override { return grid_; }
   // One distributed call (distribute::run_members with inputs) for the runs.
   std::vector<std::optional<Eigen::VectorXd>> curves(const std::vector<infer::ForwardRun>& runs) override;
@@ -87,6 +88,7 @@ class DemForwardModel final : public infer::ForwardModel {
   int threads_;
   distribute::Done progress_;
   std::size_t curve_ = 0;
+  dem::Progress run_progress_;
   std::vector<double> grid_;
 };
 
