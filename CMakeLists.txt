@@ -73,10 +73,10 @@ add_library(swelldem STATIC ${SWELLDEM_SOURCES})
 set_target_properties(swelldem PROPERTIES POSITION_INDEPENDENT_CODE ${SWELLDEM_BUILD_PYTHON})
 # The DEM engine's hot loops vectorise only if sqrt need not set errno and a select may evaluate
 # both sides (no FP trap is enabled anyway): neither option changes a computed value. They are
-# compiled for several instruction sets (engine.cpp); no contraction into FMA keeps the bits the
+# compiled for several instruction sets (engine.cpp, with the 3D loops of engine_3d.hpp); no contraction into FMA keeps the bits the
 # same in each.
-set_source_files_properties(${PROJECT_SOURCE_DIR}/src/dem/engine.cpp PROPERTIES
-  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/dem/engine.cpp ${PROJECT_SOURCE_DIR}/src/dem/engine_setup.cpp
+  PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
 target_include_directories(swelldem PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_include_directories(swelldem SYSTEM PRIVATE ${FCCP_INCLUDE_DIR})
 target_link_libraries(swelldem

@@ -24,6 +24,24 @@ void Particles::add(double x_, double y_, double r_, double rho, double k_) {
   k.push_back(k_);
 }
 
+void Particles::add(double x_, double y_, double z_, double r_, double rho, double k_) {
+  dimension = 3;
+  add(x_, y_, r_, rho, k_);
+  z.push_back(z_);
+  for (auto* v : {&vz, &fz, &omega_x, &omega_y, &torque_x, &torque_y}) v->push_back(0.0);
+}
+
+std::vector<const std::vector<double>*> Particles::arrays() const {
+  std::vector<const std::vector<double>*> a = {&x, &y, &vx, &vy, &omega, &fx, &fy, &torque, &r, &m, &inv_m, &inv_I, &k};
+  if (dimension == 3) a.insert(a.end(), {&z, &vz, &fz, &omega_x, &omega_y, &torque_x, &torque_y});
+  return a;
+}
+
+CellGeometry cell_geometry(int dimension, const Walls& W, const Plate& plate) {
+  const double axis = dimension == 3 ? 0.5 * W.width : 0.0;
+  return {dimension, W.width, axis, axis, W.bottom, plate.active, plate.y};
+}
+
 std::array<Plane, 4> planes(const Walls& W, const Plate& plate) {
   return {Plane{W.left, 0, -1.0, 0.0, 0.0, 0.0}, Plane{W.right, 0, 1.0, W.width, 0.0, 0.0},
           Plane{W.bottom, 1, -1.0, 0.0, 0.0, 0.0}, Plane{plate.active, 1, 1.0, plate.y, plate.v, 0.0}};
@@ -34,6 +52,10 @@ long first_non_finite(const Particles& p) {
     if (!std::isfinite(p.x[i]) || !std::isfinite(p.y[i]) || !std::isfinite(p.vx[i]) || !std::isfinite(p.vy[i]) ||
         !std::isfinite(p.omega[i]))
       return static_cast<long>(i);
+  if (p.dimension == 3)
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (!std::isfinite(p.z[i]) || !std::isfinite(p.vz[i]) || !std::isfinite(p.omega_x[i]) || !std::isfinite(p.omega_y[i]))
+        return static_cast<long>(i);
   return -1;
 }
 
@@ -41,7 +63,7 @@ long fastest_particle(const Particles& p) {
   long best = -1;
   double v2 = -1;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const double s = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i];
+    const double s = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + (p.dimension == 3 ? p.vz[i] * p.vz[i] : 0.0);
     if (s > v2) {
       v2 = s;
       best = static_cast<long>(i);

@@ -1,5 +1,6 @@
-// The DEM engine: velocity-Verlet integrator, the force loop (each contact's kinematics handed to
-// the law) and the time step. See include/swelldem/dem/engine.hpp.
+// The DEM engine's loops: velocity-Verlet integrator and the force loop (each contact's kinematics
+// handed to the law), the 2D layer's here and the 3D cell's in engine_3d.hpp; the scheduling of the
+// force loop over chunks and threads is shared. See include/swelldem/dem/engine.hpp.
 #include "swelldem/dem/engine.hpp"
 
 #include <algorithm>
@@ -21,193 +22,7 @@ namespace swelldem::dem {
 
 namespace {
 inline double sgn(double v) { return (v > 0.0 ? 1.0 : 0.0) - (v < 0.0 ? 1.0 : 0.0); }  // branch-free
-// Part t of T of [0, n): contiguous, in order, sizes differing by at most one.
-inline std::pair<std::size_t, std::size_t> part(std::size_t n, int t, int T) {
-  return {n * static_cast<std::size_t>(t) / static_cast<std::size_t>(T),
-          n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(T)};
-}
 }  // namespace
-
-// Thread t of T: its chunks [k0, k1), the same in the force loop and in every particle-wise loop.
-std::pair<std::size_t, std::size_t> Engine::thread_chunks(int t, int T) const {
-  return part(blocks_of(p_.size(), kChunk), t, T);
-}
-
-std::pair<std::size_t, std::size_t> Engine::particle_range(int t, int T) const {
-  const std::size_t n = p_.size();
-  const auto [k0, k1] = thread_chunks(t, T);
-  return {std::min(n, k0 * kChunk), std::min(n, k1 * kChunk)};
-}
-
-int engine_threads(int requested, std::size_t n) {
-  if (requested < 0) throw InputError("invalid DEM parameters: threads must be >= 0 (0 = automatic)");
-  if (requested > 0) return requested;
-  return n >= kAutoThreadsMinParticles && !in_parallel_runs() ? default_threads() : 1;
-}
-
-Engine::Engine(const EngineParams& params, Particles particles) : params_(params), p_(std::move(particles)) {
-  check_particles();
-  eta_ = damping_for_restitution(params_.law, params_.restitution);
-  kappa_ = kappa(params_.nu);
-  const double d_max = 2.0 * *std::max_element(p_.r.begin(), p_.r.end());
-  skin_ = params_.skin > 0 ? params_.skin : 0.15 * d_max;
-  for (auto& h : ftw_) h.assign(p_.size(), 0.0);
-  team_ = WorkerTeam(engine_threads(params_.threads, p_.size()));
-  select_force_loop();
-  dvx_.assign(p_.size(), 0.0);
-  dvy_.assign(p_.size(), 0.0);
-  materials_changed();
-}
-
-Engine::Engine(const EngineParams& params, EngineState st) : Engine(params, std::move(st.particles)) {
-  const std::size_t n = p_.size();
-  auto need = [](bool ok, const std::string& why) {
-    if (!ok) throw InputError("invalid engine state: " + why);
-  };
-  need(st.pair_i.size() == st.pair_j.size() && st.pair_i.size() == st.pair_ft.size(),
-       "the pair history arrays differ in length");
-  for (std::size_t c = 0; c < st.pair_i.size(); ++c) {
-    const auto i = st.pair_i[c], j = st.pair_j[c];
-    need(i >= 0 && i < j && static_cast<std::size_t>(j) < n, fmt::format("pair {} ({}, {}) is not i < j < {}", c, i, j, n));
-    need(c == 0 || st.pair_i[c - 1] < i || (st.pair_i[c - 1] == i && st.pair_j[c - 1] < j),
-         fmt::format("pair {} ({}, {}) is out of order", c, i, j));
-    need(std::isfinite(st.pair_ft[c]), fmt::format("pair {} has a non-finite history", c));
-  }
-  for (auto& h : st.wall_ft) {
-    need(h.size() == n, "a wall history does not have one value per particle");
-    for (double f : h) need(std::isfinite(f), "a wall history value is not finite");
-  }
-  need(std::isfinite(st.time) && st.time >= 0 && st.steps >= 0, "time and step count must be finite and >= 0");
-  plate_ = st.plate;
-  time_ = st.time;
-  steps_ = st.steps;
-  list_.pi = std::move(st.pair_i);
-  list_.pj = std::move(st.pair_j);
-  list_.ft = std::move(st.pair_ft);
-  for (std::size_t w = 0; w < ftw_.size(); ++w) ftw_[w] = std::move(st.wall_ft[w]);
-}
-
-void Engine::check_particles() const {
-  const auto& q = params_;
-  auto need = [](bool ok, const std::string& why) {
-    if (!ok) throw InputError("invalid DEM parameters: " + why);
-  };
-  need(q.mu >= 0 && q.mu_wall >= 0, "friction must be >= 0");
-  need(q.local_damping >= 0 && q.local_damping < 1, "local_damping must be in [0, 1)");
-  need(q.dt_safety > 0 && q.dt_fixed >= 0, "dt_safety must be > 0 and dt >= 0");
-  need(q.threads >= 0, "threads must be >= 0 (0 = automatic)");
-  need(std::isfinite(q.gx) && std::isfinite(q.gy), "gravity must be finite");
-  const std::size_t n = p_.size();
-  need(n >= 1, "at least one particle");
-  for (const auto* v : {&p_.y, &p_.vx, &p_.vy, &p_.omega, &p_.fx, &p_.fy, &p_.torque, &p_.r, &p_.m, &p_.inv_m,
-                        &p_.inv_I, &p_.k})
-    need(v->size() == n, "the particle arrays differ in length");
-  for (std::size_t i = 0; i < n; ++i)
-    need(p_.r[i] > 0 && p_.m[i] > 0 && p_.k[i] > 0, fmt::format("particle {} needs r, m, k > 0", i));
-  if (q.walls.left || q.walls.right || q.walls.bottom) need(q.walls.k > 0, "wall stiffness must be > 0");
-}
-
-EngineState Engine::state() const {
-  EngineState s;
-  s.particles = p_;
-  for (auto* v : {&s.particles.fx, &s.particles.fy, &s.particles.torque}) std::fill(v->begin(), v->end(), 0.0);
-  s.plate = plate_;
-  s.time = time_;
-  s.steps = steps_;
-  for (std::size_t c = 0; c < list_.ft.size(); ++c)
-    if (list_.ft[c] != 0.0) {
-      s.pair_i.push_back(list_.pi[c]);
-      s.pair_j.push_back(list_.pj[c]);
-      s.pair_ft.push_back(list_.ft[c]);
-    }
-  for (std::size_t w = 0; w < ftw_.size(); ++w) s.wall_ft[w] = ftw_[w];
-  return s;
-}
-
-void Engine::set_friction(double mu, double mu_wall) {
-  if (!(mu >= 0 && mu_wall >= 0)) throw InputError("invalid DEM parameters: friction must be >= 0");
-  params_.mu = mu;
-  params_.mu_wall = mu_wall;
-  select_force_loop();
-}
-
-void Engine::set_local_damping(double alpha) {
-  if (!(alpha >= 0 && alpha < 1)) throw InputError("invalid DEM parameters: local_damping must be in [0, 1)");
-  params_.local_damping = alpha;
-  select_force_loop();
-}
-
-void Engine::materials_changed() {
-  const std::size_t n = p_.size();
-  struct Extremes {
-    double m_min = std::numeric_limits<double>::infinity(), k_max = 0, r_min = m_min, r_max = 0, growth = 0;
-  };
-  const bool have_build = list_.rb.size() == n;
-  std::vector<Extremes> parts(static_cast<std::size_t>(team_.size()));
-  auto scan = [&](int t, int T) {  // minima and maxima: the same whatever the parts
-    const auto [i0, i1] = particle_range(t, T);
-    Extremes e;
-    for (std::size_t i = i0; i < i1; ++i) {
-      e.m_min = std::min(e.m_min, p_.m[i]);
-      e.k_max = std::max(e.k_max, p_.k[i]);
-      e.r_min = std::min(e.r_min, p_.r[i]);
-      e.r_max = std::max(e.r_max, p_.r[i]);
-    }
-    if (have_build)
-      for (std::size_t i = i0; i < i1; ++i) e.growth = std::max(e.growth, p_.r[i] - list_.rb[i]);
-    parts[static_cast<std::size_t>(t)] = e;
-  };
-  team_.run(scan);
-  double m_min = parts[0].m_min, k_max = parts[0].k_max, r_min = parts[0].r_min, r_max = parts[0].r_max,
-         growth = parts[0].growth;
-  for (const Extremes& e : parts) {
-    m_min = std::min(m_min, e.m_min);
-    k_max = std::max(k_max, e.k_max);
-    r_min = std::min(r_min, e.r_min);
-    r_max = std::max(r_max, e.r_max);
-    growth = std::max(growth, e.growth);
-  }
-  m_min_ = m_min;
-  list_.max_growth = growth;
-  // Floor of k_n,max: the stiffest possible wall contact (largest radius, stiffest particle, wall) at a small overlap.
-  const double kc = contact_stiffness(k_max, std::max(k_max, params_.walls.k));
-  const double delta = params_.dt_floor_overlap * r_min;
-  kn_floor_ = with_contact_law(params_.law, [&](auto law) { return law.normal(kc, r_max, delta).stiffness; });
-}
-
-void Engine::set_gravity(double gx, double gy) {
-  if (!(std::isfinite(gx) && std::isfinite(gy))) throw InputError("invalid DEM parameters: gravity must be finite");
-  params_.gx = gx;
-  params_.gy = gy;
-  select_force_loop();
-}
-
-void Engine::set_wall_stiffness(double k) {
-  if (!(k > 0 && std::isfinite(k))) throw InputError("invalid DEM parameters: wall stiffness must be > 0");
-  params_.walls.k = k;
-  materials_changed();
-}
-
-void Engine::set_dt_fixed(double dt) {
-  if (!(dt >= 0 && std::isfinite(dt))) throw InputError("invalid DEM parameters: dt must be >= 0");
-  params_.dt_fixed = dt;
-  estimate_dt();
-}
-
-void Engine::set_threads(int threads) {
-  const int t = engine_threads(threads, p_.size());
-  params_.threads = threads;
-  if (t != team_.size()) team_ = WorkerTeam(t);
-}
-
-void Engine::estimate_dt() {
-  if (params_.dt_fixed > 0) {
-    dt_ = params_.dt_fixed;
-    return;
-  }
-  // dt = dt_safety sqrt(m_min / k_n,max): k_n,max the stiffest contact of the last force evaluation.
-  dt_ = params_.dt_safety * std::sqrt(m_min_ / std::max(stats_.kn_max, kn_floor_));
-}
 
 // ---------------------------------------------------------------------------------------------
 // Integrator: velocity Verlet. x and v are synchronised at the end of every step.
@@ -277,18 +92,27 @@ SWELLDEM_INLINE inline void kick_particles(std::size_t n, double* __restrict vx,
   if constexpr (!First) (void)dvx, (void)dvy;
 }
 }  // namespace
+}  // namespace swelldem::dem
 
-template <bool Gravity, bool LocalDamping, bool Rotation, bool First>
+#include "engine_3d.hpp"  // the 3D cell's loops (kick, drift, pass 1 and pass 2)
+
+namespace swelldem::dem {
+
+template <int Dim, bool Gravity, bool LocalDamping, bool Rotation, bool First>
 void Engine::kick(double h) {
   const double alpha = params_.local_damping;
   auto particles = [&](int t, int T) {
     const auto range = particle_range(t, T);  // not a structured binding: clang 14 cannot capture one
     const std::size_t i0 = range.first, i1 = range.second;
     with_widest_simd([&]() SWELLDEM_INLINE {
-      kick_particles<Gravity, LocalDamping, Rotation, First>(
-          i1 - i0, p_.vx.data() + i0, p_.vy.data() + i0, p_.omega.data() + i0, p_.fx.data() + i0,
-          p_.fy.data() + i0, p_.torque.data() + i0, p_.m.data() + i0, p_.inv_m.data() + i0, p_.inv_I.data() + i0,
-          dvx_.data() + i0, dvy_.data() + i0, params_.gx, params_.gy, alpha, h);
+      if constexpr (Dim == 2)
+        kick_particles<Gravity, LocalDamping, Rotation, First>(
+            i1 - i0, p_.vx.data() + i0, p_.vy.data() + i0, p_.omega.data() + i0, p_.fx.data() + i0,
+            p_.fy.data() + i0, p_.torque.data() + i0, p_.m.data() + i0, p_.inv_m.data() + i0, p_.inv_I.data() + i0,
+            dvx_.data() + i0, dvy_.data() + i0, params_.gx, params_.gy, alpha, h);
+      else
+        kick_particles_3d<Gravity, LocalDamping, Rotation, First>(i0, i1, p_, dvx_, dvy_, dvz_,
+                                                                  {params_.gx, params_.gy, params_.gz}, alpha, h);
     });
   };
   team_.run(particles);
@@ -321,6 +145,7 @@ SWELLDEM_INLINE inline bool drift_particles(std::size_t n, double* __restrict x,
 }  // namespace
 
 void Engine::drift(double h) {
+  if (p_.dimension == 3) return drift_3d(h);  // once per step
   if (plate_.active) plate_.y += plate_.v * h;
   if (list_.all_pairs) {  // a few particles: every pair is in the list, no displacement tracking, no search ever
     for (std::size_t i = 0; i < p_.size(); ++i) {
@@ -427,7 +252,8 @@ struct Lanes {
   double fn[8] = {}, delta[8] = {}, half_rs[8] = {}, kn[8] = {}, ratio[8] = {};
   std::int64_t count[8] = {}, first[8] = {-1, -1, -1, -1, -1, -1, -1, -1};
 };
-SWELLDEM_INLINE inline void add_lanes(Lanes& L, std::size_t c, std::size_t lanes, const PairArrays& a) {
+template <class Arrays>  // PairArrays, PairArrays3
+SWELLDEM_INLINE inline void add_lanes(Lanes& L, std::size_t c, std::size_t lanes, const Arrays& a) {
   for (std::size_t l = 0; l < lanes; ++l) {
     const std::size_t e = c + l;  // in the block's scratch
     L.fn[l] += a.fn[e];
@@ -440,7 +266,8 @@ SWELLDEM_INLINE inline void add_lanes(Lanes& L, std::size_t c, std::size_t lanes
     L.first[l] = larger ? static_cast<std::int64_t>(e) : L.first[l];
   }
 }
-SWELLDEM_INLINE inline ContactStats pair_statistics(std::size_t c0, std::size_t c1, const PairArrays a) {
+template <class Arrays>
+SWELLDEM_INLINE inline ContactStats pair_statistics(std::size_t c0, std::size_t c1, const Arrays a) {
   Lanes L;
   std::size_t c = 0;  // the block's pairs, from its scratch
   for (; c + 8 <= c1 - c0; c += 8) add_lanes(L, c, 8, a);
@@ -467,14 +294,21 @@ SWELLDEM_INLINE inline ContactStats pair_statistics(std::size_t c0, std::size_t 
 
 }  // namespace
 
-template <class Law, bool Friction>
+template <int Dim, class Law, bool Friction>
 void Engine::forces() {
   const std::size_t n = p_.size(), np = list_.pi.size();
-  if (pair_out_.size() != kPairOutputs * np) pair_out_.resize(kPairOutputs * np);
+  const std::size_t outputs = Dim == 2 ? kPairOutputs : kPairOutputs3;
+  if (pair_out_.size() != outputs * np) pair_out_.resize(outputs * np);
   double* out = pair_out_.data();
-  const PairArrays arrays{list_.pi.data(), list_.pj.data(), p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(),
-                          p_.omega.data(), p_.r.data(), p_.k.data(), p_.inv_m.data(), dvx_.data(), dvy_.data(),
-                          list_.ft.data(), out, out + np, out + 2 * np, nullptr, nullptr, nullptr, nullptr, nullptr};
+  const auto arrays = [&] {
+    if constexpr (Dim == 2)
+      return PairArrays{list_.pi.data(), list_.pj.data(), p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(),
+                        p_.omega.data(), p_.r.data(), p_.k.data(), p_.inv_m.data(), dvx_.data(), dvy_.data(),
+                        list_.ft.data(), out, out + np, out + 2 * np, nullptr, nullptr, nullptr, nullptr, nullptr};
+    else
+      return pair_arrays_3d(list_, p_, dvx_, dvy_, dvz_, out);
+  }();
+  using Arrays = std::remove_const_t<decltype(arrays)>;
   const std::size_t scratch = kBlockOutputs * kPairBlock;  // each thread's block statistics scratch
   if (block_scratch_.size() != scratch * static_cast<std::size_t>(team_.size()))
     block_scratch_.assign(scratch * static_cast<std::size_t>(team_.size()), 0.0);
@@ -489,17 +323,23 @@ void Engine::forces() {
   // move): pass 1 and pass 2 chunk by chunk. A particle block with a pair in an earlier thread's
   // chunk (list_.block_low_chunk) waits for the second round, after every thread's pass 1. Two hand-overs
   // per evaluation, and each particle's data stays on one core.
-  auto pair_block = [&](PairArrays& a, std::size_t k, std::size_t b) {
+  auto pair_block = [&](Arrays& a, std::size_t k, std::size_t b) {
     const std::size_t from = list_.chunk_pairs[k] + b * kPairBlock, to = std::min(list_.chunk_pairs[k + 1], from + kPairBlock);
     with_widest_simd([&]() SWELLDEM_INLINE {
-      pair_forces<Law, Friction>(from, to, a, coefficients);
+      if constexpr (Dim == 2) pair_forces<Law, Friction>(from, to, a, coefficients);
+      else pair_forces_3d<Law, Friction>(from, to, a, coefficients);
       pair_stats_[list_.chunk_blocks[k] + b] = pair_statistics(from, to, a);
     });
   };
   auto particle_block = [&](std::size_t b) {
     const std::size_t i0 = b * kParticleBlock, i1 = std::min(n, (b + 1) * kParticleBlock);
-    pair_sums<Friction>(i0, i1);
-    wall_forces<Law, Friction>(i0, i1, wall_stats_[b], block_plate_[b]);
+    if constexpr (Dim == 2) {
+      pair_sums<Friction>(i0, i1);
+      wall_forces<Law, Friction>(i0, i1, wall_stats_[b], block_plate_[b]);
+    } else {
+      pair_sums_3d<Friction>(i0, i1);
+      wall_forces_3d<Law, Friction>(i0, i1, wall_stats_[b], block_plate_[b]);
+    }
   };
   // The particle blocks of chunks [k0, k1).
   auto blocks_of_chunks = [&](std::size_t k0, std::size_t k1) {
@@ -507,7 +347,7 @@ void Engine::forces() {
   };
   auto own_chunks = [&](int t, int T) {
     const auto [k0, k1] = thread_chunks(t, T);
-    PairArrays a = arrays;
+    Arrays a = arrays;
     double* mine = block_scratch_.data() + static_cast<std::size_t>(t) * scratch;
     a.fn = mine;
     a.delta = mine + kPairBlock;
@@ -652,42 +492,37 @@ void Engine::wall_forces(std::size_t i0, std::size_t i1, ContactStats& s, double
 }
 
 // ---------------------------------------------------------------------------------------------
-// The measures of the state (measures.hpp) and the particle queries (bodies.hpp).
-Measures Engine::measure() const { return dem::measure(p_, plate_, stats_, params_.gx, params_.gy); }
-
-double Engine::normal_elastic_energy() const {
-  return dem::normal_elastic_energy(params_.law, p_, list_, params_.walls, plate_);
-}
-
-long Engine::first_non_finite() const { return dem::first_non_finite(p_); }
-
-long Engine::fastest_particle() const { return dem::fastest_particle(p_); }
-
-// ---------------------------------------------------------------------------------------------
 // The loops for the features the scene uses. Frictionless: no tangential code in the force loop
 // and no rotation in the kick (nothing exerts a torque, so nothing can spin up). Defined last, below
 // every loop's template, so that every compiler instantiates the loops whose addresses it takes.
 void Engine::select_force_loop() {
-  const bool friction = params_.mu > 0 || params_.mu_wall > 0;
-  forces_ = with_contact_law(params_.law, [friction](auto law) -> ForceLoop {
+  const bool friction = params_.mu > 0 || params_.mu_wall > 0, three = p_.dimension == 3;
+  forces_ = with_contact_law(params_.law, [friction, three](auto law) -> ForceLoop {
     using Law = decltype(law);
-    return friction ? &Engine::forces<Law, true> : &Engine::forces<Law, false>;
+    if (three) return friction ? &Engine::forces<3, Law, true> : &Engine::forces<3, Law, false>;
+    return friction ? &Engine::forces<2, Law, true> : &Engine::forces<2, Law, false>;
   });
-  if (!friction) std::fill(p_.torque.begin(), p_.torque.end(), 0.0);  // no stale torque from a frictional phase
-  const bool gravity = params_.gx != 0.0 || params_.gy != 0.0, local = params_.local_damping > 0.0;
+  if (!friction)  // no stale torque from a frictional phase
+    for (auto* t : {&p_.torque, &p_.torque_x, &p_.torque_y}) std::fill(t->begin(), t->end(), 0.0);
+  const bool gravity = params_.gx != 0.0 || params_.gy != 0.0 || params_.gz != 0.0,
+             local = params_.local_damping > 0.0;
   using Pick = void (Engine::*)();
-  static constexpr Pick table[8] = {
-      &Engine::pick_kicks<false, false, false>, &Engine::pick_kicks<false, false, true>,
-      &Engine::pick_kicks<false, true, false>,  &Engine::pick_kicks<false, true, true>,
-      &Engine::pick_kicks<true, false, false>,  &Engine::pick_kicks<true, false, true>,
-      &Engine::pick_kicks<true, true, false>,   &Engine::pick_kicks<true, true, true>};
-  (this->*table[4 * int(gravity) + 2 * int(local) + int(friction)])();
+  static constexpr Pick table[16] = {
+      &Engine::pick_kicks<2, false, false, false>, &Engine::pick_kicks<2, false, false, true>,
+      &Engine::pick_kicks<2, false, true, false>,  &Engine::pick_kicks<2, false, true, true>,
+      &Engine::pick_kicks<2, true, false, false>,  &Engine::pick_kicks<2, true, false, true>,
+      &Engine::pick_kicks<2, true, true, false>,   &Engine::pick_kicks<2, true, true, true>,
+      &Engine::pick_kicks<3, false, false, false>, &Engine::pick_kicks<3, false, false, true>,
+      &Engine::pick_kicks<3, false, true, false>,  &Engine::pick_kicks<3, false, true, true>,
+      &Engine::pick_kicks<3, true, false, false>,  &Engine::pick_kicks<3, true, false, true>,
+      &Engine::pick_kicks<3, true, true, false>,   &Engine::pick_kicks<3, true, true, true>};
+  (this->*table[8 * int(three) + 4 * int(gravity) + 2 * int(local) + int(friction)])();
 }
 
-template <bool Gravity, bool LocalDamping, bool Rotation>
+template <int Dim, bool Gravity, bool LocalDamping, bool Rotation>
 void Engine::pick_kicks() {
-  kick_first_ = &Engine::kick<Gravity, LocalDamping, Rotation, true>;
-  kick_second_ = &Engine::kick<Gravity, LocalDamping, Rotation, false>;
+  kick_first_ = &Engine::kick<Dim, Gravity, LocalDamping, Rotation, true>;
+  kick_second_ = &Engine::kick<Dim, Gravity, LocalDamping, Rotation, false>;
 }
 
 }  // namespace swelldem::dem

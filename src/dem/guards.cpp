@@ -91,7 +91,8 @@ Fastest fastest(const Oedometer& o, const char* what_dt_does) {
   const Engine& engine = o.engine;
   const long i = engine.fastest_particle();
   const auto& p = engine.particles();
-  const double v_fast = std::hypot(p.vx[std::size_t(i)], p.vy[std::size_t(i)]);
+  const std::size_t f = static_cast<std::size_t>(i);
+  const double v_fast = p.dimension == 3 ? std::hypot(p.vx[f], p.vy[f], p.vz[f]) : std::hypot(p.vx[f], p.vy[f]);
   if (v_fast < 10.0 * o.max_swelling_speed)
     return {i, v_fast, Cause::swelling_rate,
             fmt::format("Likely cause: swelling too fast for the load: x grows by {:.3g} per step now, and the "

@@ -2,6 +2,8 @@
 #include "swelldem/dem/neighbour_list.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <limits>
 #include <utility>
 
@@ -25,7 +27,7 @@ void NeighbourList::build(const Particles& p, const Walls& walls, double skin, s
     if (chunk_pairs.empty()) index_pairs(n);
     return;
   }
-  auto [new_i, new_j] = search(p, skin);
+  auto [new_i, new_j] = p.dimension == 3 ? search_3d(p, skin) : search(p, skin);
   adopt(p, walls, skin, std::move(new_i), std::move(new_j));
 }
 
@@ -87,16 +89,83 @@ std::pair<std::vector<std::int32_t>, std::vector<std::int32_t>> NeighbourList::s
   return {std::move(new_i), std::move(new_j)};
 }
 
+// The same with cubic cells (the 3D cell).
+std::pair<std::vector<std::int32_t>, std::vector<std::int32_t>> NeighbourList::search_3d(const Particles& p,
+                                                                                          double skin) {
+  const std::size_t n = p.size();
+  std::array<double, 3> lo{p.x[0], p.y[0], p.z[0]}, hi = lo;
+  double r_max = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::array<double, 3> c{p.x[i], p.y[i], p.z[i]};
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], c[a]), hi[a] = std::max(hi[a], c[a]);
+    r_max = std::max(r_max, p.r[i]);
+  }
+  double cell = 2.0 * r_max + skin;
+  auto cells = [&](int a) { return static_cast<long>((hi[a] - lo[a]) / cell) + 1; };
+  // A particle thrown far away must not make the grid huge: at most ~4 cells per particle.
+  while (static_cast<double>(cells(0)) * static_cast<double>(cells(1)) * static_cast<double>(cells(2)) >
+         4.0 * static_cast<double>(n) + 64.0)
+    cell *= 2.0;
+  const std::array<long, 3> nc{cells(0), cells(1), cells(2)};
+  auto cell_index = [&](std::size_t i) {
+    const double c[3] = {p.x[i], p.y[i], p.z[i]};
+    long at[3];
+    for (int a = 0; a < 3; ++a) at[a] = std::min(nc[a] - 1, static_cast<long>((c[a] - lo[a]) / cell));
+    return std::array<long, 3>{at[0], at[1], at[2]};
+  };
+  auto flat = [&](long cx, long cy, long cz) { return static_cast<std::size_t>((cz * nc[1] + cy) * nc[0] + cx); };
+  cell_start_.assign(static_cast<std::size_t>(nc[0] * nc[1] * nc[2] + 1), 0);
+  std::vector<std::int32_t> cell_of(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = cell_index(i);
+    cell_of[i] = static_cast<std::int32_t>(flat(c[0], c[1], c[2]));
+    ++cell_start_[static_cast<std::size_t>(cell_of[i]) + 1];
+  }
+  for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
+  cell_items_.assign(n, 0);
+  std::vector<std::int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i)
+    cell_items_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of[i])]++)] = static_cast<std::int32_t>(i);
+  std::vector<std::int32_t> new_i, new_j, cand;
+  new_i.reserve(pi.size() + n);
+  new_j.reserve(pj.size() + n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = cell_index(i);
+    cand.clear();
+    for (long zz = std::max(0L, c[2] - 1); zz <= std::min(nc[2] - 1, c[2] + 1); ++zz)
+      for (long yy = std::max(0L, c[1] - 1); yy <= std::min(nc[1] - 1, c[1] + 1); ++yy)
+        for (long xx = std::max(0L, c[0] - 1); xx <= std::min(nc[0] - 1, c[0] + 1); ++xx) {
+          const std::size_t cc = flat(xx, yy, zz);
+          for (std::int32_t q = cell_start_[cc]; q < cell_start_[cc + 1]; ++q) {
+            const auto j = static_cast<std::size_t>(cell_items_[static_cast<std::size_t>(q)]);
+            if (j <= i) continue;
+            const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
+            const double cut = p.r[i] + p.r[j] + skin;
+            if (dx * dx + dy * dy + dz * dz < cut * cut) cand.push_back(static_cast<std::int32_t>(j));
+          }
+        }
+    std::sort(cand.begin(), cand.end());
+    for (const std::int32_t j : cand) {
+      new_i.push_back(static_cast<std::int32_t>(i));
+      new_j.push_back(j);
+    }
+  }
+  return {std::move(new_i), std::move(new_j)};
+}
+
 // The new list replaces the old; the tangential history of pairs present in both is carried over
 // (merge of two sorted lists: deterministic).
 void NeighbourList::adopt(const Particles& p, const Walls& walls, double skin, std::vector<std::int32_t> new_i,
                           std::vector<std::int32_t> new_j) {
-  std::vector<double> new_ft(new_i.size(), 0.0);
+  const std::size_t width = p.dimension == 3 ? 3 : 1;  // history values per pair
+  std::vector<double> new_ft(width * new_i.size(), 0.0);
   for (std::size_t a = 0, b = 0; a < new_i.size() && b < pi.size();) {
     if (pi[b] < new_i[a] || (pi[b] == new_i[a] && pj[b] < new_j[a])) {
       ++b;
     } else if (pi[b] == new_i[a] && pj[b] == new_j[a]) {
-      new_ft[a++] = ft[b++];
+      for (std::size_t k = 0; k < width; ++k) new_ft[width * a + k] = ft[width * b + k];
+      ++a;
+      ++b;
     } else {
       ++a;
     }
@@ -108,6 +177,7 @@ void NeighbourList::adopt(const Particles& p, const Walls& walls, double skin, s
   index_walls(p, walls, skin);
   xb = p.x;
   yb = p.y;
+  zb = p.z;
   rb = p.r;
   max_growth = 0.0;
   ++builds;
@@ -168,6 +238,12 @@ void NeighbourList::index_walls(const Particles& p, const Walls& W, double skin)
       for (std::size_t i = 0; i < p.size(); ++i)
         if ((offset + c[i]) - p.r[i] < reach) near.push_back(static_cast<std::int32_t>(i));
     }
+  }
+  if (W.cylinder) {  // gap = R - rho - r, rho the distance to the axis
+    const double R = 0.5 * W.width;
+    std::vector<std::int32_t>& near = wall_near[0];
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (R - std::hypot(p.x[i] - R, p.z[i] - R) - p.r[i] < reach) near.push_back(static_cast<std::int32_t>(i));
   }
 }
 

@@ -29,7 +29,9 @@ EngineParams engine_params(const Scene& s) {
   q.dt_fixed = s.dt;
   q.dt_floor_overlap = s.dt_floor_overlap;
   q.skin = s.skin * s.d_max;
-  q.walls = Walls{true, true, true, s.width, s.k_wall > 0 ? s.k_wall : s.k0};
+  const double k_wall = s.k_wall > 0 ? s.k_wall : s.k0;
+  if (s.dimension == 3) q.walls = Walls{false, false, true, s.width, k_wall, true};  // the cylinder and the floor
+  else q.walls = Walls{true, true, true, s.width, s.k_wall > 0 ? s.k_wall : s.k0};
   return q;
 }
 

@@ -1,6 +1,7 @@
 // Packing files: JSON text written and read back exactly (see packing_file.hpp).
 #include "swelldem/dem/packing_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -18,21 +19,36 @@ constexpr const char* kFormat = "swelldem-packing";
 constexpr int kVersion = 1;
 constexpr const char* kWalls[4] = {"left", "right", "bottom", "plate"};
 
+// A state's particles: in 3D also z, vz and the spin about x and y (omega is the spin about z).
+json particles_json(const Particles& p) {
+  json j = {{"x", p.x}, {"y", p.y}, {"vx", p.vx}, {"vy", p.vy}, {"omega", p.omega}, {"r", p.r}, {"k", p.k}};
+  if (p.dimension == 3) {
+    j["z"] = p.z;
+    j["vz"] = p.vz;
+    j["omega_x"] = p.omega_x;
+    j["omega_y"] = p.omega_y;
+  }
+  return j;
+}
+
 json state_json(const EngineState& s) {
   const Particles& p = s.particles;
+  const std::size_t width = p.dimension == 3 ? 3 : 1;  // history values per contact (x y z in 3D)
   json walls = json::object();
   for (std::size_t w = 0; w < 4; ++w) {
     json i = json::array(), ft = json::array();
-    for (std::size_t k = 0; k < s.wall_ft[w].size(); ++k)
-      if (s.wall_ft[w][k] != 0.0) {
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      const auto h = s.wall_ft[w].begin() + static_cast<long>(width * k);
+      if (std::any_of(h, h + static_cast<long>(width), [](double f) { return f != 0.0; })) {
         i.push_back(k);
-        ft.push_back(s.wall_ft[w][k]);
+        for (std::size_t c = 0; c < width; ++c) ft.push_back(h[static_cast<long>(c)]);
       }
+    }
     walls[kWalls[w]] = {{"i", i}, {"ft", ft}};
   }
   return {{"time", s.time},
           {"steps", s.steps},
-          {"particles", {{"x", p.x}, {"y", p.y}, {"vx", p.vx}, {"vy", p.vy}, {"omega", p.omega}, {"r", p.r}, {"k", p.k}}},
+          {"particles", particles_json(p)},
           {"plate",
            {{"active", s.plate.active}, {"y", s.plate.y}, {"v", s.plate.v}, {"mass", s.plate.mass}, {"load", s.plate.load}}},
           {"pairs", {{"i", s.pair_i}, {"j", s.pair_j}, {"ft", s.pair_ft}}},
@@ -101,13 +117,20 @@ class Reader {
     const auto x = numbers(pj, pp, "x", n), y = numbers(pj, pp, "y", n), vx = numbers(pj, pp, "vx", n),
                vy = numbers(pj, pp, "vy", n), omega = numbers(pj, pp, "omega", n), r = numbers(pj, pp, "r", n),
                k = numbers(pj, pp, "k", n);
+    const bool three = scene.dimension == 3;
+    std::vector<double> z, vz, wx, wy;
+    if (three) z = numbers(pj, pp, "z", n), vz = numbers(pj, pp, "vz", n), wx = numbers(pj, pp, "omega_x", n),
+               wy = numbers(pj, pp, "omega_y", n);
     for (std::size_t i = 0; i < n; ++i) {
       if (!(r[i] > 0)) fail(fmt::format("{}.r[{}]", pp, i), "a radius must be > 0");
       if (!(k[i] > 0)) fail(fmt::format("{}.k[{}]", pp, i), "a stiffness must be > 0");
-      s.particles.add(x[i], y[i], r[i], scene.rho, k[i]);  // mass and inertia as the preparation made them
+      // mass and inertia as the preparation made them
+      if (three) s.particles.add(x[i], y[i], z[i], r[i], scene.rho, k[i]);
+      else s.particles.add(x[i], y[i], r[i], scene.rho, k[i]);
       s.particles.vx[i] = vx[i];
       s.particles.vy[i] = vy[i];
       s.particles.omega[i] = omega[i];
+      if (three) s.particles.vz[i] = vz[i], s.particles.omega_x[i] = wx[i], s.particles.omega_y[i] = wy[i];
     }
     const json& plate = member(j, path, "plate");
     const json& active = member(plate, path + ".plate", "active");
@@ -119,17 +142,18 @@ class Reader {
     s.plate.load = number(plate, path + ".plate", "load");
     if (s.plate.active && !(s.plate.mass > 0)) fail(path + ".plate.mass", "an active plate needs a mass > 0");
     inside_the_box(s, path, scene);
-    pairs(member(j, path, "pairs"), path + ".pairs", n, s);
+    const std::size_t width = three ? 3 : 1;  // history values per contact
+    pairs(member(j, path, "pairs"), path + ".pairs", n, width, s);
     const json& walls = member(j, path, "walls");
     for (std::size_t w = 0; w < 4; ++w) {
       const std::string wp = path + ".walls." + kWalls[w];
       const json& wj = member(walls, path + ".walls", kWalls[w]);
       const auto i = indices(wj, wp, "i", n);
-      const auto ft = numbers(wj, wp, "ft", i.size());
-      s.wall_ft[w].assign(n, 0.0);
+      const auto ft = numbers(wj, wp, "ft", width * i.size());
+      s.wall_ft[w].assign(width * n, 0.0);
       for (std::size_t c = 0; c < i.size(); ++c) {
         if (c > 0 && i[c] <= i[c - 1]) fail(fmt::format("{}.i[{}]", wp, c), "indices must be strictly increasing");
-        s.wall_ft[w][static_cast<std::size_t>(i[c])] = ft[c];
+        for (std::size_t v = 0; v < width; ++v) s.wall_ft[w][width * static_cast<std::size_t>(i[c]) + v] = ft[width * c + v];
       }
     }
     return s;
@@ -142,6 +166,12 @@ class Reader {
     const Particles& p = s.particles;
     if (s.plate.active && !(s.plate.y > 0)) fail(path + ".plate.y", "an active plate must be above the bottom (y > 0)");
     for (std::size_t i = 0; i < p.size(); ++i) {
+      const double R = 0.5 * scene.width;
+      if (scene.dimension == 3 && !(std::hypot(p.x[i] - R, p.z[i] - R) < R))
+        fail(fmt::format("{}.particles.x[{}]", path, i),
+             fmt::format("particle {} at (x, z) = ({}, {}) m lies outside the cylinder (diameter width = {} m, axis "
+                         "x = z = {} m)",
+                         i, p.x[i], p.z[i], scene.width, R));
       const bool inside_x = p.x[i] > 0 && p.x[i] < scene.width;
       if (!inside_x)
         fail(fmt::format("{}.particles.x[{}]", path, i),
@@ -153,11 +183,11 @@ class Reader {
     }
   }
 
-  void pairs(const json& j, const std::string& path, std::size_t n, EngineState& s) const {
+  void pairs(const json& j, const std::string& path, std::size_t n, std::size_t width, EngineState& s) const {
     s.pair_i = indices(j, path, "i", n);
     s.pair_j = indices(j, path, "j", n);
     if (s.pair_j.size() != s.pair_i.size()) fail(path + ".j", "must have as many entries as i");
-    s.pair_ft = numbers(j, path, "ft", s.pair_i.size());
+    s.pair_ft = numbers(j, path, "ft", width * s.pair_i.size());
     for (std::size_t c = 0; c < s.pair_i.size(); ++c) {
       const auto i = s.pair_i[c], jj = s.pair_j[c];
       if (!(i < jj)) fail(fmt::format("{}[{}]", path, c), "a pair needs i < j");

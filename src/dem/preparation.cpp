@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -32,6 +34,41 @@ double build_cloud(const Scene& s, EngineState& state) {
     top = std::max(top, y + r);
   }
   for (auto& h : state.wall_ft) h.assign(state.particles.size(), 0.0);
+  return top;
+}
+
+// The same in the 3D cell: the lattice's horizontal layer is the square cells of side
+// cloud_spacing d_max that lie wholly inside the cylinder (in x, then z order), the layers stacked
+// along y; each sphere jittered inside its cell, so inside the cylinder and apart from the others.
+double build_cloud_3d(const Scene& s, EngineState& state) {
+  Rng rng(s.seed);
+  const double k_dep = deposition_stiffness(s);
+  const double cell = s.cloud_spacing * s.d_max, R = 0.5 * s.width;
+  const long across = std::max(1L, static_cast<long>(s.width / cell));
+  const double offset = R - 0.5 * cell * static_cast<double>(across);  // the lattice centred on the axis
+  std::vector<std::pair<double, double>> sites;                        // lower corners (x, z) of a layer's cells
+  for (long a = 0; a < across; ++a)
+    for (long b = 0; b < across; ++b) {
+      const double x0 = offset + cell * static_cast<double>(a), z0 = offset + cell * static_cast<double>(b);
+      const double fx = std::max(std::abs(x0 - R), std::abs(x0 + cell - R)), fz = std::max(std::abs(z0 - R), std::abs(z0 + cell - R));
+      if (fx * fx + fz * fz <= R * R) sites.emplace_back(x0, z0);  // the cell's farthest corner inside
+    }
+  if (sites.empty())
+    throw InputError(fmt::format("invalid scene: width = {} m holds no lattice cell of cloud_spacing * d_max = {} m inside "
+                                 "the cylinder; use a wider cylinder or smaller particles",
+                                 s.width, cell));
+  double top = 0;
+  for (int i = 0; i < s.n_particles; ++i) {
+    const double r = 0.5 * (s.d_min + (s.d_max - s.d_min) * rng.uniform());
+    const auto [x0, z0] = sites[static_cast<std::size_t>(i) % sites.size()];
+    const long row = static_cast<long>(static_cast<std::size_t>(i) / sites.size());
+    const double x = x0 + r + (cell - 2 * r) * rng.uniform();
+    const double y = static_cast<double>(row) * cell + r + (cell - 2 * r) * rng.uniform();
+    const double z = z0 + r + (cell - 2 * r) * rng.uniform();
+    state.particles.add(x, y, z, r, s.rho, k_dep);
+    top = std::max(top, y + r);
+  }
+  for (auto& h : state.wall_ft) h.assign(3 * state.particles.size(), 0.0);
   return top;
 }
 
@@ -83,6 +120,7 @@ void ramp_stiffness(Oedometer& o, double f) {
 double plate_mass(const Scene& s) {
   if (s.plate_mass > 0) return s.plate_mass;
   const double d_mean = 0.5 * (s.d_min + s.d_max);  // one particle layer: width / d_mean spheres of d_mean
+  if (s.dimension == 3) return layer_particles(s) * sphere_mass(s.rho, 0.5 * d_mean);  // (pi/4) (width / d_mean)²
   return s.width / d_mean * sphere_mass(s.rho, 0.5 * d_mean);
 }
 
@@ -133,7 +171,7 @@ Packing prepare(const Scene& scene_in, const Progress& progress) {
   Packing p;
   p.scene = scene;
   EngineState cloud;
-  p.cloud_height = build_cloud(scene, cloud);
+  p.cloud_height = scene.dimension == 3 ? build_cloud_3d(scene, cloud) : build_cloud(scene, cloud);
   Oedometer o = make_oedometer(scene, std::move(cloud), p.cloud_height);
   p.deposition_steps = deposit(o, progress);
   p.deposited = o.engine.state();

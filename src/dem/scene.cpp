@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <sstream>
 #include <variant>
@@ -48,6 +49,9 @@ constexpr bool is_named = std::is_same_v<T, ContactLaw> || std::is_same_v<T, Dri
 // Every key of a scene file, in file order.
 const std::vector<Field>& fields() {
   static const std::vector<Field> f = {
+      {"dimension", &Scene::dimension, kDep,
+       "2: the paper's layer of spheres between two walls `width` apart (the default); 3: spheres in a vertical "
+       "cylinder of inner diameter `width`, flat floor, loaded top plate"},
       {"n_particles", &Scene::n_particles, kDep, "number of spheres"},
       {"d_min", &Scene::d_min, kDep, "m, smallest diameter (uniform distribution)"},
       {"d_max", &Scene::d_max, kDep, "m, largest diameter"},
@@ -108,6 +112,9 @@ const std::vector<Field>& fields() {
   };
   return f;
 }
+
+// A key of the 3D cell is written only for a 3D scene (a 2D scene's files stay as they were).
+bool written(const Scene& s, const Field& f) { return s.dimension == 3 || std::string_view(f.key) != "dimension"; }
 
 const Field* find_field(std::string_view key) {
   for (const auto& f : fields())
@@ -285,14 +292,15 @@ std::string to_toml(const Scene& s) {
   std::string t =
       "# swelldem DEM oedometer scene (paper Table 1 defaults). SI units; one key per parameter.\n"
       "# Every key can be overridden on the command line: swelldem simulate --set key=value\n\n";
-  for (const auto& f : fields()) t += fmt::format("{} = {}  # {}\n", f.key, format_value(s, f), f.comment);
+  for (const auto& f : fields())
+    if (written(s, f)) t += fmt::format("{} = {}  # {}\n", f.key, format_value(s, f), f.comment);
   return t;
 }
 
 nlohmann::json to_json(const Scene& s) {
   nlohmann::json j = nlohmann::json::object();
   for (const auto& f : fields())
-    std::visit(
+    if (written(s, f)) std::visit(
         [&](auto m) {
           using T = std::remove_cvref_t<decltype(s.*m)>;
           if constexpr (is_named<T>)
@@ -312,6 +320,7 @@ Scene scene_from_json(const nlohmann::json& j, const std::string& file) {
   Scene s;
   for (const auto& f : fields()) {
     const Location where{file, 0, 0, std::string("scene.") + f.key};
+    if (!j.contains(f.key) && !written(Scene{}, f)) continue;  // a 2D scene: the default
     if (!j.contains(f.key)) throw InputError(where, fmt::format("the scene lacks the key '{}'", f.key));
     const nlohmann::json& v = j.at(f.key);
     std::visit(
@@ -348,6 +357,15 @@ std::vector<KeyDifference> differing_keys(const Scene& a, const Scene& b, KeySta
   return out;
 }
 
+double plate_area(const Scene& s) {
+  return s.dimension == 3 ? 0.25 * std::numbers::pi * s.width * s.width : s.width * 0.5 * (s.d_min + s.d_max);
+}
+
+double layer_particles(const Scene& s) {
+  const double per_diameter = s.width / (0.5 * (s.d_min + s.d_max));
+  return s.dimension == 3 ? 0.25 * std::numbers::pi * per_diameter * per_diameter : per_diameter;
+}
+
 double deposition_stiffness(const Scene& s) {
   return s.deposition_stiffness > 0 ? s.deposition_stiffness : s.k0;
 }
@@ -381,6 +399,8 @@ static void check_values(const Scene& s) {
         "load and the packing has no stable confined state (the paper does not run F = 0 for this reason); use a "
         "small force such as 0.01 N for virtually free swelling.",
         s.force));
+  need(s.dimension == 2 || s.dimension == 3,
+       fmt::format("dimension = {} must be 2 (the layer between two walls) or 3 (the cylinder)", s.dimension));
   need(s.n_particles >= 1, fmt::format("n_particles = {} must be >= 1", s.n_particles));
   need(s.d_min > 0 && s.d_max >= s.d_min && std::isfinite(s.d_max),
        fmt::format("diameters d_min = {} m, d_max = {} m: need 0 < d_min <= d_max", s.d_min, s.d_max));

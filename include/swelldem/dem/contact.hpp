@@ -11,6 +11,11 @@
 //    coefficient (contact_laws.hpp: damping_for_restitution), the total never attractive;
 //  * the incremental tangential spring k_t = kappa k_n (Mindlin's ratio, kappa(nu)) with a
 //    Coulomb cap mu F_n; its history is the force along the in-plane tangent, kept per contact.
+//    In the 3D cell the history is a vector in the contact's tangent plane: each step it is first
+//    turned onto the current tangent plane keeping its magnitude (rotated_onto_plane), then
+//    incremented by k_t v_t dt and scaled back onto the Coulomb circle |F_t| <= mu F_n.
+// A law's interact() has one overload per dimension (ContactKinematics, ContactKinematics3): the
+// same normal part, the tangential spring as a scalar along the in-plane tangent or as a vector.
 // Every function here is inline and is compiled with the force loop (engine.cpp, under its
 // floating-point options: no contraction into FMA, so every instruction set gives the same bits).
 #pragma once
@@ -51,8 +56,29 @@ struct ContactForce {
   double stiffness;   // N/m, the normal tangent stiffness k_n at this overlap
 };
 
+// A vector of the 3D cell (a normal, a slip velocity, a tangential force).
+struct Vec3 {
+  double x, y, z;
+};
+
+// The kinematics of one contact of the 3D cell: as ContactKinematics, the slip velocity of the
+// contact point a vector in the tangent plane.
+struct ContactKinematics3 {
+  bool touch;
+  double kc, rstar, mstar, delta, vn;  // as in ContactKinematics
+  Vec3 vt;                             // m/s, slip velocity of j's contact point relative to i's, tangential
+};
+
+// What a law returns for one contact of the 3D cell.
+struct ContactForce3 {
+  double normal;      // N, >= 0, along the normal from j to i
+  Vec3 tangential;    // N, the tangential force on i (on j: minus it); the new history when touching
+  double stiffness;   // N/m, k_n at this overlap
+};
+
 // F_n - eta sqrt(m* k_n) (-d delta/dt), never attractive, 0 when not touching.
-inline double damped_normal_force(const NormalResponse& e, const ContactKinematics& c, double eta) {
+template <class Kinematics>
+inline double damped_normal_force(const NormalResponse& e, const Kinematics& c, double eta) {
   const double fn = e.force - eta * std::sqrt(c.mstar * e.stiffness) * c.vn;
   return c.touch && fn > 0.0 ? fn : 0.0;  // no attraction
 }
@@ -62,6 +88,26 @@ inline double damped_normal_force(const NormalResponse& e, const ContactKinemati
 inline double capped_tangential_force(double history, double kappa, double kn, double vt, double dt, double cap) {
   const double f = history + kappa * kn * vt * dt;
   return f > cap ? cap : (f < -cap ? -cap : f);
+}
+
+// The spring history h turned onto the tangent plane of the unit normal n keeping its magnitude
+// (the contact frame turned since the last step; a history along n itself is dropped).
+inline Vec3 rotated_onto_plane(const Vec3& h, const Vec3& n) {
+  const double hn = h.x * n.x + h.y * n.y + h.z * n.z;
+  const Vec3 t{h.x - hn * n.x, h.y - hn * n.y, h.z - hn * n.z};
+  const double h2 = h.x * h.x + h.y * h.y + h.z * h.z, t2 = t.x * t.x + t.y * t.y + t.z * t.z;
+  const double s = t2 > 0.0 ? std::sqrt(h2 / t2) : 0.0;
+  return {t.x * s, t.y * s, t.z * s};
+}
+
+// The 3D incremental spring: history + k_t v_t dt (k_t = kappa k_n), scaled back to magnitude cap
+// when longer (Coulomb: cap = mu F_n). `history` is already on the current tangent plane.
+inline Vec3 capped_tangential_force(const Vec3& history, double kappa, double kn, const Vec3& vt, double dt, double cap) {
+  const double g = kappa * kn * dt;
+  const Vec3 f{history.x + g * vt.x, history.y + g * vt.y, history.z + g * vt.z};
+  const double f2 = f.x * f.x + f.y * f.y + f.z * f.z;
+  const double s = f2 > cap * cap ? cap / std::sqrt(f2) : 1.0;
+  return {f.x * s, f.y * s, f.z * s};
 }
 
 }  // namespace swelldem::dem

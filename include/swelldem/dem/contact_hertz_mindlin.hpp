@@ -42,6 +42,16 @@ struct HertzMindlin {
     else (void)history;
     return {fn, ft, e.stiffness};
   }
+  // The same in the 3D cell: the spring a vector of the tangent plane (contact.hpp).
+  template <bool Friction>
+  static ContactForce3 interact(const ContactKinematics3& c, const ContactCoefficients& q, const Vec3& history) {
+    const NormalResponse e = normal(c.kc, c.rstar, c.delta);
+    const double fn = damped_normal_force(e, c, q.eta);
+    Vec3 ft{0.0, 0.0, 0.0};
+    if constexpr (Friction) ft = capped_tangential_force(history, q.kappa, e.stiffness, c.vt, q.dt, q.mu * fn);
+    else (void)history;
+    return {fn, ft, e.stiffness};
+  }
   // Elastic energy stored in the normal spring, integral of F_n: (8/15) k_c sqrt(R*) delta^(5/2).
   static double energy(double kc, double rstar, double delta);
   // The overlap at which the normal force is F (the inverse of normal().force).

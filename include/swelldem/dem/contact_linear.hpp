@@ -34,6 +34,16 @@ struct LinearSpring {
     else (void)history;
     return {fn, ft, e.stiffness};
   }
+  // The same in the 3D cell: the spring a vector of the tangent plane (contact.hpp).
+  template <bool Friction>
+  static ContactForce3 interact(const ContactKinematics3& c, const ContactCoefficients& q, const Vec3& history) {
+    const NormalResponse e = normal(c.kc, c.rstar, c.delta);
+    const double fn = damped_normal_force(e, c, q.eta);
+    Vec3 ft{0.0, 0.0, 0.0};
+    if constexpr (Friction) ft = capped_tangential_force(history, q.kappa, e.stiffness, c.vt, q.dt, q.mu * fn);
+    else (void)history;
+    return {fn, ft, e.stiffness};
+  }
   // (1/2) k_c delta^2
   static double energy(double kc, double rstar, double delta);
   // F / k_c

@@ -21,6 +21,12 @@
 // Model: centres move in the (x, y) plane, rotation about z only, but the
 // bodies are 3D spheres (bodies.hpp): particles, optional left/right/bottom
 // rigid walls and a top plate that moves vertically under a prescribed load.
+// The 3D cell (Particles::dimension = 3) is the same engine with its own
+// instantiation of the hot loops (engine_3d.hpp): centres in (x, y, z), spin
+// about any axis, the tangential history a vector turned with the contact
+// frame, a vertical cylinder in place of the side walls; y is vertical in both.
+// The dimension is a template parameter of the force loop, the kicks and the
+// drift, chosen once with the loops (select_force_loop): no branch per pair.
 // Contacts: the chosen law (normal force, the harmonic-mean contact stiffness,
 // normal viscous damping set by a restitution coefficient, an incremental
 // tangential spring k_t = kappa k_n with Coulomb cap; history per contact, kept
@@ -77,10 +83,11 @@ struct EngineState {
   double time = 0.0;  // s
   long steps = 0;
   // Tangential spring history (force along the in-plane tangent, N) of the pairs that carry one,
-  // sorted by (i, j), i < j.
+  // sorted by (i, j), i < j. In 3D three values (x, y, z) per pair.
   std::vector<std::int32_t> pair_i, pair_j;
   std::vector<double> pair_ft;
-  std::array<std::vector<double>, 4> wall_ft;  // left, right, bottom, plate: one value per particle
+  // left (3D: the cylinder), right, bottom, plate: one value per particle (3D: three, x y z)
+  std::array<std::vector<double>, 4> wall_ft;
 };
 
 struct EngineParams {
@@ -88,6 +95,7 @@ struct EngineParams {
   double mu = 0.8, mu_wall = 0.8;   // Coulomb friction
   double nu = 0.3;                  // kappa = 2(1-nu)/(2-nu)
   double gx = 0.0, gy = -9.81;      // m/s²
+  double gz = 0.0;                  // m/s², 3D only (a tilted gravity in tests; the cell's is along -y)
   double restitution = 1.0;         // normal viscous damping (1 = none)
   double local_damping = 0.0;       // Cundall coefficient
   double dt_safety = 0.2;
@@ -165,8 +173,11 @@ class Engine {
   void set_local_damping(double alpha);
   double local_damping() const { return params_.local_damping; }
 
-  // Changes the gravity vector (m/s²); re-selects the kick.
-  void set_gravity(double gx, double gy);
+  // Changes the gravity vector (m/s²; gz: 3D only); re-selects the kick.
+  void set_gravity(double gx, double gy, double gz = 0.0);
+  int dimension() const { return p_.dimension; }
+  // The cell as a snapshot writer draws it (bodies.hpp): walls or cylinder, floor, plate.
+  CellGeometry cell() const { return cell_geometry(p_.dimension, params_.walls, plate_); }
   // Changes the stiffness of the walls and the plate (same unit as the particles' k).
   void set_wall_stiffness(double k);
 
@@ -182,18 +193,24 @@ class Engine {
   int threads() const { return team_.size(); }
 
  private:
-  // The hot loops, instantiated for the features the scene uses (chosen once, at construction).
-  template <class Law, bool Friction>
+  // The hot loops, instantiated for the dimension and the features the scene uses (chosen once, at
+  // construction and when a feature changes). The 3D parts are defined in engine_3d.hpp.
+  template <int Dim, class Law, bool Friction>
   void forces();
   template <bool Friction>
   void pair_sums(std::size_t i0, std::size_t i1);
   template <class Law, bool Friction>
   void wall_forces(std::size_t i0, std::size_t i1, ContactStats& s, double& plate_force);
-  template <bool Gravity, bool LocalDamping, bool Rotation, bool First>
+  template <bool Friction>
+  void pair_sums_3d(std::size_t i0, std::size_t i1);
+  template <class Law, bool Friction>
+  void wall_forces_3d(std::size_t i0, std::size_t i1, ContactStats& s, double& plate_force);
+  template <int Dim, bool Gravity, bool LocalDamping, bool Rotation, bool First>
   void kick(double h);
-  template <bool Gravity, bool LocalDamping, bool Rotation>
+  template <int Dim, bool Gravity, bool LocalDamping, bool Rotation>
   void pick_kicks();
   void drift(double h);
+  void drift_3d(double h);
   using ForceLoop = void (Engine::*)();
   using KickLoop = void (Engine::*)(double);
   void select_force_loop();
@@ -206,6 +223,7 @@ class Engine {
   ForceLoop forces_ = nullptr;
   KickLoop kick_first_ = nullptr, kick_second_ = nullptr;
   std::vector<double> dvx_, dvy_;  // a(t) dt/2 of the first half kick: the damping's velocity predictor
+  std::vector<double> dvz_;        // 3D only
   double plate_dv_ = 0.0;
   double eta_ = 0.0;    // normal damping coefficient from the restitution
   double kappa_ = 0.0;  // k_t / k_n
@@ -226,7 +244,8 @@ class Engine {
   std::vector<ContactStats> pair_stats_, wall_stats_;
   std::vector<double> block_scratch_;  // per thread, a block of pairs' values for its statistics
   std::vector<double> block_plate_;
-  // Tangential history of the wall contacts: left, right, bottom, plate.
+  // Tangential history of the wall contacts: left (3D: the cylinder), right, bottom, plate (3D:
+  // three values per particle).
   std::array<std::vector<double>, 4> ftw_;
 };
 

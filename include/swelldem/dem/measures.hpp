@@ -36,9 +36,9 @@ struct Measures {
   double plate_gap;          // m, plate face minus highest particle top (> 0: plate not touching)
 };
 
-// The measures of particles p (contact forces of the last evaluation, gravity (gx, gy) in m/s²)
-// and the plate, with the statistics s of that evaluation.
-Measures measure(const Particles& p, const Plate& plate, const ContactStats& s, double gx, double gy);
+// The measures of particles p (contact forces of the last evaluation, gravity (gx, gy, gz) in m/s²;
+// gz in 3D only) and the plate, with the statistics s of that evaluation.
+Measures measure(const Particles& p, const Plate& plate, const ContactStats& s, double gx, double gy, double gz = 0.0);
 
 // Elastic energy stored in the normal springs of the listed pairs, the walls and the plate (J).
 double normal_elastic_energy(ContactLaw law, const Particles& p, const NeighbourList& list, const Walls& walls,

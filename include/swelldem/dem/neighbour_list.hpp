@@ -12,6 +12,8 @@
 // (i, j) of each chunk, in blocks of kPairBlock) and lists the particles near each fixed wall. The
 // tangential history of the pairs present in both the old and the new list is carried over (a merge
 // of two sorted lists: deterministic). A plain aggregate: the engine reads its arrays in the hot loop.
+// In the 3D cell the cells are cubes, the history is a vector (three values per pair, x y z in a
+// row) and the particles near the cylinder take the place of those near the left wall.
 #pragma once
 
 #include <array>
@@ -33,7 +35,8 @@ inline constexpr std::size_t kChunk = 4 * kParticleBlock;
 inline std::size_t blocks_of(std::size_t n, std::size_t block) { return (n + block - 1) / block; }
 
 struct NeighbourList {
-  // Pairs (pi, pj) with pi < pj, sorted; ft = tangential force history of each pair (N).
+  // Pairs (pi, pj) with pi < pj, sorted; ft = tangential force history of each pair (N): one value
+  // per pair in 2D, three (x, y, z) in 3D.
   std::vector<std::int32_t> pi, pj;
   std::vector<double> ft;
   // By particle: particle i's entries are incidence[incidence_start[i] .. incidence_start[i+1]):
@@ -42,11 +45,11 @@ struct NeighbourList {
   std::vector<std::size_t> chunk_pairs;      // the first pair of each chunk of particles, and np
   std::vector<std::size_t> chunk_blocks;     // the first pair block of each chunk, and the number of pair blocks
   std::vector<std::size_t> block_low_chunk;  // per particle block: the earliest chunk holding one of its pairs
-  // The particles near the fixed planes (left, right and bottom walls, bodies.hpp) at the last
-  // build, in index order.
+  // The particles near the fixed planes (left, right and bottom walls, bodies.hpp; in 3D the
+  // cylinder, none, the floor) at the last build, in index order.
   std::array<std::vector<std::int32_t>, 3> wall_near;
   // State at the last build: positions and radii; the largest radius growth since then.
-  std::vector<double> xb, yb, rb;
+  std::vector<double> xb, yb, zb, rb;  // zb: 3D only
   double max_growth = 0.0;
   bool need_build = true;  // set by the drift when a particle moved too far
   bool all_pairs = false;  // few particles (<= all_pairs_max): the list holds every pair
@@ -59,6 +62,7 @@ struct NeighbourList {
 
  private:
   std::pair<std::vector<std::int32_t>, std::vector<std::int32_t>> search(const Particles& p, double skin);
+  std::pair<std::vector<std::int32_t>, std::vector<std::int32_t>> search_3d(const Particles& p, double skin);
   void adopt(const Particles& p, const Walls& walls, double skin, std::vector<std::int32_t> new_i,
              std::vector<std::int32_t> new_j);
   void index_pairs(std::size_t n);

@@ -10,6 +10,8 @@
 // validate() (called by every run), which explains each refusal (e.g. why F
 // must be > 0). Every key belongs to the phase of a run that reads it
 // (KeyStage), which is what decides whether a stored packing fits a scene.
+// The key `dimension` (2 or 3) chooses the paper's 2D layer (the default) or the 3D cylinder; it is
+// written (to_toml, to_json) only when it is 3, so a 2D scene's files are those of a 2D-only swelldem.
 #pragma once
 
 #include <cstdint>
@@ -27,6 +29,8 @@
 namespace swelldem::dem {
 
 struct Scene {
+  // --- the cell ---
+  int dimension = 2;  // 2: the paper's layer between two walls `width` apart; 3: a cylinder of diameter `width`
   // --- particles (paper Table 1) ---
   int n_particles = 407;
   double d_min = 625e-6, d_max = 800e-6;  // m, diameters uniform in [d_min, d_max]
@@ -44,7 +48,7 @@ struct Scene {
   double alpha_r = 1;     // eq. 1
   double x_max = 0.5;     // eq. 3
   // --- box and load ---
-  double width = 16e-3;   // m, distance between the side walls
+  double width = 16e-3;   // m, distance between the side walls (3D: the cylinder's inner diameter)
   double gravity = 9.81;  // m/s², downward
   double force = 0.5;     // N, constant downward force on the top plate (> 0)
   double plate_mass = 0;  // kg; 0 => the mass of one particle layer (width / mean diameter particles)
@@ -90,6 +94,13 @@ struct KeyDifference {
 };
 // Keys of `stage` whose values differ between a and b, in file order.
 std::vector<KeyDifference> differing_keys(const Scene& a, const Scene& b, KeyStage stage);
+
+// The area the plate presses on (m²) per the cell: width times one mean diameter for the 2D layer
+// (one particle thick), pi width²/4 for the cylinder. A stress p is the force p times this area.
+double plate_area(const Scene& scene);
+// The spheres of one particle layer of mean diameter under the plate: width / d_mean in 2D,
+// (pi/4) (width / d_mean)² in 3D (the default plate mass is theirs).
+double layer_particles(const Scene& scene);
 
 // The stiffness every body has during the deposition: deposition_stiffness, or k0 when it is 0.
 double deposition_stiffness(const Scene& scene);

@@ -1,0 +1,348 @@
+// engine_3d.hpp — the 3D cell's instantiation of the engine's loops: the half kick, the drift,
+// pass 1 (each pair's kinematics handed to the law) and pass 2 (each particle's sum, the cylinder,
+// the floor and the plate). Included by engine.cpp only, whose scheduling of the force loop over
+// chunks, blocks and threads (Engine::forces<Dim, Law, Friction>) and whose statistics of a block
+// are shared with the 2D layer: only what depends on the dimension is here, so the 2D loops carry
+// nothing of it. Compiled under engine.cpp's floating-point options (no contraction into FMA),
+// vectorised like the 2D loops (restrict pointers, branch-free pair loop).
+//
+// Geometry (y vertical). Pair (i, j): n = (x_j - x_i) / |x_j - x_i|, overlap delta = r_i + r_j - d,
+// lever arms a_i = r_i - delta/2, a_j = r_j - delta/2. The slip velocity of j's contact point
+// relative to i's is u - (u.n) n with u = v_j - v_i - (a_i w_i + a_j w_j) x n. The force on i is
+// -F_n n + F_t (on j its opposite), the torques a_i n x F_t on i and a_j n x F_t on j. A wall,
+// the cylinder or the plate is a body j at rest (the plate moving along y) with a_j = 0 and
+// a_i = r_i - delta; the cylinder's overlap is r_i - (R - rho_i), rho_i the centre's distance to
+// the axis, its normal the horizontal radial direction outwards. The tangential history (a vector
+// per contact, x y z) is turned onto the current tangent plane before each increment (contact.hpp).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <vector>
+
+namespace swelldem::dem {
+namespace {
+
+// The translational half kick of particles [0, n) of the given arrays (F + m g, Cundall damping
+// per degree of freedom).
+template <bool Gravity, bool LocalDamping, bool First>
+SWELLDEM_INLINE inline void kick_translation_3d(
+    std::size_t n, double* __restrict vx, double* __restrict vy, double* __restrict vz, const double* __restrict fx,
+    const double* __restrict fy, const double* __restrict fz, [[maybe_unused]] const double* __restrict m,
+    const double* __restrict im, [[maybe_unused]] double* __restrict dvx, [[maybe_unused]] double* __restrict dvy,
+    [[maybe_unused]] double* __restrict dvz, [[maybe_unused]] Vec3 g, [[maybe_unused]] double alpha, double h) {
+  for (std::size_t i = 0; i < n; ++i) {
+    double Fx = fx[i], Fy = fy[i], Fz = fz[i];
+    if constexpr (Gravity) {
+      Fx += m[i] * g.x;
+      Fy += m[i] * g.y;
+      Fz += m[i] * g.z;
+    }
+    if constexpr (LocalDamping) {
+      Fx -= alpha * std::abs(Fx) * sgn(vx[i]);
+      Fy -= alpha * std::abs(Fy) * sgn(vy[i]);
+      Fz -= alpha * std::abs(Fz) * sgn(vz[i]);
+    }
+    const double ax = Fx * im[i] * h, ay = Fy * im[i] * h, az = Fz * im[i] * h;
+    vx[i] += ax;
+    vy[i] += ay;
+    vz[i] += az;
+    if constexpr (First) {
+      dvx[i] = ax;
+      dvy[i] = ay;
+      dvz[i] = az;
+    }
+  }
+}
+
+// The rotational half kick: the spin about each axis from its torque (a sphere: I isotropic).
+template <bool LocalDamping>
+SWELLDEM_INLINE inline void kick_rotation_3d(std::size_t n, double* __restrict wx, double* __restrict wy,
+                                             double* __restrict wz, const double* __restrict tx,
+                                             const double* __restrict ty, const double* __restrict tz,
+                                             const double* __restrict iI, [[maybe_unused]] double alpha, double h) {
+  for (std::size_t i = 0; i < n; ++i) {
+    double Tx = tx[i], Ty = ty[i], Tz = tz[i];
+    if constexpr (LocalDamping) {
+      Tx -= alpha * std::abs(Tx) * sgn(wx[i]);
+      Ty -= alpha * std::abs(Ty) * sgn(wy[i]);
+      Tz -= alpha * std::abs(Tz) * sgn(wz[i]);
+    }
+    wx[i] += Tx * iI[i] * h;
+    wy[i] += Ty * iI[i] * h;
+    wz[i] += Tz * iI[i] * h;
+  }
+}
+
+template <bool Gravity, bool LocalDamping, bool Rotation, bool First>
+SWELLDEM_INLINE inline void kick_particles_3d(std::size_t i0, std::size_t i1, Particles& p, std::vector<double>& dvx,
+                                              std::vector<double>& dvy, std::vector<double>& dvz, Vec3 g, double alpha,
+                                              double h) {
+  kick_translation_3d<Gravity, LocalDamping, First>(
+      i1 - i0, p.vx.data() + i0, p.vy.data() + i0, p.vz.data() + i0, p.fx.data() + i0, p.fy.data() + i0,
+      p.fz.data() + i0, p.m.data() + i0, p.inv_m.data() + i0, dvx.data() + i0, dvy.data() + i0, dvz.data() + i0, g,
+      alpha, h);
+  if constexpr (Rotation)
+    kick_rotation_3d<LocalDamping>(i1 - i0, p.omega_x.data() + i0, p.omega_y.data() + i0, p.omega.data() + i0,
+                                   p.torque_x.data() + i0, p.torque_y.data() + i0, p.torque.data() + i0,
+                                   p.inv_I.data() + i0, alpha, h);
+}
+
+// The 3D drift of particles [0, n); true when one moved `reach` or more since the list's build.
+SWELLDEM_INLINE inline bool drift_particles_3d(std::size_t n, double* __restrict x, double* __restrict y,
+                                               double* __restrict z, const double* __restrict vx,
+                                               const double* __restrict vy, const double* __restrict vz,
+                                               const double* __restrict xb, const double* __restrict yb,
+                                               const double* __restrict zb, double reach, double h) {
+  const double reach2 = reach * reach;
+  bool far = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] += vx[i] * h;
+    y[i] += vy[i] * h;
+    z[i] += vz[i] * h;
+    const double dx = x[i] - xb[i], dy = y[i] - yb[i], dz = z[i] - zb[i];
+    far |= !(dx * dx + dy * dy + dz * dz < reach2);
+  }
+  return far;
+}
+
+// The arrays pass 1 reads and writes in 3D (an Engine's; results: one value per pair).
+struct PairArrays3 {
+  const std::int32_t *pi, *pj;
+  const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *r, *k, *im;
+  const double *dvx, *dvy, *dvz;  // v(t+dt) - v(t+dt/2), predicted
+  double* ft;                     // tangential history, three values per pair, updated
+  // Per pair c: the force on pi (on pj: minus it); the torque on pi at t[6c..6c+2], on pj at t[6c+3..6c+5].
+  double *fx, *fy, *fz, *t;
+  double *fn, *delta, *kn, *half_rs, *ratio;  // per pair of the block, for the statistics (as in 2D)
+};
+constexpr std::size_t kPairOutputs3 = 9;  // doubles per pair in pair_out_: fx, fy, fz and two torques
+
+PairArrays3 pair_arrays_3d(NeighbourList& list, const Particles& p, const std::vector<double>& dvx,
+                           const std::vector<double>& dvy, const std::vector<double>& dvz, double* out) {
+  const std::size_t np = list.size();
+  return {list.pi.data(), list.pj.data(), p.x.data(),       p.y.data(),       p.z.data(),     p.vx.data(),
+          p.vy.data(),    p.vz.data(),    p.omega_x.data(), p.omega_y.data(), p.omega.data(), p.r.data(),
+          p.k.data(),     p.inv_m.data(), dvx.data(),       dvy.data(),       dvz.data(),     list.ft.data(),
+          out,            out + np,       out + 2 * np,     out + 3 * np,     nullptr,        nullptr,
+          nullptr,        nullptr,        nullptr};
+}
+
+inline Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+// The tangential part u - (u.n) n of a relative velocity u.
+inline Vec3 tangential_part(const Vec3& u, const Vec3& n) {
+  const double un = u.x * n.x + u.y * n.y + u.z * n.z;
+  return {u.x - un * n.x, u.y - un * n.y, u.z - un * n.z};
+}
+
+// Pass 1 in 3D: each pair's kinematics handed to the law (the pair loop of the 2D layer, with the
+// history a vector turned with the contact frame). Branch-free: a pair not touching computes and
+// discards.
+template <class Law, bool Friction>
+SWELLDEM_INLINE inline void pair_forces_3d(std::size_t c0, std::size_t c1, const PairArrays3 a,
+                                           const ContactCoefficients q) {
+#if defined(__clang__)
+#pragma clang loop vectorize(assume_safety)
+#else
+#pragma GCC ivdep
+#endif
+  for (std::size_t c = c0; c < c1; ++c) {
+    const std::int32_t i = a.pi[c], j = a.pj[c];
+    const double dx = a.x[j] - a.x[i], dy = a.y[j] - a.y[i], dz = a.z[j] - a.z[i];
+    const double d2 = dx * dx + dy * dy + dz * dz, rs = a.r[i] + a.r[j];
+    const bool touch = d2 < rs * rs;
+    const double sk = a.k[i] + a.k[j], sim = a.im[i] + a.im[j];  // one division, as in 2D
+    const double s = 1.0 / (sk * rs * sim);
+    const double kc = 2.0 * a.k[i] * a.k[j] * (rs * sim) * s;
+    const double rstar = a.r[i] * a.r[j] * (sk * sim) * s;
+    const double mstar = sk * rs * s;
+    const double d = std::sqrt(d2), inv_d = 1.0 / d;
+    const Vec3 n{dx * inv_d, dy * inv_d, dz * inv_d};
+    const double delta = touch ? rs - d : 0.0;
+    const double vn = (a.vx[j] - a.vx[i] + a.dvx[j] - a.dvx[i]) * n.x + (a.vy[j] - a.vy[i] + a.dvy[j] - a.dvy[i]) * n.y +
+                      (a.vz[j] - a.vz[i] + a.dvz[j] - a.dvz[i]) * n.z;
+    const double ai = a.r[i] - 0.5 * delta, aj = a.r[j] - 0.5 * delta;
+    Vec3 vt{0.0, 0.0, 0.0}, h{0.0, 0.0, 0.0};
+    if constexpr (Friction) {
+      const Vec3 W{ai * a.wx[i] + aj * a.wx[j], ai * a.wy[i] + aj * a.wy[j], ai * a.wz[i] + aj * a.wz[j]};
+      const Vec3 Wn = cross(W, n);
+      vt = tangential_part({a.vx[j] - a.vx[i] - Wn.x, a.vy[j] - a.vy[i] - Wn.y, a.vz[j] - a.vz[i] - Wn.z}, n);
+      h = rotated_onto_plane({a.ft[3 * c], a.ft[3 * c + 1], a.ft[3 * c + 2]}, n);
+    }
+    const ContactForce3 f = Law::template interact<Friction>(ContactKinematics3{touch, kc, rstar, mstar, delta, vn, vt}, q, h);
+    double fxi = -f.normal * n.x, fyi = -f.normal * n.y, fzi = -f.normal * n.z;
+    if constexpr (Friction) {
+      const Vec3& F = f.tangential;
+      fxi += F.x;
+      fyi += F.y;
+      fzi += F.z;
+      a.ft[3 * c] = touch ? F.x : 0.0;
+      a.ft[3 * c + 1] = touch ? F.y : 0.0;
+      a.ft[3 * c + 2] = touch ? F.z : 0.0;
+      const Vec3 nF = cross(n, F);
+      a.t[6 * c] = touch ? ai * nF.x : 0.0;
+      a.t[6 * c + 1] = touch ? ai * nF.y : 0.0;
+      a.t[6 * c + 2] = touch ? ai * nF.z : 0.0;
+      a.t[6 * c + 3] = touch ? aj * nF.x : 0.0;
+      a.t[6 * c + 4] = touch ? aj * nF.y : 0.0;
+      a.t[6 * c + 5] = touch ? aj * nF.z : 0.0;
+    }
+    a.fx[c] = touch ? fxi : 0.0;
+    a.fy[c] = touch ? fyi : 0.0;
+    a.fz[c] = touch ? fzi : 0.0;
+    const std::size_t b = c - c0;
+    a.fn[b] = f.normal;
+    a.delta[b] = delta;
+    a.kn[b] = touch ? f.stiffness : 0.0;
+    a.half_rs[b] = touch ? 0.5 * rs : 0.0;
+    a.ratio[b] = delta / std::min(a.r[i], a.r[j]);
+  }
+}
+
+}  // namespace
+
+void Engine::drift_3d(double h) {
+  if (plate_.active) plate_.y += plate_.v * h;
+  if (list_.all_pairs) {  // a few particles: every pair listed, no displacement tracking
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      p_.x[i] += p_.vx[i] * h;
+      p_.y[i] += p_.vy[i] * h;
+      p_.z[i] += p_.vz[i] * h;
+    }
+    return;
+  }
+  const double reach = 0.5 * skin_ - list_.max_growth;
+  std::atomic<bool> far{!(reach > 0.0)};
+  auto particles = [&](int t, int T) {
+    const auto [i0, i1] = particle_range(t, T);
+    if (drift_particles_3d(i1 - i0, p_.x.data() + i0, p_.y.data() + i0, p_.z.data() + i0, p_.vx.data() + i0,
+                           p_.vy.data() + i0, p_.vz.data() + i0, list_.xb.data() + i0, list_.yb.data() + i0,
+                           list_.zb.data() + i0, reach, h))
+      far.store(true, std::memory_order_relaxed);
+  };
+  team_.run(particles);
+  if (far.load(std::memory_order_relaxed)) list_.need_build = true;
+}
+
+// Pass 2 in 3D, first part: each particle's sum of its pairs' forces and torques, in pair order.
+template <bool Friction>
+void Engine::pair_sums_3d(std::size_t i0, std::size_t i1) {
+  const std::size_t np = list_.pi.size();
+  const double* __restrict on_x = pair_out_.data();
+  const double* __restrict on_y = on_x + np;
+  const double* __restrict on_z = on_x + 2 * np;
+  const double* __restrict on_t = on_x + 3 * np;  // entry h = 2c + side: its torque at 3h .. 3h + 2
+  const std::int32_t* __restrict incidence = list_.incidence.data();
+  const std::int32_t* __restrict start = list_.incidence_start.data();
+  static constexpr double kSide[2] = {1.0, -1.0};
+  double *__restrict fx = p_.fx.data(), *__restrict fy = p_.fy.data(), *__restrict fz = p_.fz.data();
+  double *__restrict tx = p_.torque_x.data(), *__restrict ty = p_.torque_y.data(), *__restrict tz = p_.torque.data();
+  for (std::size_t i = i0; i < i1; ++i) {
+    double sx = 0.0, sy = 0.0, sz = 0.0, ux = 0.0, uy = 0.0, uz = 0.0;
+    for (std::int32_t q = start[i]; q < start[i + 1]; ++q) {
+      const auto h = static_cast<std::size_t>(incidence[q]);
+      const double side = kSide[h & 1];
+      sx += side * on_x[h >> 1];
+      sy += side * on_y[h >> 1];
+      sz += side * on_z[h >> 1];
+      if constexpr (Friction) {
+        ux += on_t[3 * h];
+        uy += on_t[3 * h + 1];
+        uz += on_t[3 * h + 2];
+      }
+    }
+    fx[i] = sx;
+    fy[i] = sy;
+    fz[i] = sz;
+    if constexpr (Friction) {
+      tx[i] = ux;
+      ty[i] = uy;
+      tz[i] = uz;
+    }
+  }
+}
+
+// Pass 2 in 3D, second part: the cylinder (slot 0), the floor and the plate of particles [i0, i1)
+// (any plane of planes() that is present), with their statistics and the plate's force.
+template <class Law, bool Friction>
+void Engine::wall_forces_3d(std::size_t i0, std::size_t i1, ContactStats& s, double& plate_force) {
+  const Particles& p = p_;
+  const Walls& W = params_.walls;
+  const ContactCoefficients q{eta_, kappa_, params_.mu_wall, dt_};
+  auto wall = [&](std::size_t i, double delta, const Vec3& n, double wvy, double wdvy, double* hist) {
+    const double kc = W.k > 0 ? contact_stiffness(p.k[i], W.k) : p.k[i];
+    const Vec3 dv{-p.vx[i], wvy - p.vy[i], -p.vz[i]};
+    const double vn = (dv.x - dvx_[i]) * n.x + (dv.y + wdvy - dvy_[i]) * n.y + (dv.z - dvz_[i]) * n.z;
+    const double a = p.r[i] - delta;  // lever arm to the wall
+    Vec3 vt{0.0, 0.0, 0.0}, h{0.0, 0.0, 0.0};
+    if constexpr (Friction) {
+      const Vec3 wn = cross({p.omega_x[i], p.omega_y[i], p.omega[i]}, n);
+      vt = tangential_part({dv.x - a * wn.x, dv.y - a * wn.y, dv.z - a * wn.z}, n);
+      h = rotated_onto_plane({hist[0], hist[1], hist[2]}, n);
+    }
+    const ContactForce3 f = Law::template interact<Friction>(ContactKinematics3{true, kc, p.r[i], p.m[i], delta, vn, vt}, q, h);
+    p_.fx[i] += -f.normal * n.x + f.tangential.x;
+    p_.fy[i] += -f.normal * n.y + f.tangential.y;
+    p_.fz[i] += -f.normal * n.z + f.tangential.z;
+    if constexpr (Friction) {
+      hist[0] = f.tangential.x;
+      hist[1] = f.tangential.y;
+      hist[2] = f.tangential.z;
+      const Vec3 nF = cross(n, f.tangential);
+      p_.torque_x[i] += a * nF.x;
+      p_.torque_y[i] += a * nF.y;
+      p_.torque[i] += a * nF.z;
+    }
+    s.kn_max = std::max(s.kn_max, f.stiffness);
+    s.sum_normal_force += f.normal;
+    ++s.wall_contacts;
+    s.sum_overlap += delta;
+    s.sum_radius += p.r[i];
+    if (delta > s.max_overlap_ratio * p.r[i]) {
+      s.max_overlap_ratio = delta / p.r[i];
+      s.max_overlap_particle = static_cast<long>(i);
+    }
+    return f.normal;
+  };
+  auto drop = [](double* hist) { hist[0] = hist[1] = hist[2] = 0.0; };
+  // The particles a fixed body's neighbour index lists in [i0, i1), or every one (the plate).
+  auto for_near = [&](std::size_t w, const auto& contact) {
+    if (w < list_.wall_near.size()) {
+      const std::vector<std::int32_t>& near = list_.wall_near[w];
+      for (auto it = std::lower_bound(near.begin(), near.end(), static_cast<std::int32_t>(i0));
+           it != near.end() && static_cast<std::size_t>(*it) < i1; ++it)
+        contact(static_cast<std::size_t>(*it));
+    } else {
+      for (std::size_t i = i0; i < i1; ++i) contact(i);
+    }
+  };
+  if (W.cylinder) {  // overlap r - (R - rho), normal radial outwards
+    const double R = 0.5 * W.width;
+    for_near(0, [&](std::size_t i) {
+      const double ex = p.x[i] - R, ez = p.z[i] - R, rho = std::sqrt(ex * ex + ez * ez);
+      const double delta = p.r[i] - (R - rho);
+      if (delta > 0.0) wall(i, delta, {ex / rho, 0.0, ez / rho}, 0.0, 0.0, ftw_[0].data() + 3 * i);
+      else drop(ftw_[0].data() + 3 * i);
+    });
+  }
+  std::array<Plane, 4> bodies = planes(W, plate_);
+  bodies[3].dvy = plate_dv_;
+  for (std::size_t w = 0; w < bodies.size(); ++w) {
+    const Plane& pl = bodies[w];
+    if (!pl.present) continue;
+    const double* c = pl.axis == 0 ? p.x.data() : p.y.data();
+    for_near(w, [&](std::size_t i) {
+      const double delta = p.r[i] - (pl.offset - pl.sign * c[i]);
+      if (delta > 0.0) {
+        const double fn = wall(i, delta, {pl.nx(), pl.ny(), 0.0}, pl.vy, pl.dvy, ftw_[w].data() + 3 * i);
+        if (w == 3) plate_force += fn;
+      } else {
+        drop(ftw_[w].data() + 3 * i);
+      }
+    });
+  }
+}
+
+}  // namespace swelldem::dem
