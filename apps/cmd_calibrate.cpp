@@ -96,7 +96,7 @@ void add_calibrate_inputs(CLI::App& c, CalibrateArgs& o) {
   add_logger_options(c, o.t0_h, o.h0_mm);
   add_scene_options(c, o.scene, "scene file (TOML)", "override a scene key, key=value (repeatable; after the driver settings)");
   c.add_option("--force", o.force, "plate force F in N [default: the scene's]")->check(positive());
-  c.add_option("--stress-kpa", o.stress_kpa, "vertical stress in kPa, applied as F = p * W * d_mean")
+  c.add_option("--stress-kpa", o.stress_kpa, "vertical stress in kPa, applied as F = p * W * d_mean (dimension = 3: F = p * pi W^2/4, W the cylinder diameter)")
       ->check(positive());
   c.add_option("--tau-h", o.tau_h, "tau of eq. 3 in hours for a measured time axis [default: fitted]")
       ->check(positive());

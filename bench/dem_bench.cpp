@@ -13,6 +13,17 @@
 //                                  of 407 to 40 700 particles: the speed-up and the break-even N.
 //   dem_bench lammps_data FILE     writes the prepared packing (F = 0.5 N) and the plate as a row
 //                                  of spheres as a LAMMPS data file (bench/peers/run.sh).
+//   dem_bench lammps_data FILE 3 [n]  the 3D cell instead (n grains, default 1000, 16 mm cylinder,
+//                                  F = 0.5 N) as a LAMMPS data file: atom_style sphere, one line
+//                                  "id type diameter density x y z" per grain (type 1, SI units), the
+//                                  box [0, D] x [0, 3 h0] x [0, D]; the cylinder (axis x = z = D/2,
+//                                  vertical y), the plate height h0, its mass and F, k0 and dt in the
+//                                  title line and on stdout. No plate spheres: the plate is a wall.
+//   dem_bench cell3d [steps] [n ...]  the 3D cell: for each n (default 1000 4000 16000) the
+//                                  preparation's wall and CPU time (F = 0.5 N, one thread), then
+//                                  `steps` (default 2000) swelling steps of the rate driver with 1
+//                                  and with 2 threads: particle-steps per CPU second and ns per
+//                                  particle-step (wall clock for the 2-thread speed-up).
 //   dem_bench kernels [steps]      what a scene pays for: each specialised kernel against the
 //                                  general kernel on the same scene (mu = 0, x unchanged, g = 0, the
 //                                  two-particle column), interleaved repetitions, 95 % CI.
@@ -267,6 +278,69 @@ void lammps_data(const std::string& file) {
   std::printf("particles %zu plate_spheres %d dt %.9g k0 %.9g force %g width %.9g plate_y %.9g\n", q.size(), row,
               o.engine.dt(), s.k0, s.force, s.width, p.loaded.plate.y);
 }
+// The 3D cell of n grains at F = 0.5 N (the other keys the defaults).
+Scene cell_scene(int n) {
+  Scene s;
+  s.dimension = 3;
+  s.n_particles = n;
+  s.force = 0.5;
+  return s;
+}
+
+void lammps_data_3d(const std::string& file, int n) {
+  const Scene s = cell_scene(n);
+  const Packing p = prepare(s);
+  const Particles& q = p.loaded.particles;
+  const Oedometer o = swelling_oedometer(p, s);
+  std::FILE* f = std::fopen(file.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write " + file);
+  std::fprintf(f,
+               "swelldem 3D cell, seed %llu: cylinder diameter %.17g axis x = z = %.17g (y vertical), plate y %.17g "
+               "mass %.17g force %g, k0 %.9g, dt %.9g (dem_bench lammps_data FILE 3)\n\n%zu atoms\n1 atom types\n\n",
+               static_cast<unsigned long long>(s.seed), s.width, 0.5 * s.width, p.loaded.plate.y, p.loaded.plate.mass,
+               s.force, s.k0, o.engine.dt(), q.size());
+  std::fprintf(f, "0 %.17g xlo xhi\n0 %.17g ylo yhi\n0 %.17g zlo zhi\n\nAtoms # sphere\n\n", s.width,
+               3.0 * p.loaded.plate.y, s.width);
+  for (std::size_t i = 0; i < q.size(); ++i)
+    std::fprintf(f, "%zu 1 %.17g %.17g %.17g %.17g %.17g\n", i + 1, 2 * q.r[i],
+                 q.m[i] / swelldem::sphere_mass(1.0, q.r[i]), q.x[i], q.y[i], q.z[i]);
+  std::fclose(f);
+  std::printf("particles %zu dt %.9g k0 %.9g force %g diameter %.9g plate_y %.9g plate_mass %.9g\n", q.size(),
+              o.engine.dt(), s.k0, s.force, s.width, p.loaded.plate.y, p.loaded.plate.mass);
+}
+
+// `steps` rate-driver swelling steps of the packing with `threads`: CPU and wall seconds.
+std::pair<double, double> swell_cell(const Packing& p, const Scene& s, long steps, int threads) {
+  Oedometer o = swelling_oedometer(p, s);
+  o.engine.set_threads(threads);
+  const swelldem::GrowthLaw law(s.x_max, static_cast<double>(s.steps) / std::log(100.0));
+  const double c0 = cpu_seconds(), w0 = wall_seconds();
+  for (long k = 1; k <= steps; ++k) {
+    o.engine.step();
+    o.growth.apply(o.engine, law.x(static_cast<double>(k)));
+    check_guards(o, k % 100 == 0);
+  }
+  return {cpu_seconds() - c0, wall_seconds() - w0};
+}
+
+void cell3d(long steps, const std::vector<int>& counts) {
+  std::printf("3D cell (16 mm cylinder, F = 0.5 N): preparation, then %ld swelling steps (rate driver, 100000-step "
+              "schedule)\n%7s %9s %9s %9s %9s %12s %9s %9s\n",
+              steps, "n", "prep_cpu", "prep_wall", "h0_mm", "steps", "psteps/cpu", "ns/pstep", "2thr_x");
+  for (int n : counts) {
+    const Scene s = cell_scene(n);
+    const double c0 = cpu_seconds(), w0 = wall_seconds();
+    const Packing p = prepare(s);
+    const double prep_cpu = cpu_seconds() - c0, prep_wall = wall_seconds() - w0;
+    const auto [cpu1, wall1] = swell_cell(p, s, steps, 1);
+    const auto [cpu2, wall2] = swell_cell(p, s, steps, 2);
+    (void)cpu2;
+    const double psteps = static_cast<double>(steps) * n;
+    std::printf("%7d %9.1f %9.1f %9.3f %9ld %12.4g %9.1f %9.2f\n", n, prep_cpu, prep_wall, 1e3 * p.h0,
+                p.deposition_steps + p.loading_steps, psteps / cpu1, 1e9 * cpu1 / psteps, wall1 / wall2);
+  }
+}
+
 // Interleaved repetitions of a general/specialised pair: rep k times the general variant, then the
 // specialised one, so slow phases of a shared machine hit both alike. Prints the median time per
 // step of each and the geometric mean of the per-repetition ratios with its 95 % confidence
@@ -579,7 +653,14 @@ int main(int argc, char** argv) try {
     throughput(arg > 0 ? arg : 100000, argc > 3 ? std::atoi(argv[3]) : 1, argc > 4 ? std::atoi(argv[4]) : 1);
   else if (mode == "scaling") scaling(arg > 0 ? arg : 2000);
   else if (mode == "threads") threads_study(arg > 0 ? arg : 2000);
+  else if (mode == "lammps_data" && argc > 3 && std::atoi(argv[3]) == 3)
+    lammps_data_3d(argv[2], argc > 4 ? std::atoi(argv[4]) : 1000);
   else if (mode == "lammps_data" && argc > 2) lammps_data(argv[2]);
+  else if (mode == "cell3d") {
+    std::vector<int> counts;
+    for (int a = 3; a < argc; ++a) counts.push_back(std::atoi(argv[a]));
+    cell3d(arg > 0 ? arg : 2000, counts.empty() ? std::vector<int>{1000, 4000, 16000} : counts);
+  }
   else if (mode == "kernels") kernels(arg > 0 ? arg : 20000);
   else if (mode == "prepare")
     prepare_study(arg > 0 ? static_cast<int>(arg) : 32, argc > 3 ? std::atof(argv[3]) : 0.5,
@@ -591,7 +672,9 @@ int main(int argc, char** argv) try {
     reload_study(arg > 0 ? static_cast<int>(arg) : 32, argc > 3 ? std::atof(argv[3]) : 0.909,
                  argc > 4 ? std::atof(argv[4]) : 0.5);
   else {
-    std::printf("usage: dem_bench throughput|scaling|threads|lammps_data|kernels|prepare|prepare_ab|reload [N] ...\n");
+    std::printf("usage: dem_bench throughput|scaling|threads|lammps_data|cell3d|kernels|prepare|prepare_ab|reload [N] ...\n"
+                "  dem_bench lammps_data FILE 3 [n]: the 3D cell as a LAMMPS data file (atom_style sphere: id type "
+                "diameter density x y z, type 1 grains, SI; cylinder, plate and dt in the title line)\n");
     return 1;
   }
   return 0;

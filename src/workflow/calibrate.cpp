@@ -48,10 +48,14 @@ dem::Scene prediction_scene(const CalibrateOptions& o, CalibrationResult& r) {
   } else if (o.stress_kpa) {
     scene.force = force_from_stress(scene, *o.stress_kpa * 1e3);
     sources["force"] = dem::option_source("--stress-kpa");
-    r.force_how = fmt::format(
-        "from the stress p = {:.6g} kPa as F = p · W · d̄ with W = {:.6g} mm and d̄ = {:.6g} µm (the 2D layer is one "
-        "mean diameter thick)",
-        *o.stress_kpa, scene.width * 1e3, 0.5 * (scene.d_min + scene.d_max) * 1e6);
+    if (scene.dimension == 3)
+      r.force_how = fmt::format("from the stress p = {:.6g} kPa as F = p · π D²/4 with D = {:.6g} mm (the cylinder)",
+                                *o.stress_kpa, scene.width * 1e3);
+    else
+      r.force_how = fmt::format(
+          "from the stress p = {:.6g} kPa as F = p · W · d̄ with W = {:.6g} mm and d̄ = {:.6g} µm (the 2D layer is one "
+          "mean diameter thick)",
+          *o.stress_kpa, scene.width * 1e3, 0.5 * (scene.d_min + scene.d_max) * 1e6);
   }
   dem::validate(scene, sources);
   return scene;
@@ -84,6 +88,7 @@ CalibrateOptions default_calibrate_options(const std::string& data_dir) {
 }
 
 double force_from_stress(const dem::Scene& scene, double stress_pa) {
+  if (scene.dimension == 3) return stress_pa * dem::plate_area(scene);  // the cylinder's cross-section
   return stress_pa * scene.width * 0.5 * (scene.d_min + scene.d_max);
 }
 

@@ -59,7 +59,7 @@ struct CalibrateOptions {
 // scenes/oedometer.toml.
 CalibrateOptions default_calibrate_options(const std::string& data_dir);
 
-// F = p W d̄ for a stress p (Pa) on the 2D layer of the scene.
+// F = p W d̄ for a stress p (Pa) on the 2D layer of the scene; F = p π W²/4 on the 3D cylinder (dem::plate_area).
 double force_from_stress(const dem::Scene& scene, double stress_pa);
 
 struct InputFile {
