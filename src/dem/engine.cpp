@@ -292,6 +292,19 @@ SWELLDEM_INLINE inline ContactStats pair_statistics(std::size_t c0, std::size_t 
   return s;
 }
 
+// The statistics of the pairs' blocks in order, then of the walls' blocks in order; the plate's force.
+ContactStats block_totals(const std::vector<ContactStats>& pair_blocks, const std::vector<ContactStats>& wall_blocks,
+                          const std::vector<double>& plate_blocks, double& plate_force) {
+  ContactStats s;
+  for (const ContactStats& b : pair_blocks) add_block(s, b);
+  plate_force = 0.0;
+  for (std::size_t b = 0; b < wall_blocks.size(); ++b) {
+    add_block(s, wall_blocks[b]);
+    plate_force += plate_blocks[b];
+  }
+  return s;
+}
+
 }  // namespace
 
 template <int Dim, class Law, bool Friction>
@@ -371,16 +384,7 @@ void Engine::forces() {
     };
     team_.run(waiting_blocks);
   }
-  // Pairs' blocks in order, then the walls' blocks in order.
-  ContactStats s;
-  for (const ContactStats& b : pair_stats_) add_block(s, b);
-  double plate_force = 0.0;
-  for (std::size_t b = 0; b < particle_blocks; ++b) {
-    add_block(s, wall_stats_[b]);
-    plate_force += block_plate_[b];
-  }
-  stats_ = s;
-  plate_.contact_force = plate_force;
+  stats_ = block_totals(pair_stats_, wall_stats_, block_plate_, plate_.contact_force);
 }
 
 // Pass 2 for particles [i0, i1), first part: the sums of their pairs' forces and torques.

@@ -8,10 +8,13 @@
 //                          a law is given and returns, and the parts the laws share
 //   neighbour list ....... dem/neighbour_list.hpp (Verlet list from a cell list, its indexes by particle
 //                          and by chunk, the particles near each wall, the pairs' tangential history)
-//   force loop ........... src/dem/engine.cpp, Engine::forces<Law, Friction>: pair_forces (pass 1, each
+//   force loop ........... src/dem/engine.cpp, Engine::forces<Dim, Law, Friction>: pair_forces (pass 1, each
 //                          pair's kinematics handed to Law::interact), then pair_sums and wall_forces
 //                          (pass 2, each particle's sum, its walls and the plate through the same law)
-//   integrator ........... src/dem/engine.cpp, Engine::step (velocity Verlet), Engine::kick<Gravity, LocalDamping, Rotation>
+//   integrator ........... src/dem/engine.cpp, Engine::step (velocity Verlet), Engine::kick<Dim, Gravity, LocalDamping, Rotation>
+//   the 3D cell .......... src/dem/engine_3d.hpp: the 3D kick, drift, pass 1 (pair_forces_3d) and pass 2
+//                          (pair_sums_3d, wall_forces_3d: the cylinder, floor and plate)
+//   construction ......... src/dem/engine_setup.cpp (state, settings, time step, the measures)
 //   measures ............. dem/measures.hpp (contact statistics, kinetic energy, unbalanced force, gaps)
 //   growth / softening ... dem/growth.hpp (the hook the drivers call after each step)
 //   preparation .......... dem/preparation.hpp (cloud, deposition, loading: a Packing)
