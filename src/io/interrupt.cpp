@@ -56,6 +56,14 @@ void remove_while_written(const fs::path& p) {
   ::_exit(128 + sig);  // only if the default action did not end the process
 }
 
+// The cleanup thread; set before forward_to_cleanup() is installed.
+pthread_t cleanup_thread;
+
+// The handler, for a signal delivered to a thread that does not block it (one that a library
+// started before main(), e.g. a BLAS thread pool): hands it on to the cleanup thread, which waits
+// for it in sigwait(). pthread_kill is async-signal-safe.
+void forward_to_cleanup(int sig) { pthread_kill(cleanup_thread, sig); }
+
 // At exit, wait for a cleanup already under way instead of cutting it short.
 void wait_for_cleanup_at_exit() {
   if (guards_held == 0) registry().mutex.lock();
@@ -75,10 +83,18 @@ void install_interrupt_cleanup() {
   }
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
   std::atexit(wait_for_cleanup_at_exit);
-  std::thread([set] {
+  std::thread waiter([set] {
     int sig = 0;
     if (sigwait(&set, &sig) == 0) clean_up_and_reraise(sig);
-  }).detach();
+  });
+  cleanup_thread = waiter.native_handle();
+  waiter.detach();
+  struct sigaction forward {};
+  forward.sa_handler = forward_to_cleanup;
+  forward.sa_flags = SA_RESTART;
+  sigfillset(&forward.sa_mask);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP})
+    if (sigismember(&set, sig) == 1) sigaction(sig, &forward, nullptr);
 }
 
 InterruptGuard::InterruptGuard() : lock_(registry().mutex) { ++guards_held; }

@@ -3,8 +3,8 @@
 // A run stopped by Ctrl-C (SIGINT), SIGTERM or SIGHUP must not leave its
 // temporary folder behind. A signal handler may only call async-signal-safe
 // functions, which rules out walking and deleting a folder tree, and a flag
-// set by a handler would have to be polled by every long computation. So no
-// handler is installed: install_interrupt_cleanup() blocks these signals in
+// set by a handler would have to be polled by every long computation. So the
+// cleanup is not done in a handler: install_interrupt_cleanup() blocks these signals in
 // the calling thread (call it first in main(), before any other thread
 // starts, so that every thread made later inherits the mask) and starts one
 // thread that waits for them with sigwait(). That thread runs in an ordinary
@@ -13,6 +13,10 @@
 // into it), restores the signal's default action and raises it again, so the
 // process ends as killed by that signal (a shell shows 128 + its number). It
 // never gives the lock back, so nothing registered can be created again.
+// Threads that a library starts before main() (OpenBLAS starts its pool when
+// it is loaded) do not have the mask, and a signal sent to the process may be
+// delivered to one of them: for them a handler is installed that only hands
+// the signal on to the waiting thread (pthread_kill, async-signal-safe).
 //
 // Whoever creates, moves or removes a registered path does it inside an
 // InterruptGuard, which holds the same lock: an interrupt waits until a
