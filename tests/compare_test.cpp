@@ -535,5 +535,34 @@ TEST(CliCompare, ALoggerFileDrawsItsReadingsBeforeT0AndClockStampsCompareAsMinut
   EXPECT_EQ(test::read_file(minutes / "compare.png"), test::read_file(stamps / "compare.png"));
 }
 
+// Without readings before t0 a logger file is the Δh/h0 curve in other units: the same figure, byte for byte.
+TEST(CliCompare, ALoggerFileWithoutReadingsBeforeT0DrawsTheDhH0CurvesFigure) {
+  const auto dir = test::scratch_dir("cli_compare_logger_same_figure");
+  const TwoFiles f = same_curve_twice();
+  // drop the six readings under load before the swelling start (the two header lines, then rows 3-8)
+  std::istringstream in(f.logger);
+  std::string row, logger;
+  for (int line = 1; std::getline(in, row); ++line)
+    if (line <= 2 || line > 8) logger += row + "\n";
+  std::ofstream(dir / "dh.csv") << f.dh;
+  std::ofstream(dir / "minutes.csv") << logger;
+  {
+    std::ofstream pred(dir / "curve.csv");
+    pred << "x,dh_h0\n";
+    const PredictedCurve p = reference_prediction();
+    for (std::size_t i = 0; i < p.x.size(); ++i) pred << fmt::format("{:.17g},{:.17g}\n", p.x[i], p.dh_h0[i]);
+  }
+  const auto run = [&](const std::string& file, const std::string& t0) {
+    const auto r = test::run_cli("compare --measured " + (dir / file).string() + " --predicted " +
+                                 (dir / "curve.csv").string() + " --tau-h 3 " + t0 + " --out " + (dir / file).string() +
+                                 ".out");
+    EXPECT_EQ(r.status, 0) << file << ": " << r.out;
+    return dir / (file + ".out");
+  };
+  const auto dh = run("dh.csv", ""), minutes = run("minutes.csv", "--t0-h 1.5");
+  ASSERT_TRUE(test::is_whole_png(dh / "compare.png"));
+  EXPECT_EQ(test::read_file(dh / "compare.png"), test::read_file(minutes / "compare.png"));
+}
+
 }  // namespace
 }  // namespace swelldem
