@@ -499,6 +499,22 @@ namespace {
 
 // swelldem compare on one curve written three ways: Δh/h0 against hours, a logger in elapsed minutes
 // with 90 min under load before t0, and that logger in clock stamps.
+// The reference prediction as a curve.csv, and `swelldem compare` of dir/file against it (tau 3 h) into dir/file.out.
+void write_reference_prediction(const std::filesystem::path& path) {
+  std::ofstream pred(path);
+  pred << "x,dh_h0\n";
+  const PredictedCurve p = reference_prediction();
+  for (std::size_t i = 0; i < p.x.size(); ++i) pred << fmt::format("{:.17g},{:.17g}\n", p.x[i], p.dh_h0[i]);
+}
+
+std::filesystem::path compare_in(const std::filesystem::path& dir, const std::string& file, const std::string& t0) {
+  const auto r = test::run_cli("compare --measured " + (dir / file).string() + " --predicted " +
+                               (dir / "curve.csv").string() + " --tau-h 3 " + t0 + " --out " + (dir / file).string() +
+                               ".out");
+  EXPECT_EQ(r.status, 0) << file << ": " << r.out;
+  return dir / (file + ".out");
+}
+
 TEST(CliCompare, ALoggerFileDrawsItsReadingsBeforeT0AndClockStampsCompareAsMinutes) {
   const auto dir = test::scratch_dir("cli_compare_logger");
   const TwoFiles f = same_curve_twice();
@@ -506,18 +522,9 @@ TEST(CliCompare, ALoggerFileDrawsItsReadingsBeforeT0AndClockStampsCompareAsMinut
     std::ofstream(dir / "dh.csv") << f.dh;
     std::ofstream(dir / "minutes.csv") << f.logger;
     std::ofstream(dir / "stamps.csv") << with_clock_stamps(f.logger, 6, "Z", 'T');
-    std::ofstream pred(dir / "curve.csv");
-    pred << "x,dh_h0\n";
-    const PredictedCurve p = reference_prediction();
-    for (std::size_t i = 0; i < p.x.size(); ++i) pred << fmt::format("{:.17g},{:.17g}\n", p.x[i], p.dh_h0[i]);
   }
-  const auto run = [&](const std::string& file, const std::string& t0) {
-    const auto r = test::run_cli("compare --measured " + (dir / file).string() + " --predicted " +
-                                 (dir / "curve.csv").string() + " --tau-h 3 " + t0 + " --out " + (dir / file).string() +
-                                 ".out");
-    EXPECT_EQ(r.status, 0) << file << ": " << r.out;
-    return dir / (file + ".out");
-  };
+  write_reference_prediction(dir / "curve.csv");
+  const auto run = [&](const std::string& file, const std::string& t0) { return compare_in(dir, file, t0); };
   const auto dh = run("dh.csv", ""), minutes = run("minutes.csv", "--t0-h 1.5"),
              stamps = run("stamps.csv", "--t0-at 2026-03-01T07:30:00Z");
   for (const auto& out : {dh, minutes, stamps}) EXPECT_TRUE(test::is_whole_png(out / "compare.png")) << out;
@@ -546,19 +553,8 @@ TEST(CliCompare, ALoggerFileWithoutReadingsBeforeT0DrawsTheDhH0CurvesFigure) {
     if (line <= 2 || line > 8) logger += row + "\n";
   std::ofstream(dir / "dh.csv") << f.dh;
   std::ofstream(dir / "minutes.csv") << logger;
-  {
-    std::ofstream pred(dir / "curve.csv");
-    pred << "x,dh_h0\n";
-    const PredictedCurve p = reference_prediction();
-    for (std::size_t i = 0; i < p.x.size(); ++i) pred << fmt::format("{:.17g},{:.17g}\n", p.x[i], p.dh_h0[i]);
-  }
-  const auto run = [&](const std::string& file, const std::string& t0) {
-    const auto r = test::run_cli("compare --measured " + (dir / file).string() + " --predicted " +
-                                 (dir / "curve.csv").string() + " --tau-h 3 " + t0 + " --out " + (dir / file).string() +
-                                 ".out");
-    EXPECT_EQ(r.status, 0) << file << ": " << r.out;
-    return dir / (file + ".out");
-  };
+  write_reference_prediction(dir / "curve.csv");
+  const auto run = [&](const std::string& file, const std::string& t0) { return compare_in(dir, file, t0); };
   const auto dh = run("dh.csv", ""), minutes = run("minutes.csv", "--t0-h 1.5");
   ASSERT_TRUE(test::is_whole_png(dh / "compare.png"));
   EXPECT_EQ(test::read_file(dh / "compare.png"), test::read_file(minutes / "compare.png"));
