@@ -34,7 +34,11 @@ LoggerOptions logger_options(const py::dict& o) {
   check_non_negative(t0_h, "--t0-h");
   const auto h0_mm = optional_option<double>(o, "h0_mm");
   if (h0_mm) check_positive(*h0_mm, "--h0-mm");
-  return LoggerOptions{t0_h * 3600.0, h0_mm ? *h0_mm * 1e-3 : 0.0};
+  LoggerOptions logger;
+  logger.t0 = t0_h * 3600.0;
+  logger.h0 = h0_mm ? *h0_mm * 1e-3 : 0.0;
+  logger.t0_stamp = option(o, "t0_at", std::string());
+  return logger;
 }
 
 namespace {
@@ -82,16 +86,17 @@ py::dict sample_arrays(const infer::PosteriorSamples& s, const infer::ParameterS
   const auto n = static_cast<std::size_t>(s.z.rows());
   const Eigen::Index per_chain = s.z.rows() / std::max(1, s.chains);
   py::array_t<long long> chain(static_cast<py::ssize_t>(n));
-  std::vector<double> k0(n), beta_k(n), gamma_k(n), tau(n);
+  std::vector<double> k0(n), beta_k(n), gamma_k(n), tau(n), mu(n);
   for (std::size_t k = 0; k < n; ++k) {
     const auto row = static_cast<Eigen::Index>(k);
-    const Eigen::Vector4d v = p.values(s.z.row(row).transpose());
+    const infer::ParameterValues v = p.values(s.z.row(row).transpose());
     chain.mutable_data()[k] = row / per_chain;
-    k0[k] = v[0], beta_k[k] = v[1], gamma_k[k] = v[2], tau[k] = v[3];
+    k0[k] = v[0], beta_k[k] = v[1], gamma_k[k] = v[2], tau[k] = v[3], mu[k] = v[4];
   }
   py::dict d;
   d["chain"] = chain;
   d["k0"] = to_array(k0), d["beta_k"] = to_array(beta_k), d["gamma_k"] = to_array(gamma_k), d["tau"] = to_array(tau);
+  d["mu"] = to_array(mu);
   d["log_posterior"] = to_array(s.log_density);
   return d;
 }

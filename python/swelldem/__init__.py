@@ -282,7 +282,7 @@ def calibrate(*, compression=None, measured=None, config=None, set=None, force=N
               noise_sd=None, threads=None, out=None, no_plot=None, progress=None, column=None,
               header_row=None, delimiter=None, decimal=None, measured_column=None,
               measured_header_row=None, measured_delimiter=None, measured_decimal=None, t0_h=None,
-              h0_mm=None, contact=None, contact_sd=None, baseline_readings=None, at_break=None, cyclic=None,
+              t0_at=None, h0_mm=None, contact=None, contact_sd=None, baseline_readings=None, at_break=None, cyclic=None,
               cycle_tolerance=None, mode=None, weights=None, loss=None, loss_scale=None, beta=None, fix=None,
               free=None, brittle=None, starts=None, max_iterations=None, min_r2=None, flag_z=None,
               lack_of_fit_level=None, accept_lack_of_fit=None):
@@ -302,7 +302,7 @@ def calibrate(*, compression=None, measured=None, config=None, set=None, force=N
                out=out and os.fspath(out), no_plot=no_plot, progress=progress, header_row=header_row,
                delimiter=delimiter, decimal=decimal, measured_header_row=measured_header_row,
                measured_delimiter=measured_delimiter, measured_decimal=measured_decimal, t0_h=t0_h,
-               h0_mm=h0_mm, **_record(contact, contact_sd, baseline_readings, at_break, cyclic,
+               t0_at=t0_at, h0_mm=h0_mm, **_record(contact, contact_sd, baseline_readings, at_break, cyclic,
                                       cycle_tolerance)),
         _given(column=column, measured_column=measured_column, mode=mode, weights=weights, loss=loss,
                loss_scale=loss_scale, beta=beta, fix=fix, free=free, brittle=brittle, starts=starts,
@@ -342,7 +342,8 @@ def _numbers(value):
 
 def infer(*, measured=None, force=None, compression=None, config=None, set=None, params=None, tau_h=None,
           noise_sd=None, budget=None, seed=None, threads=None, out=None, no_plot=None, progress=None,
-          window_um=None, t0_h=None, h0_mm=None, column=None, header_row=None, delimiter=None, decimal=None,
+          window_um=None, t0_h=None, t0_at=None, h0_mm=None, column=None, header_row=None, delimiter=None,
+          decimal=None,
           measured_column=None, measured_header_row=None, measured_delimiter=None, measured_decimal=None,
           mode=None, weights=None, loss=None, loss_scale=None, beta=None, fix=None, free=None, brittle=None,
           starts=None, max_iterations=None, min_r2=None, flag_z=None, lack_of_fit_level=None,
@@ -351,7 +352,7 @@ def infer(*, measured=None, force=None, compression=None, config=None, set=None,
 
     ``measured`` is one curve file or a list, each with its plate force in ``force`` (N, same
     order), or (path, force) pairs. Returns {"summary": infer.json's content, "samples": the joint
-    posterior's samples as arrays (chain, k0, beta_k, gamma_k, tau in SI, log_posterior), the
+    posterior's samples as arrays (chain, k0, beta_k, gamma_k, tau in SI, mu, log_posterior), the
     columns of posterior.csv, "compression_samples": the same for the compression tests alone,
     "predictive": one band per curve (force, x, mean, lo, hi, sd)}, and with ``out`` also "files".
     ``progress(done, total)`` after each DEM run.
@@ -362,7 +363,8 @@ def infer(*, measured=None, force=None, compression=None, config=None, set=None,
         _given(data_dir=data_dir(), compression=compression and os.fspath(compression), measured=files,
                force=forces, config=path, set=overrides, params=params, tau_h=tau_h, noise_sd=noise_sd,
                budget=budget, seed=seed, threads=threads, out=out and os.fspath(out), no_plot=no_plot,
-               progress=progress, window_um=window_um, t0_h=t0_h, h0_mm=h0_mm, header_row=header_row,
+               progress=progress, window_um=window_um, t0_h=t0_h, t0_at=t0_at, h0_mm=h0_mm,
+               header_row=header_row,
                delimiter=delimiter, decimal=decimal, measured_header_row=measured_header_row,
                measured_delimiter=measured_delimiter, measured_decimal=measured_decimal),
         _given(column=column, measured_column=measured_column, mode=mode, weights=weights, loss=loss,

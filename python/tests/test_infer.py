@@ -53,13 +53,13 @@ def test_infer_files_equal_cli_files_byte_for_byte(runs):
 def test_infer_samples_are_posterior_csv(runs):
     root, want, r, _ = runs
     rows = (root / "cli" / "posterior.csv").read_text().splitlines()
-    assert rows[0] == "chain,k0_Pa,beta_k,gamma_k,tau_s,log_posterior"
+    assert rows[0] == "chain,k0_Pa,beta_k,gamma_k,tau_s,mu,log_posterior"
     s = r["samples"]
     assert len(s["k0"]) == len(rows) - 1
     # posterior.csv holds 10 significant digits: the arrays written so are the file, cell for cell.
-    written = [f"{c},{a:.10g},{b:.10g},{g:.10g},{t:.10g},{lp:.10g}"
-               for c, a, b, g, t, lp in zip(s["chain"], s["k0"], s["beta_k"], s["gamma_k"], s["tau"],
-                                            s["log_posterior"])]
+    written = [f"{c},{a:.10g},{b:.10g},{g:.10g},{t:.10g},{m:.10g},{lp:.10g}"
+               for c, a, b, g, t, m, lp in zip(s["chain"], s["k0"], s["beta_k"], s["gamma_k"], s["tau"],
+                                               s["mu"], s["log_posterior"])]
     assert written == rows[1:]
     # k0 alone moves; the others stay at the fit's values (infer.json's "fixed").
     assert np.all(s["beta_k"] == want["fixed"]["beta_k"]) and np.all(s["tau"] == 5 * 3600.0)
