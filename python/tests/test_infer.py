@@ -64,7 +64,8 @@ def test_infer_samples_are_posterior_csv(runs):
     # k0 alone moves; the others stay at the fit's values (infer.json's "fixed").
     assert np.all(s["beta_k"] == want["fixed"]["beta_k"]) and np.all(s["tau"] == 5 * 3600.0)
     assert np.mean(s["k0"]) == pytest.approx(want["posterior"]["k0"]["mean"], rel=1e-12)
-    assert r["compression_samples"]["k0"].shape == s["k0"].shape
+    compression_rows = (root / "cli" / "compression_posterior.csv").read_text().splitlines()
+    assert r["compression_samples"]["k0"].shape == (len(compression_rows) - 1,)
 
 
 def test_infer_predictive_is_predictive_csv(runs):
@@ -97,7 +98,7 @@ def _module_refusal(**options):
     return e.value.message
 
 
-@pytest.mark.parametrize("case", ["pairs", "budget", "parameter", "mu"])
+@pytest.mark.parametrize("case", ["pairs", "budget", "parameter", "repeated"])
 def test_infer_refuses_as_the_cli(cli, compression, measured, tmp_path, case):
     """Each refusal comes before any DEM run, with the command's message (which exits 2)."""
     base = dict(compression=compression, set=INFER_SCENE, out=tmp_path / "py", no_plot=True, threads=1)
@@ -114,7 +115,7 @@ def test_infer_refuses_as_the_cli(cli, compression, measured, tmp_path, case):
                             "--force", 0.5, "--params", "k0,gamma_k", "--tau-h", 5, "--budget", 50)
         assert "--budget" in got and "2 curve(s)" in got
     else:
-        params = "k0,phi" if case == "parameter" else "k0,mu"
+        params = "k0,phi" if case == "parameter" else "k0,k0"
         got = _module_refusal(**base, measured=measured, force=0.2, params=params, tau_h=5)
         want = _cli_refusal(cli, *cli_base, "--measured", measured, "--force", 0.2, "--params", params,
                             "--tau-h", 5)
