@@ -13,6 +13,7 @@
 #include "swelldem/fit/compression.hpp"
 #include "swelldem/fit/stiffness_fit.hpp"
 #include "swelldem/fit/synthetic.hpp"
+#include "support/machine_records.hpp"
 
 namespace swelldem::fit {
 namespace {
@@ -23,12 +24,7 @@ namespace {
 SyntheticOptions machine_records() {
   SyntheticOptions o;
   o.breaks = 0;
-  o.seating_min = 5e-6;
-  o.seating_max = 20e-6;
-  o.tare_max = 2e-3;
-  o.noise = 1e-3;
-  o.displacement_step = 0.5e-6;
-  return o;
+  return test::as_machine_records(o);
 }
 
 TEST(Contact, MachineRecordsGiveTheTruthWithinTheIntervals) {

@@ -8,6 +8,7 @@
 #include "swelldem/fit/compression.hpp"
 #include "swelldem/fit/stiffness_fit.hpp"
 #include "swelldem/fit/synthetic.hpp"
+#include "support/machine_records.hpp"
 
 namespace swelldem::fit {
 namespace {
@@ -18,16 +19,11 @@ SyntheticOptions cyclic(double unloading_ratio) {
   SyntheticOptions o;
   o.breaks = 0;
   o.tests_per_group = 4;
-  o.seating_min = 5e-6;
-  o.seating_max = 20e-6;
-  o.tare_max = 2e-3;
-  o.noise = 1e-3;
-  o.displacement_step = 0.5e-6;
   o.cycles = 7;
   o.cycle_step = 10e-6;
   o.unloading_ratio = unloading_ratio;
   o.cv_dry = o.cv_wet = 0.0;  // every test of a group has the law's stiffness: the truth per test
-  return o;
+  return test::as_machine_records(o);
 }
 
 TEST(Cycles, SevenCyclesFoundWithTheirLoadingStiffnessWithinTwoPercent) {

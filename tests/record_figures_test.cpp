@@ -7,6 +7,7 @@
 #include <set>
 
 #include "support/files.hpp"
+#include "support/machine_records.hpp"
 #include "swelldem/fit/synthetic.hpp"
 #include "swelldem/report/plot.hpp"
 
@@ -27,12 +28,7 @@ fit::SyntheticOptions machine_records() {
   fit::SyntheticOptions o;
   o.x = {0.0405, 0.181};
   o.tests_per_group = 4;
-  o.seating_min = 5e-6;
-  o.seating_max = 20e-6;
-  o.tare_max = 2e-3;
-  o.noise = 1e-3;
-  o.displacement_step = 0.5e-6;
-  return o;
+  return test::as_machine_records(o);
 }
 
 std::set<std::string> files_in(const fs::path& dir) {
