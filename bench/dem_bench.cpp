@@ -13,12 +13,18 @@
 //                                  of 407 to 40 700 particles: the speed-up and the break-even N.
 //   dem_bench lammps_data FILE     writes the prepared packing (F = 0.5 N) and the plate as a row
 //                                  of spheres as a LAMMPS data file (bench/peers/run.sh).
-//   dem_bench lammps_data FILE 3 [n]  the 3D cell instead (n grains, default 1000, 16 mm cylinder,
-//                                  F = 0.5 N) as a LAMMPS data file: atom_style sphere, one line
+//   dem_bench lammps_data FILE 3 [n] [PACKING]  the 3D cell instead (n grains, default 1000, 16 mm
+//                                  cylinder, F = 0.5 N) as a LAMMPS data file in LAMMPS's frame: z up,
+//                                  the cylinder's axis x = y = 0 (swelldem's y is LAMMPS's z), one line
 //                                  "id type diameter density x y z" per grain (type 1, SI units), the
-//                                  box [0, D] x [0, 3 h0] x [0, D]; the cylinder (axis x = z = D/2,
-//                                  vertical y), the plate height h0, its mass and F, k0 and dt in the
-//                                  title line and on stdout. No plate spheres: the plate is a wall.
+//                                  box [-D/2, D/2]^2 x [0, 3 h0]; the plate height h0, its mass and F,
+//                                  k0 and dt in the title line and on stdout. Two atom types, no
+//                                  plate spheres: swell3d.lmp adds its plate as type 2. With PACKING, the same packing
+//                                  also as a swelldem packing file (for `swell3d`).
+//   dem_bench swell3d PACKING [steps] [reps]  a stored 3D packing: `reps` (default 3) runs of `steps`
+//                                  (default 20000) swelling steps of the rate driver, one thread, CPU
+//                                  us per grain-step of each (bench/peers/side3d.sh times LAMMPS on the
+//                                  same particles in between).
 //   dem_bench cell3d [steps] [n ...]  the 3D cell: for each n (default 1000 4000 16000) the
 //                                  preparation's wall and CPU time (F = 0.5 N, one thread), then
 //                                  `steps` (default 2000) swelling steps of the rate driver with 1
@@ -57,6 +63,7 @@
 
 #include "seed_mean_reference.hpp"
 #include "swelldem/dem/guards.hpp"
+#include "swelldem/dem/packing_file.hpp"
 #include "swelldem/dem/preparation.hpp"
 #include "swelldem/dem/simulation.hpp"
 #include "swelldem/fit/compression.hpp"
@@ -287,26 +294,34 @@ Scene cell_scene(int n) {
   return s;
 }
 
-void lammps_data_3d(const std::string& file, int n) {
+void lammps_data_3d(const std::string& file, int n, const std::string& packing_file) {
   const Scene s = cell_scene(n);
   const Packing p = prepare(s);
   const Particles& q = p.loaded.particles;
   const Oedometer o = swelling_oedometer(p, s);
+  const double c = 0.5 * s.width;  // swelldem's axis x = z = c, vertical y; LAMMPS's axis x = y = 0, vertical z
   std::FILE* f = std::fopen(file.c_str(), "w");
   if (!f) throw std::runtime_error("cannot write " + file);
   std::fprintf(f,
-               "swelldem 3D cell, seed %llu: cylinder diameter %.17g axis x = z = %.17g (y vertical), plate y %.17g "
-               "mass %.17g force %g, k0 %.9g, dt %.9g (dem_bench lammps_data FILE 3)\n\n%zu atoms\n1 atom types\n\n",
-               static_cast<unsigned long long>(s.seed), s.width, 0.5 * s.width, p.loaded.plate.y, p.loaded.plate.mass,
-               s.force, s.k0, o.engine.dt(), q.size());
-  std::fprintf(f, "0 %.17g xlo xhi\n0 %.17g ylo yhi\n0 %.17g zlo zhi\n\nAtoms # sphere\n\n", s.width,
-               3.0 * p.loaded.plate.y, s.width);
+               "swelldem 3D cell, seed %llu: cylinder diameter %.17g axis x = y = 0 (z up), plate z %.17g "
+               "mass %.17g force %g, k0 %.9g, dt %.9g (dem_bench lammps_data FILE 3)\n\n%zu atoms\n2 atom types\n\n",
+               static_cast<unsigned long long>(s.seed), s.width, p.loaded.plate.y, p.loaded.plate.mass, s.force, s.k0,
+               o.engine.dt(), q.size());
+  std::fprintf(f, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n0 %.17g zlo zhi\n\nAtoms # sphere\n\n", -c, c, -c, c,
+               3.0 * p.loaded.plate.y);
   for (std::size_t i = 0; i < q.size(); ++i)
     std::fprintf(f, "%zu 1 %.17g %.17g %.17g %.17g %.17g\n", i + 1, 2 * q.r[i],
-                 q.m[i] / swelldem::sphere_mass(1.0, q.r[i]), q.x[i], q.y[i], q.z[i]);
+                 q.m[i] / swelldem::sphere_mass(1.0, q.r[i]), q.x[i] - c, q.z[i] - c, q.y[i]);
   std::fclose(f);
-  std::printf("particles %zu dt %.9g k0 %.9g force %g diameter %.9g plate_y %.9g plate_mass %.9g\n", q.size(),
-              o.engine.dt(), s.k0, s.force, s.width, p.loaded.plate.y, p.loaded.plate.mass);
+  if (!packing_file.empty()) {
+    std::FILE* g = std::fopen(packing_file.c_str(), "w");
+    if (!g) throw std::runtime_error("cannot write " + packing_file);
+    const std::string text = packing_json(p);
+    std::fwrite(text.data(), 1, text.size(), g);
+    std::fclose(g);
+  }
+  std::printf("particles %zu dt %.9g k0 %.9g force %g diameter %.9g plate_y %.9g plate_mass %.9g schedule %ld\n",
+              q.size(), o.engine.dt(), s.k0, s.force, s.width, p.loaded.plate.y, p.loaded.plate.mass, s.steps);
 }
 
 // `steps` rate-driver swelling steps of the packing with `threads`: CPU and wall seconds.
@@ -338,6 +353,26 @@ void cell3d(long steps, const std::vector<int>& counts) {
     const double psteps = static_cast<double>(steps) * n;
     std::printf("%7d %9.1f %9.1f %9.3f %9ld %12.4g %9.1f %9.2f\n", n, prep_cpu, prep_wall, 1e3 * p.h0,
                 p.deposition_steps + p.loading_steps, psteps / cpu1, 1e9 * cpu1 / psteps, wall1 / wall2);
+  }
+}
+
+// A stored packing, `reps` runs of `steps` rate-driver swelling steps on one thread, each from the
+// loaded state: CPU us per grain-step of each run.
+void swell3d(const std::string& packing_file, long steps, int reps) {
+  const Packing p = read_packing(packing_file);
+  const Scene& s = p.scene;
+  {
+    Oedometer o = swelling_oedometer(p, s);
+    o.engine.step();
+    const double n = static_cast<double>(p.loaded.particles.size());
+    std::printf("listed pairs per grain %.2f, touching pairs per grain %.2f, wall contacts per grain %.3f\n",
+                static_cast<double>(o.engine.pair_count()) / n, static_cast<double>(o.engine.stats().pair_contacts) / n,
+                static_cast<double>(o.engine.stats().wall_contacts) / n);
+  }
+  for (int rep = 1; rep <= reps; ++rep) {
+    const auto [cpu, wall] = swell_cell(p, s, steps, 1);
+    std::printf("swelldem %7zu %4d %12.1f %16.4f\n", p.loaded.particles.size(), rep, 1e6 * wall / steps,
+                1e6 * cpu / steps / static_cast<double>(p.loaded.particles.size()));
   }
 }
 
@@ -654,13 +689,15 @@ int main(int argc, char** argv) try {
   else if (mode == "scaling") scaling(arg > 0 ? arg : 2000);
   else if (mode == "threads") threads_study(arg > 0 ? arg : 2000);
   else if (mode == "lammps_data" && argc > 3 && std::atoi(argv[3]) == 3)
-    lammps_data_3d(argv[2], argc > 4 ? std::atoi(argv[4]) : 1000);
+    lammps_data_3d(argv[2], argc > 4 ? std::atoi(argv[4]) : 1000, argc > 5 ? argv[5] : "");
   else if (mode == "lammps_data" && argc > 2) lammps_data(argv[2]);
   else if (mode == "cell3d") {
     std::vector<int> counts;
     for (int a = 3; a < argc; ++a) counts.push_back(std::atoi(argv[a]));
     cell3d(arg > 0 ? arg : 2000, counts.empty() ? std::vector<int>{1000, 4000, 16000} : counts);
   }
+  else if (mode == "swell3d" && argc > 2)
+    swell3d(argv[2], argc > 3 ? std::atol(argv[3]) : 20000, argc > 4 ? std::atoi(argv[4]) : 3);
   else if (mode == "kernels") kernels(arg > 0 ? arg : 20000);
   else if (mode == "prepare")
     prepare_study(arg > 0 ? static_cast<int>(arg) : 32, argc > 3 ? std::atof(argv[3]) : 0.5,
@@ -672,7 +709,7 @@ int main(int argc, char** argv) try {
     reload_study(arg > 0 ? static_cast<int>(arg) : 32, argc > 3 ? std::atof(argv[3]) : 0.909,
                  argc > 4 ? std::atof(argv[4]) : 0.5);
   else {
-    std::printf("usage: dem_bench throughput|scaling|threads|lammps_data|cell3d|kernels|prepare|prepare_ab|reload [N] ...\n"
+    std::printf("usage: dem_bench throughput|scaling|threads|lammps_data|cell3d|swell3d|kernels|prepare|prepare_ab|reload [N] ...\n"
                 "  dem_bench lammps_data FILE 3 [n]: the 3D cell as a LAMMPS data file (atom_style sphere: id type "
                 "diameter density x y z, type 1 grains, SI; cylinder, plate and dt in the title line)\n");
     return 1;

@@ -112,8 +112,8 @@ struct PairArrays3 {
   const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *r, *k, *im;
   const double *dvx, *dvy, *dvz;  // v(t+dt) - v(t+dt/2), predicted
   double* ft;                     // tangential history, three values per pair, updated
-  // Per pair c: the force on pi (on pj: minus it); the torque on pi at t[6c..6c+2], on pj at t[6c+3..6c+5].
-  double *fx, *fy, *fz, *t;
+  // Per pair c: the force on pi (on pj: minus it); the torque on pi at (tx, ty, tz)[2c], on pj at [2c + 1].
+  double *fx, *fy, *fz, *tx, *ty, *tz;
   double *fn, *delta, *kn, *half_rs, *ratio;  // per pair of the block, for the statistics (as in 2D)
 };
 constexpr std::size_t kPairOutputs3 = 9;  // doubles per pair in pair_out_: fx, fy, fz and two torques
@@ -124,8 +124,8 @@ PairArrays3 pair_arrays_3d(NeighbourList& list, const Particles& p, const std::v
   return {list.pi.data(), list.pj.data(), p.x.data(),       p.y.data(),       p.z.data(),     p.vx.data(),
           p.vy.data(),    p.vz.data(),    p.omega_x.data(), p.omega_y.data(), p.omega.data(), p.r.data(),
           p.k.data(),     p.inv_m.data(), dvx.data(),       dvy.data(),       dvz.data(),     list.ft.data(),
-          out,            out + np,       out + 2 * np,     out + 3 * np,     nullptr,        nullptr,
-          nullptr,        nullptr,        nullptr};
+          out,            out + np,       out + 2 * np,     out + 3 * np,     out + 5 * np,   out + 7 * np,
+          nullptr,        nullptr,        nullptr,        nullptr,        nullptr};
 }
 
 inline Vec3 cross(const Vec3& a, const Vec3& b) {
@@ -182,12 +182,12 @@ SWELLDEM_INLINE inline void pair_forces_3d(std::size_t c0, std::size_t c1, const
       a.ft[3 * c + 1] = touch ? F.y : 0.0;
       a.ft[3 * c + 2] = touch ? F.z : 0.0;
       const Vec3 nF = cross(n, F);
-      a.t[6 * c] = touch ? ai * nF.x : 0.0;
-      a.t[6 * c + 1] = touch ? ai * nF.y : 0.0;
-      a.t[6 * c + 2] = touch ? ai * nF.z : 0.0;
-      a.t[6 * c + 3] = touch ? aj * nF.x : 0.0;
-      a.t[6 * c + 4] = touch ? aj * nF.y : 0.0;
-      a.t[6 * c + 5] = touch ? aj * nF.z : 0.0;
+      a.tx[2 * c] = touch ? ai * nF.x : 0.0;
+      a.ty[2 * c] = touch ? ai * nF.y : 0.0;
+      a.tz[2 * c] = touch ? ai * nF.z : 0.0;
+      a.tx[2 * c + 1] = touch ? aj * nF.x : 0.0;
+      a.ty[2 * c + 1] = touch ? aj * nF.y : 0.0;
+      a.tz[2 * c + 1] = touch ? aj * nF.z : 0.0;
     }
     a.fx[c] = touch ? fxi : 0.0;
     a.fy[c] = touch ? fyi : 0.0;
@@ -233,7 +233,9 @@ void Engine::pair_sums_3d(std::size_t i0, std::size_t i1) {
   const double* __restrict on_x = pair_out_.data();
   const double* __restrict on_y = on_x + np;
   const double* __restrict on_z = on_x + 2 * np;
-  const double* __restrict on_t = on_x + 3 * np;  // entry h = 2c + side: its torque at 3h .. 3h + 2
+  const double* __restrict on_tx = on_x + 3 * np;  // entry h = 2c + side: its torque at (on_tx, on_ty, on_tz)[h]
+  const double* __restrict on_ty = on_x + 5 * np;
+  const double* __restrict on_tz = on_x + 7 * np;
   const std::int32_t* __restrict incidence = list_.incidence.data();
   const std::int32_t* __restrict start = list_.incidence_start.data();
   static constexpr double kSide[2] = {1.0, -1.0};
@@ -248,9 +250,9 @@ void Engine::pair_sums_3d(std::size_t i0, std::size_t i1) {
       sy += side * on_y[h >> 1];
       sz += side * on_z[h >> 1];
       if constexpr (Friction) {
-        ux += on_t[3 * h];
-        uy += on_t[3 * h + 1];
-        uz += on_t[3 * h + 2];
+        ux += on_tx[h];
+        uy += on_ty[h];
+        uz += on_tz[h];
       }
     }
     fx[i] = sx;
