@@ -4,7 +4,10 @@
 // chunks, blocks and threads (Engine::forces<Dim, Law, Friction>) and whose statistics of a block
 // are shared with the 2D layer: only what depends on the dimension is here, so the 2D loops carry
 // nothing of it. Compiled under engine.cpp's floating-point options (no contraction into FMA),
-// vectorised like the 2D loops (restrict pointers, branch-free pair loop).
+// vectorised like the 2D loops (restrict pointers, branch-free pair loop). Pass 1 differs in one
+// respect: it first lists the touching pairs of a block (about half of the listed ones in a
+// packing) and runs the law on them alone, contiguous, then puts each result in its pair's slot;
+// the results are the same bits as a loop over every pair.
 //
 // Geometry (y vertical). Pair (i, j): n = (x_j - x_i) / |x_j - x_i|, overlap delta = r_i + r_j - d,
 // lever arms a_i = r_i - delta/2, a_j = r_j - delta/2. The slip velocity of j's contact point
@@ -137,22 +140,59 @@ inline Vec3 tangential_part(const Vec3& u, const Vec3& n) {
   return {u.x - un * n.x, u.y - un * n.y, u.z - un * n.z};
 }
 
-// Pass 1 in 3D: each pair's kinematics handed to the law (the pair loop of the 2D layer, with the
-// history a vector turned with the contact frame). Branch-free: a pair not touching computes and
-// discards.
+// Pass 1 in 3D, first stage: which pairs of [c0, c1) touch. The others get their results here
+// (zero force, torque, history and statistics); the touching ones are listed in `touching` (in
+// pair order) for the second stage. Returns their count. In a packing about half of the listed
+// pairs touch, so the law's work is done only for them.
+SWELLDEM_INLINE inline std::size_t touching_pairs_3d(std::size_t c0, std::size_t c1, const PairArrays3 a,
+                                                     std::int32_t* __restrict touching, std::int32_t* __restrict ti,
+                                                     std::int32_t* __restrict tj) {
+  std::size_t m = 0;
+  for (std::size_t c = c0; c < c1; ++c) {
+    const std::int32_t i = a.pi[c], j = a.pj[c];
+    const double dx = a.x[j] - a.x[i], dy = a.y[j] - a.y[i], dz = a.z[j] - a.z[i];
+    const double rs = a.r[i] + a.r[j];
+    const bool touch = dx * dx + dy * dy + dz * dz < rs * rs;
+    touching[m] = static_cast<std::int32_t>(c);
+    ti[m] = i;
+    tj[m] = j;
+    m += touch;
+    if (touch) continue;
+    a.fx[c] = a.fy[c] = a.fz[c] = 0.0;
+    a.tx[2 * c] = a.ty[2 * c] = a.tz[2 * c] = a.tx[2 * c + 1] = a.ty[2 * c + 1] = a.tz[2 * c + 1] = 0.0;
+    a.ft[3 * c] = a.ft[3 * c + 1] = a.ft[3 * c + 2] = 0.0;
+    const std::size_t b = c - c0;
+    a.fn[b] = a.delta[b] = a.kn[b] = a.half_rs[b] = a.ratio[b] = 0.0;
+  }
+  return m;
+}
+
+// What the second stage writes per touching pair k (contiguous in k, so that stage vectorises),
+// and the third stage puts in the pair's slots.
+struct TouchingOut3 {
+  double fx[kPairBlock], fy[kPairBlock], fz[kPairBlock];     // the force on pi
+  double hx[kPairBlock], hy[kPairBlock], hz[kPairBlock];     // the tangential history, read and updated
+  double tix[kPairBlock], tiy[kPairBlock], tiz[kPairBlock];  // the torque on pi
+  double tjx[kPairBlock], tjy[kPairBlock], tjz[kPairBlock];  // the torque on pj
+  double fn[kPairBlock], delta[kPairBlock], kn[kPairBlock], half_rs[kPairBlock], ratio[kPairBlock];
+};
+
+// Pass 1 in 3D, second stage: each touching pair's kinematics handed to the law (the pair loop of
+// the 2D layer, with the history a vector turned with the contact frame), pairs (ti, tj)[0, m).
+// Branch-free and contiguous in k, so it vectorises (gathers of the particles' data only).
 template <class Law, bool Friction>
-SWELLDEM_INLINE inline void pair_forces_3d(std::size_t c0, std::size_t c1, const PairArrays3 a,
-                                           const ContactCoefficients q) {
+SWELLDEM_INLINE inline void touching_forces_3d(const std::int32_t* __restrict ti, const std::int32_t* __restrict tj,
+                                               std::size_t m, const PairArrays3 a, const ContactCoefficients q,
+                                               TouchingOut3& __restrict o) {
 #if defined(__clang__)
 #pragma clang loop vectorize(assume_safety)
 #else
 #pragma GCC ivdep
 #endif
-  for (std::size_t c = c0; c < c1; ++c) {
-    const std::int32_t i = a.pi[c], j = a.pj[c];
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::int32_t i = ti[k], j = tj[k];
     const double dx = a.x[j] - a.x[i], dy = a.y[j] - a.y[i], dz = a.z[j] - a.z[i];
     const double d2 = dx * dx + dy * dy + dz * dz, rs = a.r[i] + a.r[j];
-    const bool touch = d2 < rs * rs;
     const double sk = a.k[i] + a.k[j], sim = a.im[i] + a.im[j];  // one division, as in 2D
     const double s = 1.0 / (sk * rs * sim);
     const double kc = 2.0 * a.k[i] * a.k[j] * (rs * sim) * s;
@@ -160,7 +200,7 @@ SWELLDEM_INLINE inline void pair_forces_3d(std::size_t c0, std::size_t c1, const
     const double mstar = sk * rs * s;
     const double d = std::sqrt(d2), inv_d = 1.0 / d;
     const Vec3 n{dx * inv_d, dy * inv_d, dz * inv_d};
-    const double delta = touch ? rs - d : 0.0;
+    const double delta = rs - d;
     const double vn = (a.vx[j] - a.vx[i] + a.dvx[j] - a.dvx[i]) * n.x + (a.vy[j] - a.vy[i] + a.dvy[j] - a.dvy[i]) * n.y +
                       (a.vz[j] - a.vz[i] + a.dvz[j] - a.dvz[i]) * n.z;
     const double ai = a.r[i] - 0.5 * delta, aj = a.r[j] - 0.5 * delta;
@@ -169,35 +209,75 @@ SWELLDEM_INLINE inline void pair_forces_3d(std::size_t c0, std::size_t c1, const
       const Vec3 W{ai * a.wx[i] + aj * a.wx[j], ai * a.wy[i] + aj * a.wy[j], ai * a.wz[i] + aj * a.wz[j]};
       const Vec3 Wn = cross(W, n);
       vt = tangential_part({a.vx[j] - a.vx[i] - Wn.x, a.vy[j] - a.vy[i] - Wn.y, a.vz[j] - a.vz[i] - Wn.z}, n);
-      h = rotated_onto_plane({a.ft[3 * c], a.ft[3 * c + 1], a.ft[3 * c + 2]}, n);
+      h = rotated_onto_plane({o.hx[k], o.hy[k], o.hz[k]}, n);
     }
-    const ContactForce3 f = Law::template interact<Friction>(ContactKinematics3{touch, kc, rstar, mstar, delta, vn, vt}, q, h);
+    const ContactForce3 f = Law::template interact<Friction>(ContactKinematics3{true, kc, rstar, mstar, delta, vn, vt}, q, h);
     double fxi = -f.normal * n.x, fyi = -f.normal * n.y, fzi = -f.normal * n.z;
     if constexpr (Friction) {
       const Vec3& F = f.tangential;
       fxi += F.x;
       fyi += F.y;
       fzi += F.z;
-      a.ft[3 * c] = touch ? F.x : 0.0;
-      a.ft[3 * c + 1] = touch ? F.y : 0.0;
-      a.ft[3 * c + 2] = touch ? F.z : 0.0;
+      o.hx[k] = F.x;
+      o.hy[k] = F.y;
+      o.hz[k] = F.z;
       const Vec3 nF = cross(n, F);
-      a.tx[2 * c] = touch ? ai * nF.x : 0.0;
-      a.ty[2 * c] = touch ? ai * nF.y : 0.0;
-      a.tz[2 * c] = touch ? ai * nF.z : 0.0;
-      a.tx[2 * c + 1] = touch ? aj * nF.x : 0.0;
-      a.ty[2 * c + 1] = touch ? aj * nF.y : 0.0;
-      a.tz[2 * c + 1] = touch ? aj * nF.z : 0.0;
+      o.tix[k] = ai * nF.x;
+      o.tiy[k] = ai * nF.y;
+      o.tiz[k] = ai * nF.z;
+      o.tjx[k] = aj * nF.x;
+      o.tjy[k] = aj * nF.y;
+      o.tjz[k] = aj * nF.z;
     }
-    a.fx[c] = touch ? fxi : 0.0;
-    a.fy[c] = touch ? fyi : 0.0;
-    a.fz[c] = touch ? fzi : 0.0;
+    o.fx[k] = fxi;
+    o.fy[k] = fyi;
+    o.fz[k] = fzi;
+    o.fn[k] = f.normal;
+    o.delta[k] = delta;
+    o.kn[k] = f.stiffness;
+    o.half_rs[k] = 0.5 * rs;
+    o.ratio[k] = delta / std::min(a.r[i], a.r[j]);
+  }
+}
+
+// Pass 1 in 3D on the pairs [c0, c1) (at most kPairBlock): the touching pairs listed (first stage),
+// their histories gathered, their forces (second stage), and the results put in their slots.
+template <class Law, bool Friction>
+SWELLDEM_INLINE inline void pair_forces_3d(std::size_t c0, std::size_t c1, const PairArrays3 a,
+                                           const ContactCoefficients q) {
+  std::int32_t touching[kPairBlock], ti[kPairBlock], tj[kPairBlock];
+  thread_local TouchingOut3 o;
+  const std::size_t m = touching_pairs_3d(c0, c1, a, touching, ti, tj);
+  if constexpr (Friction)
+    for (std::size_t k = 0; k < m; ++k) {
+      const auto c = static_cast<std::size_t>(touching[k]);
+      o.hx[k] = a.ft[3 * c];
+      o.hy[k] = a.ft[3 * c + 1];
+      o.hz[k] = a.ft[3 * c + 2];
+    }
+  touching_forces_3d<Law, Friction>(ti, tj, m, a, q, o);
+  for (std::size_t k = 0; k < m; ++k) {
+    const auto c = static_cast<std::size_t>(touching[k]);
+    a.fx[c] = o.fx[k];
+    a.fy[c] = o.fy[k];
+    a.fz[c] = o.fz[k];
+    if constexpr (Friction) {
+      a.ft[3 * c] = o.hx[k];
+      a.ft[3 * c + 1] = o.hy[k];
+      a.ft[3 * c + 2] = o.hz[k];
+      a.tx[2 * c] = o.tix[k];
+      a.ty[2 * c] = o.tiy[k];
+      a.tz[2 * c] = o.tiz[k];
+      a.tx[2 * c + 1] = o.tjx[k];
+      a.ty[2 * c + 1] = o.tjy[k];
+      a.tz[2 * c + 1] = o.tjz[k];
+    }
     const std::size_t b = c - c0;
-    a.fn[b] = f.normal;
-    a.delta[b] = delta;
-    a.kn[b] = touch ? f.stiffness : 0.0;
-    a.half_rs[b] = touch ? 0.5 * rs : 0.0;
-    a.ratio[b] = delta / std::min(a.r[i], a.r[j]);
+    a.fn[b] = o.fn[k];
+    a.delta[b] = o.delta[k];
+    a.kn[b] = o.kn[k];
+    a.half_rs[b] = o.half_rs[k];
+    a.ratio[b] = o.ratio[k];
   }
 }
 
