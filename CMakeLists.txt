@@ -25,6 +25,13 @@ option(SWELLDEM_MPI "Distribute independent runs over MPI ranks" OFF)
 option(SWELLDEM_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
 # The Python module (python/, pybind11), built when pybind11 is found; -DSWELLDEM_PYTHON=OFF leaves it out.
 option(SWELLDEM_PYTHON "Build the Python module when pybind11 is found" ON)
+# Batches of units (scripts/build.sh turns this on): the library's and the command line's units are
+# compiled several to a batch, so the heavy headers they share (CLI11, which every command's unit
+# includes and which emits its validators in each, nlohmann/json, Eigen, Ceres) are read and their
+# code generated once a batch instead of once a unit: a build from scratch takes about half the
+# CPU time. OFF compiles each unit by itself: quicker to rebuild after editing one file, and a unit
+# that misses an include fails to compile instead of borrowing one from its batch.
+option(SWELLDEM_UNITY_BUILD "Compile the library and the command line in batches of units" OFF)
 
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -78,6 +85,12 @@ set_target_properties(swelldem PROPERTIES POSITION_INDEPENDENT_CODE ${SWELLDEM_B
 # same in each.
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/dem/engine.cpp ${PROJECT_SOURCE_DIR}/src/dem/engine_setup.cpp
   PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
+if(SWELLDEM_UNITY_BUILD)
+  # The DEM engine is compiled unit by unit either way: its hot loops stay the same object code.
+  set_target_properties(swelldem PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  file(GLOB_RECURSE SWELLDEM_DEM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/dem/*.cpp)
+  set_source_files_properties(${SWELLDEM_DEM_SOURCES} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()
 target_include_directories(swelldem PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_include_directories(swelldem SYSTEM PRIVATE ${FCCP_INCLUDE_DIR})
 target_link_libraries(swelldem
@@ -107,6 +120,9 @@ endif()
 file(GLOB SWELLDEM_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
 add_executable(swelldem_cli ${SWELLDEM_APP_SOURCES})
 set_target_properties(swelldem_cli PROPERTIES OUTPUT_NAME swelldem)
+if(SWELLDEM_UNITY_BUILD)
+  set_target_properties(swelldem_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 10)
+endif()
 target_link_libraries(swelldem_cli PRIVATE swelldem CLI11::CLI11 swelldem_warnings)
 # The data the program ships (the defaults of its commands): the source tree's data/.
 target_compile_definitions(swelldem_cli PRIVATE SWELLDEM_DATA_DIR="${PROJECT_SOURCE_DIR}/data"

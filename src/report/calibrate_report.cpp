@@ -9,14 +9,13 @@
 
 #include "swelldem/report/fit_report.hpp"
 #include "swelldem/report/compare_report.hpp"
+#include "swelldem/report/json_number.hpp"
 #include "swelldem/report/plot.hpp"
 #include "swelldem/report/record_figures.hpp"
 #include "swelldem/report/run_report.hpp"
 
 namespace swelldem::report {
 namespace {
-
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 double mean_of(const std::vector<double>& v) {
   double s = 0;
@@ -308,7 +307,7 @@ nlohmann::json calibration_json(const CalibrationResult& r) {
   nlohmann::json compare = {{"rmse", cr.rmse},
                             {"bias", cr.bias},
                             {"max_abs", cr.max_abs},
-                            {"r2", number(cr.r2)},
+                            {"r2", number_or_null(cr.r2)},
                             {"inside_band", r.comparison.inside_fraction},
                             {"n_points", cr.points.size()},
                             {"n_excluded", cr.excluded.size()},
@@ -316,7 +315,7 @@ nlohmann::json calibration_json(const CalibrationResult& r) {
   if (cr.has_time) {
     compare["tau"] = cr.tau;
     compare["tau_fitted"] = cr.tau_fitted;
-    if (cr.tau_fitted) compare["tau_se"] = number(cr.tau_se);
+    if (cr.tau_fitted) compare["tau_se"] = number_or_null(cr.tau_se);
   }
   nlohmann::json band = {{"factor", p.band.factor}, {"mean_sd", mean_of(p.band.sd)}, {"noise_sd", p.band.noise_sd}};
   if (p.packing_band) {

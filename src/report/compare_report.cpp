@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "swelldem/report/json_number.hpp"
 #include "swelldem/report/plot.hpp"
 
 namespace swelldem::report {
@@ -14,7 +15,7 @@ nlohmann::json to_json(const CompareResult& r) {
   j["mae"] = r.mae;
   j["max_abs"] = r.max_abs;
   j["bias"] = r.bias;
-  j["r2"] = std::isfinite(r.r2) ? nlohmann::json(r.r2) : nlohmann::json(nullptr);
+  j["r2"] = number_or_null(r.r2);
   j["n_points"] = r.points.size();
   j["n_excluded"] = r.excluded.size();
   j["residual_definition"] = "predicted - measured";
@@ -25,7 +26,7 @@ nlohmann::json to_json(const CompareResult& r) {
   if (r.has_time) {
     j["tau"] = r.tau;
     j["tau_fitted"] = r.tau_fitted;
-    if (r.tau_fitted) j["tau_se"] = std::isfinite(r.tau_se) ? nlohmann::json(r.tau_se) : nlohmann::json(nullptr);
+    if (r.tau_fitted) j["tau_se"] = number_or_null(r.tau_se);
     j["x_max"] = r.x_max;
     j["time_unit"] = "s";
   }

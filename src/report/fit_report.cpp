@@ -8,6 +8,7 @@
 #include "swelldem/error.hpp"
 #include "swelldem/fit/lack_of_fit.hpp"
 #include "swelldem/fit/test_flags.hpp"
+#include "swelldem/report/json_number.hpp"
 #include "swelldem/report/plot.hpp"
 #include "swelldem/report/record_figures.hpp"
 
@@ -16,11 +17,9 @@ namespace swelldem::report {
 using namespace swelldem::fit;  // the fit's types and helpers, written out here
 namespace {
 
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
 nlohmann::json matrix(const Eigen::Matrix3d& m) {
   nlohmann::json a = nlohmann::json::array();
-  for (int i = 0; i < 3; ++i) a.push_back({number(m(i, 0)), number(m(i, 1)), number(m(i, 2))});
+  for (int i = 0; i < 3; ++i) a.push_back({number_or_null(m(i, 0)), number_or_null(m(i, 1)), number_or_null(m(i, 2))});
   return a;
 }
 
@@ -42,11 +41,11 @@ nlohmann::json lack_of_fit_json(const FitResult& r) {
   nlohmann::json worst = nlohmann::json::array();
   for (std::size_t g : l.worst_groups) worst.push_back({{"x", r.groups[g].x}, {"z", r.groups[g].z}});
   return {{"tested", l.tested},
-          {"p_value", number(l.p_value)},
+          {"p_value", number_or_null(l.p_value)},
           {"rejected", l.rejected},
           {"level", l.level},
           {"accepted", l.rejected && r.options.accept_lack_of_fit},
-          {"statistic", number(l.statistic)},
+          {"statistic", number_or_null(l.statistic)},
           {"dof", l.dof},
           {"method",
            r.options.weights == Weights::uniform
@@ -107,15 +106,15 @@ nlohmann::json to_json(const FitResult& r) {
   for (Parameter p : kParameters) {
     const auto& e = r.parameters[p];
     params[parameter_name(p)] = {{"value", e.value},
-                                  {"se", number(e.se)},
-                                  {"ci95", {number(e.ci_low), number(e.ci_high)}},
+                                  {"se", number_or_null(e.se)},
+                                  {"ci95", {number_or_null(e.ci_low), number_or_null(e.ci_high)}},
                                   {"fixed", e.fixed},
-                                  {"dof", number(e.dof)},
+                                  {"dof", number_or_null(e.dof)},
                                   {"unit", unit_name(p)}};
   }
   params["beta_k"]["chosen_by"] = r.beta_choice.by_data ? "data" : "options";
   params["beta_k"]["why"] = r.beta_choice.reason;
-  params["beta_k"]["choice_p_value"] = number(r.beta_choice.p_value);  // F test of free against fixed (null if none)
+  params["beta_k"]["choice_p_value"] = number_or_null(r.beta_choice.p_value);  // F test of free against fixed (null if none)
   j["parameters"] = params;
   j["parameter_order"] = nlohmann::json::array();
   for (Parameter p : kParameters) j["parameter_order"].push_back(parameter_name(p));
@@ -133,8 +132,8 @@ nlohmann::json to_json(const FitResult& r) {
   j["mode"] = to_string(r.options.mode);
   j["weights"] = to_string(r.options.weights);
   j["loss"] = to_string(r.options.loss);
-  j["chi2"] = number(r.chi2);
-  j["reduced_chi2"] = number(r.reduced_chi2);
+  j["chi2"] = number_or_null(r.chi2);
+  j["reduced_chi2"] = number_or_null(r.reduced_chi2);
   j["dof"] = r.dof;
   j["covariance_scaled"] = r.covariance_scaled;
   j["lack_of_fit"] = lack_of_fit_json(r);
@@ -163,10 +162,10 @@ nlohmann::json groups_json(const CompressionData& d, const FitResult& r) {
                       {"median", G.median},
                       {"mad_sd", G.mad_sd},
                       {"used_count", o.count},
-                      {"used_mean", number(o.mean)},
-                      {"used_se", number(o.se)},
+                      {"used_mean", number_or_null(o.mean)},
+                      {"used_se", number_or_null(o.se)},
                       {"fitted", o.fitted},
-                      {"residual", number(o.residual)},
+                      {"residual", number_or_null(o.residual)},
                       {"z", o.z},
                       {"fitted_se", o.band_se},
                       {"tau", o.tau},
@@ -190,10 +189,10 @@ nlohmann::json flags_json(const CompressionTest& t, const TestFit& o, const FitO
 nlohmann::json cycles_json(const CompressionTest& t) {
   nlohmann::json c = nlohmann::json::array();
   for (const Cycle& y : t.cycles)
-    c.push_back({{"loading", number(y.loading)},
-                 {"unloading", number(y.unloading)},
-                 {"relaxation", number(y.relaxation)},
-                 {"relaxation_fraction", number(y.relaxation_fraction)},
+    c.push_back({{"loading", number_or_null(y.loading)},
+                 {"unloading", number_or_null(y.unloading)},
+                 {"relaxation", number_or_null(y.relaxation)},
+                 {"relaxation_fraction", number_or_null(y.relaxation_fraction)},
                  {"peak_displacement_um", y.peak_displacement * 1e6},
                  {"peak_force_N", y.peak_force}});
   return c;
@@ -210,7 +209,7 @@ nlohmann::json tests_json(const CompressionData& d, const FitResult& r) {
                      {"contact_um", t.contact.displacement * 1e6},
                      {"contact_found", t.contact.found},
                      {"tare_N", t.contact.tare},
-                     {"noise_N", number(t.contact.noise)},
+                     {"noise_N", number_or_null(t.contact.noise)},
                      {"window_r2", t.r2},
                      {"break_um", t.brittle_break.found ? nlohmann::json(t.brittle_break.displacement * 1e6)
                                                         : nlohmann::json(nullptr)},
@@ -245,13 +244,13 @@ namespace {
 
 nlohmann::json cycle_summary_json(const CycleSummary& c) {
   nlohmann::json lr = nlohmann::json::array(), ur = nlohmann::json::array();
-  for (double v : c.loading_ratio) lr.push_back(number(v));
-  for (double v : c.unloading_ratio) ur.push_back(number(v));
+  for (double v : c.loading_ratio) lr.push_back(number_or_null(v));
+  for (double v : c.unloading_ratio) ur.push_back(number_or_null(v));
   return {{"cyclic_tests", c.tests},
           {"cycles", c.cycles},
           {"loading_ratio", lr},
           {"unloading_ratio", ur},
-          {"unloading_to_loading", number(c.unloading_to_loading)},
+          {"unloading_to_loading", number_or_null(c.unloading_to_loading)},
           {"tolerance", c.tolerance},
           {"loading_constant", c.loading_constant},
           {"unloading_constant", c.unloading_constant},

@@ -7,12 +7,11 @@
 #include <fmt/format.h>
 
 #include "swelldem/infer/summary.hpp"
+#include "swelldem/report/json_number.hpp"
 #include "swelldem/report/plot.hpp"
 
 namespace swelldem::report {
 namespace {
-
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 std::string samples_csv(const infer::PosteriorSamples& s, const infer::ParameterSet& p) {
   std::string out = "chain,k0_Pa,beta_k,gamma_k,tau_s,mu,log_posterior\n";
@@ -57,8 +56,11 @@ std::string design_csv(const InferResult& r) {
 nlohmann::json summary_json(const std::vector<infer::ParameterSummary>& s) {
   nlohmann::json j = nlohmann::json::object();
   for (const auto& p : s)
-    j[p.name] = {{"mean", number(p.mean)}, {"sd", number(p.sd)}, {"ci95", {number(p.lo), number(p.hi)}},
-                 {"sd_over_prior_sd", number(p.sd_ratio)}, {"informed", p.informed()}};
+    j[p.name] = {{"mean", number_or_null(p.mean)},
+                 {"sd", number_or_null(p.sd)},
+                 {"ci95", {number_or_null(p.lo), number_or_null(p.hi)}},
+                 {"sd_over_prior_sd", number_or_null(p.sd_ratio)},
+                 {"informed", p.informed()}};
   return j;
 }
 
@@ -66,20 +68,20 @@ nlohmann::json diagnostics_json(const InferResult& r) {
   const auto& in = r.inference;
   nlohmann::json rhat = nlohmann::json::object(), ess = nlohmann::json::object();
   for (int i = 0; i < in.parameters.dimension(); ++i) {
-    rhat[in.parameters.free[static_cast<std::size_t>(i)].name] = number(in.joint.rhat[static_cast<std::size_t>(i)]);
-    ess[in.parameters.free[static_cast<std::size_t>(i)].name] = number(in.joint.ess[static_cast<std::size_t>(i)]);
+    rhat[in.parameters.free[static_cast<std::size_t>(i)].name] = number_or_null(in.joint.rhat[static_cast<std::size_t>(i)]);
+    ess[in.parameters.free[static_cast<std::size_t>(i)].name] = number_or_null(in.joint.ess[static_cast<std::size_t>(i)]);
   }
   nlohmann::json curves = nlohmann::json::array();
   for (const auto& c : in.curves) {
     nlohmann::json rounds = nlohmann::json::array();
     for (const auto& rd : c.rounds)
       rounds.push_back({{"points", rd.points}, {"runs", rd.runs}, {"stopped", rd.stopped},
-                        {"held_out_rms", number(rd.held_out_rms)}});
-    curves.push_back({{"label", c.label}, {"rounds", rounds}, {"emulator_loo_rms", number(c.loo_rms)},
-                      {"emulator_components", c.components}, {"packing_scatter_rms", number(c.scatter_rms)},
-                      {"scatter_shrinkage", number(c.scatter.shrinkage)}, {"scatter_dof", c.scatter.dof}});
+                        {"held_out_rms", number_or_null(rd.held_out_rms)}});
+    curves.push_back({{"label", c.label}, {"rounds", rounds}, {"emulator_loo_rms", number_or_null(c.loo_rms)},
+                      {"emulator_components", c.components}, {"packing_scatter_rms", number_or_null(c.scatter_rms)},
+                      {"scatter_shrinkage", number_or_null(c.scatter.shrinkage)}, {"scatter_dof", c.scatter.dof}});
   }
-  return {{"rhat", rhat}, {"ess", ess}, {"acceptance", number(in.joint.acceptance)},
+  return {{"rhat", rhat}, {"ess", ess}, {"acceptance", number_or_null(in.joint.acceptance)},
           {"chains", in.joint.chains}, {"samples", in.joint.z.rows()}, {"curves", curves}};
 }
 
@@ -188,7 +190,7 @@ nlohmann::json correlations_json(const InferResult& r) {
   for (const auto& p : r.inference.parameters.free) names.push_back(p.name);
   for (Eigen::Index i = 0; i < c.rows(); ++i) {
     nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index j = 0; j < c.cols(); ++j) row.push_back(number(c(i, j)));
+    for (Eigen::Index j = 0; j < c.cols(); ++j) row.push_back(number_or_null(c(i, j)));
     m.push_back(row);
   }
   return {{"names", names}, {"matrix", m}, {"coordinates", "z: ln of log-uniform parameters, the value otherwise"}};
