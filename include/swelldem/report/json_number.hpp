@@ -1,8 +1,8 @@
 // report/json_number.hpp — a number of a JSON report, or null where it is not finite.
 //
-// JSON has no NaN or infinity. A quantity that a run leaves undefined (the standard error of a
-// parameter held fixed, r² of a flat curve, a correlation with a constant) is written as null,
-// through this one conversion, so that every report file says null for the same cases.
+// JSON has no NaN or infinity. A quantity that a run leaves undefined (NaN) or that overflows is
+// written as null, through this one conversion, so that every report file says null in the same
+// cases.
 //
 // Usage:
 //   j["r2"] = swelldem::report::number_or_null(r.r2);
