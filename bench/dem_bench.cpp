@@ -21,10 +21,12 @@
 //                                  k0 and dt in the title line and on stdout. Two atom types, no
 //                                  plate spheres: swell3d.lmp adds its plate as type 2. With PACKING, the same packing
 //                                  also as a swelldem packing file (for `swell3d`).
-//   dem_bench swell3d PACKING [steps] [reps]  a stored 3D packing: `reps` (default 3) runs of `steps`
-//                                  (default 20000) swelling steps of the rate driver, one thread, CPU
-//                                  us per grain-step of each (bench/peers/side3d.sh times LAMMPS on the
-//                                  same particles in between).
+//   dem_bench swell3d PACKING [steps] [reps] [threads]  a stored 3D packing: `reps` (default 3) runs
+//                                  of `steps` (default 20000) swelling steps of the rate driver on one
+//                                  thread (bench/peers/side3d.sh times LAMMPS on the same particles in
+//                                  between): wall us per step and CPU us per grain-step of each; with
+//                                  threads = 2, each repetition also runs on 2 threads: its wall us
+//                                  per step and the speed-up (wall time of 1 thread over 2).
 //   dem_bench cell3d [steps] [n ...]  the 3D cell: for each n (default 1000 4000 16000) the
 //                                  preparation's wall and CPU time (F = 0.5 N, one thread), then
 //                                  `steps` (default 2000) swelling steps of the rate driver with 1
@@ -358,21 +360,27 @@ void cell3d(long steps, const std::vector<int>& counts) {
 
 // A stored packing, `reps` runs of `steps` rate-driver swelling steps on one thread, each from the
 // loaded state: CPU us per grain-step of each run.
-void swell3d(const std::string& packing_file, long steps, int reps) {
+void swell3d(const std::string& packing_file, long steps, int reps, int threads) {
   const Packing p = read_packing(packing_file);
   const Scene& s = p.scene;
+  const double n = static_cast<double>(p.loaded.particles.size());
   {
     Oedometer o = swelling_oedometer(p, s);
     o.engine.step();
-    const double n = static_cast<double>(p.loaded.particles.size());
     std::printf("listed pairs per grain %.2f, touching pairs per grain %.2f, wall contacts per grain %.3f\n",
                 static_cast<double>(o.engine.pair_count()) / n, static_cast<double>(o.engine.stats().pair_contacts) / n,
                 static_cast<double>(o.engine.stats().wall_contacts) / n);
   }
   for (int rep = 1; rep <= reps; ++rep) {
     const auto [cpu, wall] = swell_cell(p, s, steps, 1);
-    std::printf("swelldem %7zu %4d %12.1f %16.4f\n", p.loaded.particles.size(), rep, 1e6 * wall / steps,
-                1e6 * cpu / steps / static_cast<double>(p.loaded.particles.size()));
+    std::printf("swelldem %7zu %4d %12.1f %16.4f", p.loaded.particles.size(), rep, 1e6 * wall / steps,
+                1e6 * cpu / steps / n);
+    if (threads > 1) {
+      const auto [cpu2, wall2] = swell_cell(p, s, steps, threads);
+      (void)cpu2;
+      std::printf("   %d threads %12.1f us/step, speed-up %.2fx", threads, 1e6 * wall2 / steps, wall / wall2);
+    }
+    std::printf("\n");
   }
 }
 
@@ -697,7 +705,8 @@ int main(int argc, char** argv) try {
     cell3d(arg > 0 ? arg : 2000, counts.empty() ? std::vector<int>{1000, 4000, 16000} : counts);
   }
   else if (mode == "swell3d" && argc > 2)
-    swell3d(argv[2], argc > 3 ? std::atol(argv[3]) : 20000, argc > 4 ? std::atoi(argv[4]) : 3);
+    swell3d(argv[2], argc > 3 ? std::atol(argv[3]) : 20000, argc > 4 ? std::atoi(argv[4]) : 3,
+            argc > 5 ? std::atoi(argv[5]) : 1);
   else if (mode == "kernels") kernels(arg > 0 ? arg : 20000);
   else if (mode == "prepare")
     prepare_study(arg > 0 ? static_cast<int>(arg) : 32, argc > 3 ? std::atof(argv[3]) : 0.5,

@@ -20,6 +20,15 @@
 //     (bench/reference), the standard error that N packings' mean can claim, and the band's mean
 //     half-width. It says how many members a prediction needs for its mean to be good to a given
 //     error, and what that costs.
+//
+//   prediction_bench size3d [F] [members] [n ...]
+//     How the 3D cell's prediction depends on its size: for each grain count n (default 1000 4000)
+//     an ensemble of `members` (default 8) members with the TRUE parameters (no draws: they differ by
+//     their packing, seeds 1..members) in the 16 mm cylinder at plate force F (default 0.5 N),
+//     calibrate's quasi-static driver; then the 2D layer at the same stress (F over the cylinder's
+//     cross-section, the 2D force from that stress as calibrate --stress-kpa makes it). Per row: the
+//     CPU time per member (preparation and swelling), h0, the ensemble mean of dh/h0 at x = 0.25 and
+//     at the end of swelling, the standard error of that mean and the members' sd there.
 #include <time.h>
 
 #include <chrono>
@@ -27,6 +36,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -164,6 +174,49 @@ void members_study(double force, int max_members) {
 
 }  // namespace
 
+// One row of the size study: the ensemble of `scene` with the true parameters.
+void size_row(const char* what, const dem::Scene& scene, int members) {
+  EnsembleOptions eo;
+  eo.members = members;
+  eo.threads = default_threads();
+  eo.split_sources = false;
+  const SofteningLaw truth(scene.k0, scene.beta_k, scene.gamma_k);
+  const double c0 = cpu_seconds();
+  const auto w0 = std::chrono::steady_clock::now();
+  const EnsemblePrediction e = predict_ensemble(scene, truth, Eigen::Matrix3d::Zero(), eo);
+  const double cpu = cpu_seconds() - c0;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  const PredictiveBand& b = e.band;
+  std::size_t quarter = 0;
+  while (quarter + 1 < b.x.size() && b.x[quarter] < 0.25) ++quarter;
+  double h0 = 0;
+  for (const EnsembleMember& m : e.members) h0 += m.run.h0 / static_cast<double>(e.members.size());
+  const std::size_t end = b.x.size() - 1;
+  std::printf("%-4s %7d %4d/%-4d %8.2f %8.1f %8.3f %9.5f %9.5f %9.5f %9.5f   (x = %.3f, %.3f; %.0f s wall, %d threads)\n",
+              what, scene.n_particles, b.members, members, scene.force, cpu / members, 1e3 * h0, b.mean[quarter],
+              b.mean[end], b.sd[end] / std::sqrt(static_cast<double>(b.members)), b.sd[end], b.x[quarter], b.x[end],
+              wall, eo.threads);
+}
+
+void size_study(double force, int members, const std::vector<int>& counts) {
+  const CalibrateOptions defaults = default_calibrate_options(SWELLDEM_SOURCE_DIR "/data");
+  dem::Scene cell = ensemble_scene(defaults, force);
+  cell.dimension = 3;
+  std::printf("the 3D cell (16 mm cylinder) at F = %g N against its grain count, %d members each (true parameters, "
+              "packings 1-%d), and the 2D layer at the same stress\n%-4s %7s %9s %8s %8s %8s %9s %9s %9s %9s\n",
+              force, members, members, "dim", "grains", "complete", "F_N", "cpu/mem", "h0_mm", "mean@.25", "mean_end",
+              "se_end", "sd_end");
+  for (int n : counts) {
+    cell.n_particles = n;
+    size_row("3D", cell, members);
+  }
+  const double stress = force / dem::plate_area(cell);
+  dem::Scene layer = ensemble_scene(defaults, force);
+  layer.force = force_from_stress(layer, stress);
+  size_row("2D", layer, members);
+  std::printf("stress %.4g kPa\n", 1e-3 * stress);
+}
+
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   const std::string mode = argc > 1 ? argv[1] : "";
@@ -172,8 +225,13 @@ int main(int argc, char** argv) {
     coverage(force, argc > 3 ? std::atoi(argv[3]) : 20, argc > 4 ? std::atoi(argv[4]) : 32);
   } else if (mode == "members") {
     members_study(force, argc > 3 ? std::atoi(argv[3]) : 64);
+  } else if (mode == "size3d") {
+    std::vector<int> counts;
+    for (int a = 4; a < argc; ++a) counts.push_back(std::atoi(argv[a]));
+    size_study(force, argc > 3 ? std::atoi(argv[3]) : 8, counts.empty() ? std::vector<int>{1000, 4000} : counts);
   } else {
-    std::printf("usage: prediction_bench coverage [F] [curves] [members] | members [F] [max_members]\n");
+    std::printf("usage: prediction_bench coverage [F] [curves] [members] | members [F] [max_members] | "
+                "size3d [F] [members] [n ...]\n");
     return 1;
   }
   return 0;
