@@ -19,6 +19,7 @@
 // per contact, x y z) is turned onto the current tangent plane before each increment (contact.hpp).
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <vector>
@@ -140,10 +141,9 @@ inline Vec3 tangential_part(const Vec3& u, const Vec3& n) {
   return {u.x - un * n.x, u.y - un * n.y, u.z - un * n.z};
 }
 
-// Pass 1 in 3D, first stage: which pairs of [c0, c1) touch. The others get their results here
-// (zero force, torque, history and statistics); the touching ones are listed in `touching` (in
-// pair order) for the second stage. Returns their count. In a packing about half of the listed
-// pairs touch, so the law's work is done only for them.
+// Pass 1 in 3D, first stage: the touching pairs of [c0, c1), listed in pair order (slot, i, j)
+// for the second stage without a branch (about half of the listed pairs touch, at random: a
+// branch would be mispredicted half the time). Returns their count.
 SWELLDEM_INLINE inline std::size_t touching_pairs_3d(std::size_t c0, std::size_t c1, const PairArrays3 a,
                                                      std::int32_t* __restrict touching, std::int32_t* __restrict ti,
                                                      std::int32_t* __restrict tj) {
@@ -152,19 +152,29 @@ SWELLDEM_INLINE inline std::size_t touching_pairs_3d(std::size_t c0, std::size_t
     const std::int32_t i = a.pi[c], j = a.pj[c];
     const double dx = a.x[j] - a.x[i], dy = a.y[j] - a.y[i], dz = a.z[j] - a.z[i];
     const double rs = a.r[i] + a.r[j];
-    const bool touch = dx * dx + dy * dy + dz * dz < rs * rs;
     touching[m] = static_cast<std::int32_t>(c);
     ti[m] = i;
     tj[m] = j;
-    m += touch;
-    if (touch) continue;
-    a.fx[c] = a.fy[c] = a.fz[c] = 0.0;
-    a.tx[2 * c] = a.ty[2 * c] = a.tz[2 * c] = a.tx[2 * c + 1] = a.ty[2 * c + 1] = a.tz[2 * c + 1] = 0.0;
-    a.ft[3 * c] = a.ft[3 * c + 1] = a.ft[3 * c + 2] = 0.0;
-    const std::size_t b = c - c0;
-    a.fn[b] = a.delta[b] = a.kn[b] = a.half_rs[b] = a.ratio[b] = 0.0;
+    m += dx * dx + dy * dy + dz * dz < rs * rs;
   }
   return m;
+}
+
+// Every result of the pairs [c0, c1) set to zero (what a pair not touching keeps), with friction
+// the torques and the history too: contiguous ranges, so this is a few memsets.
+template <bool Friction>
+SWELLDEM_INLINE inline void clear_pair_results_3d(std::size_t c0, std::size_t c1, const PairArrays3 a) {
+  const std::size_t n = c1 - c0;
+  std::fill_n(a.fx + c0, n, 0.0);
+  std::fill_n(a.fy + c0, n, 0.0);
+  std::fill_n(a.fz + c0, n, 0.0);
+  if constexpr (Friction) {
+    std::fill_n(a.tx + 2 * c0, 2 * n, 0.0);
+    std::fill_n(a.ty + 2 * c0, 2 * n, 0.0);
+    std::fill_n(a.tz + 2 * c0, 2 * n, 0.0);
+    std::fill_n(a.ft + 3 * c0, 3 * n, 0.0);
+  }
+  for (double* v : {a.fn, a.delta, a.kn, a.half_rs, a.ratio}) std::fill_n(v, n, 0.0);
 }
 
 // What the second stage writes per touching pair k (contiguous in k, so that stage vectorises),
@@ -241,7 +251,8 @@ SWELLDEM_INLINE inline void touching_forces_3d(const std::int32_t* __restrict ti
 }
 
 // Pass 1 in 3D on the pairs [c0, c1) (at most kPairBlock): the touching pairs listed (first stage),
-// their histories gathered, their forces (second stage), and the results put in their slots.
+// their histories gathered, every result cleared, the touching pairs' forces (second stage), and
+// their results put in their slots.
 template <class Law, bool Friction>
 SWELLDEM_INLINE inline void pair_forces_3d(std::size_t c0, std::size_t c1, const PairArrays3 a,
                                            const ContactCoefficients q) {
@@ -255,6 +266,7 @@ SWELLDEM_INLINE inline void pair_forces_3d(std::size_t c0, std::size_t c1, const
       o.hy[k] = a.ft[3 * c + 1];
       o.hz[k] = a.ft[3 * c + 2];
     }
+  clear_pair_results_3d<Friction>(c0, c1, a);
   touching_forces_3d<Law, Friction>(ti, tj, m, a, q, o);
   for (std::size_t k = 0; k < m; ++k) {
     const auto c = static_cast<std::size_t>(touching[k]);
