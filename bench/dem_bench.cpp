@@ -13,14 +13,15 @@
 //                                  of 407 to 40 700 particles: the speed-up and the break-even N.
 //   dem_bench lammps_data FILE     writes the prepared packing (F = 0.5 N) and the plate as a row
 //                                  of spheres as a LAMMPS data file (bench/peers/run.sh).
-//   dem_bench lammps_data FILE 3 [n] [PACKING]  the 3D cell instead (n grains, default 1000, 16 mm
+//   dem_bench lammps_data FILE 3 [n] [PACKING] [seed]  the 3D cell instead (n grains, default 1000, 16 mm
 //                                  cylinder, F = 0.5 N) as a LAMMPS data file in LAMMPS's frame: z up,
 //                                  the cylinder's axis x = y = 0 (swelldem's y is LAMMPS's z), one line
 //                                  "id type diameter density x y z" per grain (type 1, SI units), the
 //                                  box [-D/2, D/2]^2 x [0, 3 h0]; the plate height h0, its mass and F,
 //                                  k0 and dt in the title line and on stdout. Two atom types, no
 //                                  plate spheres: swell3d.lmp adds its plate as type 2. With PACKING, the same packing
-//                                  also as a swelldem packing file (for `swell3d`).
+//                                  also as a swelldem packing file (for `swell3d`, `simulate
+//                                  --packing`); seed: the packing's seed (default the scene's, 1).
 //   dem_bench swell3d PACKING [steps] [reps] [threads]  a stored 3D packing: `reps` (default 3) runs
 //                                  of `steps` (default 20000) swelling steps of the rate driver on one
 //                                  thread (bench/peers/side3d.sh times LAMMPS on the same particles in
@@ -54,6 +55,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
 #include <optional>
 #include <string>
@@ -296,8 +298,9 @@ Scene cell_scene(int n) {
   return s;
 }
 
-void lammps_data_3d(const std::string& file, int n, const std::string& packing_file) {
-  const Scene s = cell_scene(n);
+void lammps_data_3d(const std::string& file, int n, const std::string& packing_file, std::uint64_t seed) {
+  Scene s = cell_scene(n);
+  if (seed > 0) s.seed = seed;
   const Packing p = prepare(s);
   const Particles& q = p.loaded.particles;
   const Oedometer o = swelling_oedometer(p, s);
@@ -697,7 +700,8 @@ int main(int argc, char** argv) try {
   else if (mode == "scaling") scaling(arg > 0 ? arg : 2000);
   else if (mode == "threads") threads_study(arg > 0 ? arg : 2000);
   else if (mode == "lammps_data" && argc > 3 && std::atoi(argv[3]) == 3)
-    lammps_data_3d(argv[2], argc > 4 ? std::atoi(argv[4]) : 1000, argc > 5 ? argv[5] : "");
+    lammps_data_3d(argv[2], argc > 4 ? std::atoi(argv[4]) : 1000, argc > 5 ? argv[5] : "",
+                   argc > 6 ? std::strtoull(argv[6], nullptr, 10) : 0);
   else if (mode == "lammps_data" && argc > 2) lammps_data(argv[2]);
   else if (mode == "cell3d") {
     std::vector<int> counts;
