@@ -115,8 +115,9 @@ void add_simulate(CLI::App& root) {
   c->add_option("--vtk-every", o->vtk_every,
                 "swelling steps (a count) between two VTK frames: OUT/run.pvd, the time series ParaView opens (time = "
                 "swelling step), lists OUT/vtk/particles_<step>.vtp (centres; radius, diameter in m, velocity in m/s, "
-                "contact force magnitude in N, x, stiffness, omega in rad/s) and OUT/vtk/cell_<step>.vtp (walls, "
-                "base, plate in m; cell data body: 0 sides, 1 base, 2 plate); 0 = none")
+                "contact force in N (2D: its magnitude; 3D: the vector), x, stiffness, omega in rad/s (2D: about z; "
+                "3D: the vector)) and OUT/vtk/cell_<step>.vtp (walls or the cylinder about x = z = width/2, base, "
+                "plate in m, y up; cell data body: 0 sides, 1 base, 2 plate); 0 = none")
       ->capture_default_str()
       ->check(non_negative());
   add_threads_option(*c, o->threads,

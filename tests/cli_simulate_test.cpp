@@ -1,5 +1,6 @@
 // `swelldem simulate`: the files of a results folder, --json keys, --set and --force, VTK
 // snapshots, a guard stop keeping the curve marked incomplete with exit 3, refused input with exit 2.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -29,6 +30,15 @@ std::string read(const fs::path& p) {
   return s.str();
 }
 
+// The last row of a curve.csv (step,t,x,h,dh_h0,kinetic_energy,unbalanced_force,max_overlap_ratio,...).
+std::vector<double> last_curve_row(const std::string& curve_csv) {
+  const std::string row = curve_csv.substr(curve_csv.rfind('\n', curve_csv.size() - 2) + 1);
+  std::vector<double> cols;
+  std::stringstream in(row);
+  for (std::string c; std::getline(in, c, ',');) cols.push_back(std::stod(c));
+  return cols;
+}
+
 // The VTK series of a 30-particle run of 2000 steps with a frame every 1000: run.pvd lists particles
 // (part 0) and cell (part 1) at steps 0, 1000, 2000; every particle's radius grows from frame 0 by
 // eq. 1, r = r0 (1 + x)^(1/3) (alpha_r = 1, the softening leaves radii alone); the last frame's
@@ -54,11 +64,7 @@ void expect_vtk_series(const fs::path& dir, const std::string& curve_csv) {
   ASSERT_EQ(r1.size(), 30u);
   for (std::size_t i = 0; i < 30; ++i) EXPECT_NEAR(r1[i] / r0[i], std::cbrt(1.0 + x), 1e-7) << i;
   EXPECT_EQ(data_array(element(p1, "PointData"), "x"), std::vector<double>(30, x));
-  // The curve's last row: step,t,x,h,...
-  const std::string row = curve_csv.substr(curve_csv.rfind('\n', curve_csv.size() - 2) + 1);
-  std::vector<double> cols;
-  std::stringstream in(row);
-  for (std::string c; std::getline(in, c, ',');) cols.push_back(std::stod(c));
+  const std::vector<double> cols = last_curve_row(curve_csv);
   ASSERT_GE(cols.size(), 4u);
   EXPECT_EQ(cols[0], 2000);
   EXPECT_NEAR(x, cols[2], 1e-8 * cols[2]);
@@ -90,6 +96,81 @@ TEST(CliSimulate, WritesTheResultsFolder) {
   expect_vtk_series(dir, csv);
   // The scene written next to the results reproduces the run's parameters.
   EXPECT_NE(read(dir / "scene.toml").find("force = 0.2"), std::string::npos);
+}
+
+std::string components(xmlNodePtr point_data, const std::string& name) {
+  for (const xmlNodePtr a : elements(point_data, "DataArray"))
+    if (attribute(a, "Name") == name) return has_attribute(a, "NumberOfComponents") ? attribute(a, "NumberOfComponents") : "1";
+  return "absent";
+}
+
+// The drawn cylinder's axis (the mean of its side's points in x and z: the rings are regular
+// polygons about it), its radius (every point's distance to that axis) and its heights.
+struct DrawnCylinder {
+  double axis_x = 0, axis_z = 0, radius = 0, floor_y = 0, top_y = 0, plate_y = 0;
+};
+DrawnCylinder drawn_cylinder(const XmlTree& cell) {
+  const xmlNodePtr piece = vtp_piece(cell);
+  const auto p = numbers(element(element(piece, "Points"), "DataArray"));
+  const auto body = data_array(element(piece, "CellData"), "body");
+  const auto conn = data_array(element(piece, "Polys"), "connectivity");
+  const auto off = data_array(element(piece, "Polys"), "offsets");
+  DrawnCylinder c;
+  std::vector<std::size_t> side;
+  for (std::size_t k = 0; k < off.size(); ++k)
+    for (auto i = static_cast<std::size_t>(k ? off[k - 1] : 0); i < static_cast<std::size_t>(off[k]); ++i) {
+      const auto pt = 3 * static_cast<std::size_t>(conn[i]);
+      if (body[k] == 0) side.push_back(pt);
+      if (body[k] == 2) c.plate_y = p[pt + 1];
+    }
+  c.floor_y = c.top_y = p[side.at(0) + 1];
+  for (const std::size_t pt : side) {
+    c.axis_x += p[pt] / static_cast<double>(side.size()), c.axis_z += p[pt + 2] / static_cast<double>(side.size());
+    c.floor_y = std::min(c.floor_y, p[pt + 1]), c.top_y = std::max(c.top_y, p[pt + 1]);
+  }
+  c.radius = std::hypot(p[side[0]] - c.axis_x, p[side[0] + 2] - c.axis_z);
+  for (const std::size_t pt : side) EXPECT_NEAR(std::hypot(p[pt] - c.axis_x, p[pt + 2] - c.axis_z), c.radius, 1e-10);
+  return c;
+}
+
+// A 3D run's frames: points in (x, y, z) spread across the cylinder, velocity, force and omega as
+// 3-vectors, radii growing by eq. 1 between frames; the cell drawn where the engine has it (axis
+// x = z = width/2, vertical, radius width/2, floor y = 0, plate at the curve's h, walls 1.5 times
+// the first frame's plate high); every sphere inside it, within the run's largest overlap.
+TEST(CliSimulate, A3DRunsFramesCarryZAndTheCylinderWhereTheEngineHasIt) {
+  const auto dir = scratch_dir("dem_cli_vtk3d") / "run";
+  const auto r = run_cli("simulate --set dimension=3 --set n_particles=150 --set steps=2000 --set curve_points=4 "
+                         "--quiet --no-plot --vtk-every 1000 --json --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const double width = nlohmann::json::parse(r.out)["scene"]["width"].get<double>(), R = 0.5 * width;
+  const std::vector<double> row = last_curve_row(read(dir / "curve.csv"));  // step 2000, the last frame
+  ASSERT_EQ(row.at(0), 2000);
+  const double x = row[2], h = row[3], overlap = row[7];
+  const XmlTree first(read(dir / "vtk/particles_000000000.vtp")), last(read(dir / "vtk/particles_000002000.vtp"));
+  const xmlNodePtr p0 = vtp_piece(first), p1 = vtp_piece(last), pd = element(p1, "PointData");
+  for (const char* v : {"velocity", "force", "omega"}) EXPECT_EQ(components(pd, v), "3") << v;
+  const auto r0 = data_array(element(p0, "PointData"), "radius"), r1 = data_array(pd, "radius");
+  ASSERT_EQ(r1.size(), 150u);
+  for (std::size_t i = 0; i < 150; ++i) EXPECT_NEAR(r1[i] / r0.at(i), std::cbrt(1.0 + x), 1e-7) << i;
+  const XmlTree cell0(read(dir / "vtk/cell_000000000.vtp")), cell(read(dir / "vtk/cell_000002000.vtp"));
+  const DrawnCylinder c = drawn_cylinder(cell);
+  EXPECT_NEAR(c.axis_x, R, 1e-10);
+  EXPECT_NEAR(c.axis_z, R, 1e-10);
+  EXPECT_NEAR(c.radius, R, 1e-10);
+  EXPECT_NEAR(c.floor_y, 0.0, 1e-15);
+  EXPECT_NEAR(c.plate_y, h, 1e-8 * h);
+  EXPECT_NEAR(c.top_y, 1.5 * drawn_cylinder(cell0).plate_y, 1e-8 * h);
+  const auto pts = numbers(element(element(p1, "Points"), "DataArray"));
+  double z_min = width, z_max = 0;
+  for (std::size_t i = 0; i < 150; ++i) {
+    const double rho = std::hypot(pts[3 * i] - c.axis_x, pts[3 * i + 2] - c.axis_z), y = pts[3 * i + 1];
+    const double allowed = overlap * r1[i] + 1e-10;  // the largest overlap of the run's contacts
+    EXPECT_LE(rho + r1[i] - R, allowed) << i;
+    EXPECT_LE(r1[i] - y, allowed) << i;
+    EXPECT_LE(y + r1[i] - h, allowed) << i;
+    z_min = std::min(z_min, pts[3 * i + 2]), z_max = std::max(z_max, pts[3 * i + 2]);
+  }
+  EXPECT_GT(z_max - z_min, R);  // the spheres fill the cylinder's depth, not a plane
 }
 
 // --threads splits the swelling phase's engine: the same curve, byte for byte, for 1 and 2 threads.

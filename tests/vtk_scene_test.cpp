@@ -28,10 +28,11 @@ struct Three {
   std::vector<double> vx{0.1, -0.2, 0.3}, vy{1e-3, 2e-3, -3e-3}, vz{-0.5, 0.0, 0.25};
   std::vector<double> fx{3.0, 0.0, -1.0}, fy{4.0, 0.0, 2.0}, fz{12.0, 0.0, -2.0};
   std::vector<double> r{3.2e-4, 3.6e-4, 4.0e-4}, k{4.29e8, 4.0e8, 3.9e8};
+  std::vector<double> wx{1.0, 2.0, 3.0}, wy{-4.0, -5.0, -6.0}, wz{7.0, 8.0, 9.0};
   ParticleArrays arrays(bool three_d) const {
     ParticleArrays a;
     a.x = x, a.y = y, a.vx = vx, a.vy = vy, a.fx = fx, a.fy = fy, a.r = r;
-    if (three_d) a.z = z, a.vz = vz, a.fz = fz;
+    if (three_d) a.z = z, a.vz = vz, a.fz = fz, a.vectors = {{"omega", {wx, wy, wz}}};
     a.water_content = 0.25;
     a.scalars = {{"stiffness", k}};
     return a;
@@ -56,9 +57,17 @@ TEST(VtkScene, ParticlesAreVerticesWithTheirData) {
   expect_values(data_array(pd, "radius"), t.r);
   expect_values(data_array(pd, "diameter"), {6.4e-4, 7.2e-4, 8.0e-4});
   expect_values(data_array(pd, "velocity"), {0.1, 1e-3, -0.5, -0.2, 2e-3, 0.0, 0.3, -3e-3, 0.25});
-  expect_values(data_array(pd, "force"), {13.0, 0.0, 3.0});  // |(3, 4, 12)|, 0, |(-1, 2, -2)|
+  expect_values(data_array(pd, "force"), {3.0, 4.0, 12.0, 0.0, 0.0, 0.0, -1.0, 2.0, -2.0});  // 3D: the vectors
   expect_values(data_array(pd, "x"), {0.25, 0.25, 0.25});
   expect_values(data_array(pd, "stiffness"), t.k);
+  expect_values(data_array(pd, "omega"), {1.0, -4.0, 7.0, 2.0, -5.0, 8.0, 3.0, -6.0, 9.0});
+  std::vector<std::string> names, components;
+  for (const xmlNodePtr a : elements(pd, "DataArray")) {
+    names.push_back(attribute(a, "Name"));
+    components.push_back(has_attribute(a, "NumberOfComponents") ? attribute(a, "NumberOfComponents") : "1");
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"radius", "diameter", "velocity", "force", "x", "stiffness", "omega"}));
+  EXPECT_EQ(components, (std::vector<std::string>{"1", "1", "3", "3", "1", "1", "3"}));
 }
 
 TEST(VtkScene, ALayerLiesInThePlaneZ0AndAnUnknownXIsNotWritten) {
@@ -79,6 +88,9 @@ TEST(VtkScene, ArraysOfAnotherLengthAreRefused) {
   ParticleArrays a = t.arrays(true);
   const std::vector<double> two{1.0, 2.0};
   a.vz = two;
+  EXPECT_THROW(particles_polydata(a), std::logic_error);
+  a = t.arrays(true);
+  a.vectors = {{"omega", {t.wx, two, t.wz}}};
   EXPECT_THROW(particles_polydata(a), std::logic_error);
   PolyData d;
   d.add_point(0, 0, 0);
@@ -116,10 +128,14 @@ double polygon_area(const std::vector<double>& p, const std::vector<double>& con
   return 0.5 * std::sqrt(ax * ax + ay * ay + az * az);
 }
 
-TEST(VtkScene, TheCylinderCellIsASideSurfaceAndTwoDiscs) {
+// The cylinder stands on its vertical axis (y up) through (axis_x, axis_z): every point at R from
+// it, the side's rings at the base and at the top of the drawn walls, the discs at the base and
+// the plate.
+TEST(VtkScene, TheCylinderCellIsASideSurfaceAndTwoDiscsAboutItsVerticalAxis) {
   const int n = 12;
-  const double R = 0.008, H = 0.02, plate = 0.009;
-  const CellDimensions c{.dimension = 3, .width = 2 * R, .base = 0.0, .plate = plate, .wall_height = H};
+  const double R = 0.008, H = 0.02, plate = 0.009, ax = 0.008, az = 0.0065, base = 0.001;
+  const CellDimensions c{.dimension = 3, .width = 2 * R, .axis_x = ax, .axis_z = az, .base = base, .plate = plate,
+                         .wall_height = H};
   const XmlTree tree(vtp_text(cell_polydata(c, n)));
   const xmlNodePtr piece = vtp_piece(tree);
   EXPECT_EQ(attribute(piece, "NumberOfPoints"), std::to_string(4 * n));  // two rings of the side, two discs
@@ -128,7 +144,12 @@ TEST(VtkScene, TheCylinderCellIsASideSurfaceAndTwoDiscs) {
   body.insert(body.end(), {1.0, 2.0});
   EXPECT_EQ(data_array(element(piece, "CellData"), "body"), body);
   const std::vector<double> p = numbers(element(element(piece, "Points"), "DataArray"));
-  for (int i = 0; i < 4 * n; ++i) EXPECT_NEAR(std::hypot(p[3 * i], p[3 * i + 1]), R, 1e-11) << i;
+  const double ring_y[4] = {base, base + H, base, plate};  // side low, side high, base disc, plate disc
+  const double printed = 1e-8 * (ax + R);  // 9 significant digits of coordinates up to ax + R
+  for (int i = 0; i < 4 * n; ++i) {
+    EXPECT_NEAR(std::hypot(p[3 * i] - ax, p[3 * i + 2] - az), R, printed) << i;
+    EXPECT_NEAR(p[3 * i + 1], ring_y[i / n], 1e-12) << i;
+  }
   const xmlNodePtr polys = element(piece, "Polys");
   const std::vector<double> conn = data_array(polys, "connectivity"), off = data_array(polys, "offsets");
   ASSERT_EQ(off.size(), static_cast<std::size_t>(n + 2));
@@ -138,7 +159,7 @@ TEST(VtkScene, TheCylinderCellIsASideSurfaceAndTwoDiscs) {
   const double disc = 0.5 * n * R * R * std::sin(2 * std::numbers::pi / n);
   EXPECT_NEAR(polygon_area(p, conn, 4 * n, n), disc, 1e-8 * disc);
   EXPECT_NEAR(polygon_area(p, conn, 5 * n, n), disc, 1e-8 * disc);
-  EXPECT_NEAR(p[3 * static_cast<std::size_t>(conn[5 * n]) + 2], plate, 1e-12);  // the plate disc's height
+  EXPECT_NEAR(p[3 * static_cast<std::size_t>(conn[5 * n]) + 1], plate, 1e-12);  // the plate disc's height
 }
 
 TEST(VtkScene, ACollectionListsEveryFileWithItsTimeAndPart) {

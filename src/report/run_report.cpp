@@ -69,17 +69,38 @@ dem::Progress run_progress(Progress& bar) {
   };
 }
 
-VtkFrame vtk_frame(const dem::Engine& e, long step, double x, double wall_height) {
-  const dem::Particles& p = e.particles();
-  ParticleArrays a;  // 2D: no z, vz, fz
+namespace {
+
+// The engine's particles as the writer takes them: in 3D with z, the 3D vectors and the spin
+// (omega_x, omega_y, omega about z) as one vector; in 2D the spin about z as a scalar.
+ParticleArrays particle_arrays(const dem::Particles& p, double x) {
+  ParticleArrays a;
   a.x = p.x, a.y = p.y, a.vx = p.vx, a.vy = p.vy, a.fx = p.fx, a.fy = p.fy, a.r = p.r, a.water_content = x;
-  a.scalars = {{"stiffness", p.k}, {"omega", p.omega}};
-  VtkFrame f{particles_polydata(a), {}};
-  f.particles.field_data = {{"step", 1, {static_cast<double>(step)}}, {"x", 1, {x}}, {"plate_height", 1, {e.plate().y}}};
+  if (p.dimension == 3) {
+    a.z = p.z, a.vz = p.vz, a.fz = p.fz;
+    a.scalars = {{"stiffness", p.k}};
+    a.vectors = {{"omega", {p.omega_x, p.omega_y, p.omega}}};
+  } else {
+    a.scalars = {{"stiffness", p.k}, {"omega", p.omega}};
+  }
+  return a;
+}
+
+// The cell where the engine has it: the 2D layer's walls, or the 3D cylinder about its axis.
+CellDimensions cell_dimensions(const dem::Engine& e, double wall_height) {
+  const dem::CellGeometry g = e.cell();
   const dem::Walls& w = e.params().walls;
-  f.cell = cell_polydata(CellDimensions{.dimension = 2, .width = w.width, .base = 0.0, .plate = e.plate().y,
-                                        .wall_height = wall_height, .sides = w.left || w.right, .bottom = w.bottom,
-                                        .has_plate = e.plate().active});
+  return CellDimensions{.dimension = g.dimension, .width = g.width, .axis_x = g.axis_x, .axis_z = g.axis_z,
+                        .base = 0.0, .plate = g.plate_y, .wall_height = wall_height,
+                        .sides = g.dimension == 3 ? w.cylinder : w.left || w.right, .bottom = g.floor,
+                        .has_plate = g.plate};
+}
+
+}  // namespace
+
+VtkFrame vtk_frame(const dem::Engine& e, long step, double x, double wall_height) {
+  VtkFrame f{particles_polydata(particle_arrays(e.particles(), x)), cell_polydata(cell_dimensions(e, wall_height))};
+  f.particles.field_data = {{"step", 1, {static_cast<double>(step)}}, {"x", 1, {x}}, {"plate_height", 1, {e.plate().y}}};
   return f;
 }
 

@@ -23,6 +23,16 @@ void check_lengths(const ParticleArrays& a) {
     check_length(v, n, name, false);
   for (const auto& [v, name] : {std::pair{a.z, "z"}, {a.vz, "vz"}, {a.fz, "fz"}}) check_length(v, n, name, true);
   for (const auto& [name, v] : a.scalars) check_length(v, n, name, false);
+  for (const auto& [name, v] : a.vectors)
+    for (const std::span<const double> c : v) check_length(c, n, name, false);
+}
+
+// The n 3-vectors of `v`, one tuple after the other.
+VtkArray vector_array(const std::string& name, const VectorSpans& v, std::size_t n) {
+  VtkArray out{name, 3, {}};
+  out.values.reserve(3 * n);
+  for (std::size_t i = 0; i < n; ++i) out.values.insert(out.values.end(), {v[0][i], v[1][i], v[2][i]});
+  return out;
 }
 
 }  // namespace
@@ -31,17 +41,20 @@ PolyData particles_polydata(const ParticleArrays& a) {
   check_lengths(a);
   const std::size_t n = a.x.size();
   PolyData d;
-  VtkArray radius{"radius", 1, {}}, diameter{"diameter", 1, {}}, velocity{"velocity", 3, {}}, force{"force", 1, {}};
+  VtkArray radius{"radius", 1, {}}, diameter{"diameter", 1, {}}, velocity{"velocity", 3, {}};
+  VtkArray force{"force", a.three_d() ? 3 : 1, {}};
   for (std::size_t i = 0; i < n; ++i) {
     d.verts.add({d.add_point(a.x[i], a.y[i], at(a.z, i))});
     radius.values.push_back(a.r[i]);
     diameter.values.push_back(2.0 * a.r[i]);
     velocity.values.insert(velocity.values.end(), {a.vx[i], a.vy[i], at(a.vz, i)});
-    force.values.push_back(std::hypot(a.fx[i], a.fy[i], at(a.fz, i)));
+    if (a.three_d()) force.values.insert(force.values.end(), {a.fx[i], a.fy[i], a.fz[i]});
+    else force.values.push_back(std::hypot(a.fx[i], a.fy[i], at(a.fz, i)));
   }
   d.point_data = {radius, diameter, velocity, force};
   if (!std::isnan(a.water_content)) d.point_data.push_back({"x", 1, std::vector<double>(n, a.water_content)});
   for (const auto& [name, v] : a.scalars) d.point_data.push_back({name, 1, {v.begin(), v.end()}});
+  for (const auto& [name, v] : a.vectors) d.point_data.push_back(vector_array(name, v, n));
   return d;
 }
 
@@ -65,18 +78,20 @@ void layer_cell(PolyData& d, std::vector<double>& body, const CellDimensions& c)
   if (c.has_plate) add_line(d, body, 0.0, c.plate, c.width, c.plate, plate_body);
 }
 
-// A ring of `segments` points of radius R at height z; returns the index of its first point.
-std::int64_t add_ring(PolyData& d, double R, double z, int segments) {
+// A horizontal ring of `segments` points at height y around the cell's axis (radius width/2);
+// returns the index of its first point.
+std::int64_t add_ring(PolyData& d, const CellDimensions& c, double y, int segments) {
   const std::int64_t first = static_cast<std::int64_t>(d.point_count());
+  const double R = 0.5 * c.width;
   for (int k = 0; k < segments; ++k) {
     const double phi = 2.0 * std::numbers::pi * k / segments;
-    d.add_point(R * std::cos(phi), R * std::sin(phi), z);
+    d.add_point(c.axis_x + R * std::cos(phi), y, c.axis_z + R * std::sin(phi));
   }
   return first;
 }
 
-void add_disc(PolyData& d, std::vector<double>& body, double R, double z, int segments, Body b) {
-  const std::int64_t first = add_ring(d, R, z, segments);
+void add_disc(PolyData& d, std::vector<double>& body, const CellDimensions& c, double y, int segments, Body b) {
+  const std::int64_t first = add_ring(d, c, y, segments);
   std::vector<std::int64_t> polygon;
   for (int k = 0; k < segments; ++k) polygon.push_back(first + k);
   d.polys.add(polygon);
@@ -84,17 +99,16 @@ void add_disc(PolyData& d, std::vector<double>& body, double R, double z, int se
 }
 
 void cylinder_cell(PolyData& d, std::vector<double>& body, const CellDimensions& c, int segments) {
-  const double R = 0.5 * c.width;
   if (c.sides) {
-    const std::int64_t low = add_ring(d, R, c.base, segments), high = add_ring(d, R, c.base + c.wall_height, segments);
+    const std::int64_t low = add_ring(d, c, c.base, segments), high = add_ring(d, c, c.base + c.wall_height, segments);
     for (int k = 0; k < segments; ++k) {
       const int next = (k + 1) % segments;
       d.polys.add({low + k, low + next, high + next, high + k});
       body.push_back(side_walls);
     }
   }
-  if (c.bottom) add_disc(d, body, R, c.base, segments, base_body);
-  if (c.has_plate) add_disc(d, body, R, c.plate, segments, plate_body);
+  if (c.bottom) add_disc(d, body, c, c.base, segments, base_body);
+  if (c.has_plate) add_disc(d, body, c, c.plate, segments, plate_body);
 }
 
 }  // namespace

@@ -27,7 +27,8 @@ void plot_curve(const std::filesystem::path& png, const dem::RunResult& r);
 dem::Progress run_progress(Progress& bar);
 
 // One snapshot of the engine: its particles (point data radius, diameter, velocity, force, x,
-// stiffness, omega; field data step, x, plate_height) and its cell with side walls drawn
+// stiffness, omega; in 3D with z, and force and omega as 3-vectors; field data step, x,
+// plate_height) and its cell where the engine has it (engine.cell()), with side walls drawn
 // `wall_height` high (m).
 struct VtkFrame {
   PolyData particles, cell;
