@@ -89,7 +89,9 @@ void add_sweep(CLI::App& root) {
       "Force sensitivity study (paper Fig. 2): one DEM run per plate force on the same packing (deposited once, "
       "loaded under each force), in parallel "
       "(identical results for any thread count). Writes curve_F<force>N.csv per force, sweep.csv and sweep.png, and "
-      "prints the DEM regime beside the 1D model's regime at the equivalent load. A force stopped by a stability guard "
+      "prints the DEM regime beside the 1D model's regime at the equivalent load (the overlap of a contact carrying "
+      "the plate's stress on one column of a mean diameter square: F/(width d) in the 2D layer, F/(pi width^2/4) in "
+      "the 3D cylinder; docs/model.md). A force stopped by a stability guard "
       "is reported (exit 3) and the other forces' results are kept, the folder marked with INCOMPLETE, unless --out "
       "holds an earlier complete run: that is kept untouched. Each force is given once.");
   add_scene_options(*c, o->scene, "scene file (TOML)", "override a scene key, key=value (repeatable)");

@@ -3,6 +3,7 @@
 #include "swelldem/workflow/sweep.hpp"
 
 #include <cmath>
+#include <numbers>
 
 #include <gtest/gtest.h>
 
@@ -41,6 +42,23 @@ TEST(EquivalentLoad, HertzOverlapOfOneColumnShare) {
   EXPECT_NEAR(4.0 / 3.0 * s.k0 * std::sqrt(0.25 * d) * std::pow(delta, 1.5), F * d / s.width, 1e-12 * F);
   s.contact_law = dem::ContactLaw::linear;
   EXPECT_NEAR(equivalent_p_over_K0(s, F) * d * s.k0, F * d / s.width, 1e-12 * F);
+}
+
+// The 3D cylinder: the same stress on a column of section d², the plate's stress F / (pi D² / 4):
+// a contact of the default 16 mm cylinder carries 4 d / (pi D) of the 2D layer's share.
+TEST(EquivalentLoad, TheCylinderSharesItsStressOverItsCrossSection) {
+  dem::Scene s;
+  s.dimension = 3;
+  const double F = 2.0, d = 0.5 * (s.d_min + s.d_max), D = s.width;
+  const double column_force = F * d * d / (std::numbers::pi * D * D / 4.0);
+  const double delta = equivalent_p_over_K0(s, F) * d;
+  EXPECT_NEAR(4.0 / 3.0 * s.k0 * std::sqrt(0.25 * d) * std::pow(delta, 1.5), column_force, 1e-12 * column_force);
+  s.contact_law = dem::ContactLaw::linear;
+  EXPECT_NEAR(equivalent_p_over_K0(s, F) * d * s.k0, column_force, 1e-12 * column_force);
+  // The same force: the cylinder's stress is 4 d / (pi D) of the layer's (0.057 at the defaults).
+  dem::Scene layer = s;
+  layer.dimension = 2;
+  EXPECT_NEAR(equivalent_p_over_K0(s, F) / equivalent_p_over_K0(layer, F), 4.0 * d / (std::numbers::pi * D), 1e-12);
 }
 
 dem::Scene tiny_scene() {

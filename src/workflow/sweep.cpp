@@ -32,7 +32,11 @@ Regime classify_curve(const std::vector<double>& dh, double tolerance) {
 
 double equivalent_p_over_K0(const dem::Scene& scene, double force) {
   const double d_mean = 0.5 * (scene.d_min + scene.d_max);
-  const double column_force = force * d_mean / scene.width;  // one column's share of F
+  // One column's share of F: the plate's stress F / A (A the area it presses on, dem::plate_area) on
+  // a column of one mean diameter square, F d² / A: F d / W in the 2D layer (A = W d), 4 F d² / (pi D²)
+  // in the 3D cylinder of diameter D.
+  const double column_force = scene.dimension == 3 ? force * d_mean * d_mean / dem::plate_area(scene)
+                                                   : force * d_mean / scene.width;
   // Two equal spheres: k_c = k0 (harmonic mean of equal stiffnesses), R* = r/2.
   const double r_star = 0.25 * d_mean;
   const double overlap =

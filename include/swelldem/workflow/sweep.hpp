@@ -8,10 +8,12 @@
 // for the same parameters is given beside it, so a user sees where the simple
 // model holds. The 1D model is placed at the same load by matching the
 // initial relative contact overlap: in eqs. 4–5, p/K0 = u0/(2 r0), so the 1D
-// equivalent of the DEM scene is p/K0 = δ0/d̄, with δ0 the Hertz overlap of a
-// contact carrying one column's share of the plate force, F d̄ / W
-// (W the box width, d̄ the mean diameter), and β_K = β_k, γ_K = γ_k as the
-// paper assumes.
+// equivalent of the DEM scene is p/K0 = δ0/d̄, with δ0 the overlap (Hertz or
+// linear, the scene's law) of a contact carrying one column's share of the plate
+// force: the plate's stress F / A on a column of section d̄², F d̄² / A, A the area
+// the plate presses on (dem::plate_area). In the 2D layer A = W d̄ (W the box
+// width, d̄ the mean diameter), the share F d̄ / W; in the 3D cylinder of diameter D
+// A = π D²/4, the share 4 F d̄² / (π D²). β_K = β_k, γ_K = γ_k as the paper assumes.
 #pragma once
 
 #include <optional>
