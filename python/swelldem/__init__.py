@@ -236,19 +236,23 @@ def _scene_arguments(config, set):
     return os.fspath(config), _overrides(set), True
 
 
-def simulate(config=None, set=None, packing=None, *, force=None, threads=None, progress=None):
+def simulate(config=None, set=None, packing=None, *, force=None, threads=None, progress=None,
+             snapshot_every=None):
     """One DEM oedometer run, as ``swelldem simulate``: {"curve", "summary", "scene"}.
 
     ``curve`` holds curve.csv's columns as numpy arrays (step, t, x, h, dh_h0, ...), ``summary``
     summary.json's content, ``scene`` the scene as run (TOML). ``config`` is a scene file or a
     Scene (default: the shipped scene, or the packing's own scene when ``packing`` is given),
     ``set`` overrides keys, ``packing`` is a file of ``swelldem prepare``. ``progress(phase,
-    fraction)`` is called now and then. A run a stability guard stops raises NumericalError with
-    the curve so far in ``result``.
+    fraction)`` is called now and then. With ``snapshot_every`` N > 0, ``snapshots`` holds the
+    frames ``simulate --vtk-every N`` writes: per frame its ``step``, ``x``, ``plate_height`` (m)
+    and ``particles``, numpy arrays x, y, vx, vy, fx, fy, r, k, omega (and in the 3D cell z, vz,
+    fz, omega_x, omega_y). A run a stability guard stops raises NumericalError with the curve so
+    far in ``result``.
     """
     path, overrides, given = _scene_arguments(config, set)
     options = _given(config=path, config_given=given, set=overrides, force=force, threads=threads,
-                     progress=progress)
+                     progress=progress, snapshot_every=snapshot_every)
     if packing is not None:
         options["packing"] = os.fspath(packing)
     result = _core.simulate(options)

@@ -46,3 +46,17 @@ def test_bad_scene_file_names_file_and_line(tmp_path):
     assert isinstance(e.value, ValueError)
     assert e.value.file == str(path)
     assert e.value.line == 2
+
+
+def test_the_3d_cell_keys_through_scene_and_set(cli):
+    s = swelldem.Scene(set={"dimension": 3, "n_particles": 150})
+    assert s.dimension == 3 and swelldem.Scene().dimension == 2
+    assert "dimension = 3" in s.to_toml()
+    r = swelldem.simulate(s, set={"steps": 1000, "curve_points": 2})
+    assert r["summary"]["scene"]["dimension"] == 3 and r["summary"]["scene"]["n_particles"] == 150
+    assert "dimension = 3" in r["scene"]
+    with pytest.raises(swelldem.InputError) as e:
+        s.dimension = 4
+    assert s.dimension == 3
+    p = cli("simulate", "--set", "dimension=4", "--out", "/nonexistent/never", check=False)
+    assert p.returncode == 2 and e.value.message in p.stderr

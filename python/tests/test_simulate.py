@@ -1,6 +1,7 @@
 """swelldem.simulate against `swelldem simulate --out`: the curve bit for bit, the summary."""
 import json
 import threading
+import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
@@ -106,3 +107,75 @@ def test_a_guard_stop_is_a_numerical_error_with_the_curve():
         swelldem.simulate(set=dict(SMALL_SCENE, dt=1e-3))
     assert "stopped" in e.value.message
     assert e.value.result["summary"]["complete"] is False
+
+
+# A 3D cell of 150 spheres in the 16 mm cylinder and a 2D layer of 20, 2000 swelling steps, a
+# snapshot every 1000: each well under a second.
+SNAPSHOT_SCENES = {3: {"dimension": 3, "n_particles": 150, "steps": 2000, "curve_points": 4},
+                   2: {"n_particles": 20, "steps": 2000, "curve_points": 4}}
+
+
+def read_vtp(path):
+    """A .vtp file of the CLI, read by the standard library's XML parser: points and point data."""
+    piece = ET.parse(path).getroot().find("PolyData/Piece")
+    values = lambda a: np.array(a.text.split(), dtype=float)
+    points = values(piece.find("Points/DataArray")).reshape(-1, 3)
+    data = {}
+    for a in piece.find("PointData"):
+        v = values(a)
+        components = int(a.get("NumberOfComponents", "1"))
+        data[a.get("Name")] = v.reshape(-1, components) if components > 1 else v
+    return points, data
+
+
+def close(a, b):
+    """Equal to the 9 significant digits the VTK files print."""
+    return np.allclose(a, b, rtol=1e-8, atol=1e-300)
+
+
+@pytest.mark.parametrize("dimension", [3, 2])
+def test_snapshots_are_the_cli_vtk_frames(cli, tmp_path, dimension):
+    scene = SNAPSHOT_SCENES[dimension]
+    out = tmp_path / "vtk"
+    cli("simulate", *set_args(scene), "--vtk-every", 1000, "--out", out, "--no-plot", "--quiet")
+    r = swelldem.simulate(set=scene, snapshot_every=1000)
+    assert [s["step"] for s in r["snapshots"]] == [0, 1000, 2000]
+    three_d = {"z", "vz", "fz", "omega_x", "omega_y"}
+    for s in r["snapshots"]:
+        p = s["particles"]
+        assert three_d <= set(p) if dimension == 3 else not three_d & set(p)
+        points, data = read_vtp(out / "vtk" / f"particles_{s['step']:09d}.vtp")
+        zero = np.zeros_like(p["x"])
+        assert close(points, np.column_stack([p["x"], p["y"], p.get("z", zero)]))
+        assert close(data["radius"], p["r"]) and close(data["stiffness"], p["k"])
+        assert close(data["velocity"], np.column_stack([p["vx"], p["vy"], p.get("vz", zero)]))
+        if dimension == 3:  # the vectors whole
+            assert close(data["force"], np.column_stack([p["fx"], p["fy"], p["fz"]]))
+            assert close(data["omega"], np.column_stack([p["omega_x"], p["omega_y"], p["omega"]]))
+        else:  # the force's magnitude, the spin about z
+            assert close(data["force"], np.hypot(p["fx"], p["fy"]))
+            assert close(data["omega"], p["omega"])
+    # The last frame is the curve's last point (the run ends at step 2000).
+    assert r["snapshots"][-1]["x"] == r["curve"]["x"][-1]
+    assert r["snapshots"][-1]["plate_height"] == r["curve"]["h"][-1]
+
+
+def test_3d_snapshots_swell_by_eq1_inside_the_cylinder():
+    scene = SNAPSHOT_SCENES[3]
+    r = swelldem.simulate(set=scene, snapshot_every=1000)
+    first, last = r["snapshots"][0]["particles"], r["snapshots"][-1]["particles"]
+    x = r["snapshots"][-1]["x"]
+    assert np.allclose(last["r"] / first["r"], np.cbrt(1.0 + x), rtol=1e-12)  # eq. 1, alpha_r = 1
+    R = 0.5 * r["summary"]["scene"]["width"]
+    rho = np.hypot(last["x"] - R, last["z"] - R)  # from the axis x = z = width/2
+    allowed = r["curve"]["max_overlap_ratio"][-1] * last["r"] + 1e-15
+    assert np.all(rho + last["r"] - R <= allowed)
+    assert np.all(last["r"] - last["y"] <= allowed)  # above the floor y = 0
+    assert np.all(last["y"] + last["r"] - r["snapshots"][-1]["plate_height"] <= allowed)
+    assert np.ptp(last["z"]) > R  # the spheres fill the cylinder's depth
+
+
+def test_snapshot_every_is_checked():
+    with pytest.raises(swelldem.InputError, match="snapshot_every"):
+        swelldem.simulate(set=SMALL_SCENE, snapshot_every=-1)
+    assert "snapshots" not in swelldem.simulate(set=SMALL_SCENE)
