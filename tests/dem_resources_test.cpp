@@ -31,6 +31,36 @@ TEST(DemResources, PairsFollowTheDensestPackingBound) {
   EXPECT_DOUBLE_EQ(estimate_memory(s).pairs_per_particle, 1.0);
 }
 
+TEST(DemResources, TheCellsPairsFollowTheClosePackingBound) {
+  Scene s;
+  s.dimension = 3;
+  s.n_particles = 1000;
+  s.d_min = s.d_max = 1e-3;
+  s.skin = 0.2;
+  const auto e = estimate_memory(s);
+  // Spheres of radius d/2 in the ball of radius d (1 + skin) + d/2, at most at the close packing
+  // fraction pi / (3 sqrt 2); each pair counted once.
+  const double reach = 1e-3 * 1.2 + 0.5e-3, r = 0.5e-3;
+  const double close = 3.14159265358979 / (3.0 * std::sqrt(2.0));
+  EXPECT_NEAR(e.pairs_per_particle, 0.5 * close * std::pow(reach / r, 3), 1e-3);
+  Scene layer = s;
+  layer.dimension = 2;
+  EXPECT_GT(e.particles, estimate_memory(layer).particles);        // more arrays per sphere
+  EXPECT_GT(e.vtk_snapshot, estimate_memory(layer).vtk_snapshot);  // z and three components
+}
+
+TEST(DemResources, EstimateBoundsTheCellsNeighbourList) {
+  Scene s;
+  s.dimension = 3;
+  s.n_particles = 150;
+  const Packing packing = prepare(s);
+  Oedometer o = make_oedometer(s, packing.loaded, packing.cloud_height);
+  o.engine.step();
+  const double pairs = static_cast<double>(o.engine.pair_count());
+  EXPECT_GT(pairs, 0.0);
+  EXPECT_LE(pairs, estimate_memory(s).pairs_per_particle * s.n_particles);
+}
+
 TEST(DemResources, EstimateBoundsARealPackingsNeighbourList) {
   Scene s;
   s.n_particles = 60;
