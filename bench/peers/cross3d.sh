@@ -9,8 +9,11 @@
 # plate a layer of spheres placed above the highest grain and settled under F for 2 000 steps);
 # swelldem: `simulate --packing` with the rate driver (its plate a wall; Cundall's local damping of
 # the packing's scene, which LAMMPS does not have). Printed: dh/h0 at the end of swelling of each
-# seed and code (both over swelldem's h0, the packing's height), the two seed means, their difference and its standard error (paired by seed and
-# unpaired), so the difference can be read against the seed scatter.
+# seed and code (both over swelldem's h0, the packing's height), the seed means, and the
+# difference of swelldem's from each peer's with its standard error (paired by seed and unpaired),
+# so the difference can be read against the seed scatter. With Debian's yade installed, YADE too
+# (swell3d_yade.py on the same data file: its plate a flat wall under F, as swelldem's, Cundall's
+# local damping 0.3 as swelldem's default, radii updated every 10 steps).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
@@ -31,7 +34,8 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
 echo "3D cell, $grains grains, F = 0.5 N, no softening, $steps swelling steps: dh/h0 at the end of swelling"
-printf '%-5s %10s %10s %10s\n' seed LAMMPS swelldem difference
+yade=$(command -v yade || true)
+printf '%-5s %10s %10s %10s\n' seed LAMMPS swelldem YADE
 rows=()
 for seed in $(seq 1 "$seeds"); do
   info=$("$bench" lammps_data "$work/cell.data" 3 "$grains" "$work/cell.json" "$seed")
@@ -48,12 +52,25 @@ for seed in $(seq 1 "$seeds"); do
     --no-plot --quiet --out "$work/sw_$seed" > /dev/null
   sw=$(/usr/bin/python3 -c "import json,sys; print('%.6f' % json.load(open(sys.argv[1]))['final_dh_h0'])" \
     "$work/sw_$seed/summary.json")
-  awk -v s="$seed" -v a="$lm" -v b="$sw" 'BEGIN { printf "%-5s %10.5f %10.5f %+10.5f\n", s, a, b, b - a }'
-  rows+=("$lm $sw")
+  yd=nan
+  if [[ -n $yade ]]; then
+    line=$("$yade" -j1 -n -x "$here/swell3d_yade.py" data="$work/cell.data" steps="$steps" dt="$(field dt)" \
+      force="$(field force)" k0="$(field k0)" diameter="$(field diameter)" 2>&1 | grep -E '^(plate after the settle|timed):') || {
+      echo "cross3d.sh: yade failed on seed $seed" >&2; exit 1; }
+    yd=$(awk -v h0="$(field plate_y)" '/^plate after the settle:/ { z0 = $5 } /^timed:/ {
+           for (i = 1; i < NF; ++i) if ($i == "swelling:") z1 = $(i + 1) } END { printf "%.6f", (z1 - z0) / h0 }' <<< "$line")
+  fi
+  awk -v s="$seed" -v a="$lm" -v b="$sw" -v c="$yd" 'BEGIN {
+    printf "%-5s %10.5f %10.5f %10s\n", s, a, b, c == "nan" ? "-" : sprintf("%.5f", c) }'
+  rows+=("$lm $sw $yd")
 done
-printf '%s\n' "${rows[@]}" | awk '{ a[NR] = $1; b[NR] = $2 } END {
-  n = NR; for (i = 1; i <= n; ++i) { ma += a[i] / n; mb += b[i] / n; md += (b[i] - a[i]) / n }
-  for (i = 1; i <= n; ++i) { va += (a[i] - ma)^2 / (n - 1); vb += (b[i] - mb)^2 / (n - 1); vd += (b[i] - a[i] - md)^2 / (n - 1) }
-  printf "mean  %10.5f %10.5f %+10.5f\nsd    %10.5f %10.5f %10.5f\n", ma, mb, md, sqrt(va), sqrt(vb), sqrt(vd)
-  printf "difference of the means %+.5f: standard error %.5f paired (z = %.2f), %.5f unpaired (z = %.2f)\n",
-         md, sqrt(vd / n), md / sqrt(vd / n), sqrt(va / n + vb / n), md / sqrt(va / n + vb / n) }'
+# The difference of swelldem (column 2) from the peer in column `col`.
+compare() {
+  printf '%s\n' "${rows[@]}" | awk -v col="$1" -v name="$2" '{ a[NR] = $col; b[NR] = $2 } END {
+    n = NR; for (i = 1; i <= n; ++i) { ma += a[i] / n; mb += b[i] / n; md += (b[i] - a[i]) / n }
+    for (i = 1; i <= n; ++i) { va += (a[i] - ma)^2 / (n - 1); vb += (b[i] - mb)^2 / (n - 1); vd += (b[i] - a[i] - md)^2 / (n - 1) }
+    printf "%-8s mean %.5f (sd %.5f), swelldem %.5f (sd %.5f): swelldem - %s %+.5f, standard error %.5f paired (z = %.2f), %.5f unpaired (z = %.2f)\n",
+           name, ma, sqrt(va), mb, sqrt(vb), name, md, sqrt(vd / n), md / sqrt(vd / n), sqrt(va / n + vb / n), md / sqrt(va / n + vb / n) }'
+}
+compare 1 LAMMPS
+if [[ -n $yade ]]; then compare 3 YADE; fi
