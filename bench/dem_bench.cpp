@@ -13,18 +13,21 @@
 //                                  of 407 to 40 700 particles: the speed-up and the break-even N.
 //   dem_bench lammps_data FILE     writes the prepared packing (F = 0.5 N) and the plate as a row
 //                                  of spheres as a LAMMPS data file (bench/peers/run.sh).
-//   dem_bench lammps_data FILE 3 [n] [PACKING]  the 3D cell instead (n grains, default 1000, 16 mm
+//   dem_bench lammps_data FILE 3 [n] [PACKING] [seed]  the 3D cell instead (n grains, default 1000, 16 mm
 //                                  cylinder, F = 0.5 N) as a LAMMPS data file in LAMMPS's frame: z up,
 //                                  the cylinder's axis x = y = 0 (swelldem's y is LAMMPS's z), one line
 //                                  "id type diameter density x y z" per grain (type 1, SI units), the
 //                                  box [-D/2, D/2]^2 x [0, 3 h0]; the plate height h0, its mass and F,
 //                                  k0 and dt in the title line and on stdout. Two atom types, no
 //                                  plate spheres: swell3d.lmp adds its plate as type 2. With PACKING, the same packing
-//                                  also as a swelldem packing file (for `swell3d`).
-//   dem_bench swell3d PACKING [steps] [reps]  a stored 3D packing: `reps` (default 3) runs of `steps`
-//                                  (default 20000) swelling steps of the rate driver, one thread, CPU
-//                                  us per grain-step of each (bench/peers/side3d.sh times LAMMPS on the
-//                                  same particles in between).
+//                                  also as a swelldem packing file (for `swell3d`, `simulate
+//                                  --packing`); seed: the packing's seed (default the scene's, 1).
+//   dem_bench swell3d PACKING [steps] [reps] [threads]  a stored 3D packing: `reps` (default 3) runs
+//                                  of `steps` (default 20000) swelling steps of the rate driver on one
+//                                  thread (bench/peers/side3d.sh times LAMMPS on the same particles in
+//                                  between): wall us per step and CPU us per grain-step of each; with
+//                                  threads = 2, each repetition also runs on 2 threads: its wall us
+//                                  per step and the speed-up (wall time of 1 thread over 2).
 //   dem_bench cell3d [steps] [n ...]  the 3D cell: for each n (default 1000 4000 16000) the
 //                                  preparation's wall and CPU time (F = 0.5 N, one thread), then
 //                                  `steps` (default 2000) swelling steps of the rate driver with 1
@@ -52,6 +55,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
 #include <optional>
 #include <string>
@@ -294,8 +298,9 @@ Scene cell_scene(int n) {
   return s;
 }
 
-void lammps_data_3d(const std::string& file, int n, const std::string& packing_file) {
-  const Scene s = cell_scene(n);
+void lammps_data_3d(const std::string& file, int n, const std::string& packing_file, std::uint64_t seed) {
+  Scene s = cell_scene(n);
+  if (seed > 0) s.seed = seed;
   const Packing p = prepare(s);
   const Particles& q = p.loaded.particles;
   const Oedometer o = swelling_oedometer(p, s);
@@ -358,21 +363,27 @@ void cell3d(long steps, const std::vector<int>& counts) {
 
 // A stored packing, `reps` runs of `steps` rate-driver swelling steps on one thread, each from the
 // loaded state: CPU us per grain-step of each run.
-void swell3d(const std::string& packing_file, long steps, int reps) {
+void swell3d(const std::string& packing_file, long steps, int reps, int threads) {
   const Packing p = read_packing(packing_file);
   const Scene& s = p.scene;
+  const double n = static_cast<double>(p.loaded.particles.size());
   {
     Oedometer o = swelling_oedometer(p, s);
     o.engine.step();
-    const double n = static_cast<double>(p.loaded.particles.size());
     std::printf("listed pairs per grain %.2f, touching pairs per grain %.2f, wall contacts per grain %.3f\n",
                 static_cast<double>(o.engine.pair_count()) / n, static_cast<double>(o.engine.stats().pair_contacts) / n,
                 static_cast<double>(o.engine.stats().wall_contacts) / n);
   }
   for (int rep = 1; rep <= reps; ++rep) {
     const auto [cpu, wall] = swell_cell(p, s, steps, 1);
-    std::printf("swelldem %7zu %4d %12.1f %16.4f\n", p.loaded.particles.size(), rep, 1e6 * wall / steps,
-                1e6 * cpu / steps / static_cast<double>(p.loaded.particles.size()));
+    std::printf("swelldem %7zu %4d %12.1f %16.4f", p.loaded.particles.size(), rep, 1e6 * wall / steps,
+                1e6 * cpu / steps / n);
+    if (threads > 1) {
+      const auto [cpu2, wall2] = swell_cell(p, s, steps, threads);
+      (void)cpu2;
+      std::printf("   %d threads %12.1f us/step, speed-up %.2fx", threads, 1e6 * wall2 / steps, wall / wall2);
+    }
+    std::printf("\n");
   }
 }
 
@@ -689,7 +700,8 @@ int main(int argc, char** argv) try {
   else if (mode == "scaling") scaling(arg > 0 ? arg : 2000);
   else if (mode == "threads") threads_study(arg > 0 ? arg : 2000);
   else if (mode == "lammps_data" && argc > 3 && std::atoi(argv[3]) == 3)
-    lammps_data_3d(argv[2], argc > 4 ? std::atoi(argv[4]) : 1000, argc > 5 ? argv[5] : "");
+    lammps_data_3d(argv[2], argc > 4 ? std::atoi(argv[4]) : 1000, argc > 5 ? argv[5] : "",
+                   argc > 6 ? std::strtoull(argv[6], nullptr, 10) : 0);
   else if (mode == "lammps_data" && argc > 2) lammps_data(argv[2]);
   else if (mode == "cell3d") {
     std::vector<int> counts;
@@ -697,7 +709,8 @@ int main(int argc, char** argv) try {
     cell3d(arg > 0 ? arg : 2000, counts.empty() ? std::vector<int>{1000, 4000, 16000} : counts);
   }
   else if (mode == "swell3d" && argc > 2)
-    swell3d(argv[2], argc > 3 ? std::atol(argv[3]) : 20000, argc > 4 ? std::atoi(argv[4]) : 3);
+    swell3d(argv[2], argc > 3 ? std::atol(argv[3]) : 20000, argc > 4 ? std::atoi(argv[4]) : 3,
+            argc > 5 ? std::atoi(argv[5]) : 1);
   else if (mode == "kernels") kernels(arg > 0 ? arg : 20000);
   else if (mode == "prepare")
     prepare_study(arg > 0 ? static_cast<int>(arg) : 32, argc > 3 ? std::atof(argv[3]) : 0.5,
