@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
+#include <nlohmann/json.hpp>
 
 #include "swelldem/dem/contact_laws.hpp"
 #include "swelldem/dem/resources.hpp"

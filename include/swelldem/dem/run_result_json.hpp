@@ -8,7 +8,7 @@
 // source checks the structs' sizes so that a forgotten one fails to compile.
 #pragma once
 
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include "swelldem/dem/simulation.hpp"
 

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include "swelldem/dem/contact_laws.hpp"
 #include "swelldem/dem/drivers.hpp"
