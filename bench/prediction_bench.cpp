@@ -134,19 +134,33 @@ PredictiveBand band_of_first(const EnsemblePrediction& e, std::size_t n, const s
   return predictive_band(curves, grid);
 }
 
-void members_study(double force, int max_members) {
-  const dem::Scene scene = ensemble_scene(default_calibrate_options(SWELLDEM_SOURCE_DIR "/data"), force);
-  const bench::SeedMean ref = bench::read_seed_mean(force);
+// An ensemble of `members` packings (seeds 1..members) at the scene's own parameters, no draws:
+// the members differ by their packing alone. With the CPU and wall seconds it took.
+struct TruthEnsemble {
+  EnsemblePrediction prediction;
+  double cpu = 0.0, wall = 0.0;
+  int threads = 1;
+};
+TruthEnsemble truth_ensemble(const dem::Scene& scene, int members) {
   EnsembleOptions eo;
-  eo.members = max_members;
+  eo.members = members;
   eo.threads = default_threads();
   eo.split_sources = false;
   const SofteningLaw truth(scene.k0, scene.beta_k, scene.gamma_k);
   const double c0 = cpu_seconds();
   const auto w0 = std::chrono::steady_clock::now();
-  const EnsemblePrediction e = predict_ensemble(scene, truth, Eigen::Matrix3d::Zero(), eo);
-  const double cpu = cpu_seconds() - c0;
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  TruthEnsemble t{predict_ensemble(scene, truth, Eigen::Matrix3d::Zero(), eo), 0.0, 0.0, eo.threads};
+  t.cpu = cpu_seconds() - c0;
+  t.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  return t;
+}
+
+void members_study(double force, int max_members) {
+  const dem::Scene scene = ensemble_scene(default_calibrate_options(SWELLDEM_SOURCE_DIR "/data"), force);
+  const bench::SeedMean ref = bench::read_seed_mean(force);
+  const TruthEnsemble t = truth_ensemble(scene, max_members);
+  const EnsemblePrediction& e = t.prediction;
+  const double cpu = t.cpu, wall = t.wall;
   if (!e.stopped.empty()) {
     std::printf("%zu members stopped on a guard; the study needs them all\n", e.stopped.size());
     std::exit(1);
@@ -154,7 +168,7 @@ void members_study(double force, int max_members) {
   const double per_member = cpu / max_members;
   std::printf("members against error at F = %g N: %d members with the true parameters (seeds 1-%d), %.1f s CPU "
               "(%.2f s per member: preparation and swelling), %.1f s wall on %d threads; reference: %.0f-seed mean\n",
-              force, max_members, max_members, cpu, per_member, wall, eo.threads, ref.seeds);
+              force, max_members, max_members, cpu, per_member, wall, t.threads, ref.seeds);
   std::printf("%8s %10s %12s %12s %12s\n", "members", "CPU s", "rmse(mean)", "se(mean)", "half-width");
   for (int n = 4; n <= max_members; n *= 2) {
     const PredictiveBand b = band_of_first(e, static_cast<std::size_t>(n), ref.x);
@@ -176,16 +190,9 @@ void members_study(double force, int max_members) {
 
 // One row of the size study: the ensemble of `scene` with the true parameters.
 void size_row(const char* what, const dem::Scene& scene, int members) {
-  EnsembleOptions eo;
-  eo.members = members;
-  eo.threads = default_threads();
-  eo.split_sources = false;
-  const SofteningLaw truth(scene.k0, scene.beta_k, scene.gamma_k);
-  const double c0 = cpu_seconds();
-  const auto w0 = std::chrono::steady_clock::now();
-  const EnsemblePrediction e = predict_ensemble(scene, truth, Eigen::Matrix3d::Zero(), eo);
-  const double cpu = cpu_seconds() - c0;
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  const TruthEnsemble t = truth_ensemble(scene, members);
+  const EnsemblePrediction& e = t.prediction;
+  const double cpu = t.cpu, wall = t.wall;
   const PredictiveBand& b = e.band;
   std::size_t quarter = 0;
   while (quarter + 1 < b.x.size() && b.x[quarter] < 0.25) ++quarter;
@@ -195,7 +202,7 @@ void size_row(const char* what, const dem::Scene& scene, int members) {
   std::printf("%-4s %7d %4d/%-4d %8.2f %8.1f %8.3f %9.5f %9.5f %9.5f %9.5f   (x = %.3f, %.3f; %.0f s wall, %d threads)\n",
               what, scene.n_particles, b.members, members, scene.force, cpu / members, 1e3 * h0, b.mean[quarter],
               b.mean[end], b.sd[end] / std::sqrt(static_cast<double>(b.members)), b.sd[end], b.x[quarter], b.x[end],
-              wall, eo.threads);
+              wall, t.threads);
 }
 
 void size_study(double force, int members, const std::vector<int>& counts) {

@@ -25,13 +25,8 @@ grains=${3:-1000}
 for exe in "$bench" "$swelldem"; do
   [[ -x $exe ]] || { echo "cross3d.sh: $exe not found: build the project first (cmake --build build)" >&2; exit 1; }
 done
-if ! command -v lmp > /dev/null; then
-  echo "cross3d.sh: installing Debian's lammps" >&2
-  apt-get install -y lammps > /dev/null
-fi
-export OMP_NUM_THREADS=1
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+# shellcheck source=bench/peers/common.sh
+source "$here/common.sh" cross3d.sh
 
 echo "3D cell, $grains grains, F = 0.5 N, no softening, $steps swelling steps: dh/h0 at the end of swelling"
 yade=$(command -v yade || true)

@@ -13,13 +13,8 @@ bench=${DEM_BENCH:-$root/build/bench/dem_bench}
 steps=${1:-100000}
 reps=${2:-3}
 [[ -x $bench ]] || { echo "run.sh: $bench not found: build the project first (cmake --build build)" >&2; exit 1; }
-if ! command -v lmp > /dev/null; then
-  echo "run.sh: installing Debian's lammps" >&2
-  apt-get install -y lammps > /dev/null
-fi
-export OMP_NUM_THREADS=1
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+# shellcheck source=bench/peers/common.sh
+source "$here/common.sh" run.sh
 info=$("$bench" lammps_data "$work/packing.data")
 field() { awk -v k="$1" '{ for (i = 1; i < NF; ++i) if ($i == k) print $(i + 1) }' <<< "$info"; }
 particles=$(field particles)

@@ -21,13 +21,8 @@ reps=${2:-3}
 shift $(($# < 2 ? $# : 2))
 counts=("$@")
 ((${#counts[@]})) || counts=(1000 4000)
-if ! command -v lmp > /dev/null; then
-  echo "run3d.sh: installing Debian's lammps" >&2
-  apt-get install -y lammps > /dev/null
-fi
-export OMP_NUM_THREADS=1
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+# shellcheck source=bench/peers/common.sh
+source "$here/common.sh" run3d.sh
 
 # The scene values given in the environment, as LAMMPS -var pairs and YADE key=value words.
 lmp_vars=() yade_keys=()

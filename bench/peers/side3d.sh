@@ -19,13 +19,8 @@ shift $(($# < 2 ? $# : 2))
 counts=("$@")
 ((${#counts[@]})) || counts=(1000 4000)
 [[ -x $bench ]] || { echo "side3d.sh: $bench not found: build the project first (cmake --build build)" >&2; exit 1; }
-if ! command -v lmp > /dev/null; then
-  echo "side3d.sh: installing Debian's lammps" >&2
-  apt-get install -y lammps > /dev/null
-fi
-export OMP_NUM_THREADS=1
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+# shellcheck source=bench/peers/common.sh
+source "$here/common.sh" side3d.sh
 
 echo "3D cylinder cell, one thread, $steps timed swelling steps per run; $(lmp -h | sed -n 's/^Large-scale.* Simulator - //p')"
 printf '%-7s %-4s %18s %18s %8s\n' grains rep "LAMMPS cpu us/g-st" "swelldem cpu us/g-st" ratio
