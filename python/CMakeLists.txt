@@ -23,6 +23,7 @@ if(SWELLDEM_BUILD_TESTS)
   # pytest's own exit codes fail the test too: 5 (no tests collected) included.
   add_test(NAME python_module
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python_module PROPERTIES LABELS unit
+  # Its install test runs cmake --install of this build tree, as cli_install_test does: one at a time.
+  set_tests_properties(python_module PROPERTIES LABELS unit RESOURCE_LOCK build_tree_install
     ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};SWELLDEM_CLI=$<TARGET_FILE:swelldem_cli>;SWELLDEM_BUILD_DIR=${PROJECT_BINARY_DIR};SWELLDEM_CMAKE=${CMAKE_COMMAND}")
 endif()

@@ -35,7 +35,13 @@ foreach(src ${SWELLDEM_TEST_SOURCES})
   elseif(name MATCHES "stress")
     gtest_discover_tests(${name} PROPERTIES LABELS stress DISCOVERY_TIMEOUT 60)
   else()
-    gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+    # cmake --install of this build tree writes its install_manifest.txt: one such test at a time
+    # (python_module's install test holds the same lock).
+    set(lock)
+    if(name STREQUAL "cli_install_test")
+      set(lock RESOURCE_LOCK build_tree_install)
+    endif()
+    gtest_discover_tests(${name} PROPERTIES LABELS unit ${lock} DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
 
