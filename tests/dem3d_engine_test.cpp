@@ -194,8 +194,8 @@ TEST(Dem3dEngine, SphereRollsWithoutSlipBelowThreeAndAHalfMu) {
 
 // A dense jittered lattice of 4 800 spheres in the cylinder (closer than a diameter: every sphere
 // starts in contact) under gravity, a loaded plate, friction and damping: 100 steps with one and
-// with two threads give the same bits while the packing moves and the list is rebuilt.
-TEST(Dem3dEngine, TwoThreadsGiveTheBitsOfOne) {
+// with two or three threads give the same bits while the packing moves and the list is rebuilt.
+TEST(Dem3dEngine, TwoOrThreeThreadsGiveTheBitsOfOne) {
   const double D = 16e-3, R = 0.5 * D, pitch = 0.70e-3;
   Particles p;
   std::mt19937_64 rng(11);
@@ -225,14 +225,16 @@ TEST(Dem3dEngine, TwoThreadsGiveTheBitsOfOne) {
     return std::pair{e.state(), e.stats()};
   };
   const auto [one, s1] = run(1);
-  const auto [two, s2] = run(2);
-  for (auto field : {&Particles::x, &Particles::y, &Particles::z, &Particles::vx, &Particles::vy, &Particles::vz,
-                     &Particles::omega, &Particles::omega_x, &Particles::omega_y})
-    EXPECT_EQ(one.particles.*field, two.particles.*field);
-  EXPECT_EQ(one.plate.y, two.plate.y);
-  EXPECT_EQ(one.pair_ft, two.pair_ft);
-  EXPECT_EQ(one.wall_ft, two.wall_ft);
-  EXPECT_EQ(s1.sum_normal_force, s2.sum_normal_force);
+  for (int threads : {2, 3}) {  // the threads' shares balanced by pairs: any split gives the same bits
+    const auto [two, s2] = run(threads);
+    for (auto field : {&Particles::x, &Particles::y, &Particles::z, &Particles::vx, &Particles::vy, &Particles::vz,
+                       &Particles::omega, &Particles::omega_x, &Particles::omega_y})
+      EXPECT_EQ(one.particles.*field, two.particles.*field) << threads << " threads";
+    EXPECT_EQ(one.plate.y, two.plate.y);
+    EXPECT_EQ(one.pair_ft, two.pair_ft);
+    EXPECT_EQ(one.wall_ft, two.wall_ft);
+    EXPECT_EQ(s1.sum_normal_force, s2.sum_normal_force);
+  }
   EXPECT_NE(one.particles.z, p.z);  // it moved
 }
 

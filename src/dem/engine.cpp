@@ -91,6 +91,54 @@ SWELLDEM_INLINE inline void kick_particles(std::size_t n, double* __restrict vx,
   if constexpr (!LocalDamping) (void)alpha;
   if constexpr (!First) (void)dvx, (void)dvy;
 }
+
+// A block's statistics summed in 8 lanes (lane l takes pairs c0 + l, c0 + l + 8, ...), the lanes
+// then added in order: a fixed order whatever the vector width. `first` of the largest ratio: the
+// first pair in pair order that has it.
+struct Lanes {
+  double fn[8] = {}, delta[8] = {}, half_rs[8] = {}, kn[8] = {}, ratio[8] = {};
+  std::int64_t count[8] = {}, first[8] = {-1, -1, -1, -1, -1, -1, -1, -1};
+};
+template <class Arrays>  // PairArrays, TouchingStats3
+SWELLDEM_INLINE inline void add_lanes(Lanes& L, std::size_t c, std::size_t lanes, const Arrays& a) {
+  for (std::size_t l = 0; l < lanes; ++l) {
+    const std::size_t e = c + l;  // in the block's scratch
+    L.fn[l] += a.fn[e];
+    L.delta[l] += a.delta[e];
+    L.half_rs[l] += a.half_rs[e];
+    L.count[l] += a.half_rs[e] > 0.0;
+    L.kn[l] = a.kn[e] > L.kn[l] ? a.kn[e] : L.kn[l];
+    const bool larger = a.ratio[e] > L.ratio[l];
+    L.ratio[l] = larger ? a.ratio[e] : L.ratio[l];
+    L.first[l] = larger ? static_cast<std::int64_t>(e) : L.first[l];
+  }
+}
+template <class Arrays>
+SWELLDEM_INLINE inline ContactStats pair_statistics(std::size_t c0, std::size_t c1, const Arrays a) {
+  Lanes L;
+  std::size_t c = 0;  // the block's pairs, from its scratch
+  for (; c + 8 <= c1 - c0; c += 8) add_lanes(L, c, 8, a);
+  add_lanes(L, c, c1 - c0 - c, a);
+  ContactStats s;
+  long first = -1;
+  for (std::size_t l = 0; l < 8; ++l) {
+    s.sum_normal_force += L.fn[l];
+    s.sum_overlap += L.delta[l];
+    s.sum_radius += L.half_rs[l];
+    s.pair_contacts += L.count[l];
+    s.kn_max = std::max(s.kn_max, L.kn[l]);
+    if (L.ratio[l] > s.max_overlap_ratio || (L.ratio[l] == s.max_overlap_ratio && L.first[l] >= 0 && L.first[l] < first)) {
+      s.max_overlap_ratio = L.ratio[l];
+      first = static_cast<long>(L.first[l]);
+    }
+  }
+  if (first >= 0) {
+    const std::size_t f = c0 + static_cast<std::size_t>(first);
+    s.max_overlap_particle = a.r[a.pi[f]] <= a.r[a.pj[f]] ? a.pi[f] : a.pj[f];
+  }
+  return s;
+}
+
 }  // namespace
 }  // namespace swelldem::dem
 
@@ -145,12 +193,13 @@ SWELLDEM_INLINE inline bool drift_particles(std::size_t n, double* __restrict x,
 }  // namespace
 
 void Engine::drift(double h) {
-  if (p_.dimension == 3) return drift_3d(h);  // once per step
+  const bool three = p_.dimension == 3;
   if (plate_.active) plate_.y += plate_.v * h;
   if (list_.all_pairs) {  // a few particles: every pair is in the list, no displacement tracking, no search ever
     for (std::size_t i = 0; i < p_.size(); ++i) {
       p_.x[i] += p_.vx[i] * h;
       p_.y[i] += p_.vy[i] * h;
+      if (three) p_.z[i] += p_.vz[i] * h;
     }
     return;
   }
@@ -159,9 +208,13 @@ void Engine::drift(double h) {
   std::atomic<bool> far{!(reach > 0.0)};
   auto particles = [&](int t, int T) {
     const auto [i0, i1] = particle_range(t, T);
-    if (drift_particles(i1 - i0, p_.x.data() + i0, p_.y.data() + i0, p_.vx.data() + i0, p_.vy.data() + i0,
-                        list_.xb.data() + i0, list_.yb.data() + i0, reach, h))
-      far.store(true, std::memory_order_relaxed);
+    const bool moved =
+        three ? drift_particles_3d(i1 - i0, p_.x.data() + i0, p_.y.data() + i0, p_.z.data() + i0, p_.vx.data() + i0,
+                                   p_.vy.data() + i0, p_.vz.data() + i0, list_.xb.data() + i0, list_.yb.data() + i0,
+                                   list_.zb.data() + i0, reach, h)
+              : drift_particles(i1 - i0, p_.x.data() + i0, p_.y.data() + i0, p_.vx.data() + i0, p_.vy.data() + i0,
+                                list_.xb.data() + i0, list_.yb.data() + i0, reach, h);
+    if (moved) far.store(true, std::memory_order_relaxed);
   };
   team_.run(particles);
   if (far.load(std::memory_order_relaxed)) list_.need_build = true;
@@ -178,7 +231,7 @@ void Engine::drift(double h) {
 //   pass 2, per block of particles: pair_sums, each particle sums the forces its pairs exert on
 //     it in pair order (the order a scatter in pair order would add them), then wall_forces, its
 //     walls and the plate.
-// Both passes go chunk by chunk of kChunk particles: pass 1 on the chunk's pairs (i, j), then
+// Both passes go chunk by chunk of list_.chunk particles: pass 1 on the chunk's pairs (i, j), then
 // pass 2 on its particles (their pairs (h, i) have h < i: this chunk or an earlier one).
 namespace {
 
@@ -245,53 +298,6 @@ SWELLDEM_INLINE inline void pair_forces(std::size_t c0, std::size_t c1, const Pa
   }
 }
 
-// A block's statistics summed in 8 lanes (lane l takes pairs c0 + l, c0 + l + 8, ...), the lanes
-// then added in order: a fixed order whatever the vector width. `first` of the largest ratio: the
-// first pair in pair order that has it.
-struct Lanes {
-  double fn[8] = {}, delta[8] = {}, half_rs[8] = {}, kn[8] = {}, ratio[8] = {};
-  std::int64_t count[8] = {}, first[8] = {-1, -1, -1, -1, -1, -1, -1, -1};
-};
-template <class Arrays>  // PairArrays, PairArrays3
-SWELLDEM_INLINE inline void add_lanes(Lanes& L, std::size_t c, std::size_t lanes, const Arrays& a) {
-  for (std::size_t l = 0; l < lanes; ++l) {
-    const std::size_t e = c + l;  // in the block's scratch
-    L.fn[l] += a.fn[e];
-    L.delta[l] += a.delta[e];
-    L.half_rs[l] += a.half_rs[e];
-    L.count[l] += a.half_rs[e] > 0.0;
-    L.kn[l] = a.kn[e] > L.kn[l] ? a.kn[e] : L.kn[l];
-    const bool larger = a.ratio[e] > L.ratio[l];
-    L.ratio[l] = larger ? a.ratio[e] : L.ratio[l];
-    L.first[l] = larger ? static_cast<std::int64_t>(e) : L.first[l];
-  }
-}
-template <class Arrays>
-SWELLDEM_INLINE inline ContactStats pair_statistics(std::size_t c0, std::size_t c1, const Arrays a) {
-  Lanes L;
-  std::size_t c = 0;  // the block's pairs, from its scratch
-  for (; c + 8 <= c1 - c0; c += 8) add_lanes(L, c, 8, a);
-  add_lanes(L, c, c1 - c0 - c, a);
-  ContactStats s;
-  long first = -1;
-  for (std::size_t l = 0; l < 8; ++l) {
-    s.sum_normal_force += L.fn[l];
-    s.sum_overlap += L.delta[l];
-    s.sum_radius += L.half_rs[l];
-    s.pair_contacts += L.count[l];
-    s.kn_max = std::max(s.kn_max, L.kn[l]);
-    if (L.ratio[l] > s.max_overlap_ratio || (L.ratio[l] == s.max_overlap_ratio && L.first[l] >= 0 && L.first[l] < first)) {
-      s.max_overlap_ratio = L.ratio[l];
-      first = static_cast<long>(L.first[l]);
-    }
-  }
-  if (first >= 0) {
-    const std::size_t f = c0 + static_cast<std::size_t>(first);
-    s.max_overlap_particle = a.r[a.pi[f]] <= a.r[a.pj[f]] ? a.pi[f] : a.pj[f];
-  }
-  return s;
-}
-
 // The statistics of the pairs' blocks in order, then of the walls' blocks in order; the plate's force.
 ContactStats block_totals(const std::vector<ContactStats>& pair_blocks, const std::vector<ContactStats>& wall_blocks,
                           const std::vector<double>& plate_blocks, double& plate_force) {
@@ -310,7 +316,7 @@ ContactStats block_totals(const std::vector<ContactStats>& pair_blocks, const st
 template <int Dim, class Law, bool Friction>
 void Engine::forces() {
   const std::size_t n = p_.size(), np = list_.pi.size();
-  const std::size_t outputs = Dim == 2 ? kPairOutputs : kPairOutputs3;
+  const std::size_t outputs = Dim == 2 ? kPairOutputs : pair_record_3d<Friction>;
   if (pair_out_.size() != outputs * np) pair_out_.resize(outputs * np);
   double* out = pair_out_.data();
   const auto arrays = [&] {
@@ -322,26 +328,30 @@ void Engine::forces() {
       return pair_arrays_3d(list_, p_, dvx_, dvy_, dvz_, out);
   }();
   using Arrays = std::remove_const_t<decltype(arrays)>;
-  const std::size_t scratch = kBlockOutputs * kPairBlock;  // each thread's block statistics scratch
-  if (block_scratch_.size() != scratch * static_cast<std::size_t>(team_.size()))
+  const std::size_t scratch = kBlockOutputs * kPairBlock;  // each thread's block statistics scratch (2D)
+  if (Dim == 2 && block_scratch_.size() != scratch * static_cast<std::size_t>(team_.size()))
     block_scratch_.assign(scratch * static_cast<std::size_t>(team_.size()), 0.0);
   const ContactCoefficients coefficients{eta_, kappa_, params_.mu, dt_};
-  // Chunk k holds particles [k kChunk, (k+1) kChunk) and their pairs (i, j): pairs
+  // Chunk k holds particles [k C, (k+1) C) (C = list_.chunk) and their pairs (i, j): pairs
   // [list_.chunk_pairs[k], list_.chunk_pairs[k+1]), in blocks of kPairBlock from the chunk's first pair.
   const std::size_t particle_blocks = blocks_of(n, kParticleBlock);
   pair_stats_.assign(list_.chunk_blocks.back(), ContactStats{});
   wall_stats_.assign(particle_blocks, ContactStats{});
   block_plate_.assign(particle_blocks, 0.0);
-  // Thread t takes the chunks [K t/T, K (t+1)/T) (its particles, the ones its kicks and drift
-  // move): pass 1 and pass 2 chunk by chunk. A particle block with a pair in an earlier thread's
-  // chunk (list_.block_low_chunk) waits for the second round, after every thread's pass 1. Two hand-overs
-  // per evaluation, and each particle's data stays on one core.
+  // Thread t takes its chunks (thread_chunks: its particles, the ones its kicks and drift move):
+  // pass 1 and pass 2 chunk by chunk. A particle block with a pair in an earlier thread's chunk
+  // (list_.block_low_chunk) waits for the second round, after every thread's pass 1, where the
+  // waiting blocks are shared out evenly. Two hand-overs per evaluation.
   auto pair_block = [&](Arrays& a, std::size_t k, std::size_t b) {
     const std::size_t from = list_.chunk_pairs[k] + b * kPairBlock, to = std::min(list_.chunk_pairs[k + 1], from + kPairBlock);
     with_widest_simd([&]() SWELLDEM_INLINE {
-      if constexpr (Dim == 2) pair_forces<Law, Friction>(from, to, a, coefficients);
-      else pair_forces_3d<Law, Friction>(from, to, a, coefficients);
-      pair_stats_[list_.chunk_blocks[k] + b] = pair_statistics(from, to, a);
+      ContactStats& stats = pair_stats_[list_.chunk_blocks[k] + b];
+      if constexpr (Dim == 2) {
+        pair_forces<Law, Friction>(from, to, a, coefficients);
+        stats = pair_statistics(from, to, a);
+      } else {
+        stats = pair_forces_3d<Law, Friction>(from, to, a, coefficients);
+      }
     });
   };
   auto particle_block = [&](std::size_t b) {
@@ -356,17 +366,19 @@ void Engine::forces() {
   };
   // The particle blocks of chunks [k0, k1).
   auto blocks_of_chunks = [&](std::size_t k0, std::size_t k1) {
-    return std::pair{k0 * kChunk / kParticleBlock, std::min(particle_blocks, k1 * kChunk / kParticleBlock)};
+    return std::pair{k0 * list_.chunk / kParticleBlock, std::min(particle_blocks, k1 * list_.chunk / kParticleBlock)};
   };
   auto own_chunks = [&](int t, int T) {
     const auto [k0, k1] = thread_chunks(t, T);
     Arrays a = arrays;
-    double* mine = block_scratch_.data() + static_cast<std::size_t>(t) * scratch;
-    a.fn = mine;
-    a.delta = mine + kPairBlock;
-    a.kn = mine + 2 * kPairBlock;
-    a.half_rs = mine + 3 * kPairBlock;
-    a.ratio = mine + 4 * kPairBlock;
+    if constexpr (Dim == 2) {
+      double* mine = block_scratch_.data() + static_cast<std::size_t>(t) * scratch;
+      a.fn = mine;
+      a.delta = mine + kPairBlock;
+      a.kn = mine + 2 * kPairBlock;
+      a.half_rs = mine + 3 * kPairBlock;
+      a.ratio = mine + 4 * kPairBlock;
+    }
     for (std::size_t k = k0; k < k1; ++k) {
       for (std::size_t b = 0; b < list_.chunk_blocks[k + 1] - list_.chunk_blocks[k]; ++b) pair_block(a, k, b);
       const auto [b0, b1] = blocks_of_chunks(k, k + 1);
@@ -375,14 +387,19 @@ void Engine::forces() {
     }
   };
   team_.run(own_chunks);
-  if (team_.size() > 1) {
-    auto waiting_blocks = [&](int t, int T) {
-      const auto [k0, k1] = thread_chunks(t, T);
+  if (team_.size() > 1) {  // the waiting blocks (the first few of each share but the first), shared out evenly
+    waiting_blocks_.clear();
+    for (int t = 1; t < team_.size(); ++t) {
+      const auto [k0, k1] = thread_chunks(t, team_.size());
       const auto [b0, b1] = blocks_of_chunks(k0, k1);
       for (std::size_t b = b0; b < b1; ++b)
-        if (list_.block_low_chunk[b] < k0) particle_block(b);
+        if (list_.block_low_chunk[b] < k0) waiting_blocks_.push_back(b);
+    }
+    auto waiting_share = [&](int t, int T) {
+      const std::size_t w = waiting_blocks_.size(), T_ = static_cast<std::size_t>(T), t_ = static_cast<std::size_t>(t);
+      for (std::size_t q = w * t_ / T_; q < w * (t_ + 1) / T_; ++q) particle_block(waiting_blocks_[q]);
     };
-    team_.run(waiting_blocks);
+    team_.run(waiting_share);
   }
   stats_ = block_totals(pair_stats_, wall_stats_, block_plate_, plate_.contact_force);
 }

@@ -110,26 +110,27 @@ SWELLDEM_INLINE inline bool drift_particles_3d(std::size_t n, double* __restrict
   return far;
 }
 
-// The arrays pass 1 reads and writes in 3D (an Engine's; results: one value per pair).
+// The arrays pass 1 reads and writes in 3D (an Engine's). Its results are one record per pair in
+// pair_out_: the force on pi (on pj: minus it), and with friction the torques on pi and on pj, so
+// that pass 2 finds what acts on a particle of a pair in one or two cache lines.
 struct PairArrays3 {
   const std::int32_t *pi, *pj;
   const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *r, *k, *im;
   const double *dvx, *dvy, *dvz;  // v(t+dt) - v(t+dt/2), predicted
   double* ft;                     // tangential history, three values per pair, updated
-  // Per pair c: the force on pi (on pj: minus it); the torque on pi at (tx, ty, tz)[2c], on pj at [2c + 1].
-  double *fx, *fy, *fz, *tx, *ty, *tz;
-  double *fn, *delta, *kn, *half_rs, *ratio;  // per pair of the block, for the statistics (as in 2D)
+  double* out;                    // pair c's record at out + pair_record_3d<Friction> c
 };
-constexpr std::size_t kPairOutputs3 = 9;  // doubles per pair in pair_out_: fx, fy, fz and two torques
+// Doubles per pair in pair_out_: the force on pi (x y z), then with friction the torque on pi and
+// the torque on pj (x y z each).
+template <bool Friction>
+inline constexpr std::size_t pair_record_3d = Friction ? 9 : 3;
 
 PairArrays3 pair_arrays_3d(NeighbourList& list, const Particles& p, const std::vector<double>& dvx,
                            const std::vector<double>& dvy, const std::vector<double>& dvz, double* out) {
-  const std::size_t np = list.size();
   return {list.pi.data(), list.pj.data(), p.x.data(),       p.y.data(),       p.z.data(),     p.vx.data(),
           p.vy.data(),    p.vz.data(),    p.omega_x.data(), p.omega_y.data(), p.omega.data(), p.r.data(),
           p.k.data(),     p.inv_m.data(), dvx.data(),       dvy.data(),       dvz.data(),     list.ft.data(),
-          out,            out + np,       out + 2 * np,     out + 3 * np,     out + 5 * np,   out + 7 * np,
-          nullptr,        nullptr,        nullptr,        nullptr,        nullptr};
+          out};
 }
 
 inline Vec3 cross(const Vec3& a, const Vec3& b) {
@@ -160,25 +161,17 @@ SWELLDEM_INLINE inline std::size_t touching_pairs_3d(std::size_t c0, std::size_t
   return m;
 }
 
-// Every result of the pairs [c0, c1) set to zero (what a pair not touching keeps), with friction
-// the torques and the history too: contiguous ranges, so this is a few memsets.
+// Every record of the pairs [c0, c1) set to zero (what a pair not touching keeps), with friction
+// its history too: two contiguous fills.
 template <bool Friction>
 SWELLDEM_INLINE inline void clear_pair_results_3d(std::size_t c0, std::size_t c1, const PairArrays3 a) {
-  const std::size_t n = c1 - c0;
-  std::fill_n(a.fx + c0, n, 0.0);
-  std::fill_n(a.fy + c0, n, 0.0);
-  std::fill_n(a.fz + c0, n, 0.0);
-  if constexpr (Friction) {
-    std::fill_n(a.tx + 2 * c0, 2 * n, 0.0);
-    std::fill_n(a.ty + 2 * c0, 2 * n, 0.0);
-    std::fill_n(a.tz + 2 * c0, 2 * n, 0.0);
-    std::fill_n(a.ft + 3 * c0, 3 * n, 0.0);
-  }
-  for (double* v : {a.fn, a.delta, a.kn, a.half_rs, a.ratio}) std::fill_n(v, n, 0.0);
+  constexpr std::size_t S = pair_record_3d<Friction>;
+  std::fill(a.out + S * c0, a.out + S * c1, 0.0);
+  if constexpr (Friction) std::fill(a.ft + 3 * c0, a.ft + 3 * c1, 0.0);
 }
 
-// What the second stage writes per touching pair k (contiguous in k, so that stage vectorises),
-// and the third stage puts in the pair's slots.
+// What the second stage writes per touching pair k (contiguous in k, so that stage vectorises):
+// what the third stage puts in the pair's record, and what the block's statistics sum.
 struct TouchingOut3 {
   double fx[kPairBlock], fy[kPairBlock], fz[kPairBlock];     // the force on pi
   double hx[kPairBlock], hy[kPairBlock], hz[kPairBlock];     // the tangential history, read and updated
@@ -250,84 +243,62 @@ SWELLDEM_INLINE inline void touching_forces_3d(const std::int32_t* __restrict ti
   }
 }
 
+// The touching pairs' statistics, as pair_statistics reads them: the compact outputs, k for the pair.
+struct TouchingStats3 {
+  const double *fn, *delta, *kn, *half_rs, *ratio;
+  const std::int32_t *pi, *pj;
+  const double* r;
+};
+
 // Pass 1 in 3D on the pairs [c0, c1) (at most kPairBlock): the touching pairs listed (first stage),
-// their histories gathered, every result cleared, the touching pairs' forces (second stage), and
-// their results put in their slots.
+// their histories gathered, every record cleared, the touching pairs' forces (second stage), and
+// their results put in their records. Returns the block's statistics, summed over its touching
+// pairs in pair order (the pairs not touching add nothing).
 template <class Law, bool Friction>
-SWELLDEM_INLINE inline void pair_forces_3d(std::size_t c0, std::size_t c1, const PairArrays3 a,
-                                           const ContactCoefficients q) {
+SWELLDEM_INLINE inline ContactStats pair_forces_3d(std::size_t c0, std::size_t c1, const PairArrays3 a,
+                                                   const ContactCoefficients q) {
+  constexpr std::size_t S = pair_record_3d<Friction>;
   std::int32_t touching[kPairBlock], ti[kPairBlock], tj[kPairBlock];
   thread_local TouchingOut3 o;
   const std::size_t m = touching_pairs_3d(c0, c1, a, touching, ti, tj);
   if constexpr (Friction)
     for (std::size_t k = 0; k < m; ++k) {
-      const auto c = static_cast<std::size_t>(touching[k]);
-      o.hx[k] = a.ft[3 * c];
-      o.hy[k] = a.ft[3 * c + 1];
-      o.hz[k] = a.ft[3 * c + 2];
+      const double* h = a.ft + 3 * static_cast<std::size_t>(touching[k]);
+      o.hx[k] = h[0];
+      o.hy[k] = h[1];
+      o.hz[k] = h[2];
     }
   clear_pair_results_3d<Friction>(c0, c1, a);
   touching_forces_3d<Law, Friction>(ti, tj, m, a, q, o);
   for (std::size_t k = 0; k < m; ++k) {
     const auto c = static_cast<std::size_t>(touching[k]);
-    a.fx[c] = o.fx[k];
-    a.fy[c] = o.fy[k];
-    a.fz[c] = o.fz[k];
+    double* rec = a.out + S * c;
+    rec[0] = o.fx[k];
+    rec[1] = o.fy[k];
+    rec[2] = o.fz[k];
     if constexpr (Friction) {
-      a.ft[3 * c] = o.hx[k];
-      a.ft[3 * c + 1] = o.hy[k];
-      a.ft[3 * c + 2] = o.hz[k];
-      a.tx[2 * c] = o.tix[k];
-      a.ty[2 * c] = o.tiy[k];
-      a.tz[2 * c] = o.tiz[k];
-      a.tx[2 * c + 1] = o.tjx[k];
-      a.ty[2 * c + 1] = o.tjy[k];
-      a.tz[2 * c + 1] = o.tjz[k];
+      rec[3] = o.tix[k];
+      rec[4] = o.tiy[k];
+      rec[5] = o.tiz[k];
+      rec[6] = o.tjx[k];
+      rec[7] = o.tjy[k];
+      rec[8] = o.tjz[k];
+      double* h = a.ft + 3 * c;
+      h[0] = o.hx[k];
+      h[1] = o.hy[k];
+      h[2] = o.hz[k];
     }
-    const std::size_t b = c - c0;
-    a.fn[b] = o.fn[k];
-    a.delta[b] = o.delta[k];
-    a.kn[b] = o.kn[k];
-    a.half_rs[b] = o.half_rs[k];
-    a.ratio[b] = o.ratio[k];
   }
+  return pair_statistics(0, m, TouchingStats3{o.fn, o.delta, o.kn, o.half_rs, o.ratio, ti, tj, a.r});
 }
 
 }  // namespace
 
-void Engine::drift_3d(double h) {
-  if (plate_.active) plate_.y += plate_.v * h;
-  if (list_.all_pairs) {  // a few particles: every pair listed, no displacement tracking
-    for (std::size_t i = 0; i < p_.size(); ++i) {
-      p_.x[i] += p_.vx[i] * h;
-      p_.y[i] += p_.vy[i] * h;
-      p_.z[i] += p_.vz[i] * h;
-    }
-    return;
-  }
-  const double reach = 0.5 * skin_ - list_.max_growth;
-  std::atomic<bool> far{!(reach > 0.0)};
-  auto particles = [&](int t, int T) {
-    const auto [i0, i1] = particle_range(t, T);
-    if (drift_particles_3d(i1 - i0, p_.x.data() + i0, p_.y.data() + i0, p_.z.data() + i0, p_.vx.data() + i0,
-                           p_.vy.data() + i0, p_.vz.data() + i0, list_.xb.data() + i0, list_.yb.data() + i0,
-                           list_.zb.data() + i0, reach, h))
-      far.store(true, std::memory_order_relaxed);
-  };
-  team_.run(particles);
-  if (far.load(std::memory_order_relaxed)) list_.need_build = true;
-}
-
 // Pass 2 in 3D, first part: each particle's sum of its pairs' forces and torques, in pair order.
 template <bool Friction>
 void Engine::pair_sums_3d(std::size_t i0, std::size_t i1) {
-  const std::size_t np = list_.pi.size();
-  const double* __restrict on_x = pair_out_.data();
-  const double* __restrict on_y = on_x + np;
-  const double* __restrict on_z = on_x + 2 * np;
-  const double* __restrict on_tx = on_x + 3 * np;  // entry h = 2c + side: its torque at (on_tx, on_ty, on_tz)[h]
-  const double* __restrict on_ty = on_x + 5 * np;
-  const double* __restrict on_tz = on_x + 7 * np;
+  constexpr std::size_t S = pair_record_3d<Friction>;
+  const double* __restrict out = pair_out_.data();
   const std::int32_t* __restrict incidence = list_.incidence.data();
   const std::int32_t* __restrict start = list_.incidence_start.data();
   static constexpr double kSide[2] = {1.0, -1.0};
@@ -336,15 +307,17 @@ void Engine::pair_sums_3d(std::size_t i0, std::size_t i1) {
   for (std::size_t i = i0; i < i1; ++i) {
     double sx = 0.0, sy = 0.0, sz = 0.0, ux = 0.0, uy = 0.0, uz = 0.0;
     for (std::int32_t q = start[i]; q < start[i + 1]; ++q) {
-      const auto h = static_cast<std::size_t>(incidence[q]);
+      const auto h = static_cast<std::size_t>(incidence[q]);  // 2 c on pi, 2 c + 1 on pj
+      const double* rec = out + S * (h >> 1);
       const double side = kSide[h & 1];
-      sx += side * on_x[h >> 1];
-      sy += side * on_y[h >> 1];
-      sz += side * on_z[h >> 1];
+      sx += side * rec[0];
+      sy += side * rec[1];
+      sz += side * rec[2];
       if constexpr (Friction) {
-        ux += on_tx[h];
-        uy += on_ty[h];
-        uz += on_tz[h];
+        const double* t = rec + 3 + 3 * (h & 1);  // the torque on this side
+        ux += t[0];
+        uy += t[1];
+        uz += t[2];
       }
     }
     fx[i] = sx;

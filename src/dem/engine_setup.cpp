@@ -24,14 +24,26 @@ inline std::pair<std::size_t, std::size_t> part(std::size_t n, int t, int T) {
 }  // namespace
 
 // Thread t of T: its chunks [k0, k1), the same in the force loop and in every particle-wise loop.
+// Once the list is indexed, the shares are balanced by work: a chunk's listed pairs and its
+// particles, each thread taking the chunks up to the boundary nearest its part of the whole.
+// (Which thread computes what changes no result: every sum has a fixed order.)
 std::pair<std::size_t, std::size_t> Engine::thread_chunks(int t, int T) const {
-  return part(blocks_of(p_.size(), kChunk), t, T);
+  const std::size_t n = p_.size(), K = blocks_of(n, list_.chunk);
+  if (T == 1 || list_.chunk_pairs.size() != K + 1) return part(K, t, T);
+  auto work_before = [&](std::size_t k) { return list_.chunk_pairs[k] + std::min(n, k * list_.chunk); };
+  auto first_chunk = [&](int s) {
+    const std::size_t goal = work_before(K) * static_cast<std::size_t>(s) / static_cast<std::size_t>(T);
+    std::size_t k = 0;
+    while (k < K && work_before(k) < goal) ++k;
+    return k > 0 && goal - work_before(k - 1) < work_before(k) - goal ? k - 1 : k;
+  };
+  return {first_chunk(t), t + 1 == T ? K : first_chunk(t + 1)};
 }
 
 std::pair<std::size_t, std::size_t> Engine::particle_range(int t, int T) const {
   const std::size_t n = p_.size();
   const auto [k0, k1] = thread_chunks(t, T);
-  return {std::min(n, k0 * kChunk), std::min(n, k1 * kChunk)};
+  return {std::min(n, k0 * list_.chunk), std::min(n, k1 * list_.chunk)};
 }
 
 int engine_threads(int requested, std::size_t n) {
@@ -48,6 +60,7 @@ Engine::Engine(const EngineParams& params, Particles particles) : params_(params
   skin_ = params_.skin > 0 ? params_.skin : 0.15 * d_max;
   const std::size_t width = p_.dimension == 3 ? 3 : 1;  // tangential history values per contact
   for (auto& h : ftw_) h.assign(width * p_.size(), 0.0);
+  list_.chunk = p_.dimension == 3 ? kChunk3 : kChunk;
   team_ = WorkerTeam(engine_threads(params_.threads, p_.size()));
   select_force_loop();
   dvx_.assign(p_.size(), 0.0);

@@ -194,8 +194,8 @@ void NeighbourList::index_pairs(std::size_t n) {
   }
   for (std::size_t i = 0; i < n; ++i) incidence_start[i + 1] += incidence_start[i];
   incidence.resize(2 * np);
-  chunk_pairs.assign(blocks_of(n, kChunk) + 1, 0);
-  for (std::size_t c = 0; c < np; ++c) ++chunk_pairs[static_cast<std::size_t>(pi[c]) / kChunk + 1];
+  chunk_pairs.assign(blocks_of(n, chunk) + 1, 0);
+  for (std::size_t c = 0; c < np; ++c) ++chunk_pairs[static_cast<std::size_t>(pi[c]) / chunk + 1];
   for (std::size_t k = 1; k < chunk_pairs.size(); ++k) chunk_pairs[k] += chunk_pairs[k - 1];
   chunk_blocks.assign(chunk_pairs.size(), 0);
   for (std::size_t k = 1; k < chunk_blocks.size(); ++k)
@@ -209,9 +209,9 @@ void NeighbourList::index_pairs(std::size_t n) {
   // its particles' pairs (pairs are sorted by pi, so the first entry of each particle is its smallest).
   block_low_chunk.assign(blocks_of(n, kParticleBlock), 0);
   for (std::size_t i = 0; i < n; ++i) {
-    std::size_t low = i / kChunk;
+    std::size_t low = i / chunk;
     if (incidence_start[i] < incidence_start[i + 1])
-      low = std::min(low, static_cast<std::size_t>(pi[static_cast<std::size_t>(incidence[static_cast<std::size_t>(incidence_start[i])] >> 1)]) / kChunk);
+      low = std::min(low, static_cast<std::size_t>(pi[static_cast<std::size_t>(incidence[static_cast<std::size_t>(incidence_start[i])] >> 1)]) / chunk);
     std::size_t& b = block_low_chunk[i / kParticleBlock];
     b = i % kParticleBlock == 0 ? low : std::min(b, low);
   }

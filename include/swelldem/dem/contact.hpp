@@ -21,6 +21,7 @@
 #pragma once
 
 #include <cmath>
+#include <type_traits>
 
 namespace swelldem::dem {
 
@@ -108,6 +109,21 @@ inline Vec3 capped_tangential_force(const Vec3& history, double kappa, double kn
   const double f2 = f.x * f.x + f.y * f.y + f.z * f.z;
   const double s = f2 > cap * cap ? cap / std::sqrt(f2) : 1.0;
   return {f.x * s, f.y * s, f.z * s};
+}
+
+// A law's whole interaction from its normal part e at the contact's overlap: the normal force
+// with viscous damping, and with Friction the incremental tangential spring from the history (a
+// scalar along the in-plane tangent in 2D, a vector of the tangent plane in 3D) and its Coulomb
+// cap mu F_n. Each law's interact() is this with its own normal().
+template <bool Friction, class Kinematics, class History>
+inline auto damped_mindlin_contact(const NormalResponse& e, const Kinematics& c, const ContactCoefficients& q,
+                                   const History& history) {
+  using Force = std::conditional_t<std::is_same_v<History, double>, ContactForce, ContactForce3>;
+  const double fn = damped_normal_force(e, c, q.eta);
+  History ft{};
+  if constexpr (Friction) ft = capped_tangential_force(history, q.kappa, e.stiffness, c.vt, q.dt, q.mu * fn);
+  else (void)history;
+  return Force{fn, ft, e.stiffness};
 }
 
 }  // namespace swelldem::dem

@@ -35,22 +35,12 @@ struct HertzMindlin {
   // tangential history (N) and its Coulomb cap.
   template <bool Friction>
   static ContactForce interact(const ContactKinematics& c, const ContactCoefficients& q, double history) {
-    const NormalResponse e = normal(c.kc, c.rstar, c.delta);
-    const double fn = damped_normal_force(e, c, q.eta);
-    double ft = 0.0;
-    if constexpr (Friction) ft = capped_tangential_force(history, q.kappa, e.stiffness, c.vt, q.dt, q.mu * fn);
-    else (void)history;
-    return {fn, ft, e.stiffness};
+    return damped_mindlin_contact<Friction>(normal(c.kc, c.rstar, c.delta), c, q, history);
   }
   // The same in the 3D cell: the spring a vector of the tangent plane (contact.hpp).
   template <bool Friction>
   static ContactForce3 interact(const ContactKinematics3& c, const ContactCoefficients& q, const Vec3& history) {
-    const NormalResponse e = normal(c.kc, c.rstar, c.delta);
-    const double fn = damped_normal_force(e, c, q.eta);
-    Vec3 ft{0.0, 0.0, 0.0};
-    if constexpr (Friction) ft = capped_tangential_force(history, q.kappa, e.stiffness, c.vt, q.dt, q.mu * fn);
-    else (void)history;
-    return {fn, ft, e.stiffness};
+    return damped_mindlin_contact<Friction>(normal(c.kc, c.rstar, c.delta), c, q, history);
   }
   // Elastic energy stored in the normal spring, integral of F_n: (8/15) k_c sqrt(R*) delta^(5/2).
   static double energy(double kc, double rstar, double delta);

@@ -213,7 +213,6 @@ class Engine {
   template <int Dim, bool Gravity, bool LocalDamping, bool Rotation>
   void pick_kicks();
   void drift(double h);
-  void drift_3d(double h);
   using ForceLoop = void (Engine::*)();
   using KickLoop = void (Engine::*)(double);
   void select_force_loop();
@@ -245,7 +244,8 @@ class Engine {
   // Statistics per fixed block of pairs and of particles (walls), and the plate's force per block of
   // particles: summed in block order, a fixed order whatever the threads.
   std::vector<ContactStats> pair_stats_, wall_stats_;
-  std::vector<double> block_scratch_;  // per thread, a block of pairs' values for its statistics
+  std::vector<double> block_scratch_;  // per thread, a block of pairs' values for its statistics (2D)
+  std::vector<std::size_t> waiting_blocks_;  // the particle blocks of the force loop's second round
   std::vector<double> block_plate_;
   // Tangential history of the wall contacts: left (3D: the cylinder), right, bottom, plate (3D:
   // three values per particle).

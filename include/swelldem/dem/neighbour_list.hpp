@@ -8,7 +8,7 @@
 // every pair, built once and never searched again.
 //
 // Designed for the force loop's two passes (engine.cpp): a build also indexes the list by particle
-// (which pair results act on each particle, in pair order), by chunk of kChunk particles (the pairs
+// (which pair results act on each particle, in pair order), by chunk of particles (the pairs
 // (i, j) of each chunk, in blocks of kPairBlock) and lists the particles near each fixed wall. The
 // tangential history of the pairs present in both the old and the new list is carried over (a merge
 // of two sorted lists: deterministic). A plain aggregate: the engine reads its arrays in the hot loop.
@@ -30,8 +30,10 @@ namespace swelldem::dem {
 // order, so no sum depends on how the blocks are shared out among threads.
 inline constexpr std::size_t kPairBlock = 512, kParticleBlock = 512;
 // The force loop's chunks of particles: pass 1 on a chunk's pairs (i, j), then pass 2 on its
-// particles, while pass 1's results are still in cache (a multiple of kParticleBlock).
-inline constexpr std::size_t kChunk = 4 * kParticleBlock;
+// particles, while pass 1's results are still in cache (a multiple of kParticleBlock). Threads
+// take whole chunks; the 3D cell's are one block, so that its threads' shares can be balanced
+// (a column's pairs thin out towards the plate).
+inline constexpr std::size_t kChunk = 4 * kParticleBlock, kChunk3 = kParticleBlock;
 inline std::size_t blocks_of(std::size_t n, std::size_t block) { return (n + block - 1) / block; }
 
 struct NeighbourList {
@@ -42,6 +44,7 @@ struct NeighbourList {
   // By particle: particle i's entries are incidence[incidence_start[i] .. incidence_start[i+1]):
   // 2 c for a pair (i, j), 2 c + 1 for a pair (h, i), in increasing c.
   std::vector<std::int32_t> incidence_start, incidence;
+  std::size_t chunk = kChunk;                // particles per chunk (kChunk; the 3D cell's engine sets kChunk3)
   std::vector<std::size_t> chunk_pairs;      // the first pair of each chunk of particles, and np
   std::vector<std::size_t> chunk_blocks;     // the first pair block of each chunk, and the number of pair blocks
   std::vector<std::size_t> block_low_chunk;  // per particle block: the earliest chunk holding one of its pairs
