@@ -142,12 +142,24 @@ inline Vec3 tangential_part(const Vec3& u, const Vec3& n) {
   return {u.x - un * n.x, u.y - un * n.y, u.z - un * n.z};
 }
 
-// Pass 1 in 3D, first stage: the touching pairs of [c0, c1), listed in pair order (slot, i, j)
-// for the second stage without a branch (about half of the listed pairs touch, at random: a
-// branch would be mispredicted half the time). Returns their count.
+// The touching pairs k of a block, contiguous in k (so that the second stage vectorises): the
+// first stage's separations, and what the second stage writes: what the third stage puts in the
+// pair's record, and what the block's statistics sum.
+struct TouchingOut3 {
+  double dx[kPairBlock], dy[kPairBlock], dz[kPairBlock];     // x_j - x_i, from the first stage
+  double fx[kPairBlock], fy[kPairBlock], fz[kPairBlock];     // the force on pi
+  double hx[kPairBlock], hy[kPairBlock], hz[kPairBlock];     // the tangential history, read and updated
+  double tix[kPairBlock], tiy[kPairBlock], tiz[kPairBlock];  // the torque on pi
+  double tjx[kPairBlock], tjy[kPairBlock], tjz[kPairBlock];  // the torque on pj
+  double fn[kPairBlock], delta[kPairBlock], kn[kPairBlock], half_rs[kPairBlock], ratio[kPairBlock];
+};
+
+// Pass 1 in 3D, first stage: the touching pairs of [c0, c1), listed in pair order (slot, i, j and
+// their separation) for the second stage without a branch (about half of the listed pairs touch,
+// at random: a branch would be mispredicted half the time). Returns their count.
 SWELLDEM_INLINE inline std::size_t touching_pairs_3d(std::size_t c0, std::size_t c1, const PairArrays3 a,
                                                      std::int32_t* __restrict touching, std::int32_t* __restrict ti,
-                                                     std::int32_t* __restrict tj) {
+                                                     std::int32_t* __restrict tj, TouchingOut3& __restrict o) {
   std::size_t m = 0;
   for (std::size_t c = c0; c < c1; ++c) {
     const std::int32_t i = a.pi[c], j = a.pj[c];
@@ -156,6 +168,9 @@ SWELLDEM_INLINE inline std::size_t touching_pairs_3d(std::size_t c0, std::size_t
     touching[m] = static_cast<std::int32_t>(c);
     ti[m] = i;
     tj[m] = j;
+    o.dx[m] = dx;
+    o.dy[m] = dy;
+    o.dz[m] = dz;
     m += dx * dx + dy * dy + dz * dz < rs * rs;
   }
   return m;
@@ -169,16 +184,6 @@ SWELLDEM_INLINE inline void clear_pair_results_3d(std::size_t c0, std::size_t c1
   std::fill(a.out + S * c0, a.out + S * c1, 0.0);
   if constexpr (Friction) std::fill(a.ft + 3 * c0, a.ft + 3 * c1, 0.0);
 }
-
-// What the second stage writes per touching pair k (contiguous in k, so that stage vectorises):
-// what the third stage puts in the pair's record, and what the block's statistics sum.
-struct TouchingOut3 {
-  double fx[kPairBlock], fy[kPairBlock], fz[kPairBlock];     // the force on pi
-  double hx[kPairBlock], hy[kPairBlock], hz[kPairBlock];     // the tangential history, read and updated
-  double tix[kPairBlock], tiy[kPairBlock], tiz[kPairBlock];  // the torque on pi
-  double tjx[kPairBlock], tjy[kPairBlock], tjz[kPairBlock];  // the torque on pj
-  double fn[kPairBlock], delta[kPairBlock], kn[kPairBlock], half_rs[kPairBlock], ratio[kPairBlock];
-};
 
 // Pass 1 in 3D, second stage: each touching pair's kinematics handed to the law (the pair loop of
 // the 2D layer, with the history a vector turned with the contact frame), pairs (ti, tj)[0, m).
@@ -194,7 +199,7 @@ SWELLDEM_INLINE inline void touching_forces_3d(const std::int32_t* __restrict ti
 #endif
   for (std::size_t k = 0; k < m; ++k) {
     const std::int32_t i = ti[k], j = tj[k];
-    const double dx = a.x[j] - a.x[i], dy = a.y[j] - a.y[i], dz = a.z[j] - a.z[i];
+    const double dx = o.dx[k], dy = o.dy[k], dz = o.dz[k];
     const double d2 = dx * dx + dy * dy + dz * dz, rs = a.r[i] + a.r[j];
     const double sk = a.k[i] + a.k[j], sim = a.im[i] + a.im[j];  // one division, as in 2D
     const double s = 1.0 / (sk * rs * sim);
@@ -260,7 +265,7 @@ SWELLDEM_INLINE inline ContactStats pair_forces_3d(std::size_t c0, std::size_t c
   constexpr std::size_t S = pair_record_3d<Friction>;
   std::int32_t touching[kPairBlock], ti[kPairBlock], tj[kPairBlock];
   thread_local TouchingOut3 o;
-  const std::size_t m = touching_pairs_3d(c0, c1, a, touching, ti, tj);
+  const std::size_t m = touching_pairs_3d(c0, c1, a, touching, ti, tj, o);
   if constexpr (Friction)
     for (std::size_t k = 0; k < m; ++k) {
       const double* h = a.ft + 3 * static_cast<std::size_t>(touching[k]);
