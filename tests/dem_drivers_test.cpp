@@ -1,6 +1,8 @@
 // The paper's 1D system run through the DEM engine: two identical spheres stacked between the
-// bottom wall and the loaded plate, linear contact, no gravity, no friction, swelling (eq. 1) and
-// softening (eq. 2) in quasi-static increments. The centre distance must follow eq. 6.
+// floor and the loaded plate, linear contact, no gravity, no friction, swelling (eq. 1) and
+// softening (eq. 2) in quasi-static increments. The centre distance must follow eq. 6, in the 2D
+// layer and in the 3D cell (the spheres on the cylinder's axis: the cylinder is present and never
+// touched).
 //
 // Mapping (paper Fig. 3): the centre distance is 2 [r(x) - u(x)], so u is the overlap per
 // particle and the contact's total overlap is delta = 2u. The linear law F = k_c delta with
@@ -19,19 +21,28 @@ namespace {
 using namespace swelldem;
 using namespace swelldem::dem;
 
-TEST(DemDrivers, TwoParticleColumnReproducesEq6) {
-  const double r0 = 0.35e-3, k0 = 1000.0, beta = 0.05, gamma = 12, alpha = 1, F = 0.0105;
+class TwoParticleColumn : public ::testing::TestWithParam<int> {};  // the dimension
+
+TEST_P(TwoParticleColumn, ReproducesEq6) {
+  const double r0 = 0.35e-3, k0 = 1000.0, beta = 0.05, gamma = 12, alpha = 1, F = 0.0105, D = 4e-3;
+  const bool three = GetParam() == 3;
   Particles p;
-  p.add(5e-3, r0, r0, 1300, k0);
-  p.add(5e-3, 3 * r0, r0, 1300, k0);
   EngineParams q;
+  if (three) {
+    p.add(0.5 * D, r0, 0.5 * D, r0, 1300, k0);
+    p.add(0.5 * D, 3 * r0, 0.5 * D, r0, 1300, k0);
+    q.walls = Walls{false, false, true, D, k0, true};
+  } else {
+    p.add(5e-3, r0, r0, 1300, k0);
+    p.add(5e-3, 3 * r0, r0, 1300, k0);
+    q.walls.bottom = true;
+    q.walls.k = k0;
+  }
   q.law = ContactLaw::linear;
   q.gx = q.gy = 0;
   q.mu = q.mu_wall = 0;
   q.restitution = 0.3;
   q.local_damping = 0.5;
-  q.walls.bottom = true;
-  q.walls.k = k0;
   Engine e(q, p);
   e.plate() = Plate{true, 4 * r0, 0.0, 1e-6, F, 0.0};
   Growth growth(SwellingLaw(alpha), SofteningLaw(k0, beta, gamma), e.particles());
@@ -56,6 +67,10 @@ TEST(DemDrivers, TwoParticleColumnReproducesEq6) {
     ++checked;
   }
   EXPECT_EQ(checked, 20);
+  EXPECT_EQ(e.stats().wall_contacts, 2);  // the floor and the plate (in 3D: never the cylinder)
 }
+
+INSTANTIATE_TEST_SUITE_P(DemDrivers, TwoParticleColumn, ::testing::Values(2, 3),
+                         [](const ::testing::TestParamInfo<int>& info) { return info.param == 3 ? "Cell3d" : "Layer2d"; });
 
 }  // namespace

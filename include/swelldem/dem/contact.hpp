@@ -4,9 +4,10 @@
 // effective stiffness, radius and mass) into its forces: the normal force with its damping and the
 // tangential force with its cap. The engine computes the kinematics for every kind of contact
 // (particle-particle, particle-wall, particle-plate: the geometry of the bodies) and hands each to
-// the law's interact(), so a law holds its whole interaction in its own file pair and the engine's
-// force loop, templated on the law, inlines it: no virtual call, no branch on the law.
-// The parts below are shared by the laws that use them (both laws here):
+// the law's interact(), and the engine's force loop, templated on the law, inlines it: no virtual
+// call, no branch on the law. A law's file pair holds what is its own (its normal force and
+// stiffness, its energy and its inverse); both laws here take the rest of their interaction from
+// DampedMindlin below:
 //  * the normal viscous damping eta sqrt(m* k_n) d(delta)/dt, eta set by a restitution
 //    coefficient (contact_laws.hpp: damping_for_restitution), the total never attractive;
 //  * the incremental tangential spring k_t = kappa k_n (Mindlin's ratio, kappa(nu)) with a
@@ -14,8 +15,8 @@
 //    In the 3D cell the history is a vector in the contact's tangent plane: each step it is first
 //    turned onto the current tangent plane keeping its magnitude (rotated_onto_plane), then
 //    incremented by k_t v_t dt and scaled back onto the Coulomb circle |F_t| <= mu F_n.
-// A law's interact() has one overload per dimension (ContactKinematics, ContactKinematics3): the
-// same normal part, the tangential spring as a scalar along the in-plane tangent or as a vector.
+// interact() has one overload per dimension (ContactKinematics, ContactKinematics3): the same
+// normal part, the tangential spring as a scalar along the in-plane tangent or as a vector.
 // Every function here is inline and is compiled with the force loop (engine.cpp, under its
 // floating-point options: no contraction into FMA, so every instruction set gives the same bits).
 #pragma once
@@ -114,7 +115,7 @@ inline Vec3 capped_tangential_force(const Vec3& history, double kappa, double kn
 // A law's whole interaction from its normal part e at the contact's overlap: the normal force
 // with viscous damping, and with Friction the incremental tangential spring from the history (a
 // scalar along the in-plane tangent in 2D, a vector of the tangent plane in 3D) and its Coulomb
-// cap mu F_n. Each law's interact() is this with its own normal().
+// cap mu F_n.
 template <bool Friction, class Kinematics, class History>
 inline auto damped_mindlin_contact(const NormalResponse& e, const Kinematics& c, const ContactCoefficients& q,
                                    const History& history) {
@@ -125,5 +126,20 @@ inline auto damped_mindlin_contact(const NormalResponse& e, const Kinematics& c,
   else (void)history;
   return Force{fn, ft, e.stiffness};
 }
+
+// What makes a law of its normal part: a law `struct L : DampedMindlin<L>` defines
+// L::normal(kc, rstar, delta) and inherits interact<Friction>(kinematics, coefficients, history),
+// one contact in the 2D layer (a scalar history) or in the 3D cell (a vector history).
+template <class Law>
+struct DampedMindlin {
+  template <bool Friction>
+  static ContactForce interact(const ContactKinematics& c, const ContactCoefficients& q, double history) {
+    return damped_mindlin_contact<Friction>(Law::normal(c.kc, c.rstar, c.delta), c, q, history);
+  }
+  template <bool Friction>
+  static ContactForce3 interact(const ContactKinematics3& c, const ContactCoefficients& q, const Vec3& history) {
+    return damped_mindlin_contact<Friction>(Law::normal(c.kc, c.rstar, c.delta), c, q, history);
+  }
+};
 
 }  // namespace swelldem::dem

@@ -1,4 +1,4 @@
-// dem/contact_hertz_mindlin.hpp — the default DEM contact law, the whole interaction.
+// dem/contact_hertz_mindlin.hpp — the default DEM contact law.
 //
 // Hertz normal force between two elastic spheres, written with the paper's
 // particle stiffness k (N/m², eq. 2) in place of the elastic modulus:
@@ -7,9 +7,10 @@
 // bodies' stiffness; normal viscous damping eta sqrt(m* k_n) d(delta)/dt (eta from
 // the restitution coefficient, contact_laws.hpp), the total never attractive. The
 // tangential part (Mindlin) is the incremental spring k_t = kappa k_n with
-// kappa = 2(1 - nu)/(2 - nu) and a Coulomb cap mu F_n (contact.hpp).
-// The law is a stateless value type whose interact() is inline, so the engine's
-// force loop, templated on the law, inlines it: no virtual call, one sqrt for F_n.
+// kappa = 2(1 - nu)/(2 - nu) and a Coulomb cap mu F_n: the interaction it inherits
+// from DampedMindlin (contact.hpp). The law is a stateless value type whose interact()
+// is inline, so the engine's force loop, templated on the law, inlines it: no virtual
+// call, one sqrt for F_n.
 #pragma once
 
 #include <cmath>
@@ -19,7 +20,7 @@
 
 namespace swelldem::dem {
 
-struct HertzMindlin {
+struct HertzMindlin : DampedMindlin<HertzMindlin> {
   static constexpr std::string_view name = "hertz_mindlin";
   static constexpr std::string_view summary =
       "Hertz normal force F_n = (4/3) k_c sqrt(R*) delta^(3/2), k in N/m^2 (the default)";
@@ -30,17 +31,6 @@ struct HertzMindlin {
   static NormalResponse normal(double kc, double rstar, double delta) {
     const double a = (4.0 / 3.0) * kc * std::sqrt(rstar * delta);  // (4/3) k_c sqrt(R* delta)
     return {a * delta, 1.5 * a};                                     // F_n; k_n = 2 k_c sqrt(R* delta)
-  }
-  // One contact: Hertz with viscous damping, and with Friction the Mindlin spring from the
-  // tangential history (N) and its Coulomb cap.
-  template <bool Friction>
-  static ContactForce interact(const ContactKinematics& c, const ContactCoefficients& q, double history) {
-    return damped_mindlin_contact<Friction>(normal(c.kc, c.rstar, c.delta), c, q, history);
-  }
-  // The same in the 3D cell: the spring a vector of the tangent plane (contact.hpp).
-  template <bool Friction>
-  static ContactForce3 interact(const ContactKinematics3& c, const ContactCoefficients& q, const Vec3& history) {
-    return damped_mindlin_contact<Friction>(normal(c.kc, c.rstar, c.delta), c, q, history);
   }
   // Elastic energy stored in the normal spring, integral of F_n: (8/15) k_c sqrt(R*) delta^(5/2).
   static double energy(double kc, double rstar, double delta);

@@ -4,7 +4,8 @@
 // contact_linear) with a name, a one-line summary, the exponent n of
 // F_n = K delta^n, normal() (force and tangent stiffness at an overlap),
 // interact<Friction>() (the whole interaction of one contact from its
-// kinematics: normal force, damping, tangential spring and its cap;
+// kinematics: normal force, damping, tangential spring and its cap; a law
+// with this engine's damping and spring inherits it from DampedMindlin,
 // contact.hpp), energy() and overlap() (the inverse of the force).
 // ContactLawTypes below is the one registry: scene files name a law by its
 // `name`, `--help` lists the summaries, and the engine instantiates its force

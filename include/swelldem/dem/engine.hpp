@@ -3,9 +3,9 @@
 // Where to look (a newcomer's map):
 //   bodies ............... dem/bodies.hpp (particles as a structure of arrays, walls, plate)
 //   contact laws ......... dem/contact_laws.hpp (the registry), dem/contact_hertz_mindlin.hpp,
-//                          dem/contact_linear.hpp: each law's whole interaction (normal force, damping,
-//                          tangential spring, Coulomb cap) in one inline interact(); dem/contact.hpp: what
-//                          a law is given and returns, and the parts the laws share
+//                          dem/contact_linear.hpp: each law's normal force; dem/contact.hpp: what a law is
+//                          given and returns, and the interaction both laws inherit (DampedMindlin: damping,
+//                          tangential spring, Coulomb cap, one inline interact() per dimension)
 //   neighbour list ....... dem/neighbour_list.hpp (Verlet list from a cell list, its indexes by particle
 //                          and by chunk, the particles near each wall, the pairs' tangential history)
 //   force loop ........... src/dem/engine.cpp, Engine::forces<Dim, Law, Friction>: pair_forces (pass 1, each
