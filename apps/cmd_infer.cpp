@@ -58,6 +58,8 @@ void run_infer_command(const InferArgs& o) {
   InferResult r;
   const auto files = report::infer_and_write(opt, !o.output.no_plot, r);
   bar.finish();
+  if (!quiet && distribute::is_root())
+    for (const auto& w : report::inference_warnings(r)) std::fprintf(stderr, "infer: warning: %s\n", w.c_str());
   if (o.output.json) {
     auto j = report::inference_json(r);
     j["out"] = opt.out;
@@ -95,6 +97,16 @@ void add_infer_posterior(CLI::App& c, InferArgs& o) {
   c.add_option("--budget", o.c.budget, "DEM member runs allowed over all curves")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
+  c.add_option("--members", o.c.members,
+               "packings per design point, the same at every point: the packing scatter rests on about members - 1 "
+               "independent deviations (raise --budget with it to keep the design's points)")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 1000));
+  c.add_option("--box-widen", o.c.box_widen,
+               "the design box past the 0.5-99.5 % range of the compression-only posterior, on each side, as a share of "
+               "that range (within the prior); widen it when the posterior sits on the box's edge")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
   c.add_option("--seed", o.c.seed, "seed of the sampler")->capture_default_str();
 }
 

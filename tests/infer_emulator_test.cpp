@@ -101,6 +101,12 @@ TEST(InferInference, TheStandInsTruthLiesInTheIntervalsWithinTheBudget) {
   ASSERT_EQ(r.curves[0].rounds.size(), 2u);
   EXPECT_TRUE(std::isfinite(r.curves[0].rounds[1].held_out_rms));
   EXPECT_LT(r.curves[0].rounds[1].held_out_rms, 0.01);
+  // The stand-in's packing j deviates the same way at every point, and every point runs packings
+  // 0 … 3: the scatter rests on 3 independent deviations, not on runs − points.
+  const PackingScatter& s = r.curves[0].scatter;
+  EXPECT_EQ(s.packings, 4);
+  EXPECT_EQ(s.residual_dof, r.model_runs - static_cast<int>(r.curves[0].design.rows()));
+  EXPECT_NEAR(s.dof, 3.0, 1e-9);
   const Eigen::Vector2d truth(std::log(0.05), 12.0);
   for (int i = 0; i < 2; ++i) {
     std::vector<double> v(r.joint.z.col(i).data(), r.joint.z.col(i).data() + r.joint.z.rows());

@@ -123,23 +123,103 @@ TEST(InferCurveLikelihood, MapsTimeWithEquation3) {
 TEST(InferPackingScatter, RecoversTheKnownCovarianceOfTheStandIn) {
   TwoParticleModel model(0.008, 0.005, 0.495, 20);
   std::vector<ForwardRun> runs;
-  std::vector<int> group;
+  std::vector<int> group, packing;
   for (int g = 0; g < 40; ++g)
     for (int j = 0; j < 6; ++j) {
       runs.push_back({SofteningLaw(1.0, 0.05, 8.0 + 0.1 * g), g * 6 + j, std::nullopt});
       group.push_back(g);
+      packing.push_back(g * 6 + j);
     }
   const auto curves = model.curves(runs);
   Eigen::MatrixXd c(static_cast<Eigen::Index>(curves.size()), 21);
   for (std::size_t i = 0; i < curves.size(); ++i) c.row(static_cast<Eigen::Index>(i)) = curves[i]->transpose();
-  const PackingScatter s = packing_scatter(c, group);
-  EXPECT_EQ(s.dof, 200);
+  const PackingScatter s = packing_scatter(c, group, packing);
+  // Every point its own 6 packings: 240 independent residuals less 40 group means.
+  EXPECT_EQ(s.residuals, 240);
+  EXPECT_EQ(s.residual_dof, 200);
+  EXPECT_EQ(s.packings, 240);
+  EXPECT_NEAR(s.dof, 200.0, 1e-9);
   EXPECT_GE(s.shrinkage, 0.0);
   EXPECT_LE(s.shrinkage, 1.0);
   const Eigen::MatrixXd truth = model.scatter_covariance();
   // 200 degrees of freedom: the variances within a few times sqrt(2/200) ≈ 10 %.
   EXPECT_LT((s.covariance.diagonal() - truth.diagonal()).norm() / truth.diagonal().norm(), 0.3);
   EXPECT_LT((s.covariance - truth).norm() / truth.norm(), 0.3);
+}
+
+// Curves y_ij = μ_i(x) + δ_j(x) + ε_ij(x) of points i and packings j, as rows of a matrix: μ from
+// eq. 6 at point i, δ_j the stand-in's deviation of packing j (the same at every point), ε_ij an
+// independent one of sd `own` (the packing × parameter interaction). `skip`: a run left out.
+struct SharedDesign {
+  Eigen::MatrixXd curves;
+  std::vector<int> group, packing;
+};
+
+SharedDesign shared_design(int points, int m, double own, int skip = -1) {
+  TwoParticleModel model(0.008, 0.005, 0.495, 20);
+  Rng rng(5);
+  SharedDesign d;
+  std::vector<Eigen::VectorXd> rows;
+  for (int i = 0; i < points; ++i)
+    for (int j = 0; j < m; ++j) {
+      Eigen::VectorXd y = *model.curves({{SofteningLaw(1.0, 0.05, 8.0 + i), j, std::nullopt}})[0];
+      for (Eigen::Index k = 0; k < y.size(); ++k) y[k] += own * rng.normal();
+      if (i * m + j == skip) continue;
+      rows.push_back(y);
+      d.group.push_back(i);
+      d.packing.push_back(j);
+    }
+  d.curves.resize(static_cast<Eigen::Index>(rows.size()), 21);
+  for (std::size_t r = 0; r < rows.size(); ++r) d.curves.row(static_cast<Eigen::Index>(r)) = rows[r].transpose();
+  return d;
+}
+
+TEST(InferPackingScatter, AWhollySharedPackingEffectIsMMinusOneDegreesOfFreedom) {
+  // 9 points on the same 4 packings, each packing's deviation the same at every point: the 36
+  // residuals less 9 means are 27, but they hold 3 independent deviations (two-way fit exact).
+  const SharedDesign d = shared_design(9, 4, 0.0);
+  const PackingScatter s = packing_scatter(d.curves, d.group, d.packing);
+  EXPECT_EQ(s.residuals, 36);
+  EXPECT_EQ(s.residual_dof, 27);
+  EXPECT_EQ(s.packings, 4);
+  EXPECT_EQ(s.shared_dof, 3);
+  EXPECT_NEAR(s.shared_fraction, 1.0, 1e-12);
+  EXPECT_NEAR(s.dof, 3.0, 1e-9);
+  // A run stopped by a guard (point 2, packing 1) leaves the packings connected: still 3.
+  const SharedDesign gap = shared_design(9, 4, 0.0, 2 * 4 + 1);
+  const PackingScatter g = packing_scatter(gap.curves, gap.group, gap.packing);
+  EXPECT_EQ(g.residuals, 35);
+  EXPECT_EQ(g.residual_dof, 26);
+  EXPECT_NEAR(g.dof, 3.0, 1e-9);
+}
+
+TEST(InferPackingScatter, APartlySharedEffectHasTheSatterthwaiteDegreesOfFreedomOfTheTwoWayAnova) {
+  const int points = 9, m = 4;
+  const SharedDesign d = shared_design(points, m, 0.004);
+  const PackingScatter s = packing_scatter(d.curves, d.group, d.packing);
+  // The balanced two-way analysis by hand: residuals from the point means, their packing means
+  // d_j (the shared effect), SS_p = points · Σ_j |d_j|² on m − 1, SS_r the rest on (points − 1)(m − 1).
+  Eigen::MatrixXd r = d.curves;
+  for (int i = 0; i < points; ++i) {
+    const Eigen::RowVectorXd mean = d.curves.middleRows(i * m, m).colwise().mean();
+    for (int j = 0; j < m; ++j) r.row(i * m + j) -= mean;
+  }
+  double ss_p = 0, ss_r = 0;
+  for (int j = 0; j < m; ++j) {
+    Eigen::RowVectorXd dj = Eigen::RowVectorXd::Zero(r.cols());
+    for (int i = 0; i < points; ++i) dj += r.row(i * m + j) / points;
+    ss_p += points * dj.squaredNorm();
+    for (int i = 0; i < points; ++i) ss_r += (r.row(i * m + j) - dj).squaredNorm();
+  }
+  const double nu_p = m - 1, nu_r = (points - 1) * (m - 1);
+  const double nu = (ss_p + ss_r) * (ss_p + ss_r) / (ss_p * ss_p / nu_p + ss_r * ss_r / nu_r);
+  EXPECT_EQ(s.shared_dof, 3);
+  EXPECT_NEAR(s.shared_fraction, ss_p / (ss_p + ss_r), 1e-10);
+  EXPECT_NEAR(s.dof, nu, 1e-9 * nu);
+  EXPECT_GT(s.dof, 3.0);
+  EXPECT_LT(s.dof, 27.0);
+  // The pooled covariance is the same sum of squares over residuals − points, whatever its split.
+  EXPECT_NEAR(s.covariance.diagonal().sum(), (ss_p + ss_r) / 27.0, 1e-12);
 }
 
 TEST(InferSampler, CorrelatedGaussianMomentsWithinMonteCarloError) {

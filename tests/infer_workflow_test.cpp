@@ -90,6 +90,23 @@ TEST(InferWorkflow, IntervalsHoldTheTruthAndTheBitsDoNotDependOnThreads) {
   EXPECT_TRUE(j.at("diagnostics").at("curves")[0].at("rounds")[1].at("held_out_rms").is_number());
   const std::string md = test::read_file(dir / "one" / "report.md");
   EXPECT_NE(md.find("## What moved"), std::string::npos);
+  // Two packings shared by every design point: one independent deviation, whatever the count of
+  // residuals, and the report says so with what to do.
+  const auto& curve = j.at("diagnostics").at("curves")[0];
+  EXPECT_EQ(curve.at("scatter_packings").get<int>(), 2);
+  EXPECT_EQ(curve.at("scatter_shared_dof").get<int>(), 1);
+  EXPECT_GT(curve.at("scatter_residual_dof").get<int>(), 10);
+  EXPECT_GE(curve.at("scatter_dof").get<double>(), 1.0 - 1e-9);
+  EXPECT_LT(curve.at("scatter_dof").get<double>(), curve.at("scatter_residual_dof").get<double>());
+  EXPECT_TRUE(curve.at("few_packings").get<bool>());
+  ASSERT_FALSE(j.at("warnings").empty());
+  EXPECT_NE(j.at("warnings")[0].get<std::string>().find("--members 8"), std::string::npos);
+  EXPECT_NE(md.find("## Warnings"), std::string::npos);
+  for (const auto& [name, value] : truth) {
+    const auto& p = j.at("posterior").at(name);
+    EXPECT_LT(p.at("box")[0].get<double>(), p.at("box")[1].get<double>()) << name;
+    EXPECT_TRUE(p.at("at_box_edge").is_null() || p.at("at_box_edge").is_string()) << name;
+  }
 }
 
 // An inferred mu is the particles' friction of that run (the walls' stays the scene's), and it
@@ -107,6 +124,26 @@ TEST(InferWorkflow, ARunsFrictionReachesTheDem) {
   const auto curves = model.curves({{kTruth, 0, 0.05}, {kTruth, 0, 0.9}});
   ASSERT_TRUE(curves[0] && curves[1]);
   EXPECT_GT((*curves[0] - *curves[1]).cwiseAbs().maxCoeff(), 1e-4);
+}
+
+// The warnings go to stderr, unless --quiet.
+TEST(CliInfer, WarnsOfFewPackingsOnStderrUnlessQuiet) {
+  const fs::path dir = test::scratch_dir("infer_warnings");
+  const InferOptions o = tiny_options(dir);
+  const std::string args = "infer --no-plot --compression " + o.compression + " --config " + o.scene + " --measured " +
+                           o.measured[0] + " --force 0.2 --params k0 --tau-h 6 --noise-sd 0.001 --members 2 --budget 18 "
+                           "--threads 1 --out ";
+  // stderr alone: the program's stdout to /dev/null inside the subshell.
+  const auto stderr_of = [&](const std::string& rest) {
+    return test::run_command("(" + test::cli_path() + " " + args + rest + " 2>&1 >/dev/null)");
+  };
+  const auto loud = stderr_of((dir / "loud").string());
+  EXPECT_EQ(loud.status, 0) << loud.out;
+  EXPECT_NE(loud.out.find("infer: warning: F = 0.2 N: the packing scatter rests on"), std::string::npos) << loud.out;
+  EXPECT_NE(loud.out.find("--members 8 with --budget 72"), std::string::npos) << loud.out;
+  const auto quiet = stderr_of((dir / "quiet").string() + " --quiet");
+  EXPECT_EQ(quiet.status, 0) << quiet.out;
+  EXPECT_EQ(quiet.out.find("warning"), std::string::npos) << quiet.out;
 }
 
 // Each refusal exits 2 with the option named, before any DEM run (the folder is not made).

@@ -49,7 +49,7 @@ Eigen::VectorXd column_quantile(const Eigen::VectorXd& col, double q) {
 }
 
 // Step 2: the design box in the stiffness coordinates.
-void design_box(InferenceResult& r) {
+void design_box(InferenceResult& r, double widen_by) {
   const auto d = static_cast<Eigen::Index>(r.stiffness_index.size());
   r.box_lo.resize(d);
   r.box_hi.resize(d);
@@ -60,7 +60,7 @@ void design_box(InferenceResult& r) {
     if (r.compression_only) {
       const Eigen::VectorXd col = r.compression_only->z.col(i);
       const double a = column_quantile(col, 0.005)[0], b = column_quantile(col, 0.995)[0];
-      const double widen = 0.25 * std::max(b - a, 1e-6 * (hi - lo));
+      const double widen = widen_by * std::max(b - a, 1e-6 * (hi - lo));
       lo = std::max(lo, a - widen);
       hi = std::min(hi, b + widen);
     }
@@ -83,7 +83,7 @@ Eigen::VectorXd stiffness_of(const InferenceResult& r, const Eigen::VectorXd& z)
 
 struct RoundRuns {
   Eigen::MatrixXd design, means, curves;  // points kept (≥ 1 complete member), their means, every complete run
-  std::vector<int> members, group;
+  std::vector<int> members, group, packing;  // per point; per run: its point and its packing
   int runs = 0, stopped = 0;
 };
 
@@ -116,6 +116,7 @@ RoundRuns run_round(const InferenceResult& r, const CurveInput& c, const Eigen::
       ++n;
       kept_curves.push_back(*curve);
       out.group.push_back(first_group + static_cast<int>(i));
+      out.packing.push_back(j);
     }
     if (n == 0) continue;
     kept_points.push_back(design.row(i).transpose());
@@ -137,7 +138,7 @@ RoundRuns run_round(const InferenceResult& r, const CurveInput& c, const Eigen::
 void fit_curve_model(CurveReport& cr, const RoundRuns& all, const InferenceResult& r) {
   cr.design = all.design;
   cr.design_means = all.means;
-  cr.scatter = packing_scatter(all.curves, all.group);
+  cr.scatter = packing_scatter(all.curves, all.group, all.packing);
   cr.scatter_rms = std::sqrt(cr.scatter.covariance.diagonal().mean());
   cr.emulator.reset();
   cr.loo_rms = 0;
@@ -165,6 +166,7 @@ void append(RoundRuns& all, const RoundRuns& more) {
   all.curves = stack(all.curves, more.curves);
   all.members.insert(all.members.end(), more.members.begin(), more.members.end());
   all.group.insert(all.group.end(), more.group.begin(), more.group.end());
+  all.packing.insert(all.packing.end(), more.packing.begin(), more.packing.end());
   all.runs += more.runs;
   all.stopped += more.stopped;
 }
@@ -302,6 +304,7 @@ InferenceResult run_inference(const ParameterSet& parameters, const std::optiona
   InferenceResult r;
   r.parameters = parameters;
   r.members = o.members;
+  r.box_widen = o.box_widen;
   r.stiffness_index = stiffness_indices(parameters);
   const int d = static_cast<int>(r.stiffness_index.size());
   if (curves.empty()) throw InputError("no measured curve to infer from (--measured FILE --force F)");
@@ -314,7 +317,7 @@ InferenceResult run_inference(const ParameterSet& parameters, const std::optiona
     r.compression_only = tempered_smc([&](const Eigen::VectorXd& z) { return p.log_density(z); }, parameters.z_lo(),
                                       parameters.z_hi(), smc);
   }
-  design_box(r);
+  design_box(r, o.box_widen);
   // Each curve's share of the budget; round 1 may spend on replacing stopped points what leaves
   // at least half of round 2, and round 2 has what round 1 left.
   const int share = o.budget / static_cast<int>(curves.size());

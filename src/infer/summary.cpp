@@ -5,17 +5,14 @@
 #include <cmath>
 
 namespace swelldem::infer {
-namespace {
 
-double quantile(std::vector<double> v, double q) {
+double sample_quantile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
   const double at = q * static_cast<double>(v.size() - 1);
   const auto k = static_cast<std::size_t>(at);
   const double f = at - static_cast<double>(k);
   return k + 1 < v.size() ? (1 - f) * v[k] + f * v[k + 1] : v[k];
 }
-
-}  // namespace
 
 std::vector<ParameterSummary> summarise(const PosteriorSamples& s, const ParameterSet& p) {
   std::vector<ParameterSummary> out;
@@ -36,8 +33,8 @@ std::vector<ParameterSummary> summarise(const PosteriorSamples& s, const Paramet
     ps.name = prior.name;
     ps.mean = sum / n;
     ps.sd = std::sqrt(std::max(0.0, (sum2 - n * ps.mean * ps.mean) / (n - 1)));
-    ps.lo = quantile(v, 0.025);
-    ps.hi = quantile(v, 0.975);
+    ps.lo = sample_quantile(v, 0.025);
+    ps.hi = sample_quantile(v, 0.975);
     const double zmean = zsum / n, zsd = std::sqrt(std::max(0.0, (zsum2 - n * zmean * zmean) / (n - 1)));
     ps.sd_ratio = zsd / ((prior.z_hi() - prior.z_lo()) / std::sqrt(12.0));
     out.push_back(ps);
@@ -87,7 +84,7 @@ double tau_median(const InferenceResult& r) {
   if (i < 0) return r.parameters.tau;
   std::vector<double> v;
   for (Eigen::Index k = 0; k < r.joint.z.rows(); ++k) v.push_back(r.parameters.free[static_cast<std::size_t>(i)].from_z(r.joint.z(k, i)));
-  return quantile(v, 0.5);
+  return sample_quantile(v, 0.5);
 }
 
 }  // namespace swelldem::infer

@@ -1,11 +1,13 @@
 // The files and text of an inverse calibration (report/infer_report.hpp).
 #include "swelldem/report/infer_report.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
 #include <fmt/format.h>
 
+#include "swelldem/infer/caveats.hpp"
 #include "swelldem/infer/summary.hpp"
 #include "swelldem/report/json_number.hpp"
 #include "swelldem/report/plot.hpp"
@@ -79,10 +81,27 @@ nlohmann::json diagnostics_json(const InferResult& r) {
                         {"held_out_rms", number_or_null(rd.held_out_rms)}});
     curves.push_back({{"label", c.label}, {"rounds", rounds}, {"emulator_loo_rms", number_or_null(c.loo_rms)},
                       {"emulator_components", c.components}, {"packing_scatter_rms", number_or_null(c.scatter_rms)},
-                      {"scatter_shrinkage", number_or_null(c.scatter.shrinkage)}, {"scatter_dof", c.scatter.dof}});
+                      {"scatter_shrinkage", number_or_null(c.scatter.shrinkage)}, {"scatter_dof", number_or_null(c.scatter.dof)},
+                      {"scatter_residuals", c.scatter.residuals}, {"scatter_residual_dof", c.scatter.residual_dof},
+                      {"scatter_packings", c.scatter.packings}, {"scatter_shared_dof", c.scatter.shared_dof},
+                      {"scatter_shared_fraction", number_or_null(c.scatter.shared_fraction)},
+                      {"few_packings", infer::few_packings(c.scatter)}});
   }
   return {{"rhat", rhat}, {"ess", ess}, {"acceptance", number_or_null(in.joint.acceptance)},
           {"chains", in.joint.chains}, {"samples", in.joint.z.rows()}, {"curves", curves}};
+}
+
+// Per parameter: the box it was sampled in and the bound(s) its posterior sits on.
+void add_box_edges(nlohmann::json& posterior, const InferResult& r) {
+  for (const auto& e : infer::box_edges(r.inference)) {
+    auto& j = posterior[e.name];
+    j["box"] = {number_or_null(e.lo), number_or_null(e.hi)};
+    j["box_bound_is_prior"] = {e.lo_is_prior, e.hi_is_prior};
+    j["at_box_edge"] = e.at_lo && e.at_hi ? nlohmann::json("both")
+                       : e.at_lo          ? nlohmann::json("lower")
+                       : e.at_hi          ? nlohmann::json("upper")
+                                          : nlohmann::json(nullptr);
+  }
 }
 
 nlohmann::json priors_json(const infer::ParameterSet& p) {
@@ -159,6 +178,42 @@ std::string interval_text(const infer::ParameterSummary& s) {
   return fmt::format("{} [{}, {}]", value_text(s.name, s.mean), value_text(s.name, s.lo), value_text(s.name, s.hi));
 }
 
+std::string few_packings_warning(const infer::CurveReport& c, int members, int budget) {
+  const auto& s = c.scatter;
+  const int more = members < 8 ? 8 : 2 * members;
+  return fmt::format(
+      "{}: the packing scatter rests on {:.2g} effective degrees of freedom, fewer than {:g} (about 8 independent "
+      "packings): {} packings, {:.0f} % of the residuals' sum of squares a deviation each packing keeps at every "
+      "design point (its {} member residuals count as {} only for packings independent between points). A variance from ν degrees of freedom is uncertain "
+      "by about √(2/ν) = {:.0f} %, and the intervals may be too narrow. Give more packings: --members {} with "
+      "--budget {} keeps the design's points.",
+      c.label, s.dof, infer::kFewPackingDof, s.packings, 100 * s.shared_fraction, s.residuals, s.residual_dof,
+      100 * std::sqrt(2.0 / std::max(s.dof, 1e-300)), more,
+      static_cast<int>(std::ceil(static_cast<double>(budget) * more / members)));
+}
+
+std::string box_edge_warning(const infer::BoxEdge& e, const infer::Prior& prior, double box_widen, bool design_box) {
+  const std::string box = design_box ? "design box" : "prior range";
+  const std::string where =
+      e.at_lo && e.at_hi ? fmt::format("spans its whole {}", box)
+                         : fmt::format("sits on the {} edge of its {} ({})", e.at_lo ? "lower" : "upper", box,
+                                       value_text(e.name, e.at_lo ? e.lo : e.hi));
+  std::string s = fmt::format("{}: the posterior {} (box [{}, {}]; median {}, 95 % [{}, {}]): the result is the box's, "
+                              "not the data's. ",
+                              e.name, where, value_text(e.name, e.lo), value_text(e.name, e.hi), value_text(e.name, e.median),
+                              value_text(e.name, e.ci_lo), value_text(e.name, e.ci_hi));
+  const bool prior_bound = (e.at_lo && e.lo_is_prior) || (e.at_hi && e.hi_is_prior);
+  const bool widen_helps = design_box && ((e.at_lo && !e.lo_is_prior) || (e.at_hi && !e.hi_is_prior));
+  if (widen_helps)
+    s += fmt::format("Widen the design box with --box-widen (now {:g}; e.g. --box-widen {:g}).", box_widen,
+                     2 * std::max(box_widen, 0.25));
+  if (prior_bound)
+    s += fmt::format("{}The bound is the prior's own ({}), which no option widens: check the inputs and the model "
+                     "(docs/inference.md).",
+                     widen_helps ? " " : "", prior.describe());
+  return s;
+}
+
 // One line per parameter: prior → compression only → joint, and what the curves did to it.
 std::vector<std::string> movement_lines(const InferResult& r) {
   const auto joint = infer::summarise(r.inference.joint, r.inference.parameters);
@@ -229,10 +284,11 @@ std::string diagnostics_markdown(const InferResult& r) {
       s += fmt::format("| {} | {} | {} | {} | {} | {} |\n", c.label, k + 1, c.rounds[k].points, c.rounds[k].runs,
                        c.rounds[k].stopped,
                        std::isfinite(c.rounds[k].held_out_rms) ? fmt::format("{:.2g}", c.rounds[k].held_out_rms) : "—");
-  s += "\n| curve | packing scatter (RMS sd) | its shrinkage | emulator LOO error | components |\n|---|---|---|---|---|\n";
+  s += "\n| curve | packing scatter (RMS sd) | its shrinkage | its effective dof (packings, residuals) | emulator LOO "
+       "error | components |\n|---|---|---|---|---|---|\n";
   for (const auto& c : in.curves)
-    s += fmt::format("| {} | {:.2g} | {:.2f} | {:.2g} | {} |\n", c.label, c.scatter_rms, c.scatter.shrinkage, c.loo_rms,
-                     c.components);
+    s += fmt::format("| {} | {:.2g} | {:.2f} | {:.2g} ({}, {}) | {:.2g} | {} |\n", c.label, c.scatter_rms, c.scatter.shrinkage,
+                     c.scatter.dof, c.scatter.packings, c.scatter.residuals, c.loo_rms, c.components);
   s += "\nThe held-out and LOO errors include the scatter of a mean of the design's packings (about the packing "
        "scatter / √m); an error near that is the emulator doing as well as its runs allow.\n\n";
   s += "| parameter | split R̂ | effective sample size |\n|---|---|---|\n";
@@ -242,11 +298,35 @@ std::string diagnostics_markdown(const InferResult& r) {
   return s;
 }
 
+}  // namespace
+
+std::vector<std::string> inference_warnings(const InferResult& r) {
+  const auto& in = r.inference;
+  std::vector<std::string> out;
+  for (const auto& c : in.curves)
+    if (infer::few_packings(c.scatter)) out.push_back(few_packings_warning(c, in.members, r.budget));
+  const auto edges = infer::box_edges(in);
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    if (!edges[i].at_edge()) continue;
+    const bool design_box = std::find(in.stiffness_index.begin(), in.stiffness_index.end(), static_cast<int>(i)) !=
+                            in.stiffness_index.end();
+    out.push_back(box_edge_warning(edges[i], in.parameters.free[i], in.box_widen, design_box));
+  }
+  return out;
+}
+
+namespace {
+
 std::string report_markdown(const InferResult& r, const std::vector<std::string>& files, bool plots) {
   std::string s = "# swelldem infer — posterior of the stiffness law and tau\n\n";
   s += fmt::format("{}; {} measured curve(s).\n\n## What moved\n\n", r.date, r.curves.size());
   for (const auto& line : movement_lines(r)) s += fmt::format("- {}\n", line);
   s += fmt::format("\n{}\n", markdown_table(r));
+  if (const auto warnings = inference_warnings(r); !warnings.empty()) {
+    s += "## Warnings\n\n";
+    for (const auto& w : warnings) s += fmt::format("- {}\n", w);
+    s += "\n";
+  }
   s += fmt::format("The fit of eq. 2 alone (`swelldem fit`) gives k0 = {:.4g} N/m², beta_k = {:.4g}{}, gamma_k = {:.4g}; "
                    "its intervals are conditional on its beta_k when that is fixed. Here the compression tests enter as "
                    "their likelihood over all three parameters.\n\n",
@@ -269,6 +349,7 @@ nlohmann::json inference_json(const InferResult& r) {
   nlohmann::json j;
   j["date"] = r.date;
   j["posterior"] = summary_json(infer::summarise(r.inference.joint, r.inference.parameters));
+  add_box_edges(j["posterior"], r);
   if (r.inference.compression_only)
     j["compression_only"] = summary_json(infer::summarise(*r.inference.compression_only, r.inference.parameters));
   j["priors"] = priors_json(r.inference.parameters);
@@ -285,6 +366,9 @@ nlohmann::json inference_json(const InferResult& r) {
   j["diagnostics"] = diagnostics_json(r);
   j["inputs"] = inputs_json(r);
   j["notes"] = r.notes;
+  j["warnings"] = inference_warnings(r);
+  j["members"] = r.inference.members;
+  j["box_widen"] = r.inference.box_widen;
   return j;
 }
 

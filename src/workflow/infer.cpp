@@ -215,6 +215,7 @@ InferResult infer_posterior(const InferOptions& o) {
   infer::InferenceOptions io;
   io.budget = o.budget;
   io.members = o.members;
+  io.box_widen = o.box_widen;
   io.noise_sd = o.noise_sd;
   io.sampler.seed = o.seed;
   io.sampler.samples = o.samples;

@@ -4,7 +4,8 @@
 //    SMC from the prior (tempered_smc.hpp): it costs no model run and says where the tests allow
 //    (k0, beta_k, gamma_k) to be — a long, curved ridge, which chains from one start do not cover.
 // 2. The design box: per stiffness parameter, the 0.5–99.5 % range of that posterior widened by
-//    25 % on each side, within the prior (the full prior range without compression tests).
+//    a share of it on each side (box_widen, 25 %), within the prior (the full prior range without
+//    compression tests).
 // 3. Round 1: a Halton design (design.hpp) of D1 points in the box, each run with the same m
 //    packings (common packings: the design means differ by the parameters, not by which packings
 //    were drawn), per measured curve (each curve has its own load, hence its own model).
@@ -51,6 +52,7 @@ struct InferenceOptions {
   int budget = 256;                // model runs allowed over all curves
   int members = 4;                 // packings per design point
   double first_round = 0.6;        // share of the points in round 1
+  double box_widen = 0.25;         // the design box beyond the tests' 0.5–99.5 % range, per side, as a share of it
   double noise_sd = 0.0;           // σ of every measured curve, Δh/h0
   SamplerOptions sampler;          // the joint posterior's chains; its seed seeds the SMC too
   SmcOptions smc;                  // the compression-only posterior
@@ -85,6 +87,7 @@ struct InferenceResult {
   std::vector<CurveReport> curves;
   int model_runs = 0;
   int members = 0;
+  double box_widen = 0;                // as run (InferenceOptions::box_widen)
   // The predicted mean curve and covariance of one sample (Σ + Σ/m + V) for curve c at full values v.
   CurvePrediction predict(std::size_t c, const ParameterValues& v) const;
 };

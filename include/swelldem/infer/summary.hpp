@@ -27,6 +27,9 @@ struct ParameterSummary {
   bool informed() const { return sd_ratio < 0.8; }
 };
 
+// The q-quantile of samples, linear between order statistics.
+double sample_quantile(std::vector<double> v, double q);
+
 std::vector<ParameterSummary> summarise(const PosteriorSamples& s, const ParameterSet& p);
 Eigen::MatrixXd correlations(const PosteriorSamples& s);
 

@@ -51,6 +51,7 @@ struct InferOptions {
   double noise_sd = 0.0;                   // σ of a measured point, Δh/h0
   int budget = 256;                        // DEM member runs over all curves
   int members = 4;                         // packings per design point
+  double box_widen = 0.25;                 // the design box past the tests' range, per side (InferenceOptions)
   int threads = 1;
   std::uint64_t seed = 2024;               // of the sampler
   int samples = 10000;                     // kept per chain (4 chains, 5000 burn-in steps each)
