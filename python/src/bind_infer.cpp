@@ -74,6 +74,11 @@ InferOptions infer_options(const py::dict& o) {
   c.budget = option(o, "budget", c.budget);
   if (c.budget < 1 || c.budget > 1000000)
     throw InputError(fmt::format("--budget: must be in [1, 1000000], got {}", c.budget));
+  c.members = option(o, "members", c.members);
+  if (c.members < 2 || c.members > 1000) throw InputError(fmt::format("--members: must be in [2, 1000], got {}", c.members));
+  c.box_widen = option(o, "box_widen", c.box_widen);
+  if (!(c.box_widen >= 0.0 && c.box_widen <= 100.0))
+    throw InputError(fmt::format("--box-widen: must be in [0, 100], got {}", c.box_widen));
   c.seed = option(o, "seed", c.seed);
   c.threads = option(o, "threads", default_threads());
   if (c.threads < 1 || c.threads > 1024) throw InputError(fmt::format("--threads: must be in [1, 1024], got {}", c.threads));

@@ -345,8 +345,8 @@ def _numbers(value):
 
 
 def infer(*, measured=None, force=None, compression=None, config=None, set=None, params=None, tau_h=None,
-          noise_sd=None, budget=None, seed=None, threads=None, out=None, no_plot=None, progress=None,
-          window_um=None, t0_h=None, t0_at=None, h0_mm=None, column=None, header_row=None, delimiter=None,
+          noise_sd=None, budget=None, members=None, box_widen=None, seed=None, threads=None, out=None, no_plot=None,
+          progress=None, window_um=None, t0_h=None, t0_at=None, h0_mm=None, column=None, header_row=None, delimiter=None,
           decimal=None,
           measured_column=None, measured_header_row=None, measured_delimiter=None, measured_decimal=None,
           mode=None, weights=None, loss=None, loss_scale=None, beta=None, fix=None, free=None, brittle=None,
@@ -366,8 +366,8 @@ def infer(*, measured=None, force=None, compression=None, config=None, set=None,
     options = _fit_and_read(
         _given(data_dir=data_dir(), compression=compression and os.fspath(compression), measured=files,
                force=forces, config=path, set=overrides, params=params, tau_h=tau_h, noise_sd=noise_sd,
-               budget=budget, seed=seed, threads=threads, out=out and os.fspath(out), no_plot=no_plot,
-               progress=progress, window_um=window_um, t0_h=t0_h, t0_at=t0_at, h0_mm=h0_mm,
+               budget=budget, members=members, box_widen=box_widen, seed=seed, threads=threads,
+               out=out and os.fspath(out), no_plot=no_plot, progress=progress, window_um=window_um, t0_h=t0_h, t0_at=t0_at, h0_mm=h0_mm,
                header_row=header_row,
                delimiter=delimiter, decimal=decimal, measured_header_row=measured_header_row,
                measured_delimiter=measured_delimiter, measured_decimal=measured_decimal),
