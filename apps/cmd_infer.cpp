@@ -122,7 +122,9 @@ void add_infer(CLI::App& root) {
       "the DEM's ensemble mean, with the packing scatter and the measurement noise as its spread. A Gaussian-process "
       "emulator built on at most --budget DEM runs (a Halton design, then a round where the posterior lies) is "
       "sampled by adaptive Metropolis. Writes posterior.csv, compression_posterior.csv, predictive.csv, design.csv, "
-      "scene.toml, corner.png, band_<k>.png, infer.json and report.md into --out (docs/inference.md).");
+      "scene.toml, corner.png, band_<k>.png, infer.json and report.md into --out (docs/inference.md). Warns (report.md, "
+      "infer.json, stderr unless --quiet) when the packing scatter rests on few independent packings (--members) or "
+      "the posterior sits on an edge of its box (--box-widen).");
   add_infer_inputs(*c, *o);
   add_infer_posterior(*c, *o);
   add_threads_option(*c, o->c.threads, "DEM runs in parallel, per MPI rank under mpirun [default: the cores this process may use]");
