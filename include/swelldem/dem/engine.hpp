@@ -3,9 +3,9 @@
 // Where to look (a newcomer's map):
 //   bodies ............... dem/bodies.hpp (particles as a structure of arrays, walls, plate)
 //   contact laws ......... dem/contact_laws.hpp (the registry), dem/contact_hertz_mindlin.hpp,
-//                          dem/contact_linear.hpp: each law's whole interaction (normal force, damping,
-//                          tangential spring, Coulomb cap) in one inline interact(); dem/contact.hpp: what
-//                          a law is given and returns, and the parts the laws share
+//                          dem/contact_linear.hpp: each law's normal force; dem/contact.hpp: what a law is
+//                          given and returns, and the interaction both laws inherit (DampedMindlin: damping,
+//                          tangential spring, Coulomb cap, one inline interact() per dimension)
 //   neighbour list ....... dem/neighbour_list.hpp (Verlet list from a cell list, its indexes by particle
 //                          and by chunk, the particles near each wall, the pairs' tangential history)
 //   force loop ........... src/dem/engine.cpp, Engine::forces<Dim, Law, Friction>: pair_forces (pass 1, each
@@ -213,7 +213,6 @@ class Engine {
   template <int Dim, bool Gravity, bool LocalDamping, bool Rotation>
   void pick_kicks();
   void drift(double h);
-  void drift_3d(double h);
   using ForceLoop = void (Engine::*)();
   using KickLoop = void (Engine::*)(double);
   void select_force_loop();
@@ -245,7 +244,8 @@ class Engine {
   // Statistics per fixed block of pairs and of particles (walls), and the plate's force per block of
   // particles: summed in block order, a fixed order whatever the threads.
   std::vector<ContactStats> pair_stats_, wall_stats_;
-  std::vector<double> block_scratch_;  // per thread, a block of pairs' values for its statistics
+  std::vector<double> block_scratch_;  // per thread, a block of pairs' values for its statistics (2D)
+  std::vector<std::size_t> waiting_blocks_;  // the particle blocks of the force loop's second round
   std::vector<double> block_plate_;
   // Tangential history of the wall contacts: left (3D: the cylinder), right, bottom, plate (3D:
   // three values per particle).
