@@ -58,6 +58,8 @@ void run_infer_command(const InferArgs& o) {
   InferResult r;
   const auto files = report::infer_and_write(opt, !o.output.no_plot, r);
   bar.finish();
+  if (!quiet && distribute::is_root())
+    for (const auto& w : report::inference_warnings(r)) std::fprintf(stderr, "infer: warning: %s\n", w.c_str());
   if (o.output.json) {
     auto j = report::inference_json(r);
     j["out"] = opt.out;
@@ -95,6 +97,16 @@ void add_infer_posterior(CLI::App& c, InferArgs& o) {
   c.add_option("--budget", o.c.budget, "DEM member runs allowed over all curves")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
+  c.add_option("--members", o.c.members,
+               "packings per design point, the same at every point: the packing scatter rests on about members - 1 "
+               "independent deviations (raise --budget with it to keep the design's points)")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 1000));
+  c.add_option("--box-widen", o.c.box_widen,
+               "the design box past the 0.5-99.5 % range of the compression-only posterior, on each side, as a share of "
+               "that range (within the prior); widen it when the posterior sits on the box's edge")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
   c.add_option("--seed", o.c.seed, "seed of the sampler")->capture_default_str();
 }
 
@@ -110,7 +122,9 @@ void add_infer(CLI::App& root) {
       "the DEM's ensemble mean, with the packing scatter and the measurement noise as its spread. A Gaussian-process "
       "emulator built on at most --budget DEM runs (a Halton design, then a round where the posterior lies) is "
       "sampled by adaptive Metropolis. Writes posterior.csv, compression_posterior.csv, predictive.csv, design.csv, "
-      "scene.toml, corner.png, band_<k>.png, infer.json and report.md into --out (docs/inference.md).");
+      "scene.toml, corner.png, band_<k>.png, infer.json and report.md into --out (docs/inference.md). Warns (report.md, "
+      "infer.json, stderr unless --quiet) when the packing scatter rests on few independent packings (--members) or "
+      "the posterior sits on an edge of its box (--box-widen).");
   add_infer_inputs(*c, *o);
   add_infer_posterior(*c, *o);
   add_threads_option(*c, o->c.threads, "DEM runs in parallel, per MPI rank under mpirun [default: the cores this process may use]");
