@@ -225,7 +225,7 @@ TEST(Dem3dEngine, TwoOrThreeThreadsGiveTheBitsOfOne) {
     return std::pair{e.state(), e.stats()};
   };
   const auto [one, s1] = run(1);
-  for (int threads : {2, 3}) {  // the threads' shares balanced by pairs: any split gives the same bits
+  for (int threads : {2, 3}) {  // pair blocks and particle blocks shared out by thread count: the same bits
     const auto [two, s2] = run(threads);
     for (auto field : {&Particles::x, &Particles::y, &Particles::z, &Particles::vx, &Particles::vy, &Particles::vz,
                        &Particles::omega, &Particles::omega_x, &Particles::omega_y})

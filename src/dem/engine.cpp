@@ -386,18 +386,13 @@ void Engine::forces() {
         if (list_.block_low_chunk[b] >= k0) particle_block(b);
     }
   };
-  // Thread t of T takes part t of [0, count): contiguous, in order.
-  auto share = [](std::size_t count, int t, int T) {
-    const auto t_ = static_cast<std::size_t>(t), T_ = static_cast<std::size_t>(T);
-    return std::pair{count * t_ / T_, count * (t_ + 1) / T_};
-  };
   if (Dim == 3 && team_.size() > 1) {
     // The 3D cell on several threads: pass 1 on every pair block, then pass 2 on every particle
     // block, each round shared out evenly by blocks. A column's pairs crowd into its lower chunks
     // (a pair belongs to its lower index), and most particle blocks have pairs in the chunks
     // before theirs, so shares by chunk could not be balanced.
     auto pair_blocks = [&](int t, int T) {
-      const auto [g0, g1] = share(list_.chunk_blocks.back(), t, T);
+      const auto [g0, g1] = share_of(list_.chunk_blocks.back(), t, T);
       Arrays a = arrays;
       std::size_t k = 0;
       for (std::size_t g = g0; g < g1; ++g) {
@@ -407,7 +402,7 @@ void Engine::forces() {
     };
     team_.run(pair_blocks);
     auto particle_blocks_of = [&](int t, int T) {
-      const auto [b0, b1] = share(particle_blocks, t, T);
+      const auto [b0, b1] = share_of(particle_blocks, t, T);
       for (std::size_t b = b0; b < b1; ++b) particle_block(b);
     };
     team_.run(particle_blocks_of);
@@ -424,7 +419,7 @@ void Engine::forces() {
         if (list_.block_low_chunk[b] < k0) waiting_blocks_.push_back(b);
     }
     auto waiting_share = [&](int t, int T) {
-      const auto [q0, q1] = share(waiting_blocks_.size(), t, T);
+      const auto [q0, q1] = share_of(waiting_blocks_.size(), t, T);
       for (std::size_t q = q0; q < q1; ++q) particle_block(waiting_blocks_[q]);
     };
     team_.run(waiting_share);

@@ -15,29 +15,9 @@
 
 namespace swelldem::dem {
 
-namespace {
-// Part t of T of [0, n): contiguous, in order, sizes differing by at most one.
-inline std::pair<std::size_t, std::size_t> part(std::size_t n, int t, int T) {
-  return {n * static_cast<std::size_t>(t) / static_cast<std::size_t>(T),
-          n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(T)};
-}
-}  // namespace
-
-// Thread t of T: its chunks [k0, k1), the same in the force loop and in every particle-wise loop.
-// Once the list is indexed, the shares are balanced by work: a chunk's listed pairs and its
-// particles, each thread taking the chunks up to the boundary nearest its part of the whole.
-// (Which thread computes what changes no result: every sum has a fixed order.)
+// Thread t of T: its chunks [k0, k1), the same in every particle-wise loop and in the 2D force loop.
 std::pair<std::size_t, std::size_t> Engine::thread_chunks(int t, int T) const {
-  const std::size_t n = p_.size(), K = blocks_of(n, list_.chunk);
-  if (T == 1 || list_.chunk_pairs.size() != K + 1) return part(K, t, T);
-  auto work_before = [&](std::size_t k) { return list_.chunk_pairs[k] + std::min(n, k * list_.chunk); };
-  auto first_chunk = [&](int s) {
-    const std::size_t goal = work_before(K) * static_cast<std::size_t>(s) / static_cast<std::size_t>(T);
-    std::size_t k = 0;
-    while (k < K && work_before(k) < goal) ++k;
-    return k > 0 && goal - work_before(k - 1) < work_before(k) - goal ? k - 1 : k;
-  };
-  return {first_chunk(t), t + 1 == T ? K : first_chunk(t + 1)};
+  return share_of(blocks_of(p_.size(), list_.chunk), t, T);
 }
 
 std::pair<std::size_t, std::size_t> Engine::particle_range(int t, int T) const {

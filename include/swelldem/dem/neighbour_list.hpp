@@ -31,8 +31,8 @@ namespace swelldem::dem {
 inline constexpr std::size_t kPairBlock = 512, kParticleBlock = 512;
 // The force loop's chunks of particles: pass 1 on a chunk's pairs (i, j), then pass 2 on its
 // particles, while pass 1's results are still in cache (a multiple of kParticleBlock). Threads
-// take whole chunks; the 3D cell's are one block, so that its threads' shares can be balanced
-// (a column's pairs thin out towards the plate).
+// take whole chunks in the particle-wise loops; the 3D cell's are one block, so that a few
+// thousand spheres still make even shares (its force loop shares out blocks, engine.cpp).
 inline constexpr std::size_t kChunk = 4 * kParticleBlock, kChunk3 = kParticleBlock;
 inline std::size_t blocks_of(std::size_t n, std::size_t block) { return (n + block - 1) / block; }
 

@@ -10,9 +10,18 @@
 // workers with the original). Tasks must not throw.
 #pragma once
 
+#include <cstddef>
 #include <memory>
+#include <utility>
 
 namespace swelldem::dem {
+
+// Part t of T of [0, count): contiguous, in order, sizes differing by at most one (how the engine
+// shares out chunks and blocks among a team's threads).
+inline std::pair<std::size_t, std::size_t> share_of(std::size_t count, int t, int T) {
+  const auto t_ = static_cast<std::size_t>(t), T_ = static_cast<std::size_t>(T);
+  return {count * t_ / T_, count * (t_ + 1) / T_};
+}
 
 class WorkerTeam {
  public:
