@@ -139,6 +139,19 @@ SWELLDEM_INLINE inline ContactStats pair_statistics(std::size_t c0, std::size_t 
   return s;
 }
 
+// The statistics of the pairs' blocks in order, then of the walls' blocks in order; the plate's force.
+ContactStats block_totals(const std::vector<ContactStats>& pair_blocks, const std::vector<ContactStats>& wall_blocks,
+                          const std::vector<double>& plate_blocks, double& plate_force) {
+  ContactStats s;
+  for (const ContactStats& b : pair_blocks) add_block(s, b);
+  plate_force = 0.0;
+  for (std::size_t b = 0; b < wall_blocks.size(); ++b) {
+    add_block(s, wall_blocks[b]);
+    plate_force += plate_blocks[b];
+  }
+  return s;
+}
+
 }  // namespace
 }  // namespace swelldem::dem
 
@@ -298,38 +311,20 @@ SWELLDEM_INLINE inline void pair_forces(std::size_t c0, std::size_t c1, const Pa
   }
 }
 
-// The statistics of the pairs' blocks in order, then of the walls' blocks in order; the plate's force.
-ContactStats block_totals(const std::vector<ContactStats>& pair_blocks, const std::vector<ContactStats>& wall_blocks,
-                          const std::vector<double>& plate_blocks, double& plate_force) {
-  ContactStats s;
-  for (const ContactStats& b : pair_blocks) add_block(s, b);
-  plate_force = 0.0;
-  for (std::size_t b = 0; b < wall_blocks.size(); ++b) {
-    add_block(s, wall_blocks[b]);
-    plate_force += plate_blocks[b];
-  }
-  return s;
-}
-
 }  // namespace
 
-template <int Dim, class Law, bool Friction>
-void Engine::forces() {
+template <class Law, bool Friction>
+void Engine::forces_2d() {
   const std::size_t n = p_.size(), np = list_.pi.size();
-  const std::size_t outputs = Dim == 2 ? kPairOutputs : pair_record_3d<Friction>;
-  if (pair_out_.size() != outputs * np) pair_out_.resize(outputs * np);
+  if (pair_out_.size() != kPairOutputs * np) pair_out_.resize(kPairOutputs * np);
   double* out = pair_out_.data();
-  const auto arrays = [&] {
-    if constexpr (Dim == 2)
-      return PairArrays{list_.pi.data(), list_.pj.data(), p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(),
-                        p_.omega.data(), p_.r.data(), p_.k.data(), p_.inv_m.data(), dvx_.data(), dvy_.data(),
-                        list_.ft.data(), out, out + np, out + 2 * np, nullptr, nullptr, nullptr, nullptr, nullptr};
-    else
-      return pair_arrays_3d(list_, p_, dvx_, dvy_, dvz_, out);
-  }();
-  using Arrays = std::remove_const_t<decltype(arrays)>;
-  const std::size_t scratch = kBlockOutputs * kPairBlock;  // each thread's block statistics scratch (2D)
-  if (Dim == 2 && block_scratch_.size() != scratch * static_cast<std::size_t>(team_.size()))
+  const PairArrays arrays{list_.pi.data(), list_.pj.data(), p_.x.data(),     p_.y.data(),     p_.vx.data(),
+                          p_.vy.data(),    p_.omega.data(), p_.r.data(),     p_.k.data(),     p_.inv_m.data(),
+                          dvx_.data(),     dvy_.data(),     list_.ft.data(), out,             out + np,
+                          out + 2 * np,    nullptr,         nullptr,         nullptr,         nullptr,
+                          nullptr};
+  const std::size_t scratch = kBlockOutputs * kPairBlock;  // each thread's block statistics scratch
+  if (block_scratch_.size() != scratch * static_cast<std::size_t>(team_.size()))
     block_scratch_.assign(scratch * static_cast<std::size_t>(team_.size()), 0.0);
   const ContactCoefficients coefficients{eta_, kappa_, params_.mu, dt_};
   // Chunk k holds particles [k C, (k+1) C) (C = list_.chunk) and their pairs (i, j): pairs
@@ -342,27 +337,17 @@ void Engine::forces() {
   // pass 1 and pass 2 chunk by chunk. A particle block with a pair in an earlier thread's chunk
   // (list_.block_low_chunk) waits for the second round, after every thread's pass 1, where the
   // waiting blocks are shared out evenly. Two hand-overs per evaluation.
-  auto pair_block = [&](Arrays& a, std::size_t k, std::size_t b) {
+  auto pair_block = [&](PairArrays& a, std::size_t k, std::size_t b) {
     const std::size_t from = list_.chunk_pairs[k] + b * kPairBlock, to = std::min(list_.chunk_pairs[k + 1], from + kPairBlock);
     with_widest_simd([&]() SWELLDEM_INLINE {
-      ContactStats& stats = pair_stats_[list_.chunk_blocks[k] + b];
-      if constexpr (Dim == 2) {
-        pair_forces<Law, Friction>(from, to, a, coefficients);
-        stats = pair_statistics(from, to, a);
-      } else {
-        stats = pair_forces_3d<Law, Friction>(from, to, a, coefficients);
-      }
+      pair_forces<Law, Friction>(from, to, a, coefficients);
+      pair_stats_[list_.chunk_blocks[k] + b] = pair_statistics(from, to, a);
     });
   };
   auto particle_block = [&](std::size_t b) {
     const std::size_t i0 = b * kParticleBlock, i1 = std::min(n, (b + 1) * kParticleBlock);
-    if constexpr (Dim == 2) {
-      pair_sums<Friction>(i0, i1);
-      wall_forces<Law, Friction>(i0, i1, wall_stats_[b], block_plate_[b]);
-    } else {
-      pair_sums_3d<Friction>(i0, i1);
-      wall_forces_3d<Law, Friction>(i0, i1, wall_stats_[b], block_plate_[b]);
-    }
+    pair_sums<Friction>(i0, i1);
+    wall_forces<Law, Friction>(i0, i1, wall_stats_[b], block_plate_[b]);
   };
   // The particle blocks of chunks [k0, k1).
   auto blocks_of_chunks = [&](std::size_t k0, std::size_t k1) {
@@ -370,15 +355,13 @@ void Engine::forces() {
   };
   auto own_chunks = [&](int t, int T) {
     const auto [k0, k1] = thread_chunks(t, T);
-    Arrays a = arrays;
-    if constexpr (Dim == 2) {
-      double* mine = block_scratch_.data() + static_cast<std::size_t>(t) * scratch;
-      a.fn = mine;
-      a.delta = mine + kPairBlock;
-      a.kn = mine + 2 * kPairBlock;
-      a.half_rs = mine + 3 * kPairBlock;
-      a.ratio = mine + 4 * kPairBlock;
-    }
+    PairArrays a = arrays;
+    double* mine = block_scratch_.data() + static_cast<std::size_t>(t) * scratch;
+    a.fn = mine;
+    a.delta = mine + kPairBlock;
+    a.kn = mine + 2 * kPairBlock;
+    a.half_rs = mine + 3 * kPairBlock;
+    a.ratio = mine + 4 * kPairBlock;
     for (std::size_t k = k0; k < k1; ++k) {
       for (std::size_t b = 0; b < list_.chunk_blocks[k + 1] - list_.chunk_blocks[k]; ++b) pair_block(a, k, b);
       const auto [b0, b1] = blocks_of_chunks(k, k + 1);
@@ -386,29 +369,6 @@ void Engine::forces() {
         if (list_.block_low_chunk[b] >= k0) particle_block(b);
     }
   };
-  if (Dim == 3 && team_.size() > 1) {
-    // The 3D cell on several threads: pass 1 on every pair block, then pass 2 on every particle
-    // block, each round shared out evenly by blocks. A column's pairs crowd into its lower chunks
-    // (a pair belongs to its lower index), and most particle blocks have pairs in the chunks
-    // before theirs, so shares by chunk could not be balanced.
-    auto pair_blocks = [&](int t, int T) {
-      const auto [g0, g1] = share_of(list_.chunk_blocks.back(), t, T);
-      Arrays a = arrays;
-      std::size_t k = 0;
-      for (std::size_t g = g0; g < g1; ++g) {
-        while (list_.chunk_blocks[k + 1] <= g) ++k;
-        pair_block(a, k, g - list_.chunk_blocks[k]);
-      }
-    };
-    team_.run(pair_blocks);
-    auto particle_blocks_of = [&](int t, int T) {
-      const auto [b0, b1] = share_of(particle_blocks, t, T);
-      for (std::size_t b = b0; b < b1; ++b) particle_block(b);
-    };
-    team_.run(particle_blocks_of);
-    stats_ = block_totals(pair_stats_, wall_stats_, block_plate_, plate_.contact_force);
-    return;
-  }
   team_.run(own_chunks);
   if (team_.size() > 1) {  // the waiting blocks (the first few of each share but the first), shared out evenly
     waiting_blocks_.clear();
@@ -543,8 +503,8 @@ void Engine::select_force_loop() {
   const bool friction = params_.mu > 0 || params_.mu_wall > 0, three = p_.dimension == 3;
   forces_ = with_contact_law(params_.law, [friction, three](auto law) -> ForceLoop {
     using Law = decltype(law);
-    if (three) return friction ? &Engine::forces<3, Law, true> : &Engine::forces<3, Law, false>;
-    return friction ? &Engine::forces<2, Law, true> : &Engine::forces<2, Law, false>;
+    if (three) return friction ? &Engine::forces_3d<Law, true> : &Engine::forces_3d<Law, false>;
+    return friction ? &Engine::forces_2d<Law, true> : &Engine::forces_2d<Law, false>;
   });
   if (!friction)  // no stale torque from a frictional phase
     for (auto* t : {&p_.torque, &p_.torque_x, &p_.torque_y}) std::fill(t->begin(), t->end(), 0.0);

@@ -1,13 +1,18 @@
-// engine_3d.hpp — the 3D cell's instantiation of the engine's loops: the half kick, the drift,
-// pass 1 (each pair's kinematics handed to the law) and pass 2 (each particle's sum, the cylinder,
-// the floor and the plate). Included by engine.cpp only, whose scheduling of the force loop over
-// chunks, blocks and threads (Engine::forces<Dim, Law, Friction>) and whose statistics of a block
-// are shared with the 2D layer: only what depends on the dimension is here, so the 2D loops carry
-// nothing of it. Compiled under engine.cpp's floating-point options (no contraction into FMA),
-// vectorised like the 2D loops (restrict pointers, branch-free pair loop). Pass 1 differs in one
-// respect: it first lists the touching pairs of a block (about half of the listed ones in a
-// packing) and runs the law on them alone, contiguous, then puts each result in its pair's slot;
-// the results are the same bits as a loop over every pair.
+// engine_3d.hpp — the 3D cell's loops: the half kick, the drift and the force loop (each pair's
+// kinematics handed to the law, each particle's sum, the cylinder, the floor and the plate).
+// Included by engine.cpp only, whose statistics of a block are shared with the 2D layer: only
+// what depends on the dimension is here, so the 2D loops carry nothing of it. Compiled under
+// engine.cpp's floating-point options (no contraction into FMA), vectorised like the 2D loops
+// (restrict pointers, branch-free pair loop).
+//
+// The force loop differs from the 2D layer's two passes. Per block of pairs it lists the touching
+// pairs (about half of the listed ones in a packing), runs the law on them alone, contiguous, and
+// adds each result to its two particles at once, in pair order: the order in which the 2D layer's
+// second pass sums them, so nothing is stored per pair but its history. Threads own contiguous
+// chunks of particles and compute the pairs (i, j) of their own i; a pair whose j another thread
+// owns (a cross pair: a few per cent, at the shares' borders) is computed first, in a round of its
+// own, and its force on j added by j's owner before that owner's own pairs, where it comes in pair
+// order. So every particle's sum is the same bits for any thread count.
 //
 // Geometry (y vertical). Pair (i, j): n = (x_j - x_i) / |x_j - x_i|, overlap delta = r_i + r_j - d,
 // lever arms a_i = r_i - delta/2, a_j = r_j - delta/2. The slip velocity of j's contact point
@@ -110,27 +115,22 @@ SWELLDEM_INLINE inline bool drift_particles_3d(std::size_t n, double* __restrict
   return far;
 }
 
-// The arrays pass 1 reads and writes in 3D (an Engine's). Its results are one record per pair in
-// pair_out_: the force on pi (on pj: minus it), and with friction the torques on pi and on pj, so
-// that pass 2 finds what acts on a particle of a pair in one or two cache lines.
+// The arrays the 3D force loop reads and writes (an Engine's). Each touching pair adds its force
+// and torques to its particles' sums at once (in pair order: the order of every particle's sum).
 struct PairArrays3 {
   const std::int32_t *pi, *pj;
   const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *r, *k, *im;
   const double *dvx, *dvy, *dvz;  // v(t+dt) - v(t+dt/2), predicted
   double* ft;                     // tangential history, three values per pair, updated
-  double* out;                    // pair c's record at out + pair_record_3d<Friction> c
+  double *fx, *fy, *fz, *tx, *ty, *tz;  // the particles' sums
 };
-// Doubles per pair in pair_out_: the force on pi (x y z), then with friction the torque on pi and
-// the torque on pj (x y z each).
-template <bool Friction>
-inline constexpr std::size_t pair_record_3d = Friction ? 9 : 3;
 
-PairArrays3 pair_arrays_3d(NeighbourList& list, const Particles& p, const std::vector<double>& dvx,
-                           const std::vector<double>& dvy, const std::vector<double>& dvz, double* out) {
+PairArrays3 pair_arrays_3d(NeighbourList& list, Particles& p, const std::vector<double>& dvx,
+                           const std::vector<double>& dvy, const std::vector<double>& dvz) {
   return {list.pi.data(), list.pj.data(), p.x.data(),       p.y.data(),       p.z.data(),     p.vx.data(),
           p.vy.data(),    p.vz.data(),    p.omega_x.data(), p.omega_y.data(), p.omega.data(), p.r.data(),
           p.k.data(),     p.inv_m.data(), dvx.data(),       dvy.data(),       dvz.data(),     list.ft.data(),
-          out};
+          p.fx.data(),    p.fy.data(),    p.fz.data(),      p.torque_x.data(), p.torque_y.data(), p.torque.data()};
 }
 
 inline Vec3 cross(const Vec3& a, const Vec3& b) {
@@ -154,14 +154,17 @@ struct TouchingOut3 {
   double fn[kPairBlock], delta[kPairBlock], kn[kPairBlock], half_rs[kPairBlock], ratio[kPairBlock];
 };
 
-// Pass 1 in 3D, first stage: the touching pairs of [c0, c1), listed in pair order (slot, i, j and
-// their separation) for the second stage without a branch (about half of the listed pairs touch,
-// at random: a branch would be mispredicted half the time). Returns their count.
-SWELLDEM_INLINE inline std::size_t touching_pairs_3d(std::size_t c0, std::size_t c1, const PairArrays3 a,
+// First stage: the touching pairs among pairs pair_at(0 .. count) (at most kPairBlock), listed in
+// that order (pair, i, j and their separation) for the second stage without a branch (about half
+// of the listed pairs touch, at random: a branch would be mispredicted half the time). Returns
+// their count.
+template <class PairAt>
+SWELLDEM_INLINE inline std::size_t touching_pairs_3d(std::size_t count, const PairAt& pair_at, const PairArrays3 a,
                                                      std::int32_t* __restrict touching, std::int32_t* __restrict ti,
                                                      std::int32_t* __restrict tj, TouchingOut3& __restrict o) {
   std::size_t m = 0;
-  for (std::size_t c = c0; c < c1; ++c) {
+  for (std::size_t q = 0; q < count; ++q) {
+    const std::size_t c = pair_at(q);
     const std::int32_t i = a.pi[c], j = a.pj[c];
     const double dx = a.x[j] - a.x[i], dy = a.y[j] - a.y[i], dz = a.z[j] - a.z[i];
     const double rs = a.r[i] + a.r[j];
@@ -176,16 +179,18 @@ SWELLDEM_INLINE inline std::size_t touching_pairs_3d(std::size_t c0, std::size_t
   return m;
 }
 
-// Every record of the pairs [c0, c1) set to zero (what a pair not touching keeps), with friction
-// its history too: two contiguous fills.
-template <bool Friction>
-SWELLDEM_INLINE inline void clear_pair_results_3d(std::size_t c0, std::size_t c1, const PairArrays3 a) {
-  constexpr std::size_t S = pair_record_3d<Friction>;
-  std::fill(a.out + S * c0, a.out + S * c1, 0.0);
-  if constexpr (Friction) std::fill(a.ft + 3 * c0, a.ft + 3 * c1, 0.0);
+// The tangential histories of the m touching pairs, gathered into the second stage's input.
+SWELLDEM_INLINE inline void gather_histories_3d(const std::int32_t* __restrict touching, std::size_t m,
+                                                const PairArrays3 a, TouchingOut3& __restrict o) {
+  for (std::size_t k = 0; k < m; ++k) {
+    const double* h = a.ft + 3 * static_cast<std::size_t>(touching[k]);
+    o.hx[k] = h[0];
+    o.hy[k] = h[1];
+    o.hz[k] = h[2];
+  }
 }
 
-// Pass 1 in 3D, second stage: each touching pair's kinematics handed to the law (the pair loop of
+// Second stage: each touching pair's kinematics handed to the law (the pair loop of
 // the 2D layer, with the history a vector turned with the contact frame), pairs (ti, tj)[0, m).
 // Branch-free and contiguous in k, so it vectorises (gathers of the particles' data only).
 template <class Law, bool Friction>
@@ -255,88 +260,185 @@ struct TouchingStats3 {
   const double* r;
 };
 
-// Pass 1 in 3D on the pairs [c0, c1) (at most kPairBlock): the touching pairs listed (first stage),
-// their histories gathered, every record cleared, the touching pairs' forces (second stage), and
-// their results put in their records. Returns the block's statistics, summed over its touching
-// pairs in pair order (the pairs not touching add nothing).
-template <class Law, bool Friction>
-SWELLDEM_INLINE inline ContactStats pair_forces_3d(std::size_t c0, std::size_t c1, const PairArrays3 a,
-                                                   const ContactCoefficients q) {
-  constexpr std::size_t S = pair_record_3d<Friction>;
-  std::int32_t touching[kPairBlock], ti[kPairBlock], tj[kPairBlock];
-  thread_local TouchingOut3 o;
-  const std::size_t m = touching_pairs_3d(c0, c1, a, touching, ti, tj, o);
-  if constexpr (Friction)
-    for (std::size_t k = 0; k < m; ++k) {
-      const double* h = a.ft + 3 * static_cast<std::size_t>(touching[k]);
-      o.hx[k] = h[0];
-      o.hy[k] = h[1];
-      o.hz[k] = h[2];
-    }
-  clear_pair_results_3d<Friction>(c0, c1, a);
-  touching_forces_3d<Law, Friction>(ti, tj, m, a, q, o);
+// Third stage: each touching pair's force and torques added to its particles' sums, the force on
+// pj as x + (-f) = x - f; pj only when below `owned_end` (a later one is another thread's, which
+// adds it from its cross records). With friction, the updated histories put back.
+template <bool Friction>
+SWELLDEM_INLINE inline void add_to_particles_3d(const std::int32_t* __restrict touching, const std::int32_t* __restrict ti,
+                                                const std::int32_t* __restrict tj, std::size_t m, const PairArrays3 a,
+                                                const TouchingOut3& __restrict o, std::size_t owned_end) {
   for (std::size_t k = 0; k < m; ++k) {
-    const auto c = static_cast<std::size_t>(touching[k]);
-    double* rec = a.out + S * c;
-    rec[0] = o.fx[k];
-    rec[1] = o.fy[k];
-    rec[2] = o.fz[k];
+    const auto i = static_cast<std::size_t>(ti[k]), j = static_cast<std::size_t>(tj[k]);
+    a.fx[i] += o.fx[k];
+    a.fy[i] += o.fy[k];
+    a.fz[i] += o.fz[k];
     if constexpr (Friction) {
-      rec[3] = o.tix[k];
-      rec[4] = o.tiy[k];
-      rec[5] = o.tiz[k];
-      rec[6] = o.tjx[k];
-      rec[7] = o.tjy[k];
-      rec[8] = o.tjz[k];
-      double* h = a.ft + 3 * c;
+      a.tx[i] += o.tix[k];
+      a.ty[i] += o.tiy[k];
+      a.tz[i] += o.tiz[k];
+    }
+    if (j < owned_end) {
+      a.fx[j] -= o.fx[k];
+      a.fy[j] -= o.fy[k];
+      a.fz[j] -= o.fz[k];
+      if constexpr (Friction) {
+        a.tx[j] += o.tjx[k];
+        a.ty[j] += o.tjy[k];
+        a.tz[j] += o.tjz[k];
+      }
+    }
+    if constexpr (Friction) {
+      double* h = a.ft + 3 * static_cast<std::size_t>(touching[k]);
       h[0] = o.hx[k];
       h[1] = o.hy[k];
       h[2] = o.hz[k];
     }
   }
+}
+
+// The pairs [c0, c1) (at most kPairBlock): the touching pairs listed, their histories gathered,
+// every history of the block cleared (what a pair not touching keeps), their forces computed and
+// added to their particles. Returns the block's statistics, summed over its touching pairs in pair
+// order (the pairs not touching add nothing).
+template <class Law, bool Friction>
+SWELLDEM_INLINE inline ContactStats pair_forces_3d(std::size_t c0, std::size_t c1, const PairArrays3 a,
+                                                   const ContactCoefficients q, std::size_t owned_end) {
+  std::int32_t touching[kPairBlock], ti[kPairBlock], tj[kPairBlock];
+  thread_local TouchingOut3 o;
+  const std::size_t m = touching_pairs_3d(c1 - c0, [c0](std::size_t k) { return c0 + k; }, a, touching, ti, tj, o);
+  if constexpr (Friction) {
+    gather_histories_3d(touching, m, a, o);
+    std::fill(a.ft + 3 * c0, a.ft + 3 * c1, 0.0);
+  }
+  touching_forces_3d<Law, Friction>(ti, tj, m, a, q, o);
+  add_to_particles_3d<Friction>(touching, ti, tj, m, a, o, owned_end);
   return pair_statistics(0, m, TouchingStats3{o.fn, o.delta, o.kn, o.half_rs, o.ratio, ti, tj, a.r});
 }
 
-}  // namespace
-
-// Pass 2 in 3D, first part: each particle's sum of its pairs' forces and torques, in pair order.
-template <bool Friction>
-void Engine::pair_sums_3d(std::size_t i0, std::size_t i1) {
-  constexpr std::size_t S = pair_record_3d<Friction>;
-  const double* __restrict out = pair_out_.data();
-  const std::int32_t* __restrict incidence = list_.incidence.data();
-  const std::int32_t* __restrict start = list_.incidence_start.data();
-  static constexpr double kSide[2] = {1.0, -1.0};
-  double *__restrict fx = p_.fx.data(), *__restrict fy = p_.fy.data(), *__restrict fz = p_.fz.data();
-  double *__restrict tx = p_.torque_x.data(), *__restrict ty = p_.torque_y.data(), *__restrict tz = p_.torque.data();
-  for (std::size_t i = i0; i < i1; ++i) {
-    double sx = 0.0, sy = 0.0, sz = 0.0, ux = 0.0, uy = 0.0, uz = 0.0;
-    for (std::int32_t q = start[i]; q < start[i + 1]; ++q) {
-      const auto h = static_cast<std::size_t>(incidence[q]);  // 2 c on pi, 2 c + 1 on pj
-      const double* rec = out + S * (h >> 1);
-      const double side = kSide[h & 1];
-      sx += side * rec[0];
-      sy += side * rec[1];
-      sz += side * rec[2];
-      if constexpr (Friction) {
-        const double* t = rec + 3 + 3 * (h & 1);  // the torque on this side
-        ux += t[0];
-        uy += t[1];
-        uz += t[2];
-      }
-    }
-    fx[i] = sx;
-    fy[i] = sy;
-    fz[i] = sz;
-    if constexpr (Friction) {
-      tx[i] = ux;
-      ty[i] = uy;
-      tz[i] = uz;
+// A thread's cross pairs (pj owned by a later thread), in pair order: the touching ones' force
+// and torque on pj, for that thread to add before its own pairs. Reads the histories only (the
+// owner of pi computes the same pair again and keeps its history).
+template <class Law, bool Friction>
+SWELLDEM_INLINE inline void cross_pair_forces_3d(const std::vector<std::int32_t>& cross, const PairArrays3 a,
+                                                 const ContactCoefficients q, std::vector<CrossPairForce>& out) {
+  std::int32_t touching[kPairBlock], ti[kPairBlock], tj[kPairBlock];
+  thread_local TouchingOut3 o;
+  out.clear();
+  for (std::size_t b0 = 0; b0 < cross.size(); b0 += kPairBlock) {
+    const std::int32_t* at = cross.data() + b0;
+    const std::size_t count = std::min(kPairBlock, cross.size() - b0);
+    auto pair_at = [at](std::size_t k) { return static_cast<std::size_t>(at[k]); };
+    const std::size_t m = touching_pairs_3d(count, pair_at, a, touching, ti, tj, o);
+    if constexpr (Friction) gather_histories_3d(touching, m, a, o);
+    touching_forces_3d<Law, Friction>(ti, tj, m, a, q, o);
+    for (std::size_t k = 0; k < m; ++k) {
+      CrossPairForce f{static_cast<std::size_t>(tj[k]), {-o.fx[k], -o.fy[k], -o.fz[k]}, {0.0, 0.0, 0.0}};
+      if constexpr (Friction) f.torque = {o.tjx[k], o.tjy[k], o.tjz[k]};
+      out.push_back(f);
     }
   }
 }
 
-// Pass 2 in 3D, second part: the cylinder (slot 0), the floor and the plate of particles [i0, i1)
+}  // namespace
+
+// The 3D force loop's split among T threads (when the list or T changed): thread t owns the
+// particles of chunks [force_chunks_[t], force_chunks_[t+1]), shares of about equal work (a chunk
+// weighs its pairs and its particles: the lower chunks of a column hold more pairs), and computes
+// its pairs (i, j) (i its own); its cross pairs are those whose j is a later thread's.
+void Engine::split_force_loop_3d() {
+  const int T = team_.size();
+  if (force_split_key_ == std::pair{list_.builds, T} && force_chunks_.size() == static_cast<std::size_t>(T) + 1) return;
+  force_split_key_ = {list_.builds, T};
+  const std::size_t n = p_.size(), chunks = blocks_of(n, list_.chunk);
+  auto weight_before = [&](std::size_t k) {  // the work of chunks [0, k)
+    return list_.chunk_pairs[k] + 2 * std::min(n, k * list_.chunk);
+  };
+  const std::size_t total = weight_before(chunks);
+  force_chunks_.assign(static_cast<std::size_t>(T) + 1, chunks);
+  force_chunks_[0] = 0;
+  std::size_t k = 0;
+  for (int t = 1; t < T; ++t) {
+    const std::size_t goal = total * static_cast<std::size_t>(t) / static_cast<std::size_t>(T);
+    while (k < chunks && weight_before(k) < goal) ++k;
+    force_chunks_[static_cast<std::size_t>(t)] = k;
+  }
+  cross_pairs_.assign(static_cast<std::size_t>(T), {});
+  cross_forces_.resize(static_cast<std::size_t>(T));
+  for (std::size_t t = 0; t + 1 < static_cast<std::size_t>(T); ++t) {
+    const std::size_t end = std::min(n, force_chunks_[t + 1] * list_.chunk);
+    for (std::size_t c = list_.chunk_pairs[force_chunks_[t]]; c < list_.chunk_pairs[force_chunks_[t + 1]]; ++c)
+      if (static_cast<std::size_t>(list_.pj[c]) >= end) cross_pairs_[t].push_back(static_cast<std::int32_t>(c));
+  }
+}
+
+// The 3D force loop. Every particle's sum has one order, the pair order of its pairs, then its
+// walls: thread t sets its particles' sums to zero, adds the cross pairs of the threads before it
+// (their pairs (i, j) come first in pair order), then its own pairs block by block, each chunk's
+// walls as soon as the chunk's pairs are done (a chunk's particles have no pair in a later chunk
+// but as its i). With T > 1 a first round computes every thread's cross pairs. Both rounds split
+// as split_force_loop_3d does; no sum depends on T.
+template <class Law, bool Friction>
+void Engine::forces_3d() {
+  const std::size_t n = p_.size();
+  const PairArrays3 a = pair_arrays_3d(list_, p_, dvx_, dvy_, dvz_);
+  const ContactCoefficients coefficients{eta_, kappa_, params_.mu, dt_};
+  split_force_loop_3d();
+  pair_stats_.assign(list_.chunk_blocks.back(), ContactStats{});
+  wall_stats_.assign(blocks_of(n, kParticleBlock), ContactStats{});
+  block_plate_.assign(wall_stats_.size(), 0.0);
+  if (team_.size() > 1) {
+    auto cross_round = [&](int t, int) {
+      const auto u = static_cast<std::size_t>(t);
+      with_widest_simd([&]() SWELLDEM_INLINE {
+        cross_pair_forces_3d<Law, Friction>(cross_pairs_[u], a, coefficients, cross_forces_[u]);
+      });
+    };
+    team_.run(cross_round);
+  }
+  auto own_round = [&](int t, int) {
+    const auto u = static_cast<std::size_t>(t);
+    const std::size_t k0 = force_chunks_[u], k1 = force_chunks_[u + 1];
+    const std::size_t i0 = std::min(n, k0 * list_.chunk), i1 = std::min(n, k1 * list_.chunk);
+    auto zero = [&](double* sum) { std::fill(sum + i0, sum + i1, 0.0); };
+    zero(a.fx);
+    zero(a.fy);
+    zero(a.fz);
+    if constexpr (Friction) {
+      zero(a.tx);
+      zero(a.ty);
+      zero(a.tz);
+    }
+    for (std::size_t v = 0; v < u; ++v)
+      for (const CrossPairForce& f : cross_forces_[v])
+        if (f.j >= i0 && f.j < i1) {
+          a.fx[f.j] += f.force.x;
+          a.fy[f.j] += f.force.y;
+          a.fz[f.j] += f.force.z;
+          if constexpr (Friction) {
+            a.tx[f.j] += f.torque.x;
+            a.ty[f.j] += f.torque.y;
+            a.tz[f.j] += f.torque.z;
+          }
+        }
+    for (std::size_t k = k0; k < k1; ++k) {
+      for (std::size_t g = list_.chunk_blocks[k]; g < list_.chunk_blocks[k + 1]; ++g) {
+        const std::size_t from = list_.chunk_pairs[k] + (g - list_.chunk_blocks[k]) * kPairBlock;
+        const std::size_t to = std::min(list_.chunk_pairs[k + 1], from + kPairBlock);
+        with_widest_simd([&]() SWELLDEM_INLINE {
+          pair_stats_[g] = pair_forces_3d<Law, Friction>(from, to, a, coefficients, i1);
+        });
+      }
+      const std::size_t c0 = k * list_.chunk, c1 = std::min(n, (k + 1) * list_.chunk);
+      for (std::size_t b = c0 / kParticleBlock; b < blocks_of(c1, kParticleBlock); ++b)
+        wall_forces_3d<Law, Friction>(b * kParticleBlock, std::min(n, (b + 1) * kParticleBlock), wall_stats_[b],
+                                      block_plate_[b]);
+    }
+  };
+  team_.run(own_round);
+  stats_ = block_totals(pair_stats_, wall_stats_, block_plate_, plate_.contact_force);
+}
+
+// The walls in 3D: the cylinder (slot 0), the floor and the plate of particles [i0, i1)
 // (any plane of planes() that is present), with their statistics and the plate's force.
 template <class Law, bool Friction>
 void Engine::wall_forces_3d(std::size_t i0, std::size_t i1, ContactStats& s, double& plate_force) {

@@ -8,12 +8,13 @@
 //                          tangential spring, Coulomb cap, one inline interact() per dimension)
 //   neighbour list ....... dem/neighbour_list.hpp (Verlet list from a cell list, its indexes by particle
 //                          and by chunk, the particles near each wall, the pairs' tangential history)
-//   force loop ........... src/dem/engine.cpp, Engine::forces<Dim, Law, Friction>: pair_forces (pass 1, each
+//   force loop ........... src/dem/engine.cpp, Engine::forces_2d<Law, Friction>: pair_forces (pass 1, each
 //                          pair's kinematics handed to Law::interact), then pair_sums and wall_forces
 //                          (pass 2, each particle's sum, its walls and the plate through the same law)
 //   integrator ........... src/dem/engine.cpp, Engine::step (velocity Verlet), Engine::kick<Dim, Gravity, LocalDamping, Rotation>
-//   the 3D cell .......... src/dem/engine_3d.hpp: the 3D kick, drift, pass 1 (pair_forces_3d) and pass 2
-//                          (pair_sums_3d, wall_forces_3d: the cylinder, floor and plate)
+//   the 3D cell .......... src/dem/engine_3d.hpp: the 3D kick, drift and force loop (Engine::forces_3d:
+//                          pair_forces_3d adds each pair to its particles, wall_forces_3d the cylinder,
+//                          floor and plate)
 //   construction ......... src/dem/engine_setup.cpp (state, settings, time step, the measures)
 //   measures ............. dem/measures.hpp (contact statistics, kinetic energy, unbalanced force, gaps)
 //   growth / softening ... dem/growth.hpp (the hook the drivers call after each step)
@@ -44,19 +45,21 @@
 //
 // The force loop is a template on the law and on the features a scene uses
 // (friction, gravity, local damping): a frictionless scene has no tangential
-// code in its force loop and no rotation in its kick. It runs in two passes:
-// every pair of the list on its own (its kinematics and the law's interaction:
-// no branch and no write to a particle, so the compiler vectorises it), then
-// every particle sums the forces of its pairs in pair order and adds its walls.
-// Both passes go chunk by chunk of 2048 particles (pass 1 on a chunk's pairs,
-// then pass 2 on its particles, while the pair results are in cache). With
-// several threads (EngineParams::threads) each takes whole chunks, the same
-// particles in the force loop, the kicks, the drift and the growth hook, so a
+// code in its force loop and no rotation in its kick. In 2D it runs in two
+// passes: every pair of the list on its own (its kinematics and the law's
+// interaction: no branch and no write to a particle, so the compiler vectorises
+// it), then every particle sums the forces of its pairs in pair order and adds
+// its walls. Both passes go chunk by chunk of 2048 particles (pass 1 on a
+// chunk's pairs, then pass 2 on its particles, while the pair results are in
+// cache). In 3D each block of pairs adds its touching pairs' results to their
+// particles at once, in the same pair order (engine_3d.hpp). With several
+// threads (EngineParams::threads) each takes whole chunks, the same particles
+// in the 2D force loop, the kicks, the drift and the growth hook, so a
 // particle's data stays on one core and a step hands work over a few times
-// only. Each particle's sum has one fixed order, and the contact statistics
-// are summed over fixed blocks in block order: the thread count cannot change
-// a bit. No globals; an Engine is used
-// by one thread at a time (its own workers aside).
+// only (the 3D force loop weighs its chunks by their pairs). Each particle's
+// sum has one fixed order, and the contact statistics are summed over fixed
+// blocks in block order: the thread count cannot change a bit. No globals; an
+// Engine is used by one thread at a time (its own workers aside).
 //
 // state() takes the engine's state between two steps as a value (EngineState:
 // what a stored packing holds); an Engine built from it continues the run:
@@ -77,6 +80,12 @@
 #include "swelldem/dem/worker_team.hpp"
 
 namespace swelldem::dem {
+
+// What a pair (i, j) of the 3D force loop puts on j when j belongs to another thread than i.
+struct CrossPairForce {
+  std::size_t j;
+  Vec3 force, torque;
+};
 
 // An engine's state between two steps. Particles' fx, fy and torque are not part of it (the
 // next force evaluation recomputes them).
@@ -198,14 +207,15 @@ class Engine {
  private:
   // The hot loops, instantiated for the dimension and the features the scene uses (chosen once, at
   // construction and when a feature changes). The 3D parts are defined in engine_3d.hpp.
-  template <int Dim, class Law, bool Friction>
-  void forces();
+  template <class Law, bool Friction>
+  void forces_2d();
   template <bool Friction>
   void pair_sums(std::size_t i0, std::size_t i1);
   template <class Law, bool Friction>
   void wall_forces(std::size_t i0, std::size_t i1, ContactStats& s, double& plate_force);
-  template <bool Friction>
-  void pair_sums_3d(std::size_t i0, std::size_t i1);
+  template <class Law, bool Friction>
+  void forces_3d();
+  void split_force_loop_3d();
   template <class Law, bool Friction>
   void wall_forces_3d(std::size_t i0, std::size_t i1, ContactStats& s, double& plate_force);
   template <int Dim, bool Gravity, bool LocalDamping, bool Rotation, bool First>
@@ -239,8 +249,15 @@ class Engine {
 
   // The Verlet list, its indexes and the tangential history of its pairs.
   NeighbourList list_;
-  // Pass 1's results, pair_count() values each (see engine.cpp).
+  // Pass 1's results in 2D, pair_count() values each (see engine.cpp).
   std::vector<double> pair_out_;
+  // The 3D force loop's split among threads (engine_3d.hpp): each thread's chunks, its cross pairs
+  // (pairs (i, j) whose j another thread owns) and their forces on j; for the list build and T
+  // they were made for.
+  std::vector<std::size_t> force_chunks_;
+  std::vector<std::vector<std::int32_t>> cross_pairs_;
+  std::vector<std::vector<CrossPairForce>> cross_forces_;
+  std::pair<long, int> force_split_key_{-1, 0};
   // Statistics per fixed block of pairs and of particles (walls), and the plate's force per block of
   // particles: summed in block order, a fixed order whatever the threads.
   std::vector<ContactStats> pair_stats_, wall_stats_;
