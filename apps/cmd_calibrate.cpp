@@ -32,10 +32,8 @@ struct CalibrateArgs {
   double force = -1.0, stress_kpa = -1.0, tau_h = -1.0;
   std::string driver = "quasi_static";
   RecordCli record;
-  double t0_h = 0.0, h0_mm = 0.0;
-  std::string t0_at;
   OutputArgs output{c.out};
-  ReadWords measured_input;
+  MeasuredArgs measured;
 };
 
 // The library's options from the command line's.
@@ -49,8 +47,7 @@ CalibrateOptions calibrate_options(const CalibrateArgs& o) {
   if (o.tau_h != -1.0) opt.tau = o.tau_h * 3600.0;
   apply_compression_options(o.compression, opt);
   apply_record_options(o.record, opt.compression_options);
-  opt.measured_input = read_options(o.measured_input);
-  opt.measured_logger = logger_options(o.t0_h, o.h0_mm, o.t0_at);
+  apply_measured_options(o.measured, opt);
   opt.driver = dem::driver_from_name(o.driver);
   opt.plots = !o.output.no_plot;
   return opt;
@@ -94,8 +91,7 @@ void add_calibrate_inputs(CLI::App& c, CalibrateArgs& o) {
   c.add_option("--measured", o.c.measured, "measured oedometer CSV (x or time_s/time_min/time_h; dh_h0 or dh_h0_percent)")
       ->capture_default_str()
       ->check(input_file());
-  add_input_options(c, o.measured_input, measured_column_roles(), "measured curve", "measured-");
-  add_logger_options(c, o.t0_h, o.h0_mm, o.t0_at);
+  add_measured_options(c, o.measured, "measured curve");
   add_scene_options(c, o.scene, "scene file (TOML)", "override a scene key, key=value (repeatable; after the driver settings)");
   c.add_option("--force", o.force, "plate force F in N [default: the scene's]")->check(positive());
   c.add_option("--stress-kpa", o.stress_kpa, "vertical stress in kPa, applied as F = p * W * d_mean (dimension = 3: F = p * pi W^2/4, W the cylinder diameter)")

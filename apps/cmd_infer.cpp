@@ -27,10 +27,9 @@ struct InferArgs {
   InferOptions c = default_infer_options(shipped_data(""));
   SceneArgs scene{c.scene, {}};
   CompressionArgs compression = compression_args(c);
-  double tau_h = -1.0, t0_h = 0.0, h0_mm = 0.0;
-  std::string t0_at;
+  double tau_h = -1.0;
   OutputArgs output{c.out};
-  ReadWords measured_input;
+  MeasuredArgs measured;
 };
 
 InferOptions infer_options(const InferArgs& o) {
@@ -40,8 +39,7 @@ InferOptions infer_options(const InferArgs& o) {
   opt.out = o.output.out;
   if (o.tau_h != -1.0) opt.tau = o.tau_h * 3600.0;
   apply_compression_options(o.compression, opt);
-  opt.measured_input = read_options(o.measured_input);
-  opt.measured_logger = logger_options(o.t0_h, o.h0_mm, o.t0_at);
+  apply_measured_options(o.measured, opt);
   return opt;
 }
 
@@ -83,8 +81,7 @@ void add_infer_inputs(CLI::App& c, InferArgs& o) {
   c.add_option("--force", o.c.forces, "plate force in N of the --measured curve in the same position; repeatable")
       ->required()
       ->check(positive());
-  add_input_options(c, o.measured_input, measured_column_roles(), "measured curves", "measured-");
-  add_logger_options(c, o.t0_h, o.h0_mm, o.t0_at);
+  add_measured_options(c, o.measured, "measured curves");
   add_scene_options(c, o.scene, "scene file (TOML)", "override a scene key, key=value (repeatable)");
 }
 

@@ -36,4 +36,11 @@ void add_compression_options(CLI::App& command, CompressionArgs& args, const Com
   command.add_option("--noise-sd", args.noise_sd, help.noise_sd)->capture_default_str()->check(help.noise_sd_check);
 }
 
+void add_measured_options(CLI::App& command, MeasuredArgs& args, const std::string& curves) {
+  add_input_options(command, args.input, measured_column_roles(), curves, "measured-");
+  add_logger_options(command, args.t0_h, args.h0_mm, args.t0_at);
+}
+
+LoggerOptions measured_logger_options(const MeasuredArgs& args) { return logger_options(args.t0_h, args.h0_mm, args.t0_at); }
+
 }  // namespace swelldem::cli

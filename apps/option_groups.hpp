@@ -3,8 +3,9 @@
 // A scene (--config, --set), a run's threads (--threads) and how results leave (--out, --json,
 // --quiet, --no-plot) mean the same in every command, with the same checks; only the help text
 // says what they mean for the command at hand, so each group takes its words as arguments.
-// The compression tests and how to read and fit them are one group too, for the commands that
-// start from a fit of eq. 2 and go on to measured curves (calibrate, infer).
+// The compression tests and how to read and fit them are one group too, and so is how to read
+// the measured curves, for the commands that start from a fit of eq. 2 and go on to measured
+// curves (calibrate, infer).
 #pragma once
 
 #include <string>
@@ -12,6 +13,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "swelldem/compare/compare.hpp"
 #include "swelldem/workflow/option_words.hpp"
 
 namespace swelldem::cli {
@@ -74,6 +76,23 @@ void apply_compression_options(const CompressionArgs& args, WorkflowOptions& opt
   options.compression_options.window = args.window_um * 1e-6;
   options.fit = fit_options(args.fit);
   options.noise_sd = args.noise_sd;
+}
+
+// How the measured oedometer curves are read: --measured-column, --measured-header-row,
+// --measured-delimiter, --measured-decimal, and a logger's --t0-h, --h0-mm and --t0-at;
+// `curves` names them in the help text.
+struct MeasuredArgs {
+  ReadWords input;
+  double t0_h = 0.0, h0_mm = 0.0;
+  std::string t0_at;
+};
+void add_measured_options(CLI::App& command, MeasuredArgs& args, const std::string& curves);
+LoggerOptions measured_logger_options(const MeasuredArgs& args);
+// Sets a workflow's reading options of its measured curves (measured_input, measured_logger).
+template <class WorkflowOptions>
+void apply_measured_options(const MeasuredArgs& args, WorkflowOptions& options) {
+  options.measured_input = read_options(args.input);
+  options.measured_logger = measured_logger_options(args);
 }
 
 }  // namespace swelldem::cli
