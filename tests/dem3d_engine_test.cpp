@@ -89,44 +89,6 @@ TEST(Dem3dEngine, FloorAndCylinderOverlaps) {
   EXPECT_THROW(Engine(q, flat), swelldem::InputError);
 }
 
-// Two undamped, frictionless spheres colliding head-on along an oblique 3D line with a fixed step;
-// max over the run of |E - E0| / E0 for dt, dt/2, dt/4: velocity Verlet is second order.
-double collision_energy_error(double dt, double* v_after = nullptr) {
-  const double r = 0.35e-3, v = 0.1;
-  const Vec3 n = unit({0.48, 0.6, 0.64});
-  Particles p;
-  p.add(0, 0, 0, r, kRho, kK0);
-  p.add(n.x * (2 * r + 1e-6), n.y * (2 * r + 1e-6), n.z * (2 * r + 1e-6), r, kRho, kK0);
-  p.vx = {n.x * v, -n.x * v};
-  p.vy = {n.y * v, -n.y * v};
-  p.vz = {n.z * v, -n.z * v};
-  EngineParams q;
-  q.gx = q.gy = 0;
-  q.mu = q.mu_wall = 0;
-  q.restitution = 1;
-  q.dt_fixed = dt;
-  Engine e(q, p);
-  const double e0 = e.measure().kinetic_energy;
-  double worst = 0;
-  while (e.time() < 2e-4) {
-    e.step();
-    worst = std::max(worst, std::abs(e.measure().kinetic_energy + e.normal_elastic_energy() - e0) / e0);
-  }
-  if (v_after) *v_after = e.particles().vx[0] * n.x + e.particles().vy[0] * n.y + e.particles().vz[0] * n.z;
-  return worst;
-}
-
-TEST(Dem3dEngine, UndampedCollisionConservesEnergyToSecondOrder) {
-  const double dt = 4e-8;
-  double v_after = 0;
-  const double e1 = collision_energy_error(dt, &v_after), e2 = collision_energy_error(dt / 2),
-               e3 = collision_energy_error(dt / 4);
-  EXPECT_LT(e1, 1e-2);
-  EXPECT_NEAR(std::log2(e1 / e2), 2.0, 0.25) << e1 << " " << e2;
-  EXPECT_NEAR(std::log2(e2 / e3), 2.0, 0.25) << e2 << " " << e3;
-  EXPECT_NEAR(v_after, -0.1, 1e-3 * 0.1);  // equal masses exchange velocities
-}
-
 // A sphere on a rigid face of unit normal n (from the sphere to the face) under gravity tilted by
 // theta from -n towards the slope s (a unit vector normal to n): g = kG (cos theta n + sin theta s).
 // Started at its normal equilibrium; rotation = false locks the spin (a block). After T: the

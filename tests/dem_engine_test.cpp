@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -71,17 +72,31 @@ TEST(DemEngine, SphereRestingOnTheBottomWall) {
   EXPECT_NEAR((r - e.particles().y[0]) / hertz_overlap(m * g, kK0, r), 1.0, 1e-6);  // k_c = harmonic(k0, k0) = k0
 }
 
-// Head-on frictionless, undamped collision of two spheres along an oblique line; energy error of
-// velocity Verlet with a fixed step: max over the run of |E - E0| / E0, for dt, dt/2, dt/4.
-double collision_energy_error(ContactLaw law, double k, double dt, double* v_after = nullptr) {
-  const double r = 0.35e-3, v = 0.1, c = 0.6, s = 0.8;
+// Head-on frictionless, undamped collision of two spheres along an oblique line n (unit; in the
+// 2D layer n.z = 0, in the 3D cell a line out of every coordinate plane); energy error of velocity
+// Verlet with a fixed step: max over the run of |E - E0| / E0, for dt, dt/2, dt/4.
+struct Collision {
+  ContactLaw law;
+  double k;
+  int dimension;
+  Vec3 n;
+};
+double collision_energy_error(const Collision& c, double dt, double* v_after = nullptr) {
+  const double r = 0.35e-3, v = 0.1, d = 2 * r + 1e-6;
+  const Vec3 n = c.n;
   Particles p;
-  p.add(0, 0, r, kRho, k);
-  p.add(c * (2 * r + 1e-6), s * (2 * r + 1e-6), r, kRho, k);
-  p.vx = {c * v, -c * v};
-  p.vy = {s * v, -s * v};
+  if (c.dimension == 3) {
+    p.add(0, 0, 0, r, kRho, c.k);
+    p.add(n.x * d, n.y * d, n.z * d, r, kRho, c.k);
+    p.vz = {n.z * v, -n.z * v};
+  } else {
+    p.add(0, 0, r, kRho, c.k);
+    p.add(n.x * d, n.y * d, r, kRho, c.k);
+  }
+  p.vx = {n.x * v, -n.x * v};
+  p.vy = {n.y * v, -n.y * v};
   EngineParams q;
-  q.law = law;
+  q.law = c.law;
   q.gx = q.gy = 0;
   q.mu = q.mu_wall = 0;
   q.restitution = 1;
@@ -93,22 +108,27 @@ double collision_energy_error(ContactLaw law, double k, double dt, double* v_aft
     e.step();
     worst = std::max(worst, std::abs(e.measure().kinetic_energy + e.normal_elastic_energy() - e0) / e0);
   }
-  if (v_after) *v_after = e.particles().vx[0] * c + e.particles().vy[0] * s;
+  const Particles& s = e.particles();
+  if (v_after) *v_after = s.vx[0] * n.x + s.vy[0] * n.y + (c.dimension == 3 ? s.vz[0] * n.z : 0.0);
   return worst;
 }
 
 TEST(DemEngine, UndampedCollisionConservesEnergyToSecondOrder) {
-  for (auto [law, k] : {std::pair{ContactLaw::hertz_mindlin, kK0}, std::pair{ContactLaw::linear, 2e4}}) {
+  const double a = std::sqrt(0.48 * 0.48 + 0.6 * 0.6 + 0.64 * 0.64);
+  for (const Collision& c : {Collision{ContactLaw::hertz_mindlin, kK0, 2, {0.6, 0.8, 0.0}},
+                             Collision{ContactLaw::linear, 2e4, 2, {0.6, 0.8, 0.0}},
+                             Collision{ContactLaw::hertz_mindlin, kK0, 3, {0.48 / a, 0.6 / a, 0.64 / a}}}) {
+    const std::string what = std::string(to_string(c.law)) + (c.dimension == 3 ? " 3D" : " 2D");
     const double dt = 4e-8;
     double v_after = 0;
-    const double e1 = collision_energy_error(law, k, dt, &v_after);
-    const double e2 = collision_energy_error(law, k, dt / 2);
-    const double e3 = collision_energy_error(law, k, dt / 4);
+    const double e1 = collision_energy_error(c, dt, &v_after);
+    const double e2 = collision_energy_error(c, dt / 2);
+    const double e3 = collision_energy_error(c, dt / 4);
     const double order1 = std::log2(e1 / e2), order2 = std::log2(e2 / e3);
-    EXPECT_LT(e1, 1e-2) << to_string(law);
-    EXPECT_NEAR(order1, 2.0, 0.25) << to_string(law) << " errors " << e1 << " " << e2;
-    EXPECT_NEAR(order2, 2.0, 0.25) << to_string(law) << " errors " << e2 << " " << e3;
-    EXPECT_NEAR(v_after, -0.1, 1e-3 * 0.1) << to_string(law);  // equal masses exchange velocities
+    EXPECT_LT(e1, 1e-2) << what;
+    EXPECT_NEAR(order1, 2.0, 0.25) << what << " errors " << e1 << " " << e2;
+    EXPECT_NEAR(order2, 2.0, 0.25) << what << " errors " << e2 << " " << e3;
+    EXPECT_NEAR(v_after, -0.1, 1e-3 * 0.1) << what;  // equal masses exchange velocities
   }
 }
 
