@@ -154,27 +154,59 @@ struct TouchingOut3 {
   double fn[kPairBlock], delta[kPairBlock], kn[kPairBlock], half_rs[kPairBlock], ratio[kPairBlock];
 };
 
+// The listed pairs of a block in list order, for the first stage: each one's separation and
+// whether it touches.
+struct ListedPairs3 {
+  double dx[kPairBlock], dy[kPairBlock], dz[kPairBlock];
+  std::int32_t touches[kPairBlock];
+  std::int32_t place[kPairBlock];  // the touching ones' places in the block, in order
+};
+
 // First stage: the touching pairs among pairs pair_at(0 .. count) (at most kPairBlock), listed in
-// that order (pair, i, j and their separation) for the second stage without a branch (about half
-// of the listed pairs touch, at random: a branch would be mispredicted half the time). Returns
-// their count.
+// that order (pair, i, j and their separation) for the second stage. In three loops without a
+// branch (about half of the listed pairs touch, at random: a branch would be mispredicted half the
+// time): every listed pair's separation and contact (vectorised gathers), the touching ones'
+// places (a running count: the only serial loop, one load and one store per pair), and their
+// data gathered in order. Returns their count.
 template <class PairAt>
 SWELLDEM_INLINE inline std::size_t touching_pairs_3d(std::size_t count, const PairAt& pair_at, const PairArrays3 a,
                                                      std::int32_t* __restrict touching, std::int32_t* __restrict ti,
                                                      std::int32_t* __restrict tj, TouchingOut3& __restrict o) {
-  std::size_t m = 0;
+  thread_local ListedPairs3 l;
+#if defined(__clang__)  // as in the second stage: no pair writes what another reads
+#pragma clang loop vectorize(assume_safety)
+#else
+#pragma GCC ivdep
+#endif
   for (std::size_t q = 0; q < count; ++q) {
     const std::size_t c = pair_at(q);
     const std::int32_t i = a.pi[c], j = a.pj[c];
     const double dx = a.x[j] - a.x[i], dy = a.y[j] - a.y[i], dz = a.z[j] - a.z[i];
     const double rs = a.r[i] + a.r[j];
-    touching[m] = static_cast<std::int32_t>(c);
-    ti[m] = i;
-    tj[m] = j;
-    o.dx[m] = dx;
-    o.dy[m] = dy;
-    o.dz[m] = dz;
-    m += dx * dx + dy * dy + dz * dz < rs * rs;
+    l.dx[q] = dx;
+    l.dy[q] = dy;
+    l.dz[q] = dz;
+    l.touches[q] = dx * dx + dy * dy + dz * dz < rs * rs;
+  }
+  std::size_t m = 0;
+  for (std::size_t q = 0; q < count; ++q) {
+    l.place[m] = static_cast<std::int32_t>(q);
+    m += static_cast<std::size_t>(l.touches[q]);
+  }
+#if defined(__clang__)
+#pragma clang loop vectorize(assume_safety)
+#else
+#pragma GCC ivdep
+#endif
+  for (std::size_t k = 0; k < m; ++k) {
+    const auto q = static_cast<std::size_t>(l.place[k]);
+    const std::size_t c = pair_at(q);
+    touching[k] = static_cast<std::int32_t>(c);
+    ti[k] = a.pi[c];
+    tj[k] = a.pj[c];
+    o.dx[k] = l.dx[q];
+    o.dy[k] = l.dy[q];
+    o.dz[k] = l.dz[q];
   }
   return m;
 }
