@@ -26,7 +26,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstdint>
+#include <numeric>
 #include <vector>
 
 namespace swelldem::dem {
@@ -373,33 +375,67 @@ SWELLDEM_INLINE inline void cross_pair_forces_3d(const std::vector<std::int32_t>
 
 }  // namespace
 
-// The 3D force loop's split among T threads (when the list or T changed): thread t owns the
-// particles of chunks [force_chunks_[t], force_chunks_[t+1]), shares of about equal work (a chunk
-// weighs its pairs and its particles: the lower chunks of a column hold more pairs), and computes
-// its pairs (i, j) (i its own); its cross pairs are those whose j is a later thread's.
+// The 3D force loop's split among T threads: thread t owns the particles of chunks
+// [force_chunks_[t], force_chunks_[t+1]) and computes its pairs (i, j) (i its own); its cross
+// pairs are those whose j is a later thread's. A chunk's work is counted from its listed pairs,
+// its particles and, from the last evaluation, its touching pairs and wall contacts (the lower
+// chunks of a column hold more of both); the shares follow each thread's measured speed on its
+// last share (cores differ). Made again after a list build, a change of T or kResplitEvaluations
+// evaluations. Which thread computes what changes no bit.
 void Engine::split_force_loop_3d() {
+  constexpr long kResplitEvaluations = 200;
   const int T = team_.size();
-  if (force_split_key_ == std::pair{list_.builds, T} && force_chunks_.size() == static_cast<std::size_t>(T) + 1) return;
-  force_split_key_ = {list_.builds, T};
-  const std::size_t n = p_.size(), chunks = blocks_of(n, list_.chunk);
-  auto weight_before = [&](std::size_t k) {  // the work of chunks [0, k)
-    return list_.chunk_pairs[k] + 2 * std::min(n, k * list_.chunk);
-  };
-  const std::size_t total = weight_before(chunks);
-  force_chunks_.assign(static_cast<std::size_t>(T) + 1, chunks);
-  force_chunks_[0] = 0;
-  std::size_t k = 0;
-  for (int t = 1; t < T; ++t) {
-    const std::size_t goal = total * static_cast<std::size_t>(t) / static_cast<std::size_t>(T);
-    while (k < chunks && weight_before(k) < goal) ++k;
-    force_chunks_[static_cast<std::size_t>(t)] = k;
+  const auto T_ = static_cast<std::size_t>(T);
+  const bool same = force_split_key_ == std::pair{list_.builds, T} && force_chunks_.size() == T_ + 1;
+  if (same && split_evaluations_ < kResplitEvaluations) return;
+  std::vector<double> speed(T_, 1.0);  // work per second of each thread on its last share
+  if (force_chunks_.size() == T_ + 1 && thread_seconds_.size() == T_ && split_evaluations_ > 0) {
+    for (std::size_t t = 0; t < T_; ++t)
+      if (thread_seconds_[t] > 0.0 && thread_work_[t] > 0.0) speed[t] = thread_work_[t] / thread_seconds_[t];
+    const double mean = std::accumulate(speed.begin(), speed.end(), 0.0) / static_cast<double>(T);
+    for (double& v : speed) v = std::clamp(v / mean, 0.5, 2.0);
   }
-  cross_pairs_.assign(static_cast<std::size_t>(T), {});
-  cross_forces_.resize(static_cast<std::size_t>(T));
-  for (std::size_t t = 0; t + 1 < static_cast<std::size_t>(T); ++t) {
+  force_split_key_ = {list_.builds, T};
+  split_evaluations_ = 0;
+  const std::size_t n = p_.size(), chunks = blocks_of(n, list_.chunk);
+  std::vector<double> before(chunks + 1, 0.0);  // the work of chunks [0, k)
+  for (std::size_t k = 0; k < chunks; ++k) {
+    const double listed = static_cast<double>(list_.chunk_pairs[k + 1] - list_.chunk_pairs[k]);
+    const double particles = static_cast<double>(std::min(n, (k + 1) * list_.chunk) - k * list_.chunk);
+    const double contacts = k < chunk_contacts_.size() ? chunk_contacts_[k] : 0.0;
+    before[k + 1] = before[k] + listed + 2.0 * particles + 3.0 * contacts;
+  }
+  const double all_speed = std::accumulate(speed.begin(), speed.end(), 0.0);
+  force_chunks_.assign(T_ + 1, chunks);
+  force_chunks_[0] = 0;
+  double share = 0.0;
+  std::size_t k = 0;
+  for (std::size_t t = 1; t < T_; ++t) {
+    share += speed[t - 1] / all_speed;
+    while (k < chunks && before[k] < share * before[chunks]) ++k;
+    force_chunks_[t] = k;
+  }
+  thread_work_.assign(T_, 0.0);
+  thread_seconds_.assign(T_, 0.0);
+  for (std::size_t t = 0; t < T_; ++t) thread_work_[t] = before[force_chunks_[t + 1]] - before[force_chunks_[t]];
+  cross_pairs_.assign(T_, {});
+  cross_forces_.resize(T_);
+  for (std::size_t t = 0; t + 1 < T_; ++t) {
     const std::size_t end = std::min(n, force_chunks_[t + 1] * list_.chunk);
     for (std::size_t c = list_.chunk_pairs[force_chunks_[t]]; c < list_.chunk_pairs[force_chunks_[t + 1]]; ++c)
       if (static_cast<std::size_t>(list_.pj[c]) >= end) cross_pairs_[t].push_back(static_cast<std::int32_t>(c));
+  }
+}
+
+// Each chunk's touching pairs and wall contacts of this evaluation, for the next split.
+void Engine::count_chunk_contacts_3d() {
+  const std::size_t chunks = list_.chunk_blocks.size() - 1;
+  chunk_contacts_.assign(chunks, 0.0);
+  for (std::size_t k = 0; k < chunks; ++k) {
+    for (std::size_t g = list_.chunk_blocks[k]; g < list_.chunk_blocks[k + 1]; ++g)
+      chunk_contacts_[k] += static_cast<double>(pair_stats_[g].pair_contacts);
+    for (std::size_t b = k * list_.chunk / kParticleBlock; b < std::min(wall_stats_.size(), (k + 1) * list_.chunk / kParticleBlock); ++b)
+      chunk_contacts_[k] += static_cast<double>(wall_stats_[b].wall_contacts);
   }
 }
 
@@ -428,6 +464,7 @@ void Engine::forces_3d() {
     team_.run(cross_round);
   }
   auto own_round = [&](int t, int) {
+    const auto started = std::chrono::steady_clock::now();
     const auto u = static_cast<std::size_t>(t);
     const std::size_t k0 = force_chunks_[u], k1 = force_chunks_[u + 1];
     const std::size_t i0 = std::min(n, k0 * list_.chunk), i1 = std::min(n, k1 * list_.chunk);
@@ -465,9 +502,12 @@ void Engine::forces_3d() {
         wall_forces_3d<Law, Friction>(b * kParticleBlock, std::min(n, (b + 1) * kParticleBlock), wall_stats_[b],
                                       block_plate_[b]);
     }
+    thread_seconds_[u] += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   };
   team_.run(own_round);
+  ++split_evaluations_;
   stats_ = block_totals(pair_stats_, wall_stats_, block_plate_, plate_.contact_force);
+  if (team_.size() > 1) count_chunk_contacts_3d();
 }
 
 // The walls in 3D: the cylinder (slot 0), the floor and the plate of particles [i0, i1)
@@ -477,7 +517,7 @@ void Engine::wall_forces_3d(std::size_t i0, std::size_t i1, ContactStats& s, dou
   const Particles& p = p_;
   const Walls& W = params_.walls;
   const ContactCoefficients q{eta_, kappa_, params_.mu_wall, dt_};
-  auto wall = [&](std::size_t i, double delta, const Vec3& n, double wvy, double wdvy, double* hist) {
+  auto wall = [&](std::size_t i, double delta, const Vec3& n, double wvy, double wdvy, double* hist) SWELLDEM_INLINE {
     const double kc = W.k > 0 ? contact_stiffness(p.k[i], W.k) : p.k[i];
     const Vec3 dv{-p.vx[i], wvy - p.vy[i], -p.vz[i]};
     const double vn = (dv.x - dvx_[i]) * n.x + (dv.y + wdvy - dvy_[i]) * n.y + (dv.z - dvz_[i]) * n.z;

@@ -216,6 +216,7 @@ class Engine {
   template <class Law, bool Friction>
   void forces_3d();
   void split_force_loop_3d();
+  void count_chunk_contacts_3d();
   template <class Law, bool Friction>
   void wall_forces_3d(std::size_t i0, std::size_t i1, ContactStats& s, double& plate_force);
   template <int Dim, bool Gravity, bool LocalDamping, bool Rotation, bool First>
@@ -253,11 +254,14 @@ class Engine {
   std::vector<double> pair_out_;
   // The 3D force loop's split among threads (engine_3d.hpp): each thread's chunks, its cross pairs
   // (pairs (i, j) whose j another thread owns) and their forces on j; for the list build and T
-  // they were made for.
+  // they were made for; the contacts per chunk the split weighs.
   std::vector<std::size_t> force_chunks_;
   std::vector<std::vector<std::int32_t>> cross_pairs_;
   std::vector<std::vector<CrossPairForce>> cross_forces_;
   std::pair<long, int> force_split_key_{-1, 0};
+  std::vector<double> chunk_contacts_;  // per chunk: touching pairs and wall contacts at the last evaluation
+  std::vector<double> thread_work_, thread_seconds_;  // per thread: its share's work, and its time on it
+  long split_evaluations_ = 0;                        // evaluations since the split was made
   // Statistics per fixed block of pairs and of particles (walls), and the plate's force per block of
   // particles: summed in block order, a fixed order whatever the threads.
   std::vector<ContactStats> pair_stats_, wall_stats_;
