@@ -73,7 +73,7 @@ class QuasiStaticDriver final : public SwellingDriver {
             ++local;
             check_guards(o, local % 100 == 0);
           },
-          o.scene.qs_check_every);
+          o.scene.qs_check_every, 0, PlateRest::bounded);
       steps += r.steps;
       if (!r.converged) rec.count_unconverged();
     }

@@ -1,6 +1,8 @@
 // The oedometer's engine parameters, its construction around a state, and the relaxation loop.
 #include "swelldem/dem/oedometer.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <utility>
 
 namespace swelldem::dem {
@@ -47,19 +49,43 @@ Oedometer make_oedometer(const Scene& s, EngineState state, double cloud_height)
   return o;
 }
 
+namespace {
+// The plate's travel over the last check window against its largest excursion from where the
+// relaxation began: a packing that still glides (a whole column pushing the plate at a steady speed
+// with almost no net force on any body) keeps this ratio near (window / time it has glided).
+class PlateTravel {
+ public:
+  explicit PlateTravel(const Plate& plate) : start_(plate.y), last_check_(plate.y) {}
+  void after_step(const Plate& plate) { excursion_ = std::max(excursion_, std::abs(plate.y - start_)); }
+  // At a check: is the travel since the last check at most tolerance x the excursion so far?
+  bool at_rest(const Plate& plate, double tolerance) {
+    const double window = std::abs(plate.y - last_check_);
+    last_check_ = plate.y;
+    return window <= tolerance * excursion_;  // 0 <= 0 without a plate
+  }
+
+ private:
+  double start_, last_check_, excursion_ = 0.0;
+};
+}  // namespace
+
 RelaxResult relax(Engine& e, double tol, long max_steps, const std::function<void()>& after_step, long check_every,
-                  long min_steps) {
+                  long min_steps, PlateRest plate_rest) {
   RelaxResult r;
+  PlateTravel travel(e.plate());
+  const bool plate_bounded = plate_rest == PlateRest::bounded;
   for (r.steps = 0; r.steps < max_steps;) {
     e.step();
     ++r.steps;
     if (after_step) after_step();
-    if (r.steps >= min_steps && r.steps % check_every == 0) {
-      r.unbalanced = e.measure().unbalanced_force;
-      if (r.unbalanced < tol) {
-        r.converged = true;
-        break;
-      }
+    travel.after_step(e.plate());
+    if (r.steps % check_every != 0) continue;
+    const bool plate_still = !plate_bounded || travel.at_rest(e.plate(), tol);
+    if (r.steps < min_steps) continue;
+    r.unbalanced = e.measure().unbalanced_force;
+    if (r.unbalanced < tol && plate_still) {
+      r.converged = true;
+      break;
     }
   }
   if (!r.converged) r.unbalanced = e.measure().unbalanced_force;

@@ -5,7 +5,9 @@
 // what the guards (guards.hpp) need to explain a stop: the phase, h0, the
 // kinetic-energy bound and the fastest growth-driven speed seen so far.
 // relax() is the relaxation loop every phase uses: steps until the
-// unbalanced-force ratio falls below a tolerance.
+// unbalanced-force ratio falls below a tolerance and, for the quasi-static
+// swelling, until the plate has stopped too (that ratio is small while a
+// column glides at a steady speed).
 #pragma once
 
 #include <functional>
@@ -45,9 +47,17 @@ struct RelaxResult {
   double unbalanced = 0;
 };
 
+// Whether a relaxation also waits for the plate to stop (PlateRest::bounded): the unbalanced-force
+// ratio bounds accelerations only, and a tall column can glide (every grain pushing the plate up at
+// a steady speed, the net forces near zero) long after it is met.
+enum class PlateRest { unchecked, bounded };
+
 // Steps until measure().unbalanced_force < tolerance (checked every `check_every` steps, at least
-// min_steps), or max_steps. `after_step` runs after each step (guards).
+// min_steps), or max_steps. With PlateRest::bounded the plate's travel over the last `check_every`
+// steps must also be at most tolerance x its largest excursion from where the relaxation began
+// (travel then excursion, both of the plate's lower face; a scene without a plate skips this).
+// `after_step` runs after each step (guards).
 RelaxResult relax(Engine& engine, double tolerance, long max_steps, const std::function<void()>& after_step = {},
-                  long check_every = 100, long min_steps = 0);
+                  long check_every = 100, long min_steps = 0, PlateRest plate_rest = PlateRest::unchecked);
 
 }  // namespace swelldem::dem
