@@ -23,11 +23,11 @@ Scene tall_column() {
 
 // The plate's rise over three growth increments of x (0.005 each, from the prepared packing), each
 // relaxed to `tolerance`, as a fraction of h0.
-double rise_after_three_increments(const Packing& p, double tolerance, PlateRest plate_rest) {
+double rise_after_three_increments(const Packing& p, double tolerance, bool plate_bounded) {
   Oedometer o = make_oedometer(p.scene, p.loaded, p.cloud_height);
   for (int i = 1; i <= 3; ++i) {
     o.growth.apply(o.engine, 0.005 * i);
-    const RelaxResult r = relax(o.engine, tolerance, 2'000'000, {}, 100, 0, plate_rest);
+    const RelaxResult r = relax(o.engine, tolerance, 2'000'000, {}, 100, 0, PlateRest{plate_bounded, 0.0});
     EXPECT_TRUE(r.converged) << "increment " << i << ", tolerance " << tolerance;
   }
   return (o.engine.plate().y - p.h0) / p.h0;
@@ -37,11 +37,11 @@ TEST(Relaxation, TallColumnWaitsForThePlate) {
   const Packing p = prepare(tall_column());
   ASSERT_GT(p.h0, 3.5 * p.scene.width);  // a column, not a layer
   // The reference: both bounds at 1e-5 (the ratio alone at 1e-5 gives the same rise within 2e-4 of it).
-  const double reference = rise_after_three_increments(p, 1e-5, PlateRest::bounded);
+  const double reference = rise_after_three_increments(p, 1e-5, true);
   ASSERT_GT(reference, 1e-3);  // the grains grew and the plate rose
   const double bound = 0.02 * reference;
-  const double with_plate = rise_after_three_increments(p, 1e-2, PlateRest::bounded);
-  const double ratio_only = rise_after_three_increments(p, 1e-2, PlateRest::unchecked);
+  const double with_plate = rise_after_three_increments(p, 1e-2, true);
+  const double ratio_only = rise_after_three_increments(p, 1e-2, false);
   EXPECT_NEAR(with_plate, reference, bound);
   EXPECT_GT(std::abs(ratio_only - reference), bound);  // what the plate bound is for (about 9 % high)
 }

@@ -58,9 +58,14 @@ class QuasiStaticDriver final : public SwellingDriver {
   }
 
  private:
-  // From x to x_new in capped parts, each relaxed. Returns the steps.
+  // From x to x_new in capped parts, each relaxed. Returns the steps. Each part's plate travel is
+  // bounded against at least the rise the whole increment's growth would give the column were it
+  // only scaled (h dr/r, eq. 1): the recorded points are then within about qs_tolerance of the
+  // curve's step between two points, however small the parts are.
   static long increment(Oedometer& o, Recorder& rec, double x, double x_new) {
     const double x_end = rec.x_end();
+    const SwellingLaw& swelling = o.growth.swelling();
+    const PlateRest plate_rest{true, o.engine.plate().y * std::log(swelling.radius(1.0, x_new) / swelling.radius(1.0, x))};
     long steps = 0;
     for (double xs = x; xs < x_new;) {
       const double part = capped_increment(o, xs, x_new - xs);
@@ -73,7 +78,7 @@ class QuasiStaticDriver final : public SwellingDriver {
             ++local;
             check_guards(o, local % 100 == 0);
           },
-          o.scene.qs_check_every, 0, PlateRest::bounded);
+          o.scene.qs_check_every, 0, plate_rest);
       steps += r.steps;
       if (!r.converged) rec.count_unconverged();
     }

@@ -55,9 +55,10 @@ namespace {
 // with almost no net force on any body) keeps this ratio near (window / time it has glided).
 class PlateTravel {
  public:
-  explicit PlateTravel(const Plate& plate) : start_(plate.y), last_check_(plate.y) {}
+  PlateTravel(const Plate& plate, double floor) : start_(plate.y), last_check_(plate.y), excursion_(floor) {}
   void after_step(const Plate& plate) { excursion_ = std::max(excursion_, std::abs(plate.y - start_)); }
-  // At a check: is the travel since the last check at most tolerance x the excursion so far?
+  // At a check: is the travel since the last check at most tolerance x the excursion so far (at
+  // least the floor)?
   bool at_rest(const Plate& plate, double tolerance) {
     const double window = std::abs(plate.y - last_check_);
     last_check_ = plate.y;
@@ -65,22 +66,21 @@ class PlateTravel {
   }
 
  private:
-  double start_, last_check_, excursion_ = 0.0;
+  double start_, last_check_, excursion_;
 };
 }  // namespace
 
 RelaxResult relax(Engine& e, double tol, long max_steps, const std::function<void()>& after_step, long check_every,
                   long min_steps, PlateRest plate_rest) {
   RelaxResult r;
-  PlateTravel travel(e.plate());
-  const bool plate_bounded = plate_rest == PlateRest::bounded;
+  PlateTravel travel(e.plate(), plate_rest.travel_floor);
   for (r.steps = 0; r.steps < max_steps;) {
     e.step();
     ++r.steps;
     if (after_step) after_step();
     travel.after_step(e.plate());
     if (r.steps % check_every != 0) continue;
-    const bool plate_still = !plate_bounded || travel.at_rest(e.plate(), tol);
+    const bool plate_still = !plate_rest.bounded || travel.at_rest(e.plate(), tol);
     if (r.steps < min_steps) continue;
     r.unbalanced = e.measure().unbalanced_force;
     if (r.unbalanced < tol && plate_still) {

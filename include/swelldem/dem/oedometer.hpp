@@ -47,17 +47,23 @@ struct RelaxResult {
   double unbalanced = 0;
 };
 
-// Whether a relaxation also waits for the plate to stop (PlateRest::bounded): the unbalanced-force
-// ratio bounds accelerations only, and a tall column can glide (every grain pushing the plate up at
-// a steady speed, the net forces near zero) long after it is met.
-enum class PlateRest { unchecked, bounded };
+// What a relaxation asks of the plate besides the unbalanced-force ratio. That ratio bounds
+// accelerations only, and a tall column can glide (every grain pushing the plate up at a steady
+// speed, the net forces near zero) long after it is met; `bounded` also waits for the plate to
+// stop. Its travel is measured against its largest excursion since the relaxation began, or
+// against travel_floor when that is larger (an increment whose swelling and softening nearly cancel
+// moves the plate little, yet its grains rearrange as much).
+struct PlateRest {
+  bool bounded = false;
+  double travel_floor = 0.0;  // m
+};
 
 // Steps until measure().unbalanced_force < tolerance (checked every `check_every` steps, at least
-// min_steps), or max_steps. With PlateRest::bounded the plate's travel over the last `check_every`
-// steps must also be at most tolerance x its largest excursion from where the relaxation began
-// (travel then excursion, both of the plate's lower face; a scene without a plate skips this).
-// `after_step` runs after each step (guards).
+// min_steps), or max_steps. With plate_rest.bounded the plate's travel over the last `check_every`
+// steps must also be at most tolerance x max(its largest excursion from where the relaxation
+// began, plate_rest.travel_floor) (a scene without a plate has no travel). `after_step` runs
+// after each step (guards).
 RelaxResult relax(Engine& engine, double tolerance, long max_steps, const std::function<void()>& after_step = {},
-                  long check_every = 100, long min_steps = 0, PlateRest plate_rest = PlateRest::unchecked);
+                  long check_every = 100, long min_steps = 0, PlateRest plate_rest = {});
 
 }  // namespace swelldem::dem
