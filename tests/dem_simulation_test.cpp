@@ -247,13 +247,13 @@ TEST(DemSimulation, AdaptiveQuasiStaticIncrementsFollowTheCurvature) {
   const RunResult r = run_oedometer(s, RunOptions{});
   ASSERT_TRUE(r.complete && fixed.complete) << r.stop_message << fixed.stop_message;
   const double dx0 = 0.99 * 0.5 / 10;
-  double smallest = 1, largest = 0, x_smallest = 0;
+  double smallest = 1, largest = 0, smallest_after_peak = 1;
   for (std::size_t i = 1; i < r.curve.size(); ++i) {
     const double dx = r.curve[i].x - r.curve[i - 1].x;
     EXPECT_LE(dx, 4 * dx0 * (1 + 1e-9));
     if (i + 1 == r.curve.size()) break;  // the last increment is cut at x_end
     EXPECT_GE(dx, dx0 / 16 * (1 - 1e-9));
-    if (dx < smallest) x_smallest = r.curve[i].x;
+    if (r.curve[i].x > r.peak_x && r.curve[i].x < r.peak_x + 0.1) smallest_after_peak = std::min(smallest_after_peak, dx);
     smallest = std::min(smallest, dx);
     largest = std::max(largest, dx);
   }
@@ -265,10 +265,9 @@ TEST(DemSimulation, AdaptiveQuasiStaticIncrementsFollowTheCurvature) {
   EXPECT_GT(fixed_dev, 10 * tol);
   // The curve bends at its peak (x ~ 0.1, a dilation then a compaction): the increments shrink
   // there to a quarter of dx0 or less, within 0.1 of x after it, and more than twice as many points.
-  EXPECT_LE(smallest, dx0 / 4);
+  // (It bends again near x = 0.42, where the softening of eq. 2 levels off: increments as small.)
+  EXPECT_LE(smallest_after_peak, dx0 / 4);
   EXPECT_GE(largest, 2 * smallest);
-  EXPECT_GT(x_smallest, r.peak_x);
-  EXPECT_LT(x_smallest, r.peak_x + 0.1);
   EXPECT_GT(r.curve.size(), 2 * fixed.curve.size());
 }
 

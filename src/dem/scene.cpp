@@ -76,7 +76,10 @@ const std::vector<Field>& fields() {
       {"steps", &Scene::steps, kSwell, "rate driver: number of swelling steps; x follows eq. 3 in the step count"},
       {"x_end_fraction", &Scene::x_end_fraction, kSwell, "rate driver: x(steps)/x_max; tau = steps / ln(1/(1 - x_end_fraction))"},
       {"curve_points", &Scene::curve_points, kSwell, "recorded curve points, uniformly spaced in x (plus x = 0)"},
-      {"qs_tolerance", &Scene::qs_tolerance, kSwell, "quasi-static driver: unbalanced-force ratio ending each relaxation"},
+      {"qs_tolerance", &Scene::qs_tolerance, kSwell,
+       "quasi-static driver: a relaxation ends when the unbalanced-force ratio is below this and the plate's travel "
+       "over the last qs_check_every steps is below this times its largest travel since the last growth (at least "
+       "h dr/r of the x increment)"},
       {"qs_max_steps", &Scene::qs_max_steps, kSwell, "quasi-static driver: steps allowed per x increment"},
       {"qs_max_growth", &Scene::qs_max_growth, kSwell,
        "quasi-static driver: radius growth per increment at most this fraction of the mean contact overlap "
@@ -85,8 +88,8 @@ const std::vector<Field>& fields() {
        "quasi-static driver: 0 = increments x_end/curve_points; > 0 = adaptive, keeping dh/h0's deviation from a "
        "straight-line extrapolation near this value"},
       {"qs_check_every", &Scene::qs_check_every, kSwell,
-       "quasi-static driver: steps between two checks of the unbalanced-force ratio (a relaxation lasts a multiple "
-       "of this)"},
+       "quasi-static driver: steps between two checks of the unbalanced-force ratio and the plate's travel (a "
+       "relaxation lasts a multiple of this)"},
       {"qs_local_damping", &Scene::qs_local_damping, kSwell,
        "quasi-static driver: Cundall local damping during the swelling relaxations, in [0, 1); < 0 = local_damping"},
       {"restitution", &Scene::restitution, kDep, "normal restitution coefficient of the viscous contact damping (1 = none)"},
