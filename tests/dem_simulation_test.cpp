@@ -253,7 +253,8 @@ TEST(DemSimulation, AdaptiveQuasiStaticIncrementsFollowTheCurvature) {
     EXPECT_LE(dx, 4 * dx0 * (1 + 1e-9));
     if (i + 1 == r.curve.size()) break;  // the last increment is cut at x_end
     EXPECT_GE(dx, dx0 / 16 * (1 - 1e-9));
-    if (r.curve[i].x > r.peak_x && r.curve[i].x < r.peak_x + 0.1) smallest_after_peak = std::min(smallest_after_peak, dx);
+    if (r.curve[i].x > r.peak_x && r.curve[i].x < r.peak_x + 0.1)
+      smallest_after_peak = std::min(smallest_after_peak, dx);
     smallest = std::min(smallest, dx);
     largest = std::max(largest, dx);
   }

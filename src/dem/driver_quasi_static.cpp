@@ -58,14 +58,16 @@ class QuasiStaticDriver final : public SwellingDriver {
   }
 
  private:
-  // From x to x_new in capped parts, each relaxed. Returns the steps. Each part's plate travel is
-  // bounded against at least the rise the whole increment's growth would give the column were it
-  // only scaled (h dr/r, eq. 1): the recorded points are then within about qs_tolerance of the
-  // curve's step between two points, however small the parts are.
+  // From x to x_new in capped parts, each relaxed. Returns the steps. Each part's relaxation also
+  // waits for the plate to stop (relax(), PlateRest), its travel measured against at least the rise
+  // the whole increment's growth would give the column were it only scaled (h dr/r, eq. 1), so a
+  // part whose swelling and softening nearly cancel is not held to a bound far below the curve's
+  // step between two points.
   static long increment(Oedometer& o, Recorder& rec, double x, double x_new) {
     const double x_end = rec.x_end();
     const SwellingLaw& swelling = o.growth.swelling();
-    const PlateRest plate_rest{true, o.engine.plate().y * std::log(swelling.radius(1.0, x_new) / swelling.radius(1.0, x))};
+    const double scaled_rise = o.engine.plate().y * std::log(swelling.radius(1.0, x_new) / swelling.radius(1.0, x));
+    const PlateRest plate_rest{true, scaled_rise};
     long steps = 0;
     for (double xs = x; xs < x_new;) {
       const double part = capped_increment(o, xs, x_new - xs);
