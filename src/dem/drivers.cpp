@@ -12,7 +12,8 @@ const std::vector<DriverInfo>& drivers() {
       {Driver::rate, "rate", "x from eq. 3 in the step count over `steps` swelling steps (the paper's procedure)",
        &make_rate_driver},
       {Driver::quasi_static, "quasi_static",
-       "x in increments, each relaxed until the unbalanced-force ratio is below qs_tolerance", &make_quasi_static_driver},
+       "x in increments, each relaxed until the unbalanced-force ratio and the plate's relative travel "
+       "are below qs_tolerance", &make_quasi_static_driver},
   };
   return list;
 }
