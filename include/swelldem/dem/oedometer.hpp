@@ -51,8 +51,8 @@ struct RelaxResult {
 // accelerations only, and a tall column can glide (every grain pushing the plate up at a steady
 // speed, the net forces near zero) long after it is met; `bounded` also waits for the plate to
 // stop. Its travel is measured against its largest excursion since the relaxation began, or
-// against travel_floor when that is larger (an increment whose swelling and softening nearly cancel
-// moves the plate little, yet its grains rearrange as much).
+// against travel_floor when that is larger (a part whose swelling and softening nearly cancel
+// moves the plate little: its jitter would otherwise have to fall below a fraction of that).
 struct PlateRest {
   bool bounded = false;
   double travel_floor = 0.0;  // m
