@@ -5,7 +5,9 @@
 // what the guards (guards.hpp) need to explain a stop: the phase, h0, the
 // kinetic-energy bound and the fastest growth-driven speed seen so far.
 // relax() is the relaxation loop every phase uses: steps until the
-// unbalanced-force ratio falls below a tolerance.
+// unbalanced-force ratio falls below a tolerance and, for the quasi-static
+// swelling, until the plate has stopped too (that ratio is small while a
+// column glides at a steady speed).
 #pragma once
 
 #include <functional>
@@ -45,9 +47,23 @@ struct RelaxResult {
   double unbalanced = 0;
 };
 
+// What a relaxation asks of the plate besides the unbalanced-force ratio. That ratio bounds
+// accelerations only, and a tall column can glide (every grain pushing the plate up at a steady
+// speed, the net forces near zero) long after it is met; `bounded` also waits for the plate to
+// stop. Its travel is measured against its largest excursion since the relaxation began, or
+// against travel_floor when that is larger (a part whose swelling and softening nearly cancel
+// moves the plate little: its jitter would otherwise have to fall below a fraction of that).
+struct PlateRest {
+  bool bounded = false;
+  double travel_floor = 0.0;  // m
+};
+
 // Steps until measure().unbalanced_force < tolerance (checked every `check_every` steps, at least
-// min_steps), or max_steps. `after_step` runs after each step (guards).
+// min_steps), or max_steps. With plate_rest.bounded the plate's travel over the last `check_every`
+// steps must also be at most tolerance x max(its largest excursion from where the relaxation
+// began, plate_rest.travel_floor) (a scene without a plate has no travel). `after_step` runs
+// after each step (guards).
 RelaxResult relax(Engine& engine, double tolerance, long max_steps, const std::function<void()>& after_step = {},
-                  long check_every = 100, long min_steps = 0);
+                  long check_every = 100, long min_steps = 0, PlateRest plate_rest = {});
 
 }  // namespace swelldem::dem
