@@ -265,11 +265,7 @@ constexpr std::size_t kBlockOutputs = 5;  // doubles per pair of a block for its
 // rates -- handed to the law (Law::interact: normal force, damping, tangential spring and cap).
 template <class Law, bool Friction>
 SWELLDEM_INLINE inline void pair_forces(std::size_t c0, std::size_t c1, const PairArrays a, const ContactCoefficients q) {
-#if defined(__clang__)  // the same promise in each compiler's words: no pair writes what another reads
-#pragma clang loop vectorize(assume_safety)
-#else
-#pragma GCC ivdep
-#endif
+  SWELLDEM_NO_PAIR_OVERLAP
   for (std::size_t c = c0; c < c1; ++c) {
     const std::int32_t i = a.pi[c], j = a.pj[c];
     const double dx = a.x[j] - a.x[i], dy = a.y[j] - a.y[i];

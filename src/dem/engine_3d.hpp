@@ -175,11 +175,7 @@ SWELLDEM_INLINE inline std::size_t touching_pairs_3d(std::size_t count, const Pa
                                                      std::int32_t* __restrict touching, std::int32_t* __restrict ti,
                                                      std::int32_t* __restrict tj, TouchingOut3& __restrict o) {
   thread_local ListedPairs3 l;
-#if defined(__clang__)  // as in the second stage: no pair writes what another reads
-#pragma clang loop vectorize(assume_safety)
-#else
-#pragma GCC ivdep
-#endif
+  SWELLDEM_NO_PAIR_OVERLAP
   for (std::size_t q = 0; q < count; ++q) {
     const std::size_t c = pair_at(q);
     const std::int32_t i = a.pi[c], j = a.pj[c];
@@ -195,11 +191,7 @@ SWELLDEM_INLINE inline std::size_t touching_pairs_3d(std::size_t count, const Pa
     l.place[m] = static_cast<std::int32_t>(q);
     m += static_cast<std::size_t>(l.touches[q]);
   }
-#if defined(__clang__)
-#pragma clang loop vectorize(assume_safety)
-#else
-#pragma GCC ivdep
-#endif
+  SWELLDEM_NO_PAIR_OVERLAP
   for (std::size_t k = 0; k < m; ++k) {
     const auto q = static_cast<std::size_t>(l.place[k]);
     const std::size_t c = pair_at(q);
@@ -231,11 +223,7 @@ template <class Law, bool Friction>
 SWELLDEM_INLINE inline void touching_forces_3d(const std::int32_t* __restrict ti, const std::int32_t* __restrict tj,
                                                std::size_t m, const PairArrays3 a, const ContactCoefficients q,
                                                TouchingOut3& __restrict o) {
-#if defined(__clang__)
-#pragma clang loop vectorize(assume_safety)
-#else
-#pragma GCC ivdep
-#endif
+  SWELLDEM_NO_PAIR_OVERLAP
   for (std::size_t k = 0; k < m; ++k) {
     const std::int32_t i = ti[k], j = tj[k];
     const double dx = o.dx[k], dy = o.dy[k], dz = o.dz[k];

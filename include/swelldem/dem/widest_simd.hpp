@@ -13,6 +13,14 @@
 
 #define SWELLDEM_INLINE __attribute__((always_inline))
 
+// Before a pair loop: no iteration writes what another reads (each compiler's words for that
+// promise), so that the loop vectorises although its particles' data are gathered by index.
+#if defined(__clang__)
+#define SWELLDEM_NO_PAIR_OVERLAP _Pragma("clang loop vectorize(assume_safety)")
+#else
+#define SWELLDEM_NO_PAIR_OVERLAP _Pragma("GCC ivdep")
+#endif
+
 namespace swelldem::dem {
 
 #if defined(__x86_64__)
