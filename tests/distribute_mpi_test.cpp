@@ -238,13 +238,14 @@ TEST(DistributeMpi, GuardStopReportedWithItsIndexAndTheRestCompletes) {
   EXPECT_TRUE(fs::exists(dir / "np2" / "INCOMPLETE"));
 }
 
-// An ensemble member that a guard stops (at 2 N this small layer's member 0 reaches the overlap
-// guard late in swelling; the other five complete) is left out of the band, named once with its
+// An ensemble member that a guard stops (at 2 N this small layer's member 0 reaches an overlap
+// of 0.8 to 0.85 of the smaller radius late in swelling, every other member less than 0.8: with
+// the overlap guard at 0.8, member 0 alone stops) is left out of the band, named once with its
 // index, and the outputs are the serial run's byte for byte.
 TEST(DistributeMpi, EnsembleMemberStoppedByAGuardLeftOutAlikeOnTwoRanks) {
   const auto dir = test::scratch_dir("mpi_ensemble_guard");
   const std::string args = " calibrate --quiet --no-plot --members 6 --threads 1 --force 2 --tau-h 5 "
-                           "--set n_particles=24 --set width=4e-3 --out ";
+                           "--set n_particles=24 --set width=4e-3 --set overlap_guard=0.8 --out ";
   const auto serial = test::run_command(serial_cli() + args + (dir / "serial").string());
   ASSERT_EQ(serial.status, 0) << serial.out;
   const auto r = test::run_command(mpirun(2) + SWELLDEM_CLI + args + (dir / "np2").string());
