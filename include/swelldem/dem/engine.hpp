@@ -56,7 +56,7 @@
 // threads (EngineParams::threads) each takes whole chunks, the same particles
 // in the 2D force loop, the kicks, the drift and the growth hook, so a
 // particle's data stays on one core and a step hands work over a few times
-// only (the 3D force loop weighs its chunks by their pairs). Each particle's
+// only (the 3D force loop shares its chunks by their work). Each particle's
 // sum has one fixed order, and the contact statistics are summed over fixed
 // blocks in block order: the thread count cannot change a bit. No globals; an
 // Engine is used by one thread at a time (its own workers aside).
