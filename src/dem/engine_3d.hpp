@@ -374,10 +374,9 @@ void Engine::split_force_loop_3d() {
   constexpr long kResplitEvaluations = 200;
   const int T = team_.size();
   const auto T_ = static_cast<std::size_t>(T);
-  const bool same = force_split_key_ == std::pair{list_.builds, T} && force_chunks_.size() == T_ + 1;
-  if (same && split_evaluations_ < kResplitEvaluations) return;
+  if (force_split_key_ == std::pair{list_.builds, T} && split_evaluations_ < kResplitEvaluations) return;
   std::vector<double> speed(T_, 1.0);  // work per second of each thread on its last share
-  if (force_chunks_.size() == T_ + 1 && thread_seconds_.size() == T_ && split_evaluations_ > 0) {
+  if (thread_seconds_.size() == T_ && split_evaluations_ > 0) {
     for (std::size_t t = 0; t < T_; ++t)
       if (thread_seconds_[t] > 0.0 && thread_work_[t] > 0.0) speed[t] = thread_work_[t] / thread_seconds_[t];
     const double mean = std::accumulate(speed.begin(), speed.end(), 0.0) / static_cast<double>(T);
@@ -415,18 +414,6 @@ void Engine::split_force_loop_3d() {
   }
 }
 
-// Each chunk's touching pairs and wall contacts of this evaluation, for the next split.
-void Engine::count_chunk_contacts_3d() {
-  const std::size_t chunks = list_.chunk_blocks.size() - 1;
-  chunk_contacts_.assign(chunks, 0.0);
-  for (std::size_t k = 0; k < chunks; ++k) {
-    for (std::size_t g = list_.chunk_blocks[k]; g < list_.chunk_blocks[k + 1]; ++g)
-      chunk_contacts_[k] += static_cast<double>(pair_stats_[g].pair_contacts);
-    for (std::size_t b = k * list_.chunk / kParticleBlock; b < std::min(wall_stats_.size(), (k + 1) * list_.chunk / kParticleBlock); ++b)
-      chunk_contacts_[k] += static_cast<double>(wall_stats_[b].wall_contacts);
-  }
-}
-
 // The 3D force loop. Every particle's sum has one order, the pair order of its pairs, then its
 // walls: thread t sets its particles' sums to zero, adds the cross pairs of the threads before it
 // (their pairs (i, j) come first in pair order), then its own pairs block by block, each chunk's
@@ -439,6 +426,7 @@ void Engine::forces_3d() {
   const PairArrays3 a = pair_arrays_3d(list_, p_, dvx_, dvy_, dvz_);
   const ContactCoefficients coefficients{eta_, kappa_, params_.mu, dt_};
   split_force_loop_3d();
+  chunk_contacts_.resize(list_.chunk_blocks.size() - 1);
   pair_stats_.assign(list_.chunk_blocks.back(), ContactStats{});
   wall_stats_.assign(blocks_of(n, kParticleBlock), ContactStats{});
   block_plate_.assign(wall_stats_.size(), 0.0);
@@ -478,24 +466,28 @@ void Engine::forces_3d() {
           }
         }
     for (std::size_t k = k0; k < k1; ++k) {
+      double contacts = 0.0;  // the chunk's touching pairs and wall contacts, for the next split
       for (std::size_t g = list_.chunk_blocks[k]; g < list_.chunk_blocks[k + 1]; ++g) {
         const std::size_t from = list_.chunk_pairs[k] + (g - list_.chunk_blocks[k]) * kPairBlock;
         const std::size_t to = std::min(list_.chunk_pairs[k + 1], from + kPairBlock);
         with_widest_simd([&]() SWELLDEM_INLINE {
           pair_stats_[g] = pair_forces_3d<Law, Friction>(from, to, a, coefficients, i1);
         });
+        contacts += static_cast<double>(pair_stats_[g].pair_contacts);
       }
       const std::size_t c0 = k * list_.chunk, c1 = std::min(n, (k + 1) * list_.chunk);
-      for (std::size_t b = c0 / kParticleBlock; b < blocks_of(c1, kParticleBlock); ++b)
+      for (std::size_t b = c0 / kParticleBlock; b < blocks_of(c1, kParticleBlock); ++b) {
         wall_forces_3d<Law, Friction>(b * kParticleBlock, std::min(n, (b + 1) * kParticleBlock), wall_stats_[b],
                                       block_plate_[b]);
+        contacts += static_cast<double>(wall_stats_[b].wall_contacts);
+      }
+      chunk_contacts_[k] = contacts;
     }
     thread_seconds_[u] += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   };
   team_.run(own_round);
   ++split_evaluations_;
   stats_ = block_totals(pair_stats_, wall_stats_, block_plate_, plate_.contact_force);
-  if (team_.size() > 1) count_chunk_contacts_3d();
 }
 
 // The walls in 3D: the cylinder (slot 0), the floor and the plate of particles [i0, i1)

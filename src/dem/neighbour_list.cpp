@@ -24,7 +24,7 @@ void NeighbourList::build(const Particles& p, const Walls& walls, double skin, s
     return;
   }
   if (first_non_finite(p) >= 0) {  // the guards report it; keep the old list
-    if (chunk_pairs.empty()) index_pairs(n);
+    if (chunk_pairs.empty()) index_pairs(n, p.dimension == 2);
     return;
   }
   auto [new_i, new_j] = p.dimension == 3 ? search_3d(p, skin) : search(p, skin);
@@ -173,7 +173,7 @@ void NeighbourList::adopt(const Particles& p, const Walls& walls, double skin, s
   pi = std::move(new_i);
   pj = std::move(new_j);
   ft = std::move(new_ft);
-  index_pairs(p.size());
+  index_pairs(p.size(), p.dimension == 2);
   index_walls(p, walls, skin);
   xb = p.x;
   yb = p.y;
@@ -183,9 +183,21 @@ void NeighbourList::adopt(const Particles& p, const Walls& walls, double skin, s
   ++builds;
 }
 
-// The list by particle: where pass 2 finds each particle's side of its pairs (the pairs (h, i),
-// h < i, come before the pairs (i, j)); and by chunk.
-void NeighbourList::index_pairs(std::size_t n) {
+// The list by chunk; with by_particle (the 2D layer's two passes) also by particle: where pass 2
+// finds each particle's side of its pairs (the pairs (h, i), h < i, come before the pairs (i, j)).
+// The 3D cell's force loop adds each pair to its particles at once and reads no such index.
+void NeighbourList::index_pairs(std::size_t n, bool by_particle) {
+  const std::size_t np = pi.size();
+  chunk_pairs.assign(blocks_of(n, chunk) + 1, 0);
+  for (std::size_t c = 0; c < np; ++c) ++chunk_pairs[static_cast<std::size_t>(pi[c]) / chunk + 1];
+  for (std::size_t k = 1; k < chunk_pairs.size(); ++k) chunk_pairs[k] += chunk_pairs[k - 1];
+  chunk_blocks.assign(chunk_pairs.size(), 0);
+  for (std::size_t k = 1; k < chunk_blocks.size(); ++k)
+    chunk_blocks[k] = chunk_blocks[k - 1] + blocks_of(chunk_pairs[k] - chunk_pairs[k - 1], kPairBlock);
+  if (by_particle) index_by_particle(n);
+}
+
+void NeighbourList::index_by_particle(std::size_t n) {
   const std::size_t np = pi.size();
   incidence_start.assign(n + 1, 0);
   for (std::size_t c = 0; c < np; ++c) {
@@ -194,12 +206,6 @@ void NeighbourList::index_pairs(std::size_t n) {
   }
   for (std::size_t i = 0; i < n; ++i) incidence_start[i + 1] += incidence_start[i];
   incidence.resize(2 * np);
-  chunk_pairs.assign(blocks_of(n, chunk) + 1, 0);
-  for (std::size_t c = 0; c < np; ++c) ++chunk_pairs[static_cast<std::size_t>(pi[c]) / chunk + 1];
-  for (std::size_t k = 1; k < chunk_pairs.size(); ++k) chunk_pairs[k] += chunk_pairs[k - 1];
-  chunk_blocks.assign(chunk_pairs.size(), 0);
-  for (std::size_t k = 1; k < chunk_blocks.size(); ++k)
-    chunk_blocks[k] = chunk_blocks[k - 1] + blocks_of(chunk_pairs[k] - chunk_pairs[k - 1], kPairBlock);
   std::vector<std::int32_t> fill(incidence_start.begin(), incidence_start.end() - 1);
   for (std::size_t c = 0; c < np; ++c) {  // c increasing: each particle's entries in pair order
     incidence[static_cast<std::size_t>(fill[static_cast<std::size_t>(pi[c])]++)] = static_cast<std::int32_t>(2 * c);

@@ -216,7 +216,6 @@ class Engine {
   template <class Law, bool Friction>
   void forces_3d();
   void split_force_loop_3d();
-  void count_chunk_contacts_3d();
   template <class Law, bool Friction>
   void wall_forces_3d(std::size_t i0, std::size_t i1, ContactStats& s, double& plate_force);
   template <int Dim, bool Gravity, bool LocalDamping, bool Rotation, bool First>

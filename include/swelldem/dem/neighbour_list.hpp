@@ -7,9 +7,10 @@
 // radii). Up to a few particles (EngineParams::all_pairs_max, e.g. the two-particle column) it holds
 // every pair, built once and never searched again.
 //
-// Designed for the force loop's two passes (engine.cpp): a build also indexes the list by particle
-// (which pair results act on each particle, in pair order), by chunk of particles (the pairs
-// (i, j) of each chunk, in blocks of kPairBlock) and lists the particles near each fixed wall. The
+// Designed for the force loop (engine.cpp): a build also indexes the list by chunk of particles
+// (the pairs (i, j) of each chunk, in blocks of kPairBlock), for the 2D layer's two passes by
+// particle (which pair results act on each particle, in pair order), and lists the particles near
+// each fixed wall. The
 // tangential history of the pairs present in both the old and the new list is carried over (a merge
 // of two sorted lists: deterministic). A plain aggregate: the engine reads its arrays in the hot loop.
 // In the 3D cell the cells are cubes, the history is a vector (three values per pair, x y z in a
@@ -31,8 +32,8 @@ namespace swelldem::dem {
 inline constexpr std::size_t kPairBlock = 512, kParticleBlock = 512;
 // The force loop's chunks of particles: pass 1 on a chunk's pairs (i, j), then pass 2 on its
 // particles, while pass 1's results are still in cache (a multiple of kParticleBlock). Threads
-// take whole chunks in the particle-wise loops; the 3D cell's are one block, so that a few
-// thousand spheres still make even shares (its force loop shares out blocks, engine.cpp).
+// take whole chunks; the 3D cell's are one block, so that a few thousand spheres still make even
+// shares (its force loop weighs its chunks by their work, engine_3d.hpp).
 inline constexpr std::size_t kChunk = 4 * kParticleBlock, kChunk3 = kParticleBlock;
 inline std::size_t blocks_of(std::size_t n, std::size_t block) { return (n + block - 1) / block; }
 
@@ -41,13 +42,13 @@ struct NeighbourList {
   // per pair in 2D, three (x, y, z) in 3D.
   std::vector<std::int32_t> pi, pj;
   std::vector<double> ft;
-  // By particle: particle i's entries are incidence[incidence_start[i] .. incidence_start[i+1]):
+  // By particle (2D only): particle i's entries are incidence[incidence_start[i] .. incidence_start[i+1]):
   // 2 c for a pair (i, j), 2 c + 1 for a pair (h, i), in increasing c.
   std::vector<std::int32_t> incidence_start, incidence;
   std::size_t chunk = kChunk;                // particles per chunk (kChunk; the 3D cell's engine sets kChunk3)
   std::vector<std::size_t> chunk_pairs;      // the first pair of each chunk of particles, and np
   std::vector<std::size_t> chunk_blocks;     // the first pair block of each chunk, and the number of pair blocks
-  std::vector<std::size_t> block_low_chunk;  // per particle block: the earliest chunk holding one of its pairs
+  std::vector<std::size_t> block_low_chunk;  // per particle block (2D): the earliest chunk holding one of its pairs
   // The particles near the fixed planes (left, right and bottom walls, bodies.hpp; in 3D the
   // cylinder, none, the floor) at the last build, in index order.
   std::array<std::vector<std::int32_t>, 3> wall_near;
@@ -68,7 +69,8 @@ struct NeighbourList {
   std::pair<std::vector<std::int32_t>, std::vector<std::int32_t>> search_3d(const Particles& p, double skin);
   void adopt(const Particles& p, const Walls& walls, double skin, std::vector<std::int32_t> new_i,
              std::vector<std::int32_t> new_j);
-  void index_pairs(std::size_t n);
+  void index_pairs(std::size_t n, bool by_particle);
+  void index_by_particle(std::size_t n);
   void index_walls(const Particles& p, const Walls& walls, double skin);
   // Scratch for the cell list.
   std::vector<std::int32_t> cell_start_, cell_items_;
