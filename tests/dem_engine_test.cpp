@@ -114,10 +114,10 @@ double collision_energy_error(const Collision& c, double dt, double* v_after = n
 }
 
 TEST(DemEngine, UndampedCollisionConservesEnergyToSecondOrder) {
-  const double a = std::sqrt(0.48 * 0.48 + 0.6 * 0.6 + 0.64 * 0.64);
+  // Unit lines: 0.6² + 0.8² = 1 and 0.48² + 0.6² + 0.64² = 1.
   for (const Collision& c : {Collision{ContactLaw::hertz_mindlin, kK0, 2, {0.6, 0.8, 0.0}},
                              Collision{ContactLaw::linear, 2e4, 2, {0.6, 0.8, 0.0}},
-                             Collision{ContactLaw::hertz_mindlin, kK0, 3, {0.48 / a, 0.6 / a, 0.64 / a}}}) {
+                             Collision{ContactLaw::hertz_mindlin, kK0, 3, {0.48, 0.6, 0.64}}}) {
     const std::string what = std::string(to_string(c.law)) + (c.dimension == 3 ? " 3D" : " 2D");
     const double dt = 4e-8;
     double v_after = 0;
