@@ -361,6 +361,190 @@ SWELLDEM_INLINE inline void cross_pair_forces_3d(const std::vector<std::int32_t>
   }
 }
 
+// The particles' arrays a wall contact reads (an Engine's), and the walls' stiffness.
+struct WallArrays3 {
+  const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *r, *k, *m;
+  const double *dvx, *dvy, *dvz;  // v(t+dt) - v(t+dt/2), predicted
+  double *fx, *fy, *fz, *tx, *ty, *tz;  // the particles' sums
+  double wall_k;                        // N/m^2; 0: a wall as stiff as its particle
+};
+
+WallArrays3 wall_arrays_3d(Particles& p, const std::vector<double>& dvx, const std::vector<double>& dvy,
+                           const std::vector<double>& dvz, double wall_k) {
+  return {p.x.data(),  p.y.data(),  p.z.data(),  p.vx.data(), p.vy.data(), p.vz.data(),
+          p.omega_x.data(), p.omega_y.data(), p.omega.data(), p.r.data(), p.k.data(), p.m.data(),
+          dvx.data(), dvy.data(), dvz.data(), p.fx.data(), p.fy.data(), p.fz.data(),
+          p.torque_x.data(), p.torque_y.data(), p.torque.data(), wall_k};
+}
+
+// A wall body's motion: its vertical velocity and that velocity's predicted change (the plate's).
+struct WallBody3 {
+  double vy, dvy;
+};
+
+// The contacts of one body with a block's particles, contiguous in k: the first stage's particle,
+// overlap and normal, then what the law gives.
+struct WallContacts3 {
+  std::int32_t i[kParticleBlock];
+  double delta[kParticleBlock], nx[kParticleBlock], ny[kParticleBlock], nz[kParticleBlock];
+  double hx[kParticleBlock], hy[kParticleBlock], hz[kParticleBlock];  // the history, read and updated
+  double fx[kParticleBlock], fy[kParticleBlock], fz[kParticleBlock];  // the force on the particle
+  double tx[kParticleBlock], ty[kParticleBlock], tz[kParticleBlock];  // its torque
+  double fn[kParticleBlock], kn[kParticleBlock];
+};
+
+// The candidates of a body in list order, for the first stage: each one's overlap, normal and
+// whether it touches.
+struct WallListed3 {
+  double delta[kParticleBlock], nx[kParticleBlock], nz[kParticleBlock];
+  std::int32_t touches[kParticleBlock];
+  std::int32_t place[kParticleBlock];
+};
+
+// The touching ones among the listed candidates at(0 .. count), in order (the pairs' running count).
+template <class At>
+SWELLDEM_INLINE inline std::size_t list_wall_contacts_3d(std::size_t count, const At& at, const WallListed3& l,
+                                                         double ny, WallContacts3& __restrict o) {
+  thread_local std::int32_t place[kParticleBlock];
+  std::size_t m = 0;
+  for (std::size_t c = 0; c < count; ++c) {
+    place[m] = static_cast<std::int32_t>(c);
+    m += static_cast<std::size_t>(l.touches[c]);
+  }
+  for (std::size_t k = 0; k < m; ++k) {
+    const auto c = static_cast<std::size_t>(place[k]);
+    o.i[k] = static_cast<std::int32_t>(at(c));
+    o.delta[k] = l.delta[c];
+    o.nx[k] = l.nx[c];
+    o.ny[k] = ny;
+    o.nz[k] = l.nz[c];
+  }
+  return m;
+}
+
+// First stage, the cylinder of radius R about x = z = R: overlap r - (R - rho), rho the centre's
+// distance to the axis, normal (x - R, 0, z - R) / rho.
+template <class At>
+SWELLDEM_INLINE inline std::size_t touching_cylinder_3d(std::size_t count, const At& at, const WallArrays3& a,
+                                                        double R, WallContacts3& __restrict o) {
+  thread_local WallListed3 l;
+  SWELLDEM_NO_PAIR_OVERLAP
+  for (std::size_t c = 0; c < count; ++c) {
+    const std::size_t i = at(c);
+    const double ex = a.x[i] - R, ez = a.z[i] - R, rho = std::sqrt(ex * ex + ez * ez);
+    const double delta = a.r[i] - (R - rho);
+    l.delta[c] = delta;
+    l.nx[c] = ex / rho;
+    l.nz[c] = ez / rho;
+    l.touches[c] = delta > 0.0;
+  }
+  return list_wall_contacts_3d(count, at, l, 0.0, o);
+}
+
+// First stage, a plane: overlap r - (offset - sign c), c the coordinate along its axis.
+template <class At>
+SWELLDEM_INLINE inline std::size_t touching_plane_3d(std::size_t count, const At& at, const WallArrays3& a,
+                                                     const Plane& pl, WallContacts3& __restrict o) {
+  thread_local WallListed3 l;
+  const double* coordinate = pl.axis == 0 ? a.x : a.y;
+  const double offset = pl.offset, sign = pl.sign, nx = pl.nx();
+  SWELLDEM_NO_PAIR_OVERLAP
+  for (std::size_t c = 0; c < count; ++c) {
+    const std::size_t i = at(c);
+    const double delta = a.r[i] - (offset - sign * coordinate[i]);
+    l.delta[c] = delta;
+    l.nx[c] = nx;
+    l.nz[c] = 0.0;
+    l.touches[c] = delta > 0.0;
+  }
+  return list_wall_contacts_3d(count, at, l, pl.ny(), o);
+}
+
+SWELLDEM_INLINE inline void drop_history(double* hist, std::size_t i) { hist[3 * i] = hist[3 * i + 1] = hist[3 * i + 2] = 0.0; }
+
+// The tangential histories of the m listed contacts, gathered into the second stage's input.
+SWELLDEM_INLINE inline void gather_wall_histories_3d(std::size_t m, const double* hist, WallContacts3& __restrict o) {
+  for (std::size_t k = 0; k < m; ++k) {
+    const double* h = hist + 3 * static_cast<std::size_t>(o.i[k]);
+    o.hx[k] = h[0];
+    o.hy[k] = h[1];
+    o.hz[k] = h[2];
+  }
+}
+
+// Second stage: each listed contact's kinematics handed to the law (the wall a body j at rest but
+// for its vertical motion, lever arm a = r - delta), contiguous in k and branch-free.
+template <class Law, bool Friction>
+SWELLDEM_INLINE inline void wall_contact_forces_3d(std::size_t m, const WallArrays3 a, const WallBody3 b,
+                                                   const ContactCoefficients q, WallContacts3& __restrict o) {
+  const double wall_k = a.wall_k;
+  SWELLDEM_NO_PAIR_OVERLAP
+  for (std::size_t k = 0; k < m; ++k) {
+    const auto i = static_cast<std::size_t>(o.i[k]);
+    const double delta = o.delta[k];
+    const Vec3 n{o.nx[k], o.ny[k], o.nz[k]};
+    const double kc = wall_k > 0 ? contact_stiffness(a.k[i], wall_k) : a.k[i];
+    const Vec3 dv{-a.vx[i], b.vy - a.vy[i], -a.vz[i]};
+    const double vn = (dv.x - a.dvx[i]) * n.x + (dv.y + b.dvy - a.dvy[i]) * n.y + (dv.z - a.dvz[i]) * n.z;
+    const double arm = a.r[i] - delta;  // lever arm to the wall
+    Vec3 vt{0.0, 0.0, 0.0}, h{0.0, 0.0, 0.0};
+    if constexpr (Friction) {
+      const Vec3 wn = cross({a.wx[i], a.wy[i], a.wz[i]}, n);
+      vt = tangential_part({dv.x - arm * wn.x, dv.y - arm * wn.y, dv.z - arm * wn.z}, n);
+      h = rotated_onto_plane({o.hx[k], o.hy[k], o.hz[k]}, n);
+    }
+    const ContactForce3 f = Law::template interact<Friction>(ContactKinematics3{true, kc, a.r[i], a.m[i], delta, vn, vt}, q, h);
+    o.fx[k] = -f.normal * n.x + f.tangential.x;
+    o.fy[k] = -f.normal * n.y + f.tangential.y;
+    o.fz[k] = -f.normal * n.z + f.tangential.z;
+    if constexpr (Friction) {
+      o.hx[k] = f.tangential.x;
+      o.hy[k] = f.tangential.y;
+      o.hz[k] = f.tangential.z;
+      const Vec3 nF = cross(n, f.tangential);
+      o.tx[k] = arm * nF.x;
+      o.ty[k] = arm * nF.y;
+      o.tz[k] = arm * nF.z;
+    }
+    o.fn[k] = f.normal;
+    o.kn[k] = f.stiffness;
+  }
+}
+
+// Third stage: each contact added to its particle's sums and histories and to the statistics, in
+// particle order. Returns the sum of the normal forces (the plate's force when the body is it).
+template <bool Friction>
+SWELLDEM_INLINE inline double add_wall_contacts_3d(std::size_t m, const WallArrays3 a, double* hist,
+                                                   const WallContacts3& o, ContactStats& s) {
+  double sum_fn = 0.0;
+  for (std::size_t k = 0; k < m; ++k) {
+    const auto i = static_cast<std::size_t>(o.i[k]);
+    a.fx[i] += o.fx[k];
+    a.fy[i] += o.fy[k];
+    a.fz[i] += o.fz[k];
+    if constexpr (Friction) {
+      hist[3 * i] = o.hx[k];
+      hist[3 * i + 1] = o.hy[k];
+      hist[3 * i + 2] = o.hz[k];
+      a.tx[i] += o.tx[k];
+      a.ty[i] += o.ty[k];
+      a.tz[i] += o.tz[k];
+    }
+    const double delta = o.delta[k];
+    s.kn_max = std::max(s.kn_max, o.kn[k]);
+    s.sum_normal_force += o.fn[k];
+    ++s.wall_contacts;
+    s.sum_overlap += delta;
+    s.sum_radius += a.r[i];
+    if (delta > s.max_overlap_ratio * a.r[i]) {
+      s.max_overlap_ratio = delta / a.r[i];
+      s.max_overlap_particle = static_cast<long>(i);
+    }
+    sum_fn += o.fn[k];
+  }
+  return sum_fn;
+}
+
 }  // namespace
 
 // The 3D force loop's split among T threads: thread t owns the particles of chunks
@@ -491,66 +675,51 @@ void Engine::forces_3d() {
 }
 
 // The walls in 3D: the cylinder (slot 0), the floor and the plate of particles [i0, i1)
-// (any plane of planes() that is present), with their statistics and the plate's force.
+// (any plane of planes() that is present), with their statistics and the plate's force. Body by
+// body, in that order (the order of a particle's wall forces), in the pairs' three stages: the
+// candidates' overlaps (the body's neighbour index in the block, or the whole block for the
+// moving plate) and the touching ones listed, the law on them alone (contiguous: it vectorises as
+// the pairs' does), then each added to its particle and to the statistics in particle order.
 template <class Law, bool Friction>
 void Engine::wall_forces_3d(std::size_t i0, std::size_t i1, ContactStats& s, double& plate_force) {
-  const Particles& p = p_;
   const Walls& W = params_.walls;
+  const WallArrays3 a = wall_arrays_3d(p_, dvx_, dvy_, dvz_, W.k);
   const ContactCoefficients q{eta_, kappa_, params_.mu_wall, dt_};
-  auto wall = [&](std::size_t i, double delta, const Vec3& n, double wvy, double wdvy, double* hist) SWELLDEM_INLINE {
-    const double kc = W.k > 0 ? contact_stiffness(p.k[i], W.k) : p.k[i];
-    const Vec3 dv{-p.vx[i], wvy - p.vy[i], -p.vz[i]};
-    const double vn = (dv.x - dvx_[i]) * n.x + (dv.y + wdvy - dvy_[i]) * n.y + (dv.z - dvz_[i]) * n.z;
-    const double a = p.r[i] - delta;  // lever arm to the wall
-    Vec3 vt{0.0, 0.0, 0.0}, h{0.0, 0.0, 0.0};
-    if constexpr (Friction) {
-      const Vec3 wn = cross({p.omega_x[i], p.omega_y[i], p.omega[i]}, n);
-      vt = tangential_part({dv.x - a * wn.x, dv.y - a * wn.y, dv.z - a * wn.z}, n);
-      h = rotated_onto_plane({hist[0], hist[1], hist[2]}, n);
-    }
-    const ContactForce3 f = Law::template interact<Friction>(ContactKinematics3{true, kc, p.r[i], p.m[i], delta, vn, vt}, q, h);
-    p_.fx[i] += -f.normal * n.x + f.tangential.x;
-    p_.fy[i] += -f.normal * n.y + f.tangential.y;
-    p_.fz[i] += -f.normal * n.z + f.tangential.z;
-    if constexpr (Friction) {
-      hist[0] = f.tangential.x;
-      hist[1] = f.tangential.y;
-      hist[2] = f.tangential.z;
-      const Vec3 nF = cross(n, f.tangential);
-      p_.torque_x[i] += a * nF.x;
-      p_.torque_y[i] += a * nF.y;
-      p_.torque[i] += a * nF.z;
-    }
-    s.kn_max = std::max(s.kn_max, f.stiffness);
-    s.sum_normal_force += f.normal;
-    ++s.wall_contacts;
-    s.sum_overlap += delta;
-    s.sum_radius += p.r[i];
-    if (delta > s.max_overlap_ratio * p.r[i]) {
-      s.max_overlap_ratio = delta / p.r[i];
-      s.max_overlap_particle = static_cast<long>(i);
-    }
-    return f.normal;
+  thread_local WallContacts3 o;
+  // The candidates of fixed body w in [i0, i1): its neighbour index's (a sorted range), or all.
+  auto candidates = [&](std::size_t w) -> std::pair<const std::int32_t*, std::size_t> {
+    if (w >= list_.wall_near.size()) return {nullptr, i1 - i0};
+    const std::vector<std::int32_t>& near = list_.wall_near[w];
+    const auto lo = std::lower_bound(near.begin(), near.end(), static_cast<std::int32_t>(i0));
+    const auto hi = std::lower_bound(lo, near.end(), static_cast<std::int32_t>(i1));
+    return {near.data() + (lo - near.begin()), static_cast<std::size_t>(hi - lo)};
   };
-  auto drop = [](double* hist) { hist[0] = hist[1] = hist[2] = 0.0; };
-  // The particles a fixed body's neighbour index lists in [i0, i1), or every one (the plate).
-  auto for_near = [&](std::size_t w, const auto& contact) {
-    if (w < list_.wall_near.size()) {
-      const std::vector<std::int32_t>& near = list_.wall_near[w];
-      for (auto it = std::lower_bound(near.begin(), near.end(), static_cast<std::int32_t>(i0));
-           it != near.end() && static_cast<std::size_t>(*it) < i1; ++it)
-        contact(static_cast<std::size_t>(*it));
-    } else {
-      for (std::size_t i = i0; i < i1; ++i) contact(i);
-    }
+  // One body: its touching candidates listed by `touching`, their forces added to the particles.
+  auto body = [&](std::size_t w, const WallBody3& b, const auto& touching) {
+    double* hist = ftw_[w].data();
+    const std::pair<const std::int32_t*, std::size_t> listed = candidates(w);
+    const std::int32_t* near = listed.first;
+    const std::size_t count = listed.second;
+    with_widest_simd([&]() SWELLDEM_INLINE {
+      const std::size_t m =
+          near ? touching(count, [near](std::size_t c) SWELLDEM_INLINE { return static_cast<std::size_t>(near[c]); })
+               : touching(count, [i0](std::size_t c) SWELLDEM_INLINE { return i0 + c; });
+      if constexpr (Friction) {
+        gather_wall_histories_3d(m, hist, o);
+        if (near)
+          for (std::size_t c = 0; c < count; ++c) drop_history(hist, static_cast<std::size_t>(near[c]));
+        else
+          std::fill(hist + 3 * i0, hist + 3 * i1, 0.0);
+      }
+      wall_contact_forces_3d<Law, Friction>(m, a, b, q, o);
+      const double fn = add_wall_contacts_3d<Friction>(m, a, hist, o, s);
+      if (w == 3) plate_force += fn;  // the plate's force (the block's only sum of it)
+    });
   };
   if (W.cylinder) {  // overlap r - (R - rho), normal radial outwards
     const double R = 0.5 * W.width;
-    for_near(0, [&](std::size_t i) {
-      const double ex = p.x[i] - R, ez = p.z[i] - R, rho = std::sqrt(ex * ex + ez * ez);
-      const double delta = p.r[i] - (R - rho);
-      if (delta > 0.0) wall(i, delta, {ex / rho, 0.0, ez / rho}, 0.0, 0.0, ftw_[0].data() + 3 * i);
-      else drop(ftw_[0].data() + 3 * i);
+    body(0, WallBody3{0.0, 0.0}, [&](std::size_t count, const auto& at) SWELLDEM_INLINE {
+      return touching_cylinder_3d(count, at, a, R, o);
     });
   }
   std::array<Plane, 4> bodies = planes(W, plate_);
@@ -558,15 +727,8 @@ void Engine::wall_forces_3d(std::size_t i0, std::size_t i1, ContactStats& s, dou
   for (std::size_t w = 0; w < bodies.size(); ++w) {
     const Plane& pl = bodies[w];
     if (!pl.present) continue;
-    const double* c = pl.axis == 0 ? p.x.data() : p.y.data();
-    for_near(w, [&](std::size_t i) {
-      const double delta = p.r[i] - (pl.offset - pl.sign * c[i]);
-      if (delta > 0.0) {
-        const double fn = wall(i, delta, {pl.nx(), pl.ny(), 0.0}, pl.vy, pl.dvy, ftw_[w].data() + 3 * i);
-        if (w == 3) plate_force += fn;
-      } else {
-        drop(ftw_[w].data() + 3 * i);
-      }
+    body(w, WallBody3{pl.vy, pl.dvy}, [&](std::size_t count, const auto& at) SWELLDEM_INLINE {
+      return touching_plane_3d(count, at, a, pl, o);
     });
   }
 }
