@@ -31,6 +31,10 @@
 #include <numeric>
 #include <vector>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 namespace swelldem::dem {
 namespace {
 
@@ -123,15 +127,17 @@ struct PairArrays3 {
   const std::int32_t *pi, *pj;
   const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *r, *k, *im;
   const double *dvx, *dvy, *dvz;  // v(t+dt) - v(t+dt/2), predicted
+  const double* xyzr;             // x, y, z, r of particle i at 4 i (a copy, 32-byte aligned)
   double* ft;                     // tangential history, three values per pair, updated
   double *fx, *fy, *fz, *tx, *ty, *tz;  // the particles' sums
 };
 
 PairArrays3 pair_arrays_3d(NeighbourList& list, Particles& p, const std::vector<double>& dvx,
-                           const std::vector<double>& dvy, const std::vector<double>& dvz) {
+                           const std::vector<double>& dvy, const std::vector<double>& dvz, const double* xyzr) {
   return {list.pi.data(), list.pj.data(), p.x.data(),       p.y.data(),       p.z.data(),     p.vx.data(),
           p.vy.data(),    p.vz.data(),    p.omega_x.data(), p.omega_y.data(), p.omega.data(), p.r.data(),
-          p.k.data(),     p.inv_m.data(), dvx.data(),       dvy.data(),       dvz.data(),     list.ft.data(),
+          p.k.data(),     p.inv_m.data(), dvx.data(),       dvy.data(),       dvz.data(),     xyzr,
+          list.ft.data(),
           p.fx.data(),    p.fy.data(),    p.fz.data(),      p.torque_x.data(), p.torque_y.data(), p.torque.data()};
 }
 
@@ -164,6 +170,94 @@ struct ListedPairs3 {
   std::int32_t place[kPairBlock];  // the touching ones' places in the block, in order
 };
 
+// The first stage's first loop: the separation of every listed pair pair_at(q0 .. count) and
+// whether it touches, x_j - x_i and (r_i + r_j)^2 > |x_j - x_i|^2.
+template <class PairAt>
+SWELLDEM_INLINE inline void listed_separations_generic_3d(std::size_t q0, std::size_t count, const PairAt& pair_at,
+                                                          const PairArrays3 a, ListedPairs3& __restrict l) {
+  SWELLDEM_NO_PAIR_OVERLAP
+  for (std::size_t q = q0; q < count; ++q) {
+    const std::size_t c = pair_at(q);
+    const std::int32_t i = a.pi[c], j = a.pj[c];
+    const double dx = a.x[j] - a.x[i], dy = a.y[j] - a.y[i], dz = a.z[j] - a.z[i];
+    const double rs = a.r[i] + a.r[j];
+    l.dx[q] = dx;
+    l.dy[q] = dy;
+    l.dz[q] = dz;
+    l.touches[q] = dx * dx + dy * dy + dz * dz < rs * rs;
+  }
+}
+
+// A block's pairs c0, c0 + 1, ... of the list (a thread's own pairs), as the first stage reads them.
+struct ListRange {
+  std::size_t c0;
+  std::size_t operator()(std::size_t k) const { return c0 + k; }
+};
+
+#if defined(__x86_64__)
+// The same for the pairs c0 .. c0 + count of the list, eight at a time with AVX-512: each
+// particle's x, y, z, r is one 32-byte load from the side-by-side copy, and eight of them are
+// turned into four vectors (x, y, z, r of eight pairs) by shuffles, in place of sixteen gathers
+// of single values. The same operations in the same order as the loop above, so the same bits.
+#define SWELLDEM_AVX512 __attribute__((target("avx512f")))
+// GCC 12 warns of the undefined vector its own intrinsics start from (its bug 105593, fixed in 13).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// Two particles' x, y, z, r in the low and high halves of one vector.
+SWELLDEM_AVX512 SWELLDEM_INLINE inline __m512d two_rows_avx512(const double* xyzr, std::int32_t k0, std::int32_t k1) {
+  const __m256d lo = _mm256_load_pd(xyzr + 4 * static_cast<std::size_t>(k0));
+  const __m256d hi = _mm256_load_pd(xyzr + 4 * static_cast<std::size_t>(k1));
+  return _mm512_insertf64x4(_mm512_castpd256_pd512(lo), hi, 1);
+}
+// x, y, z, r of the particles at[0 .. 8) as four vectors, lane k for at[k].
+SWELLDEM_AVX512 SWELLDEM_INLINE inline void columns_avx512(const double* xyzr, const std::int32_t* at, __m512d& x,
+                                                           __m512d& y, __m512d& z, __m512d& r) {
+  const __m512d z0 = two_rows_avx512(xyzr, at[0], at[2]), z1 = two_rows_avx512(xyzr, at[1], at[3]);
+  const __m512d z2 = two_rows_avx512(xyzr, at[4], at[6]), z3 = two_rows_avx512(xyzr, at[5], at[7]);
+  const __m512d t0 = _mm512_unpacklo_pd(z0, z1), t1 = _mm512_unpackhi_pd(z0, z1);  // x0 x1 z0 z1 | x2 x3 z2 z3
+  const __m512d t2 = _mm512_unpacklo_pd(z2, z3), t3 = _mm512_unpackhi_pd(z2, z3);  // and y, r likewise
+  x = _mm512_shuffle_f64x2(t0, t2, 0x88);
+  z = _mm512_shuffle_f64x2(t0, t2, 0xDD);
+  y = _mm512_shuffle_f64x2(t1, t3, 0x88);
+  r = _mm512_shuffle_f64x2(t1, t3, 0xDD);
+}
+
+SWELLDEM_AVX512 __attribute__((noinline)) void listed_separations_avx512(std::size_t c0, std::size_t count,
+                                                                       const PairArrays3 a, ListedPairs3& __restrict l) {
+  std::size_t q = 0;
+  for (; q + 8 <= count; q += 8) {
+    __m512d xi, yi, zi, ri, xj, yj, zj, rj;
+    columns_avx512(a.xyzr, a.pi + c0 + q, xi, yi, zi, ri);
+    columns_avx512(a.xyzr, a.pj + c0 + q, xj, yj, zj, rj);
+    const __m512d dx = _mm512_sub_pd(xj, xi), dy = _mm512_sub_pd(yj, yi), dz = _mm512_sub_pd(zj, zi);
+    const __m512d rs = _mm512_add_pd(ri, rj);
+    const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+    const __mmask8 touches = _mm512_cmp_pd_mask(d2, _mm512_mul_pd(rs, rs), _CMP_LT_OQ);
+    _mm512_storeu_pd(l.dx + q, dx);
+    _mm512_storeu_pd(l.dy + q, dy);
+    _mm512_storeu_pd(l.dz + q, dz);
+    const __m512i one = _mm512_maskz_mov_epi32(touches, _mm512_set1_epi32(1));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(l.touches + q), _mm512_castsi512_si256(one));
+  }
+  listed_separations_generic_3d(q, count, ListRange{c0}, a, l);
+}
+#pragma GCC diagnostic pop
+#undef SWELLDEM_AVX512
+#endif
+
+template <class PairAt>
+SWELLDEM_INLINE inline void listed_separations_3d(std::size_t count, const PairAt& pair_at, const PairArrays3 a,
+                                                  ListedPairs3& __restrict l) {
+  listed_separations_generic_3d(0, count, pair_at, a, l);
+}
+SWELLDEM_INLINE inline void listed_separations_3d(std::size_t count, const ListRange& range, const PairArrays3 a,
+                                                  ListedPairs3& __restrict l) {
+#if defined(__x86_64__)
+  if (widest_simd() == Simd::avx512) return listed_separations_avx512(range.c0, count, a, l);
+#endif
+  listed_separations_generic_3d(0, count, range, a, l);
+}
+
 // First stage: the touching pairs among pairs pair_at(0 .. count) (at most kPairBlock), listed in
 // that order (pair, i, j and their separation) for the second stage. In three loops without a
 // branch (about half of the listed pairs touch, at random: a branch would be mispredicted half the
@@ -175,17 +269,7 @@ SWELLDEM_INLINE inline std::size_t touching_pairs_3d(std::size_t count, const Pa
                                                      std::int32_t* __restrict touching, std::int32_t* __restrict ti,
                                                      std::int32_t* __restrict tj, TouchingOut3& __restrict o) {
   thread_local ListedPairs3 l;
-  SWELLDEM_NO_PAIR_OVERLAP
-  for (std::size_t q = 0; q < count; ++q) {
-    const std::size_t c = pair_at(q);
-    const std::int32_t i = a.pi[c], j = a.pj[c];
-    const double dx = a.x[j] - a.x[i], dy = a.y[j] - a.y[i], dz = a.z[j] - a.z[i];
-    const double rs = a.r[i] + a.r[j];
-    l.dx[q] = dx;
-    l.dy[q] = dy;
-    l.dz[q] = dz;
-    l.touches[q] = dx * dx + dy * dy + dz * dz < rs * rs;
-  }
+  listed_separations_3d(count, pair_at, a, l);
   std::size_t m = 0;
   for (std::size_t q = 0; q < count; ++q) {
     l.place[m] = static_cast<std::int32_t>(q);
@@ -327,7 +411,7 @@ SWELLDEM_INLINE inline ContactStats pair_forces_3d(std::size_t c0, std::size_t c
                                                    const ContactCoefficients q, std::size_t owned_end) {
   std::int32_t touching[kPairBlock], ti[kPairBlock], tj[kPairBlock];
   thread_local TouchingOut3 o;
-  const std::size_t m = touching_pairs_3d(c1 - c0, [c0](std::size_t k) { return c0 + k; }, a, touching, ti, tj, o);
+  const std::size_t m = touching_pairs_3d(c1 - c0, ListRange{c0}, a, touching, ti, tj, o);
   if constexpr (Friction) {
     gather_histories_3d(touching, m, a, o);
     std::fill(a.ft + 3 * c0, a.ft + 3 * c1, 0.0);
@@ -598,6 +682,24 @@ void Engine::split_force_loop_3d() {
   }
 }
 
+// x, y, z, r of every particle side by side (xyzr_, 32-byte aligned), for the first stage's loads.
+const double* Engine::side_by_side_positions_3d() {
+  const std::size_t n = p_.size();
+  xyzr_.resize(4 * n + 4);
+  auto* at = reinterpret_cast<double*>((reinterpret_cast<std::uintptr_t>(xyzr_.data()) + 31) & ~std::uintptr_t{31});
+  auto copy = [&](int t, int T) {
+    const auto [i0, i1] = particle_range(t, T);
+    for (std::size_t i = i0; i < i1; ++i) {
+      at[4 * i] = p_.x[i];
+      at[4 * i + 1] = p_.y[i];
+      at[4 * i + 2] = p_.z[i];
+      at[4 * i + 3] = p_.r[i];
+    }
+  };
+  team_.run(copy);
+  return at;
+}
+
 // The 3D force loop. Every particle's sum has one order, the pair order of its pairs, then its
 // walls: thread t sets its particles' sums to zero, adds the cross pairs of the threads before it
 // (their pairs (i, j) come first in pair order), then its own pairs block by block, each chunk's
@@ -607,7 +709,7 @@ void Engine::split_force_loop_3d() {
 template <class Law, bool Friction>
 void Engine::forces_3d() {
   const std::size_t n = p_.size();
-  const PairArrays3 a = pair_arrays_3d(list_, p_, dvx_, dvy_, dvz_);
+  const PairArrays3 a = pair_arrays_3d(list_, p_, dvx_, dvy_, dvz_, side_by_side_positions_3d());
   const ContactCoefficients coefficients{eta_, kappa_, params_.mu, dt_};
   split_force_loop_3d();
   chunk_contacts_.resize(list_.chunk_blocks.size() - 1);

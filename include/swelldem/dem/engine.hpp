@@ -218,6 +218,7 @@ class Engine {
   void split_force_loop_3d();
   template <class Law, bool Friction>
   void wall_forces_3d(std::size_t i0, std::size_t i1, ContactStats& s, double& plate_force);
+  const double* side_by_side_positions_3d();
   template <int Dim, bool Gravity, bool LocalDamping, bool Rotation, bool First>
   void kick(double h);
   template <int Dim, bool Gravity, bool LocalDamping, bool Rotation>
@@ -236,6 +237,7 @@ class Engine {
   KickLoop kick_first_ = nullptr, kick_second_ = nullptr;
   std::vector<double> dvx_, dvy_;  // a(t) dt/2 of the first half kick: the damping's velocity predictor
   std::vector<double> dvz_;        // 3D only
+  std::vector<double> xyzr_;       // 3D: x, y, z, r of each particle side by side, refreshed per force evaluation
   double plate_dv_ = 0.0;
   double eta_ = 0.0;    // normal damping coefficient from the restitution
   double kappa_ = 0.0;  // k_t / k_n
