@@ -1,16 +1,19 @@
 // The 3D cell's engine against closed forms: the Hertz pair along an oblique line and the overlap
 // with the floor and with the cylinder (r - (R - rho)), energy conservation of an undamped
 // collision in a 3D orientation and its second order, sticking, sliding and rolling on an incline
-// whose normal or whose slope is along no axis, and the same bits for one and two threads.
+// whose normal or whose slope is along no axis, and the same bits for one, two and three threads
+// and for each instruction set the CPU has.
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "swelldem/dem/engine.hpp"
 #include "swelldem/dem/oedometer.hpp"
+#include "swelldem/dem/widest_simd.hpp"
 #include "swelldem/error.hpp"
 
 namespace {
@@ -157,7 +160,14 @@ TEST(Dem3dEngine, SphereRollsWithoutSlipBelowThreeAndAHalfMu) {
 // A dense jittered lattice of 4 800 spheres in the cylinder (closer than a diameter: every sphere
 // starts in contact) under gravity, a loaded plate, friction and damping: 100 steps with one and
 // with two or three threads give the same bits while the packing moves and the list is rebuilt.
-TEST(Dem3dEngine, TwoOrThreeThreadsGiveTheBitsOfOne) {
+// A column of 4 800 spheres in the cylinder, loaded by a plate: 100 steps with list rebuilds, on
+// `threads` threads. Returns the state and the last step's statistics.
+struct ColumnRun {
+  EngineState state;
+  ContactStats stats;
+  std::vector<double> z0;  // the heights before
+};
+ColumnRun run_column(int threads) {
   const double D = 16e-3, R = 0.5 * D, pitch = 0.70e-3;
   Particles p;
   std::mt19937_64 rng(11);
@@ -176,28 +186,50 @@ TEST(Dem3dEngine, TwoOrThreeThreadsGiveTheBitsOfOne) {
   q.restitution = 0.5;
   q.local_damping = 0.3;
   q.walls = Walls{false, false, true, D, kK0, true};
-  auto run = [&](int threads) {
-    q.threads = threads;
-    Engine e(q, p);
-    e.plate() = Plate{true, top + 0.1e-3, 0.0, 1e-4, 5.0, 0.0};
-    for (int i = 0; i < 100; ++i) e.step();
-    EXPECT_EQ(e.threads(), threads);
-    EXPECT_GT(e.stats().pair_contacts, 4000);
-    EXPECT_GT(e.stats().wall_contacts, 100);
-    return std::pair{e.state(), e.stats()};
-  };
-  const auto [one, s1] = run(1);
-  for (int threads : {2, 3}) {  // pair blocks and particle blocks shared out by thread count: the same bits
-    const auto [two, s2] = run(threads);
-    for (auto field : {&Particles::x, &Particles::y, &Particles::z, &Particles::vx, &Particles::vy, &Particles::vz,
-                       &Particles::omega, &Particles::omega_x, &Particles::omega_y})
-      EXPECT_EQ(one.particles.*field, two.particles.*field) << threads << " threads";
-    EXPECT_EQ(one.plate.y, two.plate.y);
-    EXPECT_EQ(one.pair_ft, two.pair_ft);
-    EXPECT_EQ(one.wall_ft, two.wall_ft);
-    EXPECT_EQ(s1.sum_normal_force, s2.sum_normal_force);
-  }
-  EXPECT_NE(one.particles.z, p.z);  // it moved
+  q.threads = threads;
+  Engine e(q, p);
+  e.plate() = Plate{true, top + 0.1e-3, 0.0, 1e-4, 5.0, 0.0};
+  for (int i = 0; i < 100; ++i) e.step();
+  EXPECT_EQ(e.threads(), threads);
+  EXPECT_GT(e.stats().pair_contacts, 4000);
+  EXPECT_GT(e.stats().wall_contacts, 100);
+  return {e.state(), e.stats(), p.z};
 }
+
+void expect_same_bits(const ColumnRun& a, const ColumnRun& b, const std::string& what) {
+  for (auto field : {&Particles::x, &Particles::y, &Particles::z, &Particles::vx, &Particles::vy, &Particles::vz,
+                     &Particles::omega, &Particles::omega_x, &Particles::omega_y})
+    EXPECT_EQ(a.state.particles.*field, b.state.particles.*field) << what;
+  EXPECT_EQ(a.state.plate.y, b.state.plate.y) << what;
+  EXPECT_EQ(a.state.pair_ft, b.state.pair_ft) << what;
+  EXPECT_EQ(a.state.wall_ft, b.state.wall_ft) << what;
+  EXPECT_EQ(a.stats.sum_normal_force, b.stats.sum_normal_force) << what;
+  EXPECT_EQ(a.stats.max_overlap_ratio, b.stats.max_overlap_ratio) << what;
+}
+
+TEST(Dem3dEngine, TwoOrThreeThreadsGiveTheBitsOfOne) {
+  const ColumnRun one = run_column(1);
+  for (int threads : {2, 3})  // pair blocks and particle blocks shared out by thread count: the same bits
+    expect_same_bits(one, run_column(threads), std::to_string(threads) + " threads");
+  EXPECT_NE(one.state.particles.z, one.z0);  // it moved
+}
+
+#if defined(__x86_64__)
+// The hot loops compiled for AVX-512, AVX2 and baseline x86-64 (and the loops written for AVX-512
+// alone) give the same bits: the same column run with each set this CPU has.
+TEST(Dem3dEngine, EveryInstructionSetGivesTheSameBits) {
+  const Simd widest = cpu_simd();
+  const ColumnRun reference = run_column(1);
+  int compared = 0;
+  for (Simd narrower : {Simd::avx2, Simd::baseline}) {
+    if (static_cast<int>(narrower) >= static_cast<int>(widest)) continue;
+    limit_simd(narrower);
+    expect_same_bits(reference, run_column(1), narrower == Simd::avx2 ? "AVX2" : "baseline x86-64");
+    ++compared;
+  }
+  limit_simd(widest);
+  if (compared == 0) GTEST_SKIP() << "this CPU has no instruction set wider than baseline x86-64";
+}
+#endif
 
 }  // namespace
