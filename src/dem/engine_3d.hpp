@@ -222,41 +222,59 @@ SWELLDEM_AVX512 SWELLDEM_INLINE inline void columns_avx512(const double* xyzr, c
   r = _mm512_shuffle_f64x2(t1, t3, 0xDD);
 }
 
-SWELLDEM_AVX512 __attribute__((noinline)) void listed_separations_avx512(std::size_t c0, std::size_t count,
-                                                                       const PairArrays3 a, ListedPairs3& __restrict l) {
-  std::size_t q = 0;
+// The first stage for the pairs c0 .. c0 + count of the list, eight at a time with AVX-512: each
+// particle's x, y, z, r is one 32-byte load from the side-by-side copy, and eight of them are
+// turned into four vectors (x, y, z, r of eight pairs) by shuffles, in place of sixteen gathers
+// of single values; the touching ones are then packed to the front of each vector (compress) and
+// stored at the end of the list so far. The same operations in the same order as the generic
+// stage below, so the same bits and the same list.
+SWELLDEM_AVX512 __attribute__((noinline)) std::size_t touching_pairs_avx512(
+    std::size_t c0, std::size_t count, const PairArrays3 a, std::int32_t* __restrict touching,
+    std::int32_t* __restrict ti, std::int32_t* __restrict tj, TouchingOut3& __restrict o) {
+  std::size_t m = 0, q = 0;
+  const __m512i lane = _mm512_set_epi32(15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0);
+  // The eight int32 at `from` packed by `keep` and stored at `to` (eight written, popcount kept).
+  auto pack = [](__mmask16 keep, __m512i v, std::int32_t* to) SWELLDEM_AVX512 SWELLDEM_INLINE {
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(to), _mm512_castsi512_si256(_mm512_maskz_compress_epi32(keep, v)));
+  };
   for (; q + 8 <= count; q += 8) {
     __m512d xi, yi, zi, ri, xj, yj, zj, rj;
-    columns_avx512(a.xyzr, a.pi + c0 + q, xi, yi, zi, ri);
-    columns_avx512(a.xyzr, a.pj + c0 + q, xj, yj, zj, rj);
+    const std::int32_t *at_i = a.pi + c0 + q, *at_j = a.pj + c0 + q;
+    columns_avx512(a.xyzr, at_i, xi, yi, zi, ri);
+    columns_avx512(a.xyzr, at_j, xj, yj, zj, rj);
     const __m512d dx = _mm512_sub_pd(xj, xi), dy = _mm512_sub_pd(yj, yi), dz = _mm512_sub_pd(zj, zi);
     const __m512d rs = _mm512_add_pd(ri, rj);
     const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
     const __mmask8 touches = _mm512_cmp_pd_mask(d2, _mm512_mul_pd(rs, rs), _CMP_LT_OQ);
-    _mm512_storeu_pd(l.dx + q, dx);
-    _mm512_storeu_pd(l.dy + q, dy);
-    _mm512_storeu_pd(l.dz + q, dz);
-    const __m512i one = _mm512_maskz_mov_epi32(touches, _mm512_set1_epi32(1));
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(l.touches + q), _mm512_castsi512_si256(one));
+    _mm512_storeu_pd(o.dx + m, _mm512_maskz_compress_pd(touches, dx));
+    _mm512_storeu_pd(o.dy + m, _mm512_maskz_compress_pd(touches, dy));
+    _mm512_storeu_pd(o.dz + m, _mm512_maskz_compress_pd(touches, dz));
+    const auto c = static_cast<std::int32_t>(c0 + q);
+    pack(touches, _mm512_add_epi32(lane, _mm512_set1_epi32(c)), touching + m);
+    pack(touches, _mm512_castsi256_si512(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(at_i))), ti + m);
+    pack(touches, _mm512_castsi256_si512(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(at_j))), tj + m);
+    m += static_cast<std::size_t>(__builtin_popcount(touches));
   }
-  listed_separations_generic_3d(q, count, ListRange{c0}, a, l);
+  for (; q < count; ++q) {  // the last few
+    const std::size_t c = c0 + q;
+    const std::int32_t i = a.pi[c], j = a.pj[c];
+    const double dx = a.x[j] - a.x[i], dy = a.y[j] - a.y[i], dz = a.z[j] - a.z[i];
+    const double rs = a.r[i] + a.r[j];
+    if (dx * dx + dy * dy + dz * dz < rs * rs) {
+      touching[m] = static_cast<std::int32_t>(c);
+      ti[m] = i;
+      tj[m] = j;
+      o.dx[m] = dx;
+      o.dy[m] = dy;
+      o.dz[m] = dz;
+      ++m;
+    }
+  }
+  return m;
 }
 #pragma GCC diagnostic pop
 #undef SWELLDEM_AVX512
 #endif
-
-template <class PairAt>
-SWELLDEM_INLINE inline void listed_separations_3d(std::size_t count, const PairAt& pair_at, const PairArrays3 a,
-                                                  ListedPairs3& __restrict l) {
-  listed_separations_generic_3d(0, count, pair_at, a, l);
-}
-SWELLDEM_INLINE inline void listed_separations_3d(std::size_t count, const ListRange& range, const PairArrays3 a,
-                                                  ListedPairs3& __restrict l) {
-#if defined(__x86_64__)
-  if (widest_simd() == Simd::avx512) return listed_separations_avx512(range.c0, count, a, l);
-#endif
-  listed_separations_generic_3d(0, count, range, a, l);
-}
 
 // First stage: the touching pairs among pairs pair_at(0 .. count) (at most kPairBlock), listed in
 // that order (pair, i, j and their separation) for the second stage. In three loops without a
@@ -269,7 +287,7 @@ SWELLDEM_INLINE inline std::size_t touching_pairs_3d(std::size_t count, const Pa
                                                      std::int32_t* __restrict touching, std::int32_t* __restrict ti,
                                                      std::int32_t* __restrict tj, TouchingOut3& __restrict o) {
   thread_local ListedPairs3 l;
-  listed_separations_3d(count, pair_at, a, l);
+  listed_separations_generic_3d(0, count, pair_at, a, l);
   std::size_t m = 0;
   for (std::size_t q = 0; q < count; ++q) {
     l.place[m] = static_cast<std::int32_t>(q);
@@ -287,6 +305,14 @@ SWELLDEM_INLINE inline std::size_t touching_pairs_3d(std::size_t count, const Pa
     o.dz[k] = l.dz[q];
   }
   return m;
+}
+SWELLDEM_INLINE inline std::size_t touching_pairs_3d(std::size_t count, const ListRange& range, const PairArrays3 a,
+                                                     std::int32_t* __restrict touching, std::int32_t* __restrict ti,
+                                                     std::int32_t* __restrict tj, TouchingOut3& __restrict o) {
+#if defined(__x86_64__)
+  if (widest_simd() == Simd::avx512) return touching_pairs_avx512(range.c0, count, a, touching, ti, tj, o);
+#endif
+  return touching_pairs_3d<ListRange>(count, range, a, touching, ti, tj, o);
 }
 
 // The tangential histories of the m touching pairs, gathered into the second stage's input.
