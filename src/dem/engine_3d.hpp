@@ -155,6 +155,7 @@ inline Vec3 tangential_part(const Vec3& u, const Vec3& n) {
 // pair's record, and what the block's statistics sum.
 struct TouchingOut3 {
   double dx[kPairBlock], dy[kPairBlock], dz[kPairBlock];     // x_j - x_i, from the first stage
+  double ri[kPairBlock], rj[kPairBlock];                     // the radii of pi and pj, from the first stage
   double fx[kPairBlock], fy[kPairBlock], fz[kPairBlock];     // the force on pi
   double hx[kPairBlock], hy[kPairBlock], hz[kPairBlock];     // the tangential history, read and updated
   double tix[kPairBlock], tiy[kPairBlock], tiz[kPairBlock];  // the torque on pi
@@ -249,6 +250,8 @@ SWELLDEM_AVX512 __attribute__((noinline)) std::size_t touching_pairs_avx512(
     _mm512_storeu_pd(o.dx + m, _mm512_maskz_compress_pd(touches, dx));
     _mm512_storeu_pd(o.dy + m, _mm512_maskz_compress_pd(touches, dy));
     _mm512_storeu_pd(o.dz + m, _mm512_maskz_compress_pd(touches, dz));
+    _mm512_storeu_pd(o.ri + m, _mm512_maskz_compress_pd(touches, ri));
+    _mm512_storeu_pd(o.rj + m, _mm512_maskz_compress_pd(touches, rj));
     const auto c = static_cast<std::int32_t>(c0 + q);
     pack(touches, _mm512_add_epi32(lane, _mm512_set1_epi32(c)), touching + m);
     pack(touches, _mm512_castsi256_si512(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(at_i))), ti + m);
@@ -267,6 +270,8 @@ SWELLDEM_AVX512 __attribute__((noinline)) std::size_t touching_pairs_avx512(
       o.dx[m] = dx;
       o.dy[m] = dy;
       o.dz[m] = dz;
+      o.ri[m] = a.r[i];
+      o.rj[m] = a.r[j];
       ++m;
     }
   }
@@ -303,6 +308,8 @@ SWELLDEM_INLINE inline std::size_t touching_pairs_3d(std::size_t count, const Pa
     o.dx[k] = l.dx[q];
     o.dy[k] = l.dy[q];
     o.dz[k] = l.dz[q];
+    o.ri[k] = a.r[a.pi[c]];
+    o.rj[k] = a.r[a.pj[c]];
   }
   return m;
 }
@@ -337,18 +344,18 @@ SWELLDEM_INLINE inline void touching_forces_3d(const std::int32_t* __restrict ti
   for (std::size_t k = 0; k < m; ++k) {
     const std::int32_t i = ti[k], j = tj[k];
     const double dx = o.dx[k], dy = o.dy[k], dz = o.dz[k];
-    const double d2 = dx * dx + dy * dy + dz * dz, rs = a.r[i] + a.r[j];
+    const double d2 = dx * dx + dy * dy + dz * dz, rs = o.ri[k] + o.rj[k];
     const double sk = a.k[i] + a.k[j], sim = a.im[i] + a.im[j];  // one division, as in 2D
     const double s = 1.0 / (sk * rs * sim);
     const double kc = 2.0 * a.k[i] * a.k[j] * (rs * sim) * s;
-    const double rstar = a.r[i] * a.r[j] * (sk * sim) * s;
+    const double rstar = o.ri[k] * o.rj[k] * (sk * sim) * s;
     const double mstar = sk * rs * s;
     const double d = std::sqrt(d2), inv_d = 1.0 / d;
     const Vec3 n{dx * inv_d, dy * inv_d, dz * inv_d};
     const double delta = rs - d;
     const double vn = (a.vx[j] - a.vx[i] + a.dvx[j] - a.dvx[i]) * n.x + (a.vy[j] - a.vy[i] + a.dvy[j] - a.dvy[i]) * n.y +
                       (a.vz[j] - a.vz[i] + a.dvz[j] - a.dvz[i]) * n.z;
-    const double ai = a.r[i] - 0.5 * delta, aj = a.r[j] - 0.5 * delta;
+    const double ai = o.ri[k] - 0.5 * delta, aj = o.rj[k] - 0.5 * delta;
     Vec3 vt{0.0, 0.0, 0.0}, h{0.0, 0.0, 0.0};
     if constexpr (Friction) {
       const Vec3 W{ai * a.wx[i] + aj * a.wx[j], ai * a.wy[i] + aj * a.wy[j], ai * a.wz[i] + aj * a.wz[j]};
@@ -381,7 +388,7 @@ SWELLDEM_INLINE inline void touching_forces_3d(const std::int32_t* __restrict ti
     o.delta[k] = delta;
     o.kn[k] = f.stiffness;
     o.half_rs[k] = 0.5 * rs;
-    o.ratio[k] = delta / std::min(a.r[i], a.r[j]);
+    o.ratio[k] = delta / std::min(o.ri[k], o.rj[k]);
   }
 }
 
