@@ -143,6 +143,44 @@ void Engine::set_local_damping(double alpha) {
   select_force_loop();
 }
 
+namespace {
+// The smallest and largest of a[0 .. n) and the largest a[i] - b[i] (0 if none is larger), in
+// eight independent lanes (so that the loops vectorise), then across them: the same value in any
+// order.
+constexpr std::size_t kLanes = 8;
+template <class Better>
+double extreme(const double* __restrict a, std::size_t n, double start, Better better) {
+  double lane[kLanes];
+  for (double& v : lane) v = start;
+  std::size_t i = 0;
+  for (; i + kLanes <= n; i += kLanes)
+    for (std::size_t l = 0; l < kLanes; ++l) lane[l] = better(a[i + l], lane[l]) ? a[i + l] : lane[l];
+  for (; i < n; ++i) lane[0] = better(a[i], lane[0]) ? a[i] : lane[0];
+  double e = start;
+  for (double v : lane) e = better(v, e) ? v : e;
+  return e;
+}
+double lowest(const double* a, std::size_t n) {
+  return extreme(a, n, std::numeric_limits<double>::infinity(), [](double x, double y) { return x < y; });
+}
+double highest(const double* a, std::size_t n) {
+  return extreme(a, n, 0.0, [](double x, double y) { return x > y; });
+}
+double highest_difference(const double* __restrict a, const double* __restrict b, std::size_t n) {
+  double lane[kLanes] = {};
+  std::size_t i = 0;
+  for (; i + kLanes <= n; i += kLanes)
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      const double d = a[i + l] - b[i + l];
+      lane[l] = d > lane[l] ? d : lane[l];
+    }
+  for (; i < n; ++i) lane[0] = std::max(lane[0], a[i] - b[i]);
+  double e = 0.0;
+  for (double v : lane) e = std::max(e, v);
+  return e;
+}
+}  // namespace
+
 void Engine::materials_changed() {
   const std::size_t n = p_.size();
   struct Extremes {
@@ -152,16 +190,12 @@ void Engine::materials_changed() {
   std::vector<Extremes> parts(static_cast<std::size_t>(team_.size()));
   auto scan = [&](int t, int T) {  // minima and maxima: the same whatever the parts
     const auto [i0, i1] = particle_range(t, T);
-    Extremes e;
-    for (std::size_t i = i0; i < i1; ++i) {
-      e.m_min = std::min(e.m_min, p_.m[i]);
-      e.k_max = std::max(e.k_max, p_.k[i]);
-      e.r_min = std::min(e.r_min, p_.r[i]);
-      e.r_max = std::max(e.r_max, p_.r[i]);
-    }
-    if (have_build)
-      for (std::size_t i = i0; i < i1; ++i) e.growth = std::max(e.growth, p_.r[i] - list_.rb[i]);
-    parts[static_cast<std::size_t>(t)] = e;
+    Extremes& e = parts[static_cast<std::size_t>(t)];
+    e.m_min = lowest(p_.m.data() + i0, i1 - i0);
+    e.k_max = highest(p_.k.data() + i0, i1 - i0);
+    e.r_min = lowest(p_.r.data() + i0, i1 - i0);
+    e.r_max = highest(p_.r.data() + i0, i1 - i0);
+    if (have_build) e.growth = highest_difference(p_.r.data() + i0, list_.rb.data() + i0, i1 - i0);
   };
   team_.run(scan);
   double m_min = parts[0].m_min, k_max = parts[0].k_max, r_min = parts[0].r_min, r_max = parts[0].r_max,

@@ -3,7 +3,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "swelldem/dem/widest_simd.hpp"
+
 namespace swelldem::dem {
+namespace {
+// to[i] = from[i] * factor, i < n (one array at a time: a loop the compiler vectorises, for the
+// widest instruction set the CPU has; one multiplication, the same bits in each).
+SWELLDEM_INLINE inline void scale(const double* __restrict from, double factor, double* __restrict to, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) to[i] = from[i] * factor;
+}
+}  // namespace
 
 Growth::Growth(const SwellingLaw& swelling, const SofteningLaw& softening, const Particles& p)
     : swelling_(swelling), softening_(softening), r0_(p.r), m0_(p.m), inv_m0_(p.inv_m), inv_I0_(p.inv_I), k0_(p.k) {}
@@ -26,13 +35,13 @@ void Growth::update(Engine& engine) {
   const double inv_vol = 1.0 / volume, inv_inertia = inv_vol / (f * f);  // I = 2/5 m r²
   Particles& p = engine.particles();
   engine.update_particles([&](std::size_t i0, std::size_t i1) {
-    for (std::size_t i = i0; i < i1; ++i) {
-      p.r[i] = r0_[i] * f;
-      p.m[i] = m0_[i] * volume;
-      p.inv_m[i] = inv_m0_[i] * inv_vol;
-      p.inv_I[i] = inv_I0_[i] * inv_inertia;
-      p.k[i] = k0_[i] * kr;
-    }
+    with_widest_simd([&]() SWELLDEM_INLINE {
+      scale(r0_.data() + i0, f, p.r.data() + i0, i1 - i0);
+      scale(m0_.data() + i0, volume, p.m.data() + i0, i1 - i0);
+      scale(inv_m0_.data() + i0, inv_vol, p.inv_m.data() + i0, i1 - i0);
+      scale(inv_I0_.data() + i0, inv_inertia, p.inv_I.data() + i0, i1 - i0);
+      scale(k0_.data() + i0, kr, p.k.data() + i0, i1 - i0);
+    });
   });
   engine.materials_changed();
 }
