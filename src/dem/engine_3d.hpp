@@ -12,7 +12,16 @@
 // chunks of particles and compute the pairs (i, j) of their own i; a pair whose j another thread
 // owns (a cross pair: a few per cent, at the shares' borders) is computed first, in a round of its
 // own, and its force on j added by j's owner before that owner's own pairs, where it comes in pair
-// order. So every particle's sum is the same bits for any thread count.
+// order. So every particle's sum is the same bits for any thread count. The walls (cylinder,
+// floor, plate) go through the same three stages, body by body: the touching candidates listed,
+// the law on them contiguous, then added to their particles.
+//
+// On a CPU with AVX-512 the listing of a thread's own pairs is written with intrinsics: each
+// particle's x, y, z, r is one 32-byte load from a side-by-side copy (xyzr_, refreshed at each
+// evaluation), eight pairs' are turned into vectors by shuffles in place of gathers of single
+// values, and the touching pairs are packed to the front of each vector (compress). The same
+// operations in the same order as the generic loops, so the same bits (a test runs the engine with
+// each instruction set the CPU has and compares).
 //
 // Geometry (y vertical). Pair (i, j): n = (x_j - x_i) / |x_j - x_i|, overlap delta = r_i + r_j - d,
 // lever arms a_i = r_i - delta/2, a_j = r_j - delta/2. The slip velocity of j's contact point
@@ -715,22 +724,16 @@ void Engine::split_force_loop_3d() {
   }
 }
 
-// x, y, z, r of every particle side by side (xyzr_, 32-byte aligned), for the first stage's loads.
-const double* Engine::side_by_side_positions_3d() {
-  const std::size_t n = p_.size();
-  xyzr_.resize(4 * n + 4);
-  auto* at = reinterpret_cast<double*>((reinterpret_cast<std::uintptr_t>(xyzr_.data()) + 31) & ~std::uintptr_t{31});
-  auto copy = [&](int t, int T) {
-    const auto [i0, i1] = particle_range(t, T);
-    for (std::size_t i = i0; i < i1; ++i) {
-      at[4 * i] = p_.x[i];
-      at[4 * i + 1] = p_.y[i];
-      at[4 * i + 2] = p_.z[i];
-      at[4 * i + 3] = p_.r[i];
-    }
-  };
-  team_.run(copy);
-  return at;
+// x, y, z, r of particles [i0, i1) side by side in `rows` (4 i), for the listing's loads by rows.
+// Each thread copies its own particles in the first round of an evaluation: the cross pairs' round
+// with T > 1 (whose listing is the generic one, which reads no row), else the only round.
+inline void copy_rows_3d(const Particles& p, std::size_t i0, std::size_t i1, double* __restrict rows) {
+  for (std::size_t i = i0; i < i1; ++i) {
+    rows[4 * i] = p.x[i];
+    rows[4 * i + 1] = p.y[i];
+    rows[4 * i + 2] = p.z[i];
+    rows[4 * i + 3] = p.r[i];
+  }
 }
 
 // The 3D force loop. Every particle's sum has one order, the pair order of its pairs, then its
@@ -742,7 +745,9 @@ const double* Engine::side_by_side_positions_3d() {
 template <class Law, bool Friction>
 void Engine::forces_3d() {
   const std::size_t n = p_.size();
-  const PairArrays3 a = pair_arrays_3d(list_, p_, dvx_, dvy_, dvz_, side_by_side_positions_3d());
+  xyzr_.resize(4 * n + 4);  // 32-byte aligned rows
+  auto* rows = reinterpret_cast<double*>((reinterpret_cast<std::uintptr_t>(xyzr_.data()) + 31) & ~std::uintptr_t{31});
+  const PairArrays3 a = pair_arrays_3d(list_, p_, dvx_, dvy_, dvz_, rows);
   const ContactCoefficients coefficients{eta_, kappa_, params_.mu, dt_};
   split_force_loop_3d();
   chunk_contacts_.resize(list_.chunk_blocks.size() - 1);
@@ -752,6 +757,7 @@ void Engine::forces_3d() {
   if (team_.size() > 1) {
     auto cross_round = [&](int t, int) {
       const auto u = static_cast<std::size_t>(t);
+      copy_rows_3d(p_, std::min(n, force_chunks_[u] * list_.chunk), std::min(n, force_chunks_[u + 1] * list_.chunk), rows);
       with_widest_simd([&]() SWELLDEM_INLINE {
         cross_pair_forces_3d<Law, Friction>(cross_pairs_[u], a, coefficients, cross_forces_[u]);
       });
@@ -763,6 +769,7 @@ void Engine::forces_3d() {
     const auto u = static_cast<std::size_t>(t);
     const std::size_t k0 = force_chunks_[u], k1 = force_chunks_[u + 1];
     const std::size_t i0 = std::min(n, k0 * list_.chunk), i1 = std::min(n, k1 * list_.chunk);
+    if (team_.size() == 1) copy_rows_3d(p_, i0, i1, rows);
     auto zero = [&](double* sum) { std::fill(sum + i0, sum + i1, 0.0); };
     zero(a.fx);
     zero(a.fy);

@@ -14,7 +14,7 @@
 //   integrator ........... src/dem/engine.cpp, Engine::step (velocity Verlet), Engine::kick<Dim, Gravity, LocalDamping, Rotation>
 //   the 3D cell .......... src/dem/engine_3d.hpp: the 3D kick, drift and force loop (Engine::forces_3d:
 //                          pair_forces_3d adds each pair to its particles, wall_forces_3d the cylinder,
-//                          floor and plate)
+//                          floor and plate; touching_pairs_avx512 the listing with AVX-512)
 //   construction ......... src/dem/engine_setup.cpp (state, settings, time step, the measures)
 //   measures ............. dem/measures.hpp (contact statistics, kinetic energy, unbalanced force, gaps)
 //   growth / softening ... dem/growth.hpp (the hook the drivers call after each step)
@@ -218,7 +218,6 @@ class Engine {
   void split_force_loop_3d();
   template <class Law, bool Friction>
   void wall_forces_3d(std::size_t i0, std::size_t i1, ContactStats& s, double& plate_force);
-  const double* side_by_side_positions_3d();
   template <int Dim, bool Gravity, bool LocalDamping, bool Rotation, bool First>
   void kick(double h);
   template <int Dim, bool Gravity, bool LocalDamping, bool Rotation>
