@@ -180,13 +180,13 @@ struct ListedPairs3 {
   std::int32_t place[kPairBlock];  // the touching ones' places in the block, in order
 };
 
-// The first stage's first loop: the separation of every listed pair pair_at(q0 .. count) and
+// The first stage's first loop: the separation of every listed pair pair_at(0 .. count) and
 // whether it touches, x_j - x_i and (r_i + r_j)^2 > |x_j - x_i|^2.
 template <class PairAt>
-SWELLDEM_INLINE inline void listed_separations_generic_3d(std::size_t q0, std::size_t count, const PairAt& pair_at,
-                                                          const PairArrays3 a, ListedPairs3& __restrict l) {
+SWELLDEM_INLINE inline void listed_separations_3d(std::size_t count, const PairAt& pair_at, const PairArrays3 a,
+                                                  ListedPairs3& __restrict l) {
   SWELLDEM_NO_PAIR_OVERLAP
-  for (std::size_t q = q0; q < count; ++q) {
+  for (std::size_t q = 0; q < count; ++q) {
     const std::size_t c = pair_at(q);
     const std::int32_t i = a.pi[c], j = a.pj[c];
     const double dx = a.x[j] - a.x[i], dy = a.y[j] - a.y[i], dz = a.z[j] - a.z[i];
@@ -205,10 +205,6 @@ struct ListRange {
 };
 
 #if defined(__x86_64__)
-// The same for the pairs c0 .. c0 + count of the list, eight at a time with AVX-512: each
-// particle's x, y, z, r is one 32-byte load from the side-by-side copy, and eight of them are
-// turned into four vectors (x, y, z, r of eight pairs) by shuffles, in place of sixteen gathers
-// of single values. The same operations in the same order as the loop above, so the same bits.
 #define SWELLDEM_AVX512 __attribute__((target("avx512f")))
 // GCC 12 warns of the undefined vector its own intrinsics start from (its bug 105593, fixed in 13).
 #pragma GCC diagnostic push
@@ -237,7 +233,7 @@ SWELLDEM_AVX512 SWELLDEM_INLINE inline void columns_avx512(const double* xyzr, c
 // turned into four vectors (x, y, z, r of eight pairs) by shuffles, in place of sixteen gathers
 // of single values; the touching ones are then packed to the front of each vector (compress) and
 // stored at the end of the list so far. The same operations in the same order as the generic
-// stage below, so the same bits and the same list.
+// stage (touching_pairs_3d below), so the same bits and the same list.
 SWELLDEM_AVX512 __attribute__((noinline)) std::size_t touching_pairs_avx512(
     std::size_t c0, std::size_t count, const PairArrays3 a, std::int32_t* __restrict touching,
     std::int32_t* __restrict ti, std::int32_t* __restrict tj, TouchingOut3& __restrict o) {
@@ -301,7 +297,7 @@ SWELLDEM_INLINE inline std::size_t touching_pairs_3d(std::size_t count, const Pa
                                                      std::int32_t* __restrict touching, std::int32_t* __restrict ti,
                                                      std::int32_t* __restrict tj, TouchingOut3& __restrict o) {
   thread_local ListedPairs3 l;
-  listed_separations_generic_3d(0, count, pair_at, a, l);
+  listed_separations_3d(count, pair_at, a, l);
   std::size_t m = 0;
   for (std::size_t q = 0; q < count; ++q) {
     l.place[m] = static_cast<std::int32_t>(q);
