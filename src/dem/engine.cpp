@@ -139,6 +139,21 @@ SWELLDEM_INLINE inline ContactStats pair_statistics(std::size_t c0, std::size_t 
   return s;
 }
 
+// One wall contact of particle i (radius r, overlap delta, normal force fn, stiffness kn) added to
+// a block's statistics, in the 2D layer's and the 3D cell's wall loops alike.
+SWELLDEM_INLINE inline void add_wall_contact(ContactStats& s, std::size_t i, double r, double delta, double fn,
+                                             double kn) {
+  s.kn_max = std::max(s.kn_max, kn);
+  s.sum_normal_force += fn;
+  ++s.wall_contacts;
+  s.sum_overlap += delta;
+  s.sum_radius += r;
+  if (delta > s.max_overlap_ratio * r) {
+    s.max_overlap_ratio = delta / r;
+    s.max_overlap_particle = static_cast<long>(i);
+  }
+}
+
 // The statistics of the pairs' blocks in order, then of the walls' blocks in order; the plate's force.
 ContactStats block_totals(const std::vector<ContactStats>& pair_blocks, const std::vector<ContactStats>& wall_blocks,
                           const std::vector<double>& plate_blocks, double& plate_force) {
@@ -444,15 +459,7 @@ void Engine::wall_forces(std::size_t i0, std::size_t i1, ContactStats& s, double
     }
     fx[i] += fxi;
     fy[i] += fyi;
-    s.kn_max = std::max(s.kn_max, f.stiffness);
-    s.sum_normal_force += f.normal;
-    ++s.wall_contacts;
-    s.sum_overlap += delta;
-    s.sum_radius += r[i];
-    if (delta > s.max_overlap_ratio * r[i]) {
-      s.max_overlap_ratio = delta / r[i];
-      s.max_overlap_particle = static_cast<long>(i);
-    }
+    add_wall_contact(s, i, r[i], delta, f.normal, f.stiffness);
     return f.normal;
   };
   // The planes in order (left, right, bottom, plate: the order a particle's wall forces add in).

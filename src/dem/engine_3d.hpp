@@ -198,6 +198,16 @@ SWELLDEM_INLINE inline void listed_separations_3d(std::size_t count, const PairA
   }
 }
 
+// Whether a thread's own pairs are listed by rows (touching_pairs_avx512): then, and only then,
+// each evaluation copies the particles' x, y, z, r side by side.
+inline bool listing_by_rows() {
+#if defined(__x86_64__)
+  return widest_simd() == Simd::avx512;
+#else
+  return false;
+#endif
+}
+
 // A block's pairs c0, c0 + 1, ... of the list (a thread's own pairs), as the first stage reads them.
 struct ListRange {
   std::size_t c0;
@@ -322,19 +332,21 @@ SWELLDEM_INLINE inline std::size_t touching_pairs_3d(std::size_t count, const Li
                                                      std::int32_t* __restrict touching, std::int32_t* __restrict ti,
                                                      std::int32_t* __restrict tj, TouchingOut3& __restrict o) {
 #if defined(__x86_64__)
-  if (widest_simd() == Simd::avx512) return touching_pairs_avx512(range.c0, count, a, touching, ti, tj, o);
+  if (listing_by_rows()) return touching_pairs_avx512(range.c0, count, a, touching, ti, tj, o);
 #endif
   return touching_pairs_3d<ListRange>(count, range, a, touching, ti, tj, o);
 }
 
-// The tangential histories of the m touching pairs, gathered into the second stage's input.
-SWELLDEM_INLINE inline void gather_histories_3d(const std::int32_t* __restrict touching, std::size_t m,
-                                                const PairArrays3 a, TouchingOut3& __restrict o) {
+// The tangential histories (x, y, z at 3 c) of the m contacts at[0 .. m), gathered into the
+// second stage's input (a pair's or a wall contact's).
+SWELLDEM_INLINE inline void gather_histories_3d(const std::int32_t* __restrict at, std::size_t m,
+                                                const double* __restrict hist, double* __restrict hx,
+                                                double* __restrict hy, double* __restrict hz) {
   for (std::size_t k = 0; k < m; ++k) {
-    const double* h = a.ft + 3 * static_cast<std::size_t>(touching[k]);
-    o.hx[k] = h[0];
-    o.hy[k] = h[1];
-    o.hz[k] = h[2];
+    const double* h = hist + 3 * static_cast<std::size_t>(at[k]);
+    hx[k] = h[0];
+    hy[k] = h[1];
+    hz[k] = h[2];
   }
 }
 
@@ -451,7 +463,7 @@ SWELLDEM_INLINE inline ContactStats pair_forces_3d(std::size_t c0, std::size_t c
   thread_local TouchingOut3 o;
   const std::size_t m = touching_pairs_3d(c1 - c0, ListRange{c0}, a, touching, ti, tj, o);
   if constexpr (Friction) {
-    gather_histories_3d(touching, m, a, o);
+    gather_histories_3d(touching, m, a.ft, o.hx, o.hy, o.hz);
     std::fill(a.ft + 3 * c0, a.ft + 3 * c1, 0.0);
   }
   touching_forces_3d<Law, Friction>(ti, tj, m, a, q, o);
@@ -473,7 +485,7 @@ SWELLDEM_INLINE inline void cross_pair_forces_3d(const std::vector<std::int32_t>
     const std::size_t count = std::min(kPairBlock, cross.size() - b0);
     auto pair_at = [at](std::size_t k) { return static_cast<std::size_t>(at[k]); };
     const std::size_t m = touching_pairs_3d(count, pair_at, a, touching, ti, tj, o);
-    if constexpr (Friction) gather_histories_3d(touching, m, a, o);
+    if constexpr (Friction) gather_histories_3d(touching, m, a.ft, o.hx, o.hy, o.hz);
     touching_forces_3d<Law, Friction>(ti, tj, m, a, q, o);
     for (std::size_t k = 0; k < m; ++k) {
       CrossPairForce f{static_cast<std::size_t>(tj[k]), {-o.fx[k], -o.fy[k], -o.fz[k]}, {0.0, 0.0, 0.0}};
@@ -520,21 +532,20 @@ struct WallContacts3 {
 struct WallListed3 {
   double delta[kParticleBlock], nx[kParticleBlock], nz[kParticleBlock];
   std::int32_t touches[kParticleBlock];
-  std::int32_t place[kParticleBlock];
+  std::int32_t place[kParticleBlock];  // the touching ones' places among the candidates, in order
 };
 
 // The touching ones among the listed candidates at(0 .. count), in order (the pairs' running count).
 template <class At>
-SWELLDEM_INLINE inline std::size_t list_wall_contacts_3d(std::size_t count, const At& at, const WallListed3& l,
+SWELLDEM_INLINE inline std::size_t list_wall_contacts_3d(std::size_t count, const At& at, WallListed3& __restrict l,
                                                          double ny, WallContacts3& __restrict o) {
-  thread_local std::int32_t place[kParticleBlock];
   std::size_t m = 0;
   for (std::size_t c = 0; c < count; ++c) {
-    place[m] = static_cast<std::int32_t>(c);
+    l.place[m] = static_cast<std::int32_t>(c);
     m += static_cast<std::size_t>(l.touches[c]);
   }
   for (std::size_t k = 0; k < m; ++k) {
-    const auto c = static_cast<std::size_t>(place[k]);
+    const auto c = static_cast<std::size_t>(l.place[k]);
     o.i[k] = static_cast<std::int32_t>(at(c));
     o.delta[k] = l.delta[c];
     o.nx[k] = l.nx[c];
@@ -583,16 +594,6 @@ SWELLDEM_INLINE inline std::size_t touching_plane_3d(std::size_t count, const At
 }
 
 SWELLDEM_INLINE inline void drop_history(double* hist, std::size_t i) { hist[3 * i] = hist[3 * i + 1] = hist[3 * i + 2] = 0.0; }
-
-// The tangential histories of the m listed contacts, gathered into the second stage's input.
-SWELLDEM_INLINE inline void gather_wall_histories_3d(std::size_t m, const double* hist, WallContacts3& __restrict o) {
-  for (std::size_t k = 0; k < m; ++k) {
-    const double* h = hist + 3 * static_cast<std::size_t>(o.i[k]);
-    o.hx[k] = h[0];
-    o.hy[k] = h[1];
-    o.hz[k] = h[2];
-  }
-}
 
 // Second stage: each listed contact's kinematics handed to the law (the wall a body j at rest but
 // for its vertical motion, lever arm a = r - delta), contiguous in k and branch-free.
@@ -652,16 +653,7 @@ SWELLDEM_INLINE inline double add_wall_contacts_3d(std::size_t m, const WallArra
       a.ty[i] += o.ty[k];
       a.tz[i] += o.tz[k];
     }
-    const double delta = o.delta[k];
-    s.kn_max = std::max(s.kn_max, o.kn[k]);
-    s.sum_normal_force += o.fn[k];
-    ++s.wall_contacts;
-    s.sum_overlap += delta;
-    s.sum_radius += a.r[i];
-    if (delta > s.max_overlap_ratio * a.r[i]) {
-      s.max_overlap_ratio = delta / a.r[i];
-      s.max_overlap_particle = static_cast<long>(i);
-    }
+    add_wall_contact(s, i, a.r[i], o.delta[k], o.fn[k], o.kn[k]);
     sum_fn += o.fn[k];
   }
   return sum_fn;
@@ -722,8 +714,10 @@ void Engine::split_force_loop_3d() {
 
 // x, y, z, r of particles [i0, i1) side by side in `rows` (4 i), for the listing's loads by rows.
 // Each thread copies its own particles in the first round of an evaluation: the cross pairs' round
-// with T > 1 (whose listing is the generic one, which reads no row), else the only round.
+// with T > 1 (whose listing is the generic one, which reads no row), else the only round. Nothing
+// to copy when the pairs are not listed by rows.
 inline void copy_rows_3d(const Particles& p, std::size_t i0, std::size_t i1, double* __restrict rows) {
+  if (!listing_by_rows()) return;
   for (std::size_t i = i0; i < i1; ++i) {
     rows[4 * i] = p.x[i];
     rows[4 * i + 1] = p.y[i];
@@ -741,7 +735,7 @@ inline void copy_rows_3d(const Particles& p, std::size_t i0, std::size_t i1, dou
 template <class Law, bool Friction>
 void Engine::forces_3d() {
   const std::size_t n = p_.size();
-  xyzr_.resize(4 * n + 4);  // 32-byte aligned rows
+  if (listing_by_rows()) xyzr_.resize(4 * n + 4);  // 32-byte aligned rows (copy_rows_3d)
   auto* rows = reinterpret_cast<double*>((reinterpret_cast<std::uintptr_t>(xyzr_.data()) + 31) & ~std::uintptr_t{31});
   const PairArrays3 a = pair_arrays_3d(list_, p_, dvx_, dvy_, dvz_, rows);
   const ContactCoefficients coefficients{eta_, kappa_, params_.mu, dt_};
@@ -843,7 +837,7 @@ void Engine::wall_forces_3d(std::size_t i0, std::size_t i1, ContactStats& s, dou
           near ? touching(count, [near](std::size_t c) SWELLDEM_INLINE { return static_cast<std::size_t>(near[c]); })
                : touching(count, [i0](std::size_t c) SWELLDEM_INLINE { return i0 + c; });
       if constexpr (Friction) {
-        gather_wall_histories_3d(m, hist, o);
+        gather_histories_3d(o.i, m, hist, o.hx, o.hy, o.hz);
         if (near)
           for (std::size_t c = 0; c < count; ++c) drop_history(hist, static_cast<std::size_t>(near[c]));
         else
