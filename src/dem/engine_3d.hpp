@@ -216,9 +216,12 @@ struct ListRange {
 
 #if defined(__x86_64__)
 #define SWELLDEM_AVX512 __attribute__((target("avx512f")))
-// GCC 12 warns of the undefined vector its own intrinsics start from (its bug 105593, fixed in 13).
+// GCC 12 warns of the undefined vector its own intrinsics start from (its bug 105593, fixed in 13);
+// clang has no such warning (and would warn of the unknown name).
+#if !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 // Two particles' x, y, z, r in the low and high halves of one vector.
 SWELLDEM_AVX512 SWELLDEM_INLINE inline __m512d two_rows_avx512(const double* xyzr, std::int32_t k0, std::int32_t k1) {
   const __m256d lo = _mm256_load_pd(xyzr + 4 * static_cast<std::size_t>(k0));
@@ -292,7 +295,9 @@ SWELLDEM_AVX512 __attribute__((noinline)) std::size_t touching_pairs_avx512(
   }
   return m;
 }
+#if !defined(__clang__)
 #pragma GCC diagnostic pop
+#endif
 #undef SWELLDEM_AVX512
 #endif
 
