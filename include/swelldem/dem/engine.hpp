@@ -236,7 +236,7 @@ class Engine {
   KickLoop kick_first_ = nullptr, kick_second_ = nullptr;
   std::vector<double> dvx_, dvy_;  // a(t) dt/2 of the first half kick: the damping's velocity predictor
   std::vector<double> dvz_;        // 3D only
-  std::vector<double> xyzr_;       // 3D: x, y, z, r of each particle side by side, refreshed per force evaluation
+  std::vector<double> xyzr_;       // 3D with AVX-512: x, y, z, r of each particle side by side, copied per force evaluation
   double plate_dv_ = 0.0;
   double eta_ = 0.0;    // normal damping coefficient from the restitution
   double kappa_ = 0.0;  // k_t / k_n
