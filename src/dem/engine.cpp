@@ -34,20 +34,28 @@ inline double sgn(double v) { return (v > 0.0 ? 1.0 : 0.0) - (v < 0.0 ? 1.0 : 0.
 // predictor the scheme stays second order.
 void Engine::evaluate_forces() {
   if (forces_valid_) return;
-  if (list_.need_build) list_.build(p_, params_.walls, skin_, params_.all_pairs_max);
+  build_list_if_needed();
   dt_ = 0.0;  // first evaluation: no tangential increment
+  sums_zeroed_ = false;
   (this->*forces_)();
   estimate_dt();
   forces_valid_ = true;
 }
 
+// The Verlet list built again when a particle moved too far (the drift's check) or the plate did
+// (checked here, so also when a caller moved it).
+void Engine::build_list_if_needed() {
+  if (list_.need_build || list_.plate_moved(plate_, skin_))
+    list_.build(p_, params_.walls, plate_, skin_, params_.all_pairs_max);
+}
+
 void Engine::step() {
   evaluate_forces();
   const double h = dt_;
-  (this->*kick_first_)(0.5 * h);
-  drift(h);
-  if (list_.need_build) list_.build(p_, params_.walls, skin_, params_.all_pairs_max);
+  (this->*kick_drift_)(h);
+  build_list_if_needed();
   (this->*forces_)();
+  sums_zeroed_ = false;
   (this->*kick_second_)(0.5 * h);
   time_ += h;
   ++steps_;
@@ -192,13 +200,18 @@ void Engine::kick(double h) {
     });
   };
   team_.run(particles);
-  if (plate_.active) {  // the plate is weightless: only the load and the particles act on it
-    double F = plate_.contact_force - plate_.load;
-    if constexpr (LocalDamping) F -= alpha * std::abs(F) * sgn(plate_.v);
-    const double a = F / plate_.mass * h;
-    plate_.v += a;
-    if constexpr (First) plate_dv_ = a;
-  }
+  kick_plate<LocalDamping, First>(h);
+}
+
+template <bool LocalDamping, bool First>
+void Engine::kick_plate(double h) {
+  if (!plate_.active) return;
+  // The plate is weightless: only the load and the particles act on it.
+  double F = plate_.contact_force - plate_.load;
+  if constexpr (LocalDamping) F -= params_.local_damping * std::abs(F) * sgn(plate_.v);
+  const double a = F / plate_.mass * h;
+  plate_.v += a;
+  if constexpr (First) plate_dv_ = a;
 }
 
 namespace {
@@ -246,6 +259,44 @@ void Engine::drift(double h) {
   };
   team_.run(particles);
   if (far.load(std::memory_order_relaxed)) list_.need_build = true;
+}
+
+// The first half kick and the drift: v(t + dt/2), then x(t + dt). In 3D one pass does both, block
+// by block, so that the drift reads the velocities the kick has just written while they are in the
+// first-level cache; it also sets the force and torque sums to zero (the kick read them for the
+// last time, the force loop adds to them next). Each particle gets the operations of the kick and
+// the drift apart, so the same bits.
+template <int Dim, bool Gravity, bool LocalDamping, bool Rotation>
+void Engine::kick_drift(double h) {
+  if (Dim == 2 || list_.all_pairs) {
+    kick<Dim, Gravity, LocalDamping, Rotation, true>(0.5 * h);
+    drift(h);
+    return;
+  }
+  constexpr std::size_t kBlock = 256;  // particles: their kicked arrays fit the first-level cache
+  const double alpha = params_.local_damping, reach = 0.5 * skin_ - list_.max_growth;
+  const Vec3 g{params_.gx, params_.gy, params_.gz};
+  std::atomic<bool> far{!(reach > 0.0)};
+  auto particles = [&](int t, int T) {
+    const auto range = particle_range(t, T);  // not a structured binding: clang 14 cannot capture one
+    bool moved = false;
+    for (std::size_t i0 = range.first; i0 < range.second; i0 += kBlock) {
+      const std::size_t i1 = std::min(range.second, i0 + kBlock);
+      with_widest_simd([&]() SWELLDEM_INLINE {
+        kick_particles_3d<Gravity, LocalDamping, Rotation, true>(i0, i1, p_, dvx_, dvy_, dvz_, g, alpha, 0.5 * h);
+        moved |= drift_particles_3d(i1 - i0, p_.x.data() + i0, p_.y.data() + i0, p_.z.data() + i0, p_.vx.data() + i0,
+                                    p_.vy.data() + i0, p_.vz.data() + i0, list_.xb.data() + i0, list_.yb.data() + i0,
+                                    list_.zb.data() + i0, reach, h);
+        zero_sums_3d<Rotation>(i0, i1, p_);
+      });
+    }
+    if (moved) far.store(true, std::memory_order_relaxed);
+  };
+  team_.run(particles);
+  kick_plate<LocalDamping, true>(0.5 * h);
+  if (plate_.active) plate_.y += plate_.v * h;
+  if (far.load(std::memory_order_relaxed)) list_.need_build = true;
+  sums_zeroed_ = true;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -463,8 +514,7 @@ void Engine::wall_forces(std::size_t i0, std::size_t i1, ContactStats& s, double
     return f.normal;
   };
   // The planes in order (left, right, bottom, plate: the order a particle's wall forces add in).
-  // The neighbour list indexes the particles near each fixed one at its build (wall_near); the
-  // plate moves: every particle is looked at.
+  // The neighbour list indexes the particles near each at its build (wall_near).
   std::array<Plane, 4> bodies = planes(W, plate_);
   bodies[3].dvy = pdv;
   for (std::size_t w = 0; w < bodies.size(); ++w) {
@@ -484,14 +534,10 @@ void Engine::wall_forces(std::size_t i0, std::size_t i1, ContactStats& s, double
           hist[i] = 0.0;
         }
       };
-      if (w < list_.wall_near.size()) {
-        const std::vector<std::int32_t>& near = list_.wall_near[w];
-        for (auto q = std::lower_bound(near.begin(), near.end(), static_cast<std::int32_t>(i0));
-             q != near.end() && static_cast<std::size_t>(*q) < i1; ++q)
-          contact(static_cast<std::size_t>(*q));
-      } else {
-        for (std::size_t i = i0; i < i1; ++i) contact(i);
-      }
+      const std::vector<std::int32_t>& near = list_.wall_near[w];
+      for (auto q = std::lower_bound(near.begin(), near.end(), static_cast<std::int32_t>(i0));
+           q != near.end() && static_cast<std::size_t>(*q) < i1; ++q)
+        contact(static_cast<std::size_t>(*q));
     };
     if (pl.sign > 0) on_particles(std::true_type{});
     else on_particles(std::false_type{});
@@ -528,7 +574,7 @@ void Engine::select_force_loop() {
 
 template <int Dim, bool Gravity, bool LocalDamping, bool Rotation>
 void Engine::pick_kicks() {
-  kick_first_ = &Engine::kick<Dim, Gravity, LocalDamping, Rotation, true>;
+  kick_drift_ = &Engine::kick_drift<Dim, Gravity, LocalDamping, Rotation>;
   kick_second_ = &Engine::kick<Dim, Gravity, LocalDamping, Rotation, false>;
 }
 

@@ -130,6 +130,15 @@ SWELLDEM_INLINE inline bool drift_particles_3d(std::size_t n, double* __restrict
   return far;
 }
 
+// The force and torque sums of particles [i0, i1) set to zero, for the force loop to add to.
+template <bool Torques>
+SWELLDEM_INLINE inline void zero_sums_3d(std::size_t i0, std::size_t i1, Particles& p) {
+  for (std::vector<double>* sum : {&p.fx, &p.fy, &p.fz}) std::fill(sum->data() + i0, sum->data() + i1, 0.0);
+  if constexpr (Torques)
+    for (std::vector<double>* sum : {&p.torque_x, &p.torque_y, &p.torque})
+      std::fill(sum->data() + i0, sum->data() + i1, 0.0);
+}
+
 // The arrays the 3D force loop reads and writes (an Engine's). Each touching pair adds its force
 // and torques to its particles' sums at once (in pair order: the order of every particle's sum).
 struct PairArrays3 {
@@ -732,10 +741,10 @@ inline void copy_rows_3d(const Particles& p, std::size_t i0, std::size_t i1, dou
 }
 
 // The 3D force loop. Every particle's sum has one order, the pair order of its pairs, then its
-// walls: thread t sets its particles' sums to zero, adds the cross pairs of the threads before it
-// (their pairs (i, j) come first in pair order), then its own pairs block by block, each chunk's
-// walls as soon as the chunk's pairs are done (a chunk's particles have no pair in a later chunk
-// but as its i). With T > 1 a first round computes every thread's cross pairs. Both rounds split
+// walls: thread t sets its particles' sums to zero (unless kick_drift did), adds the cross pairs
+// of the threads before it (their pairs (i, j) come first in pair order), then its own pairs block
+// by block, each chunk's walls as soon as the chunk's pairs are done (a chunk's particles have no
+// pair in a later chunk but as its i). With T > 1 a first round computes every thread's cross pairs. Both rounds split
 // as split_force_loop_3d does; no sum depends on T.
 template <class Law, bool Friction>
 void Engine::forces_3d() {
@@ -765,15 +774,7 @@ void Engine::forces_3d() {
     const std::size_t k0 = force_chunks_[u], k1 = force_chunks_[u + 1];
     const std::size_t i0 = std::min(n, k0 * list_.chunk), i1 = std::min(n, k1 * list_.chunk);
     if (team_.size() == 1) copy_rows_3d(p_, i0, i1, rows);
-    auto zero = [&](double* sum) { std::fill(sum + i0, sum + i1, 0.0); };
-    zero(a.fx);
-    zero(a.fy);
-    zero(a.fz);
-    if constexpr (Friction) {
-      zero(a.tx);
-      zero(a.ty);
-      zero(a.tz);
-    }
+    if (!sums_zeroed_) zero_sums_3d<Friction>(i0, i1, p_);
     for (std::size_t v = 0; v < u; ++v)
       for (const CrossPairForce& f : cross_forces_[v])
         if (f.j >= i0 && f.j < i1) {
@@ -814,18 +815,17 @@ void Engine::forces_3d() {
 // The walls in 3D: the cylinder (slot 0), the floor and the plate of particles [i0, i1)
 // (any plane of planes() that is present), with their statistics and the plate's force. Body by
 // body, in that order (the order of a particle's wall forces), in the pairs' three stages: the
-// candidates' overlaps (the body's neighbour index in the block, or the whole block for the
-// moving plate) and the touching ones listed, the law on them alone (contiguous: it vectorises as
-// the pairs' does), then each added to its particle and to the statistics in particle order.
+// candidates' overlaps (the body's neighbour index in the block) and the touching ones listed,
+// the law on them alone (contiguous: it vectorises as the pairs' does), then each added to its
+// particle and to the statistics in particle order.
 template <class Law, bool Friction>
 void Engine::wall_forces_3d(std::size_t i0, std::size_t i1, ContactStats& s, double& plate_force) {
   const Walls& W = params_.walls;
   const WallArrays3 a = wall_arrays_3d(p_, dvx_, dvy_, dvz_, W.k);
   const ContactCoefficients q{eta_, kappa_, params_.mu_wall, dt_};
   thread_local WallContacts3 o;
-  // The candidates of fixed body w in [i0, i1): its neighbour index's (a sorted range), or all.
+  // The candidates of body w in [i0, i1): its neighbour index's (a sorted range).
   auto candidates = [&](std::size_t w) -> std::pair<const std::int32_t*, std::size_t> {
-    if (w >= list_.wall_near.size()) return {nullptr, i1 - i0};
     const std::vector<std::int32_t>& near = list_.wall_near[w];
     const auto lo = std::lower_bound(near.begin(), near.end(), static_cast<std::int32_t>(i0));
     const auto hi = std::lower_bound(lo, near.end(), static_cast<std::int32_t>(i1));
@@ -839,14 +839,10 @@ void Engine::wall_forces_3d(std::size_t i0, std::size_t i1, ContactStats& s, dou
     const std::size_t count = listed.second;
     with_widest_simd([&]() SWELLDEM_INLINE {
       const std::size_t m =
-          near ? touching(count, [near](std::size_t c) SWELLDEM_INLINE { return static_cast<std::size_t>(near[c]); })
-               : touching(count, [i0](std::size_t c) SWELLDEM_INLINE { return i0 + c; });
+          touching(count, [near](std::size_t c) SWELLDEM_INLINE { return static_cast<std::size_t>(near[c]); });
       if constexpr (Friction) {
         gather_histories_3d(o.i, m, hist, o.hx, o.hy, o.hz);
-        if (near)
-          for (std::size_t c = 0; c < count; ++c) drop_history(hist, static_cast<std::size_t>(near[c]));
-        else
-          std::fill(hist + 3 * i0, hist + 3 * i1, 0.0);
+        for (std::size_t c = 0; c < count; ++c) drop_history(hist, static_cast<std::size_t>(near[c]));
       }
       wall_contact_forces_3d<Law, Friction>(m, a, b, q, o);
       const double fn = add_wall_contacts_3d<Friction>(m, a, hist, o, s);

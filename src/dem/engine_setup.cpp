@@ -183,36 +183,28 @@ double highest_difference(const double* __restrict a, const double* __restrict b
 
 void Engine::materials_changed() {
   const std::size_t n = p_.size();
-  struct Extremes {
-    double m_min = std::numeric_limits<double>::infinity(), k_max = 0, r_min = m_min, r_max = 0, growth = 0;
-  };
-  const bool have_build = list_.rb.size() == n;
-  std::vector<Extremes> parts(static_cast<std::size_t>(team_.size()));
-  auto scan = [&](int t, int T) {  // minima and maxima: the same whatever the parts
-    const auto [i0, i1] = particle_range(t, T);
-    Extremes& e = parts[static_cast<std::size_t>(t)];
-    e.m_min = lowest(p_.m.data() + i0, i1 - i0);
-    e.k_max = highest(p_.k.data() + i0, i1 - i0);
-    e.r_min = lowest(p_.r.data() + i0, i1 - i0);
-    e.r_max = highest(p_.r.data() + i0, i1 - i0);
-    if (have_build) e.growth = highest_difference(p_.r.data() + i0, list_.rb.data() + i0, i1 - i0);
-  };
-  team_.run(scan);
-  double m_min = parts[0].m_min, k_max = parts[0].k_max, r_min = parts[0].r_min, r_max = parts[0].r_max,
-         growth = parts[0].growth;
-  for (const Extremes& e : parts) {
-    m_min = std::min(m_min, e.m_min);
-    k_max = std::max(k_max, e.k_max);
-    r_min = std::min(r_min, e.r_min);
-    r_max = std::max(r_max, e.r_max);
-    growth = std::max(growth, e.growth);
+  MaterialExtremes e{lowest(p_.m.data(), n), highest(p_.k.data(), n), lowest(p_.r.data(), n), highest(p_.r.data(), n)};
+  materials_changed(e);
+}
+
+void Engine::materials_changed(const MaterialExtremes& e) {
+  const std::size_t n = p_.size();
+  double growth = 0.0;
+  if (list_.rb.size() == n) {
+    std::vector<double> parts(static_cast<std::size_t>(team_.size()), 0.0);
+    auto scan = [&](int t, int T) {  // a maximum: the same whatever the parts
+      const auto [i0, i1] = particle_range(t, T);
+      parts[static_cast<std::size_t>(t)] = highest_difference(p_.r.data() + i0, list_.rb.data() + i0, i1 - i0);
+    };
+    team_.run(scan);
+    growth = *std::max_element(parts.begin(), parts.end());
   }
-  m_min_ = m_min;
+  m_min_ = e.m_min;
   list_.max_growth = growth;
   // Floor of k_n,max: the stiffest possible wall contact (largest radius, stiffest particle, wall) at a small overlap.
-  const double kc = contact_stiffness(k_max, std::max(k_max, params_.walls.k));
-  const double delta = params_.dt_floor_overlap * r_min;
-  kn_floor_ = with_contact_law(params_.law, [&](auto law) { return law.normal(kc, r_max, delta).stiffness; });
+  const double kc = contact_stiffness(e.k_max, std::max(e.k_max, params_.walls.k));
+  const double delta = params_.dt_floor_overlap * e.r_min;
+  kn_floor_ = with_contact_law(params_.law, [&](auto law) { return law.normal(kc, e.r_max, delta).stiffness; });
 }
 
 void Engine::set_gravity(double gx, double gy, double gz) {

@@ -15,7 +15,11 @@ SWELLDEM_INLINE inline void scale(const double* __restrict from, double factor, 
 }  // namespace
 
 Growth::Growth(const SwellingLaw& swelling, const SofteningLaw& softening, const Particles& p)
-    : swelling_(swelling), softening_(softening), r0_(p.r), m0_(p.m), inv_m0_(p.inv_m), inv_I0_(p.inv_I), k0_(p.k) {}
+    : swelling_(swelling), softening_(softening), r0_(p.r), m0_(p.m), inv_m0_(p.inv_m), inv_I0_(p.inv_I), k0_(p.k) {
+  if (p.size() == 0) return;
+  extremes0_ = {*std::ranges::min_element(m0_), *std::ranges::max_element(k0_), *std::ranges::min_element(r0_),
+                *std::ranges::max_element(r0_)};
+}
 
 void Growth::apply(Engine& engine, double x) {
   if (x == x_) return;  // no stiffness or radius update when x did not change
@@ -43,7 +47,11 @@ void Growth::update(Engine& engine) {
       scale(k0_.data() + i0, kr, p.k.data() + i0, i1 - i0);
     });
   });
-  engine.materials_changed();
+  // Each array is scaled by one positive factor, and rounding is monotone (a <= b gives
+  // fl(a f) <= fl(b f)): the scaled arrays' extremes are the x = 0 extremes scaled, bit for bit,
+  // so the engine need not scan for them.
+  const Engine::MaterialExtremes& e0 = extremes0_;
+  engine.materials_changed({e0.m_min * volume, e0.k_max * kr, e0.r_min * f, e0.r_max * f});
 }
 
 }  // namespace swelldem::dem

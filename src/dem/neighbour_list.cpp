@@ -9,7 +9,8 @@
 
 namespace swelldem::dem {
 
-void NeighbourList::build(const Particles& p, const Walls& walls, double skin, std::size_t all_pairs_max) {
+void NeighbourList::build(const Particles& p, const Walls& walls, const Plate& plate, double skin,
+                          std::size_t all_pairs_max) {
   const std::size_t n = p.size();
   need_build = false;
   if (n <= all_pairs_max) {  // e.g. the two-particle column: all pairs, built once, never searched again
@@ -20,7 +21,7 @@ void NeighbourList::build(const Particles& p, const Walls& walls, double skin, s
         all_i.push_back(static_cast<std::int32_t>(i));
         all_j.push_back(static_cast<std::int32_t>(j));
       }
-    adopt(p, walls, skin, std::move(all_i), std::move(all_j));
+    adopt(p, walls, plate, skin, std::move(all_i), std::move(all_j));
     return;
   }
   if (first_non_finite(p) >= 0) {  // the guards report it; keep the old list
@@ -28,7 +29,12 @@ void NeighbourList::build(const Particles& p, const Walls& walls, double skin, s
     return;
   }
   auto [new_i, new_j] = p.dimension == 3 ? search_3d(p, skin) : search(p, skin);
-  adopt(p, walls, skin, std::move(new_i), std::move(new_j));
+  adopt(p, walls, plate, skin, std::move(new_i), std::move(new_j));
+}
+
+bool NeighbourList::plate_moved(const Plate& plate, double skin) const {
+  if (all_pairs || !plate.active) return false;  // every particle is near; no plate to touch
+  return !plate_at_build.active || !(std::abs(plate.y - plate_at_build.y) < 0.5 * skin);
 }
 
 // Cell list (cell = largest diameter + skin) -> the pairs i < j closer than r_i + r_j + skin,
@@ -155,7 +161,8 @@ std::pair<std::vector<std::int32_t>, std::vector<std::int32_t>> NeighbourList::s
 
 // The new list replaces the old; the tangential history of pairs present in both is carried over
 // (merge of two sorted lists: deterministic).
-void NeighbourList::adopt(const Particles& p, const Walls& walls, double skin, std::vector<std::int32_t> new_i,
+void NeighbourList::adopt(const Particles& p, const Walls& walls, const Plate& plate, double skin,
+                          std::vector<std::int32_t> new_i,
                           std::vector<std::int32_t> new_j) {
   const std::size_t width = p.dimension == 3 ? 3 : 1;  // history values per pair
   std::vector<double> new_ft(width * new_i.size(), 0.0);
@@ -174,7 +181,7 @@ void NeighbourList::adopt(const Particles& p, const Walls& walls, double skin, s
   pj = std::move(new_j);
   ft = std::move(new_ft);
   index_pairs(p.size(), p.dimension == 2);
-  index_walls(p, walls, skin);
+  index_walls(p, walls, plate, skin);
   xb = p.x;
   yb = p.y;
   zb = p.z;
@@ -223,14 +230,16 @@ void NeighbourList::index_by_particle(std::size_t n) {
   }
 }
 
-// The particles that may touch the left, right and bottom walls before the next build: those
-// within a skin of them now (until then every particle moves and grows by less than skin/2). With
-// every pair listed (a few particles, never searched again), every particle.
-void NeighbourList::index_walls(const Particles& p, const Walls& W, double skin) {
+// The particles that may touch the left, right and bottom walls and the plate before the next
+// build: those within a skin of them now (until then every particle moves and grows by less than
+// skin/2, and the plate moves less than skin/2). With every pair listed (a few particles, never
+// searched again), every particle.
+void NeighbourList::index_walls(const Particles& p, const Walls& W, const Plate& plate, double skin) {
   const double reach = all_pairs ? std::numeric_limits<double>::infinity() : skin;
-  const std::array<Plane, 4> fixed = planes(W, Plate{});
+  const std::array<Plane, 4> bodies = planes(W, plate);
+  plate_at_build = plate;
   for (std::size_t w = 0; w < wall_near.size(); ++w) {
-    const Plane& pl = fixed[w];
+    const Plane& pl = bodies[w];
     const double* c = pl.axis == 0 ? p.x.data() : p.y.data();
     const double offset = pl.offset;
     std::vector<std::int32_t>& near = wall_near[w];

@@ -140,9 +140,16 @@ class Engine {
   // One velocity-Verlet step of size dt(): half kick, drift, neighbour check, forces, half kick; then dt is re-estimated.
   void step();
 
-  // Call after changing r, m, inv_m, inv_I or k (the growth hook does): updates the time-step
-  // floor and the skin budget (radius growth counts against the Verlet skin).
+  // Call after changing r, m, inv_m, inv_I or k: updates the time-step floor and the skin budget
+  // (radius growth counts against the Verlet skin). Finds the extremes below by a scan.
   void materials_changed();
+  // The smallest mass and radius, the largest stiffness and radius of the particles.
+  struct MaterialExtremes {
+    double m_min, k_max, r_min, r_max;
+  };
+  // The same, for a caller that knows the extremes (the growth hook: its x = 0 extremes scaled);
+  // they must be those of the particles' arrays, bit for bit.
+  void materials_changed(const MaterialExtremes& extremes);
   // Calls update(i0, i1) on disjoint ranges covering the particles [0, size()), on the engine's
   // threads, and returns when all are done: for per-particle updates (the growth hook), which must
   // write particles of their own range only (then nothing depends on the thread count).
@@ -220,9 +227,14 @@ class Engine {
   void wall_forces_3d(std::size_t i0, std::size_t i1, ContactStats& s, double& plate_force);
   template <int Dim, bool Gravity, bool LocalDamping, bool Rotation, bool First>
   void kick(double h);
+  template <bool LocalDamping, bool First>
+  void kick_plate(double h);
+  template <int Dim, bool Gravity, bool LocalDamping, bool Rotation>
+  void kick_drift(double h);
   template <int Dim, bool Gravity, bool LocalDamping, bool Rotation>
   void pick_kicks();
   void drift(double h);
+  void build_list_if_needed();
   using ForceLoop = void (Engine::*)();
   using KickLoop = void (Engine::*)(double);
   void select_force_loop();
@@ -233,7 +245,7 @@ class Engine {
   Particles p_;
   Plate plate_;
   ForceLoop forces_ = nullptr;
-  KickLoop kick_first_ = nullptr, kick_second_ = nullptr;
+  KickLoop kick_drift_ = nullptr, kick_second_ = nullptr;
   std::vector<double> dvx_, dvy_;  // a(t) dt/2 of the first half kick: the damping's velocity predictor
   std::vector<double> dvz_;        // 3D only
   std::vector<double> xyzr_;       // 3D with AVX-512: x, y, z, r of each particle side by side, copied per force evaluation
@@ -245,6 +257,7 @@ class Engine {
   double skin_ = 0.0;
   double m_min_ = 0.0, kn_floor_ = 0.0;
   bool forces_valid_ = false;
+  bool sums_zeroed_ = false;  // the force and torque sums are zero (kick_drift did it for the force loop)
   ContactStats stats_;
   WorkerTeam team_;
 

@@ -5,9 +5,11 @@
 // constant density (m = m0 (1 + alpha_r x), I = 2/5 m r²) and eq. 2
 // (k = k0 [beta_k + (1 - beta_k) e^(-gamma_k x)]) to every particle, from the
 // values each had at x = 0, then tells the engine (time-step floor, Verlet
-// skin budget). The walls keep their stiffness. An unchanged x costs nothing.
+// skin budget), handing it the extremes it knows from x = 0. The walls keep
+// their stiffness. An unchanged x costs nothing.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "swelldem/dem/engine.hpp"
@@ -38,6 +40,9 @@ class Growth {
   SwellingLaw swelling_;
   SofteningLaw softening_;
   std::vector<double> r0_, m0_, inv_m0_, inv_I0_, k0_;
+  static constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  // Of m0_, k0_ and r0_; with no particle, what the engine's scan finds.
+  Engine::MaterialExtremes extremes0_{kInfinity, 0.0, kInfinity, 0.0};
   double x_ = 0.0;
   double dx_per_step_ = 0.0;
   long last_step_ = 0;

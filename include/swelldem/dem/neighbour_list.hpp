@@ -10,8 +10,9 @@
 // Designed for the force loop (engine.cpp): a build also indexes the list by chunk of particles
 // (the pairs (i, j) of each chunk, in blocks of kPairBlock), for the 2D layer's two passes by
 // particle (which pair results act on each particle, in pair order), and lists the particles near
-// each fixed wall. The
-// tangential history of the pairs present in both the old and the new list is carried over (a merge
+// each wall and the plate. The plate moves: the list also holds while the plate moved less than
+// skin/2 since the build (the engine checks that at every evaluation, so also after a caller moved
+// it). The tangential history of the pairs present in both the old and the new list is carried over (a merge
 // of two sorted lists: deterministic). A plain aggregate: the engine reads its arrays in the hot loop.
 // In the 3D cell the cells are cubes, the history is a vector (three values per pair, x y z in a
 // row) and the particles near the cylinder take the place of those near the left wall.
@@ -49,9 +50,10 @@ struct NeighbourList {
   std::vector<std::size_t> chunk_pairs;      // the first pair of each chunk of particles, and np
   std::vector<std::size_t> chunk_blocks;     // the first pair block of each chunk, and the number of pair blocks
   std::vector<std::size_t> block_low_chunk;  // per particle block (2D): the earliest chunk holding one of its pairs
-  // The particles near the fixed planes (left, right and bottom walls, bodies.hpp; in 3D the
-  // cylinder, none, the floor) at the last build, in index order.
-  std::array<std::vector<std::int32_t>, 3> wall_near;
+  // The particles near the planes (left, right and bottom walls and the plate, bodies.hpp; in 3D
+  // the cylinder, none, the floor and the plate) at the last build, in index order.
+  std::array<std::vector<std::int32_t>, 4> wall_near;
+  Plate plate_at_build;  // the plate (active, y) the plate's list was made for
   // State at the last build: positions and radii; the largest radius growth since then.
   std::vector<double> xb, yb, zb, rb;  // zb: 3D only
   double max_growth = 0.0;
@@ -62,16 +64,19 @@ struct NeighbourList {
   std::size_t size() const { return pi.size(); }
   // Rebuilds the list for particles p (kept as it is while a particle is not finite: the guards
   // report that). skin in m.
-  void build(const Particles& p, const Walls& walls, double skin, std::size_t all_pairs_max);
+  void build(const Particles& p, const Walls& walls, const Plate& plate, double skin, std::size_t all_pairs_max);
+  // True when the plate was placed or moved (by skin/2 or more) since the build: the list must be
+  // built again for it.
+  bool plate_moved(const Plate& plate, double skin) const;
 
  private:
   std::pair<std::vector<std::int32_t>, std::vector<std::int32_t>> search(const Particles& p, double skin);
   std::pair<std::vector<std::int32_t>, std::vector<std::int32_t>> search_3d(const Particles& p, double skin);
-  void adopt(const Particles& p, const Walls& walls, double skin, std::vector<std::int32_t> new_i,
-             std::vector<std::int32_t> new_j);
+  void adopt(const Particles& p, const Walls& walls, const Plate& plate, double skin,
+             std::vector<std::int32_t> new_i, std::vector<std::int32_t> new_j);
   void index_pairs(std::size_t n, bool by_particle);
   void index_by_particle(std::size_t n);
-  void index_walls(const Particles& p, const Walls& walls, double skin);
+  void index_walls(const Particles& p, const Walls& walls, const Plate& plate, double skin);
   // Scratch for the cell list.
   std::vector<std::int32_t> cell_start_, cell_items_;
 };
