@@ -299,6 +299,31 @@ TEST(DemEngine, NeighbourListIndependentOfSkin) {
   EXPECT_GT(builds_a, builds_b);
 }
 
+// The Verlet list notes the particles near the plate when it is built. A plate lowered by its
+// caller after that (a driver placing it, a test) must touch at once: a row of spheres at rest,
+// the plate far above them for the first step, then lowered onto them by delta; the next step's
+// plate force is twenty Hertz contacts of overlap delta, in 2D and in 3D.
+TEST(DemEngine, PlateLoweredAfterTheListsBuildTouchesAtOnce) {
+  const double r = 0.3e-3, delta = 2e-6;
+  for (const int dimension : {2, 3}) {
+    Particles p;
+    for (int i = 0; i < 20; ++i)
+      dimension == 2 ? p.add((i + 0.5) * 1e-3, r, r, kRho, kK0) : p.add((i + 0.5) * 1e-3, r, 0.5e-3, r, kRho, kK0);
+    EngineParams q;
+    q.gx = q.gy = 0;
+    q.restitution = 1.0;  // no damping: the force is Hertz's alone
+    Engine e(q, p);
+    e.plate() = Plate{true, 10 * r, 0.0, 1e-4, 0.0, 0.0};
+    e.step();
+    EXPECT_EQ(e.plate().contact_force, 0.0);
+    e.plate().y = 2 * r - delta;
+    e.step();
+    const double F = e.plate().contact_force / 20;
+    EXPECT_GT(F, 0.0) << dimension << "D";
+    EXPECT_NEAR(hertz_overlap(F, kK0, r) / delta, 1.0, 1e-9) << dimension << "D";
+  }
+}
+
 // A big layer (4 800 spheres, jittered lattice closer than a diameter: every sphere starts in
 // contact) under gravity, walls and a loaded plate, friction and damping: 300 steps with one and
 // with two threads give the same bits (fixed partition of the pairs and particles, every sum in
