@@ -122,8 +122,9 @@ void add_simulate(CLI::App& root) {
       ->check(non_negative());
   add_threads_option(*c, o->threads,
                      fmt::format("threads of the DEM engine in the swelling phase; the curve is the same bits for any "
-                                 "count [default: 0 = automatic, all cores from {} particles on, one below]",
-                                 dem::kAutoThreadsMinParticles),
+                                 "count [default: 0 = automatic, all cores from {} particles on ({} in 3D), one "
+                                 "below]",
+                                 dem::kAutoThreadsMinParticles, dem::kAutoThreadsMinParticles3),
                      0);
   add_output_options(*c, o->output,
                      {"results folder", "print one JSON summary object on stdout", "no progress bar",

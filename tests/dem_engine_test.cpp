@@ -364,15 +364,17 @@ TEST(DemEngine, TwoThreadsGiveTheBitsOfOne) {
 
 // Automatic threads: one thread below the break-even particle count, the machine's cores above.
 TEST(DemEngine, AutomaticThreadsOnlyForBigLayers) {
-  EXPECT_EQ(engine_threads(0, kAutoThreadsMinParticles - 1), 1);
-  EXPECT_EQ(engine_threads(0, kAutoThreadsMinParticles), swelldem::default_threads());
-  EXPECT_EQ(engine_threads(3, 10), 3);
-  EXPECT_THROW(engine_threads(-1, 10), swelldem::InputError);
+  EXPECT_EQ(engine_threads(0, kAutoThreadsMinParticles - 1, 2), 1);
+  EXPECT_EQ(engine_threads(0, kAutoThreadsMinParticles, 2), swelldem::default_threads());
+  EXPECT_EQ(engine_threads(0, kAutoThreadsMinParticles3 - 1, 3), 1);  // the 3D cell's own break-even
+  EXPECT_EQ(engine_threads(0, kAutoThreadsMinParticles3, 3), swelldem::default_threads());
+  EXPECT_EQ(engine_threads(3, 10, 2), 3);
+  EXPECT_THROW(engine_threads(-1, 10, 2), swelldem::InputError);
   // Inside runs spread over several threads (sweeps, ensembles) the cores are busy: one thread.
   std::vector<int> inside(2, 0);
-  swelldem::parallel_for(2, 2, [&](std::size_t i) { inside[i] = engine_threads(0, kAutoThreadsMinParticles); });
+  swelldem::parallel_for(2, 2, [&](std::size_t i) { inside[i] = engine_threads(0, kAutoThreadsMinParticles, 2); });
   EXPECT_EQ(inside, (std::vector<int>{1, 1}));
-  swelldem::parallel_for(1, 1, [&](std::size_t i) { inside[i] = engine_threads(0, kAutoThreadsMinParticles); });
+  swelldem::parallel_for(1, 1, [&](std::size_t i) { inside[i] = engine_threads(0, kAutoThreadsMinParticles, 2); });
   EXPECT_EQ(inside[0], swelldem::default_threads());
 }
 

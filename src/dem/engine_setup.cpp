@@ -26,10 +26,11 @@ std::pair<std::size_t, std::size_t> Engine::particle_range(int t, int T) const {
   return {std::min(n, k0 * list_.chunk), std::min(n, k1 * list_.chunk)};
 }
 
-int engine_threads(int requested, std::size_t n) {
+int engine_threads(int requested, std::size_t n, int dimension) {
   if (requested < 0) throw InputError("invalid DEM parameters: threads must be >= 0 (0 = automatic)");
   if (requested > 0) return requested;
-  return n >= kAutoThreadsMinParticles && !in_parallel_runs() ? default_threads() : 1;
+  const std::size_t pays = dimension == 3 ? kAutoThreadsMinParticles3 : kAutoThreadsMinParticles;
+  return n >= pays && !in_parallel_runs() ? default_threads() : 1;
 }
 
 Engine::Engine(const EngineParams& params, Particles particles) : params_(params), p_(std::move(particles)) {
@@ -41,7 +42,7 @@ Engine::Engine(const EngineParams& params, Particles particles) : params_(params
   const std::size_t width = p_.dimension == 3 ? 3 : 1;  // tangential history values per contact
   for (auto& h : ftw_) h.assign(width * p_.size(), 0.0);
   list_.chunk = p_.dimension == 3 ? kChunk3 : kChunk;
-  team_ = WorkerTeam(engine_threads(params_.threads, p_.size()));
+  team_ = WorkerTeam(engine_threads(params_.threads, p_.size(), p_.dimension));
   select_force_loop();
   dvx_.assign(p_.size(), 0.0);
   dvy_.assign(p_.size(), 0.0);
@@ -230,7 +231,7 @@ void Engine::set_dt_fixed(double dt) {
 }
 
 void Engine::set_threads(int threads) {
-  const int t = engine_threads(threads, p_.size());
+  const int t = engine_threads(threads, p_.size(), p_.dimension);
   params_.threads = threads;
   if (t != team_.size()) team_ = WorkerTeam(t);
 }

@@ -118,8 +118,9 @@ struct EngineParams {
   double skin = 0.0;                // m, Verlet skin; 0 => 0.15 * largest diameter
   Walls walls;
   // Threads for one engine's step (results do not depend on it): k >= 1 = k threads; 0 = automatic:
-  // every core from kAutoThreadsMinParticles particles on, one thread below (threads do not pay)
-  // and inside parallel runs (distribute/parallel.hpp: the cores are busy with runs already).
+  // every core from kAutoThreadsMinParticles particles on (kAutoThreadsMinParticles3 in 3D), one
+  // thread below (threads do not pay) and inside parallel runs (distribute/parallel.hpp: the cores
+  // are busy with runs already).
   int threads = 0;
 };
 
@@ -127,8 +128,13 @@ struct EngineParams {
 // at 2 442 particles, 1.17x at 3 256, 1.30x at 4 070, 1.96x at 40 700; one chunk of 2048 particles
 // or fewer leaves the second thread without work).
 inline constexpr std::size_t kAutoThreadsMinParticles = 3000;
-// The threads an engine of n particles uses for a requested count (0 = automatic, see EngineParams).
-int engine_threads(int requested, std::size_t n);
+// The same for the 3D cell, whose one thread does more per particle-step in less time (dem_bench
+// swell3d on stored packings, 2 cores: 0.93-1.04x at 4 000 grains, 1.27-1.36x at 8 000, 1.5-1.7x
+// at 16 000).
+inline constexpr std::size_t kAutoThreadsMinParticles3 = 6000;
+// The threads an engine of n particles in `dimension` (2 or 3) uses for a requested count (0 =
+// automatic, see EngineParams).
+int engine_threads(int requested, std::size_t n, int dimension);
 
 class Engine {
  public:

@@ -45,7 +45,8 @@ struct RunOptions {
   long snapshot_every = 0;
   std::function<void(const Engine&, long step, double x)> snapshot;
   // Threads of the swelling phase's engine (EngineParams::threads: 0 = automatic, one thread below
-  // kAutoThreadsMinParticles particles). The curve does not depend on it, bit for bit.
+  // kAutoThreadsMinParticles particles, kAutoThreadsMinParticles3 in 3D). The curve does not depend
+  // on it, bit for bit.
   int threads = 0;
 };
 
