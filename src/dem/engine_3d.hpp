@@ -744,8 +744,8 @@ inline void copy_rows_3d(const Particles& p, std::size_t i0, std::size_t i1, dou
 // walls: thread t sets its particles' sums to zero (unless kick_drift did), adds the cross pairs
 // of the threads before it (their pairs (i, j) come first in pair order), then its own pairs block
 // by block, each chunk's walls as soon as the chunk's pairs are done (a chunk's particles have no
-// pair in a later chunk but as its i). With T > 1 a first round computes every thread's cross pairs. Both rounds split
-// as split_force_loop_3d does; no sum depends on T.
+// pair in a later chunk but as its i). With T > 1 a first round computes every thread's cross
+// pairs. Both rounds split as split_force_loop_3d does; no sum depends on T.
 template <class Law, bool Friction>
 void Engine::forces_3d() {
   const std::size_t n = p_.size();
