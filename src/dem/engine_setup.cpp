@@ -182,11 +182,12 @@ double highest_difference(const double* __restrict a, const double* __restrict b
 }
 }  // namespace
 
-void Engine::materials_changed() {
-  const std::size_t n = p_.size();
-  MaterialExtremes e{lowest(p_.m.data(), n), highest(p_.k.data(), n), lowest(p_.r.data(), n), highest(p_.r.data(), n)};
-  materials_changed(e);
+Engine::MaterialExtremes Engine::extremes_of(const Particles& p) {
+  const std::size_t n = p.size();
+  return {lowest(p.m.data(), n), highest(p.k.data(), n), lowest(p.r.data(), n), highest(p.r.data(), n)};
 }
+
+void Engine::materials_changed() { materials_changed(extremes_of(p_)); }
 
 void Engine::materials_changed(const MaterialExtremes& e) {
   const std::size_t n = p_.size();

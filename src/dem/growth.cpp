@@ -15,11 +15,14 @@ SWELLDEM_INLINE inline void scale(const double* __restrict from, double factor, 
 }  // namespace
 
 Growth::Growth(const SwellingLaw& swelling, const SofteningLaw& softening, const Particles& p)
-    : swelling_(swelling), softening_(softening), r0_(p.r), m0_(p.m), inv_m0_(p.inv_m), inv_I0_(p.inv_I), k0_(p.k) {
-  if (p.size() == 0) return;
-  extremes0_ = {*std::ranges::min_element(m0_), *std::ranges::max_element(k0_), *std::ranges::min_element(r0_),
-                *std::ranges::max_element(r0_)};
-}
+    : swelling_(swelling),
+      softening_(softening),
+      r0_(p.r),
+      m0_(p.m),
+      inv_m0_(p.inv_m),
+      inv_I0_(p.inv_I),
+      k0_(p.k),
+      extremes0_(Engine::extremes_of(p)) {}
 
 void Growth::apply(Engine& engine, double x) {
   if (x == x_) return;  // no stiffness or radius update when x did not change

@@ -153,6 +153,8 @@ class Engine {
   struct MaterialExtremes {
     double m_min, k_max, r_min, r_max;
   };
+  // Those of p, by a scan (with no particle: infinite minima, zero maxima).
+  static MaterialExtremes extremes_of(const Particles& p);
   // The same, for a caller that knows the extremes (the growth hook: its x = 0 extremes scaled);
   // they must be those of the particles' arrays, bit for bit.
   void materials_changed(const MaterialExtremes& extremes);

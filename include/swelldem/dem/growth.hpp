@@ -9,7 +9,6 @@
 // their stiffness. An unchanged x costs nothing.
 #pragma once
 
-#include <limits>
 #include <vector>
 
 #include "swelldem/dem/engine.hpp"
@@ -40,9 +39,7 @@ class Growth {
   SwellingLaw swelling_;
   SofteningLaw softening_;
   std::vector<double> r0_, m0_, inv_m0_, inv_I0_, k0_;
-  static constexpr double kInfinity = std::numeric_limits<double>::infinity();
-  // Of m0_, k0_ and r0_; with no particle, what the engine's scan finds.
-  Engine::MaterialExtremes extremes0_{kInfinity, 0.0, kInfinity, 0.0};
+  Engine::MaterialExtremes extremes0_;  // of m0_, k0_ and r0_
   double x_ = 0.0;
   double dx_per_step_ = 0.0;
   long last_step_ = 0;
