@@ -185,9 +185,7 @@ namespace swelldem::dem {
 template <int Dim, bool Gravity, bool LocalDamping, bool Rotation, bool First>
 void Engine::kick(double h) {
   const double alpha = params_.local_damping;
-  auto particles = [&](int t, int T) {
-    const auto range = particle_range(t, T);  // not a structured binding: clang 14 cannot capture one
-    const std::size_t i0 = range.first, i1 = range.second;
+  auto particles = [&](int, std::size_t i0, std::size_t i1) {
     with_widest_simd([&]() SWELLDEM_INLINE {
       if constexpr (Dim == 2)
         kick_particles<Gravity, LocalDamping, Rotation, First>(
@@ -199,7 +197,7 @@ void Engine::kick(double h) {
                                                                   {params_.gx, params_.gy, params_.gz}, alpha, h);
     });
   };
-  team_.run(particles);
+  for_particles(particles);
   kick_plate<LocalDamping, First>(h);
 }
 
@@ -247,8 +245,7 @@ void Engine::drift(double h) {
   // Verlet list valid while every particle moved + grew less than skin/2 since the build.
   const double reach = 0.5 * skin_ - list_.max_growth;
   std::atomic<bool> far{!(reach > 0.0)};
-  auto particles = [&](int t, int T) {
-    const auto [i0, i1] = particle_range(t, T);
+  auto particles = [&](int, std::size_t i0, std::size_t i1) {
     const bool moved =
         three ? drift_particles_3d(i1 - i0, p_.x.data() + i0, p_.y.data() + i0, p_.z.data() + i0, p_.vx.data() + i0,
                                    p_.vy.data() + i0, p_.vz.data() + i0, list_.xb.data() + i0, list_.yb.data() + i0,
@@ -257,7 +254,7 @@ void Engine::drift(double h) {
                                 list_.xb.data() + i0, list_.yb.data() + i0, reach, h);
     if (moved) far.store(true, std::memory_order_relaxed);
   };
-  team_.run(particles);
+  for_particles(particles);
   if (far.load(std::memory_order_relaxed)) list_.need_build = true;
 }
 
@@ -277,11 +274,10 @@ void Engine::kick_drift(double h) {
   const double alpha = params_.local_damping, reach = 0.5 * skin_ - list_.max_growth;
   const Vec3 g{params_.gx, params_.gy, params_.gz};
   std::atomic<bool> far{!(reach > 0.0)};
-  auto particles = [&](int t, int T) {
-    const auto range = particle_range(t, T);  // not a structured binding: clang 14 cannot capture one
+  auto particles = [&](int, std::size_t first, std::size_t last) {
     bool moved = false;
-    for (std::size_t i0 = range.first; i0 < range.second; i0 += kBlock) {
-      const std::size_t i1 = std::min(range.second, i0 + kBlock);
+    for (std::size_t i0 = first; i0 < last; i0 += kBlock) {
+      const std::size_t i1 = std::min(last, i0 + kBlock);
       with_widest_simd([&]() SWELLDEM_INLINE {
         kick_particles_3d<Gravity, LocalDamping, Rotation, true>(i0, i1, p_, dvx_, dvy_, dvz_, g, alpha, 0.5 * h);
         moved |= drift_particles_3d(i1 - i0, p_.x.data() + i0, p_.y.data() + i0, p_.z.data() + i0, p_.vx.data() + i0,
@@ -292,7 +288,7 @@ void Engine::kick_drift(double h) {
     }
     if (moved) far.store(true, std::memory_order_relaxed);
   };
-  team_.run(particles);
+  for_particles(particles);
   kick_plate<LocalDamping, true>(0.5 * h);
   if (plate_.active) plate_.y += plate_.v * h;
   if (far.load(std::memory_order_relaxed)) list_.need_build = true;

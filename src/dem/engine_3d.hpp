@@ -11,8 +11,10 @@
 // second pass sums them, so nothing is stored per pair but its history. Threads own contiguous
 // chunks of particles and compute the pairs (i, j) of their own i; a pair whose j another thread
 // owns (a cross pair: a few per cent, at the shares' borders) is computed first, in a round of its
-// own, and its force on j added by j's owner before that owner's own pairs, where it comes in pair
-// order. So every particle's sum is the same bits for any thread count. The walls (cylinder,
+// own shared evenly among the threads, and its force on j added by j's owner before that owner's
+// own pairs, where it comes in pair order. So every particle's sum is the same bits for any thread
+// count. The kicks, the drift and the growth hook give each thread the particles it owns here
+// (Engine::particle_range), so that their data stay in its core's caches. The walls (cylinder,
 // floor, plate) go through the same three stages, body by body: the touching candidates listed,
 // the law on them contiguous, then added to their particles.
 //
@@ -485,18 +487,18 @@ SWELLDEM_INLINE inline ContactStats pair_forces_3d(std::size_t c0, std::size_t c
   return pair_statistics(0, m, TouchingStats3{o.fn, o.delta, o.kn, o.half_rs, o.ratio, ti, tj, a.r});
 }
 
-// A thread's cross pairs (pj owned by a later thread), in pair order: the touching ones' force
-// and torque on pj, for that thread to add before its own pairs. Reads the histories only (the
-// owner of pi computes the same pair again and keeps its history).
+// Cross pairs (pj owned by a later thread than pi) cross[0 .. size), in pair order: the touching
+// ones' force and torque on pj, for pj's owner to add before its own pairs. Reads the histories
+// only (the owner of pi computes the same pair again and keeps its history).
 template <class Law, bool Friction>
-SWELLDEM_INLINE inline void cross_pair_forces_3d(const std::vector<std::int32_t>& cross, const PairArrays3 a,
+SWELLDEM_INLINE inline void cross_pair_forces_3d(const std::int32_t* cross, std::size_t size, const PairArrays3 a,
                                                  const ContactCoefficients q, std::vector<CrossPairForce>& out) {
   std::int32_t touching[kPairBlock], ti[kPairBlock], tj[kPairBlock];
   thread_local TouchingOut3 o;
   out.clear();
-  for (std::size_t b0 = 0; b0 < cross.size(); b0 += kPairBlock) {
-    const std::int32_t* at = cross.data() + b0;
-    const std::size_t count = std::min(kPairBlock, cross.size() - b0);
+  for (std::size_t b0 = 0; b0 < size; b0 += kPairBlock) {
+    const std::int32_t* at = cross + b0;
+    const std::size_t count = std::min(kPairBlock, size - b0);
     auto pair_at = [at](std::size_t k) { return static_cast<std::size_t>(at[k]); };
     const std::size_t m = touching_pairs_3d(count, pair_at, a, touching, ti, tj, o);
     if constexpr (Friction) gather_histories_3d(touching, m, a.ft, o.hx, o.hy, o.hz);
@@ -717,12 +719,12 @@ void Engine::split_force_loop_3d() {
   thread_work_.assign(T_, 0.0);
   thread_seconds_.assign(T_, 0.0);
   for (std::size_t t = 0; t < T_; ++t) thread_work_[t] = before[force_chunks_[t + 1]] - before[force_chunks_[t]];
-  cross_pairs_.assign(T_, {});
+  cross_pairs_.clear();
   cross_forces_.resize(T_);
   for (std::size_t t = 0; t + 1 < T_; ++t) {
     const std::size_t end = std::min(n, force_chunks_[t + 1] * list_.chunk);
     for (std::size_t c = list_.chunk_pairs[force_chunks_[t]]; c < list_.chunk_pairs[force_chunks_[t + 1]]; ++c)
-      if (static_cast<std::size_t>(list_.pj[c]) >= end) cross_pairs_[t].push_back(static_cast<std::int32_t>(c));
+      if (static_cast<std::size_t>(list_.pj[c]) >= end) cross_pairs_.push_back(static_cast<std::int32_t>(c));
   }
 }
 
@@ -744,8 +746,9 @@ inline void copy_rows_3d(const Particles& p, std::size_t i0, std::size_t i1, dou
 // walls: thread t sets its particles' sums to zero (unless kick_drift did), adds the cross pairs
 // of the threads before it (their pairs (i, j) come first in pair order), then its own pairs block
 // by block, each chunk's walls as soon as the chunk's pairs are done (a chunk's particles have no
-// pair in a later chunk but as its i). With T > 1 a first round computes every thread's cross
-// pairs. Both rounds split as split_force_loop_3d does; no sum depends on T.
+// pair in a later chunk but as its i). With T > 1 a first round computes the cross pairs, each
+// thread an equal piece of them in pair order; the second round splits as split_force_loop_3d
+// does. No sum depends on T.
 template <class Law, bool Friction>
 void Engine::forces_3d() {
   const std::size_t n = p_.size();
@@ -759,11 +762,12 @@ void Engine::forces_3d() {
   wall_stats_.assign(blocks_of(n, kParticleBlock), ContactStats{});
   block_plate_.assign(wall_stats_.size(), 0.0);
   if (team_.size() > 1) {
-    auto cross_round = [&](int t, int) {
+    auto cross_round = [&](int t, int T) {
       const auto u = static_cast<std::size_t>(t);
       copy_rows_3d(p_, std::min(n, force_chunks_[u] * list_.chunk), std::min(n, force_chunks_[u + 1] * list_.chunk), rows);
+      const auto [c0, c1] = share_of(cross_pairs_.size(), t, T);
       with_widest_simd([&]() SWELLDEM_INLINE {
-        cross_pair_forces_3d<Law, Friction>(cross_pairs_[u], a, coefficients, cross_forces_[u]);
+        cross_pair_forces_3d<Law, Friction>(cross_pairs_.data() + c0, c1 - c0, a, coefficients, cross_forces_[u]);
       });
     };
     team_.run(cross_round);
@@ -775,8 +779,8 @@ void Engine::forces_3d() {
     const std::size_t i0 = std::min(n, k0 * list_.chunk), i1 = std::min(n, k1 * list_.chunk);
     if (team_.size() == 1) copy_rows_3d(p_, i0, i1, rows);
     if (!sums_zeroed_) zero_sums_3d<Friction>(i0, i1, p_);
-    for (std::size_t v = 0; v < u; ++v)
-      for (const CrossPairForce& f : cross_forces_[v])
+    for (const std::vector<CrossPairForce>& piece : cross_forces_)  // in pair order
+      for (const CrossPairForce& f : piece)
         if (f.j >= i0 && f.j < i1) {
           a.fx[f.j] += f.force.x;
           a.fy[f.j] += f.force.y;

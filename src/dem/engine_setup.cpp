@@ -22,7 +22,9 @@ std::pair<std::size_t, std::size_t> Engine::thread_chunks(int t, int T) const {
 
 std::pair<std::size_t, std::size_t> Engine::particle_range(int t, int T) const {
   const std::size_t n = p_.size();
-  const auto [k0, k1] = thread_chunks(t, T);
+  const auto t_ = static_cast<std::size_t>(t);
+  const bool split_3d = p_.dimension == 3 && force_chunks_.size() == static_cast<std::size_t>(T) + 1;
+  const auto [k0, k1] = split_3d ? std::pair{force_chunks_[t_], force_chunks_[t_ + 1]} : thread_chunks(t, T);
   return {std::min(n, k0 * list_.chunk), std::min(n, k1 * list_.chunk)};
 }
 
@@ -194,11 +196,11 @@ void Engine::materials_changed(const MaterialExtremes& e) {
   double growth = 0.0;
   if (list_.rb.size() == n) {
     std::vector<double> parts(static_cast<std::size_t>(team_.size()), 0.0);
-    auto scan = [&](int t, int T) {  // a maximum: the same whatever the parts
-      const auto [i0, i1] = particle_range(t, T);
-      parts[static_cast<std::size_t>(t)] = highest_difference(p_.r.data() + i0, list_.rb.data() + i0, i1 - i0);
+    auto scan = [&](int t, std::size_t i0, std::size_t i1) {  // a maximum: the same whatever the parts
+      double& part = parts[static_cast<std::size_t>(t)];
+      part = std::max(part, highest_difference(p_.r.data() + i0, list_.rb.data() + i0, i1 - i0));
     };
-    team_.run(scan);
+    for_particles(scan);
     growth = *std::max_element(parts.begin(), parts.end());
   }
   m_min_ = e.m_min;

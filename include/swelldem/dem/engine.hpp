@@ -163,11 +163,7 @@ class Engine {
   // write particles of their own range only (then nothing depends on the thread count).
   template <class Update>
   void update_particles(const Update& update) {
-    auto task = [&](int t, int T) {
-      const auto [i0, i1] = particle_range(t, T);
-      update(i0, i1);
-    };
-    team_.run(task);
+    for_particles([&](int, std::size_t i0, std::size_t i1) { update(i0, i1); });
   }
 
   Particles& particles() { return p_; }
@@ -182,8 +178,9 @@ class Engine {
   long neighbour_builds() const { return list_.builds; }
   std::size_t pair_count() const { return list_.size(); }
   const ContactStats& stats() const { return stats_; }
-  // The particles thread t of T works on in every loop of a step: whole chunks of the force loop
-  // (engine.cpp), so that each particle's data stays with one thread; [first, last).
+  // The particles thread t of T works on in every loop of a step: whole chunks of the force loop,
+  // those it owns there (thread_chunks in 2D, engine.cpp; the 3D loop's last split,
+  // engine_3d.hpp), so that each particle's data stays with one thread's core; [first, last).
   std::pair<std::size_t, std::size_t> particle_range(int t, int T) const;
 
   Measures measure() const;
@@ -247,6 +244,16 @@ class Engine {
   using KickLoop = void (Engine::*)(double);
   void select_force_loop();
   std::pair<std::size_t, std::size_t> thread_chunks(int t, int T) const;
+  // Calls body(t, i0, i1) with each thread t's particle_range [i0, i1) on that thread; returns when
+  // all are done. The body's results must not depend on the split (per-particle updates, maxima).
+  template <class Body>
+  void for_particles(const Body& body) {
+    auto task = [&](int t, int T) {
+      const auto range = particle_range(t, T);
+      body(t, range.first, range.second);
+    };
+    team_.run(task);
+  }
   void check_particles() const;
 
   EngineParams params_;
@@ -273,11 +280,11 @@ class Engine {
   NeighbourList list_;
   // Pass 1's results in 2D, pair_count() values each (see engine.cpp).
   std::vector<double> pair_out_;
-  // The 3D force loop's split among threads (engine_3d.hpp): each thread's chunks, its cross pairs
-  // (pairs (i, j) whose j another thread owns) and their forces on j; for the list build and T
-  // they were made for; the contacts per chunk the split weighs.
+  // The 3D force loop's split among threads (engine_3d.hpp): each thread's chunks, the cross pairs
+  // (pairs (i, j) whose j a later thread owns, in pair order) and their forces on j, one piece per
+  // thread; for the list build and T they were made for; the contacts per chunk the split weighs.
   std::vector<std::size_t> force_chunks_;
-  std::vector<std::vector<std::int32_t>> cross_pairs_;
+  std::vector<std::int32_t> cross_pairs_;
   std::vector<std::vector<CrossPairForce>> cross_forces_;
   std::pair<long, int> force_split_key_{-1, 0};
   std::vector<double> chunk_contacts_;  // per chunk: touching pairs and wall contacts at the last evaluation
