@@ -170,25 +170,32 @@ inline Vec3 tangential_part(const Vec3& u, const Vec3& n) {
   return {u.x - un * n.x, u.y - un * n.y, u.z - un * n.z};
 }
 
+// The length of a block's scratch arrays in 3D: a block's and 64 bytes more, so that the k-th
+// values of arrays side by side are not 4 KiB apart. They would all fall in one set of the
+// first-level cache, which holds only a few lines of a set, while a stage reads and writes up to
+// twenty-five of them (5 % of a 1 000-grain step, measured). The 2D layer's five are not padded
+// (no gain there).
+inline constexpr std::size_t kPairScratch = kPairBlock + 8, kWallScratch = kParticleBlock + 8;
+
 // The touching pairs k of a block, contiguous in k (so that the second stage vectorises): the
 // first stage's separations, and what the second stage writes: what the third stage puts in the
 // pair's record, and what the block's statistics sum.
 struct TouchingOut3 {
-  double dx[kPairBlock], dy[kPairBlock], dz[kPairBlock];     // x_j - x_i, from the first stage
-  double ri[kPairBlock], rj[kPairBlock];                     // the radii of pi and pj, from the first stage
-  double fx[kPairBlock], fy[kPairBlock], fz[kPairBlock];     // the force on pi
-  double hx[kPairBlock], hy[kPairBlock], hz[kPairBlock];     // the tangential history, read and updated
-  double tix[kPairBlock], tiy[kPairBlock], tiz[kPairBlock];  // the torque on pi
-  double tjx[kPairBlock], tjy[kPairBlock], tjz[kPairBlock];  // the torque on pj
-  double fn[kPairBlock], delta[kPairBlock], kn[kPairBlock], half_rs[kPairBlock], ratio[kPairBlock];
+  double dx[kPairScratch], dy[kPairScratch], dz[kPairScratch];     // x_j - x_i, from the first stage
+  double ri[kPairScratch], rj[kPairScratch];                     // the radii of pi and pj, from the first stage
+  double fx[kPairScratch], fy[kPairScratch], fz[kPairScratch];     // the force on pi
+  double hx[kPairScratch], hy[kPairScratch], hz[kPairScratch];     // the tangential history, read and updated
+  double tix[kPairScratch], tiy[kPairScratch], tiz[kPairScratch];  // the torque on pi
+  double tjx[kPairScratch], tjy[kPairScratch], tjz[kPairScratch];  // the torque on pj
+  double fn[kPairScratch], delta[kPairScratch], kn[kPairScratch], half_rs[kPairScratch], ratio[kPairScratch];
 };
 
 // The listed pairs of a block in list order, for the first stage: each one's separation and
 // whether it touches.
 struct ListedPairs3 {
-  double dx[kPairBlock], dy[kPairBlock], dz[kPairBlock];
-  std::int32_t touches[kPairBlock];
-  std::int32_t place[kPairBlock];  // the touching ones' places in the block, in order
+  double dx[kPairScratch], dy[kPairScratch], dz[kPairScratch];
+  std::int32_t touches[kPairScratch];
+  std::int32_t place[kPairScratch];  // the touching ones' places in the block, in order
 };
 
 // The first stage's first loop: the separation of every listed pair pair_at(0 .. count) and
@@ -475,7 +482,7 @@ SWELLDEM_INLINE inline void add_to_particles_3d(const std::int32_t* __restrict t
 template <class Law, bool Friction>
 SWELLDEM_INLINE inline ContactStats pair_forces_3d(std::size_t c0, std::size_t c1, const PairArrays3 a,
                                                    const ContactCoefficients q, std::size_t owned_end) {
-  std::int32_t touching[kPairBlock], ti[kPairBlock], tj[kPairBlock];
+  std::int32_t touching[kPairScratch], ti[kPairScratch], tj[kPairScratch];
   thread_local TouchingOut3 o;
   const std::size_t m = touching_pairs_3d(c1 - c0, ListRange{c0}, a, touching, ti, tj, o);
   if constexpr (Friction) {
@@ -493,7 +500,7 @@ SWELLDEM_INLINE inline ContactStats pair_forces_3d(std::size_t c0, std::size_t c
 template <class Law, bool Friction>
 SWELLDEM_INLINE inline void cross_pair_forces_3d(const std::int32_t* cross, std::size_t size, const PairArrays3 a,
                                                  const ContactCoefficients q, std::vector<CrossPairForce>& out) {
-  std::int32_t touching[kPairBlock], ti[kPairBlock], tj[kPairBlock];
+  std::int32_t touching[kPairScratch], ti[kPairScratch], tj[kPairScratch];
   thread_local TouchingOut3 o;
   out.clear();
   for (std::size_t b0 = 0; b0 < size; b0 += kPairBlock) {
@@ -535,20 +542,20 @@ struct WallBody3 {
 // The contacts of one body with a block's particles, contiguous in k: the first stage's particle,
 // overlap and normal, then what the law gives.
 struct WallContacts3 {
-  std::int32_t i[kParticleBlock];
-  double delta[kParticleBlock], nx[kParticleBlock], ny[kParticleBlock], nz[kParticleBlock];
-  double hx[kParticleBlock], hy[kParticleBlock], hz[kParticleBlock];  // the history, read and updated
-  double fx[kParticleBlock], fy[kParticleBlock], fz[kParticleBlock];  // the force on the particle
-  double tx[kParticleBlock], ty[kParticleBlock], tz[kParticleBlock];  // its torque
-  double fn[kParticleBlock], kn[kParticleBlock];
+  std::int32_t i[kWallScratch];
+  double delta[kWallScratch], nx[kWallScratch], ny[kWallScratch], nz[kWallScratch];
+  double hx[kWallScratch], hy[kWallScratch], hz[kWallScratch];  // the history, read and updated
+  double fx[kWallScratch], fy[kWallScratch], fz[kWallScratch];  // the force on the particle
+  double tx[kWallScratch], ty[kWallScratch], tz[kWallScratch];  // its torque
+  double fn[kWallScratch], kn[kWallScratch];
 };
 
 // The candidates of a body in list order, for the first stage: each one's overlap, normal and
 // whether it touches.
 struct WallListed3 {
-  double delta[kParticleBlock], nx[kParticleBlock], nz[kParticleBlock];
-  std::int32_t touches[kParticleBlock];
-  std::int32_t place[kParticleBlock];  // the touching ones' places among the candidates, in order
+  double delta[kWallScratch], nx[kWallScratch], nz[kWallScratch];
+  std::int32_t touches[kWallScratch];
+  std::int32_t place[kWallScratch];  // the touching ones' places among the candidates, in order
 };
 
 // The touching ones among the listed candidates at(0 .. count), in order (the pairs' running count).
