@@ -220,14 +220,14 @@ SWELLDEM_INLINE inline bool drift_particles(std::size_t n, double* __restrict x,
                                             const double* __restrict xb, const double* __restrict yb, double reach,
                                             double h) {
   const double reach2 = reach * reach;
-  bool far = false;
+  std::size_t far = 0;  // a count, not a flag: an integer sum vectorises, an or of bools does not
   for (std::size_t i = 0; i < n; ++i) {
     x[i] += vx[i] * h;
     y[i] += vy[i] * h;
     const double dx = x[i] - xb[i], dy = y[i] - yb[i];
-    far |= !(dx * dx + dy * dy < reach2);
+    far += !(dx * dx + dy * dy < reach2);
   }
-  return far;
+  return far > 0;
 }
 }  // namespace
 

@@ -121,15 +121,15 @@ SWELLDEM_INLINE inline bool drift_particles_3d(std::size_t n, double* __restrict
                                                const double* __restrict xb, const double* __restrict yb,
                                                const double* __restrict zb, double reach, double h) {
   const double reach2 = reach * reach;
-  bool far = false;
+  std::size_t far = 0;  // a count, not a flag: an integer sum vectorises, an or of bools does not
   for (std::size_t i = 0; i < n; ++i) {
     x[i] += vx[i] * h;
     y[i] += vy[i] * h;
     z[i] += vz[i] * h;
     const double dx = x[i] - xb[i], dy = y[i] - yb[i], dz = z[i] - zb[i];
-    far |= !(dx * dx + dy * dy + dz * dz < reach2);
+    far += !(dx * dx + dy * dy + dz * dz < reach2);
   }
-  return far;
+  return far > 0;
 }
 
 // The force and torque sums of particles [i0, i1) set to zero, for the force loop to add to.
