@@ -182,7 +182,7 @@ inline constexpr std::size_t kPairScratch = kPairBlock + 8, kWallScratch = kPart
 // pair's record, and what the block's statistics sum.
 struct TouchingOut3 {
   double dx[kPairScratch], dy[kPairScratch], dz[kPairScratch];     // x_j - x_i, from the first stage
-  double ri[kPairScratch], rj[kPairScratch];                     // the radii of pi and pj, from the first stage
+  double ri[kPairScratch], rj[kPairScratch];                       // the radii of pi and pj, from the first stage
   double fx[kPairScratch], fy[kPairScratch], fz[kPairScratch];     // the force on pi
   double hx[kPairScratch], hy[kPairScratch], hz[kPairScratch];     // the tangential history, read and updated
   double tix[kPairScratch], tiy[kPairScratch], tiz[kPairScratch];  // the torque on pi
