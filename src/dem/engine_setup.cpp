@@ -197,8 +197,7 @@ void Engine::materials_changed(const MaterialExtremes& e) {
   if (list_.rb.size() == n) {
     std::vector<double> parts(static_cast<std::size_t>(team_.size()), 0.0);
     auto scan = [&](int t, std::size_t i0, std::size_t i1) {  // a maximum: the same whatever the parts
-      double& part = parts[static_cast<std::size_t>(t)];
-      part = std::max(part, highest_difference(p_.r.data() + i0, list_.rb.data() + i0, i1 - i0));
+      parts[static_cast<std::size_t>(t)] = highest_difference(p_.r.data() + i0, list_.rb.data() + i0, i1 - i0);
     };
     for_particles(scan);
     growth = *std::max_element(parts.begin(), parts.end());

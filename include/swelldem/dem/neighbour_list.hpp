@@ -13,7 +13,8 @@
 // each wall and the plate. The plate moves: the list also holds while the plate moved less than
 // skin/2 since the build (the engine checks that at every evaluation, so also after a caller moved
 // it). The tangential history of the pairs present in both the old and the new list is carried
-// over (a merge of two sorted lists: deterministic). A plain aggregate: the engine reads its arrays in the hot loop.
+// over (a merge of two sorted lists: deterministic). A plain aggregate: the engine reads its
+// arrays in the hot loop.
 // In the 3D cell the cells are cubes, the history is a vector (three values per pair, x y z in a
 // row) and the particles near the cylinder take the place of those near the left wall.
 #pragma once
