@@ -160,7 +160,8 @@ double swell_tiled(const Packing& p, const Scene& s, int copies, int threads, lo
   const swelldem::GrowthLaw law(s.x_max, static_cast<double>(law_steps) / std::log(100.0));
   const double c0 = wall ? wall_seconds() : cpu_seconds();
   for (long k = 1; k <= steps; ++k) {
-    o.growth.step(o.engine, law.x(static_cast<double>(k)));
+    o.engine.step();
+    o.growth.apply(o.engine, law.x(static_cast<double>(k)));
     check_guards(o, k % 100 == 0);
   }
   const double seconds = (wall ? wall_seconds() : cpu_seconds()) - c0;
@@ -188,7 +189,8 @@ void throughput(long steps, int copies, int threads) {
   const swelldem::GrowthLaw law(s.x_max, static_cast<double>(steps) / std::log(100.0));
   const double c1 = cpu_seconds();
   for (long k = 1; k <= steps; ++k) {
-    o.growth.step(o.engine, law.x(static_cast<double>(k)));
+    o.engine.step();
+    o.growth.apply(o.engine, law.x(static_cast<double>(k)));
     check_guards(o, k % 100 == 0);
   }
   const double c_swell = cpu_seconds() - c1;
@@ -334,7 +336,8 @@ std::pair<double, double> swell_cell(const Packing& p, const Scene& s, long step
   const swelldem::GrowthLaw law(s.x_max, static_cast<double>(s.steps) / std::log(100.0));
   const double c0 = cpu_seconds(), w0 = wall_seconds();
   for (long k = 1; k <= steps; ++k) {
-    o.growth.step(o.engine, law.x(static_cast<double>(k)));
+    o.engine.step();
+    o.growth.apply(o.engine, law.x(static_cast<double>(k)));
     check_guards(o, k % 100 == 0);
   }
   return {cpu_seconds() - c0, wall_seconds() - w0};
@@ -420,8 +423,8 @@ void kernels(long steps) {
   auto swell_steps = [&](Oedometer o, bool grow) {
     const double c0 = cpu_seconds();
     for (long k = 1; k <= steps; ++k) {
-      if (grow) o.growth.step(o.engine, law.x(static_cast<double>(k)));
-      else o.engine.step();
+      o.engine.step();
+      if (grow) o.growth.apply(o.engine, law.x(static_cast<double>(k)));
       check_guards(o, k % 100 == 0);
     }
     return cpu_seconds() - c0;
@@ -482,7 +485,8 @@ void kernels(long steps) {
     const swelldem::GrowthLaw claw(s.x_max, static_cast<double>(col_steps) / std::log(100.0));
     const double c0 = cpu_seconds();
     for (long k = 1; k <= col_steps; ++k) {
-      growth.step(e, claw.x(static_cast<double>(k)));
+      e.step();
+      growth.apply(e, claw.x(static_cast<double>(k)));
     }
     const double c = cpu_seconds() - c0;
     if (e.first_non_finite() >= 0) {

@@ -19,7 +19,8 @@ class RateDriver final : public SwellingDriver {
     const GrowthLaw law(o.scene.x_max, tau);
     const double t0 = o.engine.time();
     for (long s = 1; s <= steps; ++s) {
-      o.growth.step(o.engine, law.x(static_cast<double>(s)));  // a step, the growth hook at its end
+      o.engine.step();
+      o.growth.apply(o.engine, law.x(static_cast<double>(s)));  // the growth hook, after each step
       check_guards(o, s % 100 == 0);
       rec.after_step(s, o.engine.time() - t0, s == steps);
       if (s % 1000 == 0) rec.progress(static_cast<double>(s) / static_cast<double>(steps));

@@ -62,18 +62,6 @@ void Engine::step() {
   estimate_dt();
 }
 
-void Engine::step(const MaterialUpdate& update, const MaterialExtremes& extremes) {
-  end_growth_.assign(static_cast<std::size_t>(team_.size()), 0.0);
-  end_update_ = &update;
-  struct Unset {
-    const MaterialUpdate*& u;
-    ~Unset() { u = nullptr; }
-  } unset{end_update_};
-  step();
-  // After the step's own time-step estimate, as when the update follows step().
-  set_material_bounds(extremes, *std::max_element(end_growth_.begin(), end_growth_.end()));
-}
-
 namespace {
 // The particle half of a kick, a free function on restrict pointers so that it vectorises.
 template <bool Gravity, bool LocalDamping, bool Rotation, bool First>
@@ -197,7 +185,7 @@ namespace swelldem::dem {
 template <int Dim, bool Gravity, bool LocalDamping, bool Rotation, bool First>
 void Engine::kick(double h) {
   const double alpha = params_.local_damping;
-  auto particles = [&](std::size_t i0, std::size_t i1) {
+  auto particles = [&](int, std::size_t i0, std::size_t i1) {
     with_widest_simd([&]() SWELLDEM_INLINE {
       if constexpr (Dim == 2)
         kick_particles<Gravity, LocalDamping, Rotation, First>(
@@ -209,26 +197,8 @@ void Engine::kick(double h) {
                                                                   {params_.gx, params_.gy, params_.gz}, alpha, h);
     });
   };
-  if (!First && end_update_)
-    for_particles([&](int t, std::size_t i0, std::size_t i1) { kick_then_update(t, i0, i1, particles); });
-  else
-    for_particles([&](int, std::size_t i0, std::size_t i1) { particles(i0, i1); });
+  for_particles(particles);
   kick_plate<LocalDamping, First>(h);
-}
-
-// Each particle is kicked with its materials before the update, as when the update follows the
-// step; only the order among particles changes, which no particle's values depend on.
-template <class KickBlock>
-void Engine::kick_then_update(int t, std::size_t first, std::size_t last, const KickBlock& kick_block) {
-  constexpr std::size_t kBlock = 256;  // particles: their kicked and updated arrays fit the first-level cache
-  double growth = 0.0;
-  for (std::size_t i0 = first; i0 < last; i0 += kBlock) {
-    const std::size_t i1 = std::min(last, i0 + kBlock);
-    kick_block(i0, i1);
-    (*end_update_)(i0, i1);
-    growth = std::max(growth, radius_growth(i0, i1));
-  }
-  end_growth_[static_cast<std::size_t>(t)] = growth;
 }
 
 template <bool LocalDamping, bool First>

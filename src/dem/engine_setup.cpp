@@ -192,20 +192,16 @@ Engine::MaterialExtremes Engine::extremes_of(const Particles& p) {
 void Engine::materials_changed() { materials_changed(extremes_of(p_)); }
 
 void Engine::materials_changed(const MaterialExtremes& e) {
-  std::vector<double> parts(static_cast<std::size_t>(team_.size()), 0.0);
-  auto scan = [&](int t, std::size_t i0, std::size_t i1) {  // a maximum: the same whatever the parts
-    parts[static_cast<std::size_t>(t)] = radius_growth(i0, i1);
-  };
-  if (list_.rb.size() == p_.size()) for_particles(scan);
-  set_material_bounds(e, *std::max_element(parts.begin(), parts.end()));
-}
-
-double Engine::radius_growth(std::size_t i0, std::size_t i1) const {
-  if (list_.rb.size() != p_.size()) return 0.0;
-  return highest_difference(p_.r.data() + i0, list_.rb.data() + i0, i1 - i0);
-}
-
-void Engine::set_material_bounds(const MaterialExtremes& e, double growth) {
+  const std::size_t n = p_.size();
+  double growth = 0.0;
+  if (list_.rb.size() == n) {
+    std::vector<double> parts(static_cast<std::size_t>(team_.size()), 0.0);
+    auto scan = [&](int t, std::size_t i0, std::size_t i1) {  // a maximum: the same whatever the parts
+      parts[static_cast<std::size_t>(t)] = highest_difference(p_.r.data() + i0, list_.rb.data() + i0, i1 - i0);
+    };
+    for_particles(scan);
+    growth = *std::max_element(parts.begin(), parts.end());
+  }
   m_min_ = e.m_min;
   list_.max_growth = growth;
   // Floor of k_n,max: the stiffest possible wall contact (largest radius, stiffest particle, wall) at a small overlap.

@@ -17,8 +17,7 @@
 //                          floor and plate; touching_pairs_avx512 the listing with AVX-512)
 //   construction ......... src/dem/engine_setup.cpp (state, settings, time step, the measures)
 //   measures ............. dem/measures.hpp (contact statistics, kinetic energy, unbalanced force, gaps)
-//   growth / softening ... dem/growth.hpp (the hook the drivers call after each step; the rate driver's
-//                          runs in the step's second half kick, Engine::step(update, extremes))
+//   growth / softening ... dem/growth.hpp (the hook the drivers call after each step)
 //   preparation .......... dem/preparation.hpp (cloud, deposition, loading: a Packing)
 //   drivers .............. dem/drivers.hpp (the registry), src/dem/driver_rate.cpp, src/dem/driver_quasi_static.cpp
 //   guards ............... dem/guards.hpp (NaN, runaway energy, overlaps, the plate leaving the packing)
@@ -70,7 +69,6 @@
 
 #include <array>
 #include <cstdint>
-#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -155,16 +153,6 @@ class Engine {
   struct MaterialExtremes {
     double m_min, k_max, r_min, r_max;
   };
-  // A per-particle update of the materials: writes r, m, inv_m, inv_I and k of particles [i0, i1)
-  // only, from values of its own (the growth hook's).
-  using MaterialUpdate = std::function<void(std::size_t i0, std::size_t i1)>;
-  // One step that ends with a materials' update: step(), then update on every particle, then
-  // materials_changed(extremes), the same bits, but the update and the skin budget's scan run in
-  // the pass of the second half kick, block by block, while the block's arrays are in the
-  // first-level cache (the growth hook after every step of the rate driver: one pass over the
-  // particles and one hand-over between threads in place of three and three). `extremes` are those
-  // of the updated arrays, as materials_changed(extremes) takes them.
-  void step(const MaterialUpdate& update, const MaterialExtremes& extremes);
   // Those of p, by a scan (with no particle: infinite minima, zero maxima).
   static MaterialExtremes extremes_of(const Particles& p);
   // The same, for a caller that knows the extremes (the growth hook: its x = 0 extremes scaled);
@@ -244,15 +232,6 @@ class Engine {
   void wall_forces_3d(std::size_t i0, std::size_t i1, ContactStats& s, double& plate_force);
   template <int Dim, bool Gravity, bool LocalDamping, bool Rotation, bool First>
   void kick(double h);
-  // Thread t's particles [first, last) block by block: kick_block(i0, i1), then the materials'
-  // update of step(update, extremes) and the block's radius growth since the list's build.
-  template <class KickBlock>
-  void kick_then_update(int t, std::size_t first, std::size_t last, const KickBlock& kick_block);
-  // The largest growth of a radius since the Verlet list's build among particles [i0, i1) (0 if
-  // none grew, or no list is built).
-  double radius_growth(std::size_t i0, std::size_t i1) const;
-  // The rest of materials_changed(extremes), with the radius growth found.
-  void set_material_bounds(const MaterialExtremes& extremes, double growth);
   template <bool LocalDamping, bool First>
   void kick_plate(double h);
   template <int Dim, bool Gravity, bool LocalDamping, bool Rotation>
@@ -294,8 +273,6 @@ class Engine {
   double m_min_ = 0.0, kn_floor_ = 0.0;
   bool forces_valid_ = false;
   bool sums_zeroed_ = false;  // the force and torque sums are zero (kick_drift did it for the force loop)
-  const MaterialUpdate* end_update_ = nullptr;  // step(update, extremes): the update the second half kick runs
-  std::vector<double> end_growth_;              // per thread: the radius growth its part of that update found
   ContactStats stats_;
   WorkerTeam team_;
 

@@ -6,10 +6,7 @@
 // (k = k0 [beta_k + (1 - beta_k) e^(-gamma_k x)]) to every particle, from the
 // values each had at x = 0, then tells the engine (time-step floor, Verlet
 // skin budget), handing it the extremes it knows from x = 0. The walls keep
-// their stiffness. An unchanged x costs nothing. The rate driver calls step(),
-// which runs the update in the step's last pass over the particles (the second
-// half kick, Engine::step(update, extremes)), block by block while their arrays
-// are in cache: the same bits as the update after the step, one pass fewer.
+// their stiffness. An unchanged x costs nothing.
 #pragma once
 
 #include <vector>
@@ -27,9 +24,6 @@ class Growth {
   // Sets every particle to its state at x (eqs. 1, 2), then engine.materials_changed().
   // Does nothing when x is the current x.
   void apply(Engine& engine, double x);
-  // One engine step, then apply(engine, x), the same bits: the update runs in the step's last pass
-  // over the particles (Engine::step(update, extremes)). What the rate driver does every step.
-  void step(Engine& engine, double x);
   // The same update at the current x, done even if nothing changed (what apply skips).
   void update(Engine& engine);
   double x() const { return x_; }
@@ -44,19 +38,6 @@ class Growth {
  private:
   SwellingLaw swelling_;
   SofteningLaw softening_;
-  // The factors of x's state over the x = 0 state (eqs. 1, 2 at constant density).
-  struct Factors {
-    double radius, mass, inv_mass, inv_inertia, stiffness;
-  };
-  Factors factors() const;
-  // Moves x to x_new (dx_per_step over the steps since the last change, `steps` the engine's step
-  // count at x_new).
-  void advance(double x_new, long steps);
-  // Sets particles [i0, i1) of p to the x = 0 state times f.
-  void scale(const Factors& f, Particles& p, std::size_t i0, std::size_t i1) const;
-  // The engine's material extremes at f: the x = 0 extremes scaled.
-  Engine::MaterialExtremes extremes(const Factors& f) const;
-
   std::vector<double> r0_, m0_, inv_m0_, inv_I0_, k0_;
   Engine::MaterialExtremes extremes0_;  // of m0_, k0_ and r0_
   double x_ = 0.0;
