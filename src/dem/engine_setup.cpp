@@ -4,14 +4,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <utility>
 
 #include <fmt/format.h>
 
+#include "swelldem/dem/widest_simd.hpp"
+#include "swelldem/distribute/parallel.hpp"
 #include "swelldem/error.hpp"
 #include "swelldem/material.hpp"
-#include "swelldem/distribute/parallel.hpp"
 
 namespace swelldem::dem {
 
@@ -169,17 +171,23 @@ double lowest(const double* a, std::size_t n) {
 double highest(const double* a, std::size_t n) {
   return extreme(a, n, 0.0, [](double x, double y) { return x > y; });
 }
-double highest_difference(const double* __restrict a, const double* __restrict b, std::size_t n) {
-  double lane[kLanes] = {};
+// Eight lanes as one vector of the compiler's (GCC and Clang): written with an array of lanes, as
+// extreme() is, this loop is compiled into scalar selects; so, one maximum instruction per eight
+// particles (the scan runs after every growth step).
+typedef double Lanes8 __attribute__((vector_size(kLanes * sizeof(double))));
+SWELLDEM_INLINE inline double highest_difference(const double* __restrict a, const double* __restrict b, std::size_t n) {
+  Lanes8 lane = {};
   std::size_t i = 0;
-  for (; i + kLanes <= n; i += kLanes)
-    for (std::size_t l = 0; l < kLanes; ++l) {
-      const double d = a[i + l] - b[i + l];
-      lane[l] = d > lane[l] ? d : lane[l];
-    }
-  for (; i < n; ++i) lane[0] = std::max(lane[0], a[i] - b[i]);
+  for (; i + kLanes <= n; i += kLanes) {
+    Lanes8 ai, bi;
+    std::memcpy(&ai, a + i, sizeof ai);
+    std::memcpy(&bi, b + i, sizeof bi);
+    const Lanes8 d = ai - bi;
+    lane = d > lane ? d : lane;
+  }
   double e = 0.0;
-  for (double v : lane) e = std::max(e, v);
+  for (; i < n; ++i) e = std::max(e, a[i] - b[i]);
+  for (std::size_t l = 0; l < kLanes; ++l) e = std::max(e, lane[l]);
   return e;
 }
 }  // namespace
@@ -197,7 +205,9 @@ void Engine::materials_changed(const MaterialExtremes& e) {
   if (list_.rb.size() == n) {
     std::vector<double> parts(static_cast<std::size_t>(team_.size()), 0.0);
     auto scan = [&](int t, std::size_t i0, std::size_t i1) {  // a maximum: the same whatever the parts
-      parts[static_cast<std::size_t>(t)] = highest_difference(p_.r.data() + i0, list_.rb.data() + i0, i1 - i0);
+      with_widest_simd([&]() SWELLDEM_INLINE {
+        parts[static_cast<std::size_t>(t)] = highest_difference(p_.r.data() + i0, list_.rb.data() + i0, i1 - i0);
+      });
     };
     for_particles(scan);
     growth = *std::max_element(parts.begin(), parts.end());
