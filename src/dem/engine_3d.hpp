@@ -689,15 +689,20 @@ SWELLDEM_INLINE inline double add_wall_contacts_3d(std::size_t m, const WallArra
 // pairs are those whose j is a later thread's. A chunk's work is counted from its listed pairs,
 // its particles and, from the last evaluation, its touching pairs and wall contacts (the lower
 // chunks of a column hold more of both); the shares follow each thread's measured speed on its
-// last share (cores differ). Made again after a list build, a change of T or kResplitEvaluations
-// evaluations. Which thread computes what changes no bit.
+// last share (cores differ), each border at the chunk border nearest its share. Made again after
+// a list build, a change of T, kResplitEvaluations evaluations, and once after the first
+// evaluation (the first split knows no contacts yet, and its times measure that wrong split, so the
+// second ignores them). Which thread computes what changes no bit.
 void Engine::split_force_loop_3d() {
   constexpr long kResplitEvaluations = 200;
   const int T = team_.size();
   const auto T_ = static_cast<std::size_t>(T);
-  if (force_split_key_ == std::pair{list_.builds, T} && split_evaluations_ < kResplitEvaluations) return;
+  const bool contacts_known = !chunk_contacts_.empty();  // from the first evaluation on
+  if (force_split_key_ == std::pair{list_.builds, T} && split_evaluations_ < kResplitEvaluations &&
+      (split_weighed_contacts_ || !contacts_known))
+    return;
   std::vector<double> speed(T_, 1.0);  // work per second of each thread on its last share
-  if (thread_seconds_.size() == T_ && split_evaluations_ > 0) {
+  if (thread_seconds_.size() == T_ && split_evaluations_ > 0 && split_weighed_contacts_) {
     for (std::size_t t = 0; t < T_; ++t)
       if (thread_seconds_[t] > 0.0 && thread_work_[t] > 0.0) speed[t] = thread_work_[t] / thread_seconds_[t];
     const double mean = std::accumulate(speed.begin(), speed.end(), 0.0) / static_cast<double>(T);
@@ -705,6 +710,7 @@ void Engine::split_force_loop_3d() {
   }
   force_split_key_ = {list_.builds, T};
   split_evaluations_ = 0;
+  split_weighed_contacts_ = contacts_known;
   const std::size_t n = p_.size(), chunks = blocks_of(n, list_.chunk);
   std::vector<double> before(chunks + 1, 0.0);  // the work of chunks [0, k)
   for (std::size_t k = 0; k < chunks; ++k) {
@@ -720,7 +726,9 @@ void Engine::split_force_loop_3d() {
   std::size_t k = 0;
   for (std::size_t t = 1; t < T_; ++t) {
     share += speed[t - 1] / all_speed;
-    while (k < chunks && before[k] < share * before[chunks]) ++k;
+    const double target = share * before[chunks];
+    while (k < chunks && before[k] < target) ++k;
+    if (k > force_chunks_[t - 1] + 1 && target - before[k - 1] < before[k] - target) --k;  // the nearer chunk border
     force_chunks_[t] = k;
   }
   thread_work_.assign(T_, 0.0);

@@ -290,6 +290,7 @@ class Engine {
   std::vector<double> chunk_contacts_;  // per chunk: touching pairs and wall contacts at the last evaluation
   std::vector<double> thread_work_, thread_seconds_;  // per thread: its share's work, and its time on it
   long split_evaluations_ = 0;                        // evaluations since the split was made
+  bool split_weighed_contacts_ = false;               // it weighed contacts (known after one evaluation)
   // Statistics per fixed block of pairs and of particles (walls), and the plate's force per block of
   // particles: summed in block order, a fixed order whatever the threads.
   std::vector<ContactStats> pair_stats_, wall_stats_;
