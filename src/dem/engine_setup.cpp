@@ -150,8 +150,9 @@ void Engine::set_local_damping(double alpha) {
 
 namespace {
 // The smallest and largest of a[0 .. n) and the largest a[i] - b[i] (0 if none is larger), in
-// eight independent lanes (so that the loops vectorise), then across them: the same value in any
-// order.
+// eight independent lanes, then across them: the same value in any order. extreme() keeps its lanes
+// in an array, which GCC 12 compiles into scalar selects; it runs when a caller changed the
+// materials without their extremes (construction, the walls' stiffness), not per step.
 constexpr std::size_t kLanes = 8;
 template <class Better>
 double extreme(const double* __restrict a, std::size_t n, double start, Better better) {
@@ -171,9 +172,8 @@ double lowest(const double* a, std::size_t n) {
 double highest(const double* a, std::size_t n) {
   return extreme(a, n, 0.0, [](double x, double y) { return x > y; });
 }
-// Eight lanes as one vector of the compiler's (GCC and Clang): written with an array of lanes, as
-// extreme() is, this loop is compiled into scalar selects; so, one maximum instruction per eight
-// particles (the scan runs after every growth step).
+// The scan after every growth step: its eight lanes are one vector of the compiler's (GCC and
+// Clang), one maximum instruction per eight particles.
 typedef double Lanes8 __attribute__((vector_size(kLanes * sizeof(double))));
 SWELLDEM_INLINE inline double highest_difference(const double* __restrict a, const double* __restrict b, std::size_t n) {
   Lanes8 lane = {};
