@@ -25,9 +25,11 @@
 //   dem_bench swell3d PACKING [steps] [reps] [threads]  a stored 3D packing: `reps` (default 3) runs
 //                                  of `steps` (default 20000) swelling steps of the rate driver on one
 //                                  thread (bench/peers/side3d.sh times LAMMPS on the same particles in
-//                                  between): wall us per step and CPU us per grain-step of each; with
-//                                  threads = 2, each repetition also runs on 2 threads: its wall us
-//                                  per step and the speed-up (wall time of 1 thread over 2).
+//                                  between): wall us per step and CPU us per grain-step of each. With
+//                                  threads = T > 1, each repetition runs on one thread pinned to each
+//                                  of cores 0 .. T-1, then on T threads: wall us per step, the speed-up
+//                                  against the cores' mean one-thread time and the part reached of
+//                                  what the cores could do together; medians and 95 % intervals.
 //   dem_bench cell3d [steps] [n ...]  the 3D cell: for each n (default 1000 4000 16000) the
 //                                  preparation's wall and CPU time (F = 0.5 N, one thread), then
 //                                  `steps` (default 2000) swelling steps of the rate driver with 1
@@ -49,6 +51,7 @@
 //                                  at k0_factor x k0 (default 0.909: the fit of the shipped data) and F:
 //                                  loaded again from its deposit against a fresh preparation at the
 //                                  new values, same seeds: CPU time and the paired seed-mean difference.
+#include <sched.h>
 #include <time.h>
 
 #include <algorithm>
@@ -361,8 +364,43 @@ void cell3d(long steps, const std::vector<int>& counts) {
   }
 }
 
+// The calling thread pinned to `core` (with core < 0: back to `all`, the cores it started with);
+// false when the system refuses. Worker threads started later inherit the starting thread's mask.
+bool pin_to(int core, const cpu_set_t& all) {
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  if (core >= 0) CPU_SET(core, &one);
+  return sched_setaffinity(0, sizeof(cpu_set_t), core < 0 ? &all : &one) == 0;
+}
+
+// The median of v.
+double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+// The geometric mean of ratios and its 95 % interval (Student t on the log ratios).
+struct RatioSummary {
+  double mean, lo, hi;
+};
+RatioSummary ratio_summary(const std::vector<double>& ratios) {
+  const auto count = static_cast<double>(ratios.size());
+  double mean = 0, var = 0;
+  for (double r : ratios) mean += std::log(r) / count;
+  if (ratios.size() < 2) return {std::exp(mean), std::exp(mean), std::exp(mean)};
+  for (double r : ratios) var += (std::log(r) - mean) * (std::log(r) - mean) / (count - 1);
+  const double half = swelldem::fit::student_t95(static_cast<int>(ratios.size()) - 1) * std::sqrt(var / count);
+  return {std::exp(mean), std::exp(mean - half), std::exp(mean + half)};
+}
+
 // A stored packing, `reps` runs of `steps` rate-driver swelling steps on one thread, each from the
-// loaded state: CPU us per grain-step of each run.
+// loaded state: CPU us per grain-step of each run. With threads > 1 each repetition runs on one
+// thread pinned to each of the first `threads` cores in turn, then on `threads` threads: the cores
+// of a shared machine run at speeds that differ by up to 40 % for minutes, so the speed-up is
+// given against the mean of the cores' one-thread times, and against the best the cores could do
+// together, sharing the work in proportion to their speeds (1 / sum of 1 / t_c): the part of that
+// ideal the threads reach does not depend on which core was slow. The summary: medians and the
+// geometric means with their 95 % intervals over the repetitions.
 void swell3d(const std::string& packing_file, long steps, int reps, int threads) {
   const Packing p = read_packing(packing_file);
   const Scene& s = p.scene;
@@ -374,17 +412,41 @@ void swell3d(const std::string& packing_file, long steps, int reps, int threads)
                 static_cast<double>(o.engine.pair_count()) / n, static_cast<double>(o.engine.stats().pair_contacts) / n,
                 static_cast<double>(o.engine.stats().wall_contacts) / n);
   }
-  for (int rep = 1; rep <= reps; ++rep) {
-    const auto [cpu, wall] = swell_cell(p, s, steps, 1);
-    std::printf("swelldem %7zu %4d %12.1f %16.4f", p.loaded.particles.size(), rep, 1e6 * wall / steps,
-                1e6 * cpu / steps / n);
-    if (threads > 1) {
-      const auto [cpu2, wall2] = swell_cell(p, s, steps, threads);
-      (void)cpu2;
-      std::printf("   %d threads %12.1f us/step, speed-up %.2fx", threads, 1e6 * wall2 / steps, wall / wall2);
+  if (threads <= 1) {
+    for (int rep = 1; rep <= reps; ++rep) {
+      const auto [cpu, wall] = swell_cell(p, s, steps, 1);
+      std::printf("swelldem %7zu %4d %12.1f %16.4f\n", p.loaded.particles.size(), rep, 1e6 * wall / steps,
+                  1e6 * cpu / steps / n);
     }
-    std::printf("\n");
+    return;
   }
+  cpu_set_t all;
+  CPU_ZERO(&all);
+  sched_getaffinity(0, sizeof(cpu_set_t), &all);
+  std::printf("%4s  one thread, us/step on core 0 .. %d  %10s  %9s  %9s\n", "rep", threads - 1, "T us/step",
+              "speed-up", "of ideal");
+  std::vector<double> speedups, of_ideal;
+  for (int rep = 1; rep <= reps; ++rep) {
+    double sum_t = 0.0, sum_rate = 0.0;
+    std::printf("%4d ", rep);
+    for (int core = 0; core < threads; ++core) {
+      const bool pinned = pin_to(core, all);
+      const double t = swell_cell(p, s, steps, 1).second / static_cast<double>(steps);
+      sum_t += t;
+      sum_rate += 1.0 / t;
+      std::printf(" %9.1f%s", 1e6 * t, pinned ? "" : " (not pinned)");
+    }
+    pin_to(-1, all);
+    const double t_threads = swell_cell(p, s, steps, threads).second / static_cast<double>(steps);
+    speedups.push_back(sum_t / threads / t_threads);
+    of_ideal.push_back(1.0 / sum_rate / t_threads);
+    std::printf("  %10.1f  %8.2fx  %8.1f%%\n", 1e6 * t_threads, speedups.back(), 100.0 * of_ideal.back());
+  }
+  const RatioSummary sp = ratio_summary(speedups), id = ratio_summary(of_ideal);
+  std::printf("%d threads, %zu grains, %d repetitions: speed-up median %.2fx, geometric mean %.2fx (95%% CI %.2f-%.2f); "
+              "of the cores' ideal: median %.1f%%, geometric mean %.1f%% (95%% CI %.1f-%.1f%%)\n",
+              threads, p.loaded.particles.size(), reps, median_of(speedups), sp.mean, sp.lo, sp.hi,
+              100.0 * median_of(of_ideal), 100.0 * id.mean, 100.0 * id.lo, 100.0 * id.hi);
 }
 
 // Interleaved repetitions of a general/specialised pair: rep k times the general variant, then the
@@ -393,24 +455,16 @@ void swell3d(const std::string& packing_file, long steps, int reps, int threads)
 // interval (Student t on the log ratios); "measurably faster" = the interval lies above 1.
 template <class General, class Special>
 void time_pair(const char* what, int reps, double per, General general, Special special) {
-  std::vector<double> g, sp, lr;
+  std::vector<double> g, sp, ratios;
   for (int k = 0; k < reps; ++k) {
     g.push_back(general());
     sp.push_back(special());
-    lr.push_back(std::log(g.back() / sp.back()));
+    ratios.push_back(g.back() / sp.back());
   }
-  auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-  };
-  double mean = 0, var = 0;
-  for (double v : lr) mean += v / reps;
-  for (double v : lr) var += (v - mean) * (v - mean) / (reps - 1);
-  const double half = swelldem::fit::student_t95(reps - 1) * std::sqrt(var / reps);
-  const double lo = std::exp(mean - half), hi = std::exp(mean + half);
+  const RatioSummary r = ratio_summary(ratios);
   std::printf("  %-44s %9.4f -> %9.4f us/step   speed-up %.3fx (95%% CI %.3f-%.3f, %d reps)%s\n", what,
-              1e6 * median(g) / per, 1e6 * median(sp) / per, std::exp(mean), lo, hi, reps,
-              lo > 1.0 ? "  measurably faster" : "  NOT measurably faster");
+              1e6 * median_of(g) / per, 1e6 * median_of(sp) / per, r.mean, r.lo, r.hi, reps,
+              r.lo > 1.0 ? "  measurably faster" : "  NOT measurably faster");
 }
 
 void kernels(long steps) {
