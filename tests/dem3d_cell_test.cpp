@@ -1,6 +1,7 @@
 // The 3D cell as a scene: the key `dimension` (written only for a 3D scene, refused with its file,
 // line and column when neither 2 nor 3), the preparation in the cylinder (every sphere inside it,
 // the plate loaded to F), a stored 3D packing read back to the same bits, and a whole 3D run.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -63,6 +64,8 @@ TEST(Dem3dCell, PreparationFillsTheCylinderAndLoadsThePlate) {
   const Particles& q = p.loaded.particles;
   ASSERT_EQ(q.dimension, 3);
   ASSERT_EQ(q.size(), 120u);
+  const std::vector<double>& deposited_y = p.deposited.particles.y;  // the deposit in height order
+  EXPECT_TRUE(std::is_sorted(deposited_y.begin(), deposited_y.end()));
   const double R = 0.5 * s.width;
   double top = 0;
   for (std::size_t i = 0; i < q.size(); ++i) {

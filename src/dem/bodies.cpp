@@ -31,10 +31,15 @@ void Particles::add(double x_, double y_, double z_, double r_, double rho, doub
   for (auto* v : {&vz, &fz, &omega_x, &omega_y, &torque_x, &torque_y}) v->push_back(0.0);
 }
 
-std::vector<const std::vector<double>*> Particles::arrays() const {
-  std::vector<const std::vector<double>*> a = {&x, &y, &vx, &vy, &omega, &fx, &fy, &torque, &r, &m, &inv_m, &inv_I, &k};
+std::vector<std::vector<double>*> Particles::arrays() {
+  std::vector<std::vector<double>*> a = {&x, &y, &vx, &vy, &omega, &fx, &fy, &torque, &r, &m, &inv_m, &inv_I, &k};
   if (dimension == 3) a.insert(a.end(), {&z, &vz, &fz, &omega_x, &omega_y, &torque_x, &torque_y});
   return a;
+}
+
+std::vector<const std::vector<double>*> Particles::arrays() const {
+  const std::vector<std::vector<double>*> a = const_cast<Particles*>(this)->arrays();  // the one list, read only
+  return {a.begin(), a.end()};
 }
 
 CellGeometry cell_geometry(int dimension, const Walls& W, const Plate& plate) {

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "swelldem/dem/guards.hpp"
+#include "swelldem/dem/particle_order.hpp"
 #include "swelldem/material.hpp"
 #include "swelldem/random.hpp"
 
@@ -175,6 +176,8 @@ Packing prepare(const Scene& scene_in, const Progress& progress) {
   Oedometer o = make_oedometer(scene, std::move(cloud), p.cloud_height);
   p.deposition_steps = deposit(o, progress);
   p.deposited = o.engine.state();
+  // 3D: the deposit in height order, so that the threads' index runs are layers (particle_order.hpp).
+  if (scene.dimension == 3) p.deposited = reordered(p.deposited, height_order(p.deposited.particles));
   load(p, scene, progress);  // from the deposited state, as reload() does: the same bits
   return p;
 }

@@ -42,6 +42,7 @@ struct Particles {
   void add(double x, double y, double z, double r, double rho, double k);
   // The arrays that hold a value per particle in this dimension (for size checks and resets).
   std::vector<const std::vector<double>*> arrays() const;
+  std::vector<std::vector<double>*> arrays();
 };
 
 // Index of the first particle with a non-finite position or velocity, or -1.
