@@ -365,12 +365,15 @@ void cell3d(long steps, const std::vector<int>& counts) {
 }
 
 // The calling thread pinned to `core` (with core < 0: back to `all`, the cores it started with);
-// false when the system refuses. Worker threads started later inherit the starting thread's mask.
+// false, and back to `all`, when the system refuses. Worker threads started later inherit the
+// starting thread's mask.
 bool pin_to(int core, const cpu_set_t& all) {
   cpu_set_t one;
   CPU_ZERO(&one);
   if (core >= 0) CPU_SET(core, &one);
-  return sched_setaffinity(0, sizeof(cpu_set_t), core < 0 ? &all : &one) == 0;
+  if (sched_setaffinity(0, sizeof(cpu_set_t), core < 0 ? &all : &one) == 0) return true;
+  sched_setaffinity(0, sizeof(cpu_set_t), &all);
+  return false;
 }
 
 // The median of v.
